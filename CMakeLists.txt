@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.22)
+project(histvs VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Direct visual servoing from multiple intensity histograms")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(HISTVS_BUILD_SIM "Build the simulator and the histvs program" ON)
+option(HISTVS_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(HISTVS_BUILD_BENCH "Build the Google Benchmark suite" ON)
+option(HISTVS_WERROR "Treat warnings as errors" OFF)
+
+include(GNUInstallDirs)
+
+set(HISTVS_WARNINGS -Wall -Wextra -Wpedantic)
+if(HISTVS_WERROR)
+  list(APPEND HISTVS_WARNINGS -Werror)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_subdirectory(kernels)
+add_subdirectory(lib)
+if(HISTVS_BUILD_SIM)
+  find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+  find_package(CLI11 REQUIRED)
+  add_subdirectory(sim)
+endif()
+if(HISTVS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests/kernels)
+  if(HISTVS_BUILD_SIM)
+    add_subdirectory(tests)
+  endif()
+endif()
+if(HISTVS_BUILD_BENCH AND HISTVS_BUILD_SIM)
+  add_subdirectory(bench)
+endif()
+
+include(cmake/install.cmake)

@@ -1,0 +1,67 @@
+#include "histvs_kernels/photometric_pass.hpp"
+
+#include "histvs_kernels/gradient.hpp"
+
+namespace histvs::kernels {
+
+namespace {
+
+inline double depthAt(const Depth& d, int u, int v) {
+  return d.data ? d.data[static_cast<std::ptrdiff_t>(v) * d.stride + u] : d.constant_z;
+}
+
+// Visits every pixel inside the border with its error and its L_I row.
+template <class Visit>
+void forEachPixel(const PhotometricPassInput& in, Visit&& visit) {
+  const Intrinsics& cam = in.camera;
+  const GreyImage& gimg = in.gradient_from_desired ? in.desired : in.current;
+  for (int v = in.border; v < in.current.height - in.border; ++v) {
+    const double y = (v - cam.v0) / cam.py;
+    const std::uint8_t* cur = in.current.data + static_cast<std::ptrdiff_t>(v) * in.current.stride;
+    const std::uint8_t* des = in.desired.data + static_cast<std::ptrdiff_t>(v) * in.desired.stride;
+    for (int u = in.border; u < in.current.width - in.border; ++u) {
+      const double x = (u - cam.u0) / cam.px;
+      const double iz = 1.0 / depthAt(in.depth, u, v);
+      const PixelGradient gr = gradientAt(gimg.data, gimg.stride, u, v, in.gradient);
+      const double ix = gr.du * cam.px, iy = gr.dv * cam.py;
+      const double li[6] = {ix * iz,
+                            iy * iz,
+                            -(x * ix + y * iy) * iz,
+                            -x * y * ix - (1 + y * y) * iy,
+                            (1 + x * x) * ix + x * y * iy,
+                            -y * ix + x * iy};
+      visit(li, static_cast<double>(cur[u]) - static_cast<double>(des[u]));
+    }
+  }
+}
+
+}  // namespace
+
+void photometricPassScalar(const PhotometricPassInput& in, PhotometricNormalEquations* out) {
+  *out = PhotometricNormalEquations{};
+  forEachPixel(in, [&](const double* li, double e) {
+    for (int r = 0; r < 6; ++r) {
+      out->g[r] += li[r] * e;
+      for (int c = r; c < 6; ++c) out->H[r * 6 + c] += li[r] * li[c];
+    }
+    out->sum_squared_error += e * e;
+    ++out->pixel_count;
+  });
+  for (int r = 0; r < 6; ++r)
+    for (int c = 0; c < r; ++c) out->H[r * 6 + c] = out->H[c * 6 + r];
+}
+
+std::size_t photometricPixelCount(const PhotometricPassInput& in) {
+  const int w = in.current.width - 2 * in.border, h = in.current.height - 2 * in.border;
+  return w > 0 && h > 0 ? static_cast<std::size_t>(w) * static_cast<std::size_t>(h) : 0;
+}
+
+void photometricInteractionScalar(const PhotometricPassInput& in, double* L, double* e) {
+  std::size_t n = 0;
+  forEachPixel(in, [&](const double* li, double err) {
+    for (int j = 0; j < 6; ++j) L[n * 6 + j] = li[j];
+    e[n++] = err;
+  });
+}
+
+}  // namespace histvs::kernels

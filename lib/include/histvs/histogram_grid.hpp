@@ -1,0 +1,111 @@
+#pragma once
+// The multiple-histogram feature (MATH.md s.3-4, s.7): the image's active
+// region is covered by gx x gy weighting windows; each window gives a
+// B-spline-smoothed, weighted intensity histogram p_k and its derivative
+// dp_k/dr with respect to the camera velocity.
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "histvs/camera.hpp"
+#include "histvs/image_view.hpp"
+#include "histvs/window_layout.hpp"
+#include "histvs_kernels/histogram_pass.hpp"
+
+namespace histvs {
+
+using kernels::GradientFilter;
+using kernels::JacobianForm;
+
+struct HistogramGridOptions {
+  // Windows along u and v (1..16 each). The paper settles on 5 x 5.
+  int grid_x = 5;
+  int grid_y = 5;
+  // Histogram bins Nc (2..256); intensities map to Ibar = I (Nc - 1) / 255.
+  int bins = 16;
+  // B-spline order; 2 is the hat of the paper. Orders 3 and 4 are reserved
+  // for the smoother splines of mutual-information servoing and rejected
+  // until they are implemented.
+  int spline_order = 2;
+  // Window shape: cos2 (MATH.md s.7) is the default, gaussian the paper's.
+  WindowShape window = WindowShape::cos2;
+  // Gaussian window standard deviation, as a fraction of the cell size.
+  double gaussian_sigma = 0.5;
+  // How dp/dr is formed: kernel (MATH.md s.7, measured far closer to the
+  // truth) or spline (the paper, through the image gradient).
+  JacobianForm jacobian = JacobianForm::kernel;
+  // Image gradient filter, used by the spline form.
+  GradientFilter gradient = GradientFilter::central;
+  // Pixels left out on each side of the image; raised to the gradient
+  // filter's reach if smaller (the depth map's gradient needs one pixel).
+  int border = 3;
+  // Regularisation of the square roots of the Matusita distance:
+  // sqrt(p + sqrt_epsilon) (MATH.md s.4); keeps near-empty bins finite.
+  double sqrt_epsilon = 1e-6;
+  // A window must hold at least this many pixels.
+  int min_window_pixels = 64;
+  // Worker threads for the per-window pass (1 = the calling thread only).
+  int threads = 1;
+
+  // Throws InvalidArgument naming the first bad field.
+  void validate() const;
+  // Border actually used.
+  int effectiveBorder() const;
+};
+
+std::string toString(WindowShape s);
+std::string toString(JacobianForm f);
+std::string toString(GradientFilter f);
+
+class HistogramGrid {
+ public:
+  // Validates options, camera and size; lays out the windows. Throws
+  // InvalidArgument when the grid does not fit the image.
+  HistogramGrid(const HistogramGridOptions& options, const CameraParameters& camera, int width, int height);
+  ~HistogramGrid();
+  HistogramGrid(HistogramGrid&&) noexcept;
+  HistogramGrid& operator=(HistogramGrid&&) noexcept;
+
+  // Histograms and their Jacobian for an 8-bit image, at constant depth z
+  // (the paper) or with a per-pixel depth map (metres, same size).
+  void compute(const GreyView& image, double z);
+  void compute(const GreyView& image, const DepthView& depth);
+  // Histograms of a non-integer image (same size): for derivative checks.
+  // The spline form takes its gradient from these intensities too.
+  void compute(const float* intensities, std::ptrdiff_t stride, double z);
+
+  const HistogramGridOptions& options() const { return options_; }
+  const CameraParameters& camera() const { return camera_; }
+  int width() const { return width_; }
+  int height() const { return height_; }
+  int windowCount() const { return layout_.count(); }
+  int bins() const { return options_.bins; }
+  const WindowLayout& layout() const { return layout_; }
+
+  // p_k(i): windowCount() x bins; each row sums to one.
+  const Eigen::MatrixXd& histograms() const { return hist_; }
+  // dp_k(i)/dr: row k * bins + i, six columns (MATH.md s.3 or s.7).
+  const Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>& histogramJacobian() const { return dhist_; }
+  // Sum of the window weights W_k.
+  const Eigen::VectorXd& weightSums() const { return weight_sum_; }
+  bool computed() const { return computed_; }
+
+ private:
+  void run(const kernels::HistogramPassInput& in);
+  void checkImage(const GreyView& image) const;
+
+  HistogramGridOptions options_;
+  CameraParameters camera_;
+  int width_ = 0, height_ = 0;
+  WindowLayout layout_;
+  std::vector<double> table_;
+  Eigen::MatrixXd hist_;
+  Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor> dhist_;
+  Eigen::VectorXd weight_sum_;
+  bool computed_ = false;
+  struct Threads;
+  std::unique_ptr<Threads> threads_;
+};
+
+}  // namespace histvs

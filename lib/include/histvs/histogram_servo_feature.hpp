@@ -1,0 +1,53 @@
+#pragma once
+// The histogram-grid feature in the servo loop, with the paper's law on
+// rho or the bin-residual least-squares law (MATH.md s.5).
+#include <optional>
+
+#include "histvs/histogram_grid.hpp"
+#include "histvs/matusita.hpp"
+#include "histvs/servo_feature.hpp"
+
+namespace histvs {
+
+enum class HistogramLaw {
+  rho,   // e = (rho_1 .. rho_n), L = L_rho: the paper's law
+  bins,  // e = bin residuals sqrt(p) - sqrt(p*), J their Jacobian: Gauss-Newton on sum rho
+};
+
+std::string toString(HistogramLaw law);
+
+struct HistogramServoOptions {
+  HistogramGridOptions grid;
+  HistogramLaw law = HistogramLaw::bins;
+  // Take the bin-residual Jacobian at the desired image (constant over the
+  // run). Undefined for the rho law, whose L_rho vanishes at the goal.
+  bool interaction_at_desired = false;
+  // Use the frame's depth map (when it has one) instead of its constant Z.
+  bool use_depth_map = false;
+
+  void validate() const;
+};
+
+class HistogramServoFeature : public ServoFeature {
+ public:
+  HistogramServoFeature(const HistogramServoOptions& options, const CameraParameters& camera, int width, int height);
+
+  void setDesired(const Frame& desired) override;
+  NormalEquations evaluate(const Frame& current, int iteration) override;
+  std::string name() const override;
+  nlohmann::json describe() const override;
+
+  const HistogramGrid& current() const { return current_; }
+  const HistogramGrid& desired() const { return desired_; }
+
+ private:
+  void compute(HistogramGrid& grid, const Frame& frame) const;
+
+  HistogramServoOptions options_;
+  HistogramGrid current_, desired_;
+  bool has_desired_ = false;
+  Eigen::VectorXd e_;
+  RowsX6 J_;
+};
+
+}  // namespace histvs

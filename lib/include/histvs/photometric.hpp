@@ -1,0 +1,64 @@
+#pragma once
+// The photometric baseline (Collewet & Marchand, T-RO 2011; MATH.md s.5):
+// the feature is the image itself, e = I - I* over the pixels inside the
+// border, with the luminance interaction L_I of MATH.md s.2.
+#include <Eigen/Core>
+#include <vector>
+
+#include "histvs/camera.hpp"
+#include "histvs/image_view.hpp"
+#include "histvs/pose.hpp"
+#include "histvs_kernels/photometric_pass.hpp"
+
+namespace histvs {
+
+struct PhotometricOptions {
+  // ViSP's vpFeatureLuminance uses its 7-tap derivative filter and a
+  // 10-pixel border.
+  kernels::GradientFilter gradient = kernels::GradientFilter::visp7;
+  int border = 10;
+  // Interaction from the desired image's gradient (ViSP's default, constant
+  // over a run) or from the current one.
+  bool interaction_at_desired = true;
+
+  void validate() const;
+};
+
+struct NormalEquations {
+  Matrix6d H = Matrix6d::Zero();  // L^T L
+  Vector6d g = Vector6d::Zero();  // L^T e
+  double sum_squared_error = 0;  // |e|^2
+  long count = 0;                // rows of e
+  // The figure the servo loop records: sum of rho_k for histograms, the mean
+  // squared intensity error for the photometric feature.
+  double feature_error = 0;
+};
+
+class Photometric {
+ public:
+  Photometric(const PhotometricOptions& options, const CameraParameters& camera, int width, int height);
+
+  // Keeps a copy of the desired image, so the caller's buffer may change.
+  void setDesired(const GreyView& desired);
+  bool hasDesired() const { return !desired_.empty(); }
+
+  // H = L^T L and g = L^T e accumulated in one pass, never forming L.
+  NormalEquations normalEquations(const GreyView& current, double z) const;
+  NormalEquations normalEquations(const GreyView& current, const DepthView& depth) const;
+
+  // L (N x 6) and e (N) materialised, in raster order inside the border.
+  void interaction(const GreyView& current, double z, Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>& L,
+                   Eigen::VectorXd& e) const;
+
+  const PhotometricOptions& options() const { return options_; }
+
+ private:
+  kernels::PhotometricPassInput input(const GreyView& current) const;
+
+  PhotometricOptions options_;
+  CameraParameters camera_;
+  int width_, height_;
+  std::vector<std::uint8_t> desired_;
+};
+
+}  // namespace histvs

@@ -1,0 +1,207 @@
+#include "histvs/histogram_grid.hpp"
+
+#include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/task_arena.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "histvs/error.hpp"
+
+namespace histvs {
+
+std::string toString(WindowShape s) {
+  switch (s) {
+    case WindowShape::cell: return "cell";
+    case WindowShape::gaussian: return "gaussian";
+    case WindowShape::cos2: return "cos2";
+  }
+  return "?";
+}
+
+std::string toString(JacobianForm f) { return f == JacobianForm::spline ? "spline" : "kernel"; }
+
+std::string toString(GradientFilter f) {
+  switch (f) {
+    case GradientFilter::central: return "central";
+    case GradientFilter::sobel: return "sobel";
+    case GradientFilter::visp7: return "visp7";
+  }
+  return "?";
+}
+
+void HistogramGridOptions::validate() const {
+  if (grid_x < 1 || grid_x > 16) detail::fail("Grid width grid_x must be in 1..16, got ", grid_x, ".");
+  if (grid_y < 1 || grid_y > 16) detail::fail("Grid height grid_y must be in 1..16, got ", grid_y, ".");
+  if (bins < 2 || bins > 256) detail::fail("Histogram bins must be in 2..256, got ", bins, ".");
+  if (spline_order == 3 || spline_order == 4)
+    detail::fail("B-spline order ", spline_order, " is reserved but not implemented; use spline_order = 2.");
+  if (spline_order != 2) detail::fail("B-spline order must be 2, got ", spline_order, ".");
+  if (!(std::isfinite(gaussian_sigma) && gaussian_sigma > 0))
+    detail::fail("gaussian_sigma must be finite and positive, got ", gaussian_sigma, ".");
+  if (border < 0) detail::fail("border must be non-negative, got ", border, ".");
+  if (!(std::isfinite(sqrt_epsilon) && sqrt_epsilon > 0))
+    detail::fail("sqrt_epsilon must be finite and positive, got ", sqrt_epsilon, ".");
+  if (min_window_pixels < 1) detail::fail("min_window_pixels must be at least 1, got ", min_window_pixels, ".");
+  if (threads < 1 || threads > 256) detail::fail("threads must be in 1..256, got ", threads, ".");
+}
+
+int HistogramGridOptions::effectiveBorder() const {
+  return std::max({border, kernels::gradientRadius(gradient), 1});
+}
+
+struct HistogramGrid::Threads {
+  explicit Threads(int n) : arena(n) {}
+  tbb::task_arena arena;
+};
+
+namespace {
+
+WindowLayout makeLayout(const HistogramGridOptions& o, const CameraParameters& cam, int width, int height) {
+  o.validate();
+  cam.validate();
+  if (width <= 0 || height <= 0) detail::fail("Image size must be positive, got ", width, " x ", height, ".");
+  const int b = o.effectiveBorder();
+  if (width - 2 * b < o.grid_x || height - 2 * b < o.grid_y)
+    detail::fail("A ", width, " x ", height, " image with a border of ", b, " pixels has no room for a ", o.grid_x,
+                 " x ", o.grid_y, " grid.");
+  WindowLayout layout(width, height, b, o.grid_x, o.grid_y, o.window, o.gaussian_sigma);
+  for (const kernels::Window& w : layout.windows()) {
+    const long pixels = static_cast<long>(w.u_end - w.u_begin) * (w.v_end - w.v_begin);
+    if (pixels < o.min_window_pixels)
+      detail::fail("A ", o.grid_x, " x ", o.grid_y, " grid on a ", width, " x ", height, " image leaves windows of ",
+                   pixels, " pixels, fewer than min_window_pixels = ", o.min_window_pixels, ".");
+  }
+  return layout;
+}
+
+}  // namespace
+
+HistogramGrid::HistogramGrid(const HistogramGridOptions& options, const CameraParameters& camera, int width,
+                             int height)
+    : options_(options),
+      camera_(camera),
+      width_(width),
+      height_(height),
+      layout_(makeLayout(options, camera, width, height)),
+      threads_(options.threads > 1 ? std::make_unique<Threads>(options.threads) : nullptr) {
+  const int n = layout_.count();
+  hist_.setZero(n, options_.bins);
+  dhist_.setZero(static_cast<Eigen::Index>(n) * options_.bins, 6);
+  weight_sum_.setZero(n);
+  table_.assign(static_cast<std::size_t>(n) * options_.bins * kernels::tableColumns(options_.jacobian), 0.0);
+}
+
+HistogramGrid::~HistogramGrid() = default;
+HistogramGrid::HistogramGrid(HistogramGrid&&) noexcept = default;
+HistogramGrid& HistogramGrid::operator=(HistogramGrid&&) noexcept = default;
+
+void HistogramGrid::checkImage(const GreyView& image) const {
+  if (image.empty()) detail::fail("The image is empty.");
+  if (image.width != width_ || image.height != height_)
+    detail::fail("The image is ", image.width, " x ", image.height, " but the histogram grid was built for ", width_,
+                 " x ", height_, ".");
+  if (image.stride < image.width) detail::fail("Image stride ", image.stride, " is smaller than its width ", image.width, ".");
+}
+
+namespace {
+
+void checkDepth(double z) {
+  if (!(std::isfinite(z) && z > 0)) detail::fail("Depth Z must be finite and positive, got ", z, ".");
+}
+
+}  // namespace
+
+void HistogramGrid::compute(const GreyView& image, double z) {
+  checkImage(image);
+  checkDepth(z);
+  kernels::HistogramPassInput in;
+  in.image = toKernel(image);
+  in.depth.constant_z = z;
+  run(in);
+}
+
+void HistogramGrid::compute(const GreyView& image, const DepthView& depth) {
+  checkImage(image);
+  if (depth.empty()) detail::fail("The depth map is empty.");
+  if (depth.width != width_ || depth.height != height_)
+    detail::fail("The depth map is ", depth.width, " x ", depth.height, " but the image is ", width_, " x ", height_, ".");
+  // The pass reads the depth one pixel beyond the active region.
+  const int b = options_.effectiveBorder() - 1;
+  for (int v = b; v < height_ - b; ++v)
+    for (int u = b; u < width_ - b; ++u) {
+      const float d = depth(u, v);
+      if (!(std::isfinite(d) && d > 0))
+        detail::fail("Depth at pixel (", u, ", ", v, ") must be finite and positive, got ", d, ".");
+    }
+  kernels::HistogramPassInput in;
+  in.image = toKernel(image);
+  in.depth = {depth.data, depth.stride, 0.0};
+  run(in);
+}
+
+void HistogramGrid::compute(const float* intensities, std::ptrdiff_t stride, double z) {
+  if (!intensities) detail::fail("The intensity image is null.");
+  if (stride < width_) detail::fail("Intensity stride ", stride, " is smaller than the width ", width_, ".");
+  checkDepth(z);
+  kernels::HistogramPassInput in;
+  in.image = {nullptr, width_, height_, stride};
+  in.float_image = intensities;
+  in.depth.constant_z = z;
+  run(in);
+}
+
+void HistogramGrid::run(const kernels::HistogramPassInput& base) {
+  kernels::HistogramPassInput in = base;
+  in.camera = camera_.intrinsics();
+  in.gradient = options_.gradient;
+  in.form = options_.jacobian;
+  in.bins = options_.bins;
+  const int n = layout_.count();
+  const int bins = options_.bins;
+  const int cols = kernels::tableColumns(in.form);
+  const std::size_t per_window = static_cast<std::size_t>(bins) * cols;
+
+  // Windows are independent: splitting over them gives the same bits
+  // whatever the thread count.
+  auto windows = [&](int k0, int k1) {
+    kernels::HistogramPassInput part = in;
+    part.windows = layout_.windows().data() + k0;
+    part.window_count = k1 - k0;
+    kernels::histogramPassScalar(part, table_.data() + k0 * per_window);
+  };
+  if (threads_) {
+    threads_->arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<int>(0, n, 1),
+                        [&](const tbb::blocked_range<int>& r) { windows(r.begin(), r.end()); });
+    });
+  } else {
+    windows(0, n);
+  }
+
+  const double s = (bins - 1) / 255.0;
+  for (int k = 0; k < n; ++k) {
+    const double* t = table_.data() + k * per_window;
+    double W = 0;
+    for (int i = 0; i < bins; ++i) W += t[i * cols];
+    weight_sum_(k) = W;
+    for (int i = 0; i < bins; ++i) {
+      const double* row = t + i * cols;
+      const double* prev = i > 0 ? row - cols : nullptr;
+      hist_(k, i) = (row[0] - row[1] + (prev ? prev[1] : 0.0)) / W;
+      auto d = dhist_.row(static_cast<Eigen::Index>(k) * bins + i);
+      for (int j = 0; j < 6; ++j) {
+        if (in.form == JacobianForm::spline) {
+          // The last bin is never a base bin, so its G is zero.
+          d(j) = s * ((prev ? prev[2 + j] : 0.0) - row[2 + j]) / W;
+        } else {
+          d(j) = (row[2 + j] - row[8 + j] + (prev ? prev[8 + j] : 0.0)) / W;
+        }
+      }
+    }
+  }
+  computed_ = true;
+}
+
+}  // namespace histvs

@@ -1,0 +1,70 @@
+#include "histvs/histogram_servo_feature.hpp"
+
+#include "histvs/error.hpp"
+
+namespace histvs {
+
+std::string toString(HistogramLaw law) { return law == HistogramLaw::rho ? "rho" : "bins"; }
+
+void HistogramServoOptions::validate() const {
+  grid.validate();
+  if (law == HistogramLaw::rho && interaction_at_desired)
+    detail::fail("The rho law has no interaction at the desired image (L_rho vanishes there); use the current one.");
+}
+
+HistogramServoFeature::HistogramServoFeature(const HistogramServoOptions& options, const CameraParameters& camera,
+                                             int width, int height)
+    : options_((options.validate(), options)),
+      current_(options.grid, camera, width, height),
+      desired_(options.grid, camera, width, height) {}
+
+void HistogramServoFeature::compute(HistogramGrid& grid, const Frame& frame) const {
+  if (options_.use_depth_map && !frame.depth_map.empty())
+    grid.compute(frame.image, frame.depth_map);
+  else
+    grid.compute(frame.image, frame.constant_z);
+}
+
+void HistogramServoFeature::setDesired(const Frame& desired) {
+  compute(desired_, desired);
+  has_desired_ = true;
+}
+
+NormalEquations HistogramServoFeature::evaluate(const Frame& frame, int /*iteration*/) {
+  if (!has_desired_) detail::fail("The histogram feature has no desired image: call setDesired first.");
+  compute(current_, frame);
+  if (options_.law == HistogramLaw::rho)
+    matusita(current_, desired_, e_, &J_);
+  else
+    binResiduals(current_, desired_, e_, &J_, options_.interaction_at_desired ? &desired_ : nullptr);
+  NormalEquations ne;
+  ne.H.noalias() = J_.transpose() * J_;
+  ne.g.noalias() = J_.transpose() * e_;
+  ne.sum_squared_error = e_.squaredNorm();
+  ne.count = e_.size();
+  // |e|^2 of the bin residuals is sum_k rho_k; for the rho law, sum_k rho_k.
+  ne.feature_error = options_.law == HistogramLaw::rho ? e_.sum() : ne.sum_squared_error;
+  return ne;
+}
+
+std::string HistogramServoFeature::name() const { return "histogram"; }
+
+nlohmann::json HistogramServoFeature::describe() const {
+  const HistogramGridOptions& g = options_.grid;
+  return {{"type", "histogram"},
+          {"grid", {g.grid_x, g.grid_y}},
+          {"bins", g.bins},
+          {"spline_order", g.spline_order},
+          {"window", toString(g.window)},
+          {"gaussian_sigma", g.gaussian_sigma},
+          {"jacobian", toString(g.jacobian)},
+          {"gradient", toString(g.gradient)},
+          {"border", g.effectiveBorder()},
+          {"sqrt_epsilon", g.sqrt_epsilon},
+          {"threads", g.threads},
+          {"law", toString(options_.law)},
+          {"interaction", options_.interaction_at_desired ? "desired" : "current"},
+          {"depth", options_.use_depth_map ? "map" : "constant"}};
+}
+
+}  // namespace histvs

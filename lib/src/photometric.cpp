@@ -1,0 +1,102 @@
+#include "histvs/photometric.hpp"
+
+#include <cmath>
+
+#include "histvs/error.hpp"
+
+namespace histvs {
+
+void PhotometricOptions::validate() const {
+  if (border < kernels::gradientRadius(gradient))
+    detail::fail("Photometric border must be at least the gradient filter's reach (", kernels::gradientRadius(gradient),
+                 " pixels), got ", border, ".");
+}
+
+Photometric::Photometric(const PhotometricOptions& options, const CameraParameters& camera, int width, int height)
+    : options_(options), camera_(camera), width_(width), height_(height) {
+  options_.validate();
+  camera_.validate();
+  if (width <= 2 * options_.border || height <= 2 * options_.border)
+    detail::fail("A ", width, " x ", height, " image has no pixel inside a border of ", options_.border, " pixels.");
+}
+
+namespace {
+
+void checkSize(const GreyView& im, int w, int h, const char* what) {
+  if (im.empty()) detail::fail("The ", what, " image is empty.");
+  if (im.width != w || im.height != h)
+    detail::fail("The ", what, " image is ", im.width, " x ", im.height, " but the feature was built for ", w, " x ", h,
+                 ".");
+}
+
+}  // namespace
+
+void Photometric::setDesired(const GreyView& desired) {
+  checkSize(desired, width_, height_, "desired");
+  desired_.resize(static_cast<std::size_t>(width_) * height_);
+  for (int v = 0; v < height_; ++v)
+    for (int u = 0; u < width_; ++u) desired_[static_cast<std::size_t>(v) * width_ + u] = desired(u, v);
+}
+
+kernels::PhotometricPassInput Photometric::input(const GreyView& current) const {
+  if (!hasDesired()) detail::fail("The photometric feature has no desired image: call setDesired first.");
+  checkSize(current, width_, height_, "current");
+  kernels::PhotometricPassInput in;
+  in.current = toKernel(current);
+  in.desired = {desired_.data(), width_, height_, width_};
+  in.camera = camera_.intrinsics();
+  in.gradient = options_.gradient;
+  in.gradient_from_desired = options_.interaction_at_desired;
+  in.border = options_.border;
+  return in;
+}
+
+namespace {
+
+NormalEquations run(const kernels::PhotometricPassInput& in) {
+  kernels::PhotometricNormalEquations out;
+  kernels::photometricPassScalar(in, &out);
+  NormalEquations ne;
+  ne.H = Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(out.H);
+  ne.g = Eigen::Map<const Vector6d>(out.g);
+  ne.sum_squared_error = out.sum_squared_error;
+  ne.count = out.pixel_count;
+  ne.feature_error = ne.count ? ne.sum_squared_error / static_cast<double>(ne.count) : 0.0;
+  return ne;
+}
+
+}  // namespace
+
+NormalEquations Photometric::normalEquations(const GreyView& current, double z) const {
+  if (!(std::isfinite(z) && z > 0)) detail::fail("Depth Z must be finite and positive, got ", z, ".");
+  kernels::PhotometricPassInput in = input(current);
+  in.depth.constant_z = z;
+  return run(in);
+}
+
+NormalEquations Photometric::normalEquations(const GreyView& current, const DepthView& depth) const {
+  kernels::PhotometricPassInput in = input(current);
+  if (depth.empty() || depth.width != width_ || depth.height != height_)
+    detail::fail("The depth map is ", depth.width, " x ", depth.height, " but the image is ", width_, " x ", height_,
+                 ".");
+  const int b = options_.border;
+  for (int v = b; v < height_ - b; ++v)
+    for (int u = b; u < width_ - b; ++u)
+      if (!(std::isfinite(depth(u, v)) && depth(u, v) > 0))
+        detail::fail("Depth at pixel (", u, ", ", v, ") must be finite and positive, got ", depth(u, v), ".");
+  in.depth = {depth.data, depth.stride, 0.0};
+  return run(in);
+}
+
+void Photometric::interaction(const GreyView& current, double z,
+                              Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>& L, Eigen::VectorXd& e) const {
+  if (!(std::isfinite(z) && z > 0)) detail::fail("Depth Z must be finite and positive, got ", z, ".");
+  kernels::PhotometricPassInput in = input(current);
+  in.depth.constant_z = z;
+  const auto n = static_cast<Eigen::Index>(kernels::photometricPixelCount(in));
+  L.resize(n, 6);
+  e.resize(n);
+  kernels::photometricInteractionScalar(in, L.data(), e.data());
+}
+
+}  // namespace histvs

@@ -1,0 +1,69 @@
+#include "parse.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <vector>
+
+#include "histvs/error.hpp"
+
+namespace histvs::cli {
+
+namespace {
+
+std::vector<double> numbers(const std::string& option, const std::string& text, char sep, std::size_t count,
+                            const char* shape) {
+  std::vector<double> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t end = text.find(sep, start);
+    const std::string part = text.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    double value = 0;
+    const char* first = part.data();
+    const char* last = part.data() + part.size();
+    while (first < last && *first == ' ') ++first;
+    const auto [ptr, ec] = std::from_chars(first, last, value);
+    if (part.empty() || ec != std::errc() || ptr != last || !std::isfinite(value))
+      detail::fail("Option ", option, " expects ", shape, ", got '", text, "' ('", part, "' is not a finite number).");
+    out.push_back(value);
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  if (out.size() != count)
+    detail::fail("Option ", option, " expects ", shape, " (", count, " values), got '", text, "' (", out.size(),
+                 " values).");
+  return out;
+}
+
+}  // namespace
+
+Vector6d parsePose(const std::string& option, const std::string& text) {
+  const auto n = numbers(option, text, ',', 6, "tx,ty,tz,rx,ry,rz (metres, degrees)");
+  Vector6d r;
+  for (int i = 0; i < 3; ++i) r(i) = n[i];
+  for (int i = 3; i < 6; ++i) r(i) = n[i] * M_PI / 180.0;
+  return r;
+}
+
+std::pair<int, int> parseIntSize(const std::string& option, const std::string& text) {
+  const auto n = numbers(option, text, 'x', 2, "WxH");
+  for (double v : n)
+    if (v != std::floor(v) || v < 1 || v > 100000)
+      detail::fail("Option ", option, " expects two positive integers WxH, got '", text, "'.");
+  return {static_cast<int>(n[0]), static_cast<int>(n[1])};
+}
+
+std::pair<double, double> parseRealSize(const std::string& option, const std::string& text) {
+  const auto n = numbers(option, text, 'x', 2, "WxH");
+  for (double v : n)
+    if (!(v > 0)) detail::fail("Option ", option, " expects two positive sizes WxH, got '", text, "'.");
+  return {n[0], n[1]};
+}
+
+CameraParameters parseCamera(const std::string& option, const std::string& text) {
+  const auto n = numbers(option, text, ',', 4, "px,py,u0,v0");
+  CameraParameters c{n[0], n[1], n[2], n[3]};
+  c.validate();
+  return c;
+}
+
+}  // namespace histvs::cli

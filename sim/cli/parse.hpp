@@ -1,0 +1,19 @@
+#pragma once
+// Parsing of the CLI's compound values; each throws InvalidArgument with a
+// sentence naming the option and the bad text.
+#include <string>
+
+#include "histvs/camera.hpp"
+#include "histvs/pose.hpp"
+
+namespace histvs::cli {
+
+// "tx,ty,tz,rx,ry,rz": metres and degrees; returns metres and radians.
+Vector6d parsePose(const std::string& option, const std::string& text);
+// "WxH" as integers or reals.
+std::pair<int, int> parseIntSize(const std::string& option, const std::string& text);
+std::pair<double, double> parseRealSize(const std::string& option, const std::string& text);
+// "px,py,u0,v0".
+CameraParameters parseCamera(const std::string& option, const std::string& text);
+
+}  // namespace histvs::cli

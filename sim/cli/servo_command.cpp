@@ -1,0 +1,250 @@
+// histvs servo: one closed-loop run on a preset, with every option of the
+// feature, the law and the scene overridable, writing its report.
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <opencv2/core.hpp>
+
+#include "commands.hpp"
+#include "histvs/error.hpp"
+#include "histvs/opencv_interop.hpp"
+#include "histvs_sim/atomic_file.hpp"
+#include "histvs_sim/scenario.hpp"
+#include "histvs_sim/simulated_plant.hpp"
+#include "histvs_sim/texture.hpp"
+#include "parse.hpp"
+#include "report.hpp"
+
+namespace histvs::cli {
+
+namespace {
+
+struct ServoArgs {
+  std::string scenario = "paper-6dof";
+  std::string out = "out/servo";
+  std::string feature, window, jacobian, gradient, law, interaction, depth, control;
+  std::string grid, init, texture, plane_size, camera, image_size;
+  int bins = 0, border = -1, max_iterations = 0, supersampling = 0, threads = 0;
+  double gaussian_sigma = 0, lambda = 0, mu = -1, distance = 0, z = 0, dt = 0, stop_velocity = -1;
+  bool quiet = false;
+};
+
+template <class E>
+E pick(const std::string& option, const std::string& text, const std::map<std::string, E>& choices) {
+  auto it = choices.find(text);
+  if (it == choices.end()) {
+    std::string known;
+    for (const auto& [k, v] : choices) known += (known.empty() ? "" : ", ") + k;
+    detail::fail("Option ", option, " must be one of ", known, "; got '", text, "'.");
+  }
+  return it->second;
+}
+
+// Applies the overrides given on the command line to the preset.
+sim::Scenario configure(const ServoArgs& a) {
+  sim::Scenario s = sim::scenario(a.scenario);
+  HistogramGridOptions& g = s.histogram.grid;
+  if (!a.feature.empty())
+    s.feature = pick<sim::FeatureKind>("--feature", a.feature,
+                                       {{"histogram", sim::FeatureKind::histogram},
+                                        {"photometric", sim::FeatureKind::photometric}});
+  if (!a.grid.empty()) {
+    if (a.grid.find('x') == std::string::npos) {
+      const auto n = parseIntSize("--grid", a.grid + "x" + a.grid);
+      g.grid_x = n.first;
+      g.grid_y = n.second;
+    } else {
+      const auto n = parseIntSize("--grid", a.grid);
+      g.grid_x = n.first;
+      g.grid_y = n.second;
+    }
+  }
+  if (a.bins) g.bins = a.bins;
+  if (!a.window.empty())
+    g.window = pick<WindowShape>("--window", a.window,
+                                 {{"cell", WindowShape::cell}, {"gaussian", WindowShape::gaussian}, {"cos2", WindowShape::cos2}});
+  if (a.gaussian_sigma) g.gaussian_sigma = a.gaussian_sigma;
+  if (!a.jacobian.empty())
+    g.jacobian = pick<JacobianForm>("--jacobian", a.jacobian, {{"spline", JacobianForm::spline}, {"kernel", JacobianForm::kernel}});
+  if (!a.gradient.empty()) {
+    const auto f = pick<GradientFilter>(
+        "--gradient", a.gradient,
+        {{"central", GradientFilter::central}, {"sobel", GradientFilter::sobel}, {"visp7", GradientFilter::visp7}});
+    g.gradient = f;
+    s.photometric.photometric.gradient = f;
+  }
+  if (a.border >= 0) {
+    g.border = a.border;
+    s.photometric.photometric.border = a.border;
+  }
+  if (a.threads) g.threads = a.threads;
+  if (!a.law.empty()) s.histogram.law = pick<HistogramLaw>("--law", a.law, {{"rho", HistogramLaw::rho}, {"bins", HistogramLaw::bins}});
+  if (!a.interaction.empty()) {
+    const bool at_desired = pick<bool>("--interaction", a.interaction, {{"current", false}, {"desired", true}});
+    s.histogram.interaction_at_desired = at_desired;
+    s.photometric.photometric.interaction_at_desired = at_desired;
+  }
+  if (!a.depth.empty()) {
+    const bool map = pick<bool>("--depth", a.depth, {{"constant", false}, {"map", true}});
+    s.histogram.use_depth_map = map;
+    s.photometric.use_depth_map = map;
+  }
+  if (!a.control.empty())
+    s.servo.control.law = pick<ControlLaw>("--control", a.control,
+                                           {{"gn", ControlLaw::gauss_newton}, {"lm", ControlLaw::levenberg_marquardt}});
+  if (a.lambda) s.servo.control.lambda = a.lambda;
+  if (a.mu >= 0) {
+    s.servo.control.mu = a.mu;
+    s.servo.control.mu_switch_iteration = -1;
+  }
+  if (a.max_iterations) s.servo.max_iterations = a.max_iterations;
+  if (a.dt) s.servo.dt = a.dt;
+  if (a.stop_velocity >= 0) s.servo.stop_velocity = a.stop_velocity;
+  if (a.supersampling) s.render.supersampling = a.supersampling;
+  if (!a.init.empty()) s.init = parsePose("--init", a.init);
+  if (!a.texture.empty()) s.texture_path = a.texture;
+  if (!a.plane_size.empty()) std::tie(s.plane_width_m, s.plane_height_m) = parseRealSize("--plane-size", a.plane_size);
+  if (a.distance) {
+    if (!(a.distance > 0)) detail::fail("Option --distance must be positive, got ", a.distance, ".");
+    // The paper's constant depth follows the desired distance unless --z says otherwise.
+    if (s.constant_z == s.distance_m) s.constant_z = a.distance;
+    s.distance_m = a.distance;
+  }
+  if (a.z) s.constant_z = a.z;
+  if (!a.camera.empty()) s.camera = parseCamera("--camera", a.camera);
+  if (!a.image_size.empty()) std::tie(s.width, s.height) = parseIntSize("--image-size", a.image_size);
+  s.histogram.validate();
+  s.servo.validate();
+  s.render.validate();
+  return s;
+}
+
+std::unique_ptr<ServoFeature> makeFeature(const sim::Scenario& s) {
+  if (s.feature == sim::FeatureKind::photometric)
+    return std::make_unique<PhotometricServoFeature>(s.photometric, s.camera, s.width, s.height);
+  return std::make_unique<HistogramServoFeature>(s.histogram, s.camera, s.width, s.height);
+}
+
+nlohmann::json controlJson(const ServoOptions& o) {
+  return {{"law", toString(o.control.law)},
+          {"lambda", o.control.lambda},
+          {"mu", o.control.mu},
+          {"mu_switch_iteration", o.control.mu_switch_iteration},
+          {"mu_final", o.control.mu_final},
+          {"dt", o.dt},
+          {"max_iterations", o.max_iterations},
+          {"stop_velocity", o.stop_velocity},
+          {"stop_patience", o.stop_patience}};
+}
+
+int runServoCommand(const ServoArgs& a) {
+  const sim::Scenario s = configure(a);
+  sim::PlanarScene scene;
+  scene.texture = s.texture_path.empty() ? sim::defaultTexture() : sim::loadTexture(s.texture_path);
+  scene.width_m = s.plane_width_m;
+  scene.height_m = s.plane_height_m;
+  Vector6d desired;
+  desired << 0, 0, s.distance_m, 0, 0, 0;
+  const Pose cdMo = poseFromVector(desired);
+  sim::SimulatedPlant plant(scene, s.camera, s.width, s.height, cdMo, poseFromVector(s.init), s.constant_z, s.render);
+  std::unique_ptr<ServoFeature> feature = makeFeature(s);
+
+  std::filesystem::create_directories(a.out);
+  const auto path = [&](const char* f) { return (std::filesystem::path(a.out) / f).string(); };
+
+  // The desired frame: its image (and depth) are copied out of the plant's
+  // render buffer, which the loop reuses.
+  const sim::Rendering& rd = plant.renderAt(cdMo);
+  const cv::Mat desired_image = rd.image.clone(), desired_depth = rd.depth.clone();
+  if (rd.uncovered > 0)
+    detail::fail("The desired view is not covered by the plane: ", rd.uncovered,
+                 " pixels see no texture; enlarge --plane-size or reduce --distance.");
+  feature->setDesired(Frame{greyView(desired_image), depthView(desired_depth), s.constant_z});
+  const cv::Mat initial_image = plant.renderAt(plant.cMo()).image.clone();
+
+  const bool tty = ::isatty(STDERR_FILENO);
+  auto progress = [&](const IterationRecord& r) {
+    if (a.quiet) return;
+    if (tty ? r.iteration % 5 == 0 : r.iteration % 100 == 0) {
+      std::fprintf(stderr, "%siteration %5d  error %.4g  pose %.3f mm %.4f deg  %.3f ms%s", tty ? "\r" : "",
+                   r.iteration, r.feature_error, r.translation_error_m * 1e3, r.rotation_error_deg, r.feature_ms,
+                   tty ? "   " : "\n");
+      std::fflush(stderr);
+    }
+  };
+  std::fprintf(stderr, "histvs servo: %s, %s feature, initial error %.2f mm %.3f deg\n", s.name.c_str(),
+               sim::toString(s.feature).c_str(), plant.poseError()->translation_m * 1e3,
+               plant.poseError()->rotation_deg);
+  const ServoSummary summary = runServo(plant, *feature, s.servo, progress);
+  if (tty && !a.quiet) std::fprintf(stderr, "\n");
+  const cv::Mat final_image = plant.renderAt(plant.cMo()).image.clone();
+
+  nlohmann::json j = summaryJson(summary);
+  j["scenario"] = s.name;
+  j["description"] = s.description;
+  j["feature"] = feature->describe();
+  j["control"] = controlJson(s.servo);
+  j["camera"] = {{"px", s.camera.px}, {"py", s.camera.py}, {"u0", s.camera.u0}, {"v0", s.camera.v0}};
+  j["image_size"] = {s.width, s.height};
+  j["scene"] = {{"plane_size_m", {s.plane_width_m, s.plane_height_m}},
+                {"texture", s.texture_path.empty() ? (sim::defaultTexturePath().empty() ? "procedural" : sim::defaultTexturePath())
+                                                   : s.texture_path},
+                {"distance_m", s.distance_m},
+                {"constant_z_m", s.constant_z},
+                {"supersampling", s.render.supersampling}};
+  j["init"] = {s.init(0), s.init(1), s.init(2), s.init(3) * 180 / M_PI, s.init(4) * 180 / M_PI, s.init(5) * 180 / M_PI};
+  sim::writeFileAtomic(path("summary.json"), j.dump(2) + "\n");
+  sim::writeFileAtomic(path("trajectory.csv"), trajectoryCsv(summary));
+  sim::writeImageAtomic(path("desired.png"), desired_image);
+  sim::writeImageAtomic(path("initial.png"), initial_image);
+  sim::writeImageAtomic(path("final.png"), final_image);
+  sim::writeImageAtomic(path("diff_initial.png"), differenceImage(initial_image, desired_image));
+  sim::writeImageAtomic(path("diff_final.png"), differenceImage(final_image, desired_image));
+  std::printf("%s: %s (report in %s)\n", s.name.c_str(), summary.briefReport().c_str(), a.out.c_str());
+  return summary.converged ? 0 : 1;
+}
+
+}  // namespace
+
+void addServoCommand(CLI::App& root, Run& run) {
+  auto args = std::make_shared<ServoArgs>();
+  CLI::App* c = root.add_subcommand("servo", "Run one closed-loop servo and write its report");
+  std::string names;
+  for (const auto& n : sim::scenarioNames()) names += (names.empty() ? "" : ", ") + n;
+  c->add_option("--scenario", args->scenario, "Preset: " + names)->capture_default_str();
+  c->add_option("--out", args->out, "Output folder for the report")->capture_default_str();
+  c->add_option("--feature", args->feature, "histogram | photometric");
+  c->add_option("--grid", args->grid, "Windows: G or GXxGY (1..16 each)");
+  c->add_option("--bins", args->bins, "Histogram bins Nc (2..256)");
+  c->add_option("--window", args->window, "cell | gaussian | cos2");
+  c->add_option("--gaussian-sigma", args->gaussian_sigma, "Gaussian window sigma, fraction of the cell size");
+  c->add_option("--jacobian", args->jacobian, "spline (the paper) | kernel (MATH.md s.7)");
+  c->add_option("--gradient", args->gradient, "central | sobel | visp7");
+  c->add_option("--border", args->border, "Pixels left out on each side");
+  c->add_option("--law", args->law, "Histogram law: rho (the paper) | bins (bin residuals)");
+  c->add_option("--interaction", args->interaction, "current | desired");
+  c->add_option("--depth", args->depth, "constant | map (the simulator's exact depth)");
+  c->add_option("--z", args->z, "Constant depth Z in metres (default: the desired distance)");
+  c->add_option("--control", args->control, "gn | lm");
+  c->add_option("--lambda", args->lambda, "Gain lambda (1/s)");
+  c->add_option("--mu", args->mu, "LM damping mu");
+  c->add_option("--max-iterations", args->max_iterations, "Iteration limit");
+  c->add_option("--dt", args->dt, "Sampling time (s)");
+  c->add_option("--stop-velocity", args->stop_velocity, "Stop when |v| stays below this");
+  c->add_option("--threads", args->threads, "Threads for the histogram pass");
+  c->add_option("--supersampling", args->supersampling, "k x k samples per pixel in the renderer");
+  c->add_option("--init", args->init, "Initial camera in the desired frame: tx,ty,tz,rx,ry,rz (m, deg)");
+  c->add_option("--texture", args->texture, "Texture image file (default: Klimt from visp-images-data)");
+  c->add_option("--plane-size", args->plane_size, "Plane size WxH in metres");
+  c->add_option("--distance", args->distance, "Desired camera to plane distance (m)");
+  c->add_option("--camera", args->camera, "Intrinsics px,py,u0,v0");
+  c->add_option("--image-size", args->image_size, "Image size WxH in pixels");
+  c->add_flag("--quiet", args->quiet, "No progress line");
+  c->callback([&run, args] { run = [args] { return runServoCommand(*args); }; });
+}
+
+}  // namespace histvs::cli

@@ -1,0 +1,43 @@
+#pragma once
+// Named closed-loop set-ups (presets): scene, camera, initial offset,
+// feature and law. The CLI starts from one and overrides what it is told.
+#include <string>
+#include <vector>
+
+#include "histvs/histogram_servo_feature.hpp"
+#include "histvs/photometric_servo_feature.hpp"
+#include "histvs/servo_loop.hpp"
+#include "histvs_sim/planar_renderer.hpp"
+
+namespace histvs::sim {
+
+enum class FeatureKind { histogram, photometric };
+
+struct Scenario {
+  std::string name;
+  std::string description;
+  CameraParameters camera;
+  int width = 320, height = 240;
+  // The plane, the texture stretched over it (empty path: the default
+  // texture), and the desired camera: fronto-parallel at `distance`.
+  double plane_width_m = 0.36, plane_height_m = 0.258;
+  std::string texture_path;
+  double distance_m = 0.2;
+  // The initial camera in the desired camera frame, c*Mc: metres and
+  // theta-u radians (MATH.md s.1).
+  Vector6d init = Vector6d::Zero();
+  // The constant depth the features assume (the paper: the desired depth).
+  double constant_z = 0.2;
+  FeatureKind feature = FeatureKind::histogram;
+  HistogramServoOptions histogram;
+  PhotometricServoOptions photometric;
+  ServoOptions servo;
+  RenderOptions render;
+};
+
+std::vector<std::string> scenarioNames();
+// Throws InvalidArgument listing the known names when `name` is not one.
+Scenario scenario(const std::string& name);
+std::string toString(FeatureKind f);
+
+}  // namespace histvs::sim

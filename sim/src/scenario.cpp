@@ -1,0 +1,105 @@
+#include "histvs_sim/scenario.hpp"
+
+#include <cmath>
+
+#include "histvs/error.hpp"
+
+namespace histvs::sim {
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+Vector6d offset(double tx, double ty, double tz, double rx_deg, double ry_deg, double rz_deg) {
+  Vector6d r;
+  r << tx, ty, tz, rx_deg * kDeg, ry_deg * kDeg, rz_deg * kDeg;
+  return r;
+}
+
+// The paper's set-up: 320 x 240, about 45 deg horizontal field of view
+// (2 atan(160 / 386) = 45.1 deg), 5 x 5 cells, 16 bins, Gaussian-weighted
+// cells with the spline-form Jacobian, the rho law with LM (lambda dt = 1).
+Scenario paperBase() {
+  Scenario s;
+  s.camera = {386.0, 386.0, 160.0, 120.0};
+  s.histogram.grid.grid_x = s.histogram.grid.grid_y = 5;
+  s.histogram.grid.bins = 16;
+  s.histogram.grid.window = WindowShape::gaussian;
+  s.histogram.grid.jacobian = JacobianForm::spline;
+  s.histogram.law = HistogramLaw::rho;
+  s.servo.control.law = ControlLaw::levenberg_marquardt;
+  s.servo.control.lambda = 25.0;
+  s.servo.control.mu = 1e-3;
+  return s;
+}
+
+Scenario paper4dof() {
+  Scenario s = paperBase();
+  s.name = "paper-4dof";
+  s.description = "Paper experiment 1: 4-DoF offset (1, -1, -2.5 cm, 0, 0, 10 deg), plane 0.2 m away";
+  // The plane spans 0.36 x 0.258 m: at 0.2 m the view covers 0.166 x 0.124 m,
+  // and the offset never uncovers its edge.
+  s.plane_width_m = 0.36;
+  s.plane_height_m = 0.258;
+  s.distance_m = s.constant_z = 0.2;
+  s.init = offset(0.01, -0.01, -0.025, 0, 0, 10);
+  return s;
+}
+
+Scenario paper6dof() {
+  Scenario s = paperBase();
+  s.name = "paper-6dof";
+  s.description = "Paper experiment 2: 6-DoF offset (-2, 16, 6 cm, 16, 1, 0 deg), plane 0.8 m away";
+  s.plane_width_m = 1.44;
+  s.plane_height_m = 1.032;
+  s.distance_m = s.constant_z = 0.8;
+  s.init = offset(-0.02, 0.16, 0.06, 16, 1, 0);
+  return s;
+}
+
+// ViSP's example/direct-visual-servoing/photometricVisualServoing.cpp: the
+// Klimt image on a 0.6 x 0.43 m plane, desired camera 1 m above it, initial
+// cMo = (0, 0, 1.2 m, theta-u 15, -5, 20 deg), Z = 1, the photometric
+// feature with the interaction at the desired image, LM with lambda = 30 and
+// mu = 0.01, then mu = 1e-4 from iteration 90 on.
+Scenario vispPhotometric() {
+  Scenario s;
+  s.name = "visp-photometric";
+  s.description = "ViSP's photometricVisualServoing example with the photometric baseline";
+  s.camera = {870.0, 870.0, 160.0, 120.0};
+  s.plane_width_m = 0.6;
+  s.plane_height_m = 0.43;
+  s.distance_m = 1.0;
+  s.constant_z = 1.0;
+  const Pose cdMo = poseFromVector(offset(0, 0, 1.0, 0, 0, 0));
+  const Pose cMo = poseFromVector(offset(0, 0, 1.2, 15, -5, 20));
+  s.init = vectorFromPose(cdMo * cMo.inverse());
+  s.feature = FeatureKind::photometric;
+  s.photometric.photometric.gradient = GradientFilter::visp7;
+  s.photometric.photometric.border = 10;
+  s.photometric.photometric.interaction_at_desired = true;
+  s.servo.control.law = ControlLaw::levenberg_marquardt;
+  s.servo.control.lambda = 30.0;
+  s.servo.control.mu = 0.01;
+  s.servo.control.mu_switch_iteration = 90;
+  s.servo.control.mu_final = 1e-4;
+  s.servo.max_iterations = 1500;
+  return s;
+}
+
+}  // namespace
+
+std::string toString(FeatureKind f) { return f == FeatureKind::histogram ? "histogram" : "photometric"; }
+
+std::vector<std::string> scenarioNames() { return {"paper-4dof", "paper-6dof", "visp-photometric"}; }
+
+Scenario scenario(const std::string& name) {
+  if (name == "paper-4dof") return paper4dof();
+  if (name == "paper-6dof") return paper6dof();
+  if (name == "visp-photometric") return vispPhotometric();
+  std::string known;
+  for (const auto& n : scenarioNames()) known += (known.empty() ? "" : ", ") + n;
+  detail::fail("Unknown scenario '", name, "'; known scenarios: ", known, ".");
+}
+
+}  // namespace histvs::sim

@@ -1,0 +1,46 @@
+#include "histvs_sim/simulated_plant.hpp"
+
+#include "histvs/error.hpp"
+#include "histvs/opencv_interop.hpp"
+
+namespace histvs::sim {
+
+SimulatedPlant::SimulatedPlant(PlanarScene scene, const CameraParameters& camera, int width, int height,
+                               const Pose& cdMo, const Pose& cdMc, double constant_z, RenderOptions render)
+    : scene_(std::move(scene)),
+      camera_(camera),
+      width_(width),
+      height_(height),
+      cdMo_(cdMo),
+      wMc_((cdMc.inverse() * cdMo).inverse()),
+      constant_z_(constant_z),
+      render_(render) {
+  scene_.validate();
+  camera_.validate();
+  render_.validate();
+  if (!(std::isfinite(constant_z) && constant_z > 0))
+    detail::fail("Constant depth Z must be finite and positive, got ", constant_z, ".");
+}
+
+const Rendering& SimulatedPlant::renderAt(const Pose& cMo) {
+  renderPlanar(scene_, cMo, camera_, width_, height_, render_, rendering_);
+  return rendering_;
+}
+
+Frame SimulatedPlant::observe() {
+  renderAt(cMo());
+  Frame f;
+  f.image = greyView(rendering_.image);
+  f.depth_map = depthView(rendering_.depth);
+  f.constant_z = constant_z_;
+  return f;
+}
+
+void SimulatedPlant::actuate(const Vector6d& v, double dt) {
+  if (!v.allFinite()) detail::fail("The velocity is not finite.");
+  wMc_ = wMc_ * expSE3(v * dt);
+}
+
+std::optional<PoseError> SimulatedPlant::poseError() const { return histvs::poseError(cdMc()); }
+
+}  // namespace histvs::sim

@@ -1,0 +1,68 @@
+#include "histvs_sim/texture.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+#include "histvs/error.hpp"
+
+namespace histvs::sim {
+
+std::string defaultTexturePath() {
+  const char* candidates[] = {"/usr/share/visp-images-data/ViSP-images/Klimt/Klimt.pgm",
+                              "/usr/share/visp-images-data/Klimt/Klimt.pgm"};
+  if (const char* env = std::getenv("VISP_INPUT_IMAGE_PATH")) {
+    const std::string p = std::string(env) + "/Klimt/Klimt.pgm";
+    if (std::filesystem::exists(p)) return p;
+  }
+  for (const char* c : candidates)
+    if (std::filesystem::exists(c)) return c;
+  return {};
+}
+
+cv::Mat loadTexture(const std::string& path) {
+  if (path.empty()) detail::fail("The texture file name is empty.");
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) detail::fail("Texture file '", path, "' does not exist or is not a file.");
+  cv::Mat m;
+  try {
+    m = cv::imread(path, cv::IMREAD_GRAYSCALE);
+  } catch (const cv::Exception& e) {
+    detail::fail("Texture file '", path, "' could not be decoded: ", e.what());
+  }
+  if (m.empty()) detail::fail("Texture file '", path, "' is not a readable image.");
+  if (m.cols < 2 || m.rows < 2) detail::fail("Texture file '", path, "' is only ", m.cols, " x ", m.rows, " pixels.");
+  return m;
+}
+
+cv::Mat proceduralTexture(int width, int height, unsigned seed) {
+  if (width < 2 || height < 2) detail::fail("Procedural texture size must be at least 2 x 2, got ", width, " x ", height, ".");
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  cv::Mat f(height, width, CV_64F, cv::Scalar(0));
+  // Sinusoids from coarse to fine with 1/f amplitudes: texture at every scale
+  // the histograms and gradients can see.
+  for (int n = 0; n < 48; ++n) {
+    const double freq = 2.0 * std::pow(2.0, 5.0 * U(rng));  // cycles per image width
+    const double ang = 2 * M_PI * U(rng), phase = 2 * M_PI * U(rng);
+    const double kx = 2 * M_PI * freq * std::cos(ang) / width, ky = 2 * M_PI * freq * std::sin(ang) / width;
+    const double amp = 1.0 / std::sqrt(freq);
+    for (int v = 0; v < height; ++v) {
+      double* row = f.ptr<double>(v);
+      for (int u = 0; u < width; ++u) row[u] += amp * std::sin(kx * u + ky * v + phase);
+    }
+  }
+  cv::Mat out;
+  cv::normalize(f, f, 8.0, 247.0, cv::NORM_MINMAX);
+  f.convertTo(out, CV_8U);
+  return out;
+}
+
+cv::Mat defaultTexture() {
+  const std::string p = defaultTexturePath();
+  return p.empty() ? proceduralTexture() : loadTexture(p);
+}
+
+}  // namespace histvs::sim
