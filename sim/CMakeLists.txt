@@ -5,6 +5,8 @@ add_library(histvs_sim
   src/planar_renderer.cpp
   src/simulated_plant.cpp
   src/scenario.cpp
+  src/scenario_run.cpp
+  src/fidelity.cpp
   src/atomic_file.cpp)
 target_include_directories(histvs_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(histvs_sim PUBLIC histvs_lib ${OpenCV_LIBS} PRIVATE TBB::tbb)
@@ -19,3 +21,4 @@ add_executable(histvs_cli
 target_link_libraries(histvs_cli PRIVATE histvs_sim CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(histvs_cli PRIVATE ${HISTVS_WARNINGS})
 set_target_properties(histvs_cli PROPERTIES OUTPUT_NAME histvs RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+add_subdirectory(raycast)

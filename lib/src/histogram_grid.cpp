@@ -141,7 +141,7 @@ void HistogramGrid::compute(const GreyView& image, const DepthView& depth) {
   run(in);
 }
 
-void HistogramGrid::compute(const float* intensities, std::ptrdiff_t stride, double z) {
+void HistogramGrid::compute(const double* intensities, std::ptrdiff_t stride, double z) {
   if (!intensities) detail::fail("The intensity image is null.");
   if (stride < width_) detail::fail("Intensity stride ", stride, " is smaller than the width ", width_, ".");
   checkDepth(z);

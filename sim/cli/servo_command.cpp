@@ -11,11 +11,9 @@
 
 #include "commands.hpp"
 #include "histvs/error.hpp"
-#include "histvs/opencv_interop.hpp"
 #include "histvs_sim/atomic_file.hpp"
 #include "histvs_sim/scenario.hpp"
-#include "histvs_sim/simulated_plant.hpp"
-#include "histvs_sim/texture.hpp"
+#include "histvs_sim/scenario_run.hpp"
 #include "parse.hpp"
 #include "report.hpp"
 
@@ -123,12 +121,6 @@ sim::Scenario configure(const ServoArgs& a) {
   return s;
 }
 
-std::unique_ptr<ServoFeature> makeFeature(const sim::Scenario& s) {
-  if (s.feature == sim::FeatureKind::photometric)
-    return std::make_unique<PhotometricServoFeature>(s.photometric, s.camera, s.width, s.height);
-  return std::make_unique<HistogramServoFeature>(s.histogram, s.camera, s.width, s.height);
-}
-
 nlohmann::json controlJson(const ServoOptions& o) {
   return {{"law", toString(o.control.law)},
           {"lambda", o.control.lambda},
@@ -143,29 +135,8 @@ nlohmann::json controlJson(const ServoOptions& o) {
 
 int runServoCommand(const ServoArgs& a) {
   const sim::Scenario s = configure(a);
-  sim::PlanarScene scene;
-  scene.texture = s.texture_path.empty() ? sim::defaultTexture() : sim::loadTexture(s.texture_path);
-  scene.width_m = s.plane_width_m;
-  scene.height_m = s.plane_height_m;
-  Vector6d desired;
-  desired << 0, 0, s.distance_m, 0, 0, 0;
-  const Pose cdMo = poseFromVector(desired);
-  sim::SimulatedPlant plant(scene, s.camera, s.width, s.height, cdMo, poseFromVector(s.init), s.constant_z, s.render);
-  std::unique_ptr<ServoFeature> feature = makeFeature(s);
-
   std::filesystem::create_directories(a.out);
   const auto path = [&](const char* f) { return (std::filesystem::path(a.out) / f).string(); };
-
-  // The desired frame: its image (and depth) are copied out of the plant's
-  // render buffer, which the loop reuses.
-  const sim::Rendering& rd = plant.renderAt(cdMo);
-  const cv::Mat desired_image = rd.image.clone(), desired_depth = rd.depth.clone();
-  if (rd.uncovered > 0)
-    detail::fail("The desired view is not covered by the plane: ", rd.uncovered,
-                 " pixels see no texture; enlarge --plane-size or reduce --distance.");
-  feature->setDesired(Frame{greyView(desired_image), depthView(desired_depth), s.constant_z});
-  const cv::Mat initial_image = plant.renderAt(plant.cMo()).image.clone();
-
   const bool tty = ::isatty(STDERR_FILENO);
   auto progress = [&](const IterationRecord& r) {
     if (a.quiet) return;
@@ -176,34 +147,33 @@ int runServoCommand(const ServoArgs& a) {
       std::fflush(stderr);
     }
   };
-  std::fprintf(stderr, "histvs servo: %s, %s feature, initial error %.2f mm %.3f deg\n", s.name.c_str(),
-               sim::toString(s.feature).c_str(), plant.poseError()->translation_m * 1e3,
-               plant.poseError()->rotation_deg);
-  const ServoSummary summary = runServo(plant, *feature, s.servo, progress);
+  if (!a.quiet)
+    std::fprintf(stderr, "histvs servo: %s, %s feature, initial offset %.2f mm %.3f deg\n", s.name.c_str(),
+                 sim::toString(s.feature).c_str(), s.init.head<3>().norm() * 1e3, s.init.tail<3>().norm() * 180 / M_PI);
+  const sim::ScenarioRun run = sim::runScenario(s, progress);
   if (tty && !a.quiet) std::fprintf(stderr, "\n");
-  const cv::Mat final_image = plant.renderAt(plant.cMo()).image.clone();
+  const ServoSummary& summary = run.summary;
 
   nlohmann::json j = summaryJson(summary);
   j["scenario"] = s.name;
   j["description"] = s.description;
-  j["feature"] = feature->describe();
+  j["feature"] = run.feature;
   j["control"] = controlJson(s.servo);
   j["camera"] = {{"px", s.camera.px}, {"py", s.camera.py}, {"u0", s.camera.u0}, {"v0", s.camera.v0}};
   j["image_size"] = {s.width, s.height};
   j["scene"] = {{"plane_size_m", {s.plane_width_m, s.plane_height_m}},
-                {"texture", s.texture_path.empty() ? (sim::defaultTexturePath().empty() ? "procedural" : sim::defaultTexturePath())
-                                                   : s.texture_path},
+                {"texture", run.texture},
                 {"distance_m", s.distance_m},
                 {"constant_z_m", s.constant_z},
                 {"supersampling", s.render.supersampling}};
   j["init"] = {s.init(0), s.init(1), s.init(2), s.init(3) * 180 / M_PI, s.init(4) * 180 / M_PI, s.init(5) * 180 / M_PI};
   sim::writeFileAtomic(path("summary.json"), j.dump(2) + "\n");
   sim::writeFileAtomic(path("trajectory.csv"), trajectoryCsv(summary));
-  sim::writeImageAtomic(path("desired.png"), desired_image);
-  sim::writeImageAtomic(path("initial.png"), initial_image);
-  sim::writeImageAtomic(path("final.png"), final_image);
-  sim::writeImageAtomic(path("diff_initial.png"), differenceImage(initial_image, desired_image));
-  sim::writeImageAtomic(path("diff_final.png"), differenceImage(final_image, desired_image));
+  sim::writeImageAtomic(path("desired.png"), run.desired);
+  sim::writeImageAtomic(path("initial.png"), run.initial);
+  sim::writeImageAtomic(path("final.png"), run.final_image);
+  sim::writeImageAtomic(path("diff_initial.png"), differenceImage(run.initial, run.desired));
+  sim::writeImageAtomic(path("diff_final.png"), differenceImage(run.final_image, run.desired));
   std::printf("%s: %s (report in %s)\n", s.name.c_str(), summary.briefReport().c_str(), a.out.c_str());
   return summary.converged ? 0 : 1;
 }

@@ -45,7 +45,7 @@ struct HistogramPassInput {
   // When set, intensities are read from here instead of image.data (same
   // size and stride in elements). Used to evaluate histograms of perturbed,
   // non-integer images; the 8-bit path is the one that matters for speed.
-  const float* float_image = nullptr;
+  const double* float_image = nullptr;
   Depth depth;
   Intrinsics camera;
   GradientFilter gradient = GradientFilter::central;

@@ -73,7 +73,7 @@ class HistogramGrid {
   void compute(const GreyView& image, const DepthView& depth);
   // Histograms of a non-integer image (same size): for derivative checks.
   // The spline form takes its gradient from these intensities too.
-  void compute(const float* intensities, std::ptrdiff_t stride, double z);
+  void compute(const double* intensities, std::ptrdiff_t stride, double z);
 
   const HistogramGridOptions& options() const { return options_; }
   const CameraParameters& camera() const { return camera_; }

@@ -1,0 +1,43 @@
+#pragma once
+// How close an analytic interaction matrix is to what camera motion really
+// does: the histogram Jacobians against central finite differences of
+// images re-rendered at poses displaced along each of the six axes.
+#include <array>
+
+#include "histvs/histogram_grid.hpp"
+#include "histvs_sim/planar_renderer.hpp"
+
+namespace histvs::sim {
+
+struct FidelityCase {
+  PlanarScene scene;
+  CameraParameters camera;
+  int width = 320, height = 240;
+  double distance_m = 0.8;      // desired camera to plane
+  Pose cdMc = Pose::Identity();  // where the derivative is taken
+  RenderOptions render;
+  // Gaussian pre-filter of every rendered image (pixels; 0: none).
+  double prefilter_sigma = 0;
+  // Finite-difference step per axis, as the mean image motion it causes (pixels).
+  double step_pixels = 4;
+  // Depth given to the feature: the desired distance (the paper) or the
+  // exact map of the rendered view.
+  bool use_depth_map = false;
+};
+
+struct AxisFidelity {
+  double cosine = 0;      // between the analytic and finite-difference columns
+  double norm_ratio = 0;  // |analytic| / |finite difference|
+};
+
+struct FidelityReport {
+  std::array<AxisFidelity, 6> dp;    // dp/dr, all windows and bins
+  std::array<AxisFidelity, 6> bins;  // bin-residual Jacobian against the desired view
+  // Over all six axes at once, each column scaled by its step: the
+  // predicted against the actual change of the bin residuals.
+  AxisFidelity overall_dp, overall_bins;
+};
+
+FidelityReport measureFidelity(const FidelityCase& c, const HistogramGridOptions& options);
+
+}  // namespace histvs::sim

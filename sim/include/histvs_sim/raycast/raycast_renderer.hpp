@@ -1,0 +1,43 @@
+#pragma once
+// Primary-ray rendering of a RaycastScene: the image, the exact camera-frame
+// depth and the object id of every pixel.
+//
+// Conventions are the planar renderer's (planar_renderer.hpp): the ray of
+// pixel (u, v) has camera-frame direction ((u - u0) / px, (v - v0) / py, 1),
+// cMo is the world frame in the camera frame, depth and object id belong to
+// the ray through the pixel centre, and the image averages k x k samples,
+// each taking the grey level `background` when it sees nothing. Depth is
+// exact in double precision (exact_hit.hpp) before it is stored as float.
+//
+// Shading is the surface's albedo; under the scene's light (if any) it is
+// Lambertian, albedo * (ambient + (1 - ambient) * max(0, n . l)), which
+// depends on the surface point and never on the camera.
+#include <opencv2/core/mat.hpp>
+
+#include "histvs/camera.hpp"
+#include "histvs/pose.hpp"
+#include "histvs_sim/raycast/raycast_scene.hpp"
+
+namespace histvs::sim {
+
+struct RaycastOptions {
+  int supersampling = 1;  // k: k x k samples per pixel, averaged; 1..16
+  int background = 0;     // grey level of samples that see nothing; 0..255
+  int threads = 0;        // threads rendering tiles; 0: all cores
+  void validate() const;
+};
+
+struct RaycastRendering {
+  cv::Mat image;      // CV_8UC1
+  cv::Mat depth;      // CV_32FC1, camera-frame Z in metres at the pixel centre; 0 where nothing is hit
+  cv::Mat object_id;  // CV_32SC1, the hit surface's id at the pixel centre; -1 where nothing is hit
+  long uncovered = 0;  // pixels whose centre ray hits nothing
+  long rays = 0;       // rays cast: k^2 per pixel, plus the centre ray when k is even
+};
+
+// Renders `scene` from a camera at pose cMo. Reuses the buffers of `out` when
+// their size fits. The result does not depend on `options.threads`.
+void renderRaycast(const RaycastScene& scene, const Pose& cMo, const CameraParameters& camera, int width, int height,
+                   const RaycastOptions& options, RaycastRendering& out);
+
+}  // namespace histvs::sim

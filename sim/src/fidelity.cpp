@@ -1,0 +1,96 @@
+#include "histvs_sim/fidelity.hpp"
+
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "histvs/matusita.hpp"
+#include "histvs/opencv_interop.hpp"
+
+namespace histvs::sim {
+
+namespace {
+
+struct Views {
+  const FidelityCase& c;
+  Pose cdMo;
+  Rendering r;
+
+  explicit Views(const FidelityCase& fc) : c(fc) {
+    Vector6d d;
+    d << 0, 0, fc.distance_m, 0, 0, 0;
+    cdMo = poseFromVector(d);
+  }
+  // Image and depth of the camera at cdMc; the image pre-filtered.
+  void render(const Pose& cdMc, cv::Mat& image, cv::Mat& depth) {
+    renderPlanar(c.scene, cdMc.inverse() * cdMo, c.camera, c.width, c.height, c.render, r);
+    if (c.prefilter_sigma > 0)
+      cv::GaussianBlur(r.image, image, cv::Size(0, 0), c.prefilter_sigma, c.prefilter_sigma, cv::BORDER_REPLICATE);
+    else
+      image = r.image.clone();
+    depth = r.depth.clone();
+  }
+  void compute(HistogramGrid& g, const Pose& cdMc) {
+    cv::Mat image, depth;
+    render(cdMc, image, depth);
+    if (c.use_depth_map)
+      g.compute(greyView(image), depthView(depth));
+    else
+      g.compute(greyView(image), c.distance_m);
+  }
+};
+
+AxisFidelity compare(const Eigen::VectorXd& analytic, const Eigen::VectorXd& fd) {
+  const double na = analytic.norm(), nf = fd.norm();
+  return {na > 0 && nf > 0 ? analytic.dot(fd) / (na * nf) : 0.0, nf > 0 ? na / nf : 0.0};
+}
+
+// Steps that move the image by about `pixels` on average: translations
+// parallel to the image and rotations about x, y shift every pixel alike;
+// tz and wz move pixels in proportion to their distance from the centre.
+std::array<double, 6> steps(const FidelityCase& c) {
+  double r = 0;
+  for (int v = 0; v < c.height; ++v)
+    for (int u = 0; u < c.width; ++u) r += std::hypot(u - c.camera.u0, v - c.camera.v0);
+  r /= static_cast<double>(c.width) * c.height;
+  const double f = 0.5 * (c.camera.px + c.camera.py), m = c.step_pixels, z = c.distance_m;
+  return {m * z / f, m * z / f, m * z / r, m / f, m / f, m / r};
+}
+
+}  // namespace
+
+FidelityReport measureFidelity(const FidelityCase& c, const HistogramGridOptions& options) {
+  Views views(c);
+  HistogramGrid at(options, c.camera, c.width, c.height), des(options, c.camera, c.width, c.height);
+  HistogramGrid plus(options, c.camera, c.width, c.height), minus(options, c.camera, c.width, c.height);
+  views.compute(at, c.cdMc);
+  views.compute(des, Pose::Identity());
+  Eigen::VectorXd e, ep, em;
+  RowsX6 J;
+  binResiduals(at, des, e, &J);
+  const std::array<double, 6> h = steps(c);
+  const Eigen::Index rows = at.histogramJacobian().rows();
+  Eigen::MatrixXd An(rows, 6), Fd(rows, 6), Bn(rows, 6), Bf(rows, 6);
+  FidelityReport rep;
+  for (int j = 0; j < 6; ++j) {
+    Vector6d xi = Vector6d::Zero();
+    xi(j) = h[j];
+    views.compute(plus, c.cdMc * expSE3(xi));
+    views.compute(minus, c.cdMc * expSE3(-xi));
+    const Eigen::MatrixXd dP = (plus.histograms() - minus.histograms()) / (2 * h[j]);
+    const Eigen::MatrixXd dPt = dP.transpose();
+    Fd.col(j) = Eigen::Map<const Eigen::VectorXd>(dPt.data(), dPt.size()) * h[j];
+    An.col(j) = at.histogramJacobian().col(j) * h[j];
+    binResiduals(plus, des, ep);
+    binResiduals(minus, des, em);
+    Bf.col(j) = (ep - em) / 2;
+    Bn.col(j) = J.col(j) * h[j];
+    rep.dp[j] = compare(An.col(j), Fd.col(j));
+    rep.bins[j] = compare(Bn.col(j), Bf.col(j));
+  }
+  auto flat = [](const Eigen::MatrixXd& m) { return Eigen::Map<const Eigen::VectorXd>(m.data(), m.size()); };
+  rep.overall_dp = compare(flat(An), flat(Fd));
+  rep.overall_bins = compare(flat(Bn), flat(Bf));
+  return rep;
+}
+
+}  // namespace histvs::sim

@@ -1,0 +1,175 @@
+#include "histvs_sim/raycast/raycast_renderer.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "exact_hit.hpp"
+#include "histvs/error.hpp"
+#include "raycast_scene_impl.hpp"
+#include "texture_mapping.hpp"
+
+namespace histvs::sim {
+
+void RaycastOptions::validate() const {
+  if (supersampling < 1 || supersampling > 16) detail::fail("Supersampling must be in 1..16, got ", supersampling, ".");
+  if (background < 0 || background > 255) detail::fail("Background grey level must be in 0..255, got ", background, ".");
+  if (threads < 0 || threads > 256) detail::fail("Render threads must be within 0..256, got ", threads, ".");
+}
+
+namespace {
+
+// A tile's pixels share one sub-pixel offset per stream call: 256 rays from
+// one origin through neighbouring pixels, the coherent case Embree's stream
+// traversal is built for. Tiles are fixed, not derived from the thread
+// count, so every pixel's arithmetic is the same on any number of threads.
+constexpr int kTile = 16;
+constexpr int kTileRays = kTile * kTile;
+
+struct Frame {
+  const RaycastScene::Impl& scene;
+  const CameraParameters& camera;
+  Eigen::Matrix3d world_from_camera;
+  Eigen::Vector3d origin;  // camera centre, world frame
+};
+
+struct Tile {
+  int u0, v0, width, height;
+};
+
+// What one ray saw: the surface (null for nothing), its exact hit, its grey level.
+struct Sample {
+  const SurfaceData* surface = nullptr;
+  double depth = 0;
+  double grey = 0;
+};
+
+double shade(const Frame& f, const SurfaceData& s, const ExactHit& h, const Eigen::Vector3d& dir) {
+  const double a = albedo(s, h);
+  if (!f.scene.light) return a;
+  // The side of the surface the camera sees is the lit or the shaded one.
+  Eigen::Vector3d n = s.world_from_surface.linear() * h.n;
+  if (n.dot(dir) > 0) n = -n;
+  const DirectionalLight& l = *f.scene.light;
+  return a * (l.ambient + (1 - l.ambient) * std::max(0.0, n.dot(l.towards_light)));
+}
+
+// Casts the rays through (u + du, v + dv) for every pixel of the tile and
+// hands each pixel's Sample, in row-major order, to `sink`.
+template <class Sink>
+void castTile(const Frame& f, const Tile& t, double du, double dv, Sink&& sink) {
+  std::array<RTCRayHit, kTileRays> rays;
+  std::array<Eigen::Vector3d, kTileRays> dirs;
+  const CameraParameters& c = f.camera;
+  const Eigen::Vector3f org = f.origin.cast<float>();
+  unsigned n = 0;
+  for (int v = t.v0; v < t.v0 + t.height; ++v)
+    for (int u = t.u0; u < t.u0 + t.width; ++u, ++n) {
+      // The camera-frame direction has z = 1, so the ray parameter of a hit
+      // is its camera-frame depth.
+      dirs[n] = f.world_from_camera * Eigen::Vector3d((u + du - c.u0) / c.px, (v + dv - c.v0) / c.py, 1.0);
+      RTCRayHit& r = rays[n];
+      r.ray.org_x = org.x();
+      r.ray.org_y = org.y();
+      r.ray.org_z = org.z();
+      r.ray.tnear = 0;
+      r.ray.dir_x = static_cast<float>(dirs[n].x());
+      r.ray.dir_y = static_cast<float>(dirs[n].y());
+      r.ray.dir_z = static_cast<float>(dirs[n].z());
+      r.ray.time = 0;
+      r.ray.tfar = std::numeric_limits<float>::infinity();
+      r.ray.mask = ~0u;
+      r.ray.id = n;
+      r.ray.flags = 0;
+      r.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+      r.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    }
+  ExactRayContext context;
+  rtcInitIntersectContext(&context.base);
+  context.base.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  context.origin = f.origin;
+  context.directions = dirs.data();
+  rtcIntersect1M(f.scene.scene.get(), &context.base, rays.data(), n, sizeof(RTCRayHit));
+  embree::throwIfError("casting primary rays");
+  for (unsigned i = 0; i < n; ++i) {
+    Sample smp;
+    if (rays[i].hit.geomID != RTC_INVALID_GEOMETRY_ID) {
+      const SurfaceData& s = f.scene.surfaces[rays[i].hit.geomID];
+      ExactHit h;
+      exactHit(s, rays[i].hit.primID, f.origin, dirs[i], rays[i].ray.tfar, h);
+      smp = {&s, h.t, shade(f, s, h, dirs[i])};
+    }
+    sink(i, smp);
+  }
+}
+
+long renderTile(const Frame& f, const Tile& t, const RaycastOptions& o, RaycastRendering& out) {
+  const int k = o.supersampling;
+  long uncovered = 0;
+  auto centre = [&](unsigned i, const Sample& s) {
+    const int u = t.u0 + static_cast<int>(i) % t.width, v = t.v0 + static_cast<int>(i) / t.width;
+    out.depth.at<float>(v, u) = s.surface ? static_cast<float>(s.depth) : 0.0f;
+    out.object_id.at<std::int32_t>(v, u) = s.surface ? s.surface->id : -1;
+    if (!s.surface) ++uncovered;
+  };
+  std::array<double, kTileRays> acc{};
+  // An odd k has a sample at the pixel centre; an even one needs its own ray.
+  if (k % 2 == 0) castTile(f, t, 0.0, 0.0, centre);
+  for (int j = 0; j < k; ++j)
+    for (int i = 0; i < k; ++i) {
+      const bool is_centre = k % 2 == 1 && i == k / 2 && j == k / 2;
+      castTile(f, t, (i + 0.5) / k - 0.5, (j + 0.5) / k - 0.5, [&](unsigned p, const Sample& s) {
+        acc[p] += s.surface ? s.grey : o.background;
+        if (is_centre) centre(p, s);
+      });
+    }
+  for (int v = 0; v < t.height; ++v) {
+    std::uint8_t* row = out.image.ptr<std::uint8_t>(t.v0 + v);
+    for (int u = 0; u < t.width; ++u) {
+      const double g = acc[v * t.width + u] / (k * k);
+      row[t.u0 + u] = static_cast<std::uint8_t>(std::lround(std::clamp(g, 0.0, 255.0)));
+    }
+  }
+  return uncovered;
+}
+
+}  // namespace
+
+void renderRaycast(const RaycastScene& scene, const Pose& cMo, const CameraParameters& camera, int width, int height,
+                   const RaycastOptions& options, RaycastRendering& out) {
+  camera.validate();
+  options.validate();
+  if (width <= 0 || height <= 0) detail::fail("Image size must be positive, got ", width, " x ", height, ".");
+  if (!cMo.matrix().allFinite()) detail::fail("The camera pose is not finite.");
+  out.image.create(height, width, CV_8UC1);
+  out.depth.create(height, width, CV_32FC1);
+  out.object_id.create(height, width, CV_32SC1);
+  const int k = options.supersampling;
+  out.rays = static_cast<long>(width) * height * (k * k + (k % 2 == 0 ? 1 : 0));
+
+  const Pose wMc = cMo.inverse();
+  const Frame frame{scene.impl(), camera, wMc.linear(), wMc.translation()};
+  const int tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
+  std::atomic<long> uncovered = 0;
+  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const tbb::blocked_range<int>& r) {
+      long local = 0;
+      for (int i = r.begin(); i < r.end(); ++i) {
+        const int u0 = (i % tiles_x) * kTile, v0 = (i / tiles_x) * kTile;
+        local += renderTile(frame, {u0, v0, std::min(kTile, width - u0), std::min(kTile, height - v0)}, options, out);
+      }
+      uncovered += local;
+    });
+  });
+  out.uncovered = uncovered;
+}
+
+}  // namespace histvs::sim

@@ -1,0 +1,65 @@
+#include "histvs_sim/raycast/scene_presets.hpp"
+
+#include "histvs_sim/texture.hpp"
+
+namespace histvs::sim {
+
+TextureSpec defaultTextureSpec() {
+  TextureSpec t;
+  const std::string klimt = defaultTexturePath();
+  if (!klimt.empty()) {
+    t.kind = TextureKind::image;
+    t.path = klimt;
+  }
+  return t;
+}
+
+SceneDescription planeWithObject(const PlaneWithObjectOptions& o) {
+  SceneDescription d;
+  Surface plane;
+  plane.kind = SurfaceKind::plane;
+  plane.name = "plane";
+  plane.id = 0;
+  plane.width_m = o.plane_width_m;
+  plane.height_m = o.plane_height_m;
+  plane.texture = o.plane_texture;
+  d.surfaces.push_back(plane);
+
+  Surface object;
+  object.id = 1;
+  object.texture = o.object_texture;
+  const double half = 0.5 * o.object_size_m;
+  if (o.shape == ObjectShape::box) {
+    object.kind = SurfaceKind::box;
+    object.name = "box";
+    object.width_m = object.height_m = object.depth_m = o.object_size_m;
+  } else {
+    object.kind = SurfaceKind::sphere;
+    object.name = "sphere";
+    object.radius_m = half;
+  }
+  // Resting on the plane, on the camera's side.
+  object.world_from_surface = Pose::Identity();
+  object.world_from_surface.translation() = Eigen::Vector3d(o.object_position_m.x(), o.object_position_m.y(), -half);
+  d.surfaces.push_back(object);
+  d.validate();
+  return d;
+}
+
+SceneDescription relief(double amplitude_m, double frequency_per_m, const ReliefOptions& o) {
+  SceneDescription d;
+  Surface s;
+  s.kind = SurfaceKind::heightfield;
+  s.name = "relief";
+  s.width_m = o.width_m;
+  s.height_m = o.height_m;
+  s.amplitude_m = amplitude_m;
+  s.frequency_per_m = frequency_per_m;
+  s.cells_per_wavelength = o.cells_per_wavelength;
+  s.texture = o.texture;
+  d.surfaces.push_back(s);
+  d.validate();
+  return d;
+}
+
+}  // namespace histvs::sim

@@ -1,0 +1,10 @@
+#pragma once
+// The albedo (grey level 0..255) of a surface point: its texture looked up
+// through the surface's mapping (TextureMapping in scene_description.hpp).
+#include "exact_hit.hpp"
+
+namespace histvs::sim {
+
+double albedo(const SurfaceData& s, const ExactHit& hit);
+
+}  // namespace histvs::sim

@@ -1,0 +1,51 @@
+#include "histvs_sim/scenario_run.hpp"
+
+#include "histvs/error.hpp"
+#include "histvs/opencv_interop.hpp"
+#include "histvs_sim/simulated_plant.hpp"
+#include "histvs_sim/texture.hpp"
+
+namespace histvs::sim {
+
+std::unique_ptr<ServoFeature> makeFeature(const Scenario& s) {
+  if (s.feature == FeatureKind::photometric)
+    return std::make_unique<PhotometricServoFeature>(s.photometric, s.camera, s.width, s.height);
+  return std::make_unique<HistogramServoFeature>(s.histogram, s.camera, s.width, s.height);
+}
+
+ScenarioRun runScenario(const Scenario& s, const ProgressCallback& progress) {
+  ScenarioRun run;
+  PlanarScene scene;
+  if (s.texture_path.empty()) {
+    run.texture = defaultTexturePath().empty() ? "procedural" : defaultTexturePath();
+    scene.texture = defaultTexture();
+  } else {
+    run.texture = s.texture_path;
+    scene.texture = loadTexture(s.texture_path);
+  }
+  scene.width_m = s.plane_width_m;
+  scene.height_m = s.plane_height_m;
+  if (!(std::isfinite(s.distance_m) && s.distance_m > 0))
+    detail::fail("The desired distance must be finite and positive, got ", s.distance_m, " m.");
+  Vector6d desired;
+  desired << 0, 0, s.distance_m, 0, 0, 0;
+  const Pose cdMo = poseFromVector(desired);
+  SimulatedPlant plant(scene, s.camera, s.width, s.height, cdMo, poseFromVector(s.init), s.constant_z, s.render);
+  std::unique_ptr<ServoFeature> feature = makeFeature(s);
+  run.feature = feature->describe();
+
+  // The plant reuses its render buffer: the desired frame is copied out.
+  const Rendering& rd = plant.renderAt(cdMo);
+  if (rd.uncovered > 0)
+    detail::fail("The desired view is not covered by the plane: ", rd.uncovered,
+                 " pixels see no texture; enlarge the plane or move the camera closer.");
+  run.desired = rd.image.clone();
+  const cv::Mat desired_depth = rd.depth.clone();
+  feature->setDesired(Frame{greyView(run.desired), depthView(desired_depth), s.constant_z});
+  run.initial = plant.renderAt(plant.cMo()).image.clone();
+  run.summary = runServo(plant, *feature, s.servo, progress);
+  run.final_image = plant.renderAt(plant.cMo()).image.clone();
+  return run;
+}
+
+}  // namespace histvs::sim

@@ -1,0 +1,19 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(histvs_tests
+  pose_test.cpp
+  histogram_grid_test.cpp
+  derivative_exactness_test.cpp
+  fidelity_test.cpp
+  photometric_test.cpp
+  control_test.cpp
+  planar_renderer_test.cpp
+  closed_loop_test.cpp
+  bad_input_test.cpp
+  cli_test.cpp)
+target_link_libraries(histvs_tests PRIVATE histvs_sim GTest::gtest_main)
+target_compile_options(histvs_tests PRIVATE ${HISTVS_WARNINGS})
+target_compile_definitions(histvs_tests PRIVATE HISTVS_CLI="$<TARGET_FILE:histvs_cli>")
+add_dependencies(histvs_tests histvs_cli)
+gtest_discover_tests(histvs_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
