@@ -17,3 +17,4 @@ target_include_directories(histvs_lib PUBLIC
 target_link_libraries(histvs_lib PUBLIC histvs_kernels Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE TBB::tbb)
 target_compile_options(histvs_lib PRIVATE ${HISTVS_WARNINGS})
 set_target_properties(histvs_lib PROPERTIES OUTPUT_NAME histvs EXPORT_NAME histvs)
+target_compile_features(histvs_lib PUBLIC cxx_std_20)

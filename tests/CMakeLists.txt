@@ -11,7 +11,8 @@ add_executable(histvs_tests
   planar_renderer_test.cpp
   closed_loop_test.cpp
   bad_input_test.cpp
-  cli_test.cpp)
+  cli_test.cpp
+  simd_parity_test.cpp)
 target_link_libraries(histvs_tests PRIVATE histvs_sim GTest::gtest_main)
 target_compile_options(histvs_tests PRIVATE ${HISTVS_WARNINGS})
 target_compile_definitions(histvs_tests PRIVATE HISTVS_CLI="$<TARGET_FILE:histvs_cli>")

@@ -125,6 +125,7 @@ TEST(PhotometricExactness, NormalEquationsMatchTheMaterialisedMatrixAndFiniteDif
   for (bool at_desired : {true, false}) {
     PhotometricOptions po;
     po.interaction_at_desired = at_desired;
+    po.implementation = Implementation::scalar;  // the double reference; simd_parity_test holds SIMD to it
     Photometric ph(po, cam, 320, 240);
     ph.setDesired(greyView(des));
     const NormalEquations ne = ph.normalEquations(greyView(cur), 0.8);

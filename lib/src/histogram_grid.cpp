@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "histvs/error.hpp"
+#include "histvs_kernels/simd.hpp"
 
 namespace histvs {
 
@@ -91,6 +92,11 @@ HistogramGrid::HistogramGrid(const HistogramGridOptions& options, const CameraPa
   dhist_.setZero(static_cast<Eigen::Index>(n) * options_.bins, 6);
   weight_sum_.setZero(n);
   table_.assign(static_cast<std::size_t>(n) * options_.bins * kernels::tableColumns(options_.jacobian), 0.0);
+  kernels::HistogramPassInput probe;
+  probe.image = {nullptr, width, height, width};
+  probe.form = options_.jacobian;
+  probe.bins = options_.bins;
+  scratch_.assign(options_.grid_y, std::vector<float>(kernels::histogramScratchFloats(probe)));
 }
 
 HistogramGrid::~HistogramGrid() = default;
@@ -163,21 +169,27 @@ void HistogramGrid::run(const kernels::HistogramPassInput& base) {
   const int cols = kernels::tableColumns(in.form);
   const std::size_t per_window = static_cast<std::size_t>(bins) * cols;
 
-  // Windows are independent: splitting over them gives the same bits
-  // whatever the thread count.
-  auto windows = [&](int k0, int k1) {
+  // Windows are independent, and the work is always cut by grid row of
+  // windows, so the thread count cannot change a bit of the result.
+  const int gx = options_.grid_x;
+  auto gridRow = [&](int r) {
     kernels::HistogramPassInput part = in;
-    part.windows = layout_.windows().data() + k0;
-    part.window_count = k1 - k0;
-    kernels::histogramPassScalar(part, table_.data() + k0 * per_window);
+    part.windows = layout_.windows().data() + r * gx;
+    part.window_count = gx;
+    double* table = table_.data() + static_cast<std::size_t>(r) * gx * per_window;
+    if (options_.implementation == Implementation::simd)
+      kernels::histogramPass(part, table, scratch_[r].data());
+    else
+      kernels::histogramPassScalar(part, table);
   };
   if (threads_) {
     threads_->arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<int>(0, n, 1),
-                        [&](const tbb::blocked_range<int>& r) { windows(r.begin(), r.end()); });
+      tbb::parallel_for(tbb::blocked_range<int>(0, options_.grid_y, 1), [&](const tbb::blocked_range<int>& rr) {
+        for (int r = rr.begin(); r < rr.end(); ++r) gridRow(r);
+      });
     });
   } else {
-    windows(0, n);
+    for (int r = 0; r < options_.grid_y; ++r) gridRow(r);
   }
 
   const double s = (bins - 1) / 255.0;

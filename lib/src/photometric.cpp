@@ -1,19 +1,34 @@
 #include "histvs/photometric.hpp"
 
+#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/task_arena.h>
+
+#include <array>
 #include <cmath>
 
 #include "histvs/error.hpp"
+#include "histvs_kernels/simd.hpp"
 
 namespace histvs {
 
+struct Photometric::Threads {
+  explicit Threads(int n) : arena(n) {}
+  tbb::task_arena arena;
+};
+
 void PhotometricOptions::validate() const {
+  if (threads < 1 || threads > 256) detail::fail("threads must be in 1..256, got ", threads, ".");
   if (border < kernels::gradientRadius(gradient))
     detail::fail("Photometric border must be at least the gradient filter's reach (", kernels::gradientRadius(gradient),
                  " pixels), got ", border, ".");
 }
 
 Photometric::Photometric(const PhotometricOptions& options, const CameraParameters& camera, int width, int height)
-    : options_(options), camera_(camera), width_(width), height_(height) {
+    : options_(options),
+      camera_(camera),
+      width_(width),
+      height_(height),
+      threads_(options.threads > 1 ? std::make_shared<Threads>(options.threads) : nullptr) {
   options_.validate();
   camera_.validate();
   if (width <= 2 * options_.border || height <= 2 * options_.border)
@@ -53,14 +68,44 @@ kernels::PhotometricPassInput Photometric::input(const GreyView& current) const 
 
 namespace {
 
-NormalEquations run(const kernels::PhotometricPassInput& in) {
-  kernels::PhotometricNormalEquations out;
-  kernels::photometricPassScalar(in, &out);
+// Strip s of kStrips, as a pass input of its own: the views start
+// `border` rows above the strip so that the kernel's border rows are the
+// neighbours the gradient needs, and v0 moves with the origin.
+constexpr int kStrips = 8;
+
+kernels::PhotometricPassInput strip(const kernels::PhotometricPassInput& in, int s) {
+  const int rows = in.current.height - 2 * in.border;
+  const int a = in.border + rows * s / kStrips, b = in.border + rows * (s + 1) / kStrips;
+  const int top = a - in.border;
+  kernels::PhotometricPassInput p = in;
+  p.current.data += top * in.current.stride;
+  p.desired.data += top * in.desired.stride;
+  p.current.height = p.desired.height = b - a + 2 * in.border;
+  if (p.depth.data) p.depth.data += top * in.depth.stride;
+  p.camera.v0 -= top;
+  return p;
+}
+
+NormalEquations run(const kernels::PhotometricPassInput& in, Implementation impl, tbb::task_arena* arena) {
+  std::array<kernels::PhotometricNormalEquations, kStrips> parts;
+  auto one = [&](int s) {
+    const kernels::PhotometricPassInput p = strip(in, s);
+    if (impl == Implementation::simd)
+      kernels::photometricPass(p, &parts[s], nullptr);
+    else
+      kernels::photometricPassScalar(p, &parts[s]);
+  };
+  if (arena)
+    arena->execute([&] { tbb::parallel_for(0, kStrips, one); });
+  else
+    for (int s = 0; s < kStrips; ++s) one(s);
   NormalEquations ne;
-  ne.H = Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(out.H);
-  ne.g = Eigen::Map<const Vector6d>(out.g);
-  ne.sum_squared_error = out.sum_squared_error;
-  ne.count = out.pixel_count;
+  for (const auto& out : parts) {
+    ne.H += Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(out.H);
+    ne.g += Eigen::Map<const Vector6d>(out.g);
+    ne.sum_squared_error += out.sum_squared_error;
+    ne.count += out.pixel_count;
+  }
   ne.feature_error = ne.count ? ne.sum_squared_error / static_cast<double>(ne.count) : 0.0;
   return ne;
 }
@@ -71,7 +116,7 @@ NormalEquations Photometric::normalEquations(const GreyView& current, double z) 
   if (!(std::isfinite(z) && z > 0)) detail::fail("Depth Z must be finite and positive, got ", z, ".");
   kernels::PhotometricPassInput in = input(current);
   in.depth.constant_z = z;
-  return run(in);
+  return run(in, options_.implementation, threads_ ? &threads_->arena : nullptr);
 }
 
 NormalEquations Photometric::normalEquations(const GreyView& current, const DepthView& depth) const {
@@ -85,7 +130,7 @@ NormalEquations Photometric::normalEquations(const GreyView& current, const Dept
       if (!(std::isfinite(depth(u, v)) && depth(u, v) > 0))
         detail::fail("Depth at pixel (", u, ", ", v, ") must be finite and positive, got ", depth(u, v), ".");
   in.depth = {depth.data, depth.stride, 0.0};
-  return run(in);
+  return run(in, options_.implementation, threads_ ? &threads_->arena : nullptr);
 }
 
 void Photometric::interaction(const GreyView& current, double z,

@@ -10,6 +10,7 @@
 
 #include "histvs/camera.hpp"
 #include "histvs/image_view.hpp"
+#include "histvs/implementation.hpp"
 #include "histvs/window_layout.hpp"
 #include "histvs_kernels/histogram_pass.hpp"
 
@@ -46,7 +47,10 @@ struct HistogramGridOptions {
   // A window must hold at least this many pixels.
   int min_window_pixels = 64;
   // Worker threads for the per-window pass (1 = the calling thread only).
+  // The work is cut into the same pieces whatever the count, so results are
+  // identical bit for bit.
   int threads = 1;
+  Implementation implementation = Implementation::simd;
 
   // Throws InvalidArgument naming the first bad field.
   void validate() const;
@@ -100,6 +104,7 @@ class HistogramGrid {
   int width_ = 0, height_ = 0;
   WindowLayout layout_;
   std::vector<double> table_;
+  std::vector<std::vector<float>> scratch_;  // one per grid row of windows
   Eigen::MatrixXd hist_;
   Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor> dhist_;
   Eigen::VectorXd weight_sum_;

@@ -3,10 +3,12 @@
 // the feature is the image itself, e = I - I* over the pixels inside the
 // border, with the luminance interaction L_I of MATH.md s.2.
 #include <Eigen/Core>
+#include <memory>
 #include <vector>
 
 #include "histvs/camera.hpp"
 #include "histvs/image_view.hpp"
+#include "histvs/implementation.hpp"
 #include "histvs/pose.hpp"
 #include "histvs_kernels/photometric_pass.hpp"
 
@@ -20,6 +22,10 @@ struct PhotometricOptions {
   // Interaction from the desired image's gradient (ViSP's default, constant
   // over a run) or from the current one.
   bool interaction_at_desired = true;
+  // Threads for the pass. The image is always cut into the same strips and
+  // their sums added in order, so the count cannot change a bit.
+  int threads = 1;
+  Implementation implementation = Implementation::simd;
 
   void validate() const;
 };
@@ -59,6 +65,8 @@ class Photometric {
   CameraParameters camera_;
   int width_, height_;
   std::vector<std::uint8_t> desired_;
+  struct Threads;
+  std::shared_ptr<Threads> threads_;
 };
 
 }  // namespace histvs

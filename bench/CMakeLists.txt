@@ -1,0 +1,32 @@
+find_package(benchmark REQUIRED)
+find_package(VISP QUIET)
+# VISPConfig.cmake sets CMAKE_CXX_STANDARD to 17 in this scope; histvs is C++20.
+set(CMAKE_CXX_STANDARD 20)
+
+add_executable(histvs_bench
+  histvs_bench.cpp
+  bench_images.cpp
+  peer_opencv_bench.cpp)
+target_link_libraries(histvs_bench PRIVATE histvs_sim benchmark::benchmark ${OpenCV_LIBS})
+target_compile_options(histvs_bench PRIVATE ${HISTVS_WARNINGS})
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/kernels_bench.cpp)
+  target_sources(histvs_bench PRIVATE kernels_bench.cpp)
+endif()
+if(TARGET histvs_raycast AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/raycast_bench.cpp)
+  target_sources(histvs_bench PRIVATE raycast_bench.cpp)
+  target_link_libraries(histvs_bench PRIVATE histvs_raycast)
+endif()
+if(VISP_FOUND)
+  message(STATUS "histvs_bench: ViSP ${VISP_VERSION} found, peer/visp_* benchmarks enabled")
+  # ViSP 3.5's headers are not valid C++20 (template-id constructors), so
+  # its peers compile as C++17 on their own; they see only plain histvs headers.
+  add_library(histvs_visp_peers OBJECT peer_visp_bench.cpp)
+  set_target_properties(histvs_visp_peers PROPERTIES CXX_STANDARD 17)
+  target_include_directories(histvs_visp_peers SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
+  target_link_libraries(histvs_visp_peers PRIVATE histvs_sim benchmark::benchmark ${VISP_LIBRARIES})
+  target_sources(histvs_bench PRIVATE $<TARGET_OBJECTS:histvs_visp_peers>)
+  target_link_libraries(histvs_bench PRIVATE ${VISP_LIBRARIES})
+else()
+  message(STATUS "histvs_bench: ViSP not found (libvisp-dev), peer/visp_* benchmarks disabled")
+endif()
+set_target_properties(histvs_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -1,0 +1,133 @@
+// histvs_bench: one Google Benchmark program for every speed claim, with
+// fixed names so that runs compare (docs/benchmarks.md, scripts/bench_report).
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+#include "bench_images.hpp"
+#include "histvs/histogram_grid.hpp"
+#include "histvs/matusita.hpp"
+#include "histvs/opencv_interop.hpp"
+#include "histvs/photometric.hpp"
+#include "histvs_sim/planar_renderer.hpp"
+
+namespace histvs::bench {
+
+namespace {
+
+const std::pair<int, int> kSizes[] = {{320, 240}, {640, 480}, {1280, 960}};
+
+std::string sizeName(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
+
+// One frame of the histogram feature: histograms, dp/dr, rho and L_rho
+// (or the bin residuals and their Jacobian) against the desired image.
+void histogramFrame(benchmark::State& state, HistogramGridOptions o, int w, int h, bool bins_law) {
+  const BenchImages& im = benchImages(w, h);
+  HistogramGrid cur(o, im.camera, w, h), des(o, im.camera, w, h);
+  des.compute(greyView(im.desired), 0.8);
+  Eigen::VectorXd e;
+  RowsX6 L;
+  for (auto _ : state) {
+    cur.compute(greyView(im.current), 0.8);
+    if (bins_law)
+      binResiduals(cur, des, e, &L);
+    else
+      matusita(cur, des, e, &L);
+    benchmark::DoNotOptimize(L.data());
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(w) * h);
+}
+
+void photometricFrame(benchmark::State& state, PhotometricOptions o, int w, int h) {
+  const BenchImages& im = benchImages(w, h);
+  Photometric ph(o, im.camera, w, h);
+  ph.setDesired(greyView(im.desired));
+  for (auto _ : state) {
+    const NormalEquations ne = ph.normalEquations(greyView(im.current), 0.8);
+    benchmark::DoNotOptimize(ne.H.data());
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(w) * h);
+}
+
+void renderFrame(benchmark::State& state, int w, int h) {
+  const BenchImages& im = benchImages(w, h);
+  Vector6d c;
+  c << 0.01, -0.02, 0.81, 0.02, 0.01, 0.03;
+  const Pose cMo = poseFromVector(c);
+  sim::Rendering r;
+  for (auto _ : state) {
+    sim::renderPlanar(im.scene, cMo, im.camera, w, h, {}, r);
+    benchmark::DoNotOptimize(r.image.data);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(w) * h);
+}
+
+const char* implName(Implementation i) { return i == Implementation::scalar ? "scalar" : "simd"; }
+
+bool registerAll() {
+  for (Implementation impl : {Implementation::scalar, Implementation::simd})
+    for (auto [w, h] : kSizes) {
+      // The paper's configuration: Gaussian-weighted cells, spline form, rho and L_rho.
+      for (int grid : {1, 3, 5, 7})
+        for (int bins : {16, 32, 64, 128})
+          for (int threads : {1, 2}) {
+            HistogramGridOptions o;
+            o.implementation = impl;
+            o.grid_x = o.grid_y = grid;
+            o.bins = bins;
+            o.window = WindowShape::gaussian;
+            o.jacobian = JacobianForm::spline;
+            o.threads = threads;
+            const std::string name = std::string("histogram_grid/impl:") + implName(impl) + "/size:" + sizeName(w, h) +
+                                     "/grid:" + std::to_string(grid) + "/bins:" + std::to_string(bins) +
+                                     "/threads:" + std::to_string(threads);
+            benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& s) { histogramFrame(s, o, w, h, false); })
+                ->Unit(benchmark::kMicrosecond)
+                ->UseRealTime();
+          }
+      // Windows and Jacobian forms side by side (bin-residual law, 5 x 5).
+      for (int bins : {16, 32})
+        for (WindowShape window : {WindowShape::cell, WindowShape::cos2})
+          for (JacobianForm form : {JacobianForm::spline, JacobianForm::kernel})
+            for (int threads : {1, 2}) {
+              HistogramGridOptions o;
+              o.implementation = impl;
+              o.bins = bins;
+              o.window = window;
+              o.jacobian = form;
+              o.threads = threads;
+              const std::string name = std::string("histogram_grid/impl:") + implName(impl) + "/size:" +
+                                       sizeName(w, h) + "/grid:5/bins:" + std::to_string(bins) +
+                                       "/window:" + toString(window) + "/jacobian:" + toString(form) +
+                                       "/threads:" + std::to_string(threads);
+              benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& s) { histogramFrame(s, o, w, h, true); })
+                  ->Unit(benchmark::kMicrosecond)
+                  ->UseRealTime();
+            }
+      for (int threads : {1, 2}) {
+        PhotometricOptions o;
+        o.implementation = impl;
+        o.interaction_at_desired = false;
+        o.threads = threads;
+        const std::string name = std::string("photometric/impl:") + implName(impl) + "/size:" + sizeName(w, h) +
+                                 "/threads:" + std::to_string(threads);
+        benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& s) { photometricFrame(s, o, w, h); })
+            ->Unit(benchmark::kMicrosecond)
+            ->UseRealTime();
+      }
+    }
+  for (auto [w, h] : kSizes)
+    benchmark::RegisterBenchmark(("render/planar/size:" + sizeName(w, h)).c_str(),
+                                 [=](benchmark::State& s) { renderFrame(s, w, h); })
+        ->Unit(benchmark::kMicrosecond)
+        ->UseRealTime();
+  return true;
+}
+
+const bool registered = registerAll();
+
+}  // namespace
+
+}  // namespace histvs::bench
+
+BENCHMARK_MAIN();

@@ -1,0 +1,166 @@
+// Scalar reference against vectorised kernel passes, one thread, on a
+// deterministic textured image. Registers
+//   kernel/histogram/impl:{scalar,simd}/size:WxH/grid:5/bins:B/form:{spline,kernel}
+//   kernel/photometric/impl:{scalar,simd}/size:WxH
+// The spline form runs on hard cells (the paper's setting), the kernel form
+// on the half-overlapping cos^2 windows it needs (MATH.md s.7); constant Z,
+// central-difference gradient.
+#include <benchmark/benchmark.h>
+
+#include <numbers>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "histvs_kernels/histogram_pass.hpp"
+#include "histvs_kernels/photometric_pass.hpp"
+#include "histvs_kernels/simd.hpp"
+
+namespace histvs::kernels {
+namespace {
+
+// A smooth pattern plus fine detail, so that both long runs of one level and
+// pixel-to-pixel changes occur, as in rendered scenes.
+std::vector<std::uint8_t> texture(int width, int height, double phase) {
+  std::vector<std::uint8_t> img(static_cast<std::size_t>(width) * height);
+  for (int v = 0; v < height; ++v)
+    for (int u = 0; u < width; ++u) {
+      const std::uint32_t h = (static_cast<std::uint32_t>(v) * 73856093U) ^ (static_cast<std::uint32_t>(u) * 19349663U);
+      const double value = 128 + 80 * std::sin(u / 17.0 + phase) * std::cos(v / 23.0) +
+                           30 * std::sin((u - 2 * v) / 5.0) + static_cast<double>(h % 21) - 10;
+      img[static_cast<std::size_t>(v) * width + u] =
+          static_cast<std::uint8_t>(std::lround(std::fmin(255.0, std::fmax(0.0, value))));
+    }
+  return img;
+}
+
+struct Axis {
+  int begin = 0, end = 0;
+  std::vector<double> w, dw;
+};
+
+// `cells` window axes over [border, size - border): equal hard cells, or the
+// cos^2 windows of MATH.md s.7 (centres (k + 1) n / (G + 1), half-width
+// n / (G + 1)).
+std::vector<Axis> axes(int size, int border, int cells, bool cos2) {
+  const int n = size - 2 * border;
+  std::vector<Axis> out;
+  for (int k = 0; k < cells; ++k) {
+    Axis a;
+    if (cos2) {
+      const double reach = static_cast<double>(n) / (cells + 1);
+      const double centre = border - 0.5 + (k + 1) * reach;
+      const double s = std::numbers::pi / (2 * reach);
+      a.begin = std::max(border, static_cast<int>(std::floor(centre - reach)) + 1);
+      a.end = std::min(border + n, static_cast<int>(std::ceil(centre + reach)));
+      for (int u = a.begin; u < a.end; ++u) {
+        a.w.push_back(std::cos(s * (u - centre)) * std::cos(s * (u - centre)));
+        a.dw.push_back(-s * std::sin(2 * s * (u - centre)));
+      }
+    } else {
+      a.begin = border + k * n / cells;
+      a.end = border + (k + 1) * n / cells;
+      a.w.assign(static_cast<std::size_t>(a.end - a.begin), 1.0);
+      a.dw.assign(a.w.size(), 0.0);
+    }
+    out.push_back(std::move(a));
+  }
+  return out;
+}
+
+struct HistogramSetup {
+  std::vector<std::uint8_t> image;
+  std::vector<Axis> u_axes, v_axes;
+  std::vector<Window> windows;
+  HistogramPassInput in;
+  std::vector<double> table;
+  std::vector<float> scratch;
+
+  HistogramSetup(int width, int height, int grid, int bins, JacobianForm form)
+      : image(texture(width, height, 0.0)),
+        u_axes(axes(width, 1, grid, form == JacobianForm::kernel)),
+        v_axes(axes(height, 1, grid, form == JacobianForm::kernel)) {
+    for (const Axis& av : v_axes)
+      for (const Axis& au : u_axes)
+        windows.push_back({au.begin, au.end, av.begin, av.end, au.w.data(), av.w.data(), au.dw.data(), av.dw.data()});
+    in.image = {image.data(), width, height, width};
+    in.depth.constant_z = 1.0;
+    in.camera = {1.1 * width, 1.1 * width, (width - 1) / 2.0, (height - 1) / 2.0};
+    in.gradient = GradientFilter::central;
+    in.form = form;
+    in.bins = bins;
+    in.windows = windows.data();
+    in.window_count = static_cast<int>(windows.size());
+    table.resize(tableSize(in));
+    scratch.resize(histogramScratchFloats(in));
+  }
+};
+
+void histogramBench(benchmark::State& state, bool simd, int width, int height, int grid, int bins,
+                    JacobianForm form) {
+  HistogramSetup s(width, height, grid, bins, form);
+  for (auto _ : state) {
+    if (simd)
+      histogramPass(s.in, s.table.data(), s.scratch.data());
+    else
+      histogramPassScalar(s.in, s.table.data());
+    benchmark::DoNotOptimize(s.table.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(width) * height);
+  if (simd) state.SetLabel(activeTarget());
+}
+
+void photometricBench(benchmark::State& state, bool simd, int width, int height) {
+  const std::vector<std::uint8_t> current = texture(width, height, 0.3), desired = texture(width, height, 0.0);
+  PhotometricPassInput in;
+  in.current = {current.data(), width, height, width};
+  in.desired = {desired.data(), width, height, width};
+  in.depth.constant_z = 1.0;
+  in.camera = {1.1 * width, 1.1 * width, (width - 1) / 2.0, (height - 1) / 2.0};
+  in.gradient = GradientFilter::central;
+  in.border = 1;
+  std::vector<float> scratch(photometricScratchFloats(in));
+  PhotometricNormalEquations out;
+  for (auto _ : state) {
+    if (simd)
+      photometricPass(in, &out, scratch.data());
+    else
+      photometricPassScalar(in, &out);
+    benchmark::DoNotOptimize(&out);
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(width) * height);
+  if (simd) state.SetLabel(activeTarget());
+}
+
+std::string sizeName(int width, int height) { return std::to_string(width) + "x" + std::to_string(height); }
+
+const bool registered = [] {
+  const int sizes[][2] = {{320, 240}, {640, 480}};
+  for (bool simd : {false, true}) {
+    const std::string impl = simd ? "simd" : "scalar";
+    for (const auto& size : sizes)
+      for (int bins : {16, 32})
+        for (JacobianForm form : {JacobianForm::spline, JacobianForm::kernel}) {
+          const std::string name = "kernel/histogram/impl:" + impl + "/size:" + sizeName(size[0], size[1]) +
+                                   "/grid:5/bins:" + std::to_string(bins) +
+                                   "/form:" + (form == JacobianForm::spline ? "spline" : "kernel");
+          benchmark::RegisterBenchmark(name.c_str(), histogramBench, simd, size[0], size[1], 5, bins, form)
+              ->Unit(benchmark::kMicrosecond);
+        }
+    for (const auto& size : sizes) {
+      const std::string name = "kernel/photometric/impl:" + impl + "/size:" + sizeName(size[0], size[1]);
+      benchmark::RegisterBenchmark(name.c_str(), photometricBench, simd, size[0], size[1])
+          ->Unit(benchmark::kMicrosecond);
+    }
+  }
+  return true;
+}();
+
+}  // namespace
+}  // namespace histvs::kernels

@@ -1,0 +1,61 @@
+#pragma once
+// Hand-vectorised histogram and photometric passes (Google Highway). Each is
+// compiled for every instruction set the build targets (on x86: AVX-512,
+// AVX2, SSE4, SSSE3 and a scalar fallback) and picks the best one the CPU
+// runs, at run time. They fill exactly the outputs of their scalar
+// references (histogramPassScalar, photometricPassScalar) up to float
+// rounding: arithmetic is in float, and partial sums are moved into double
+// often enough to keep ~1e-6 relative accuracy (tests hold them to 1e-5).
+//
+// No Highway header leaks from here. Calls never allocate: the caller
+// allocates `...ScratchFloats(in)` floats once per configuration (image
+// size; any alignment) and passes them to every call. Calls on distinct
+// scratch buffers may run concurrently.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "histvs_kernels/histogram_pass.hpp"
+#include "histvs_kernels/photometric_pass.hpp"
+
+namespace histvs::kernels {
+
+// Floats of scratch histogramPass needs for this input; depends only on the
+// image width.
+std::size_t histogramScratchFloats(const HistogramPassInput& in);
+
+// Same table as histogramPassScalar (tableSize(in) doubles, overwritten).
+// Window weights are read as doubles and rounded to float per window. With
+// in.float_image set, this is the scalar reference.
+void histogramPass(const HistogramPassInput& in, double* table, float* scratch);
+
+// Floats of scratch photometricPass needs; currently 0 (scratch may then be
+// null), kept so that callers need not change if that ever changes.
+std::size_t photometricScratchFloats(const PhotometricPassInput& in);
+
+// Same normal equations as photometricPassScalar.
+void photometricPass(const PhotometricPassInput& in, PhotometricNormalEquations* out, float* scratch);
+
+// Target control, for tests and benchmarks. Not thread-safe: it changes the
+// process-wide choice that every vectorised pass dispatches on.
+struct SimdTarget {
+  std::int64_t id = 0;         // Highway's target bit (HWY_AVX2, ...)
+  std::string name;            // "AVX3", "AVX2", "SSE4", "SSSE3", "EMU128", "SCALAR"
+  bool cpu_supported = false;  // whether this CPU can run it
+};
+
+// Every target compiled into the passes, best first.
+std::vector<SimdTarget> compiledTargets();
+
+// Makes the passes run `id`, one of compiledTargets(); returns false, and
+// changes nothing, when the CPU cannot run it or it is not compiled.
+bool forceTarget(std::int64_t id);
+
+// Back to the best target the CPU supports.
+void resetTarget();
+
+// Name of the target the passes dispatch to now (asks the dispatcher).
+std::string activeTarget();
+
+}  // namespace histvs::kernels

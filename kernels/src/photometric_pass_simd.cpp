@@ -1,0 +1,194 @@
+// Vectorised photometric pass (MATH.md s.2, s.5), compiled once per Highway
+// target by foreach_target.h. Vectors of pixels compute L_I and e = I - I*
+// and accumulate the 21 distinct entries of H, the 6 of g and sum e^2 in
+// float lanes, which are moved into double every kFlushBlocks vectors.
+#include "histvs_kernels/simd.hpp"
+
+#include <algorithm>
+#include <cstdint>
+#include <type_traits>
+
+#ifndef HISTVS_KERNELS_PHOTOMETRIC_PASS_SIMD_SHARED_
+#define HISTVS_KERNELS_PHOTOMETRIC_PASS_SIMD_SHARED_
+namespace histvs::kernels::photometric_simd {
+
+constexpr int kSums = 21 + 6 + 1;  // upper triangle of H, g, sum e^2
+// Vectors accumulated per lane before the move into double: few enough that
+// float rounding stays near 1e-6 relative and that sum e^2 (at most
+// kFlushBlocks * 255^2 per lane) stays an exact float integer.
+constexpr int kFlushBlocks = 128;
+
+struct RowParams {
+  const std::uint8_t* current = nullptr;   // pixel (0, v)
+  const std::uint8_t* desired = nullptr;   // pixel (0, v)
+  const std::uint8_t* gradient = nullptr;  // pixel (0, v) of the image L_I is taken from
+  std::ptrdiff_t gradient_stride = 0;
+  const float* depth = nullptr;  // depth at (0, v), null for constant Z
+  float y = 0, iz = 0;
+  float kx = 0, ky = 0;  // px, py times the filter's normalisation
+  float u0 = 0, inv_px = 0;
+};
+
+}  // namespace histvs::kernels::photometric_simd
+#endif  // HISTVS_KERNELS_PHOTOMETRIC_PASS_SIMD_SHARED_
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "photometric_pass_simd.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+
+#include <hwy/highway.h>
+
+#include "simd_common-inl.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace histvs::kernels::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+using namespace histvs::kernels::photometric_simd;
+
+template <class D>
+struct Accumulators {
+  hn::Vec<D> sum[kSums];
+  int blocks = 0;
+
+  explicit Accumulators(D d) {
+    for (auto& s : sum) s = hn::Zero(d);
+  }
+
+  void flushInto(D d, double* total) {
+    constexpr std::size_t kLanes = hn::MaxLanes(D());
+    HWY_ALIGN float lanes[kLanes];
+    for (int i = 0; i < kSums; ++i) {
+      hn::Store(sum[i], d, lanes);
+      for (std::size_t j = 0; j < kLanes; ++j) total[i] += lanes[j];
+      sum[i] = hn::Zero(d);
+    }
+    blocks = 0;
+  }
+};
+
+// Pixels u + skip .. u + Lanes(d) of the row; the first `skip` lanes were
+// counted by the previous block and are zeroed (their e and gradient, which
+// makes L_I zero too).
+template <GradientFilter kFilter, bool kDepthMap, class D>
+HWY_INLINE void AccumulateBlock(D d, const RowParams& r, int u, int skip, Accumulators<D>& acc, double* total) {
+  using V = hn::Vec<D>;
+  V du, dv;
+  GradientSums<kFilter>(d, r.gradient + u, r.gradient_stride, du, dv);
+  V ix = hn::Mul(du, hn::Set(d, r.kx));
+  V iy = hn::Mul(dv, hn::Set(d, r.ky));
+  V e = hn::Sub(LoadPixels(d, r.current + u), LoadPixels(d, r.desired + u));
+  if (skip > 0) {
+    const auto keep = hn::Not(hn::FirstN(d, static_cast<std::size_t>(skip)));
+    ix = hn::IfThenElseZero(keep, ix);
+    iy = hn::IfThenElseZero(keep, iy);
+    e = hn::IfThenElseZero(keep, e);
+  }
+  const V one = hn::Set(d, 1.0f);
+  V iz = hn::Set(d, r.iz);
+  if constexpr (kDepthMap) iz = hn::Div(one, hn::LoadU(d, r.depth + u));
+  const V x = hn::Mul(hn::Iota(d, static_cast<float>(u) - r.u0), hn::Set(d, r.inv_px));
+  const V y = hn::Set(d, r.y);
+  const V xy = hn::Mul(x, y);
+
+  // MATH.md s.2: L_I = -(Ix Lx + Iy Ly).
+  const V li[6] = {hn::Mul(ix, iz),
+                   hn::Mul(iy, iz),
+                   hn::Neg(hn::Mul(hn::MulAdd(x, ix, hn::Mul(y, iy)), iz)),
+                   hn::NegMulSub(xy, ix, hn::Mul(hn::Set(d, 1.0f + r.y * r.y), iy)),
+                   hn::MulAdd(hn::MulAdd(x, x, one), ix, hn::Mul(xy, iy)),
+                   hn::MulSub(x, iy, hn::Mul(y, ix))};
+  int i = 0;
+  for (int a = 0; a < 6; ++a)
+    for (int b = a; b < 6; ++b, ++i) acc.sum[i] = hn::MulAdd(li[a], li[b], acc.sum[i]);
+  for (int a = 0; a < 6; ++a, ++i) acc.sum[i] = hn::MulAdd(li[a], e, acc.sum[i]);
+  acc.sum[i] = hn::MulAdd(e, e, acc.sum[i]);
+  if (++acc.blocks >= kFlushBlocks) acc.flushInto(d, total);
+}
+
+template <GradientFilter kFilter, bool kDepthMap>
+void Pass(const PhotometricPassInput& in, double* total) {
+  const RowTag d;
+  const hn::CappedTag<float, 1> d1;
+  const int lanes = static_cast<int>(hn::Lanes(d));
+  const Intrinsics& cam = in.camera;
+  const GreyImage& gimg = in.gradient_from_desired ? in.desired : in.current;
+  const int u_begin = in.border, u_end = in.current.width - in.border;
+  const int width = u_end - u_begin;
+
+  RowParams r;
+  r.gradient_stride = gimg.stride;
+  r.iz = static_cast<float>(1.0 / in.depth.constant_z);
+  r.kx = static_cast<float>(cam.px) * gradientScale(kFilter);
+  r.ky = static_cast<float>(cam.py) * gradientScale(kFilter);
+  r.u0 = static_cast<float>(cam.u0);
+  r.inv_px = static_cast<float>(1.0 / cam.px);
+
+  Accumulators<RowTag> acc(d);
+  Accumulators<hn::CappedTag<float, 1>> acc1(d1);
+  for (int v = in.border; v < in.current.height - in.border; ++v) {
+    r.current = in.current.data + static_cast<std::ptrdiff_t>(v) * in.current.stride;
+    r.desired = in.desired.data + static_cast<std::ptrdiff_t>(v) * in.desired.stride;
+    r.gradient = gimg.data + static_cast<std::ptrdiff_t>(v) * gimg.stride;
+    if constexpr (kDepthMap) r.depth = in.depth.data + static_cast<std::ptrdiff_t>(v) * in.depth.stride;
+    r.y = static_cast<float>((v - cam.v0) / cam.py);
+    if (width >= lanes) {
+      // The last block is shifted back to end at u_end (see AccumulateBlock).
+      for (int u = u_begin; u < u_end; u += lanes) {
+        const int start = std::min(u, u_end - lanes);
+        AccumulateBlock<kFilter, kDepthMap>(d, r, start, u - start, acc, total);
+      }
+    } else {
+      for (int u = u_begin; u < u_end; ++u) AccumulateBlock<kFilter, kDepthMap>(d1, r, u, 0, acc1, total);
+    }
+  }
+  acc.flushInto(d, total);
+  acc1.flushInto(d1, total);
+}
+
+void PhotometricPassTarget(const PhotometricPassInput& in, PhotometricNormalEquations* out) {
+  *out = PhotometricNormalEquations{};
+  if (in.current.width - 2 * in.border <= 0 || in.current.height - 2 * in.border <= 0) return;
+  double total[kSums] = {};
+  const bool depth_map = in.depth.data != nullptr;
+  auto run = [&](auto filter) {
+    constexpr GradientFilter kFilter = decltype(filter)::value;
+    if (depth_map)
+      Pass<kFilter, true>(in, total);
+    else
+      Pass<kFilter, false>(in, total);
+  };
+  switch (in.gradient) {
+    case GradientFilter::central:
+      run(std::integral_constant<GradientFilter, GradientFilter::central>());
+      break;
+    case GradientFilter::sobel:
+      run(std::integral_constant<GradientFilter, GradientFilter::sobel>());
+      break;
+    case GradientFilter::visp7:
+      run(std::integral_constant<GradientFilter, GradientFilter::visp7>());
+      break;
+  }
+  int i = 0;
+  for (int a = 0; a < 6; ++a)
+    for (int b = a; b < 6; ++b, ++i) out->H[a * 6 + b] = out->H[b * 6 + a] = total[i];
+  for (int a = 0; a < 6; ++a, ++i) out->g[a] = total[i];
+  out->sum_squared_error = total[i];
+  out->pixel_count = static_cast<long>(photometricPixelCount(in));
+}
+
+}  // namespace histvs::kernels::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace histvs::kernels {
+
+HWY_EXPORT(PhotometricPassTarget);
+
+std::size_t photometricScratchFloats(const PhotometricPassInput&) { return 0; }
+
+void photometricPass(const PhotometricPassInput& in, PhotometricNormalEquations* out, float*) {
+  HWY_DYNAMIC_DISPATCH(PhotometricPassTarget)(in, out);
+}
+
+}  // namespace histvs::kernels
+#endif  // HWY_ONCE

@@ -1,0 +1,10 @@
+# A downstream project using the installed histvs package; built by scripts/test
+# with -DCMAKE_PREFIX_PATH=<install prefix>. Not part of the main build.
+cmake_minimum_required(VERSION 3.22)
+project(histvs_consumer LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+
+find_package(histvs CONFIG REQUIRED)
+add_executable(app main.cpp)
+target_link_libraries(app PRIVATE histvs::histvs)

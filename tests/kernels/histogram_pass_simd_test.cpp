@@ -1,0 +1,260 @@
+// histogramPass (vectorised) against histogramPassScalar, on every compiled
+// target the CPU runs.
+//
+// Criterion: for every window k, bin i and column c,
+//   |simd[k][i][c] - scalar[k][i][c]| <= 1e-5 * max(M[k][c], T[k][c])
+// with M[k][c] = max_j |scalar[k][j][c]|, the largest magnitude in that
+// column of that window's table, and T[k][c] = sqrt(sum_x t_c(x)^2), the
+// root sum of squares of the per-pixel terms t_c(x) that the column adds up
+// over the window's pixels x (for the f-weighted columns B and E, of the
+// unweighted terms of A and D, which bound them as 0 <= f <= 1). T matters
+// only where the terms cancel far below their own size (a bin holding the
+// whole window, where the gradients of a hard cell telescope; the kernel
+// form, whose columns integrate to nearly zero, MATH.md s.7): there no float
+// computation of the terms can meet 1e-5 of M. T is itself computed by
+// histogramPassScalar, on one single-pixel window per pixel.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <sstream>
+#include <vector>
+
+#include "histvs_kernels/histogram_pass.hpp"
+#include "histvs_kernels/simd.hpp"
+#include "kernel_test_support.hpp"
+
+namespace histvs::kernels::test {
+namespace {
+
+constexpr double kTolerance = 1e-5;
+
+struct Case {
+  int width = 320, height = 240;
+  Texture texture = Texture::random;
+  int cells = 5;
+  WindowKind kind = WindowKind::hard;
+  int bins = 32;
+  JacobianForm form = JacobianForm::spline;
+  GradientFilter gradient = GradientFilter::central;
+  bool depth_map = false;
+  int extra_border = 0;  // beyond the filter's reach
+};
+
+std::string describe(const Case& c) {
+  std::ostringstream s;
+  s << c.width << "x" << c.height << (c.texture == Texture::random ? " random" : " smooth") << " " << c.cells << "x"
+    << c.cells << " " << name(c.kind) << " bins=" << c.bins
+    << (c.form == JacobianForm::spline ? " spline" : " kernel") << " filter=" << static_cast<int>(c.gradient)
+    << (c.depth_map ? " depth-map" : " constant-Z") << " border+" << c.extra_border;
+  return s.str();
+}
+
+// T[k][c] of the criterion above, window-major.
+std::vector<double> termNorms(const HistogramPassInput& in) {
+  const int cols = tableColumns(in.form);
+  std::vector<double> norms(static_cast<std::size_t>(in.window_count) * cols, 0.0);
+  HistogramPassInput single = in;
+  single.bins = 2;  // every pixel in bin 0: its table row is its terms
+  constexpr std::size_t kChunk = 4096;
+  std::vector<Window> pixels;
+  std::vector<double> rows;
+  for (int k = 0; k < in.window_count; ++k) {
+    const Window& w = in.windows[k];
+    double* norm = norms.data() + static_cast<std::size_t>(k) * cols;
+    auto flush = [&] {
+      single.windows = pixels.data();
+      single.window_count = static_cast<int>(pixels.size());
+      rows.resize(tableSize(single));
+      histogramPassScalar(single, rows.data());
+      for (std::size_t p = 0; p < pixels.size(); ++p)
+        for (int col = 0; col < cols; ++col) {
+          const int source = col == 1 ? 0 : col >= 8 ? col - 6 : col;
+          const double t = rows[p * 2 * cols + source];
+          norm[col] += t * t;
+        }
+      pixels.clear();
+    };
+    for (int v = w.v_begin; v < w.v_end; ++v)
+      for (int u = w.u_begin; u < w.u_end; ++u) {
+        const int du = u - w.u_begin, dv = v - w.v_begin;
+        pixels.push_back({u, u + 1, v, v + 1, w.wu + du, w.wv + dv, w.dwu + du, w.dwv + dv});
+        if (pixels.size() == kChunk) flush();
+      }
+    if (!pixels.empty()) flush();
+    for (int col = 0; col < cols; ++col) norm[col] = std::sqrt(norm[col]);
+  }
+  return norms;
+}
+
+void expectMatchesScalar(const Case& c) {
+  SCOPED_TRACE(describe(c));
+  const TestImage img = makeImage(c.width, c.height, c.texture, static_cast<std::uint32_t>(c.bins + c.cells));
+  const TestDepth depth = makeDepth(c.width, c.height, 11);
+  const int border = gradientRadius(c.gradient) + c.extra_border;
+  const WindowGrid grid = makeGrid(c.width, c.height, border, c.cells, c.kind);
+
+  HistogramPassInput in;
+  in.image = img.view();
+  in.depth = c.depth_map ? depth.view() : Depth{nullptr, 0, 1.7};
+  in.camera = cameraFor(c.width, c.height);
+  in.gradient = c.gradient;
+  in.form = c.form;
+  in.bins = c.bins;
+  in.windows = grid.windows.data();
+  in.window_count = static_cast<int>(grid.windows.size());
+
+  std::vector<double> expected(tableSize(in)), actual(tableSize(in), -1.0);
+  histogramPassScalar(in, expected.data());
+  // One float past an aligned start: the pass must not assume alignment.
+  std::vector<float> scratch(histogramScratchFloats(in) + 1);
+  histogramPass(in, actual.data(), scratch.data() + 1);
+
+  const int cols = tableColumns(c.form);
+  const std::vector<double> norms = termNorms(in);
+  int failures = 0;
+  for (int k = 0; k < in.window_count; ++k) {
+    const double* e = expected.data() + static_cast<std::size_t>(k) * c.bins * cols;
+    const double* a = actual.data() + static_cast<std::size_t>(k) * c.bins * cols;
+    for (int col = 0; col < cols; ++col) {
+      double scale = 0;
+      for (int i = 0; i < c.bins; ++i) scale = std::max(scale, std::abs(e[i * cols + col]));
+      scale = std::max(scale, norms[static_cast<std::size_t>(k) * cols + col]);
+      for (int i = 0; i < c.bins; ++i) {
+        const double diff = std::abs(a[i * cols + col] - e[i * cols + col]);
+        if (diff > kTolerance * scale && ++failures <= 5)
+          ADD_FAILURE() << "window " << k << " bin " << i << " column " << col << ": simd " << a[i * cols + col]
+                        << " scalar " << e[i * cols + col] << " scale " << scale;
+      }
+    }
+  }
+  EXPECT_EQ(failures, 0);
+}
+
+class HistogramSimd : public PerTarget {};
+
+constexpr GradientFilter kFilters[] = {GradientFilter::central, GradientFilter::sobel, GradientFilter::visp7};
+constexpr int kBins[] = {2, 3, 16, 32, 64, 255, 256};
+
+// Window layouts 1x1 .. 9x9 of every kind, both forms, on sizes that are not
+// multiples of any vector width; bins, filter, depth, texture and border
+// cycle so that each value meets each layout several times.
+TEST_P(HistogramSimd, LayoutsMatchScalar) {
+  const int sizes[][2] = {{37, 29}, {321, 241}, {320, 240}};
+  const int cells[] = {1, 2, 3, 5, 9};
+  int n = 0;
+  for (const auto& size : sizes)
+    for (int g : cells)
+      for (WindowKind kind : {WindowKind::hard, WindowKind::gaussian, WindowKind::cos2})
+        for (JacobianForm form : {JacobianForm::spline, JacobianForm::kernel}) {
+          Case c;
+          c.width = size[0];
+          c.height = size[1];
+          c.cells = g;
+          c.kind = kind;
+          c.form = form;
+          c.bins = kBins[n % 7];
+          c.gradient = kFilters[n % 3];
+          c.depth_map = n % 4 >= 2;
+          c.texture = n % 5 < 3 ? Texture::random : Texture::smooth;
+          c.extra_border = (n / 2) % 3 == 0 ? 0 : (n / 2) % 3 == 1 ? 1 : 4;
+          ++n;
+          expectMatchesScalar(c);
+        }
+}
+
+// Every bin count, including those whose bin edges fall on 8-bit levels
+// (16, 256: the floor-convention knots of MATH.md s.3).
+TEST_P(HistogramSimd, AllBinCountsMatchScalar) {
+  for (int bins : kBins)
+    for (JacobianForm form : {JacobianForm::spline, JacobianForm::kernel})
+      for (Texture texture : {Texture::random, Texture::smooth}) {
+        Case c;
+        c.bins = bins;
+        c.form = form;
+        c.texture = texture;
+        c.kind = form == JacobianForm::spline ? WindowKind::hard : WindowKind::cos2;
+        expectMatchesScalar(c);
+      }
+}
+
+// Every filter with constant and per-pixel depth, both forms and textures.
+TEST_P(HistogramSimd, FiltersAndDepthMatchScalar) {
+  for (GradientFilter f : kFilters)
+    for (bool depth_map : {false, true})
+      for (JacobianForm form : {JacobianForm::spline, JacobianForm::kernel})
+        for (Texture texture : {Texture::random, Texture::smooth}) {
+          Case c;
+          c.width = 321;
+          c.height = 241;
+          c.cells = 3;
+          c.kind = WindowKind::gaussian;
+          c.gradient = f;
+          c.depth_map = depth_map;
+          c.form = form;
+          c.texture = texture;
+          c.extra_border = 3;
+          expectMatchesScalar(c);
+        }
+}
+
+// Windows wide enough for several flushes of the float accumulators.
+TEST_P(HistogramSimd, LargeWindowsStayAccurate) {
+  for (JacobianForm form : {JacobianForm::spline, JacobianForm::kernel})
+    for (Texture texture : {Texture::random, Texture::smooth}) {
+      Case c;
+      c.width = 640;
+      c.height = 480;
+      c.cells = 1;
+      c.kind = form == JacobianForm::spline ? WindowKind::hard : WindowKind::cos2;
+      c.form = form;
+      c.texture = texture;
+      c.bins = 16;
+      expectMatchesScalar(c);
+    }
+}
+
+TEST_P(HistogramSimd, FloatImageFallsBackToScalar) {
+  const TestImage img = makeImage(37, 29, Texture::smooth, 3);
+  std::vector<double> intensities(img.pixels.size());
+  for (std::size_t i = 0; i < intensities.size(); ++i) intensities[i] = img.pixels[i] + 0.25;
+  const WindowGrid grid = makeGrid(37, 29, 1, 2, WindowKind::cos2);
+  HistogramPassInput in;
+  in.image = img.view();
+  in.float_image = intensities.data();
+  in.camera = cameraFor(37, 29);
+  in.form = JacobianForm::kernel;
+  in.windows = grid.windows.data();
+  in.window_count = static_cast<int>(grid.windows.size());
+  std::vector<double> expected(tableSize(in)), actual(tableSize(in));
+  histogramPassScalar(in, expected.data());
+  std::vector<float> scratch(histogramScratchFloats(in));
+  histogramPass(in, actual.data(), scratch.data());
+  EXPECT_EQ(actual, expected);
+}
+
+INSTANTIATE_TEST_SUITE_P(Targets, HistogramSimd, ::testing::ValuesIn(compiledTargets()), targetName);
+
+TEST(SimdTargets, ListsCompiledTargetsAndDispatchesToEach) {
+  const std::vector<SimdTarget> targets = compiledTargets();
+  ASSERT_FALSE(targets.empty());
+  std::ostringstream report;
+  for (const SimdTarget& t : targets) {
+    report << " " << t.name << (t.cpu_supported ? "" : " (skipped: not supported by this CPU)");
+    if (!t.cpu_supported) {
+      EXPECT_FALSE(forceTarget(t.id));
+      continue;
+    }
+    ASSERT_TRUE(forceTarget(t.id));
+    EXPECT_EQ(activeTarget(), t.name);
+  }
+  resetTarget();
+  const auto best = std::find_if(targets.begin(), targets.end(), [](const SimdTarget& t) { return t.cpu_supported; });
+  ASSERT_NE(best, targets.end());
+  EXPECT_EQ(activeTarget(), best->name);
+  std::cout << "[ targets  ] compiled:" << report.str() << "; dispatching to " << activeTarget() << "\n";
+}
+
+}  // namespace
+}  // namespace histvs::kernels::test
