@@ -23,7 +23,10 @@ if(VISP_FOUND)
   add_library(histvs_visp_peers OBJECT peer_visp_bench.cpp)
   set_target_properties(histvs_visp_peers PROPERTIES CXX_STANDARD 17)
   target_include_directories(histvs_visp_peers SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
-  target_link_libraries(histvs_visp_peers PRIVATE histvs_sim benchmark::benchmark ${VISP_LIBRARIES})
+  # Headers only, not histvs_sim itself: its usage requirements demand C++20.
+  target_include_directories(histvs_visp_peers PRIVATE
+    $<TARGET_PROPERTY:histvs_sim,INTERFACE_INCLUDE_DIRECTORIES>)
+  target_link_libraries(histvs_visp_peers PRIVATE benchmark::benchmark ${VISP_LIBRARIES})
   target_sources(histvs_bench PRIVATE $<TARGET_OBJECTS:histvs_visp_peers>)
   target_link_libraries(histvs_bench PRIVATE ${VISP_LIBRARIES})
 else()

@@ -9,6 +9,7 @@ add_library(histvs_lib
   src/control_law.cpp
   src/histogram_servo_feature.cpp
   src/photometric_servo_feature.cpp
+  src/staged_servo_feature.cpp
   src/servo_loop.cpp)
 add_library(histvs::histvs ALIAS histvs_lib)
 target_include_directories(histvs_lib PUBLIC

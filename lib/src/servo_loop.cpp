@@ -98,14 +98,17 @@ ServoSummary runServo(Plant& plant, ServoFeature& feature, const ServoOptions& o
       break;
     }
     slow = v.norm() < options.stop_velocity ? slow + 1 : 0;
-    if (options.stop_velocity > 0 && slow >= options.stop_patience && feature.phase() == rec.phase) {
-      summary.stop_reason = "velocity below tolerance";
+    const char* stop = nullptr;
+    if (options.stop_velocity > 0 && slow >= options.stop_patience)
+      stop = "velocity below tolerance";
+    else if (feature.phase() == rec.phase && stalled(summary.records, options, rec.phase))
+      stop = "feature error stalled";
+    // A staged feature takes a stopping rule as its cue to switch stages.
+    if (stop && !feature.advance()) {
+      summary.stop_reason = stop;
       break;
     }
-    if (stalled(summary.records, options, rec.phase)) {
-      summary.stop_reason = "feature error stalled";
-      break;
-    }
+    if (stop) slow = 0;
     plant.actuate(v, options.dt);
   }
   summary.iterations = static_cast<int>(summary.records.size());

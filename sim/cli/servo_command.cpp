@@ -24,10 +24,10 @@ namespace {
 struct ServoArgs {
   std::string scenario = "paper-6dof";
   std::string out = "out/servo";
-  std::string feature, window, jacobian, gradient, law, interaction, depth, control;
+  std::string feature, finish, window, jacobian, gradient, law, interaction, depth, control;
   std::string grid, init, texture, plane_size, camera, image_size;
-  int bins = 0, border = -1, max_iterations = 0, supersampling = 0, threads = 0;
-  double gaussian_sigma = 0, lambda = 0, mu = -1, distance = 0, z = 0, dt = 0, stop_velocity = -1;
+  int switch_patience = 0, bins = 0, border = -1, max_iterations = 0, supersampling = 0, threads = 0;
+  double switch_translation = -1, switch_rotation = -1, gaussian_sigma = 0, sqrt_epsilon = 0, lambda = 0, mu = -1, distance = 0, z = 0, dt = 0, stop_velocity = -1;
   bool quiet = false;
 };
 
@@ -50,6 +50,12 @@ sim::Scenario configure(const ServoArgs& a) {
     s.feature = pick<sim::FeatureKind>("--feature", a.feature,
                                        {{"histogram", sim::FeatureKind::histogram},
                                         {"photometric", sim::FeatureKind::photometric}});
+  if (!a.finish.empty())
+    s.finish = pick<sim::FinishKind>("--finish", a.finish,
+                                     {{"none", sim::FinishKind::none}, {"photometric", sim::FinishKind::photometric}});
+  if (a.switch_translation >= 0) s.switch_rule.translation = a.switch_translation;
+  if (a.switch_rotation >= 0) s.switch_rule.rotation = a.switch_rotation;
+  if (a.switch_patience) s.switch_rule.patience = a.switch_patience;
   if (!a.grid.empty()) {
     if (a.grid.find('x') == std::string::npos) {
       const auto n = parseIntSize("--grid", a.grid + "x" + a.grid);
@@ -66,6 +72,7 @@ sim::Scenario configure(const ServoArgs& a) {
     g.window = pick<WindowShape>("--window", a.window,
                                  {{"cell", WindowShape::cell}, {"gaussian", WindowShape::gaussian}, {"cos2", WindowShape::cos2}});
   if (a.gaussian_sigma) g.gaussian_sigma = a.gaussian_sigma;
+  if (a.sqrt_epsilon) g.sqrt_epsilon = a.sqrt_epsilon;
   if (!a.jacobian.empty())
     g.jacobian = pick<JacobianForm>("--jacobian", a.jacobian, {{"spline", JacobianForm::spline}, {"kernel", JacobianForm::kernel}});
   if (!a.gradient.empty()) {
@@ -116,6 +123,7 @@ sim::Scenario configure(const ServoArgs& a) {
   if (!a.camera.empty()) s.camera = parseCamera("--camera", a.camera);
   if (!a.image_size.empty()) std::tie(s.width, s.height) = parseIntSize("--image-size", a.image_size);
   s.histogram.validate();
+  s.switch_rule.validate();
   s.servo.validate();
   s.render.validate();
   return s;
@@ -188,10 +196,17 @@ void addServoCommand(CLI::App& root, Run& run) {
   c->add_option("--scenario", args->scenario, "Preset: " + names)->capture_default_str();
   c->add_option("--out", args->out, "Output folder for the report")->capture_default_str();
   c->add_option("--feature", args->feature, "histogram | photometric");
+  c->add_option("--finish", args->finish,
+                 "Finishing stage after the histogram law: none | photometric (switch when |v|/Z and |w| stay "
+                 "below the thresholds, or the histogram error stalls)");
+  c->add_option("--switch-translation", args->switch_translation, "Switch threshold on |v|/Z (1/s)");
+  c->add_option("--switch-rotation", args->switch_rotation, "Switch threshold on |w| (rad/s)");
+  c->add_option("--switch-patience", args->switch_patience, "Consecutive slow iterations before the switch");
   c->add_option("--grid", args->grid, "Windows: G or GXxGY (1..16 each)");
   c->add_option("--bins", args->bins, "Histogram bins Nc (2..256)");
   c->add_option("--window", args->window, "cell | gaussian | cos2");
   c->add_option("--gaussian-sigma", args->gaussian_sigma, "Gaussian window sigma, fraction of the cell size");
+  c->add_option("--sqrt-epsilon", args->sqrt_epsilon, "Regularisation of sqrt(p + eps) in the Matusita distance");
   c->add_option("--jacobian", args->jacobian, "spline (the paper) | kernel (MATH.md s.7)");
   c->add_option("--gradient", args->gradient, "central | sobel | visp7");
   c->add_option("--border", args->border, "Pixels left out on each side");

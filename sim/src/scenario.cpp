@@ -87,16 +87,33 @@ Scenario vispPhotometric() {
   return s;
 }
 
+// Beyond the paper (docs/interaction.md): cos^2 windows with the
+// kernel-gradient Jacobian (MATH.md s.7), the bin-residual Gauss-Newton law,
+// then a photometric finishing stage, on the paper-6dof scene from an offset
+// where photometric servoing alone fails.
+Scenario wide6dof() {
+  Scenario s = paper6dof();
+  s.name = "wide-6dof";
+  s.description = "Wide 6-DoF offset (-10, 12, 5 cm, 12, -8, 5 deg): the kernel method with a photometric finish";
+  s.init = offset(-0.10, 0.12, 0.05, 12, -8, 5);
+  s.histogram = HistogramServoOptions{};
+  s.finish = FinishKind::photometric;
+  s.servo.control.mu = 1e-3;
+  return s;
+}
+
 }  // namespace
 
 std::string toString(FeatureKind f) { return f == FeatureKind::histogram ? "histogram" : "photometric"; }
+std::string toString(FinishKind f) { return f == FinishKind::none ? "none" : "photometric"; }
 
-std::vector<std::string> scenarioNames() { return {"paper-4dof", "paper-6dof", "visp-photometric"}; }
+std::vector<std::string> scenarioNames() { return {"paper-4dof", "paper-6dof", "visp-photometric", "wide-6dof"}; }
 
 Scenario scenario(const std::string& name) {
   if (name == "paper-4dof") return paper4dof();
   if (name == "paper-6dof") return paper6dof();
   if (name == "visp-photometric") return vispPhotometric();
+  if (name == "wide-6dof") return wide6dof();
   std::string known;
   for (const auto& n : scenarioNames()) known += (known.empty() ? "" : ", ") + n;
   detail::fail("Unknown scenario '", name, "'; known scenarios: ", known, ".");

@@ -10,7 +10,11 @@ namespace histvs::sim {
 std::unique_ptr<ServoFeature> makeFeature(const Scenario& s) {
   if (s.feature == FeatureKind::photometric)
     return std::make_unique<PhotometricServoFeature>(s.photometric, s.camera, s.width, s.height);
-  return std::make_unique<HistogramServoFeature>(s.histogram, s.camera, s.width, s.height);
+  auto histogram = std::make_unique<HistogramServoFeature>(s.histogram, s.camera, s.width, s.height);
+  if (s.finish == FinishKind::none) return histogram;
+  return std::make_unique<StagedServoFeature>(
+      std::move(histogram), std::make_unique<PhotometricServoFeature>(s.photometric, s.camera, s.width, s.height),
+      s.switch_rule);
 }
 
 ScenarioRun runScenario(const Scenario& s, const ProgressCallback& progress) {
@@ -44,6 +48,7 @@ ScenarioRun runScenario(const Scenario& s, const ProgressCallback& progress) {
   feature->setDesired(Frame{greyView(run.desired), depthView(desired_depth), s.constant_z});
   run.initial = plant.renderAt(plant.cMo()).image.clone();
   run.summary = runServo(plant, *feature, s.servo, progress);
+  run.feature = feature->describe();
   run.final_image = plant.renderAt(plant.cMo()).image.clone();
   return run;
 }

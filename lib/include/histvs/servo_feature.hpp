@@ -33,6 +33,9 @@ class ServoFeature {
   // Called by the loop after each velocity, with it; a staged feature may
   // use it to decide when to switch.
   virtual void observeVelocity(const Vector6d& /*v*/) {}
+  // Called when a stopping rule fires: a staged feature moves to its next
+  // stage and returns true (the loop goes on), a single-stage one returns false.
+  virtual bool advance() { return false; }
 };
 
 }  // namespace histvs

@@ -7,11 +7,14 @@
 #include "histvs/histogram_servo_feature.hpp"
 #include "histvs/photometric_servo_feature.hpp"
 #include "histvs/servo_loop.hpp"
+#include "histvs/staged_servo_feature.hpp"
 #include "histvs_sim/planar_renderer.hpp"
 
 namespace histvs::sim {
 
 enum class FeatureKind { histogram, photometric };
+// The finishing stage after a histogram feature (none: the histogram law to the end).
+enum class FinishKind { none, photometric };
 
 struct Scenario {
   std::string name;
@@ -31,6 +34,8 @@ struct Scenario {
   FeatureKind feature = FeatureKind::histogram;
   HistogramServoOptions histogram;
   PhotometricServoOptions photometric;
+  FinishKind finish = FinishKind::none;
+  SwitchRule switch_rule;
   ServoOptions servo;
   RenderOptions render;
 };
@@ -39,5 +44,6 @@ std::vector<std::string> scenarioNames();
 // Throws InvalidArgument listing the known names when `name` is not one.
 Scenario scenario(const std::string& name);
 std::string toString(FeatureKind f);
+std::string toString(FinishKind f);
 
 }  // namespace histvs::sim
