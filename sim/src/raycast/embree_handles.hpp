@@ -55,7 +55,8 @@ Device newDevice(const char* config = "");
 Scene newScene(const Device& device);
 Geometry newGeometry(const Device& device, RTCGeometryType type);
 
-// A new buffer of `count` elements of `Element` owned by the geometry.
+// A new buffer of `count` elements owned by the geometry; `Element` is the
+// type of one element (e.g. three floats for RTC_FORMAT_FLOAT3).
 template <class Element>
 Element* newBuffer(const Geometry& geometry, RTCBufferType type, RTCFormat format, std::size_t count) {
   void* p = rtcSetNewGeometryBuffer(geometry.get(), type, 0, format, sizeof(Element), count);

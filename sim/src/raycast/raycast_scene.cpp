@@ -2,6 +2,8 @@
 
 #include <tbb/task_arena.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -103,14 +105,13 @@ void rectangleFilter(const RTCFilterFunctionNArguments* args) {
 
 void addTriangles(RaycastScene::Impl& impl, SurfaceData& s, const Triangles& m) {
   const embree::Geometry g = embree::newGeometry(impl.device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  auto* v = embree::newBuffer<float>(g, RTC_BUFFER_TYPE_VERTEX, RTC_FORMAT_FLOAT3, m.vertices.size());
+  auto* v = embree::newBuffer<std::array<float, 3>>(g, RTC_BUFFER_TYPE_VERTEX, RTC_FORMAT_FLOAT3, m.vertices.size());
   for (std::size_t i = 0; i < m.vertices.size(); ++i) {
     const Eigen::Vector3d w = s.world_from_surface * m.vertices[i];
-    for (int c = 0; c < 3; ++c) v[3 * i + c] = static_cast<float>(w[c]);
+    v[i] = {static_cast<float>(w.x()), static_cast<float>(w.y()), static_cast<float>(w.z())};
   }
-  auto* t = embree::newBuffer<unsigned>(g, RTC_BUFFER_TYPE_INDEX, RTC_FORMAT_UINT3, m.triangles.size());
-  for (std::size_t i = 0; i < m.triangles.size(); ++i)
-    for (int c = 0; c < 3; ++c) t[3 * i + c] = m.triangles[i][c];
+  auto* t = embree::newBuffer<std::array<unsigned, 3>>(g, RTC_BUFFER_TYPE_INDEX, RTC_FORMAT_UINT3, m.triangles.size());
+  std::copy(m.triangles.begin(), m.triangles.end(), t);
   if (s.kind == SurfaceKind::plane || s.kind == SurfaceKind::box) {
     rtcSetGeometryUserData(g.get(), &s);
     rtcSetGeometryIntersectFilterFunction(g.get(), rectangleFilter);
@@ -122,10 +123,9 @@ void addTriangles(RaycastScene::Impl& impl, SurfaceData& s, const Triangles& m) 
 
 void addSphere(RaycastScene::Impl& impl, const SurfaceData& s) {
   const embree::Geometry g = embree::newGeometry(impl.device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
-  auto* v = embree::newBuffer<float>(g, RTC_BUFFER_TYPE_VERTEX, RTC_FORMAT_FLOAT4, 1);
+  auto* v = embree::newBuffer<std::array<float, 4>>(g, RTC_BUFFER_TYPE_VERTEX, RTC_FORMAT_FLOAT4, 1);
   const Eigen::Vector3d c = s.world_from_surface.translation();
-  for (int i = 0; i < 3; ++i) v[i] = static_cast<float>(c[i]);
-  v[3] = static_cast<float>(s.half.x());
+  *v = {static_cast<float>(c.x()), static_cast<float>(c.y()), static_cast<float>(c.z()), static_cast<float>(s.half.x())};
   embree::commitGeometry(g);
   embree::attach(impl.scene, g);
 }

@@ -73,10 +73,15 @@ class Parser {
   }
 
   static std::string quoted(const YAML::Node& node) {
-    if (node.IsScalar()) return "'" + node.Scalar() + "'";
     std::ostringstream os;
-    os << node;
-    return "'" + os.str() + "'";
+    os << '\'';
+    if (node.IsScalar()) {
+      os << node.Scalar();
+    } else {
+      os << node;
+    }
+    os << '\'';
+    return os.str();
   }
 
   void allowKeys(const YAML::Node& map, const std::string& key, const std::vector<std::string_view>& allowed) {
