@@ -7,6 +7,8 @@ add_library(histvs_sim
   src/scenario.cpp
   src/scenario_run.cpp
   src/fidelity.cpp
+  src/study_runner.cpp
+  src/compare_study.cpp
   src/atomic_file.cpp)
 target_include_directories(histvs_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(histvs_sim PUBLIC histvs_lib ${OpenCV_LIBS} PRIVATE TBB::tbb)
@@ -17,6 +19,7 @@ add_executable(histvs_cli
   cli/main.cpp
   cli/parse.cpp
   cli/servo_command.cpp
+  cli/study_command.cpp
   cli/report.cpp)
 target_link_libraries(histvs_cli PRIVATE histvs_sim CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(histvs_cli PRIVATE ${HISTVS_WARNINGS})

@@ -10,5 +10,6 @@ namespace histvs::cli {
 using Run = std::function<int()>;
 
 void addServoCommand(CLI::App& root, Run& run);
+void addStudyCommand(CLI::App& root, Run& run);
 
 }  // namespace histvs::cli

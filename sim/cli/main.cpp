@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   histvs::cli::Run run;
   histvs::cli::addServoCommand(app, run);
+  histvs::cli::addStudyCommand(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

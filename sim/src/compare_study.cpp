@@ -1,0 +1,202 @@
+#include "histvs_sim/compare_study.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <random>
+
+#include "histvs/error.hpp"
+#include "histvs_sim/scenario_run.hpp"
+
+namespace histvs::sim {
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+struct Method {
+  const char* name;
+  const char* description;
+  void (*apply)(Scenario&);
+};
+
+void histogramLaw(Scenario& s, WindowShape window, JacobianForm form, HistogramLaw law) {
+  s.feature = FeatureKind::histogram;
+  s.finish = FinishKind::none;
+  s.histogram = HistogramServoOptions{};
+  s.histogram.grid.window = window;
+  s.histogram.grid.jacobian = form;
+  s.histogram.law = law;
+  s.servo.control = ControlOptions{};
+}
+
+const Method kMethods[] = {
+    {"photometric", "ViSP's photometric servo: LM, lambda 30, mu 0.01 then 1e-4 from iteration 90, L at I*",
+     [](Scenario& s) {
+       s.feature = FeatureKind::photometric;
+       s.finish = FinishKind::none;
+       s.photometric = PhotometricServoOptions{};
+       s.servo.control = ControlOptions{};
+       s.servo.control.lambda = 30;
+       s.servo.control.mu = 0.01;
+       s.servo.control.mu_switch_iteration = 90;
+       s.servo.control.mu_final = 1e-4;
+     }},
+    {"paper", "The paper: Gaussian-weighted cells, spline-form Jacobian, rho law, LM lambda 25 mu 1e-3",
+     [](Scenario& s) { histogramLaw(s, WindowShape::gaussian, JacobianForm::spline, HistogramLaw::rho); }},
+    {"bins-spline", "Bin-residual law with the paper's spline-form Jacobian (Gaussian-weighted cells)",
+     [](Scenario& s) { histogramLaw(s, WindowShape::gaussian, JacobianForm::spline, HistogramLaw::bins); }},
+    {"bins-kernel", "Bin-residual law with the kernel-gradient Jacobian on cos^2 windows (MATH.md s.7)",
+     [](Scenario& s) { histogramLaw(s, WindowShape::cos2, JacobianForm::kernel, HistogramLaw::bins); }},
+    {"kernel-photometric", "bins-kernel, then the photometric finishing stage (the histvs default)",
+     [](Scenario& s) {
+       histogramLaw(s, WindowShape::cos2, JacobianForm::kernel, HistogramLaw::bins);
+       s.finish = FinishKind::photometric;
+       s.photometric = PhotometricServoOptions{};
+     }},
+};
+
+const Method& method(const std::string& name) {
+  for (const Method& m : kMethods)
+    if (name == m.name) return m;
+  std::string known;
+  for (const Method& m : kMethods) known += (known.empty() ? "" : ", ") + std::string(m.name);
+  detail::fail("Unknown method '", name, "'; known methods: ", known, ".");
+}
+
+// Uniform double in [0, 1) from 53 random bits: the same on every platform,
+// unlike std::uniform_real_distribution.
+double uniform(std::mt19937_64& g) { return static_cast<double>(g() >> 11) * 0x1.0p-53; }
+
+Eigen::Vector3d unitVector(std::mt19937_64& g) {
+  const double z = 2 * uniform(g) - 1, phi = 2 * M_PI * uniform(g), r = std::sqrt(std::max(0.0, 1 - z * z));
+  return {r * std::cos(phi), r * std::sin(phi), z};
+}
+
+std::string num(double v, const char* fmt = "%.9g") {
+  char b[64];
+  std::snprintf(b, sizeof b, fmt, v);
+  return b;
+}
+
+}  // namespace
+
+void CompareOptions::validate() const {
+  if (draws < 1 || draws > 1000000) detail::fail("--draws must be in 1..1000000, got ", draws, ".");
+  if (!(std::isfinite(max_translation_m) && max_translation_m >= 0))
+    detail::fail("--max-translation must be finite and non-negative, got ", max_translation_m, ".");
+  if (!(std::isfinite(max_rotation_deg) && max_rotation_deg >= 0 && max_rotation_deg < 90))
+    detail::fail("--max-rotation must be in [0, 90) degrees, got ", max_rotation_deg, ".");
+  if (max_iterations < 1) detail::fail("--max-iterations must be at least 1, got ", max_iterations, ".");
+  for (const std::string& m : methods) method(m);
+  (void)sim::scenario(scenario);
+}
+
+std::vector<std::string> compareMethods() {
+  std::vector<std::string> out;
+  for (const Method& m : kMethods) out.push_back(m.name);
+  return out;
+}
+
+std::string describeMethods() {
+  std::string s;
+  for (const Method& m : kMethods) s += std::string("  ") + m.name + ": " + m.description + "\n";
+  return s;
+}
+
+Scenario applyMethod(Scenario s, const std::string& name) {
+  method(name).apply(s);
+  return s;
+}
+
+Vector6d drawOffset(unsigned long long seed, int index, double max_t, double max_r_deg) {
+  // One generator per draw, so a draw does not depend on which others run.
+  std::mt19937_64 g(seed * 0x9E3779B97F4A7C15ull + static_cast<unsigned long long>(index) * 0xBF58476D1CE4E5B9ull + 1);
+  const Eigen::Vector3d t = unitVector(g) * (max_t * std::cbrt(uniform(g)));
+  const Eigen::Vector3d r = unitVector(g) * (max_r_deg * kDeg * uniform(g));
+  Vector6d out;
+  out << t, r;
+  return out;
+}
+
+std::vector<StudyJob> compareJobs(const CompareOptions& o) {
+  o.validate();
+  const std::vector<std::string> methods = o.methods.empty() ? compareMethods() : o.methods;
+  const Scenario base = scenario(o.scenario);
+  std::vector<StudyJob> jobs;
+  for (int d = 0; d < o.draws; ++d)
+    for (std::size_t mi = 0; mi < methods.size(); ++mi) {
+      const int id = d * static_cast<int>(methods.size()) + static_cast<int>(mi);
+      const std::string name = methods[mi];
+      jobs.push_back({id, [=] {
+                        Scenario s = applyMethod(base, name);
+                        s.init = drawOffset(o.seed, d, o.max_translation_m, o.max_rotation_deg);
+                        s.servo.max_iterations = o.max_iterations;
+                        const ScenarioRun run = runScenario(s);
+                        const ServoSummary& r = run.summary;
+                        const bool success = r.final_error.translation_m < 1e-3 && r.final_error.rotation_deg < 0.1;
+                        const bool precise = r.final_error.translation_m < 1e-4 && r.final_error.rotation_deg < 0.01;
+                        const int sw = run.feature.contains("switch_iteration") ? run.feature["switch_iteration"].get<int>() : -1;
+                        return StudyRow{{"run", std::to_string(id)},
+                                        {"draw", std::to_string(d)},
+                                        {"method", name},
+                                        {"tx_m", num(s.init(0))},
+                                        {"ty_m", num(s.init(1))},
+                                        {"tz_m", num(s.init(2))},
+                                        {"rx_deg", num(s.init(3) / kDeg)},
+                                        {"ry_deg", num(s.init(4) / kDeg)},
+                                        {"rz_deg", num(s.init(5) / kDeg)},
+                                        {"offset_translation_m", num(r.initial_error.translation_m)},
+                                        {"offset_rotation_deg", num(r.initial_error.rotation_deg)},
+                                        {"success", success ? "1" : "0"},
+                                        {"precise", precise ? "1" : "0"},
+                                        {"iterations", std::to_string(r.iterations)},
+                                        {"switch_iteration", std::to_string(sw)},
+                                        {"final_translation_m", num(r.final_error.translation_m)},
+                                        {"final_rotation_deg", num(r.final_error.rotation_deg)},
+                                        {"stop_reason", r.stop_reason}};
+                      }});
+    }
+  return jobs;
+}
+
+nlohmann::json compareSummary(const std::vector<StudyRow>& rows, const CompareOptions& o) {
+  struct Acc {
+    int draws = 0, success = 0, precise = 0;
+    std::vector<int> iterations;
+  };
+  std::map<std::string, Acc> acc;
+  for (const StudyRow& r : rows) {
+    Acc& a = acc[field(r, "method")];
+    ++a.draws;
+    if (field(r, "success") == "1") {
+      ++a.success;
+      a.iterations.push_back(std::stoi(field(r, "iterations")));
+    }
+    if (field(r, "precise") == "1") ++a.precise;
+  }
+  nlohmann::json methods = nlohmann::json::object();
+  for (auto& [name, a] : acc) {
+    std::sort(a.iterations.begin(), a.iterations.end());
+    methods[name] = {{"draws", a.draws},
+                     {"success", a.success},
+                     {"precise", a.precise},
+                     {"success_rate", a.draws ? static_cast<double>(a.success) / a.draws : 0.0},
+                     {"precise_rate", a.draws ? static_cast<double>(a.precise) / a.draws : 0.0},
+                     {"median_iterations_of_successes",
+                      a.iterations.empty() ? nlohmann::json(nullptr) : nlohmann::json(a.iterations[a.iterations.size() / 2])}};
+  }
+  return {{"study", "compare"},
+          {"scenario", o.scenario},
+          {"draws", o.draws},
+          {"seed", o.seed},
+          {"max_translation_m", o.max_translation_m},
+          {"max_rotation_deg", o.max_rotation_deg},
+          {"max_iterations", o.max_iterations},
+          {"success", "final error below 1 mm and 0.1 deg"},
+          {"precise", "final error below 0.1 mm and 0.01 deg"},
+          {"methods", methods}};
+}
+
+}  // namespace histvs::sim

@@ -1,0 +1,89 @@
+// Studies: the same rows whatever the thread count and the shard split, and
+// an interrupted run that resumes to exactly what an uninterrupted one writes.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "histvs_sim/compare_study.hpp"
+
+namespace {
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+int shell(const std::string& cmd) {
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::filesystem::path fresh(const std::string& name) {
+  const auto d = std::filesystem::temp_directory_path() / ("histvs-study-test-" + name);
+  std::filesystem::remove_all(d);
+  return d;
+}
+
+const std::string kStudy = std::string(HISTVS_CLI) +
+                           " study compare --quiet --scenario paper-4dof --draws 6 --seed 3 --max-translation 0.01 "
+                           "--max-rotation 3 --methods photometric,bins-kernel --max-iterations 40";
+
+}  // namespace
+
+TEST(Study, DrawsAreDeterministicAndInsideTheirBounds) {
+  for (int i = 0; i < 200; ++i) {
+    const histvs::Vector6d a = histvs::sim::drawOffset(7, i, 0.05, 5), b = histvs::sim::drawOffset(7, i, 0.05, 5);
+    EXPECT_EQ(a, b);
+    EXPECT_LE(a.head<3>().norm(), 0.05);
+    EXPECT_LE(a.tail<3>().norm(), 5 * M_PI / 180 + 1e-12);
+  }
+  EXPECT_NE(histvs::sim::drawOffset(7, 0, 0.05, 5), histvs::sim::drawOffset(8, 0, 0.05, 5));
+}
+
+TEST(Study, ShardsMergeIntoExactlyTheUnsplitOutputWhateverTheThreads) {
+  const auto whole = fresh("whole"), s1 = fresh("s1"), s2 = fresh("s2"), merged = fresh("merged");
+  ASSERT_EQ(shell(kStudy + " --threads 2 --out " + whole.string()), 0);
+  ASSERT_EQ(shell(kStudy + " --threads 1 --shard 1/2 --out " + s1.string()), 0);
+  ASSERT_EQ(shell(kStudy + " --threads 2 --shard 2/2 --out " + s2.string()), 0);
+  ASSERT_EQ(shell(std::string(HISTVS_CLI) + " study merge --out " + merged.string() + " " + s1.string() + " " +
+                  s2.string() + " > /dev/null"),
+            0);
+  const std::string csv = slurp(whole / "results.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 13);  // header + 6 draws x 2 methods
+  EXPECT_EQ(slurp(merged / "results.csv"), csv);
+  EXPECT_EQ(slurp(merged / "summary.json"), slurp(whole / "summary.json"));
+}
+
+TEST(Study, AnInterruptedRunResumesWithoutRedoingFinishedRuns) {
+  const auto clean = fresh("clean"), cut = fresh("cut");
+  ASSERT_EQ(shell(kStudy + " --threads 1 --out " + clean.string()), 0);
+  // Interrupt the same study early, then run it again to completion.
+  shell("timeout -s INT 1.5 " + kStudy + " --threads 1 --out " + cut.string());
+  const std::string log = slurp(cut / "runs.log");
+  ASSERT_FALSE(log.empty());
+  EXPECT_EQ(log.back(), '\n');  // only complete lines
+  const auto lines_before = std::count(log.begin(), log.end(), '\n');
+  std::FILE* p = popen((kStudy + " --threads 1 --out " + cut.string() + " 2>&1").c_str(), "r");
+  std::array<char, 4096> buf;
+  std::string out;
+  while (std::fgets(buf.data(), buf.size(), p)) out += buf.data();
+  ASSERT_EQ(pclose(p), 0) << out;
+  EXPECT_EQ(slurp(cut / "results.csv"), slurp(clean / "results.csv"));
+  EXPECT_EQ(slurp(cut / "summary.json"), slurp(clean / "summary.json"));
+  // The rerun appended only the runs the first attempt had not finished.
+  const std::string log_after = slurp(cut / "runs.log");
+  EXPECT_EQ(std::count(log_after.begin(), log_after.end(), '\n'), 13);
+  EXPECT_GE(lines_before, 1);
+}
+
+TEST(Study, BadArgumentsExitWithTwo) {
+  EXPECT_EQ(shell(std::string(HISTVS_CLI) + " study compare --draws 0 --out /tmp/x 2>/dev/null"), 2);
+  EXPECT_EQ(shell(std::string(HISTVS_CLI) + " study compare --methods nope --out /tmp/x 2>/dev/null"), 2);
+  EXPECT_EQ(shell(std::string(HISTVS_CLI) + " study compare --shard 3/2 --out /tmp/x 2>/dev/null"), 2);
+}
