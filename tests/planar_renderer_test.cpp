@@ -97,6 +97,92 @@ TEST(PlanarRenderer, BadInputIsRejectedWithASentence) {
   EXPECT_THROW(renderPlanar(uniformScene(1), nan, kCam, 320, 240, {}, r), InvalidArgument);
 }
 
+namespace {
+
+// The renderer's definition, pixel by pixel and sample by sample: intersect
+// the ray with the plane, map the hit to texel coordinates (centres at
+// integers), sample bilinearly with clamping, average k x k samples with the
+// background standing in for samples that miss, and round to 8 bits.
+struct Reference {
+  cv::Mat image;  // CV_8UC1
+  cv::Mat depth;  // CV_64FC1
+  long uncovered = 0;
+};
+
+Reference referenceRendering(const PlanarScene& s, const Pose& cMo, const CameraParameters& cam, int width, int height,
+                             int k, int background) {
+  const Eigen::Matrix3d R = cMo.linear();
+  const Eigen::Vector3d o = cMo.translation(), n = R.col(2);
+  auto trace = [&](double u, double v, double& grey) {
+    const Eigen::Vector3d d((u - cam.u0) / cam.px, (v - cam.v0) / cam.py, 1.0);
+    if (std::abs(n.dot(d)) < 1e-12) return 0.0;
+    const double z = n.dot(o) / n.dot(d);
+    if (!(z > 0)) return 0.0;
+    const Eigen::Vector3d X = R.transpose() * (z * d - o);
+    if (std::abs(X.x()) > s.width_m / 2 || std::abs(X.y()) > s.height_m / 2) return 0.0;
+    const double tu = std::clamp((X.x() / s.width_m + 0.5) * s.texture.cols - 0.5, 0.0, s.texture.cols - 1.0);
+    const double tv = std::clamp((X.y() / s.height_m + 0.5) * s.texture.rows - 0.5, 0.0, s.texture.rows - 1.0);
+    const int u0 = std::min(static_cast<int>(tu), s.texture.cols - 2), v0 = std::min(static_cast<int>(tv), s.texture.rows - 2);
+    const double a = tu - u0, b = tv - v0;
+    auto t = [&](int r, int c) { return double(s.texture.at<std::uint8_t>(r, c)); };
+    grey = (1 - b) * ((1 - a) * t(v0, u0) + a * t(v0, u0 + 1)) + b * ((1 - a) * t(v0 + 1, u0) + a * t(v0 + 1, u0 + 1));
+    return z;
+  };
+  Reference r;
+  r.image.create(height, width, CV_8UC1);
+  r.depth.create(height, width, CV_64FC1);
+  for (int v = 0; v < height; ++v)
+    for (int u = 0; u < width; ++u) {
+      double grey = 0;
+      r.depth.at<double>(v, u) = trace(u, v, grey);
+      if (r.depth.at<double>(v, u) == 0) ++r.uncovered;
+      double acc = 0;
+      for (int j = 0; j < k; ++j)
+        for (int i = 0; i < k; ++i)
+          acc += trace(u + (i + 0.5) / k - 0.5, v + (j + 0.5) / k - 0.5, grey) > 0 ? grey : background;
+      r.image.at<std::uint8_t>(v, u) = static_cast<std::uint8_t>(std::lround(std::clamp(acc / (k * k), 0.0, 255.0)));
+    }
+  return r;
+}
+
+}  // namespace
+
+TEST(PlanarRenderer, MatchesAPerPixelRayPlaneReferenceAtObliquePoses) {
+  PlanarScene s;
+  s.texture = proceduralTexture(97, 71, 5);
+  s.width_m = 0.36;
+  s.height_m = 0.26;
+  // Oblique views, each showing some of the rectangle's edges, seen from
+  // either side of the plane.
+  const Pose poses[] = {cameraAt(0.03, -0.02, 0.45, 0.5, -0.4, 0.3), cameraAt(-0.12, 0.05, 0.6, -0.7, 0.2, -1.1),
+                        cameraAt(0.1, 0.08, 0.35, 0.2, 0.9, 2.5), cameraAt(0.02, 0.01, 0.5, M_PI - 0.4, 0.3, 0.2)};
+  for (const Pose& cMo : poses)
+    for (int k : {1, 3}) {
+      SCOPED_TRACE("supersampling " + std::to_string(k));
+      RenderOptions o;
+      o.supersampling = k;
+      o.background = 31;
+      Rendering r;
+      renderPlanar(s, cMo, kCam, 320, 240, o, r);
+      const Reference ref = referenceRendering(s, cMo, kCam, 320, 240, k, o.background);
+      EXPECT_EQ(r.uncovered, ref.uncovered);
+      EXPECT_GT(ref.uncovered, 0);
+      EXPECT_LT(ref.uncovered, 320 * 240);
+      double max_diff = 0, sum_diff = 0;
+      for (int v = 0; v < 240; ++v)
+        for (int u = 0; u < 320; ++u) {
+          const double diff = std::abs(r.image.at<std::uint8_t>(v, u) - ref.image.at<std::uint8_t>(v, u));
+          max_diff = std::max(max_diff, diff);
+          sum_diff += diff;
+          const double z = ref.depth.at<double>(v, u);
+          ASSERT_NEAR(r.depth.at<float>(v, u), z, 1e-6 * z) << "at (" << u << ", " << v << ")";
+        }
+      // Only the rounding of averages within float error of a half may differ.
+      EXPECT_LE(max_diff, 1.0);
+      EXPECT_LT(sum_diff / (320 * 240), 0.05);
+    }
+}
+
 TEST(Texture, ProceduralIsDeterministicAndKlimtLoadsWhenInstalled) {
   const cv::Mat a = proceduralTexture(64, 48, 3), b = proceduralTexture(64, 48, 3);
   EXPECT_EQ(cv::countNonZero(a != b), 0);

@@ -4,10 +4,14 @@
 // Per window and window row, vectors of Lanes(RowTag) pixels compute the 8
 // quantities a pixel adds (w, six Jacobian moments, a visit count); a
 // transpose makes them one 8-float row per pixel, and a scalar loop adds each
-// row to the row of its 8-bit level in a float level table. Indexing by level
-// rather than by bin keeps bin, fraction and their double rounding out of the
-// scatter: each level's (i0, f) is applied once, in double, when the float
-// table is flushed into the caller's double table.
+// row to the row of its 8-bit level in a float level table. The kernel form
+// with constant Z skips the vectors and the transpose: its row is separable
+// (KernelWindow), two products of per-column and per-row factors. Indexing
+// by level rather than by bin keeps bin, fraction and their double rounding
+// out of the scatter: the float tables are flushed into a double level
+// table, and each level's (i0, f) is applied once per window, in double,
+// when the window is finished. Each window starts from cleared tables, so its
+// result does not depend on the other windows of the call.
 #include "histvs_kernels/simd.hpp"
 
 #include <algorithm>
@@ -26,23 +30,27 @@ constexpr int kRowFloats = 8;  // w, 6 moments, visit count
 // measured as fast as four, and keep the tables (16 KB) inside L1.
 constexpr int kCopies = 2;
 constexpr std::size_t kCopyFloats = static_cast<std::size_t>(kLevels) * kRowFloats;
-// Pixel visits between flushes of the float table into double: one float
+// Pixel visits between flushes of the float tables into double: one float
 // accumulator then takes at most ~kFlushVisits / kCopies additions, which
 // keeps its rounding near 1e-6 relative.
 constexpr int kFlushVisits = 4096;
 constexpr int kMaxLanes = 8;  // Lanes(RowTag) on every target
 constexpr std::size_t kAlignFloats = 16;
 
+// Floats per column of the kernel form's u-factors F1, F2 (see KernelWindow).
+constexpr int kFactorFloats = 2 * kRowFloats;
+
 struct Scratch {
-  float* tables;  // kCopies x kLevels x kRowFloats
-  float* wu;      // current window's wu in float, from u_begin
-  float* gu;      // current window's dwu * px in float, from u_begin
-  float* rows;    // kMaxLanes transposed pixel rows
+  float* tables;   // kCopies x kLevels x kRowFloats
+  float* wu;       // current window's wu in float, from u_begin
+  float* gu;       // current window's dwu * px in float, from u_begin
+  float* rows;     // kMaxLanes transposed pixel rows
+  float* factors;  // current window's F1(u), F2(u) (kFactorFloats per column)
 };
 
 inline std::size_t scratchFloats(int width) {
   const std::size_t per_column = static_cast<std::size_t>(std::max(width, 0)) + kMaxLanes;
-  return kAlignFloats + kCopies * kCopyFloats + 2 * per_column + kMaxLanes * kRowFloats;
+  return kAlignFloats + kCopies * kCopyFloats + kMaxLanes * kRowFloats + (2 + kFactorFloats) * per_column;
 }
 
 inline Scratch carve(float* scratch, int width) {
@@ -53,20 +61,24 @@ inline Scratch carve(float* scratch, int width) {
   Scratch s;
   s.tables = p;
   s.rows = s.tables + kCopies * kCopyFloats;
-  s.wu = s.rows + kMaxLanes * kRowFloats;
+  s.factors = s.rows + kMaxLanes * kRowFloats;  // aligned, like tables and rows
+  s.wu = s.factors + kFactorFloats * per_column;
   s.gu = s.wu + per_column;
   return s;
 }
 
 // Base bin and fraction of every 8-bit level, computed exactly as
 // histogramPassScalar does (MATH.md s.3, floor convention), so that levels on
-// a knot land in the same bin as in the reference.
-struct LevelBins {
+// a knot land in the same bin as in the reference; and the current window's
+// level table in double, into which each flush adds the float tables. Levels
+// are mapped to bins once per window, when the window is finished.
+struct Levels {
   int i0[kLevels];
   double f[kLevels];
+  alignas(64) double sums[kLevels * kRowFloats];
 };
 
-inline void levelBins(int bins, LevelBins* lb) {
+inline void levelBins(int bins, Levels* lb) {
   const double scale = (bins - 1) / 255.0;
   for (int l = 0; l < kLevels; ++l) {
     const double ibar = l * scale;
@@ -183,41 +195,142 @@ HWY_INLINE void Scatter(const std::uint8_t* levels, int u, int first, int count,
   }
 }
 
-// Moves the float level table into the window's double table (columns as in
-// histogram_pass.hpp) and clears it. Levels without a visit are skipped.
-template <JacobianForm kForm>
-void Flush(float* HWY_RESTRICT tables, const LevelBins& lb, double* HWY_RESTRICT window_table) {
-  const RowTag d;
-  constexpr int kL = static_cast<int>(hn::MaxLanes(RowTag()));
-  constexpr int cols = tableColumns(kForm);
-  HWY_ALIGN float sum[kRowFloats];
-  for (int l = 0; l < kLevels; ++l) {
-    float* level = tables + static_cast<std::size_t>(l) * kRowFloats;
-    float visits = 0;
-    for (int c = 0; c < kCopies; ++c) visits += level[c * kCopyFloats + kRowFloats - 1];
-    if (visits == 0) continue;
-    for (int o = 0; o < kRowFloats; o += kL) {
-      auto acc = hn::Zero(d);
-      for (int c = 0; c < kCopies; ++c) {
-        float* p = level + c * kCopyFloats + o;
-        acc = hn::Add(acc, hn::LoadU(d, p));
-        hn::StoreU(hn::Zero(d), d, p);
-      }
-      hn::StoreU(acc, d, sum + o);
+// Adds the float level tables (all copies) into the double level table
+// lb.sums and clears them: branch-free, whole tables, in double.
+HWY_NOINLINE void Flush(float* HWY_RESTRICT tables, Levels& lb) {
+  const hn::CappedTag<double, kRowFloats> dd;
+  const hn::Rebind<float, decltype(dd)> df;
+  const std::size_t n = hn::Lanes(dd);
+  double* HWY_RESTRICT sums = lb.sums;
+  for (std::size_t i = 0; i < kCopyFloats; i += n) {
+    auto acc = hn::Load(dd, sums + i);
+    for (int c = 0; c < kCopies; ++c) {
+      float* p = tables + c * kCopyFloats + i;
+      acc = hn::Add(acc, hn::PromoteTo(dd, hn::Load(df, p)));
+      hn::Store(hn::Zero(df), df, p);
     }
-    double* b = window_table + static_cast<std::size_t>(lb.i0[l]) * cols;
-    const double f = lb.f[l];
-    b[0] += sum[0];
-    b[1] += f * sum[0];
-    for (int j = 0; j < 6; ++j) {
-      b[2 + j] += sum[1 + j];
-      if constexpr (kForm == JacobianForm::kernel) b[8 + j] += f * sum[1 + j];
-    }
+    hn::Store(acc, dd, sums + i);
   }
 }
 
+// Maps the window's double level table onto its bins (columns as in
+// histogram_pass.hpp) and clears it. Levels map to bins in increasing runs
+// (i0 is non-decreasing in the level), so each bin sums its run's rows and
+// their f-weighted rows in vectors, then adds them to its table row once.
+template <JacobianForm kForm>
+void Finish(Levels& lb, double* HWY_RESTRICT window_table) {
+  const hn::CappedTag<double, kRowFloats> dd;
+  const std::size_t n = hn::Lanes(dd);
+  constexpr int cols = tableColumns(kForm);
+  HWY_ALIGN double sum[kRowFloats], fsum[kRowFloats];
+  for (int first = 0; first < kLevels;) {
+    const int bin = lb.i0[first];
+    int end = first + 1;
+    while (end < kLevels && lb.i0[end] == bin) ++end;
+    for (std::size_t o = 0; o < kRowFloats; o += n) {
+      auto acc = hn::Zero(dd), facc = hn::Zero(dd);
+      for (int l = first; l < end; ++l) {
+        double* p = lb.sums + static_cast<std::size_t>(l) * kRowFloats + o;
+        const auto x = hn::Load(dd, p);
+        acc = hn::Add(acc, x);
+        facc = hn::MulAdd(hn::Set(dd, lb.f[l]), x, facc);
+        hn::Store(hn::Zero(dd), dd, p);
+      }
+      hn::Store(acc, dd, sum + o);
+      hn::Store(facc, dd, fsum + o);
+    }
+    double* b = window_table + static_cast<std::size_t>(bin) * cols;
+    b[0] += sum[0];
+    b[1] += fsum[0];
+    for (int j = 0; j < 6; ++j) {
+      b[2 + j] += sum[1 + j];
+      if constexpr (kForm == JacobianForm::kernel) b[8 + j] += fsum[1 + j];
+    }
+    first = end;
+  }
+}
+
+// The kernel form with constant Z (MATH.md s.7), one window. Its c(x) is a
+// sum of products of u-only and v-only factors: with a = wu, b = dwu px and
+// x = (u - u0) / px per column, and wv, g = dwv py and y = (v - v0) / py per
+// row, a pixel's 8 quantities (w, c_1..c_6, visit count) are, lane-wise,
+//   F1(u) W1(v) + F2(u) W2(v)
+//   F1 = [a, b, a, b x, b x, b (1 + x^2), b, 1]
+//   F2 = [0, 0, 0, a, a, a x, a x, 0]
+//   W1 = [wv, -wv/Z, -g/Z, wv/Z, wv y, -wv, wv y, 1]
+//   W2 = [0, 0, 0, (g y + 2 wv)/Z, g (1 + y^2) + 3 wv y, -(g y + 3 wv), -g, 0].
+// F1, F2 are tabulated once per window (in double, rounded to float), W1, W2
+// once per row, so a pixel costs one multiply, one multiply-add and the
+// table add, already in row layout: no per-pixel transpose.
+template <JacobianForm kForm>
+void KernelWindow(const HistogramPassInput& in, const Window& win, const Scratch& s, Levels& lb,
+                  double* HWY_RESTRICT window_table) {
+  const RowTag d;
+  using V = hn::Vec<RowTag>;
+  constexpr int kL = static_cast<int>(hn::MaxLanes(RowTag()));
+  constexpr int kParts = kRowFloats / kL;
+  const Intrinsics& cam = in.camera;
+  const int width = win.u_end - win.u_begin;
+  const double iz = 1.0 / in.depth.constant_z;
+  static_assert(kCopies == 2);
+  float* HWY_RESTRICT even = s.tables;
+  float* HWY_RESTRICT odd = s.tables + kCopyFloats;
+  const float* HWY_RESTRICT factors = s.factors;
+  const int u_begin = win.u_begin, u_end = win.u_end;
+  for (int i = 0; i < width; ++i) {
+    const double a = win.wu[i], b = win.dwu[i] * cam.px, x = (win.u_begin + i - cam.u0) / cam.px;
+    const double f[kFactorFloats] = {a, b, a, b * x, b * x, b * (1 + x * x), b, 1,
+                                     0, 0, 0, a, a, a * x, a * x, 0};
+    float* out = s.factors + static_cast<std::size_t>(i) * kFactorFloats;
+    for (int j = 0; j < kFactorFloats; ++j) out[j] = static_cast<float>(f[j]);
+  }
+  int visits = 0;
+  for (int v = win.v_begin; v < win.v_end; ++v) {
+    const double wv = win.wv[v - win.v_begin], g = win.dwv[v - win.v_begin] * cam.py, y = (v - cam.v0) / cam.py;
+    const double w1[kRowFloats] = {wv, -wv * iz, -g * iz, wv * iz, wv * y, -wv, wv * y, 1};
+    const double w2[kRowFloats] = {0, 0, 0, (g * y + 2 * wv) * iz, g * (1 + y * y) + 3 * wv * y, -(g * y + 3 * wv), -g, 0};
+    HWY_ALIGN float w12[2 * kRowFloats];
+    for (int j = 0; j < kRowFloats; ++j) {
+      w12[j] = static_cast<float>(w1[j]);
+      w12[kRowFloats + j] = static_cast<float>(w2[j]);
+    }
+    V W1[kParts], W2[kParts];
+    for (int p = 0; p < kParts; ++p) {
+      W1[p] = hn::Load(d, w12 + p * kL);
+      W2[p] = hn::Load(d, w12 + kRowFloats + p * kL);
+    }
+    const std::uint8_t* HWY_RESTRICT image = in.image.data + static_cast<std::ptrdiff_t>(v) * in.image.stride;
+    auto add = [&](float* HWY_RESTRICT t, const float* HWY_RESTRICT f) HWY_ATTR {
+      for (int p = 0; p < kParts; ++p) {
+        const V r = hn::MulAdd(hn::Load(d, f + kRowFloats + p * kL), W2[p], hn::Mul(hn::Load(d, f + p * kL), W1[p]));
+        hn::Store(hn::Add(hn::Load(d, t + p * kL), r), d, t + p * kL);
+      }
+    };
+    // Column u adds to copy u mod 2 (kCopies == 2), in pairs of columns.
+    const float* HWY_RESTRICT f = factors;
+    int u = u_begin;
+    if (u & 1) {
+      add(odd + static_cast<std::size_t>(image[u]) * kRowFloats, f);
+      ++u;
+      f += kFactorFloats;
+    }
+    for (; u + 1 < u_end; u += 2, f += 2 * kFactorFloats) {
+      add(even + static_cast<std::size_t>(image[u]) * kRowFloats, f);
+      add(odd + static_cast<std::size_t>(image[u + 1]) * kRowFloats, f + kFactorFloats);
+    }
+    if (u < u_end) add(even + static_cast<std::size_t>(image[u]) * kRowFloats, f);
+    visits += width;
+    if (visits >= kFlushVisits) {
+      Flush(s.tables, lb);
+      visits = 0;
+    }
+  }
+  if (visits > 0) Flush(s.tables, lb);
+  Finish<kForm>(lb, window_table);
+}
+
 template <JacobianForm kForm, GradientFilter kFilter, bool kDepthMap>
-void WindowsPass(const HistogramPassInput& in, double* table, const Scratch& s, const LevelBins& lb) {
+void WindowsPass(const HistogramPassInput& in, double* table, const Scratch& s, Levels& lb) {
   const RowTag d;
   const hn::CappedTag<float, 1> d1;
   const int lanes = static_cast<int>(hn::Lanes(d));
@@ -241,12 +354,16 @@ void WindowsPass(const HistogramPassInput& in, double* table, const Scratch& s, 
     const Window& win = in.windows[k];
     const int width = win.u_end - win.u_begin;
     if (width <= 0 || win.v_end <= win.v_begin) continue;
+    double* window_table = table + static_cast<std::size_t>(k) * window_floats;
+    if constexpr (kForm == JacobianForm::kernel && !kDepthMap) {
+      KernelWindow<kForm>(in, win, s, lb, window_table);
+      continue;
+    }
     for (int i = 0; i < width; ++i) {
       s.wu[i] = static_cast<float>(win.wu[i]);
       if constexpr (kForm == JacobianForm::kernel) s.gu[i] = static_cast<float>(win.dwu[i] * cam.px);
     }
     r.u_begin = win.u_begin;
-    double* window_table = table + static_cast<std::size_t>(k) * window_floats;
     int visits = 0;
     for (int v = win.v_begin; v < win.v_end; ++v) {
       r.image = in.image.data + static_cast<std::ptrdiff_t>(v) * in.image.stride;
@@ -270,16 +387,17 @@ void WindowsPass(const HistogramPassInput& in, double* table, const Scratch& s, 
       }
       visits += width;
       if (visits >= kFlushVisits) {
-        Flush<kForm>(s.tables, lb, window_table);
+        Flush(s.tables, lb);
         visits = 0;
       }
     }
-    if (visits > 0) Flush<kForm>(s.tables, lb, window_table);
+    if (visits > 0) Flush(s.tables, lb);
+    Finish<kForm>(lb, window_table);
   }
 }
 
 template <JacobianForm kForm, bool kDepthMap>
-void WithFilter(const HistogramPassInput& in, double* table, const Scratch& s, const LevelBins& lb) {
+void WithFilter(const HistogramPassInput& in, double* table, const Scratch& s, Levels& lb) {
   if constexpr (kForm == JacobianForm::kernel) {
     // The kernel form never reads the image gradient.
     WindowsPass<kForm, GradientFilter::central, kDepthMap>(in, table, s, lb);
@@ -299,8 +417,9 @@ void HistogramPassTarget(const HistogramPassInput& in, double* table, float* scr
   std::fill(table, table + tableSize(in), 0.0);
   const Scratch s = carve(scratch, in.image.width);
   std::fill(s.tables, s.tables + kCopies * kCopyFloats, 0.0f);
-  LevelBins lb;
+  Levels lb;
   levelBins(in.bins, &lb);
+  std::fill(lb.sums, lb.sums + kLevels * kRowFloats, 0.0);
   const bool depth_map = in.depth.data != nullptr;
   if (in.form == JacobianForm::spline) {
     if (depth_map)

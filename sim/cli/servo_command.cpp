@@ -13,6 +13,7 @@
 #include "histvs/error.hpp"
 #include "histvs_sim/atomic_file.hpp"
 #include "histvs_sim/scenario.hpp"
+#include "histvs_sim/compare_study.hpp"
 #include "histvs_sim/scenario_run.hpp"
 #include "parse.hpp"
 #include "report.hpp"
@@ -24,10 +25,10 @@ namespace {
 struct ServoArgs {
   std::string scenario = "paper-6dof";
   std::string out = "out/servo";
-  std::string feature, finish, window, jacobian, gradient, law, interaction, depth, control;
+  std::string method, impl, feature, finish, window, jacobian, gradient, law, interaction, depth, control;
   std::string grid, init, texture, plane_size, camera, image_size;
   int switch_patience = 0, bins = 0, border = -1, max_iterations = 0, supersampling = 0, threads = 0;
-  double switch_translation = -1, switch_rotation = -1, gaussian_sigma = 0, sqrt_epsilon = 0, lambda = 0, mu = -1, distance = 0, z = 0, dt = 0, stop_velocity = -1;
+  double switch_translation = -1, switch_rotation = -1, gaussian_sigma = 0, sqrt_epsilon = 0, lambda = 0, mu = -1, distance = 0, z = 0, dt = 0, stop_velocity = -1, stop_error = -1;
   bool quiet = false;
 };
 
@@ -45,6 +46,7 @@ E pick(const std::string& option, const std::string& text, const std::map<std::s
 // Applies the overrides given on the command line to the preset.
 sim::Scenario configure(const ServoArgs& a) {
   sim::Scenario s = sim::scenario(a.scenario);
+  if (!a.method.empty()) s = sim::applyMethod(s, a.method);
   HistogramGridOptions& g = s.histogram.grid;
   if (!a.feature.empty())
     s.feature = pick<sim::FeatureKind>("--feature", a.feature,
@@ -86,7 +88,15 @@ sim::Scenario configure(const ServoArgs& a) {
     g.border = a.border;
     s.photometric.photometric.border = a.border;
   }
-  if (a.threads) g.threads = a.threads;
+  if (a.threads) {
+    g.threads = a.threads;
+    s.photometric.photometric.threads = a.threads;
+  }
+  if (!a.impl.empty()) {
+    const auto i = pick<Implementation>("--impl", a.impl, {{"scalar", Implementation::scalar}, {"simd", Implementation::simd}});
+    g.implementation = i;
+    s.photometric.photometric.implementation = i;
+  }
   if (!a.law.empty()) s.histogram.law = pick<HistogramLaw>("--law", a.law, {{"rho", HistogramLaw::rho}, {"bins", HistogramLaw::bins}});
   if (!a.interaction.empty()) {
     const bool at_desired = pick<bool>("--interaction", a.interaction, {{"current", false}, {"desired", true}});
@@ -109,6 +119,7 @@ sim::Scenario configure(const ServoArgs& a) {
   if (a.max_iterations) s.servo.max_iterations = a.max_iterations;
   if (a.dt) s.servo.dt = a.dt;
   if (a.stop_velocity >= 0) s.servo.stop_velocity = a.stop_velocity;
+  if (a.stop_error >= 0) s.servo.stop_feature_error = a.stop_error;
   if (a.supersampling) s.render.supersampling = a.supersampling;
   if (!a.init.empty()) s.init = parsePose("--init", a.init);
   if (!a.texture.empty()) s.texture_path = a.texture;
@@ -195,6 +206,9 @@ void addServoCommand(CLI::App& root, Run& run) {
   for (const auto& n : sim::scenarioNames()) names += (names.empty() ? "" : ", ") + n;
   c->add_option("--scenario", args->scenario, "Preset: " + names)->capture_default_str();
   c->add_option("--out", args->out, "Output folder for the report")->capture_default_str();
+  c->add_option("--method", args->method,
+                 "A whole method, as in histvs study compare: photometric | paper | bins-spline | bins-kernel | "
+                 "kernel-photometric; the options below refine it");
   c->add_option("--feature", args->feature, "histogram | photometric");
   c->add_option("--finish", args->finish,
                  "Finishing stage after the histogram law: none | photometric (switch when |v|/Z and |w| stay "
@@ -220,7 +234,9 @@ void addServoCommand(CLI::App& root, Run& run) {
   c->add_option("--max-iterations", args->max_iterations, "Iteration limit");
   c->add_option("--dt", args->dt, "Sampling time (s)");
   c->add_option("--stop-velocity", args->stop_velocity, "Stop when |v| stays below this");
-  c->add_option("--threads", args->threads, "Threads for the histogram pass");
+  c->add_option("--stop-error", args->stop_error, "Stop when the feature error falls to this (0: never)");
+  c->add_option("--threads", args->threads, "Threads for the feature passes");
+  c->add_option("--impl", args->impl, "Kernels: simd (default, vectorised) | scalar (the double reference)");
   c->add_option("--supersampling", args->supersampling, "k x k samples per pixel in the renderer");
   c->add_option("--init", args->init, "Initial camera in the desired frame: tx,ty,tz,rx,ry,rz (m, deg)");
   c->add_option("--texture", args->texture, "Texture image file (default: Klimt from visp-images-data)");

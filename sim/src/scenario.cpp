@@ -17,16 +17,18 @@ Vector6d offset(double tx, double ty, double tz, double rx_deg, double ry_deg, d
 }
 
 // The paper's set-up: 320 x 240, about 45 deg horizontal field of view
-// (2 atan(160 / 386) = 45.1 deg), 5 x 5 cells, 16 bins, Gaussian-weighted
-// cells with the spline-form Jacobian, the rho law with LM (lambda dt = 1).
+// (2 atan(160 / 386) = 45.1 deg), 5 x 5 windows, 16 bins, LM with
+// lambda = 25 (lambda dt = 1), mu = 1e-3. The feature and law are histvs's
+// (cos^2 windows, kernel-gradient Jacobian, bin residuals, photometric
+// finish): the paper's own choices (Gaussian cells, spline form, rho law)
+// converge from about 5 in 8 offsets near these (docs/presets.md) and stay
+// one option away: --method paper.
 Scenario paperBase() {
   Scenario s;
   s.camera = {386.0, 386.0, 160.0, 120.0};
   s.histogram.grid.grid_x = s.histogram.grid.grid_y = 5;
   s.histogram.grid.bins = 16;
-  s.histogram.grid.window = WindowShape::gaussian;
-  s.histogram.grid.jacobian = JacobianForm::spline;
-  s.histogram.law = HistogramLaw::rho;
+  s.finish = FinishKind::photometric;
   s.servo.control.law = ControlLaw::levenberg_marquardt;
   s.servo.control.lambda = 25.0;
   s.servo.control.mu = 1e-3;
@@ -96,9 +98,6 @@ Scenario wide6dof() {
   s.name = "wide-6dof";
   s.description = "Wide 6-DoF offset (-10, 12, 5 cm, 12, -8, 5 deg): the kernel method with a photometric finish";
   s.init = offset(-0.10, 0.12, 0.05, 12, -8, 5);
-  s.histogram = HistogramServoOptions{};
-  s.finish = FinishKind::photometric;
-  s.servo.control.mu = 1e-3;
   return s;
 }
 

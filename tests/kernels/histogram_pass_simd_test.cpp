@@ -40,6 +40,9 @@ struct Case {
   GradientFilter gradient = GradientFilter::central;
   bool depth_map = false;
   int extra_border = 0;  // beyond the filter's reach
+  // When set, these windows replace the cells x cells grid (they must keep
+  // the filter's reach inside the image).
+  const std::vector<Window>* windows = nullptr;
 };
 
 std::string describe(const Case& c) {
@@ -94,6 +97,7 @@ void expectMatchesScalar(const Case& c) {
   const TestDepth depth = makeDepth(c.width, c.height, 11);
   const int border = gradientRadius(c.gradient) + c.extra_border;
   const WindowGrid grid = makeGrid(c.width, c.height, border, c.cells, c.kind);
+  const std::vector<Window>& windows = c.windows ? *c.windows : grid.windows;
 
   HistogramPassInput in;
   in.image = img.view();
@@ -102,8 +106,8 @@ void expectMatchesScalar(const Case& c) {
   in.gradient = c.gradient;
   in.form = c.form;
   in.bins = c.bins;
-  in.windows = grid.windows.data();
-  in.window_count = static_cast<int>(grid.windows.size());
+  in.windows = windows.data();
+  in.window_count = static_cast<int>(windows.size());
 
   std::vector<double> expected(tableSize(in)), actual(tableSize(in), -1.0);
   histogramPassScalar(in, expected.data());
@@ -212,6 +216,98 @@ TEST_P(HistogramSimd, LargeWindowsStayAccurate) {
       c.texture = texture;
       c.bins = 16;
       expectMatchesScalar(c);
+    }
+}
+
+// gx x gy grids (1 x N, N x 1, ...) of every kind, and windows 1 to 9
+// pixels wide or tall starting on even and odd columns and rows: the kernel
+// form's constant-Z path walks columns in pairs, so both parities of
+// u_begin and of u_end must be met, and windows narrower than a vector.
+TEST_P(HistogramSimd, UnevenGridsAndNarrowWindowsMatchScalar) {
+  const int grids[][2] = {{1, 5}, {5, 1}, {1, 9}, {9, 1}, {2, 7}, {7, 3}};
+  int n = 0;
+  for (const auto& g : grids)
+    for (WindowKind kind : {WindowKind::hard, WindowKind::cos2})
+      for (JacobianForm form : {JacobianForm::spline, JacobianForm::kernel})
+        for (bool depth_map : {false, true}) {
+          Case c;
+          c.width = n % 2 ? 321 : 64;
+          c.height = n % 2 ? 49 : 241;
+          c.kind = kind;
+          c.form = form;
+          c.depth_map = depth_map;
+          c.bins = kBins[n % 7];
+          c.texture = n % 3 ? Texture::random : Texture::smooth;
+          const int border = gradientRadius(c.gradient);
+          const std::vector<Axis> us = makeAxes(c.width, border, g[0], kind), vs = makeAxes(c.height, border, g[1], kind);
+          std::vector<Window> windows;
+          for (const Axis& av : vs)
+            for (const Axis& au : us)
+              windows.push_back({au.begin, au.end, av.begin, av.end, au.w.data(), av.w.data(), au.dw.data(), av.dw.data()});
+          c.windows = &windows;
+          ++n;
+          expectMatchesScalar(c);
+        }
+  // Narrow windows: w x h pixels at (u, v), cut out of one cos^2 axis pair
+  // (weights need not vanish at the border for this comparison).
+  const std::vector<Axis> us = makeAxes(96, 1, 1, WindowKind::cos2), vs = makeAxes(40, 1, 1, WindowKind::cos2);
+  for (JacobianForm form : {JacobianForm::spline, JacobianForm::kernel})
+    for (bool depth_map : {false, true}) {
+      std::vector<Window> windows;
+      for (int w = 1; w <= 9; ++w)
+        for (int start : {10, 11}) {
+          const int u = start + 3 * w, v = 2 + w;
+          const int du = u - us[0].begin, dv = v - vs[0].begin;
+          windows.push_back({u, u + w, v, v + 9, us[0].w.data() + du, vs[0].w.data() + dv, us[0].dw.data() + du,
+                             vs[0].dw.data() + dv});
+          windows.push_back({u, u + 9, v, v + w, us[0].w.data() + du, vs[0].w.data() + dv, us[0].dw.data() + du,
+                             vs[0].dw.data() + dv});
+        }
+      Case c;
+      c.width = 96;
+      c.height = 40;
+      c.form = form;
+      c.depth_map = depth_map;
+      c.windows = &windows;
+      expectMatchesScalar(c);
+    }
+}
+
+// The library calls the pass once per grid row of windows (HistogramGrid):
+// a window's table must not depend on which other windows share its call,
+// bit for bit, nor on repeating the call with the same scratch.
+TEST_P(HistogramSimd, WindowResultsIndependentOfCallGrouping) {
+  for (JacobianForm form : {JacobianForm::spline, JacobianForm::kernel})
+    for (bool depth_map : {false, true}) {
+      SCOPED_TRACE(std::string(form == JacobianForm::spline ? "spline" : "kernel") +
+                   (depth_map ? " depth-map" : " constant-Z"));
+      constexpr int kCells = 5;
+      const TestImage img = makeImage(321, 241, Texture::random, 7);
+      const TestDepth depth = makeDepth(321, 241, 5);
+      const WindowGrid grid = makeGrid(321, 241, 1, kCells, WindowKind::cos2);
+      HistogramPassInput in;
+      in.image = img.view();
+      in.depth = depth_map ? depth.view() : Depth{nullptr, 0, 1.3};
+      in.camera = cameraFor(321, 241);
+      in.form = form;
+      in.bins = 32;
+      in.windows = grid.windows.data();
+      in.window_count = static_cast<int>(grid.windows.size());
+      std::vector<double> whole(tableSize(in)), again(tableSize(in), -1.0);
+      std::vector<float> scratch(histogramScratchFloats(in));
+      histogramPass(in, whole.data(), scratch.data());
+      histogramPass(in, again.data(), scratch.data());
+      EXPECT_EQ(again, whole);
+
+      std::vector<double> rows(tableSize(in), -1.0);
+      HistogramPassInput part = in;
+      part.window_count = kCells;
+      const std::size_t per_row = tableSize(part);
+      for (int r = kCells - 1; r >= 0; --r) {  // reversed, to change what precedes each call
+        part.windows = grid.windows.data() + r * kCells;
+        histogramPass(part, rows.data() + r * per_row, scratch.data());
+      }
+      EXPECT_EQ(rows, whole);
     }
 }
 
