@@ -19,3 +19,9 @@ target_compile_options(histvs_tests PRIVATE ${HISTVS_WARNINGS})
 target_compile_definitions(histvs_tests PRIVATE HISTVS_CLI="$<TARGET_FILE:histvs_cli>")
 add_dependencies(histvs_tests histvs_cli)
 gtest_discover_tests(histvs_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# Its own executable: it replaces the global operator new to count allocations.
+add_executable(histvs_alloc_tests alloc_test.cpp)
+target_link_libraries(histvs_alloc_tests PRIVATE histvs_sim GTest::gtest_main)
+target_compile_options(histvs_alloc_tests PRIVATE ${HISTVS_WARNINGS})
+gtest_discover_tests(histvs_alloc_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,92 @@
+// No heap allocation per frame once a feature has seen its configuration:
+// every operator new is counted (this executable replaces the global one),
+// and a frame after the first must not add to the count.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "histvs/histogram_servo_feature.hpp"
+#include "histvs/photometric_servo_feature.hpp"
+#include "test_scenes.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}
+
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void* operator new(std::size_t n, std::align_val_t a) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  const std::size_t al = static_cast<std::size_t>(a);
+  if (void* p = std::aligned_alloc(al, (n + al - 1) / al * al)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n, std::align_val_t a) { return operator new(n, a); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+
+using namespace histvs;
+
+namespace {
+
+template <class Feature>
+long allocationsPerFrame(Feature& feature, const Frame& a, const Frame& b) {
+  feature.evaluate(a, 0);  // the first call with this configuration may allocate
+  const long before = g_allocations.load();
+  for (int i = 0; i < 5; ++i) {
+    const NormalEquations ne = feature.evaluate(i % 2 ? a : b, i + 1);
+    EXPECT_TRUE(ne.H.allFinite());
+  }
+  return g_allocations.load() - before;
+}
+
+}  // namespace
+
+TEST(Allocation, HistogramFeatureAllocatesNothingPerFrame) {
+  const test::View view = test::paperView(test::Texture::klimt);
+  const cv::Mat des = view.image(), cur = view.image(poseFromVector(Vector6d::Constant(0.002)));
+  cv::Mat depth(240, 320, CV_32FC1, cv::Scalar(0.8f));
+  for (JacobianForm form : {JacobianForm::spline, JacobianForm::kernel})
+    for (HistogramLaw law : {HistogramLaw::rho, HistogramLaw::bins})
+      for (int threads : {1, 2})
+        for (bool map : {false, true}) {
+          HistogramServoOptions o;
+          o.grid.jacobian = form;
+          o.grid.threads = threads;
+          o.law = law;
+          o.use_depth_map = map;
+          const long at_start = g_allocations.load();
+          HistogramServoFeature f(o, view.camera, 320, 240);
+          ASSERT_GT(g_allocations.load(), at_start) << "the counting operator new is not in use";
+          f.setDesired({greyView(des), depthView(depth), 0.8});
+          EXPECT_EQ(allocationsPerFrame(f, Frame{greyView(cur), depthView(depth), 0.8}, Frame{greyView(des), depthView(depth), 0.8}), 0)
+              << toString(form) << " " << toString(law) << " threads " << threads << " map " << map;
+        }
+}
+
+TEST(Allocation, PhotometricFeatureAllocatesNothingPerFrame) {
+  const test::View view = test::paperView(test::Texture::klimt);
+  const cv::Mat des = view.image(), cur = view.image(poseFromVector(Vector6d::Constant(0.002)));
+  for (int threads : {1, 2})
+    for (bool at_desired : {true, false}) {
+      PhotometricServoOptions o;
+      o.photometric.threads = threads;
+      o.photometric.interaction_at_desired = at_desired;
+      PhotometricServoFeature f(o, view.camera, 320, 240);
+      f.setDesired({greyView(des), {}, 0.8});
+      EXPECT_EQ(allocationsPerFrame(f, Frame{greyView(cur), {}, 0.8}, Frame{greyView(des), {}, 0.8}), 0)
+          << "threads " << threads;
+    }
+}
