@@ -20,6 +20,7 @@ add_executable(histvs_cli
   cli/parse.cpp
   cli/servo_command.cpp
   cli/study_command.cpp
+  cli/fidelity_command.cpp
   cli/report.cpp)
 target_link_libraries(histvs_cli PRIVATE histvs_sim CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(histvs_cli PRIVATE ${HISTVS_WARNINGS})

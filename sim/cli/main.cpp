@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   histvs::cli::Run run;
   histvs::cli::addServoCommand(app, run);
   histvs::cli::addStudyCommand(app, run);
+  histvs::cli::addFidelityCommand(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
