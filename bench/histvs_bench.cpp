@@ -5,7 +5,9 @@
 #include <string>
 
 #include "bench_images.hpp"
+#include "histvs/control_law.hpp"
 #include "histvs/histogram_grid.hpp"
+#include "histvs/histogram_servo_feature.hpp"
 #include "histvs/matusita.hpp"
 #include "histvs/opencv_interop.hpp"
 #include "histvs/photometric.hpp"
@@ -62,7 +64,27 @@ void renderFrame(benchmark::State& state, int w, int h) {
   state.SetItemsProcessed(state.iterations() * static_cast<long>(w) * h);
 }
 
-const char* implName(Implementation i) { return i == Implementation::scalar ? "scalar" : "simd"; }
+// One closed-loop iteration as the simulator runs it: render the current
+// view, evaluate the default histogram feature (cos2, kernel form, bin
+// residuals) and compute the LM velocity.
+void loopIteration(benchmark::State& state, int w, int h) {
+  const BenchImages& im = benchImages(w, h);
+  HistogramServoFeature feature({}, im.camera, w, h);
+  feature.setDesired({greyView(im.desired), {}, 0.8});
+  Vector6d c;
+  c << 0.01, -0.02, 0.81, 0.02, 0.01, 0.03;
+  const Pose cMo = poseFromVector(c);
+  sim::Rendering r;
+  const ControlOptions control;
+  for (auto _ : state) {
+    sim::renderPlanar(im.scene, cMo, im.camera, w, h, {}, r);
+    const NormalEquations ne = feature.evaluate({greyView(r.image), {}, 0.8}, 0);
+    const Vector6d v = velocity(ne.H, ne.g, control);
+    benchmark::DoNotOptimize(v.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
 
 bool registerAll() {
   for (Implementation impl : {Implementation::scalar, Implementation::simd})
@@ -78,7 +100,7 @@ bool registerAll() {
             o.window = WindowShape::gaussian;
             o.jacobian = JacobianForm::spline;
             o.threads = threads;
-            const std::string name = std::string("histogram_grid/impl:") + implName(impl) + "/size:" + sizeName(w, h) +
+            const std::string name = std::string("histogram_grid/impl:") + toString(impl) + "/size:" + sizeName(w, h) +
                                      "/grid:" + std::to_string(grid) + "/bins:" + std::to_string(bins) +
                                      "/threads:" + std::to_string(threads);
             benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& s) { histogramFrame(s, o, w, h, false); })
@@ -96,7 +118,7 @@ bool registerAll() {
               o.window = window;
               o.jacobian = form;
               o.threads = threads;
-              const std::string name = std::string("histogram_grid/impl:") + implName(impl) + "/size:" +
+              const std::string name = std::string("histogram_grid/impl:") + toString(impl) + "/size:" +
                                        sizeName(w, h) + "/grid:5/bins:" + std::to_string(bins) +
                                        "/window:" + toString(window) + "/jacobian:" + toString(form) +
                                        "/threads:" + std::to_string(threads);
@@ -109,7 +131,7 @@ bool registerAll() {
         o.implementation = impl;
         o.interaction_at_desired = false;
         o.threads = threads;
-        const std::string name = std::string("photometric/impl:") + implName(impl) + "/size:" + sizeName(w, h) +
+        const std::string name = std::string("photometric/impl:") + toString(impl) + "/size:" + sizeName(w, h) +
                                  "/threads:" + std::to_string(threads);
         benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& s) { photometricFrame(s, o, w, h); })
             ->Unit(benchmark::kMicrosecond)
@@ -119,6 +141,11 @@ bool registerAll() {
   for (auto [w, h] : kSizes)
     benchmark::RegisterBenchmark(("render/planar/size:" + sizeName(w, h)).c_str(),
                                  [=](benchmark::State& s) { renderFrame(s, w, h); })
+        ->Unit(benchmark::kMicrosecond)
+        ->UseRealTime();
+  for (auto [w, h] : kSizes)
+    benchmark::RegisterBenchmark(("loop/iteration/size:" + sizeName(w, h)).c_str(),
+                                 [=](benchmark::State& s) { loopIteration(s, w, h); })
         ->Unit(benchmark::kMicrosecond)
         ->UseRealTime();
   return true;
