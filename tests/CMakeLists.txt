@@ -13,7 +13,8 @@ add_executable(histvs_tests
   bad_input_test.cpp
   cli_test.cpp
   simd_parity_test.cpp
-  study_test.cpp)
+  study_test.cpp
+  kernel_form_test.cpp)
 target_link_libraries(histvs_tests PRIVATE histvs_sim GTest::gtest_main)
 target_compile_options(histvs_tests PRIVATE ${HISTVS_WARNINGS})
 target_compile_definitions(histvs_tests PRIVATE HISTVS_CLI="$<TARGET_FILE:histvs_cli>")
