@@ -1,6 +1,7 @@
 // Closed loops judged against the true pose error, which the simulator knows.
 #include <gtest/gtest.h>
 
+#include "histvs/error.hpp"
 #include "histvs_sim/scenario_run.hpp"
 
 using namespace histvs;
@@ -36,4 +37,35 @@ TEST(ClosedLoop, ADivergentSetUpIsReportedAsNotConverged) {
   EXPECT_FALSE(run.summary.converged);
   EXPECT_EQ(run.summary.stop_reason, "iteration limit");
   EXPECT_EQ(run.summary.iterations, 5);
+}
+
+TEST(ClosedLoop, WideSixDofConvergesToPhotometricPrecisionWherePhotometricServoingFails) {
+  sim::Scenario s = sim::scenario("wide-6dof");
+  const sim::ScenarioRun run = sim::runScenario(s);
+  std::printf("  wide-6dof: %s\n", run.summary.briefReport().c_str());
+  EXPECT_GT(run.summary.initial_error.translation_m, 0.15);
+  EXPECT_GT(run.summary.initial_error.rotation_deg, 15.0);
+  EXPECT_LT(run.summary.final_error.translation_m, 1e-4);
+  EXPECT_LT(run.summary.final_error.rotation_deg, 0.01);
+  // The switch to the photometric stage happened, on image information,
+  // and is visible in the records.
+  const int sw = run.feature["switch_iteration"].get<int>();
+  EXPECT_GT(sw, 0);
+  EXPECT_EQ(run.summary.records[sw - 1].phase, 0);
+  EXPECT_EQ(run.summary.records[sw].phase, 1);
+
+  s.feature = sim::FeatureKind::photometric;
+  const sim::ScenarioRun photometric = sim::runScenario(s);
+  std::printf("  wide-6dof, photometric alone: %s\n", photometric.summary.briefReport().c_str());
+  EXPECT_FALSE(photometric.summary.converged);
+}
+
+TEST(ClosedLoop, AdaptiveDampingConvergesAndValidates) {
+  sim::Scenario s = sim::scenario("paper-6dof");
+  s.servo.control.adaptive_mu = true;
+  s.servo.control.mu = 0.1;
+  const sim::ScenarioRun run = sim::runScenario(s);
+  EXPECT_TRUE(run.summary.converged) << run.summary.briefReport();
+  s.servo.control.mu_decrease = 0;
+  EXPECT_THROW(sim::runScenario(s), InvalidArgument);
 }

@@ -96,7 +96,8 @@ HistogramGrid::HistogramGrid(const HistogramGridOptions& options, const CameraPa
   probe.image = {nullptr, width, height, width};
   probe.form = options_.jacobian;
   probe.bins = options_.bins;
-  scratch_.assign(options_.grid_y, std::vector<float>(kernels::histogramScratchFloats(probe)));
+  const int chunks = options_.threads == 1 ? 1 : std::min(n, 2 * options_.threads);
+  scratch_.assign(chunks, std::vector<float>(kernels::histogramScratchFloats(probe)));
 }
 
 HistogramGrid::~HistogramGrid() = default;
@@ -169,27 +170,31 @@ void HistogramGrid::run(const kernels::HistogramPassInput& base) {
   const int cols = kernels::tableColumns(in.form);
   const std::size_t per_window = static_cast<std::size_t>(bins) * cols;
 
-  // Windows are independent, and the work is always cut by grid row of
-  // windows, so the thread count cannot change a bit of the result.
-  const int gx = options_.grid_x;
-  auto gridRow = [&](int r) {
+  // A window's moments do not depend on which other windows share its call
+  // (the kernels guarantee it and tests/kernels checks it bit for bit), so
+  // the thread count cannot change the result. One thread makes one call,
+  // where the kernels share each image row's gradient across windows; more
+  // threads cut the windows into 2 chunks per thread, to balance the load.
+  const int chunks = static_cast<int>(scratch_.size());
+  auto chunk = [&](int c) {
+    const int k0 = n * c / chunks, k1 = n * (c + 1) / chunks;
     kernels::HistogramPassInput part = in;
-    part.windows = layout_.windows().data() + r * gx;
-    part.window_count = gx;
-    double* table = table_.data() + static_cast<std::size_t>(r) * gx * per_window;
+    part.windows = layout_.windows().data() + k0;
+    part.window_count = k1 - k0;
+    double* table = table_.data() + static_cast<std::size_t>(k0) * per_window;
     if (options_.implementation == Implementation::simd)
-      kernels::histogramPass(part, table, scratch_[r].data());
+      kernels::histogramPass(part, table, scratch_[c].data());
     else
       kernels::histogramPassScalar(part, table);
   };
   if (threads_) {
     threads_->arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<int>(0, options_.grid_y, 1), [&](const tbb::blocked_range<int>& rr) {
-        for (int r = rr.begin(); r < rr.end(); ++r) gridRow(r);
+      tbb::parallel_for(tbb::blocked_range<int>(0, chunks, 1), [&](const tbb::blocked_range<int>& r) {
+        for (int c = r.begin(); c < r.end(); ++c) chunk(c);
       });
     });
   } else {
-    for (int r = 0; r < options_.grid_y; ++r) gridRow(r);
+    chunk(0);
   }
 
   const double s = (bins - 1) / 255.0;

@@ -66,11 +66,24 @@ ServoSummary runServo(Plant& plant, ServoFeature& feature, const ServoOptions& o
   summary.stop_reason = "iteration limit";
   int slow = 0;
   double feature_ms_total = 0;
+  ControlOptions control = options.control;  // carries the adapted mu
+  double previous_error = 0;
+  int previous_phase = -1;
   for (int it = 0; it < options.max_iterations; ++it) {
     const Frame frame = plant.observe();
     const auto t0 = Clock::now();
     const NormalEquations ne = feature.evaluate(frame, it);
-    const Vector6d v = velocity(ne.H, ne.g, options.control, it);
+    if (control.adaptive_mu) {
+      // A new phase brings a new error scale: start its damping afresh.
+      if (feature.phase() != previous_phase)
+        control.mu = options.control.mu;
+      else
+        control.mu = ne.feature_error < previous_error ? std::max(control.mu_min, control.mu * control.mu_decrease)
+                                                       : std::min(control.mu_max, control.mu * control.mu_increase);
+      previous_error = ne.feature_error;
+      previous_phase = feature.phase();
+    }
+    const Vector6d v = velocity(ne.H, ne.g, control, it);
     const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     feature_ms_total += ms;
 

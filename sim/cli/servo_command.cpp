@@ -30,6 +30,7 @@ struct ServoArgs {
   int switch_patience = 0, bins = 0, border = -1, max_iterations = 0, supersampling = 0, threads = 0;
   double switch_translation = -1, switch_rotation = -1, gaussian_sigma = 0, sqrt_epsilon = 0, lambda = 0, mu = -1, distance = 0, z = 0, dt = 0, stop_velocity = -1, stop_error = -1;
   bool quiet = false;
+  bool adaptive_mu = false;
 };
 
 template <class E>
@@ -116,6 +117,7 @@ sim::Scenario configure(const ServoArgs& a) {
     s.servo.control.mu = a.mu;
     s.servo.control.mu_switch_iteration = -1;
   }
+  if (a.adaptive_mu) s.servo.control.adaptive_mu = true;
   if (a.max_iterations) s.servo.max_iterations = a.max_iterations;
   if (a.dt) s.servo.dt = a.dt;
   if (a.stop_velocity >= 0) s.servo.stop_velocity = a.stop_velocity;
@@ -231,6 +233,8 @@ void addServoCommand(CLI::App& root, Run& run) {
   c->add_option("--control", args->control, "gn | lm");
   c->add_option("--lambda", args->lambda, "Gain lambda (1/s)");
   c->add_option("--mu", args->mu, "LM damping mu");
+  c->add_flag("--adaptive-mu", args->adaptive_mu,
+              "LM damping that falls while the feature error falls and rises when it rises (--mu is the start)");
   c->add_option("--max-iterations", args->max_iterations, "Iteration limit");
   c->add_option("--dt", args->dt, "Sampling time (s)");
   c->add_option("--stop-velocity", args->stop_velocity, "Stop when |v| stays below this");

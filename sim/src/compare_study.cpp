@@ -55,6 +55,15 @@ const Method kMethods[] = {
        s.finish = FinishKind::photometric;
        s.photometric = PhotometricServoOptions{};
      }},
+    {"kernel-photometric-adaptive",
+     "kernel-photometric with adaptive LM damping starting at mu 0.1 (--adaptive-mu)",
+     [](Scenario& s) {
+       histogramLaw(s, WindowShape::cos2, JacobianForm::kernel, HistogramLaw::bins);
+       s.finish = FinishKind::photometric;
+       s.photometric = PhotometricServoOptions{};
+       s.servo.control.mu = 0.1;
+       s.servo.control.adaptive_mu = true;
+     }},
 };
 
 const Method& method(const std::string& name) {

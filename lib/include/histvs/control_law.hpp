@@ -23,10 +23,22 @@ struct ControlOptions {
   // mu becomes mu_final from iteration mu_switch_iteration on (-1: never).
   int mu_switch_iteration = -1;
   double mu_final = 1e-4;
+  // Adaptive damping, driven by the feature error alone (the robot cannot
+  // take a step back, so no step is rejected): after an iteration whose
+  // error fell, mu *= mu_decrease (down to mu_min); after one whose error
+  // rose, mu *= mu_increase (up to mu_max). mu is the starting value. Large
+  // first steps from wide offsets are damped, and the damping fades as the
+  // error falls, which LM with a fixed mu cannot do: a large fixed mu
+  // stalls in ill-conditioned directions, a small one overshoots at first.
+  bool adaptive_mu = false;
+  double mu_min = 1e-5;
+  double mu_max = 1.0;
+  double mu_decrease = 0.5;
+  double mu_increase = 4.0;
 
   void validate() const;
   double muAt(int iteration) const {
-    return mu_switch_iteration >= 0 && iteration >= mu_switch_iteration ? mu_final : mu;
+    return !adaptive_mu && mu_switch_iteration >= 0 && iteration >= mu_switch_iteration ? mu_final : mu;
   }
 };
 

@@ -47,8 +47,8 @@ struct HistogramGridOptions {
   // A window must hold at least this many pixels.
   int min_window_pixels = 64;
   // Worker threads for the per-window pass (1 = the calling thread only).
-  // The work is cut into the same pieces whatever the count, so results are
-  // identical bit for bit.
+  // Each window's result is independent of how windows are grouped, so
+  // results are identical bit for bit whatever the count.
   int threads = 1;
   Implementation implementation = Implementation::simd;
 
@@ -104,7 +104,7 @@ class HistogramGrid {
   int width_ = 0, height_ = 0;
   WindowLayout layout_;
   std::vector<double> table_;
-  std::vector<std::vector<float>> scratch_;  // one per grid row of windows
+  std::vector<std::vector<float>> scratch_;  // one per chunk of windows run concurrently
   Eigen::MatrixXd hist_;
   Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor> dhist_;
   Eigen::VectorXd weight_sum_;

@@ -23,7 +23,7 @@ struct CompareOptions {
   void validate() const;
 };
 
-// photometric, paper, bins-spline, bins-kernel, kernel-photometric.
+// photometric, paper, bins-spline, bins-kernel, kernel-photometric, kernel-photometric-adaptive.
 std::vector<std::string> compareMethods();
 // What each method means, one line each (for --help and the docs).
 std::string describeMethods();
