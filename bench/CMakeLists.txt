@@ -6,16 +6,11 @@ set(CMAKE_CXX_STANDARD 20)
 add_executable(histvs_bench
   histvs_bench.cpp
   bench_images.cpp
-  peer_opencv_bench.cpp)
+  peer_opencv_bench.cpp
+  kernels_bench.cpp
+  raycast_bench.cpp)
 target_link_libraries(histvs_bench PRIVATE histvs_sim benchmark::benchmark ${OpenCV_LIBS})
 target_compile_options(histvs_bench PRIVATE ${HISTVS_WARNINGS})
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/kernels_bench.cpp)
-  target_sources(histvs_bench PRIVATE kernels_bench.cpp)
-endif()
-if(TARGET histvs_raycast AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/raycast_bench.cpp)
-  target_sources(histvs_bench PRIVATE raycast_bench.cpp)
-  target_link_libraries(histvs_bench PRIVATE histvs_raycast)
-endif()
 if(VISP_FOUND)
   message(STATUS "histvs_bench: ViSP ${VISP_VERSION} found, peer/visp_* benchmarks enabled")
   # ViSP 3.5's headers are not valid C++20 (template-id constructors), so

@@ -1,5 +1,14 @@
 # The simulator: scenes, renderers, the free-flying camera, and the histvs
 # program. It links the library; the library never sees it.
+#
+# The Embree ray caster renders scenes of planes, boxes, spheres, reliefs and
+# OBJ meshes described in YAML, with exact per-pixel depth and object ids.
+# Embree, yaml-cpp and tinyobjloader stay private: the public headers only
+# use Eigen, OpenCV and histvs types.
+find_package(embree 3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(tinyobjloader REQUIRED)
+
 add_library(histvs_sim
   src/texture.cpp
   src/planar_renderer.cpp
@@ -9,9 +18,19 @@ add_library(histvs_sim
   src/fidelity.cpp
   src/study_runner.cpp
   src/compare_study.cpp
-  src/atomic_file.cpp)
+  src/atomic_file.cpp
+  src/raycast/embree_handles.cpp
+  src/raycast/scene_description.cpp
+  src/raycast/scene_loader.cpp
+  src/raycast/scene_presets.cpp
+  src/raycast/obj_mesh.cpp
+  src/raycast/exact_hit.cpp
+  src/raycast/texture_mapping.cpp
+  src/raycast/raycast_scene.cpp
+  src/raycast/raycast_renderer.cpp)
 target_include_directories(histvs_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(histvs_sim PUBLIC histvs_lib ${OpenCV_LIBS} PRIVATE TBB::tbb)
+target_link_libraries(histvs_sim PUBLIC histvs_lib ${OpenCV_LIBS}
+  PRIVATE TBB::tbb embree yaml-cpp tinyobjloader::tinyobjloader)
 target_include_directories(histvs_sim SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_compile_options(histvs_sim PRIVATE ${HISTVS_WARNINGS})
 
@@ -25,4 +44,3 @@ add_executable(histvs_cli
 target_link_libraries(histvs_cli PRIVATE histvs_sim CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(histvs_cli PRIVATE ${HISTVS_WARNINGS})
 set_target_properties(histvs_cli PROPERTIES OUTPUT_NAME histvs RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-add_subdirectory(raycast)

@@ -61,18 +61,18 @@ TEST(Allocation, HistogramFeatureAllocatesNothingPerFrame) {
   for (JacobianForm form : {JacobianForm::spline, JacobianForm::kernel})
     for (HistogramLaw law : {HistogramLaw::rho, HistogramLaw::bins})
       for (int threads : {1, 2})
-        for (bool map : {false, true}) {
+        for (DepthMode mode : {DepthMode::constant, DepthMode::exact, DepthMode::desired}) {
           HistogramServoOptions o;
           o.grid.jacobian = form;
           o.grid.threads = threads;
           o.law = law;
-          o.use_depth_map = map;
+          o.depth = mode;
           const long at_start = g_allocations.load();
           HistogramServoFeature f(o, view.camera, 320, 240);
           ASSERT_GT(g_allocations.load(), at_start) << "the counting operator new is not in use";
           f.setDesired({greyView(des), depthView(depth), 0.8});
           EXPECT_EQ(allocationsPerFrame(f, Frame{greyView(cur), depthView(depth), 0.8}, Frame{greyView(des), depthView(depth), 0.8}), 0)
-              << toString(form) << " " << toString(law) << " threads " << threads << " map " << map;
+              << toString(form) << " " << toString(law) << " threads " << threads << " depth " << toString(mode);
         }
 }
 

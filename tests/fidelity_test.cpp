@@ -17,7 +17,7 @@ sim::FidelityReport measure(test::Texture t, JacobianForm form, WindowShape wind
                             double prefilter = 0, double step = 4) {
   const test::View v = test::paperView(t);
   sim::FidelityCase c;
-  c.scene = v.scene;
+  c.renderer = std::make_shared<sim::PlanarRenderer>(v.scene);
   c.camera = v.camera;
   c.distance_m = v.distance;
   c.cdMc = at;

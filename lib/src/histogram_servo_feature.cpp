@@ -16,23 +16,26 @@ HistogramServoFeature::HistogramServoFeature(const HistogramServoOptions& option
                                              int width, int height)
     : options_((options.validate(), options)),
       current_(options.grid, camera, width, height),
-      desired_(options.grid, camera, width, height) {}
+      desired_(options.grid, camera, width, height),
+      depth_(options.depth) {}
 
-void HistogramServoFeature::compute(HistogramGrid& grid, const Frame& frame) const {
-  if (options_.use_depth_map && !frame.depth_map.empty())
-    grid.compute(frame.image, frame.depth_map);
-  else
+void HistogramServoFeature::compute(HistogramGrid& grid, const Frame& frame, const DepthView& depth) {
+  if (depth.empty())
     grid.compute(frame.image, frame.constant_z);
+  else
+    grid.compute(frame.image, depth);
 }
 
 void HistogramServoFeature::setDesired(const Frame& desired) {
-  compute(desired_, desired);
+  depth_.setDesired(desired);
+  // In both map modes the desired image's own depth is its exact one.
+  compute(desired_, desired, depth_.desired());
   has_desired_ = true;
 }
 
 NormalEquations HistogramServoFeature::evaluate(const Frame& frame, int /*iteration*/) {
   if (!has_desired_) detail::fail("The histogram feature has no desired image: call setDesired first.");
-  compute(current_, frame);
+  compute(current_, frame, depth_.select(frame));
   if (options_.law == HistogramLaw::rho)
     matusita(current_, desired_, e_, &J_);
   else
@@ -64,7 +67,7 @@ nlohmann::json HistogramServoFeature::describe() const {
           {"threads", g.threads},
           {"law", toString(options_.law)},
           {"interaction", options_.interaction_at_desired ? "desired" : "current"},
-          {"depth", options_.use_depth_map ? "map" : "constant"}};
+          {"depth", toString(options_.depth)}};
 }
 
 }  // namespace histvs

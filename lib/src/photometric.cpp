@@ -119,7 +119,7 @@ NormalEquations Photometric::normalEquations(const GreyView& current, double z) 
   return run(in, options_.implementation, threads_ ? &threads_->arena : nullptr);
 }
 
-NormalEquations Photometric::normalEquations(const GreyView& current, const DepthView& depth) const {
+kernels::PhotometricPassInput Photometric::input(const GreyView& current, const DepthView& depth) const {
   kernels::PhotometricPassInput in = input(current);
   if (depth.empty() || depth.width != width_ || depth.height != height_)
     detail::fail("The depth map is ", depth.width, " x ", depth.height, " but the image is ", width_, " x ", height_,
@@ -130,7 +130,11 @@ NormalEquations Photometric::normalEquations(const GreyView& current, const Dept
       if (!(std::isfinite(depth(u, v)) && depth(u, v) > 0))
         detail::fail("Depth at pixel (", u, ", ", v, ") must be finite and positive, got ", depth(u, v), ".");
   in.depth = {depth.data, depth.stride, 0.0};
-  return run(in, options_.implementation, threads_ ? &threads_->arena : nullptr);
+  return in;
+}
+
+NormalEquations Photometric::normalEquations(const GreyView& current, const DepthView& depth) const {
+  return run(input(current, depth), options_.implementation, threads_ ? &threads_->arena : nullptr);
 }
 
 void Photometric::interaction(const GreyView& current, double z,
@@ -138,6 +142,15 @@ void Photometric::interaction(const GreyView& current, double z,
   if (!(std::isfinite(z) && z > 0)) detail::fail("Depth Z must be finite and positive, got ", z, ".");
   kernels::PhotometricPassInput in = input(current);
   in.depth.constant_z = z;
+  const auto n = static_cast<Eigen::Index>(kernels::photometricPixelCount(in));
+  L.resize(n, 6);
+  e.resize(n);
+  kernels::photometricInteractionScalar(in, L.data(), e.data());
+}
+
+void Photometric::interaction(const GreyView& current, const DepthView& depth,
+                              Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>& L, Eigen::VectorXd& e) const {
+  const kernels::PhotometricPassInput in = input(current, depth);
   const auto n = static_cast<Eigen::Index>(kernels::photometricPixelCount(in));
   L.resize(n, 6);
   e.resize(n);

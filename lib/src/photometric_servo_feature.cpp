@@ -6,28 +6,19 @@ namespace histvs {
 
 PhotometricServoFeature::PhotometricServoFeature(const PhotometricServoOptions& options,
                                                  const CameraParameters& camera, int width, int height)
-    : options_(options), feature_(options.photometric, camera, width, height) {}
+    : options_(options), feature_(options.photometric, camera, width, height), depth_(options.depth) {}
 
 void PhotometricServoFeature::setDesired(const Frame& desired) {
   feature_.setDesired(desired.image);
-  desired_.constant_z = desired.constant_z;
-  desired_depth_.clear();
-  if (!desired.depth_map.empty()) {
-    // Kept for the interaction at the desired image, whose depth it is.
-    const DepthView& d = desired.depth_map;
-    desired_depth_.resize(static_cast<std::size_t>(d.width) * d.height);
-    for (int v = 0; v < d.height; ++v)
-      for (int u = 0; u < d.width; ++u) desired_depth_[static_cast<std::size_t>(v) * d.width + u] = d(u, v);
-    desired_.depth_map = DepthView(desired_depth_.data(), d.width, d.height);
-  }
+  depth_.setDesired(desired);
 }
 
 NormalEquations PhotometricServoFeature::evaluate(const Frame& frame, int /*iteration*/) {
-  if (options_.use_depth_map) {
-    const DepthView& depth = options_.photometric.interaction_at_desired ? desired_.depth_map : frame.depth_map;
-    if (!depth.empty()) return feature_.normalEquations(frame.image, depth);
-  }
-  return feature_.normalEquations(frame.image, frame.constant_z);
+  // The interaction at the desired image takes that image's own depth in
+  // both map modes.
+  const DepthView depth = options_.photometric.interaction_at_desired ? depth_.desired() : depth_.select(frame);
+  if (depth.empty()) return feature_.normalEquations(frame.image, frame.constant_z);
+  return feature_.normalEquations(frame.image, depth);
 }
 
 nlohmann::json PhotometricServoFeature::describe() const {
@@ -36,7 +27,7 @@ nlohmann::json PhotometricServoFeature::describe() const {
           {"gradient", toString(p.gradient)},
           {"border", p.border},
           {"interaction", p.interaction_at_desired ? "desired" : "current"},
-          {"depth", options_.use_depth_map ? "map" : "constant"}};
+          {"depth", toString(options_.depth)}};
 }
 
 }  // namespace histvs

@@ -67,14 +67,17 @@ int runFidelity(const FidelityArgs& a) {
     const Config c = configs[i];
     jobs.push_back({static_cast<int>(i), [=] {
                       sim::FidelityCase fc;
-                      fc.scene.texture = c.texture == "klimt" ? sim::defaultTexture() : sim::proceduralTexture(640, 480, 7);
-                      fc.scene.width_m = s.plane_width_m;
-                      fc.scene.height_m = s.plane_height_m;
+                      sim::PlanarScene scene;
+                      scene.texture = c.texture == "klimt" ? sim::defaultTexture() : sim::proceduralTexture(640, 480, 7);
+                      scene.width_m = s.plane_width_m;
+                      scene.height_m = s.plane_height_m;
+                      sim::RenderOptions render;
+                      render.supersampling = c.supersampling;
+                      fc.renderer = std::make_shared<sim::PlanarRenderer>(std::move(scene), render);
                       fc.camera = s.camera;
                       fc.width = s.width;
                       fc.height = s.height;
                       fc.distance_m = s.distance_m;
-                      fc.render.supersampling = c.supersampling;
                       fc.prefilter_sigma = c.prefilter;
                       fc.step_pixels = a.step;
                       if (c.off_goal) {

@@ -105,9 +105,11 @@ sim::Scenario configure(const ServoArgs& a) {
     s.photometric.photometric.interaction_at_desired = at_desired;
   }
   if (!a.depth.empty()) {
-    const bool map = pick<bool>("--depth", a.depth, {{"constant", false}, {"map", true}});
-    s.histogram.use_depth_map = map;
-    s.photometric.use_depth_map = map;
+    const DepthMode mode = pick<DepthMode>(
+        "--depth", a.depth,
+        {{"constant", DepthMode::constant}, {"exact", DepthMode::exact}, {"desired", DepthMode::desired}});
+    s.histogram.depth = mode;
+    s.photometric.depth = mode;
   }
   if (!a.control.empty())
     s.servo.control.law = pick<ControlLaw>("--control", a.control,
@@ -228,7 +230,7 @@ void addServoCommand(CLI::App& root, Run& run) {
   c->add_option("--border", args->border, "Pixels left out on each side");
   c->add_option("--law", args->law, "Histogram law: rho (the paper) | bins (bin residuals)");
   c->add_option("--interaction", args->interaction, "current | desired");
-  c->add_option("--depth", args->depth, "constant | map (the simulator's exact depth)");
+  c->add_option("--depth", args->depth, "constant (the paper) | exact (the current view's depth map) | desired (the desired view's map)");
   c->add_option("--z", args->z, "Constant depth Z in metres (default: the desired distance)");
   c->add_option("--control", args->control, "gn | lm");
   c->add_option("--lambda", args->lambda, "Gain lambda (1/s)");

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "histvs/error.hpp"
 #include "histvs/matusita.hpp"
 #include "histvs/opencv_interop.hpp"
 
@@ -14,28 +15,38 @@ struct Views {
   const FidelityCase& c;
   Pose cdMo;
   Rendering r;
+  cv::Mat desired_depth;
 
   explicit Views(const FidelityCase& fc) : c(fc) {
+    if (!c.renderer) detail::fail("The fidelity case has no renderer.");
     Vector6d d;
     d << 0, 0, fc.distance_m, 0, 0, 0;
     cdMo = poseFromVector(d);
+    if (c.depth == DepthMode::desired) {
+      cv::Mat image;
+      render(Pose::Identity(), image, desired_depth);
+    }
   }
   // Image and depth of the camera at cdMc; the image pre-filtered.
   void render(const Pose& cdMc, cv::Mat& image, cv::Mat& depth) {
-    renderPlanar(c.scene, cdMc.inverse() * cdMo, c.camera, c.width, c.height, c.render, r);
+    c.renderer->render(cdMc.inverse() * cdMo, c.camera, c.width, c.height, r);
     if (c.prefilter_sigma > 0)
       cv::GaussianBlur(r.image, image, cv::Size(0, 0), c.prefilter_sigma, c.prefilter_sigma, cv::BORDER_REPLICATE);
     else
       image = r.image.clone();
     depth = r.depth.clone();
   }
+  // The depth the mode gives the feature at a view whose own depth is `depth`.
+  const cv::Mat& depthFor(const cv::Mat& depth) const {
+    return c.depth == DepthMode::desired ? desired_depth : depth;
+  }
   void compute(HistogramGrid& g, const Pose& cdMc) {
     cv::Mat image, depth;
     render(cdMc, image, depth);
-    if (c.use_depth_map)
-      g.compute(greyView(image), depthView(depth));
-    else
+    if (c.depth == DepthMode::constant)
       g.compute(greyView(image), c.distance_m);
+    else
+      g.compute(greyView(image), depthView(depthFor(depth)));
   }
 };
 
@@ -90,6 +101,41 @@ FidelityReport measureFidelity(const FidelityCase& c, const HistogramGridOptions
   auto flat = [](const Eigen::MatrixXd& m) { return Eigen::Map<const Eigen::VectorXd>(m.data(), m.size()); };
   rep.overall_dp = compare(flat(An), flat(Fd));
   rep.overall_bins = compare(flat(Bn), flat(Bf));
+  return rep;
+}
+
+PhotometricFidelity measurePhotometricFidelity(const FidelityCase& c, const PhotometricOptions& options) {
+  PhotometricOptions o = options;
+  o.interaction_at_desired = false;  // L at cdMc itself
+  Views views(c);
+  Photometric feature(o, c.camera, c.width, c.height);
+  cv::Mat image, depth, plus, minus, unused;
+  views.render(c.cdMc, image, depth);
+  feature.setDesired(greyView(image));
+  Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor> L, scratch;
+  Eigen::VectorXd e, ep, em;
+  if (c.depth == DepthMode::constant)
+    feature.interaction(greyView(image), c.distance_m, L, e);
+  else
+    feature.interaction(greyView(image), depthView(views.depthFor(depth)), L, e);
+  const std::array<double, 6> h = steps(c);
+  Eigen::MatrixXd An(L.rows(), 6), Fd(L.rows(), 6);
+  PhotometricFidelity rep;
+  for (int j = 0; j < 6; ++j) {
+    Vector6d xi = Vector6d::Zero();
+    xi(j) = h[j];
+    // e = I - I* with I* the image at cdMc: the rows are the images' own
+    // values in the same raster order as L.
+    views.render(c.cdMc * expSE3(xi), plus, unused);
+    feature.interaction(greyView(plus), c.distance_m, scratch, ep);
+    views.render(c.cdMc * expSE3(-xi), minus, unused);
+    feature.interaction(greyView(minus), c.distance_m, scratch, em);
+    Fd.col(j) = (ep - em) / 2;
+    An.col(j) = L.col(j) * h[j];
+    rep.axis[j] = compare(An.col(j), Fd.col(j));
+  }
+  auto flat = [](const Eigen::MatrixXd& m) { return Eigen::Map<const Eigen::VectorXd>(m.data(), m.size()); };
+  rep.overall = compare(flat(An), flat(Fd));
   return rep;
 }
 

@@ -299,4 +299,20 @@ void renderPlanar(const PlanarScene& scene, const Pose& cMo, const CameraParamet
   }
 }
 
+PlanarRenderer::PlanarRenderer(PlanarScene scene, RenderOptions options)
+    : scene_(std::move(scene)), options_(options) {
+  scene_.validate();
+  options_.validate();
+}
+
+void PlanarRenderer::render(const Pose& cMo, const CameraParameters& camera, int width, int height, Rendering& out) {
+  renderPlanar(scene_, cMo, camera, width, height, options_, out);
+}
+
+std::string PlanarRenderer::describe() const {
+  return "planar: " + std::to_string(scene_.width_m) + " x " + std::to_string(scene_.height_m) + " m plane, " +
+         std::to_string(scene_.texture.cols) + " x " + std::to_string(scene_.texture.rows) + " texture, " +
+         std::to_string(options_.supersampling) + "x" + std::to_string(options_.supersampling) + " samples";
+}
+
 }  // namespace histvs::sim

@@ -17,32 +17,42 @@ std::unique_ptr<ServoFeature> makeFeature(const Scenario& s) {
       s.switch_rule);
 }
 
-ScenarioRun runScenario(const Scenario& s, const ProgressCallback& progress) {
-  ScenarioRun run;
+std::unique_ptr<SceneRenderer> makeRenderer(const Scenario& s, std::string& label) {
+  if (s.raycast_scene) {
+    label = s.scene_name.empty() ? "raycast scene" : s.scene_name;
+    return std::make_unique<RaycastRenderer>(std::make_shared<const RaycastScene>(*s.raycast_scene, s.raycast.threads),
+                                             s.raycast);
+  }
   PlanarScene scene;
   if (s.texture_path.empty()) {
-    run.texture = defaultTexturePath().empty() ? "procedural" : defaultTexturePath();
+    label = defaultTexturePath().empty() ? "procedural" : defaultTexturePath();
     scene.texture = defaultTexture();
   } else {
-    run.texture = s.texture_path;
+    label = s.texture_path;
     scene.texture = loadTexture(s.texture_path);
   }
   scene.width_m = s.plane_width_m;
   scene.height_m = s.plane_height_m;
+  return std::make_unique<PlanarRenderer>(std::move(scene), s.render);
+}
+
+ScenarioRun runScenario(const Scenario& s, const ProgressCallback& progress) {
+  ScenarioRun run;
   if (!(std::isfinite(s.distance_m) && s.distance_m > 0))
     detail::fail("The desired distance must be finite and positive, got ", s.distance_m, " m.");
   Vector6d desired;
   desired << 0, 0, s.distance_m, 0, 0, 0;
   const Pose cdMo = poseFromVector(desired);
-  SimulatedPlant plant(scene, s.camera, s.width, s.height, cdMo, poseFromVector(s.init), s.constant_z, s.render);
+  SimulatedPlant plant(makeRenderer(s, run.texture), s.camera, s.width, s.height, cdMo, poseFromVector(s.init),
+                       s.constant_z);
   std::unique_ptr<ServoFeature> feature = makeFeature(s);
   run.feature = feature->describe();
 
   // The plant reuses its render buffer: the desired frame is copied out.
   const Rendering& rd = plant.renderAt(cdMo);
   if (rd.uncovered > 0)
-    detail::fail("The desired view is not covered by the plane: ", rd.uncovered,
-                 " pixels see no texture; enlarge the plane or move the camera closer.");
+    detail::fail("The desired view is not covered by the scene: ", rd.uncovered,
+                 " pixels see no surface; enlarge the scene or move the camera closer.");
   run.desired = rd.image.clone();
   const cv::Mat desired_depth = rd.depth.clone();
   feature->setDesired(Frame{greyView(run.desired), depthView(desired_depth), s.constant_z});

@@ -5,25 +5,23 @@
 
 namespace histvs::sim {
 
-SimulatedPlant::SimulatedPlant(PlanarScene scene, const CameraParameters& camera, int width, int height,
-                               const Pose& cdMo, const Pose& cdMc, double constant_z, RenderOptions render)
-    : scene_(std::move(scene)),
+SimulatedPlant::SimulatedPlant(std::unique_ptr<SceneRenderer> renderer, const CameraParameters& camera, int width,
+                               int height, const Pose& cdMo, const Pose& cdMc, double constant_z)
+    : renderer_(std::move(renderer)),
       camera_(camera),
       width_(width),
       height_(height),
       cdMo_(cdMo),
       wMc_((cdMc.inverse() * cdMo).inverse()),
-      constant_z_(constant_z),
-      render_(render) {
-  scene_.validate();
+      constant_z_(constant_z) {
+  if (!renderer_) detail::fail("The simulated plant needs a renderer, got none.");
   camera_.validate();
-  render_.validate();
   if (!(std::isfinite(constant_z) && constant_z > 0))
     detail::fail("Constant depth Z must be finite and positive, got ", constant_z, ".");
 }
 
 const Rendering& SimulatedPlant::renderAt(const Pose& cMo) {
-  renderPlanar(scene_, cMo, camera_, width_, height_, render_, rendering_);
+  renderer_->render(cMo, camera_, width_, height_, rendering_);
   return rendering_;
 }
 

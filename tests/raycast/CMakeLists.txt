@@ -11,6 +11,6 @@ add_executable(histvs_raycast_tests
   scene_loader_test.cpp
   embree_error_test.cpp)
 target_include_directories(histvs_raycast_tests PRIVATE ${PROJECT_SOURCE_DIR}/sim/src/raycast)
-target_link_libraries(histvs_raycast_tests PRIVATE histvs_raycast embree GTest::gtest_main)
+target_link_libraries(histvs_raycast_tests PRIVATE histvs_sim embree GTest::gtest_main)
 target_compile_options(histvs_raycast_tests PRIVATE ${HISTVS_WARNINGS})
 gtest_discover_tests(histvs_raycast_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

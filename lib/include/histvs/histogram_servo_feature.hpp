@@ -3,6 +3,7 @@
 // rho or the bin-residual least-squares law (MATH.md s.5).
 #include <optional>
 
+#include "histvs/depth_mode.hpp"
 #include "histvs/histogram_grid.hpp"
 #include "histvs/matusita.hpp"
 #include "histvs/servo_feature.hpp"
@@ -22,8 +23,8 @@ struct HistogramServoOptions {
   // Take the bin-residual Jacobian at the desired image (constant over the
   // run). Undefined for the rho law, whose L_rho vanishes at the goal.
   bool interaction_at_desired = false;
-  // Use the frame's depth map (when it has one) instead of its constant Z.
-  bool use_depth_map = false;
+  // The depth of the interaction matrices (depth_mode.hpp).
+  DepthMode depth = DepthMode::constant;
 
   void validate() const;
 };
@@ -41,10 +42,11 @@ class HistogramServoFeature : public ServoFeature {
   const HistogramGrid& desired() const { return desired_; }
 
  private:
-  void compute(HistogramGrid& grid, const Frame& frame) const;
+  static void compute(HistogramGrid& grid, const Frame& frame, const DepthView& depth);
 
   HistogramServoOptions options_;
   HistogramGrid current_, desired_;
+  DepthSelector depth_;
   bool has_desired_ = false;
   Eigen::VectorXd e_;
   RowsX6 J_;

@@ -55,11 +55,15 @@ class Photometric {
   // L (N x 6) and e (N) materialised, in raster order inside the border.
   void interaction(const GreyView& current, double z, Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>& L,
                    Eigen::VectorXd& e) const;
+  void interaction(const GreyView& current, const DepthView& depth,
+                   Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>& L, Eigen::VectorXd& e) const;
 
   const PhotometricOptions& options() const { return options_; }
 
  private:
   kernels::PhotometricPassInput input(const GreyView& current) const;
+  // The pass input with a depth map, every value inside the border checked.
+  kernels::PhotometricPassInput input(const GreyView& current, const DepthView& depth) const;
 
   PhotometricOptions options_;
   CameraParameters camera_;

@@ -1,5 +1,6 @@
 #pragma once
 // The photometric baseline in the servo loop (Collewet & Marchand).
+#include "histvs/depth_mode.hpp"
 #include "histvs/photometric.hpp"
 #include "histvs/servo_feature.hpp"
 
@@ -7,7 +8,8 @@ namespace histvs {
 
 struct PhotometricServoOptions {
   PhotometricOptions photometric;
-  bool use_depth_map = false;
+  // The depth of the interaction matrix (depth_mode.hpp).
+  DepthMode depth = DepthMode::constant;
 };
 
 class PhotometricServoFeature : public ServoFeature {
@@ -23,8 +25,7 @@ class PhotometricServoFeature : public ServoFeature {
  private:
   PhotometricServoOptions options_;
   Photometric feature_;
-  Frame desired_;
-  std::vector<float> desired_depth_;
+  DepthSelector depth_;
 };
 
 }  // namespace histvs

@@ -3,26 +3,29 @@
 // does: the histogram Jacobians against central finite differences of
 // images re-rendered at poses displaced along each of the six axes.
 #include <array>
+#include <memory>
 
+#include "histvs/depth_mode.hpp"
 #include "histvs/histogram_grid.hpp"
-#include "histvs_sim/planar_renderer.hpp"
+#include "histvs/photometric.hpp"
+#include "histvs_sim/scene_renderer.hpp"
 
 namespace histvs::sim {
 
 struct FidelityCase {
-  PlanarScene scene;
+  // The scene, planar or ray-cast; shared, so cases copy cheaply.
+  std::shared_ptr<SceneRenderer> renderer;
   CameraParameters camera;
   int width = 320, height = 240;
   double distance_m = 0.8;      // desired camera to plane
   Pose cdMc = Pose::Identity();  // where the derivative is taken
-  RenderOptions render;
   // Gaussian pre-filter of every rendered image (pixels; 0: none).
   double prefilter_sigma = 0;
   // Finite-difference step per axis, as the mean image motion it causes (pixels).
   double step_pixels = 4;
-  // Depth given to the feature: the desired distance (the paper) or the
-  // exact map of the rendered view.
-  bool use_depth_map = false;
+  // Depth given to the feature: the desired distance (constant, the
+  // paper), the exact map of the view at cdMc, or the map of the desired view.
+  DepthMode depth = DepthMode::constant;
 };
 
 struct AxisFidelity {
@@ -39,5 +42,13 @@ struct FidelityReport {
 };
 
 FidelityReport measureFidelity(const FidelityCase& c, const HistogramGridOptions& options);
+
+// The photometric interaction L_I (MATH.md s.2) at cdMc against central
+// differences of the rendered images: per axis and over all six axes.
+struct PhotometricFidelity {
+  std::array<AxisFidelity, 6> axis;
+  AxisFidelity overall;
+};
+PhotometricFidelity measurePhotometricFidelity(const FidelityCase& c, const PhotometricOptions& options);
 
 }  // namespace histvs::sim

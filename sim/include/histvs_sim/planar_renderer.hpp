@@ -12,6 +12,7 @@
 #include "histvs/camera.hpp"
 #include "histvs/pose.hpp"
 #include "histvs_sim/planar_scene.hpp"
+#include "histvs_sim/scene_renderer.hpp"
 
 namespace histvs::sim {
 
@@ -21,15 +22,23 @@ struct RenderOptions {
   void validate() const;
 };
 
-struct Rendering {
-  cv::Mat image;  // CV_8UC1
-  cv::Mat depth;  // CV_32FC1, camera-frame Z in metres at the pixel centre; 0 where no texture
-  long uncovered = 0;
-};
-
 // Renders `scene` seen from a camera at pose cMo (the object in the camera
 // frame). Reuses the buffers of `out` when their size fits.
 void renderPlanar(const PlanarScene& scene, const Pose& cMo, const CameraParameters& camera, int width, int height,
                   const RenderOptions& options, Rendering& out);
+
+// renderPlanar behind the SceneRenderer interface.
+class PlanarRenderer : public SceneRenderer {
+ public:
+  // Validates the scene and the options.
+  explicit PlanarRenderer(PlanarScene scene, RenderOptions options = {});
+  void render(const Pose& cMo, const CameraParameters& camera, int width, int height, Rendering& out) override;
+  std::string describe() const override;
+  const PlanarScene& scene() const { return scene_; }
+
+ private:
+  PlanarScene scene_;
+  RenderOptions options_;
+};
 
 }  // namespace histvs::sim

@@ -16,6 +16,9 @@ struct ScenarioRun {
   std::string texture;     // the texture actually used (a path or "procedural")
 };
 
+// The renderer of a scenario's scene; `label` receives the texture path, the
+// word "procedural", or the ray-cast scene's name.
+std::unique_ptr<SceneRenderer> makeRenderer(const Scenario& s, std::string& label);
 // The feature a scenario asks for.
 std::unique_ptr<ServoFeature> makeFeature(const Scenario& s);
 // Throws InvalidArgument on a bad scenario, or when the desired view is not

@@ -1,10 +1,12 @@
 #pragma once
-// A free-flying camera in front of a planar scene (MATH.md s.1): the plant
-// the servo loop drives in simulation. It integrates the velocity with the
+// A free-flying camera in front of a scene (MATH.md s.1), planar or not: the
+// plant the servo loop drives in simulation. It integrates the velocity with the
 // SE(3) exponential, wMc <- wMc exp(v dt), renders the image and exact depth
 // at each pose, and knows the true pose error c*Mc.
 #include "histvs/servo_loop.hpp"
-#include "histvs_sim/planar_renderer.hpp"
+#include <memory>
+
+#include "histvs_sim/scene_renderer.hpp"
 
 namespace histvs::sim {
 
@@ -13,8 +15,8 @@ class SimulatedPlant : public Plant {
   // cdMo: the desired camera's pose of the scene; cdMc: the initial camera
   // in the desired camera frame. constant_z is the depth that frames report
   // for features that assume one.
-  SimulatedPlant(PlanarScene scene, const CameraParameters& camera, int width, int height, const Pose& cdMo,
-                 const Pose& cdMc, double constant_z, RenderOptions render = {});
+  SimulatedPlant(std::unique_ptr<SceneRenderer> renderer, const CameraParameters& camera, int width, int height,
+                 const Pose& cdMo, const Pose& cdMc, double constant_z);
 
   Frame observe() override;
   void actuate(const Vector6d& v, double dt) override;
@@ -25,15 +27,15 @@ class SimulatedPlant : public Plant {
   // The image and depth at an arbitrary pose, with this plant's scene and camera.
   const Rendering& renderAt(const Pose& cMo);
   const Rendering& last() const { return rendering_; }
+  const SceneRenderer& renderer() const { return *renderer_; }
 
  private:
-  PlanarScene scene_;
+  std::unique_ptr<SceneRenderer> renderer_;
   CameraParameters camera_;
   int width_, height_;
   Pose cdMo_;
   Pose wMc_;  // world = object frame
   double constant_z_;
-  RenderOptions render_;
   Rendering rendering_;
 };
 

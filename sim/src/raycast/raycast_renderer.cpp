@@ -172,4 +172,23 @@ void renderRaycast(const RaycastScene& scene, const Pose& cMo, const CameraParam
   out.uncovered = uncovered;
 }
 
+RaycastRenderer::RaycastRenderer(std::shared_ptr<const RaycastScene> scene, RaycastOptions options)
+    : scene_(std::move(scene)), options_(options) {
+  if (!scene_) detail::fail("The ray-cast renderer needs a scene, got none.");
+  options_.validate();
+}
+
+void RaycastRenderer::render(const Pose& cMo, const CameraParameters& camera, int width, int height, Rendering& out) {
+  renderRaycast(*scene_, cMo, camera, width, height, options_, last_);
+  out.image = last_.image;
+  out.depth = last_.depth;
+  out.uncovered = last_.uncovered;
+}
+
+std::string RaycastRenderer::describe() const {
+  return "raycast: " + std::to_string(scene_->description().surfaces.size()) + " surfaces, " +
+         std::to_string(scene_->triangleCount()) + " triangles, " + std::to_string(options_.supersampling) + "x" +
+         std::to_string(options_.supersampling) + " samples";
+}
+
 }  // namespace histvs::sim

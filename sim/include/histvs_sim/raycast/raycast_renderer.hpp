@@ -12,11 +12,14 @@
 // Shading is the surface's albedo; under the scene's light (if any) it is
 // Lambertian, albedo * (ambient + (1 - ambient) * max(0, n . l)), which
 // depends on the surface point and never on the camera.
+#include <memory>
+
 #include <opencv2/core/mat.hpp>
 
 #include "histvs/camera.hpp"
 #include "histvs/pose.hpp"
 #include "histvs_sim/raycast/raycast_scene.hpp"
+#include "histvs_sim/scene_renderer.hpp"
 
 namespace histvs::sim {
 
@@ -39,5 +42,21 @@ struct RaycastRendering {
 // their size fits. The result does not depend on `options.threads`.
 void renderRaycast(const RaycastScene& scene, const Pose& cMo, const CameraParameters& camera, int width, int height,
                    const RaycastOptions& options, RaycastRendering& out);
+
+// renderRaycast behind the SceneRenderer interface. The scene is shared:
+// one RaycastScene serves every renderer that reads it, on any thread.
+class RaycastRenderer : public SceneRenderer {
+ public:
+  explicit RaycastRenderer(std::shared_ptr<const RaycastScene> scene, RaycastOptions options = {});
+  // The Rendering shares the buffers of last(), which the next call overwrites.
+  void render(const Pose& cMo, const CameraParameters& camera, int width, int height, Rendering& out) override;
+  std::string describe() const override;
+  const RaycastRendering& last() const { return last_; }
+
+ private:
+  std::shared_ptr<const RaycastScene> scene_;
+  RaycastOptions options_;
+  RaycastRendering last_;
+};
 
 }  // namespace histvs::sim

@@ -1,0 +1,32 @@
+#pragma once
+// What the simulator draws through: the planar renderer (planar_renderer.hpp)
+// or the Embree ray caster (raycast/raycast_renderer.hpp). The plant, the
+// fidelity measure and the studies see only this interface, so every one of
+// them runs on planar and non-planar scenes alike.
+#include <string>
+
+#include <opencv2/core/mat.hpp>
+
+#include "histvs/camera.hpp"
+#include "histvs/pose.hpp"
+
+namespace histvs::sim {
+
+struct Rendering {
+  cv::Mat image;  // CV_8UC1
+  cv::Mat depth;  // CV_32FC1, camera-frame Z in metres at the pixel centre; 0 where nothing is seen
+  long uncovered = 0;  // pixels that see no surface
+};
+
+class SceneRenderer {
+ public:
+  virtual ~SceneRenderer() = default;
+  // The image and exact depth seen by a camera at pose cMo (the scene's
+  // frame in the camera frame). May reuse the buffers of `out`; the result
+  // depends on the arguments only, never on earlier calls.
+  virtual void render(const Pose& cMo, const CameraParameters& camera, int width, int height, Rendering& out) = 0;
+  // One line for reports: the renderer and its scene.
+  virtual std::string describe() const = 0;
+};
+
+}  // namespace histvs::sim
