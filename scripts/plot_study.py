@@ -2,8 +2,9 @@
 """Plot the figures of a `histvs study compare` output folder DIR.
 
 Writes DIR/rates.png, DIR/final_errors.png, DIR/success_vs_offset.png,
-DIR/iterations.png and, when results.csv has a numeric `nonplanarity` column,
-DIR/success_vs_nonplanarity.png. Groups are the values of --group-by
+DIR/iterations.png and, when results.csv has a numeric `nonplanarity` column
+(histvs study depth), DIR/success_vs_nonplanarity.png, one panel per
+`scene_kind`. Groups are the values of --group-by
 (default: method), in order of first appearance with photometric first.
 
 Usage: /usr/bin/python3 scripts/plot_study.py DIR [--group-by COLUMN]
@@ -227,23 +228,42 @@ def plot_iterations(ctx):
 
 
 def plot_nonplanarity(ctx):
-    fig, ax = plt.subplots(figsize=(9, 4.5))
-    for m in ctx["groups"]:
-        d = ctx["sel"][m]
-        levels = np.unique(d["nonplanarity"])
-        rate = [d["success"][d["nonplanarity"] == v].mean() for v in levels]
-        ax.plot(levels, rate, marker="o", label=m)
-    ax.set(ylim=(-0.03, 1.03), xlabel="nonplanarity", ylabel="success rate")
-    ax.grid(alpha=0.3)
-    ax.legend(title=ctx["group_by"], fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1))
-    ax.set_title(ctx["title"], fontsize=10)
+    """Success rate against non-planarity, one panel per scene family
+    (the scene_kind column of histvs study depth), one line per group."""
+    kinds = ctx["kinds"]
+    families = list(dict.fromkeys(kinds)) if kinds is not None else [None]
+    fig, axes = plt.subplots(1, len(families), figsize=(5.2 * len(families) + 2.5, 4.5), squeeze=False)
+    styles = {"constant": ":", "exact": "-", "desired": "--"}
+    markers = {"constant": "o", "exact": "s", "desired": "^"}
+    for ax, family in zip(axes[0], families):
+        for m in ctx["groups"]:
+            keep = ctx["keys"] == m
+            if family is not None:
+                keep &= kinds == family
+            if not keep.any():
+                continue
+            x, ok = ctx["num"]["nonplanarity"][keep], ctx["num"]["success"][keep]
+            levels = np.unique(x)
+            rate = [ok[x == v].mean() for v in levels]
+            feature, _, mode = m.partition("/")
+            # Lines that coincide stay visible: a small vertical shift per group.
+            shift = 0.012 * (ctx["groups"].index(m) - (len(ctx["groups"]) - 1) / 2)
+            ax.plot(levels, np.array(rate) + shift, marker=markers.get(mode, "o"), label=m,
+                    linestyle=styles.get(mode, "-"), alpha=0.85,
+                    color="tab:blue" if feature == "histogram" else "tab:orange" if mode else None)
+        what = {"relief": "relief amplitude / mean depth", "object": "box height / mean depth"}
+        ax.set(ylim=(-0.06, 1.06), xlabel=what.get(family, "nonplanarity"), ylabel="success rate",
+               title=family or "")
+        ax.grid(alpha=0.3)
+    axes[0][-1].legend(title=ctx["group_by"], fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1))
+    fig.suptitle(ctx["title"], fontsize=10)
     fig.tight_layout()
     save_atomic(fig, os.path.join(ctx["dir"], "success_vs_nonplanarity.png"))
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("dir", help="directory written by `histvs study compare`")
+    parser.add_argument("dir", help="directory written by `histvs study compare` or `histvs study depth`")
     parser.add_argument("--group-by", default="method", help="results.csv column to group by")
     args = parser.parse_args()
     if not os.path.isdir(args.dir):
@@ -257,6 +277,7 @@ def main():
     ctx = {"dir": args.dir, "group_by": args.group_by, "groups": groups, "num": num,
            "max_t": max_t, "max_r": max_r,
            "sel": {m: {k: v[keys == m] for k, v in num.items()} for m in groups},
+           "keys": keys, "kinds": np.array(cols["scene_kind"]) if "scene_kind" in cols else None,
            "title": f"{summary['scenario']}: {summary['draws']} draws, offset translation in a "
                     f"ball of radius {100 * max_t:g} cm, rotation <= {max_r:g} deg"}
     plot_rates(ctx)

@@ -18,6 +18,8 @@ add_library(histvs_sim
   src/fidelity.cpp
   src/study_runner.cpp
   src/compare_study.cpp
+  src/servo_run_row.cpp
+  src/depth_study.cpp
   src/atomic_file.cpp
   src/raycast/embree_handles.cpp
   src/raycast/scene_description.cpp
@@ -40,7 +42,11 @@ add_executable(histvs_cli
   cli/servo_command.cpp
   cli/study_command.cpp
   cli/fidelity_command.cpp
+  cli/render_command.cpp
   cli/report.cpp)
 target_link_libraries(histvs_cli PRIVATE histvs_sim CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(histvs_cli PRIVATE ${HISTVS_WARNINGS})
+# The study commands draw their figures with the plotting script of this tree
+# (HISTVS_SCRIPTS in the environment points elsewhere).
+target_compile_definitions(histvs_cli PRIVATE HISTVS_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 set_target_properties(histvs_cli PROPERTIES OUTPUT_NAME histvs RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

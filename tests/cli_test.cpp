@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <vector>
 
 namespace {
 
@@ -68,10 +70,70 @@ TEST(Cli, BadInputExitsWithTwoAndAMessage) {
       {"--camera 0,386,160,120", "px"},
       {"--window round", "round"},
       {"--image-size 320", "--image-size"},
+      {"--depth map", "map"},
+      {"--scene /nonexistent.yaml", "/nonexistent.yaml"},
+      {"--scenario paper-nonplanar --texture /tmp/t.png", "--texture"},
   };
   for (const auto& [args, needle] : cases) {
     const Result r = run("servo --quiet --max-iterations 2 --out " + out + " " + args);
     EXPECT_EQ(r.code, 2) << args << ": " << r.output;
     EXPECT_NE(r.output.find(needle), std::string::npos) << args << ": " << r.output;
   }
+}
+
+TEST(Cli, PaperNonplanarConvergesFromTheCommandLine) {
+  const std::string out = tempDir("nonplanar");
+  const Result r = run("servo --scenario paper-nonplanar --quiet --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream js(std::filesystem::path(out) / "summary.json");
+  const nlohmann::json j = nlohmann::json::parse(js);
+  EXPECT_LT(j["final_translation_error_m"].get<double>(), 1e-3);
+  EXPECT_LT(j["final_rotation_error_deg"].get<double>(), 0.1);
+  EXPECT_TRUE(j["scene"].contains("raycast"));
+}
+
+TEST(Cli, RenderWritesImageDepthAndMask) {
+  const std::string out = tempDir("render");
+  const std::string scene = std::string(HISTVS_SOURCE_DIR) + "/sim/scenes/plane-with-objects.yaml";
+  const Result r = run("render --scene " + scene + " --pose 0.01,0,0.7,5,-5,10 --image-size 161x121 "
+                       "--camera 200,200,80,60 --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::filesystem::path d(out);
+  const cv::Mat image = cv::imread((d / "image.png").string(), cv::IMREAD_UNCHANGED);
+  const cv::Mat mm = cv::imread((d / "depth_mm.png").string(), cv::IMREAD_UNCHANGED);
+  const cv::Mat colour = cv::imread((d / "depth_colour.png").string(), cv::IMREAD_UNCHANGED);
+  const cv::Mat ids = cv::imread((d / "object_id.png").string(), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(image.type(), CV_8UC1);
+  EXPECT_EQ(image.size(), cv::Size(161, 121));
+  ASSERT_EQ(mm.type(), CV_16UC1);
+  EXPECT_EQ(colour.type(), CV_8UC3);
+  ASSERT_EQ(ids.type(), CV_16UC1);
+  // The PFM holds the same depth as the millimetre PNG, bottom row first.
+  std::ifstream pfm(d / "depth.pfm", std::ios::binary);
+  std::string magic;
+  int w = 0, h = 0;
+  double scale = 0;
+  pfm >> magic >> w >> h >> scale;
+  pfm.get();
+  ASSERT_EQ(magic, "Pf");
+  ASSERT_EQ(w, 161);
+  ASSERT_EQ(h, 121);
+  EXPECT_LT(scale, 0);  // little-endian
+  std::vector<float> z(static_cast<std::size_t>(w) * h);
+  pfm.read(reinterpret_cast<char*>(z.data()), static_cast<std::streamsize>(z.size() * sizeof(float)));
+  ASSERT_TRUE(pfm);
+  int objects = 0;
+  float box_nearest = 1e9f;
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const float zf = z[static_cast<std::size_t>(h - 1 - v) * w + u];
+      EXPECT_NEAR(mm.at<std::uint16_t>(v, u), zf * 1000.0, 0.5 + 1e-3 * zf * 1000.0);
+      if (ids.at<std::uint16_t>(v, u) > 1) ++objects;
+      if (ids.at<std::uint16_t>(v, u) == 2) box_nearest = std::min(box_nearest, zf);
+    }
+  EXPECT_GT(objects, 100);
+  EXPECT_LT(box_nearest, 0.62f);  // the top of the 12 cm box, nearer than the plane
+  EXPECT_EQ(run("render --scene " + scene + " --pose 0,0,0.7 --out " + out).code, 2);
+  EXPECT_EQ(run("render --scene " + scene + " --supersampling 0 --out " + out).code, 2);
+  EXPECT_EQ(run("render --scene /nonexistent.yaml --out " + out).code, 2);
 }

@@ -28,6 +28,8 @@ void expectConverges(const std::string& name) {
 
 TEST(ClosedLoop, Paper4DofConverges) { expectConverges("paper-4dof"); }
 TEST(ClosedLoop, Paper6DofConverges) { expectConverges("paper-6dof"); }
+// Ray-cast box 15 cm out of the plane, features at the paper's constant Z.
+TEST(ClosedLoop, PaperNonplanarConvergesWithConstantDepth) { expectConverges("paper-nonplanar"); }
 TEST(ClosedLoop, VispPhotometricConverges) { expectConverges("visp-photometric"); }
 
 TEST(ClosedLoop, ADivergentSetUpIsReportedAsNotConverged) {

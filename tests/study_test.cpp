@@ -32,7 +32,7 @@ std::filesystem::path fresh(const std::string& name) {
 
 const std::string kStudy = std::string(HISTVS_CLI) +
                            " study compare --quiet --scenario paper-4dof --draws 6 --seed 3 --max-translation 0.01 "
-                           "--max-rotation 3 --methods photometric,bins-kernel --max-iterations 40";
+                           "--max-rotation 3 --methods photometric,bins-kernel --max-iterations 40 --no-plots";
 
 }  // namespace
 
@@ -51,7 +51,7 @@ TEST(Study, ShardsMergeIntoExactlyTheUnsplitOutputWhateverTheThreads) {
   ASSERT_EQ(shell(kStudy + " --threads 2 --out " + whole.string()), 0);
   ASSERT_EQ(shell(kStudy + " --threads 1 --shard 1/2 --out " + s1.string()), 0);
   ASSERT_EQ(shell(kStudy + " --threads 2 --shard 2/2 --out " + s2.string()), 0);
-  ASSERT_EQ(shell(std::string(HISTVS_CLI) + " study merge --out " + merged.string() + " " + s1.string() + " " +
+  ASSERT_EQ(shell(std::string(HISTVS_CLI) + " study merge --no-plots --out " + merged.string() + " " + s1.string() + " " +
                   s2.string() + " > /dev/null"),
             0);
   const std::string csv = slurp(whole / "results.csv");

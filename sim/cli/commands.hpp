@@ -12,5 +12,6 @@ using Run = std::function<int()>;
 void addServoCommand(CLI::App& root, Run& run);
 void addStudyCommand(CLI::App& root, Run& run);
 void addFidelityCommand(CLI::App& root, Run& run);
+void addRenderCommand(CLI::App& root, Run& run);
 
 }  // namespace histvs::cli

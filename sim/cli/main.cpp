@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   histvs::cli::addServoCommand(app, run);
   histvs::cli::addStudyCommand(app, run);
   histvs::cli::addFidelityCommand(app, run);
+  histvs::cli::addRenderCommand(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

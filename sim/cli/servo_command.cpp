@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "histvs/error.hpp"
 #include "histvs_sim/atomic_file.hpp"
+#include "histvs_sim/raycast/scene_loader.hpp"
 #include "histvs_sim/scenario.hpp"
 #include "histvs_sim/compare_study.hpp"
 #include "histvs_sim/scenario_run.hpp"
@@ -26,7 +27,7 @@ struct ServoArgs {
   std::string scenario = "paper-6dof";
   std::string out = "out/servo";
   std::string method, impl, feature, finish, window, jacobian, gradient, law, interaction, depth, control;
-  std::string grid, init, texture, plane_size, camera, image_size;
+  std::string grid, init, texture, plane_size, camera, image_size, scene;
   int switch_patience = 0, bins = 0, border = -1, max_iterations = 0, supersampling = 0, threads = 0;
   double switch_translation = -1, switch_rotation = -1, gaussian_sigma = 0, sqrt_epsilon = 0, lambda = 0, mu = -1, distance = 0, z = 0, dt = 0, stop_velocity = -1, stop_error = -1;
   bool quiet = false;
@@ -124,7 +125,14 @@ sim::Scenario configure(const ServoArgs& a) {
   if (a.dt) s.servo.dt = a.dt;
   if (a.stop_velocity >= 0) s.servo.stop_velocity = a.stop_velocity;
   if (a.stop_error >= 0) s.servo.stop_feature_error = a.stop_error;
-  if (a.supersampling) s.render.supersampling = a.supersampling;
+  if (a.supersampling) s.render.supersampling = s.raycast.supersampling = a.supersampling;
+  if (!a.scene.empty()) {
+    s.raycast_scene = std::make_shared<const sim::RaycastScene>(sim::loadSceneFile(a.scene));
+    s.scene_name = a.scene;
+  }
+  if (s.raycast_scene && !(a.texture.empty() && a.plane_size.empty()))
+    detail::fail("Options --texture and --plane-size shape the planar scene; a ray-cast scene (", s.scene_name,
+                 ") names its own surfaces and textures.");
   if (!a.init.empty()) s.init = parsePose("--init", a.init);
   if (!a.texture.empty()) s.texture_path = a.texture;
   if (!a.plane_size.empty()) std::tie(s.plane_width_m, s.plane_height_m) = parseRealSize("--plane-size", a.plane_size);
@@ -141,6 +149,7 @@ sim::Scenario configure(const ServoArgs& a) {
   s.switch_rule.validate();
   s.servo.validate();
   s.render.validate();
+  s.raycast.validate();
   return s;
 }
 
@@ -184,11 +193,19 @@ int runServoCommand(const ServoArgs& a) {
   j["control"] = controlJson(s.servo);
   j["camera"] = {{"px", s.camera.px}, {"py", s.camera.py}, {"u0", s.camera.u0}, {"v0", s.camera.v0}};
   j["image_size"] = {s.width, s.height};
-  j["scene"] = {{"plane_size_m", {s.plane_width_m, s.plane_height_m}},
-                {"texture", run.texture},
-                {"distance_m", s.distance_m},
-                {"constant_z_m", s.constant_z},
-                {"supersampling", s.render.supersampling}};
+  if (s.raycast_scene)
+    j["scene"] = {{"raycast", s.scene_name},
+                  {"surfaces", s.raycast_scene->description().surfaces.size()},
+                  {"triangles", s.raycast_scene->triangleCount()},
+                  {"distance_m", s.distance_m},
+                  {"constant_z_m", s.constant_z},
+                  {"supersampling", s.raycast.supersampling}};
+  else
+    j["scene"] = {{"plane_size_m", {s.plane_width_m, s.plane_height_m}},
+                  {"texture", run.texture},
+                  {"distance_m", s.distance_m},
+                  {"constant_z_m", s.constant_z},
+                  {"supersampling", s.render.supersampling}};
   j["init"] = {s.init(0), s.init(1), s.init(2), s.init(3) * 180 / M_PI, s.init(4) * 180 / M_PI, s.init(5) * 180 / M_PI};
   sim::writeFileAtomic(path("summary.json"), j.dump(2) + "\n");
   sim::writeFileAtomic(path("trajectory.csv"), trajectoryCsv(summary));
@@ -245,6 +262,9 @@ void addServoCommand(CLI::App& root, Run& run) {
   c->add_option("--impl", args->impl, "Kernels: simd (default, vectorised) | scalar (the double reference)");
   c->add_option("--supersampling", args->supersampling, "k x k samples per pixel in the renderer");
   c->add_option("--init", args->init, "Initial camera in the desired frame: tx,ty,tz,rx,ry,rz (m, deg)");
+  c->add_option("--scene", args->scene,
+                 "A YAML scene for the ray caster (docs/scene-format.md) in place of the textured plane; the "
+                 "desired camera looks at its origin along +z from --distance");
   c->add_option("--texture", args->texture, "Texture image file (default: Klimt from visp-images-data)");
   c->add_option("--plane-size", args->plane_size, "Plane size WxH in metres");
   c->add_option("--distance", args->distance, "Desired camera to plane distance (m)");

@@ -1,27 +1,97 @@
-// histvs study compare | merge: Monte-Carlo comparisons of servo methods,
-// spread over the cores, resumable and shardable (study_runner.hpp).
+// histvs study compare | depth | merge: Monte-Carlo studies over many
+// closed-loop runs, spread over the cores, resumable and shardable
+// (study_runner.hpp), with their figures drawn by scripts/plot_study.py.
+#include <spawn.h>
+#include <sys/wait.h>
+
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 
 #include "commands.hpp"
 #include "histvs/error.hpp"
 #include "histvs_sim/atomic_file.hpp"
 #include "histvs_sim/compare_study.hpp"
+#include "histvs_sim/depth_study.hpp"
+#include "histvs_sim/servo_run_row.hpp"
+
+extern char** environ;
 
 namespace histvs::cli {
 
 namespace {
 
-struct CompareArgs {
-  sim::CompareOptions study;
-  std::string methods;
-  std::string out = "out/compare";
+// What every study command shares on the command line.
+struct CommonArgs {
+  std::string out;
   std::string shard = "1/1";
   int threads = 2;
   bool quiet = false;
+  bool no_plots = false;
 };
+
+struct CompareArgs {
+  sim::CompareOptions study;
+  std::string methods;
+  CommonArgs common{"out/compare"};
+};
+
+struct DepthArgs {
+  sim::DepthStudyOptions study;
+  std::vector<std::string> modes;
+  CommonArgs common{"out/depth"};
+};
+
+nlohmann::json compareOptionsJson(const sim::CompareOptions& o) {
+  return {{"study", "compare"},
+          {"scenario", o.scenario},
+          {"draws", o.draws},
+          {"seed", o.seed},
+          {"max_translation_m", o.max_translation_m},
+          {"max_rotation_deg", o.max_rotation_deg},
+          {"max_iterations", o.max_iterations},
+          {"methods", o.methods}};
+}
+
+sim::CompareOptions compareOptionsFromJson(const nlohmann::json& j) {
+  sim::CompareOptions o;
+  try {
+    o.scenario = j.at("scenario");
+    o.draws = j.at("draws");
+    o.seed = j.at("seed");
+    o.max_translation_m = j.at("max_translation_m");
+    o.max_rotation_deg = j.at("max_rotation_deg");
+    o.max_iterations = j.at("max_iterations");
+    o.methods = j.at("methods").get<std::vector<std::string>>();
+  } catch (const nlohmann::json::exception& e) {
+    detail::fail("The compare study's description is incomplete or malformed: ", e.what());
+  }
+  return o;
+}
+
+// A study as its study.json describes it: the summary of its rows and the
+// number of runs it has in all.
+struct StudyKind {
+  std::function<nlohmann::json(const std::vector<sim::StudyRow>&)> summary;
+  std::size_t runs = 0;
+};
+
+StudyKind kindOf(const nlohmann::json& opts) {
+  const std::string study = opts.value("study", "");
+  if (study == "compare") {
+    const sim::CompareOptions o = compareOptionsFromJson(opts);
+    return {[o](const std::vector<sim::StudyRow>& rows) { return sim::compareSummary(rows, o); },
+            static_cast<std::size_t>(o.draws) * o.methods.size()};
+  }
+  if (study == "depth") {
+    const sim::DepthStudyOptions o = sim::depthStudyOptionsFromJson(opts);
+    return {[o](const std::vector<sim::StudyRow>& rows) { return sim::depthStudySummary(rows, o); },
+            sim::depthStudyRunCount(o)};
+  }
+  detail::fail("Unknown study '", study, "' in study.json; expected compare or depth.");
+}
 
 std::vector<std::string> splitList(const std::string& s) {
   std::vector<std::string> out;
@@ -36,29 +106,6 @@ std::vector<std::string> splitList(const std::string& s) {
   return out;
 }
 
-nlohmann::json optionsJson(const sim::CompareOptions& o) {
-  return {{"study", "compare"},
-          {"scenario", o.scenario},
-          {"draws", o.draws},
-          {"seed", o.seed},
-          {"max_translation_m", o.max_translation_m},
-          {"max_rotation_deg", o.max_rotation_deg},
-          {"max_iterations", o.max_iterations},
-          {"methods", o.methods}};
-}
-
-sim::CompareOptions optionsFromJson(const nlohmann::json& j) {
-  sim::CompareOptions o;
-  o.scenario = j.at("scenario");
-  o.draws = j.at("draws");
-  o.seed = j.at("seed");
-  o.max_translation_m = j.at("max_translation_m");
-  o.max_rotation_deg = j.at("max_rotation_deg");
-  o.max_iterations = j.at("max_iterations");
-  o.methods = j.at("methods").get<std::vector<std::string>>();
-  return o;
-}
-
 nlohmann::json readJson(const std::filesystem::path& p) {
   std::ifstream in(p);
   if (!in) detail::fail("Cannot read '", p.string(), "'.");
@@ -69,28 +116,44 @@ nlohmann::json readJson(const std::filesystem::path& p) {
   }
 }
 
-void writeSummary(const std::filesystem::path& dir, const std::vector<sim::StudyRow>& rows,
-                  const sim::CompareOptions& o) {
-  sim::writeFileAtomic((dir / "summary.json").string(), sim::compareSummary(rows, o).dump(2) + "\n");
-}
-
 void printTable(const nlohmann::json& summary) {
-  std::printf("%-20s %6s %8s %8s %10s\n", "method", "draws", "success", "precise", "median it");
+  std::printf("%-24s %6s %8s %8s %10s\n", "method", "runs", "success", "precise", "median it");
   for (const auto& [name, m] : summary["methods"].items()) {
     const auto& med = m["median_iterations_of_successes"];
-    std::printf("%-20s %6d %8d %8d %10s\n", name.c_str(), m["draws"].get<int>(), m["success"].get<int>(),
+    std::printf("%-24s %6d %8d %8d %10s\n", name.c_str(), m["draws"].get<int>(), m["success"].get<int>(),
                 m["precise"].get<int>(), med.is_null() ? "-" : std::to_string(med.get<int>()).c_str());
   }
 }
 
-int runCompare(CompareArgs a) {
-  a.study.methods = a.methods.empty() ? sim::compareMethods() : splitList(a.methods);
-  a.study.validate();
-  const sim::Shard shard = sim::parseShard(a.shard);
-  const std::filesystem::path dir(a.out);
+// Draws the figures with scripts/plot_study.py (matplotlib, Debian's
+// /usr/bin/python3) when both are there; a study without figures is still
+// complete, so a missing plotter is a notice, not a failure.
+void plot(const std::filesystem::path& dir) {
+  const char* env = std::getenv("HISTVS_SCRIPTS");
+  const std::filesystem::path script = std::filesystem::path(env ? env : HISTVS_SCRIPTS_DIR) / "plot_study.py";
+  const char* python = "/usr/bin/python3";
+  if (!std::filesystem::exists(script) || !std::filesystem::exists(python)) {
+    std::fprintf(stderr, "histvs study: no figures (%s or %s missing); draw them later with "
+                         "/usr/bin/python3 scripts/plot_study.py %s\n", script.c_str(), python, dir.c_str());
+    return;
+  }
+  std::vector<std::string> args{python, script.string(), dir.string()};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  int status = 0;
+  if (posix_spawn(&pid, python, nullptr, nullptr, argv.data(), environ) != 0 || waitpid(pid, &status, 0) < 0 ||
+      !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    std::fprintf(stderr, "histvs study: drawing the figures failed; the results are complete.\n");
+}
+
+int runAny(const nlohmann::json& opts, const std::vector<sim::StudyJob>& jobs, const CommonArgs& c,
+           const std::string& label) {
+  const sim::Shard shard = sim::parseShard(c.shard);
+  const std::filesystem::path dir(c.out);
   std::filesystem::create_directories(dir);
   // A rerun into the same folder resumes the same study, never a different one.
-  const nlohmann::json opts = optionsJson(a.study);
   if (std::filesystem::exists(dir / "study.json")) {
     if (readJson(dir / "study.json") != opts)
       detail::fail("'", (dir / "study.json").string(),
@@ -98,24 +161,42 @@ int runCompare(CompareArgs a) {
   } else {
     sim::writeFileAtomic((dir / "study.json").string(), opts.dump(2) + "\n");
   }
+  const StudyKind kind = kindOf(opts);
   sim::StudyOptions so;
-  so.out_dir = a.out;
-  so.threads = a.threads;
+  so.out_dir = c.out;
+  so.threads = c.threads;
   so.shard = shard;
-  so.quiet = a.quiet;
-  so.label = "study compare";
-  const sim::StudyOutcome out = sim::runStudy(sim::compareJobs(a.study), so);
-  writeSummary(dir, out.rows, a.study);
+  so.quiet = c.quiet;
+  so.label = label;
+  const sim::StudyOutcome out = sim::runStudy(jobs, so);
+  const nlohmann::json summary = kind.summary(out.rows);
+  sim::writeFileAtomic((dir / "summary.json").string(), summary.dump(2) + "\n");
   if (out.interrupted) {
     std::fprintf(stderr, "histvs study: interrupted after %d runs; rerun the same command to resume.\n", out.ran);
     return 130;
   }
-  printTable(sim::compareSummary(out.rows, a.study));
-  std::printf("results in %s (results.csv, summary.json)\n", a.out.c_str());
+  printTable(summary);
+  if (!c.no_plots) plot(dir);
+  std::printf("results in %s (results.csv, summary.json, figures)\n", c.out.c_str());
   return 0;
 }
 
-int runMerge(const std::string& out, const std::vector<std::string>& inputs) {
+int runCompare(CompareArgs a) {
+  a.study.methods = a.methods.empty() ? sim::compareMethods() : splitList(a.methods);
+  a.study.validate();
+  return runAny(compareOptionsJson(a.study), sim::compareJobs(a.study), a.common, "study compare");
+}
+
+int runDepth(DepthArgs a) {
+  if (!a.modes.empty()) {
+    a.study.modes.clear();
+    for (const std::string& m : a.modes) a.study.modes.push_back(parseDepthMode(m));
+  }
+  a.study.validate();
+  return runAny(sim::toJson(a.study), sim::depthStudyJobs(a.study), a.common, "study depth");
+}
+
+int runMerge(const std::string& out, const std::vector<std::string>& inputs, bool no_plots) {
   if (inputs.empty()) detail::fail("study merge needs at least one shard folder.");
   nlohmann::json opts;
   std::map<int, sim::StudyRow> rows;
@@ -130,18 +211,36 @@ int runMerge(const std::string& out, const std::vector<std::string>& inputs) {
   }
   std::vector<sim::StudyRow> all;
   for (auto& [id, r] : rows) all.push_back(std::move(r));
-  const sim::CompareOptions o = optionsFromJson(opts);
+  const StudyKind kind = kindOf(opts);
   const std::filesystem::path dir(out);
   std::filesystem::create_directories(dir);
   sim::writeFileAtomic((dir / "study.json").string(), opts.dump(2) + "\n");
   sim::writeFileAtomic((dir / "results.csv").string(), sim::rowsToCsv(all));
-  writeSummary(dir, all, o);
-  const std::size_t expected = static_cast<std::size_t>(o.draws) * o.methods.size();
-  if (all.size() != expected)
+  const nlohmann::json summary = kind.summary(all);
+  sim::writeFileAtomic((dir / "summary.json").string(), summary.dump(2) + "\n");
+  if (all.size() != kind.runs)
     std::fprintf(stderr, "histvs study merge: %zu of %zu runs present (missing shards or unfinished runs).\n",
-                 all.size(), expected);
-  printTable(sim::compareSummary(all, o));
-  return all.size() == expected ? 0 : 1;
+                 all.size(), kind.runs);
+  printTable(summary);
+  if (!no_plots) plot(dir);
+  return all.size() == kind.runs ? 0 : 1;
+}
+
+void addCommon(CLI::App* c, CommonArgs& a) {
+  c->add_option("--threads", a.threads, "Runs in parallel")->capture_default_str();
+  c->add_option("--shard", a.shard, "Run only shard k of N (k/N, 1-based)")->capture_default_str();
+  c->add_option("--out", a.out, "Output folder")->capture_default_str();
+  c->add_flag("--quiet", a.quiet, "No progress line");
+  c->add_flag("--no-plots", a.no_plots, "Do not draw the figures");
+}
+
+std::string joined(const std::vector<double>& v) {
+  std::string s;
+  for (double x : v) {
+    if (!s.empty()) s += ',';
+    s += sim::csvNumber(x);
+  }
+  return s;
 }
 
 }  // namespace
@@ -162,18 +261,43 @@ void addStudyCommand(CLI::App& root, Run& run) {
       ->capture_default_str();
   c->add_option("--methods", a->methods, "Comma-separated methods (default: all)");
   c->add_option("--max-iterations", a->study.max_iterations, "Iteration limit per run")->capture_default_str();
-  c->add_option("--threads", a->threads, "Runs in parallel")->capture_default_str();
-  c->add_option("--shard", a->shard, "Run only shard k of N (k/N, 1-based)")->capture_default_str();
-  c->add_option("--out", a->out, "Output folder")->capture_default_str();
-  c->add_flag("--quiet", a->quiet, "No progress line");
+  addCommon(c, a->common);
   c->callback([&run, a] { run = [a] { return runCompare(*a); }; });
+
+  auto d = std::make_shared<DepthArgs>();
+  CLI::App* dc = study->add_subcommand(
+      "depth", "How far constant depth holds: ray-cast reliefs and boxes of growing height, depth modes x features");
+  dc->add_option("--relief-ratios", d->study.relief_ratios, "Relief amplitudes over the mean depth")
+      ->delimiter(',')
+      ->default_str(joined(d->study.relief_ratios));
+  dc->add_option("--object-ratios", d->study.object_ratios, "Box heights over the mean depth")
+      ->delimiter(',')
+      ->default_str(joined(d->study.object_ratios));
+  dc->add_option("--distance", d->study.distance_m, "Desired camera to mean plane (m)")->capture_default_str();
+  dc->add_option("--relief-frequency", d->study.relief_frequency_per_m, "Relief cycles per metre")
+      ->capture_default_str();
+  dc->add_option("--draws", d->study.draws, "Random initial offsets per scene")->capture_default_str();
+  dc->add_option("--seed", d->study.seed, "Seed of the draws")->capture_default_str();
+  dc->add_option("--max-translation", d->study.max_translation_m, "Translation uniform in a ball of this radius (m)")
+      ->capture_default_str();
+  dc->add_option("--max-rotation", d->study.max_rotation_deg, "Rotation angle uniform up to this (deg)")
+      ->capture_default_str();
+  dc->add_option("--modes", d->modes, "Depth modes: constant, exact, desired (default: all)")->delimiter(',');
+  dc->add_option("--features", d->study.features, "histogram, photometric (default: both)")->delimiter(',');
+  dc->add_option("--max-iterations", d->study.max_iterations, "Iteration limit per run")->capture_default_str();
+  addCommon(dc, d->common);
+  dc->callback([&run, d] { run = [d] { return runDepth(*d); }; });
 
   auto out = std::make_shared<std::string>("out/merged");
   auto inputs = std::make_shared<std::vector<std::string>>();
+  auto no_plots = std::make_shared<bool>(false);
   CLI::App* m = study->add_subcommand("merge", "Combine shard folders into what an unsplit run writes");
   m->add_option("--out", *out, "Output folder")->capture_default_str();
+  m->add_flag("--no-plots", *no_plots, "Do not draw the figures");
   m->add_option("shards", *inputs, "Shard output folders")->required();
-  m->callback([&run, out, inputs] { run = [out, inputs] { return runMerge(*out, *inputs); }; });
+  m->callback([&run, out, inputs, no_plots] {
+    run = [out, inputs, no_plots] { return runMerge(*out, *inputs, *no_plots); };
+  });
 }
 
 }  // namespace histvs::cli

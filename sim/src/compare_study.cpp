@@ -8,6 +8,7 @@
 
 #include "histvs/error.hpp"
 #include "histvs_sim/scenario_run.hpp"
+#include "histvs_sim/servo_run_row.hpp"
 
 namespace histvs::sim {
 
@@ -83,11 +84,6 @@ Eigen::Vector3d unitVector(std::mt19937_64& g) {
   return {r * std::cos(phi), r * std::sin(phi), z};
 }
 
-std::string num(double v, const char* fmt = "%.9g") {
-  char b[64];
-  std::snprintf(b, sizeof b, fmt, v);
-  return b;
-}
 
 }  // namespace
 
@@ -142,60 +138,16 @@ std::vector<StudyJob> compareJobs(const CompareOptions& o) {
                         Scenario s = applyMethod(base, name);
                         s.init = drawOffset(o.seed, d, o.max_translation_m, o.max_rotation_deg);
                         s.servo.max_iterations = o.max_iterations;
+                        s.raycast.threads = 1;  // the study's threads are the runs
                         const ScenarioRun run = runScenario(s);
-                        const ServoSummary& r = run.summary;
-                        const bool success = r.final_error.translation_m < 1e-3 && r.final_error.rotation_deg < 0.1;
-                        const bool precise = r.final_error.translation_m < 1e-4 && r.final_error.rotation_deg < 0.01;
-                        const int sw = run.feature.contains("switch_iteration") ? run.feature["switch_iteration"].get<int>() : -1;
-                        return StudyRow{{"run", std::to_string(id)},
-                                        {"draw", std::to_string(d)},
-                                        {"method", name},
-                                        {"tx_m", num(s.init(0))},
-                                        {"ty_m", num(s.init(1))},
-                                        {"tz_m", num(s.init(2))},
-                                        {"rx_deg", num(s.init(3) / kDeg)},
-                                        {"ry_deg", num(s.init(4) / kDeg)},
-                                        {"rz_deg", num(s.init(5) / kDeg)},
-                                        {"offset_translation_m", num(r.initial_error.translation_m)},
-                                        {"offset_rotation_deg", num(r.initial_error.rotation_deg)},
-                                        {"success", success ? "1" : "0"},
-                                        {"precise", precise ? "1" : "0"},
-                                        {"iterations", std::to_string(r.iterations)},
-                                        {"switch_iteration", std::to_string(sw)},
-                                        {"final_translation_m", num(r.final_error.translation_m)},
-                                        {"final_rotation_deg", num(r.final_error.rotation_deg)},
-                                        {"stop_reason", r.stop_reason}};
+                        return servoRunRow(id, d, name, s, run);
                       }});
     }
   return jobs;
 }
 
 nlohmann::json compareSummary(const std::vector<StudyRow>& rows, const CompareOptions& o) {
-  struct Acc {
-    int draws = 0, success = 0, precise = 0;
-    std::vector<int> iterations;
-  };
-  std::map<std::string, Acc> acc;
-  for (const StudyRow& r : rows) {
-    Acc& a = acc[field(r, "method")];
-    ++a.draws;
-    if (field(r, "success") == "1") {
-      ++a.success;
-      a.iterations.push_back(std::stoi(field(r, "iterations")));
-    }
-    if (field(r, "precise") == "1") ++a.precise;
-  }
-  nlohmann::json methods = nlohmann::json::object();
-  for (auto& [name, a] : acc) {
-    std::sort(a.iterations.begin(), a.iterations.end());
-    methods[name] = {{"draws", a.draws},
-                     {"success", a.success},
-                     {"precise", a.precise},
-                     {"success_rate", a.draws ? static_cast<double>(a.success) / a.draws : 0.0},
-                     {"precise_rate", a.draws ? static_cast<double>(a.precise) / a.draws : 0.0},
-                     {"median_iterations_of_successes",
-                      a.iterations.empty() ? nlohmann::json(nullptr) : nlohmann::json(a.iterations[a.iterations.size() / 2])}};
-  }
+  const nlohmann::json methods = successByGroup(rows, "method");
   return {{"study", "compare"},
           {"scenario", o.scenario},
           {"draws", o.draws},

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "histvs/error.hpp"
+#include "histvs_sim/raycast/scene_presets.hpp"
 
 namespace histvs::sim {
 
@@ -101,16 +102,38 @@ Scenario wide6dof() {
   return s;
 }
 
+// Paper experiment 3 (Fig. 7) in the ray caster: a box standing 15 cm out
+// of the paper-6dof plane, 0.8 m away, so the view's depth runs from 0.65
+// to 0.8 m while the features keep the paper's one constant Z = 0.8 m.
+// The paper's offset: (-1, 0, -10 cm, 0, 0, -19 deg).
+Scenario paperNonplanar() {
+  Scenario s = paperBase();
+  s.name = "paper-nonplanar";
+  s.description = "Paper experiment 3: a box 15 cm high on the plane 0.8 m away, constant Z, offset (-1, 0, -10 cm, 0, 0, -19 deg)";
+  PlaneWithObjectOptions o;
+  o.object_size_m = 0.15;
+  o.object_position_m = {0.06, -0.04};
+  s.raycast_scene = std::make_shared<const RaycastScene>(planeWithObject(o));
+  s.scene_name = "plane with a 15 cm box";
+  s.plane_width_m = o.plane_width_m;
+  s.plane_height_m = o.plane_height_m;
+  s.distance_m = s.constant_z = 0.8;
+  s.init = offset(-0.01, 0, -0.10, 0, 0, -19);
+  return s;
+}
+
 }  // namespace
 
 std::string toString(FeatureKind f) { return f == FeatureKind::histogram ? "histogram" : "photometric"; }
 std::string toString(FinishKind f) { return f == FinishKind::none ? "none" : "photometric"; }
 
-std::vector<std::string> scenarioNames() { return {"paper-4dof", "paper-6dof", "visp-photometric", "wide-6dof"}; }
+std::vector<std::string> scenarioNames() { return {"paper-4dof", "paper-6dof", "paper-nonplanar", "visp-photometric", "wide-6dof"};
+}
 
 Scenario scenario(const std::string& name) {
   if (name == "paper-4dof") return paper4dof();
   if (name == "paper-6dof") return paper6dof();
+  if (name == "paper-nonplanar") return paperNonplanar();
   if (name == "visp-photometric") return vispPhotometric();
   if (name == "wide-6dof") return wide6dof();
   std::string known;

@@ -20,8 +20,7 @@ std::unique_ptr<ServoFeature> makeFeature(const Scenario& s) {
 std::unique_ptr<SceneRenderer> makeRenderer(const Scenario& s, std::string& label) {
   if (s.raycast_scene) {
     label = s.scene_name.empty() ? "raycast scene" : s.scene_name;
-    return std::make_unique<RaycastRenderer>(std::make_shared<const RaycastScene>(*s.raycast_scene, s.raycast.threads),
-                                             s.raycast);
+    return std::make_unique<RaycastRenderer>(s.raycast_scene, s.raycast);
   }
   PlanarScene scene;
   if (s.texture_path.empty()) {

@@ -27,6 +27,10 @@ const Rendering& SimulatedPlant::renderAt(const Pose& cMo) {
 
 Frame SimulatedPlant::observe() {
   renderAt(cMo());
+  // Pixels that see nothing have no depth; they carry the constant Z, so a
+  // feature given the depth map never meets a hole (their grey level is the
+  // flat background: away from the scene's silhouette they carry no gradient).
+  if (rendering_.uncovered > 0) rendering_.depth.setTo(constant_z_, rendering_.depth <= 0);
   Frame f;
   f.image = greyView(rendering_.image);
   f.depth_map = depthView(rendering_.depth);

@@ -1,7 +1,7 @@
 #pragma once
 // Named closed-loop set-ups (presets): scene, camera, initial offset,
 // feature and law. The CLI starts from one and overrides what it is told.
-#include <optional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -11,7 +11,6 @@
 #include "histvs/staged_servo_feature.hpp"
 #include "histvs_sim/planar_renderer.hpp"
 #include "histvs_sim/raycast/raycast_renderer.hpp"
-#include "histvs_sim/raycast/scene_description.hpp"
 
 namespace histvs::sim {
 
@@ -29,10 +28,11 @@ struct Scenario {
   double plane_width_m = 0.36, plane_height_m = 0.258;
   std::string texture_path;
   double distance_m = 0.2;
-  // A ray-cast scene (raycast/scene_description.hpp) in place of the plane:
-  // the desired camera looks at its world origin along +z from distance_m,
-  // as it does at the plane's centre. scene_name says which in reports.
-  std::optional<SceneDescription> raycast_scene;
+  // A ray-cast scene (raycast/raycast_scene.hpp) in place of the plane: the
+  // desired camera looks at its world origin along +z from distance_m, as
+  // it does at the plane's centre. Built once and shared by every copy of
+  // the scenario (it is read-only). scene_name says which in reports.
+  std::shared_ptr<const RaycastScene> raycast_scene;
   std::string scene_name;
   RaycastOptions raycast;
   // The initial camera in the desired camera frame, c*Mc: metres and

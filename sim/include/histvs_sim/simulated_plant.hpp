@@ -18,6 +18,8 @@ class SimulatedPlant : public Plant {
   SimulatedPlant(std::unique_ptr<SceneRenderer> renderer, const CameraParameters& camera, int width, int height,
                  const Pose& cdMo, const Pose& cdMc, double constant_z);
 
+  // The frame at the current pose; where the view sees nothing, the depth
+  // map holds constant_z.
   Frame observe() override;
   void actuate(const Vector6d& v, double dt) override;
   std::optional<PoseError> poseError() const override;

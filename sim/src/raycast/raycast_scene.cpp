@@ -148,6 +148,10 @@ RaycastScene::RaycastScene(const SceneDescription& description, int threads) : i
   }
   impl.device = embree::newDevice();
   impl.scene = embree::newScene(impl.device);
+  // Watertight intersection: without it a ray through a shared triangle
+  // edge of a tessellated relief can slip between the two triangles and
+  // leave a pixel with no depth.
+  rtcSetSceneFlags(impl.scene.get(), RTC_SCENE_FLAG_ROBUST);
 
   // Geometry ids are attachment order, so surfaces[i] is geometry i. The
   // vector is sized first: the filters keep pointers into it.

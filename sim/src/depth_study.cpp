@@ -1,0 +1,168 @@
+#include "histvs_sim/depth_study.hpp"
+
+#include <cmath>
+#include <map>
+#include <memory>
+
+#include "histvs/error.hpp"
+#include "histvs_sim/compare_study.hpp"
+#include "histvs_sim/raycast/scene_presets.hpp"
+#include "histvs_sim/scenario_run.hpp"
+#include "histvs_sim/servo_run_row.hpp"
+
+namespace histvs::sim {
+
+namespace {
+
+struct SceneCase {
+  std::string name, kind;
+  double nonplanarity;
+  std::shared_ptr<const RaycastScene> scene;
+};
+
+// The family: reliefs of amplitude ratio * Z about the mean plane z = 0,
+// then a 0.2 x 0.2 m box of height ratio * Z standing on the paper-6dof
+// plane, off the optical axis so that its sides show as the camera moves.
+std::vector<SceneCase> scenes(const DepthStudyOptions& o) {
+  std::vector<SceneCase> out;
+  for (double r : o.relief_ratios)
+    out.push_back({"relief-" + csvNumber(r), "relief", r,
+                   std::make_shared<const RaycastScene>(relief(r * o.distance_m, o.relief_frequency_per_m), 1)});
+  for (double r : o.object_ratios) {
+    PlaneWithObjectOptions p;
+    p.object_size_m = 0.2;
+    p.object_position_m = {0.05, -0.03};
+    SceneDescription d = planeWithObject(p);
+    Surface& box = d.surfaces.at(1);
+    box.depth_m = r * o.distance_m;
+    box.world_from_surface.translation().z() = -0.5 * box.depth_m;
+    out.push_back({"box-" + csvNumber(r), "object", r, std::make_shared<const RaycastScene>(d, 1)});
+  }
+  return out;
+}
+
+const char* methodOf(const std::string& feature) {
+  return feature == "histogram" ? "kernel-photometric" : "photometric";
+}
+
+}  // namespace
+
+void DepthStudyOptions::validate() const {
+  auto ratios = [](const char* option, const std::vector<double>& v, double max) {
+    for (double r : v)
+      if (!(std::isfinite(r) && r >= 0 && r <= max))
+        detail::fail(option, " values must be in [0, ", max, "], got ", r, ".");
+  };
+  ratios("--relief-ratios", relief_ratios, 0.9);
+  ratios("--object-ratios", object_ratios, 0.9);
+  if (relief_ratios.empty() && object_ratios.empty())
+    detail::fail("The depth study needs at least one scene: give --relief-ratios or --object-ratios.");
+  if (!(std::isfinite(distance_m) && distance_m > 0))
+    detail::fail("--distance must be finite and positive, got ", distance_m, ".");
+  if (!(std::isfinite(relief_frequency_per_m) && relief_frequency_per_m > 0 && relief_frequency_per_m <= 100))
+    detail::fail("--relief-frequency must be in (0, 100] cycles per metre, got ", relief_frequency_per_m, ".");
+  if (draws < 1 || draws > 1000000) detail::fail("--draws must be in 1..1000000, got ", draws, ".");
+  if (!(std::isfinite(max_translation_m) && max_translation_m >= 0))
+    detail::fail("--max-translation must be finite and non-negative, got ", max_translation_m, ".");
+  if (!(std::isfinite(max_rotation_deg) && max_rotation_deg >= 0 && max_rotation_deg < 90))
+    detail::fail("--max-rotation must be in [0, 90) degrees, got ", max_rotation_deg, ".");
+  if (modes.empty()) detail::fail("--modes must name at least one depth mode.");
+  if (features.empty()) detail::fail("--features must name at least one feature.");
+  for (const std::string& f : features)
+    if (f != "histogram" && f != "photometric")
+      detail::fail("Unknown feature '", f, "' for the depth study; expected histogram or photometric.");
+  if (max_iterations < 1) detail::fail("--max-iterations must be at least 1, got ", max_iterations, ".");
+}
+
+nlohmann::json toJson(const DepthStudyOptions& o) {
+  std::vector<std::string> modes;
+  for (DepthMode m : o.modes) modes.push_back(toString(m));
+  return {{"study", "depth"},
+          {"relief_ratios", o.relief_ratios},
+          {"object_ratios", o.object_ratios},
+          {"distance_m", o.distance_m},
+          {"relief_frequency_per_m", o.relief_frequency_per_m},
+          {"draws", o.draws},
+          {"seed", o.seed},
+          {"max_translation_m", o.max_translation_m},
+          {"max_rotation_deg", o.max_rotation_deg},
+          {"modes", modes},
+          {"features", o.features},
+          {"max_iterations", o.max_iterations}};
+}
+
+DepthStudyOptions depthStudyOptionsFromJson(const nlohmann::json& j) {
+  DepthStudyOptions o;
+  try {
+    o.relief_ratios = j.at("relief_ratios").get<std::vector<double>>();
+    o.object_ratios = j.at("object_ratios").get<std::vector<double>>();
+    o.distance_m = j.at("distance_m");
+    o.relief_frequency_per_m = j.at("relief_frequency_per_m");
+    o.draws = j.at("draws");
+    o.seed = j.at("seed");
+    o.max_translation_m = j.at("max_translation_m");
+    o.max_rotation_deg = j.at("max_rotation_deg");
+    o.modes.clear();
+    for (const std::string& m : j.at("modes").get<std::vector<std::string>>()) o.modes.push_back(parseDepthMode(m));
+    o.features = j.at("features").get<std::vector<std::string>>();
+    o.max_iterations = j.at("max_iterations");
+  } catch (const nlohmann::json::exception& e) {
+    detail::fail("The depth study's description is incomplete or malformed: ", e.what());
+  }
+  o.validate();
+  return o;
+}
+
+std::size_t depthStudyRunCount(const DepthStudyOptions& o) {
+  return (o.relief_ratios.size() + o.object_ratios.size()) * static_cast<std::size_t>(o.draws) * o.features.size() *
+         o.modes.size();
+}
+
+std::vector<StudyJob> depthStudyJobs(const DepthStudyOptions& o) {
+  o.validate();
+  const Scenario base = scenario("paper-nonplanar");
+  std::vector<StudyJob> jobs;
+  int id = 0;
+  for (const SceneCase& sc : scenes(o))
+    for (int d = 0; d < o.draws; ++d)
+      for (const std::string& feature : o.features)
+        for (DepthMode mode : o.modes) {
+          const std::string method = feature + "/" + toString(mode);
+          jobs.push_back({id, [=] {
+                            Scenario s = applyMethod(base, methodOf(feature));
+                            s.raycast_scene = sc.scene;
+                            s.scene_name = sc.name;
+                            s.raycast.threads = 1;  // the study's threads are the runs
+                            s.distance_m = s.constant_z = o.distance_m;
+                            s.histogram.depth = s.photometric.depth = mode;
+                            s.init = drawOffset(o.seed, d, o.max_translation_m, o.max_rotation_deg);
+                            s.servo.max_iterations = o.max_iterations;
+                            const ScenarioRun run = runScenario(s);
+                            StudyRow row = servoRunRow(id, d, method, s, run);
+                            row.push_back({"scene", sc.name});
+                            row.push_back({"scene_kind", sc.kind});
+                            row.push_back({"nonplanarity", csvNumber(sc.nonplanarity)});
+                            row.push_back({"feature", feature});
+                            row.push_back({"depth_mode", toString(mode)});
+                            return row;
+                          }});
+          ++id;
+        }
+  return jobs;
+}
+
+nlohmann::json depthStudySummary(const std::vector<StudyRow>& rows, const DepthStudyOptions& o) {
+  nlohmann::json by_scene = nlohmann::json::object();
+  std::map<std::string, std::vector<StudyRow>> per_scene;
+  for (const StudyRow& r : rows) per_scene[field(r, "scene")].push_back(r);
+  for (const auto& [scene, rs] : per_scene) by_scene[scene] = successByGroup(rs, "method");
+  nlohmann::json j = toJson(o);
+  j["scenario"] = "paper-nonplanar";
+  j["success"] = "final error below 1 mm and 0.1 deg";
+  j["precise"] = "final error below 0.1 mm and 0.01 deg";
+  j["methods"] = successByGroup(rows, "method");
+  j["by_scene"] = by_scene;
+  return j;
+}
+
+}  // namespace histvs::sim

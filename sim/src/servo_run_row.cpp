@@ -1,0 +1,71 @@
+#include "histvs_sim/servo_run_row.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+namespace histvs::sim {
+
+std::string csvNumber(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.9g", v);
+  return b;
+}
+
+StudyRow servoRunRow(int id, int draw, const std::string& method, const Scenario& s, const ScenarioRun& run) {
+  constexpr double kDeg = M_PI / 180.0;
+  const ServoSummary& r = run.summary;
+  const bool success = r.final_error.translation_m < 1e-3 && r.final_error.rotation_deg < 0.1;
+  const bool precise = r.final_error.translation_m < 1e-4 && r.final_error.rotation_deg < 0.01;
+  const int sw = run.feature.contains("switch_iteration") ? run.feature["switch_iteration"].get<int>() : -1;
+  return StudyRow{{"run", std::to_string(id)},
+                  {"draw", std::to_string(draw)},
+                  {"method", method},
+                  {"tx_m", csvNumber(s.init(0))},
+                  {"ty_m", csvNumber(s.init(1))},
+                  {"tz_m", csvNumber(s.init(2))},
+                  {"rx_deg", csvNumber(s.init(3) / kDeg)},
+                  {"ry_deg", csvNumber(s.init(4) / kDeg)},
+                  {"rz_deg", csvNumber(s.init(5) / kDeg)},
+                  {"offset_translation_m", csvNumber(r.initial_error.translation_m)},
+                  {"offset_rotation_deg", csvNumber(r.initial_error.rotation_deg)},
+                  {"success", success ? "1" : "0"},
+                  {"precise", precise ? "1" : "0"},
+                  {"iterations", std::to_string(r.iterations)},
+                  {"switch_iteration", std::to_string(sw)},
+                  {"final_translation_m", csvNumber(r.final_error.translation_m)},
+                  {"final_rotation_deg", csvNumber(r.final_error.rotation_deg)},
+                  {"stop_reason", r.stop_reason}};
+}
+
+nlohmann::json successByGroup(const std::vector<StudyRow>& rows, const std::string& key) {
+  struct Acc {
+    int runs = 0, success = 0, precise = 0;
+    std::vector<int> iterations;
+  };
+  std::map<std::string, Acc> acc;
+  for (const StudyRow& r : rows) {
+    Acc& a = acc[field(r, key)];
+    ++a.runs;
+    if (field(r, "success") == "1") {
+      ++a.success;
+      a.iterations.push_back(std::stoi(field(r, "iterations")));
+    }
+    if (field(r, "precise") == "1") ++a.precise;
+  }
+  nlohmann::json out = nlohmann::json::object();
+  for (auto& [name, a] : acc) {
+    std::sort(a.iterations.begin(), a.iterations.end());
+    out[name] = {{"draws", a.runs},
+                 {"success", a.success},
+                 {"precise", a.precise},
+                 {"success_rate", a.runs ? static_cast<double>(a.success) / a.runs : 0.0},
+                 {"precise_rate", a.runs ? static_cast<double>(a.precise) / a.runs : 0.0},
+                 {"median_iterations_of_successes",
+                  a.iterations.empty() ? nlohmann::json(nullptr) : nlohmann::json(a.iterations[a.iterations.size() / 2])}};
+  }
+  return out;
+}
+
+}  // namespace histvs::sim

@@ -1,0 +1,146 @@
+// Depth modes: the selector's contract, and on non-planar ray-cast scenes
+// the interaction matrices of each mode against finite differences of
+// re-rendered images. The exact depth must follow the images better than
+// the paper's constant Z does; the figures are printed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <vector>
+
+#include "histvs/depth_mode.hpp"
+#include "histvs/error.hpp"
+#include "histvs_sim/fidelity.hpp"
+#include "histvs_sim/raycast/raycast_renderer.hpp"
+#include "histvs_sim/raycast/scene_presets.hpp"
+
+using namespace histvs;
+
+namespace {
+
+constexpr double kDistance = 0.8;
+
+sim::FidelityCase nonPlanarCase(const sim::SceneDescription& d, DepthMode mode, const Pose& at) {
+  sim::FidelityCase c;
+  c.renderer = std::make_shared<sim::RaycastRenderer>(std::make_shared<const sim::RaycastScene>(d));
+  c.camera = {386.0, 386.0, 160.0, 120.0};
+  c.distance_m = kDistance;
+  c.cdMc = at;
+  c.depth = mode;
+  return c;
+}
+
+// A box 0.24 m high (0.3 of the distance) on the plane, off the axis.
+sim::SceneDescription boxScene() {
+  sim::PlaneWithObjectOptions o;
+  o.object_size_m = 0.24;
+  o.object_position_m = {0.05, -0.03};
+  return sim::planeWithObject(o);
+}
+
+// A relief of 0.16 m amplitude (0.2 of the distance), one period in view.
+sim::SceneDescription reliefScene() { return sim::relief(0.2 * kDistance, 1.25); }
+
+struct Translation {
+  double cosine = 0;       // mean over tx, ty, tz
+  double ratio_error = 0;  // mean |norm ratio - 1| over tx, ty, tz
+};
+Translation translation(const std::array<sim::AxisFidelity, 6>& axes) {
+  Translation t;
+  for (int j = 0; j < 3; ++j) {
+    t.cosine += axes[j].cosine / 3;
+    t.ratio_error += std::abs(axes[j].norm_ratio - 1) / 3;
+  }
+  return t;
+}
+
+Pose offGoal() {
+  Vector6d r;
+  r << 0.004, -0.003, 0.005, 0.3 * M_PI / 180, -0.2 * M_PI / 180, 0.4 * M_PI / 180;
+  return poseFromVector(r);
+}
+
+}  // namespace
+
+TEST(DepthMode, NamesRoundTripAndBadNamesAreRefused) {
+  for (DepthMode m : {DepthMode::constant, DepthMode::exact, DepthMode::desired})
+    EXPECT_EQ(parseDepthMode(toString(m)), m);
+  try {
+    parseDepthMode("map");
+    FAIL() << "no exception";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("'map'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(DepthMode, SelectorKeepsItsOwnCopyOfTheDesiredDepthAndRefusesMissingMaps) {
+  std::vector<float> depth(12 * 10, 0.5f);
+  std::vector<std::uint8_t> image(12 * 10, 100);
+  const Frame with{GreyView(image.data(), 12, 10), DepthView(depth.data(), 12, 10), 0.8};
+  const Frame without{GreyView(image.data(), 12, 10), {}, 0.8};
+
+  DepthSelector desired(DepthMode::desired);
+  desired.setDesired(with);
+  depth.assign(depth.size(), 2.0f);  // the caller's buffer changes afterwards
+  EXPECT_FLOAT_EQ(desired.select(without)(3, 4), 0.5f);
+
+  DepthSelector exact(DepthMode::exact);
+  exact.setDesired(with);
+  EXPECT_FLOAT_EQ(exact.select(with)(3, 4), 2.0f);
+  EXPECT_THROW(exact.select(without), InvalidArgument);
+  EXPECT_THROW(DepthSelector(DepthMode::desired).setDesired(without), InvalidArgument);
+
+  DepthSelector constant(DepthMode::constant);
+  constant.setDesired(without);
+  EXPECT_TRUE(constant.select(with).empty());
+}
+
+TEST(DepthMode, ExactDepthFollowsTheRenderedImagesBetterThanConstantZ) {
+  HistogramGridOptions grid;  // the histvs default: cos2 windows, kernel form
+  grid.bins = 16;
+  PhotometricOptions photometric;
+  struct Scene {
+    const char* name;
+    sim::SceneDescription d;
+    bool box;
+  };
+  for (const Scene& scene : {Scene{"box 0.3", boxScene(), true}, Scene{"relief 0.2", reliefScene(), false}})
+    for (const Pose& at : {Pose::Identity(), offGoal()}) {
+      std::array<sim::FidelityReport, 3> h;
+      std::array<sim::PhotometricFidelity, 3> p;
+      const DepthMode modes[] = {DepthMode::constant, DepthMode::exact, DepthMode::desired};
+      for (int m = 0; m < 3; ++m) {
+        const sim::FidelityCase c = nonPlanarCase(scene.d, modes[m], at);
+        h[m] = sim::measureFidelity(c, grid);
+        // L_I is a first-order model of each pixel: it holds over about a
+        // pixel of motion on a textured scene, the histograms' over several.
+        sim::FidelityCase one_pixel = c;
+        one_pixel.step_pixels = 1;
+        p[m] = sim::measurePhotometricFidelity(one_pixel, photometric);
+        std::printf("  %-10s %-8s %-8s | histogram bin-residual J cos %.3f ratio %.3f | photometric L cos %.3f "
+                    "ratio %.3f\n",
+                    scene.name, at.isApprox(Pose::Identity()) ? "goal" : "off-goal", toString(modes[m]).c_str(),
+                    h[m].overall_bins.cosine, h[m].overall_bins.norm_ratio, p[m].overall.cosine,
+                    p[m].overall.norm_ratio);
+      }
+      // Depth enters the translation columns only (MATH.md s.2): judge those.
+      const Translation hc = translation(h[0].bins), he = translation(h[1].bins);
+      const Translation pc = translation(p[0].axis), pe = translation(p[1].axis);
+      std::printf("  %-10s translation columns: histogram cos %.3f -> %.3f, |ratio - 1| %.3f -> %.3f; "
+                  "photometric cos %.3f -> %.3f, |ratio - 1| %.3f -> %.3f (constant -> exact)\n",
+                  scene.name, hc.cosine, he.cosine, hc.ratio_error, he.ratio_error, pc.cosine, pe.cosine,
+                  pc.ratio_error, pe.ratio_error);
+      EXPECT_GE(h[1].overall_bins.cosine, 0.95) << scene.name;
+      EXPECT_GT(he.cosine, hc.cosine) << scene.name;
+      // On the relief the windows average its depth out and the constant
+      // already has the scale right; on the box it does not.
+      EXPECT_LE(he.ratio_error, hc.ratio_error + 0.005) << scene.name;
+      if (scene.box) {
+        EXPECT_LT(he.ratio_error, 0.6 * hc.ratio_error) << scene.name;
+      }
+      EXPECT_GT(pe.cosine, pc.cosine) << scene.name;
+      EXPECT_LT(pe.ratio_error, pc.ratio_error) << scene.name;
+      EXPECT_GE(p[1].overall.cosine, 0.9) << scene.name;
+    }
+}
