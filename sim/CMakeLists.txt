@@ -36,17 +36,25 @@ target_link_libraries(histvs_sim PUBLIC histvs_lib ${OpenCV_LIBS}
 target_include_directories(histvs_sim SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_compile_options(histvs_sim PRIVATE ${HISTVS_WARNINGS})
 
-add_executable(histvs_cli
-  cli/main.cpp
+# The commands as a library, so that tests and fuzz targets drive the same
+# parsing and validation the program runs; main.cpp only dispatches.
+add_library(histvs_cli_commands STATIC
+  cli/commands.cpp
   cli/parse.cpp
   cli/servo_command.cpp
   cli/study_command.cpp
   cli/fidelity_command.cpp
   cli/render_command.cpp
   cli/report.cpp)
-target_link_libraries(histvs_cli PRIVATE histvs_sim CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(histvs_cli_commands PUBLIC histvs_sim CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_include_directories(histvs_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+target_compile_options(histvs_cli_commands PRIVATE ${HISTVS_WARNINGS})
+
+add_executable(histvs_cli cli/main.cpp)
+target_link_libraries(histvs_cli PRIVATE histvs_cli_commands)
 target_compile_options(histvs_cli PRIVATE ${HISTVS_WARNINGS})
+set_target_properties(histvs_cli PROPERTIES OUTPUT_NAME histvs RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 # The study commands draw their figures with the plotting script of this tree
 # (HISTVS_SCRIPTS in the environment points elsewhere).
-target_compile_definitions(histvs_cli PRIVATE HISTVS_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
+target_compile_definitions(histvs_cli_commands PRIVATE HISTVS_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 set_target_properties(histvs_cli PROPERTIES OUTPUT_NAME histvs RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

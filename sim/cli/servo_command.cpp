@@ -32,6 +32,7 @@ struct ServoArgs {
   double switch_translation = -1, switch_rotation = -1, gaussian_sigma = 0, sqrt_epsilon = 0, lambda = 0, mu = -1, distance = 0, z = 0, dt = 0, stop_velocity = -1, stop_error = -1;
   bool quiet = false;
   bool adaptive_mu = false;
+  bool dry_run = false;
 };
 
 template <class E>
@@ -165,8 +166,41 @@ nlohmann::json controlJson(const ServoOptions& o) {
           {"stop_patience", o.stop_patience}};
 }
 
+// Everything a run was set up with: scenario, feature, law, camera, scene, offset.
+nlohmann::json setupJson(const sim::Scenario& s, const nlohmann::json& feature, const std::string& texture) {
+  nlohmann::json j;
+  j["scenario"] = s.name;
+  j["description"] = s.description;
+  j["feature"] = feature;
+  j["control"] = controlJson(s.servo);
+  j["camera"] = {{"px", s.camera.px}, {"py", s.camera.py}, {"u0", s.camera.u0}, {"v0", s.camera.v0}};
+  j["image_size"] = {s.width, s.height};
+  if (s.raycast_scene)
+    j["scene"] = {{"raycast", s.scene_name},
+                  {"surfaces", s.raycast_scene->description().surfaces.size()},
+                  {"triangles", s.raycast_scene->triangleCount()},
+                  {"distance_m", s.distance_m},
+                  {"constant_z_m", s.constant_z},
+                  {"supersampling", s.raycast.supersampling}};
+  else
+    j["scene"] = {{"plane_size_m", {s.plane_width_m, s.plane_height_m}},
+                  {"texture", texture},
+                  {"distance_m", s.distance_m},
+                  {"constant_z_m", s.constant_z},
+                  {"supersampling", s.render.supersampling}};
+  j["init"] = {s.init(0), s.init(1), s.init(2), s.init(3) * 180 / M_PI, s.init(4) * 180 / M_PI, s.init(5) * 180 / M_PI};
+  return j;
+}
+
 int runServoCommand(const ServoArgs& a) {
   const sim::Scenario s = configure(a);
+  if (a.dry_run) {
+    // Builds what the run would (scene, renderer, feature) without running it.
+    std::string texture;
+    (void)sim::makeRenderer(s, texture);
+    std::printf("%s\n", setupJson(s, sim::makeFeature(s)->describe(), texture).dump(2).c_str());
+    return 0;
+  }
   std::filesystem::create_directories(a.out);
   const auto path = [&](const char* f) { return (std::filesystem::path(a.out) / f).string(); };
   const bool tty = ::isatty(STDERR_FILENO);
@@ -187,26 +221,7 @@ int runServoCommand(const ServoArgs& a) {
   const ServoSummary& summary = run.summary;
 
   nlohmann::json j = summaryJson(summary);
-  j["scenario"] = s.name;
-  j["description"] = s.description;
-  j["feature"] = run.feature;
-  j["control"] = controlJson(s.servo);
-  j["camera"] = {{"px", s.camera.px}, {"py", s.camera.py}, {"u0", s.camera.u0}, {"v0", s.camera.v0}};
-  j["image_size"] = {s.width, s.height};
-  if (s.raycast_scene)
-    j["scene"] = {{"raycast", s.scene_name},
-                  {"surfaces", s.raycast_scene->description().surfaces.size()},
-                  {"triangles", s.raycast_scene->triangleCount()},
-                  {"distance_m", s.distance_m},
-                  {"constant_z_m", s.constant_z},
-                  {"supersampling", s.raycast.supersampling}};
-  else
-    j["scene"] = {{"plane_size_m", {s.plane_width_m, s.plane_height_m}},
-                  {"texture", run.texture},
-                  {"distance_m", s.distance_m},
-                  {"constant_z_m", s.constant_z},
-                  {"supersampling", s.render.supersampling}};
-  j["init"] = {s.init(0), s.init(1), s.init(2), s.init(3) * 180 / M_PI, s.init(4) * 180 / M_PI, s.init(5) * 180 / M_PI};
+  j.update(setupJson(s, run.feature, run.texture));
   sim::writeFileAtomic(path("summary.json"), j.dump(2) + "\n");
   sim::writeFileAtomic(path("trajectory.csv"), trajectoryCsv(summary));
   sim::writeImageAtomic(path("desired.png"), run.desired);
@@ -271,6 +286,7 @@ void addServoCommand(CLI::App& root, Run& run) {
   c->add_option("--camera", args->camera, "Intrinsics px,py,u0,v0");
   c->add_option("--image-size", args->image_size, "Image size WxH in pixels");
   c->add_flag("--quiet", args->quiet, "No progress line");
+  c->add_flag("--dry-run", args->dry_run, "Validate the options, print the resolved set-up as JSON, do not run");
   c->callback([&run, args] { run = [args] { return runServoCommand(*args); }; });
 }
 
