@@ -7,7 +7,8 @@ add_library(histvs_kernels
   src/histogram_pass.cpp
   src/photometric_pass.cpp
   src/histogram_pass_simd.cpp
-  src/photometric_pass_simd.cpp)
+  src/photometric_pass_simd.cpp
+  src/gaussian_blur.cpp)
 add_library(histvs::kernels ALIAS histvs_kernels)
 target_include_directories(histvs_kernels PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -21,6 +21,7 @@ add_library(histvs_sim
   src/servo_run_row.cpp
   src/depth_study.cpp
   src/atomic_file.cpp
+  src/perturbation.cpp
   src/raycast/embree_handles.cpp
   src/raycast/scene_description.cpp
   src/raycast/scene_loader.cpp

@@ -1,5 +1,8 @@
 #include "histvs/histogram_servo_feature.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "histvs/error.hpp"
 
 namespace histvs {
@@ -8,6 +11,8 @@ std::string toString(HistogramLaw law) { return law == HistogramLaw::rho ? "rho"
 
 void HistogramServoOptions::validate() const {
   grid.validate();
+  if (law == HistogramLaw::rho && robust)
+    detail::fail("Robust window weights apply to the bins law; the rho law has one row per window already.");
   if (law == HistogramLaw::rho && interaction_at_desired)
     detail::fail("The rho law has no interaction at the desired image (L_rho vanishes there); use the current one.");
 }
@@ -17,7 +22,9 @@ HistogramServoFeature::HistogramServoFeature(const HistogramServoOptions& option
     : options_((options.validate(), options)),
       current_(options.grid, camera, width, height),
       desired_(options.grid, camera, width, height),
-      depth_(options.depth) {}
+      depth_(options.depth),
+      distance_(static_cast<std::size_t>(current_.windowCount())),
+      scratch_(distance_.size()) {}
 
 void HistogramServoFeature::compute(HistogramGrid& grid, const Frame& frame, const DepthView& depth) {
   if (depth.empty())
@@ -40,14 +47,43 @@ NormalEquations HistogramServoFeature::evaluate(const Frame& frame, int /*iterat
     matusita(current_, desired_, e_, &J_);
   else
     binResiduals(current_, desired_, e_, &J_, options_.interaction_at_desired ? &desired_ : nullptr);
+  // The loop records the unweighted error: sum_k rho_k over every window.
+  const double error = e_.squaredNorm();
+  if (options_.robust && options_.law == HistogramLaw::bins) reweight();
   NormalEquations ne;
   ne.H.noalias() = J_.transpose() * J_;
   ne.g.noalias() = J_.transpose() * e_;
   ne.sum_squared_error = e_.squaredNorm();
   ne.count = e_.size();
   // |e|^2 of the bin residuals is sum_k rho_k; for the rho law, sum_k rho_k.
-  ne.feature_error = options_.law == HistogramLaw::rho ? e_.sum() : ne.sum_squared_error;
+  ne.feature_error = options_.law == HistogramLaw::rho ? e_.sum() : error;
   return ne;
+}
+
+void HistogramServoFeature::reweight() {
+  const int bins = current_.bins();
+  const std::size_t n = distance_.size();
+  for (std::size_t k = 0; k < n; ++k)
+    distance_[k] = e_.segment(static_cast<Eigen::Index>(k) * bins, bins).norm();
+  auto median = [&](std::vector<double>& v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(n / 2), v.end());
+    return v[n / 2];
+  };
+  scratch_ = distance_;
+  const double med = median(scratch_);
+  for (std::size_t k = 0; k < n; ++k) scratch_[k] = std::abs(distance_[k] - med);
+  // 1.4826 MAD estimates a normal spread; the floor keeps windows that are
+  // all alike (a clean view) from being cut on noise.
+  const double spread = std::max(1.4826 * median(scratch_), 0.1 * med + 1e-9);
+  constexpr double kTukey = 4.685;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double r = std::max(0.0, distance_[k] - med) / (kTukey * spread);
+    const double w = r < 1 ? (1 - r * r) * (1 - r * r) : 0.0;
+    const double root = std::sqrt(w);
+    const auto rows = static_cast<Eigen::Index>(k) * bins;
+    e_.segment(rows, bins) *= root;
+    J_.middleRows(rows, bins) *= root;
+  }
 }
 
 std::string HistogramServoFeature::name() const { return "histogram"; }
@@ -67,7 +103,8 @@ nlohmann::json HistogramServoFeature::describe() const {
           {"threads", g.threads},
           {"law", toString(options_.law)},
           {"interaction", options_.interaction_at_desired ? "desired" : "current"},
-          {"depth", toString(options_.depth)}};
+          {"depth", toString(options_.depth)},
+          {"robust", options_.robust}};
 }
 
 }  // namespace histvs

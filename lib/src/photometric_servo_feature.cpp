@@ -1,5 +1,8 @@
 #include "histvs/photometric_servo_feature.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "histvs/histogram_grid.hpp"
 
 namespace histvs {
@@ -17,8 +20,38 @@ NormalEquations PhotometricServoFeature::evaluate(const Frame& frame, int /*iter
   // The interaction at the desired image takes that image's own depth in
   // both map modes.
   const DepthView depth = options_.photometric.interaction_at_desired ? depth_.desired() : depth_.select(frame);
+  if (options_.robust) return robustEquations(frame, depth);
   if (depth.empty()) return feature_.normalEquations(frame.image, frame.constant_z);
   return feature_.normalEquations(frame.image, depth);
+}
+
+NormalEquations PhotometricServoFeature::robustEquations(const Frame& frame, const DepthView& depth) {
+  if (depth.empty())
+    feature_.interaction(frame.image, frame.constant_z, L_, e_);
+  else
+    feature_.interaction(frame.image, depth, L_, e_);
+  const auto n = static_cast<std::size_t>(e_.size());
+  NormalEquations ne;
+  ne.count = static_cast<long>(n);
+  if (n == 0) return ne;
+  auto median = [&] {
+    std::nth_element(scratch_.begin(), scratch_.begin() + static_cast<std::ptrdiff_t>(n / 2), scratch_.end());
+    return scratch_[n / 2];
+  };
+  scratch_.assign(e_.data(), e_.data() + n);
+  const double med = median();
+  for (std::size_t i = 0; i < n; ++i) scratch_[i] = std::abs(e_[static_cast<Eigen::Index>(i)] - med);
+  constexpr double kTukey = 4.685;
+  const double cut = kTukey * std::max(1.4826 * median(), 1.0);
+  for (Eigen::Index i = 0; i < e_.size(); ++i) {
+    const double r = (e_[i] - med) / cut;
+    const double w = std::abs(r) < 1 ? (1 - r * r) * (1 - r * r) : 0.0;
+    ne.H.noalias() += w * L_.row(i).transpose() * L_.row(i);
+    ne.g.noalias() += w * e_[i] * L_.row(i).transpose();
+    ne.sum_squared_error += e_[i] * e_[i];
+  }
+  ne.feature_error = ne.sum_squared_error / static_cast<double>(n);
+  return ne;
 }
 
 nlohmann::json PhotometricServoFeature::describe() const {
@@ -27,7 +60,8 @@ nlohmann::json PhotometricServoFeature::describe() const {
           {"gradient", toString(p.gradient)},
           {"border", p.border},
           {"interaction", p.interaction_at_desired ? "desired" : "current"},
-          {"depth", toString(options_.depth)}};
+          {"depth", toString(options_.depth)},
+          {"robust", options_.robust}};
 }
 
 }  // namespace histvs

@@ -36,6 +36,11 @@ std::vector<double> numbers(const std::string& option, const std::string& text, 
 
 }  // namespace
 
+std::pair<double, double> parseRealPair(const std::string& option, const std::string& text) {
+  const auto n = numbers(option, text, ',', 2, "x,y");
+  return {n[0], n[1]};
+}
+
 Vector6d parsePose(const std::string& option, const std::string& text) {
   const auto n = numbers(option, text, ',', 6, "tx,ty,tz,rx,ry,rz (metres, degrees)");
   Vector6d r;

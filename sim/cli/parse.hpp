@@ -13,6 +13,8 @@ Vector6d parsePose(const std::string& option, const std::string& text);
 // "WxH" as integers or reals.
 std::pair<int, int> parseIntSize(const std::string& option, const std::string& text);
 std::pair<double, double> parseRealSize(const std::string& option, const std::string& text);
+// "x,y": two finite reals of any sign.
+std::pair<double, double> parseRealPair(const std::string& option, const std::string& text);
 // "px,py,u0,v0".
 CameraParameters parseCamera(const std::string& option, const std::string& text);
 

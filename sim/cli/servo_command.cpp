@@ -33,7 +33,13 @@ struct ServoArgs {
   bool quiet = false;
   bool adaptive_mu = false;
   bool dry_run = false;
+  bool robust = false;
+  double occlusion = -1, light_gain = 0, light_offset = 0, light_ramp = 0, noise = -1, coarse_sigma = -1;
+  int occlusion_start = -1, occlusion_travel = -1, occlusion_grey = -2, light_start = -1;
+  std::string occlusion_centre, occlusion_velocity;
+  long long noise_seed = -1;
 };
+
 
 template <class E>
 E pick(const std::string& option, const std::string& text, const std::map<std::string, E>& choices) {
@@ -122,6 +128,7 @@ sim::Scenario configure(const ServoArgs& a) {
     s.servo.control.mu_switch_iteration = -1;
   }
   if (a.adaptive_mu) s.servo.control.adaptive_mu = true;
+  if (a.robust) s.histogram.robust = s.photometric.robust = true;
   if (a.max_iterations) s.servo.max_iterations = a.max_iterations;
   if (a.dt) s.servo.dt = a.dt;
   if (a.stop_velocity >= 0) s.servo.stop_velocity = a.stop_velocity;
@@ -135,6 +142,25 @@ sim::Scenario configure(const ServoArgs& a) {
     detail::fail("Options --texture and --plane-size shape the planar scene; a ray-cast scene (", s.scene_name,
                  ") names its own surfaces and textures.");
   if (!a.init.empty()) s.init = parsePose("--init", a.init);
+  sim::Perturbations& p = s.perturb;
+  if (a.occlusion >= 0) p.occluder.area_fraction = a.occlusion;
+  if (a.occlusion_start >= 0) p.occluder.start_iteration = a.occlusion_start;
+  if (a.occlusion_travel >= 0) p.occluder.travel_iterations = a.occlusion_travel;
+  if (a.occlusion_grey != -2) p.occluder.grey = a.occlusion_grey;
+  if (!a.occlusion_centre.empty())
+    std::tie(p.occluder.centre_x, p.occluder.centre_y) = parseRealPair("--occlusion-centre", a.occlusion_centre);
+  if (!a.occlusion_velocity.empty())
+    std::tie(p.occluder.velocity_x_px, p.occluder.velocity_y_px) = parseRealPair("--occlusion-velocity", a.occlusion_velocity);
+  if (a.light_gain) p.lighting.gain = a.light_gain;
+  if (a.light_offset) p.lighting.offset = a.light_offset;
+  if (a.light_ramp) p.lighting.ramp = a.light_ramp;
+  if (a.light_start >= 0) p.lighting.start_iteration = a.light_start;
+  if (a.noise >= 0) p.noise.sigma = a.noise;
+  if (a.noise_seed >= 0) p.noise.seed = static_cast<unsigned long long>(a.noise_seed);
+  p.validate();
+  if (a.coarse_sigma >= 0) s.coarse_sigma = a.coarse_sigma;
+  if (s.coarse_sigma > 0 && s.feature != sim::FeatureKind::histogram)
+    detail::fail("Option --coarse-sigma prefilters the histogram stage; the feature is ", sim::toString(s.feature), ".");
   if (!a.texture.empty()) s.texture_path = a.texture;
   if (!a.plane_size.empty()) std::tie(s.plane_width_m, s.plane_height_m) = parseRealSize("--plane-size", a.plane_size);
   if (a.distance) {
@@ -188,6 +214,21 @@ nlohmann::json setupJson(const sim::Scenario& s, const nlohmann::json& feature, 
                   {"distance_m", s.distance_m},
                   {"constant_z_m", s.constant_z},
                   {"supersampling", s.render.supersampling}};
+  const sim::Perturbations& p = s.perturb;
+  j["perturbations"] = {{"occluder",
+                         {{"area_fraction", p.occluder.area_fraction},
+                          {"start_iteration", p.occluder.start_iteration},
+                          {"centre", {p.occluder.centre_x, p.occluder.centre_y}},
+                          {"velocity_px", {p.occluder.velocity_x_px, p.occluder.velocity_y_px}},
+                          {"travel_iterations", p.occluder.travel_iterations},
+                          {"grey", p.occluder.grey}}},
+                        {"lighting",
+                         {{"gain", p.lighting.gain},
+                          {"offset", p.lighting.offset},
+                          {"ramp", p.lighting.ramp},
+                          {"start_iteration", p.lighting.start_iteration}}},
+                        {"noise", {{"sigma", p.noise.sigma}, {"seed", p.noise.seed}}}};
+  j["coarse_sigma_px"] = s.coarse_sigma;
   j["init"] = {s.init(0), s.init(1), s.init(2), s.init(3) * 180 / M_PI, s.init(4) * 180 / M_PI, s.init(5) * 180 / M_PI};
   return j;
 }
@@ -285,6 +326,23 @@ void addServoCommand(CLI::App& root, Run& run) {
   c->add_option("--distance", args->distance, "Desired camera to plane distance (m)");
   c->add_option("--camera", args->camera, "Intrinsics px,py,u0,v0");
   c->add_option("--image-size", args->image_size, "Image size WxH in pixels");
+  c->add_flag("--robust", args->robust,
+              "Robust weights: histogram windows (bins law) and photometric pixels spoilt by an occluder or a local "
+              "lighting change lose their say");
+  c->add_option("--coarse-sigma", args->coarse_sigma,
+                 "Coarse-to-fine: a first histogram stage on images Gaussian-filtered with this sigma (px; 0: none)");
+  c->add_option("--occlusion", args->occlusion, "Occluder covering this fraction of the image (0..1)");
+  c->add_option("--occlusion-start", args->occlusion_start, "Iteration at which the occluder appears");
+  c->add_option("--occlusion-centre", args->occlusion_centre, "Its centre x,y as fractions of the image size");
+  c->add_option("--occlusion-velocity", args->occlusion_velocity, "Its motion vx,vy in pixels per iteration");
+  c->add_option("--occlusion-travel", args->occlusion_travel, "Iterations it moves for, then stays");
+  c->add_option("--occlusion-grey", args->occlusion_grey, "Uniform grey level of its face (-1: textured)");
+  c->add_option("--light-gain", args->light_gain, "Lighting change: I' = gain I + offset + ramp (u/(W-1) - 1/2)");
+  c->add_option("--light-offset", args->light_offset, "Lighting offset (grey levels)");
+  c->add_option("--light-ramp", args->light_ramp, "Lighting gradient across the image width (grey levels)");
+  c->add_option("--light-start", args->light_start, "Iteration at which the lighting changes");
+  c->add_option("--noise", args->noise, "Gaussian sensor noise, sigma in grey levels");
+  c->add_option("--noise-seed", args->noise_seed, "Seed of the noise");
   c->add_flag("--quiet", args->quiet, "No progress line");
   c->add_flag("--dry-run", args->dry_run, "Validate the options, print the resolved set-up as JSON, do not run");
   c->callback([&run, args] { run = [args] { return runServoCommand(*args); }; });

@@ -122,18 +122,42 @@ Scenario paperNonplanar() {
   return s;
 }
 
+// Paper experiment 4: the paper-6dof run with an occluder covering 15% of
+// the image (a textured patch, 124 x 93 px) that slides in from the right
+// edge from iteration 10 on, 6 px per iteration, and stays once whole
+// (iteration 31), long before the goal. Both stages weigh their rows
+// robustly (--robust): without it the histogram law chases the occluder
+// and runs away, and the photometric finish stops 1.4 mm short
+// (docs/robustness.md).
+Scenario paperOcclusion() {
+  Scenario s = paper6dof();
+  s.name = "paper-occlusion";
+  s.description = "Paper experiment 4: paper-6dof with a 15% occluder sliding in from iteration 10, robust weights";
+  Occluder& o = s.perturb.occluder;
+  o.area_fraction = 0.15;
+  o.start_iteration = 10;
+  o.centre_x = 1.2;
+  o.centre_y = 0.65;
+  o.velocity_x_px = -6;
+  o.travel_iterations = 21;
+  s.histogram.robust = true;
+  s.photometric.robust = true;
+  return s;
+}
+
 }  // namespace
 
 std::string toString(FeatureKind f) { return f == FeatureKind::histogram ? "histogram" : "photometric"; }
 std::string toString(FinishKind f) { return f == FinishKind::none ? "none" : "photometric"; }
 
-std::vector<std::string> scenarioNames() { return {"paper-4dof", "paper-6dof", "paper-nonplanar", "visp-photometric", "wide-6dof"};
+std::vector<std::string> scenarioNames() { return {"paper-4dof", "paper-6dof", "paper-nonplanar", "paper-occlusion", "visp-photometric", "wide-6dof"};
 }
 
 Scenario scenario(const std::string& name) {
   if (name == "paper-4dof") return paper4dof();
   if (name == "paper-6dof") return paper6dof();
   if (name == "paper-nonplanar") return paperNonplanar();
+  if (name == "paper-occlusion") return paperOcclusion();
   if (name == "visp-photometric") return vispPhotometric();
   if (name == "wide-6dof") return wide6dof();
   std::string known;

@@ -2,6 +2,7 @@
 
 #include "histvs/error.hpp"
 #include "histvs/opencv_interop.hpp"
+#include "histvs/prefiltered_servo_feature.hpp"
 #include "histvs_sim/simulated_plant.hpp"
 #include "histvs_sim/texture.hpp"
 
@@ -10,11 +11,16 @@ namespace histvs::sim {
 std::unique_ptr<ServoFeature> makeFeature(const Scenario& s) {
   if (s.feature == FeatureKind::photometric)
     return std::make_unique<PhotometricServoFeature>(s.photometric, s.camera, s.width, s.height);
-  auto histogram = std::make_unique<HistogramServoFeature>(s.histogram, s.camera, s.width, s.height);
-  if (s.finish == FinishKind::none) return histogram;
-  return std::make_unique<StagedServoFeature>(
-      std::move(histogram), std::make_unique<PhotometricServoFeature>(s.photometric, s.camera, s.width, s.height),
-      s.switch_rule);
+  std::vector<std::unique_ptr<ServoFeature>> stages;
+  if (s.coarse_sigma > 0)
+    stages.push_back(std::make_unique<PrefilteredServoFeature>(
+        std::make_unique<HistogramServoFeature>(s.histogram, s.camera, s.width, s.height), s.coarse_sigma, s.width,
+        s.height));
+  stages.push_back(std::make_unique<HistogramServoFeature>(s.histogram, s.camera, s.width, s.height));
+  if (s.finish == FinishKind::photometric)
+    stages.push_back(std::make_unique<PhotometricServoFeature>(s.photometric, s.camera, s.width, s.height));
+  if (stages.size() == 1) return std::move(stages.front());
+  return std::make_unique<StagedServoFeature>(std::move(stages), s.switch_rule);
 }
 
 std::unique_ptr<SceneRenderer> makeRenderer(const Scenario& s, std::string& label) {
@@ -44,6 +50,7 @@ ScenarioRun runScenario(const Scenario& s, const ProgressCallback& progress) {
   const Pose cdMo = poseFromVector(desired);
   SimulatedPlant plant(makeRenderer(s, run.texture), s.camera, s.width, s.height, cdMo, poseFromVector(s.init),
                        s.constant_z);
+  plant.setPerturbations(s.perturb);
   std::unique_ptr<ServoFeature> feature = makeFeature(s);
   run.feature = feature->describe();
 

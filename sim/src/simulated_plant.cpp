@@ -31,11 +31,18 @@ Frame SimulatedPlant::observe() {
   // feature given the depth map never meets a hole (their grey level is the
   // flat background: away from the scene's silhouette they carry no gradient).
   if (rendering_.uncovered > 0) rendering_.depth.setTo(constant_z_, rendering_.depth <= 0);
+  if (perturbations_.any()) applyPerturbations(perturbations_, frames_, rendering_.image, occluder_face_);
+  ++frames_;
   Frame f;
   f.image = greyView(rendering_.image);
   f.depth_map = depthView(rendering_.depth);
   f.constant_z = constant_z_;
   return f;
+}
+
+void SimulatedPlant::setPerturbations(const Perturbations& p) {
+  p.validate();
+  perturbations_ = p;
 }
 
 void SimulatedPlant::actuate(const Vector6d& v, double dt) {

@@ -2,6 +2,7 @@
 // The histogram-grid feature in the servo loop, with the paper's law on
 // rho or the bin-residual least-squares law (MATH.md s.5).
 #include <optional>
+#include <vector>
 
 #include "histvs/depth_mode.hpp"
 #include "histvs/histogram_grid.hpp"
@@ -25,6 +26,12 @@ struct HistogramServoOptions {
   bool interaction_at_desired = false;
   // The depth of the interaction matrices (depth_mode.hpp).
   DepthMode depth = DepthMode::constant;
+  // Robust window weights (bins law only): each window's rows are weighted
+  // by Tukey's biweight of its Hellinger distance above the median, scaled
+  // by the median absolute deviation, so that the windows an occluder or a
+  // local lighting change spoils lose their say instead of steering the
+  // camera (iteratively reweighted least squares, one reweighting per frame).
+  bool robust = false;
 
   void validate() const;
 };
@@ -46,8 +53,11 @@ class HistogramServoFeature : public ServoFeature {
 
   HistogramServoOptions options_;
   HistogramGrid current_, desired_;
+  void reweight();
+
   DepthSelector depth_;
   bool has_desired_ = false;
+  std::vector<double> distance_, scratch_;
   Eigen::VectorXd e_;
   RowsX6 J_;
 };

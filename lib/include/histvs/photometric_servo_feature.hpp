@@ -1,6 +1,8 @@
 #pragma once
 // The photometric baseline in the servo loop (Collewet & Marchand).
 #include "histvs/depth_mode.hpp"
+#include <vector>
+
 #include "histvs/photometric.hpp"
 #include "histvs/servo_feature.hpp"
 
@@ -10,6 +12,12 @@ struct PhotometricServoOptions {
   PhotometricOptions photometric;
   // The depth of the interaction matrix (depth_mode.hpp).
   DepthMode depth = DepthMode::constant;
+  // Robust pixel weights: Tukey's biweight of each pixel's error, scaled by
+  // the median absolute deviation (at least one grey level), so that
+  // occluded or relit pixels lose their say (M-estimation, one reweighting
+  // per frame). It takes the materialised path (L formed, scalar), about
+  // ten times slower than the fused pass.
+  bool robust = false;
 };
 
 class PhotometricServoFeature : public ServoFeature {
@@ -25,7 +33,12 @@ class PhotometricServoFeature : public ServoFeature {
  private:
   PhotometricServoOptions options_;
   Photometric feature_;
+  NormalEquations robustEquations(const Frame& frame, const DepthView& depth);
+
   DepthSelector depth_;
+  Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor> L_;
+  Eigen::VectorXd e_;
+  std::vector<double> scratch_;
 };
 
 }  // namespace histvs

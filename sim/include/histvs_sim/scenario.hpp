@@ -9,6 +9,7 @@
 #include "histvs/photometric_servo_feature.hpp"
 #include "histvs/servo_loop.hpp"
 #include "histvs/staged_servo_feature.hpp"
+#include "histvs_sim/perturbation.hpp"
 #include "histvs_sim/planar_renderer.hpp"
 #include "histvs_sim/raycast/raycast_renderer.hpp"
 
@@ -44,9 +45,14 @@ struct Scenario {
   HistogramServoOptions histogram;
   PhotometricServoOptions photometric;
   FinishKind finish = FinishKind::none;
+  // Coarse-to-fine (the paper's s. IV-5): a first stage on Gaussian-prefiltered
+  // images of this sigma (pixels; 0: none) before the histogram stage.
+  double coarse_sigma = 0;
   SwitchRule switch_rule;
   ServoOptions servo;
   RenderOptions render;
+  // Occluder, lighting change and sensor noise on the current images.
+  Perturbations perturb;
 };
 
 std::vector<std::string> scenarioNames();

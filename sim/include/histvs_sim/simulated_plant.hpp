@@ -6,6 +6,7 @@
 #include "histvs/servo_loop.hpp"
 #include <memory>
 
+#include "histvs_sim/perturbation.hpp"
 #include "histvs_sim/scene_renderer.hpp"
 
 namespace histvs::sim {
@@ -18,9 +19,11 @@ class SimulatedPlant : public Plant {
   SimulatedPlant(std::unique_ptr<SceneRenderer> renderer, const CameraParameters& camera, int width, int height,
                  const Pose& cdMo, const Pose& cdMc, double constant_z);
 
-  // The frame at the current pose; where the view sees nothing, the depth
-  // map holds constant_z.
+  // The frame at the current pose, perturbed as set (the n-th call is
+  // iteration n); where the view sees nothing, the depth map holds constant_z.
   Frame observe() override;
+  // Occluder, lighting and noise for the frames observe() returns from now on.
+  void setPerturbations(const Perturbations& p);
   void actuate(const Vector6d& v, double dt) override;
   std::optional<PoseError> poseError() const override;
 
@@ -39,6 +42,9 @@ class SimulatedPlant : public Plant {
   Pose wMc_;  // world = object frame
   double constant_z_;
   Rendering rendering_;
+  Perturbations perturbations_;
+  cv::Mat occluder_face_;
+  int frames_ = 0;
 };
 
 }  // namespace histvs::sim
