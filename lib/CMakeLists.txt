@@ -11,7 +11,7 @@ add_library(histvs_lib
   src/histogram_servo_feature.cpp
   src/photometric_servo_feature.cpp
   src/staged_servo_feature.cpp
-  src/prefiltered_servo_feature.cpp
+  src/preprocessed_servo_feature.cpp
   src/servo_loop.cpp)
 add_library(histvs::histvs ALIAS histvs_lib)
 target_include_directories(histvs_lib PUBLIC

@@ -4,7 +4,8 @@
 Writes DIR/rates.png, DIR/final_errors.png, DIR/success_vs_offset.png,
 DIR/iterations.png and, when results.csv has a numeric `nonplanarity` column
 (histvs study depth), DIR/success_vs_nonplanarity.png, one panel per
-`scene_kind`. Groups are the values of --group-by
+`scene_kind`; when it has `condition` and `scale` columns (histvs study
+compare), DIR/success_vs_condition.png, one panel per condition. Groups are the values of --group-by
 (default: method), in order of first appearance with photometric first.
 
 Usage: /usr/bin/python3 scripts/plot_study.py DIR [--group-by COLUMN]
@@ -261,6 +262,29 @@ def plot_nonplanarity(ctx):
     save_atomic(fig, os.path.join(ctx["dir"], "success_vs_nonplanarity.png"))
 
 
+def plot_conditions(ctx, cols):
+    """Success rate against the offset scale, one panel per condition, one
+    line per group (histvs study compare --conditions ... --scales ...)."""
+    conditions = np.array(cols["condition"])
+    scales = np.array([float(v) for v in cols["scale"]])
+    names = list(dict.fromkeys(cols["condition"]))
+    fig, axes = plt.subplots(1, len(names), figsize=(4.2 * len(names) + 2.5, 4.2), squeeze=False, sharey=True)
+    for ax, name in zip(axes[0], names):
+        for m in ctx["groups"]:
+            keep = (ctx["keys"] == m) & (conditions == name)
+            levels = np.unique(scales[keep])
+            rate = [ctx["num"]["success"][keep & (scales == v)].mean() for v in levels]
+            ax.plot(levels, rate, marker="o", label=m)
+        ax.set(ylim=(-0.03, 1.03), title=name,
+               xlabel=f"offset scale x ({100 * ctx['max_t']:g} cm, {ctx['max_r']:g} deg)")
+        ax.grid(alpha=0.3)
+    axes[0][0].set_ylabel("success rate")
+    axes[0][-1].legend(title=ctx["group_by"], fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1))
+    fig.suptitle(ctx["title"], fontsize=10)
+    fig.tight_layout()
+    save_atomic(fig, os.path.join(ctx["dir"], "success_vs_condition.png"))
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("dir", help="directory written by `histvs study compare` or `histvs study depth`")
@@ -286,6 +310,8 @@ def main():
     plot_iterations(ctx)
     if "nonplanarity" in num:
         plot_nonplanarity(ctx)
+    if "condition" in cols and "scale" in cols:
+        plot_conditions(ctx, cols)
 
 
 if __name__ == "__main__":

@@ -18,6 +18,7 @@ add_library(histvs_sim
   src/fidelity.cpp
   src/study_runner.cpp
   src/compare_study.cpp
+  src/conditions.cpp
   src/servo_run_row.cpp
   src/depth_study.cpp
   src/atomic_file.cpp

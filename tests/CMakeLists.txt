@@ -14,6 +14,7 @@ add_executable(histvs_tests
   cli_test.cpp
   depth_mode_test.cpp
   depth_study_test.cpp
+  robustness_test.cpp
   simd_parity_test.cpp
   study_test.cpp
   kernel_form_test.cpp)

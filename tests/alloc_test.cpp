@@ -9,6 +9,7 @@
 
 #include "histvs/histogram_servo_feature.hpp"
 #include "histvs/photometric_servo_feature.hpp"
+#include "histvs/preprocessed_servo_feature.hpp"
 #include "test_scenes.hpp"
 
 namespace {
@@ -80,13 +81,29 @@ TEST(Allocation, PhotometricFeatureAllocatesNothingPerFrame) {
   const test::View view = test::paperView(test::Texture::klimt);
   const cv::Mat des = view.image(), cur = view.image(poseFromVector(Vector6d::Constant(0.002)));
   for (int threads : {1, 2})
-    for (bool at_desired : {true, false}) {
-      PhotometricServoOptions o;
-      o.photometric.threads = threads;
-      o.photometric.interaction_at_desired = at_desired;
-      PhotometricServoFeature f(o, view.camera, 320, 240);
-      f.setDesired({greyView(des), {}, 0.8});
-      EXPECT_EQ(allocationsPerFrame(f, Frame{greyView(cur), {}, 0.8}, Frame{greyView(des), {}, 0.8}), 0)
-          << "threads " << threads;
-    }
+    for (bool at_desired : {true, false})
+      for (bool robust : {false, true}) {
+        PhotometricServoOptions o;
+        o.photometric.threads = threads;
+        o.photometric.interaction_at_desired = at_desired;
+        o.robust = robust;
+        PhotometricServoFeature f(o, view.camera, 320, 240);
+        f.setDesired({greyView(des), {}, 0.8});
+        EXPECT_EQ(allocationsPerFrame(f, Frame{greyView(cur), {}, 0.8}, Frame{greyView(des), {}, 0.8}), 0)
+            << "threads " << threads << " robust " << robust;
+      }
+}
+
+TEST(Allocation, RobustAndPreprocessedHistogramFeaturesAllocateNothingPerFrame) {
+  const test::View view = test::paperView(test::Texture::klimt);
+  const cv::Mat des = view.image(), cur = view.image(poseFromVector(Vector6d::Constant(0.002)));
+  HistogramServoOptions o;
+  o.robust = true;
+  for (const Preprocessing& p : {Preprocessing{0, false}, Preprocessing{3, false}, Preprocessing{2, true}}) {
+    std::unique_ptr<ServoFeature> f = std::make_unique<HistogramServoFeature>(o, view.camera, 320, 240);
+    if (p.any()) f = std::make_unique<PreprocessedServoFeature>(std::move(f), p, 320, 240);
+    f->setDesired({greyView(des), {}, 0.8});
+    EXPECT_EQ(allocationsPerFrame(*f, Frame{greyView(cur), {}, 0.8}, Frame{greyView(des), {}, 0.8}), 0)
+        << "blur " << p.blur_sigma << " normalize " << p.normalize;
+  }
 }

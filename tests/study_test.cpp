@@ -87,3 +87,19 @@ TEST(Study, BadArgumentsExitWithTwo) {
   EXPECT_EQ(shell(std::string(HISTVS_CLI) + " study compare --methods nope --out /tmp/x 2>/dev/null"), 2);
   EXPECT_EQ(shell(std::string(HISTVS_CLI) + " study compare --shard 3/2 --out /tmp/x 2>/dev/null"), 2);
 }
+
+TEST(Study, ObjectFrameOffsetsRotateAboutTheObjectOrigin) {
+  histvs::Vector6d draw;
+  draw << 0.01, -0.02, 0.03, 0.05, -0.02, 0.08;
+  EXPECT_EQ(histvs::sim::initialOffset(draw, "camera", 1.0), draw);
+  // c*Mc from an object-frame draw: the initial cMo is the desired one with
+  // the draw's translation added and the draw's rotation.
+  const histvs::Vector6d init = histvs::sim::initialOffset(draw, "object", 1.0);
+  histvs::Vector6d desired;
+  desired << 0, 0, 1.0, 0, 0, 0;
+  const histvs::Pose cMo = histvs::poseFromVector(init).inverse() * histvs::poseFromVector(desired);
+  EXPECT_TRUE(cMo.translation().isApprox(Eigen::Vector3d(0.01, -0.02, 1.03), 1e-12));
+  EXPECT_TRUE(cMo.linear().isApprox(histvs::poseFromVector(draw).linear(), 1e-12));
+  // The plane's centre stays near the optical axis; about the camera centre it swings away.
+  EXPECT_LT(cMo.translation().head<2>().norm(), 0.03);
+}

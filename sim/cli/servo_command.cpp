@@ -34,6 +34,7 @@ struct ServoArgs {
   bool adaptive_mu = false;
   bool dry_run = false;
   bool robust = false;
+  bool normalize = false;
   double occlusion = -1, light_gain = 0, light_offset = 0, light_ramp = 0, noise = -1, coarse_sigma = -1;
   int occlusion_start = -1, occlusion_travel = -1, occlusion_grey = -2, light_start = -1;
   std::string occlusion_centre, occlusion_velocity;
@@ -129,6 +130,7 @@ sim::Scenario configure(const ServoArgs& a) {
   }
   if (a.adaptive_mu) s.servo.control.adaptive_mu = true;
   if (a.robust) s.histogram.robust = s.photometric.robust = true;
+  if (a.normalize) s.normalize_intensity = true;
   if (a.max_iterations) s.servo.max_iterations = a.max_iterations;
   if (a.dt) s.servo.dt = a.dt;
   if (a.stop_velocity >= 0) s.servo.stop_velocity = a.stop_velocity;
@@ -229,6 +231,7 @@ nlohmann::json setupJson(const sim::Scenario& s, const nlohmann::json& feature, 
                           {"start_iteration", p.lighting.start_iteration}}},
                         {"noise", {{"sigma", p.noise.sigma}, {"seed", p.noise.seed}}}};
   j["coarse_sigma_px"] = s.coarse_sigma;
+  j["normalize_intensity"] = s.normalize_intensity;
   j["init"] = {s.init(0), s.init(1), s.init(2), s.init(3) * 180 / M_PI, s.init(4) * 180 / M_PI, s.init(5) * 180 / M_PI};
   return j;
 }
@@ -329,6 +332,9 @@ void addServoCommand(CLI::App& root, Run& run) {
   c->add_flag("--robust", args->robust,
               "Robust weights: histogram windows (bins law) and photometric pixels spoilt by an occluder or a local "
               "lighting change lose their say");
+  c->add_flag("--normalize", args->normalize,
+              "Intensity normalisation of both images for every stage (5th/95th percentiles to 32/224): undoes a "
+              "global change of exposure");
   c->add_option("--coarse-sigma", args->coarse_sigma,
                  "Coarse-to-fine: a first histogram stage on images Gaussian-filtered with this sigma (px; 0: none)");
   c->add_option("--occlusion", args->occlusion, "Occluder covering this fraction of the image (0..1)");

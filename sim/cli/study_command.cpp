@@ -14,6 +14,7 @@
 #include "histvs/error.hpp"
 #include "histvs_sim/atomic_file.hpp"
 #include "histvs_sim/compare_study.hpp"
+#include "histvs_sim/conditions.hpp"
 #include "histvs_sim/depth_study.hpp"
 #include "histvs_sim/servo_run_row.hpp"
 
@@ -52,7 +53,10 @@ nlohmann::json compareOptionsJson(const sim::CompareOptions& o) {
           {"max_translation_m", o.max_translation_m},
           {"max_rotation_deg", o.max_rotation_deg},
           {"max_iterations", o.max_iterations},
-          {"methods", o.methods}};
+          {"methods", o.methods},
+          {"conditions", o.conditions},
+          {"scales", o.scales},
+          {"offset_frame", o.offset_frame}};
 }
 
 sim::CompareOptions compareOptionsFromJson(const nlohmann::json& j) {
@@ -65,6 +69,9 @@ sim::CompareOptions compareOptionsFromJson(const nlohmann::json& j) {
     o.max_rotation_deg = j.at("max_rotation_deg");
     o.max_iterations = j.at("max_iterations");
     o.methods = j.at("methods").get<std::vector<std::string>>();
+    o.conditions = j.at("conditions").get<std::vector<std::string>>();
+    o.scales = j.at("scales").get<std::vector<double>>();
+    o.offset_frame = j.at("offset_frame");
   } catch (const nlohmann::json::exception& e) {
     detail::fail("The compare study's description is incomplete or malformed: ", e.what());
   }
@@ -83,7 +90,7 @@ StudyKind kindOf(const nlohmann::json& opts) {
   if (study == "compare") {
     const sim::CompareOptions o = compareOptionsFromJson(opts);
     return {[o](const std::vector<sim::StudyRow>& rows) { return sim::compareSummary(rows, o); },
-            static_cast<std::size_t>(o.draws) * o.methods.size()};
+            static_cast<std::size_t>(o.draws) * o.methods.size() * o.conditions.size() * o.scales.size()};
   }
   if (study == "depth") {
     const sim::DepthStudyOptions o = sim::depthStudyOptionsFromJson(opts);
@@ -251,7 +258,7 @@ void addStudyCommand(CLI::App& root, Run& run) {
 
   auto a = std::make_shared<CompareArgs>();
   CLI::App* c = study->add_subcommand("compare", "Servo methods side by side from the same random offsets");
-  c->footer("Methods:\n" + sim::describeMethods());
+  c->footer("Methods:\n" + sim::describeMethods() + "Conditions:\n" + sim::describeConditions());
   c->add_option("--scenario", a->study.scenario, "Scene, camera and desired pose from this preset")->capture_default_str();
   c->add_option("--draws", a->study.draws, "Random initial offsets")->capture_default_str();
   c->add_option("--seed", a->study.seed, "Seed of the draws")->capture_default_str();
@@ -261,6 +268,16 @@ void addStudyCommand(CLI::App& root, Run& run) {
       ->capture_default_str();
   c->add_option("--methods", a->methods, "Comma-separated methods (default: all)");
   c->add_option("--max-iterations", a->study.max_iterations, "Iteration limit per run")->capture_default_str();
+  c->add_option("--conditions", a->study.conditions, "Comma-separated conditions (below)")
+      ->delimiter(',')
+      ->default_str("nominal");
+  c->add_option("--offset-frame", a->study.offset_frame,
+                 "camera: draws are c*Mc, rotating about the camera centre; object: draws perturb cMo, rotating "
+                 "about the object's origin as ViSP's example does")
+      ->capture_default_str();
+  c->add_option("--scales", a->study.scales, "Offset scales: each draw is repeated at these multiples")
+      ->delimiter(',')
+      ->default_str("1");
   addCommon(c, a->common);
   c->callback([&run, a] { run = [a] { return runCompare(*a); }; });
 

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "histvs/error.hpp"
+#include "histvs_sim/conditions.hpp"
 #include "histvs_sim/scenario_run.hpp"
 #include "histvs_sim/servo_run_row.hpp"
 
@@ -30,6 +31,8 @@ void histogramLaw(Scenario& s, WindowShape window, JacobianForm form, HistogramL
   s.histogram.grid.jacobian = form;
   s.histogram.law = law;
   s.servo.control = ControlOptions{};
+  s.coarse_sigma = 0;
+  s.normalize_intensity = false;
 }
 
 const Method kMethods[] = {
@@ -37,6 +40,8 @@ const Method kMethods[] = {
      [](Scenario& s) {
        s.feature = FeatureKind::photometric;
        s.finish = FinishKind::none;
+       s.coarse_sigma = 0;
+       s.normalize_intensity = false;
        s.photometric = PhotometricServoOptions{};
        s.servo.control = ControlOptions{};
        s.servo.control.lambda = 30;
@@ -55,6 +60,32 @@ const Method kMethods[] = {
        histogramLaw(s, WindowShape::cos2, JacobianForm::kernel, HistogramLaw::bins);
        s.finish = FinishKind::photometric;
        s.photometric = PhotometricServoOptions{};
+     }},
+    {"coarse-to-fine",
+     "kernel-photometric after a first histogram stage on images Gaussian-filtered with sigma 3 px (the paper's "
+     "s. IV-5)",
+     [](Scenario& s) {
+       histogramLaw(s, WindowShape::cos2, JacobianForm::kernel, HistogramLaw::bins);
+       s.finish = FinishKind::photometric;
+       s.photometric = PhotometricServoOptions{};
+       s.coarse_sigma = 3;
+     }},
+    {"robust", "kernel-photometric with robust weights: Tukey on histogram windows and on photometric pixels",
+     [](Scenario& s) {
+       histogramLaw(s, WindowShape::cos2, JacobianForm::kernel, HistogramLaw::bins);
+       s.finish = FinishKind::photometric;
+       s.photometric = PhotometricServoOptions{};
+       s.histogram.robust = true;
+       s.photometric.robust = true;
+     }},
+    {"robust-normalized", "robust, on intensity-normalised images (5th/95th percentiles to 32/224) at every stage",
+     [](Scenario& s) {
+       histogramLaw(s, WindowShape::cos2, JacobianForm::kernel, HistogramLaw::bins);
+       s.finish = FinishKind::photometric;
+       s.photometric = PhotometricServoOptions{};
+       s.histogram.robust = true;
+       s.photometric.robust = true;
+       s.normalize_intensity = true;
      }},
     {"kernel-photometric-adaptive",
      "kernel-photometric with adaptive LM damping starting at mu 0.1 (--adaptive-mu)",
@@ -95,6 +126,15 @@ void CompareOptions::validate() const {
     detail::fail("--max-rotation must be in [0, 90) degrees, got ", max_rotation_deg, ".");
   if (max_iterations < 1) detail::fail("--max-iterations must be at least 1, got ", max_iterations, ".");
   for (const std::string& m : methods) method(m);
+  if (conditions.empty()) detail::fail("--conditions must name at least one condition.");
+  Scenario probe;
+  for (const std::string& c : conditions) applyCondition(probe, c);
+  if (offset_frame != "camera" && offset_frame != "object")
+    detail::fail("--offset-frame must be camera or object, got '", offset_frame, "'.");
+  if (scales.empty()) detail::fail("--scales must give at least one offset scale.");
+  for (double k : scales)
+    if (!(std::isfinite(k) && k > 0 && k * max_rotation_deg < 90))
+      detail::fail("--scales must be positive and keep the rotation below 90 deg, got ", k, ".");
   (void)sim::scenario(scenario);
 }
 
@@ -125,29 +165,56 @@ Vector6d drawOffset(unsigned long long seed, int index, double max_t, double max
   return out;
 }
 
+Vector6d initialOffset(const Vector6d& draw, const std::string& offset_frame, double distance_m) {
+  if (offset_frame == "camera") return draw;
+  Vector6d desired;
+  desired << 0, 0, distance_m, 0, 0, 0;
+  const Pose cdMo = poseFromVector(desired);
+  Pose cMo = poseFromVector(draw);
+  cMo.translation() += cdMo.translation();
+  return vectorFromPose(cdMo * cMo.inverse());
+}
+
 std::vector<StudyJob> compareJobs(const CompareOptions& o) {
   o.validate();
   const std::vector<std::string> methods = o.methods.empty() ? compareMethods() : o.methods;
   const Scenario base = scenario(o.scenario);
+  const int m_count = static_cast<int>(methods.size()), c_count = static_cast<int>(o.conditions.size());
   std::vector<StudyJob> jobs;
-  for (int d = 0; d < o.draws; ++d)
-    for (std::size_t mi = 0; mi < methods.size(); ++mi) {
-      const int id = d * static_cast<int>(methods.size()) + static_cast<int>(mi);
-      const std::string name = methods[mi];
-      jobs.push_back({id, [=] {
-                        Scenario s = applyMethod(base, name);
-                        s.init = drawOffset(o.seed, d, o.max_translation_m, o.max_rotation_deg);
-                        s.servo.max_iterations = o.max_iterations;
-                        s.raycast.threads = 1;  // the study's threads are the runs
-                        const ScenarioRun run = runScenario(s);
-                        return servoRunRow(id, d, name, s, run);
-                      }});
-    }
+  // Ids run over methods fastest, then draws, conditions and scales, so a
+  // study with one condition and one scale keeps the ids it always had.
+  for (int si = 0; si < static_cast<int>(o.scales.size()); ++si)
+    for (int ci = 0; ci < c_count; ++ci)
+      for (int d = 0; d < o.draws; ++d)
+        for (int mi = 0; mi < m_count; ++mi) {
+          const int id = ((si * c_count + ci) * o.draws + d) * m_count + mi;
+          const std::string name = methods[static_cast<std::size_t>(mi)];
+          const std::string condition = o.conditions[static_cast<std::size_t>(ci)];
+          const double scale = o.scales[static_cast<std::size_t>(si)];
+          jobs.push_back({id, [=] {
+                            Scenario s = applyMethod(base, name);
+                            applyCondition(s, condition);
+                            s.init = initialOffset(
+                                drawOffset(o.seed, d, scale * o.max_translation_m, scale * o.max_rotation_deg),
+                                o.offset_frame, s.distance_m);
+                            s.servo.max_iterations = o.max_iterations;
+                            s.raycast.threads = 1;  // the study's threads are the runs
+                            StudyRow row = servoRunRow(id, d, name, s, runScenario(s));
+                            row.push_back({"condition", condition});
+                            row.push_back({"scale", csvNumber(scale)});
+                            return row;
+                          }});
+        }
   return jobs;
 }
 
 nlohmann::json compareSummary(const std::vector<StudyRow>& rows, const CompareOptions& o) {
   const nlohmann::json methods = successByGroup(rows, "method");
+  std::map<std::string, std::map<std::string, std::vector<StudyRow>>> split;
+  for (const StudyRow& r : rows) split[field(r, "condition")][field(r, "scale")].push_back(r);
+  nlohmann::json by_condition = nlohmann::json::object();
+  for (const auto& [condition, scales] : split)
+    for (const auto& [scale, rs] : scales) by_condition[condition][scale] = successByGroup(rs, "method");
   return {{"study", "compare"},
           {"scenario", o.scenario},
           {"draws", o.draws},
@@ -157,7 +224,11 @@ nlohmann::json compareSummary(const std::vector<StudyRow>& rows, const CompareOp
           {"max_iterations", o.max_iterations},
           {"success", "final error below 1 mm and 0.1 deg"},
           {"precise", "final error below 0.1 mm and 0.01 deg"},
-          {"methods", methods}};
+          {"offset_frame", o.offset_frame},
+          {"conditions", o.conditions},
+          {"scales", o.scales},
+          {"methods", methods},
+          {"by_condition", by_condition}};
 }
 
 }  // namespace histvs::sim

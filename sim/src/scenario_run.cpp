@@ -2,23 +2,31 @@
 
 #include "histvs/error.hpp"
 #include "histvs/opencv_interop.hpp"
-#include "histvs/prefiltered_servo_feature.hpp"
+#include "histvs/preprocessed_servo_feature.hpp"
 #include "histvs_sim/simulated_plant.hpp"
 #include "histvs_sim/texture.hpp"
 
 namespace histvs::sim {
 
 std::unique_ptr<ServoFeature> makeFeature(const Scenario& s) {
-  if (s.feature == FeatureKind::photometric)
-    return std::make_unique<PhotometricServoFeature>(s.photometric, s.camera, s.width, s.height);
+  // Every stage sees the images through the same normalisation; the coarse
+  // stage blurs them as well.
+  auto preprocessed = [&](std::unique_ptr<ServoFeature> f, double sigma) -> std::unique_ptr<ServoFeature> {
+    const Preprocessing p{sigma, s.normalize_intensity};
+    if (!p.any()) return f;
+    return std::make_unique<PreprocessedServoFeature>(std::move(f), p, s.width, s.height);
+  };
+  auto photometric = [&] {
+    return preprocessed(std::make_unique<PhotometricServoFeature>(s.photometric, s.camera, s.width, s.height), 0);
+  };
+  auto histogram = [&](double sigma) {
+    return preprocessed(std::make_unique<HistogramServoFeature>(s.histogram, s.camera, s.width, s.height), sigma);
+  };
+  if (s.feature == FeatureKind::photometric) return photometric();
   std::vector<std::unique_ptr<ServoFeature>> stages;
-  if (s.coarse_sigma > 0)
-    stages.push_back(std::make_unique<PrefilteredServoFeature>(
-        std::make_unique<HistogramServoFeature>(s.histogram, s.camera, s.width, s.height), s.coarse_sigma, s.width,
-        s.height));
-  stages.push_back(std::make_unique<HistogramServoFeature>(s.histogram, s.camera, s.width, s.height));
-  if (s.finish == FinishKind::photometric)
-    stages.push_back(std::make_unique<PhotometricServoFeature>(s.photometric, s.camera, s.width, s.height));
+  if (s.coarse_sigma > 0) stages.push_back(histogram(s.coarse_sigma));
+  stages.push_back(histogram(0));
+  if (s.finish == FinishKind::photometric) stages.push_back(photometric());
   if (stages.size() == 1) return std::move(stages.front());
   return std::make_unique<StagedServoFeature>(std::move(stages), s.switch_rule);
 }

@@ -1,7 +1,8 @@
 #pragma once
 // histvs study compare: servo methods side by side from the same random
 // initial offsets (translation uniform in a ball, rotation uniform in angle
-// up to a bound about a uniformly random axis), on one scenario's scene.
+// up to a bound about a uniformly random axis), on one scenario's scene,
+// under each condition (conditions.hpp) and at each offset scale.
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -19,11 +20,24 @@ struct CompareOptions {
   double max_rotation_deg = 5.0;
   std::vector<std::string> methods;  // empty: every method
   int max_iterations = 1000;
+  std::vector<std::string> conditions{"nominal"};
+  // Each draw is repeated with its offset times each scale: the same
+  // directions at several magnitudes.
+  std::vector<double> scales{1.0};
+  // How a draw perturbs the desired pose. "camera": the draw is c*Mc, the
+  // camera rotating about its own centre (a 5 deg turn sweeps the view by
+  // px tan 5 deg, 76 px on the ViSP example). "object": the draw perturbs
+  // cMo, translation in the camera frame and rotation about the object's
+  // origin, as ViSP's example builds its initial pose, so the plane's
+  // centre stays near the optical axis: a much easier offset for the same
+  // numbers (docs/robustness.md).
+  std::string offset_frame = "camera";
 
   void validate() const;
 };
 
-// photometric, paper, bins-spline, bins-kernel, kernel-photometric, kernel-photometric-adaptive.
+// photometric, paper, bins-spline, bins-kernel, kernel-photometric, kernel-photometric-adaptive,
+// coarse-to-fine, robust, robust-normalized.
 std::vector<std::string> compareMethods();
 // What each method means, one line each (for --help and the docs).
 std::string describeMethods();
@@ -34,9 +48,14 @@ Scenario applyMethod(Scenario s, const std::string& name);
 // The initial offset of draw `index` (c*Mc: metres, theta-u radians).
 Vector6d drawOffset(unsigned long long seed, int index, double max_translation_m, double max_rotation_deg);
 
+// The initial c*Mc of a draw in the given offset frame, for a desired camera
+// at distance_m in front of the scene.
+Vector6d initialOffset(const Vector6d& draw, const std::string& offset_frame, double distance_m);
+
 std::vector<StudyJob> compareJobs(const CompareOptions& o);
 // Per method: draws, success (below 1 mm and 0.1 deg), precise (below 0.1 mm
-// and 0.01 deg), their rates and the median iterations of the successes.
+// and 0.01 deg), their rates and the median iterations of the successes;
+// the same per condition and scale under "by_condition".
 nlohmann::json compareSummary(const std::vector<StudyRow>& rows, const CompareOptions& o);
 
 }  // namespace histvs::sim

@@ -48,6 +48,9 @@ struct Scenario {
   // Coarse-to-fine (the paper's s. IV-5): a first stage on Gaussian-prefiltered
   // images of this sigma (pixels; 0: none) before the histogram stage.
   double coarse_sigma = 0;
+  // Every stage sees intensity-normalised images (preprocessed_servo_feature.hpp):
+  // invariance to a global change of exposure.
+  bool normalize_intensity = false;
   SwitchRule switch_rule;
   ServoOptions servo;
   RenderOptions render;

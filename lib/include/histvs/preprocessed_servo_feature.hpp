@@ -1,0 +1,48 @@
+#pragma once
+// A feature that sees both images, desired and current, through the same
+// preprocessing:
+// - a Gaussian pre-filter: the coarse phase of coarse-to-fine servoing (the
+//   paper's s. IV-5). Smoothing widens the basin of an image-based feature
+//   (the error changes more slowly with the pose) at the cost of precision,
+//   which unfiltered stages after it recover (staged_servo_feature.hpp);
+// - an intensity normalisation: an affine remap that sends each image's 5th
+//   and 95th grey-level percentiles to 32 and 224, which undoes a global
+//   change of exposure (gain and offset) and, being a percentile, barely
+//   moves when an occluder enters. Neither the histograms nor the
+//   photometric error are invariant to lighting without it.
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "histvs/servo_feature.hpp"
+
+namespace histvs {
+
+struct Preprocessing {
+  double blur_sigma = 0;   // pixels, 0..20; 0: no blur
+  bool normalize = false;  // intensity normalisation, applied after the blur
+  bool any() const { return blur_sigma > 0 || normalize; }
+  void validate() const;
+};
+
+class PreprocessedServoFeature : public ServoFeature {
+ public:
+  PreprocessedServoFeature(std::unique_ptr<ServoFeature> inner, const Preprocessing& preprocessing, int width,
+                           int height);
+
+  void setDesired(const Frame& desired) override;
+  NormalEquations evaluate(const Frame& current, int iteration) override;
+  std::string name() const override;
+  nlohmann::json describe() const override;
+
+ private:
+  Frame preprocessed(const Frame& frame, std::vector<std::uint8_t>& buffer);
+
+  std::unique_ptr<ServoFeature> inner_;
+  Preprocessing pre_;
+  int width_, height_;
+  std::vector<float> taps_, scratch_;
+  std::vector<std::uint8_t> desired_, current_;
+};
+
+}  // namespace histvs

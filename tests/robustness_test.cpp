@@ -1,0 +1,209 @@
+// Robustness machinery: the perturbations are what they say and repeat for
+// a seed; the staged feature walks its stages in order; the preprocessing
+// matches OpenCV's filter and undoes a global exposure change; robust
+// weights and normalisation are what make the occluded and relit runs
+// converge, judged against the true pose error.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "histvs/error.hpp"
+#include "histvs/opencv_interop.hpp"
+#include "histvs/preprocessed_servo_feature.hpp"
+#include "histvs/staged_servo_feature.hpp"
+#include "histvs_kernels/gaussian_blur.hpp"
+#include "histvs_sim/perturbation.hpp"
+#include "histvs_sim/scenario_run.hpp"
+#include "histvs_sim/texture.hpp"
+
+using namespace histvs;
+
+namespace {
+
+cv::Mat flat(int grey) { return cv::Mat(240, 320, CV_8UC1, cv::Scalar(grey)); }
+
+// A stage that records what it was given and reports a fixed error.
+class Probe : public ServoFeature {
+ public:
+  explicit Probe(std::string name) : name_(std::move(name)) {}
+  void setDesired(const Frame& f) override { desired_mean = cv::mean(toMat(f.image))[0]; }
+  NormalEquations evaluate(const Frame& f, int) override {
+    ++evaluations;
+    current_mean = cv::mean(toMat(f.image))[0];
+    NormalEquations ne;
+    ne.feature_error = 1;
+    return ne;
+  }
+  std::string name() const override { return name_; }
+  nlohmann::json describe() const override { return {{"type", name_}}; }
+  static cv::Mat toMat(const GreyView& v) {
+    return cv::Mat(v.height, v.width, CV_8UC1, const_cast<std::uint8_t*>(v.data), static_cast<std::size_t>(v.stride));
+  }
+  int evaluations = 0;
+  double desired_mean = -1, current_mean = -1;
+
+ private:
+  std::string name_;
+};
+
+ServoSummary run(const sim::Scenario& s) { return sim::runScenario(s).summary; }
+
+bool success(const ServoSummary& r) { return r.final_error.translation_m < 1e-3 && r.final_error.rotation_deg < 0.1; }
+
+}  // namespace
+
+TEST(Perturbation, NoiseHasItsSigmaAndRepeatsForASeed) {
+  sim::Perturbations p;
+  p.noise.sigma = 4;
+  cv::Mat a = flat(128), b = flat(128), c = flat(128), face;
+  sim::applyPerturbations(p, 7, a, face);
+  sim::applyPerturbations(p, 7, b, face);
+  sim::applyPerturbations(p, 8, c, face);
+  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0);
+  EXPECT_GT(cv::norm(a, c, cv::NORM_INF), 0);
+  cv::Scalar mean, stddev;
+  cv::meanStdDev(a, mean, stddev);
+  EXPECT_NEAR(mean[0], 128, 0.1);
+  // Rounding to grey levels adds 1/12 to the variance.
+  EXPECT_NEAR(stddev[0], std::sqrt(16 + 1.0 / 12), 0.1);
+}
+
+TEST(Perturbation, LightingIsTheAffineMapWithItsRampFromItsIteration) {
+  sim::Perturbations p;
+  p.lighting = {1.5, -20, 40, 10};
+  cv::Mat before = flat(100), after = flat(100), face;
+  sim::applyPerturbations(p, 9, before, face);
+  sim::applyPerturbations(p, 10, after, face);
+  EXPECT_EQ(cv::countNonZero(before != 100), 0);
+  EXPECT_EQ(after.at<std::uint8_t>(120, 0), 110);    // 150 - 20 - 20
+  EXPECT_EQ(after.at<std::uint8_t>(120, 319), 150);  // 150 - 20 + 20
+  cv::Mat bright = flat(250);
+  sim::applyPerturbations(p, 10, bright, face);
+  EXPECT_EQ(bright.at<std::uint8_t>(0, 319), 255);  // clamped, not wrapped
+}
+
+TEST(Perturbation, OccluderCoversItsAreaSlidesAndStays) {
+  sim::Occluder o;
+  o.area_fraction = 0.15;
+  o.start_iteration = 10;
+  o.centre_x = 1.2;
+  o.centre_y = 0.65;
+  o.velocity_x_px = -6;
+  o.travel_iterations = 21;
+  EXPECT_TRUE(sim::occluderRect(o, 9, 320, 240).empty());
+  const cv::Rect first = sim::occluderRect(o, 10, 320, 240), whole = sim::occluderRect(o, 31, 320, 240);
+  EXPECT_LT(first.area(), whole.area());
+  EXPECT_NEAR(whole.area() / (320.0 * 240), 0.15, 0.005);
+  EXPECT_EQ(sim::occluderRect(o, 500, 320, 240), whole);
+  // The textured face moves with the occluder: the column that is the
+  // face's left edge at iteration 31 is the one 6 px further right at 30.
+  sim::Perturbations p;
+  p.occluder = o;
+  cv::Mat at30 = flat(0), at31 = flat(0), face;
+  sim::applyPerturbations(p, 30, at30, face);
+  sim::applyPerturbations(p, 31, at31, face);
+  const cv::Rect r30 = sim::occluderRect(o, 30, 320, 240);
+  EXPECT_EQ(r30.x, whole.x + 6);
+  EXPECT_EQ(cv::norm(at31(cv::Rect(whole.x, whole.y, r30.width, whole.height)),
+                     at30(cv::Rect(r30.x, r30.y, r30.width, r30.height)), cv::NORM_INF),
+            0);
+  o.area_fraction = 1.5;
+  EXPECT_THROW(o.validate(), InvalidArgument);
+}
+
+TEST(Preprocessing, GaussianBlurMatchesOpenCV) {
+  const cv::Mat t = sim::proceduralTexture(97, 61, 3);
+  for (double sigma : {0.7, 2.0, 3.0}) {
+    const std::vector<float> taps = kernels::gaussianTaps(sigma);
+    std::vector<float> scratch(static_cast<std::size_t>(t.total()));
+    cv::Mat ours(t.size(), CV_8UC1), theirs;
+    kernels::gaussianBlur(toKernel(greyView(t)), taps, scratch.data(), ours.data, ours.cols);
+    const int k = static_cast<int>(taps.size());
+    cv::GaussianBlur(t, theirs, cv::Size(k, k), sigma, sigma, cv::BORDER_REPLICATE);
+    EXPECT_LE(cv::norm(ours, theirs, cv::NORM_INF), 1) << sigma;
+  }
+}
+
+TEST(Preprocessing, NormalisationUndoesAGlobalExposureChange) {
+  const cv::Mat t = sim::proceduralTexture(320, 240, 5);
+  cv::Mat relit;
+  t.convertTo(relit, CV_8UC1, 1.3, -25);
+  auto probe = std::make_unique<Probe>("probe");
+  Probe* seen = probe.get();
+  PreprocessedServoFeature f(std::move(probe), {0, true}, 320, 240);
+  f.setDesired({greyView(t), {}, 1});
+  f.evaluate({greyView(relit), {}, 1}, 0);
+  EXPECT_NEAR(seen->current_mean, seen->desired_mean, 1.5);
+  EXPECT_THROW(PreprocessedServoFeature(std::make_unique<Probe>("p"), {25, false}, 320, 240), InvalidArgument);
+}
+
+TEST(Staged, StagesRunInOrderAndRecordTheirSwitches) {
+  std::vector<std::unique_ptr<ServoFeature>> stages;
+  std::vector<Probe*> probes;
+  for (const char* n : {"coarse", "fine", "finish"}) {
+    auto p = std::make_unique<Probe>(n);
+    probes.push_back(p.get());
+    stages.push_back(std::move(p));
+  }
+  SwitchRule rule;
+  rule.patience = 2;
+  StagedServoFeature f(std::move(stages), rule);
+  const cv::Mat image = flat(10);
+  f.setDesired({greyView(image), {}, 1});
+  EXPECT_EQ(f.name(), "coarse+fine+finish");
+  int it = 0;
+  auto step = [&](double speed) {
+    f.evaluate({greyView(image), {}, 1}, it++);
+    f.observeVelocity(Vector6d::Constant(speed));
+  };
+  step(1);
+  step(0);
+  step(0);  // two slow iterations: the second stage from iteration 3
+  EXPECT_EQ(f.phase(), 1);
+  step(1);
+  EXPECT_TRUE(f.advance());  // a stall moves on at once
+  EXPECT_EQ(f.phase(), 2);
+  EXPECT_FALSE(f.advance());  // the last stage has nowhere to go
+  EXPECT_EQ(f.switchIterations(), (std::vector<int>{3, 4}));
+  EXPECT_EQ(probes[0]->evaluations, 3);
+  EXPECT_EQ(probes[1]->evaluations, 1);
+  EXPECT_THROW(StagedServoFeature(std::vector<std::unique_ptr<ServoFeature>>{}, rule), InvalidArgument);
+}
+
+TEST(RobustServo, OcclusionNeedsTheRobustWeightsAndConvergesWithThem) {
+  sim::Scenario s = sim::scenario("paper-occlusion");
+  const ServoSummary robust = run(s);
+  std::printf("  paper-occlusion robust: %s\n", robust.briefReport().c_str());
+  EXPECT_TRUE(success(robust));
+  EXPECT_TRUE(robust.converged);
+  s.histogram.robust = s.photometric.robust = false;
+  const ServoSummary plain = run(s);
+  std::printf("  paper-occlusion without robust weights: %s\n", plain.briefReport().c_str());
+  EXPECT_FALSE(success(plain));
+}
+
+TEST(RobustServo, NormalisationUndoesAnExposureChangeInTheLoop) {
+  sim::Scenario s = sim::scenario("paper-6dof");
+  s.perturb.lighting = {1.25, -15, 0, 10};
+  const ServoSummary plain = run(s);
+  s.normalize_intensity = true;
+  const ServoSummary normalised = run(s);
+  std::printf("  exposure change: plain %s | normalised %s\n", plain.briefReport().c_str(),
+              normalised.briefReport().c_str());
+  EXPECT_FALSE(success(plain));
+  EXPECT_TRUE(success(normalised));
+}
+
+TEST(RobustServo, CoarseToFineSwitchesTwiceAndConverges) {
+  sim::Scenario s = sim::scenario("paper-6dof");
+  s.coarse_sigma = 3;
+  const sim::ScenarioRun r = sim::runScenario(s);
+  std::printf("  coarse-to-fine: %s, switches %s\n", r.summary.briefReport().c_str(),
+              r.feature["switch_iterations"].dump().c_str());
+  EXPECT_TRUE(success(r.summary));
+  const auto sw = r.feature["switch_iterations"].get<std::vector<int>>();
+  ASSERT_EQ(sw.size(), 2u);
+  EXPECT_GT(sw[0], 0);
+  EXPECT_GT(sw[1], sw[0]);
+}
