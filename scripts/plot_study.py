@@ -274,8 +274,10 @@ def plot_conditions(ctx, cols):
             keep = (ctx["keys"] == m) & (conditions == name)
             levels = np.unique(scales[keep])
             rate = [ctx["num"]["success"][keep & (scales == v)].mean() for v in levels]
-            ax.plot(levels, rate, marker="o", label=m)
-        ax.set(ylim=(-0.03, 1.03), title=name,
+            # Lines that coincide stay visible: a small vertical shift per group.
+            shift = 0.012 * (ctx["groups"].index(m) - (len(ctx["groups"]) - 1) / 2)
+            ax.plot(levels, np.array(rate) + shift, marker="o", label=m, alpha=0.85)
+        ax.set(ylim=(-0.06, 1.06), title=name,
                xlabel=f"offset scale x ({100 * ctx['max_t']:g} cm, {ctx['max_r']:g} deg)")
         ax.grid(alpha=0.3)
     axes[0][0].set_ylabel("success rate")

@@ -25,6 +25,13 @@ const Condition kConditions[] = {
        p.occluder.velocity_x_px = -6;
        p.occluder.travel_iterations = 21;
      }},
+    {"exposure", "from iteration 10: a global exposure change, gain 1.2 and offset -10 grey levels",
+     [](Perturbations& p) {
+       p = Perturbations{};
+       p.lighting.gain = 1.2;
+       p.lighting.offset = -10;
+       p.lighting.start_iteration = 10;
+     }},
     {"lighting", "from iteration 10: gain 1.2, offset -10 grey levels and a 40-level gradient across the image",
      [](Perturbations& p) {
        p = Perturbations{};

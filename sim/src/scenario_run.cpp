@@ -73,7 +73,8 @@ ScenarioRun runScenario(const Scenario& s, const ProgressCallback& progress) {
   run.initial = plant.renderAt(plant.cMo()).image.clone();
   run.summary = runServo(plant, *feature, s.servo, progress);
   run.feature = feature->describe();
-  run.final_image = plant.renderAt(plant.cMo()).image.clone();
+  // The last frame the feature saw, perturbations included, at the final pose.
+  run.final_image = plant.last().image.clone();
   return run;
 }
 

@@ -9,7 +9,7 @@
 
 namespace histvs::sim {
 
-// nominal, occlusion, lighting, noise.
+// nominal, occlusion, exposure, lighting, noise.
 std::vector<std::string> conditionNames();
 // One line per condition, for --help and the docs.
 std::string describeConditions();

@@ -11,7 +11,7 @@ namespace histvs::sim {
 
 struct ScenarioRun {
   ServoSummary summary;
-  cv::Mat desired, initial, final_image;
+  cv::Mat desired, initial, final_image;  // final_image: the last observed frame, as the feature saw it
   nlohmann::json feature;  // the feature's describe()
   std::string texture;     // the texture actually used (a path or "procedural")
 };
