@@ -1,7 +1,9 @@
 // Bad input gets an exception with a sentence naming the bad value.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <limits>
+#include <opencv2/imgcodecs.hpp>
 
 #include "histvs/error.hpp"
 #include "histvs/histogram_grid.hpp"
@@ -77,4 +79,17 @@ TEST(BadInput, PhotometricRejectsMismatchedImages) {
 TEST(BadInput, UnreadableTextureNamesTheFile) {
   expectMessage([] { sim::loadTexture("/nonexistent/klimt.png"); }, "/nonexistent/klimt.png");
   expectMessage([] { sim::loadTexture("/etc/hostname"); }, "/etc/hostname");
+}
+
+TEST(BadInput, TexturesOfAnyFormatComeBackAsEightBitGrey) {
+  // Found by fuzz_image_loader: OpenCV returns .hdr files as three float
+  // channels whatever the read flag; NaN and out-of-range values included.
+  const std::string path = (std::filesystem::temp_directory_path() / "histvs-texture-test.hdr").string();
+  cv::Mat hdr(8, 6, CV_32FC3, cv::Scalar(0.5f, 0.25f, 2.0f));
+  hdr.at<cv::Vec3f>(0, 0) = {std::numeric_limits<float>::quiet_NaN(), 0.f, 0.f};
+  ASSERT_TRUE(cv::imwrite(path, hdr));
+  const cv::Mat t = sim::loadTexture(path);
+  EXPECT_EQ(t.type(), CV_8UC1);
+  EXPECT_EQ(t.size(), cv::Size(6, 8));
+  std::filesystem::remove(path);
 }

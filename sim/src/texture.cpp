@@ -33,6 +33,25 @@ cv::Mat loadTexture(const std::string& path) {
     detail::fail("Texture file '", path, "' could not be decoded: ", e.what());
   }
   if (m.empty()) detail::fail("Texture file '", path, "' is not a readable image.");
+  // OpenCV ignores IMREAD_GRAYSCALE for some formats (Radiance .hdr comes
+  // back as three float channels): bring whatever it returns to 8-bit grey.
+  if (m.channels() == 3 || m.channels() == 4) {
+    cv::Mat grey;
+    cv::cvtColor(m, grey, m.channels() == 3 ? cv::COLOR_BGR2GRAY : cv::COLOR_BGRA2GRAY);
+    m = grey;
+  }
+  if (m.channels() != 1) detail::fail("Texture file '", path, "' has ", m.channels(), " channels; expected grey or colour.");
+  if (m.depth() != CV_8U) {
+    // Floating-point images (.hdr, .exr, .pfm) hold 0..1, 16-bit ones
+    // 0..65535; NaN becomes 0 and the rest is clamped to 0..255.
+    const bool real = m.depth() == CV_32F || m.depth() == CV_64F;
+    const double scale = real ? 255.0 : m.depth() == CV_16U ? 255.0 / 65535.0 : 1.0;
+    cv::Mat f;
+    m.convertTo(f, CV_32F, scale);
+    cv::patchNaNs(f, 0.0);
+    f = cv::min(cv::max(f, 0.0), 255.0);
+    f.convertTo(m, CV_8U);
+  }
   if (m.cols < 2 || m.rows < 2) detail::fail("Texture file '", path, "' is only ", m.cols, " x ", m.rows, " pixels.");
   return m;
 }
