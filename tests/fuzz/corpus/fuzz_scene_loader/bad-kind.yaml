@@ -1,0 +1,3 @@
+surfaces:
+  - kind: cube
+    size: [1, 1]

@@ -1,0 +1,3 @@
+surfaces:
+  - kind: plane
+    size: [0.4, -0.3]

@@ -1,0 +1,3 @@
+surfaces:
+  - kind: plane
+    size: [1, 1
