@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <opencv2/imgcodecs.hpp>
 
@@ -91,5 +92,23 @@ TEST(BadInput, TexturesOfAnyFormatComeBackAsEightBitGrey) {
   const cv::Mat t = sim::loadTexture(path);
   EXPECT_EQ(t.type(), CV_8UC1);
   EXPECT_EQ(t.size(), cv::Size(6, 8));
+  std::filesystem::remove(path);
+}
+
+TEST(BadInput, TexturesInFormatsHistvsDoesNotListAreRefusedBeforeDecoding) {
+  // Found by fuzz_image_loader: a file with the DICOM signature made OpenCV's
+  // GDCM decoder abort the process.
+  const std::string path = (std::filesystem::temp_directory_path() / "histvs-texture-test.dcm").string();
+  {
+    std::ofstream out(path, std::ios::binary);
+    const std::string preamble(128, '\0');
+    out << preamble << "DICM";
+  }
+  try {
+    sim::loadTexture(path);
+    FAIL() << "no exception";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("not an image format"), std::string::npos) << e.what();
+  }
   std::filesystem::remove(path);
 }

@@ -1,10 +1,13 @@
 #include "histvs_sim/texture.hpp"
 
+#include <array>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
+#include <string_view>
 
 #include "histvs/error.hpp"
 
@@ -22,10 +25,35 @@ std::string defaultTexturePath() {
   return {};
 }
 
+namespace {
+
+// OpenCV picks a decoder by the file's leading bytes, and some decoders of
+// Debian's build abort the process on a malformed file instead of throwing
+// (GDCM on a truncated DICOM file, found by fuzz_image_loader). Only formats
+// recognised here are handed to it.
+void requireKnownImageFormat(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::array<char, 12> head{};
+  in.read(head.data(), head.size());
+  const std::string h(head.data(), static_cast<std::size_t>(in.gcount()));
+  auto starts = [&](std::string_view p) { return h.size() >= p.size() && h.compare(0, p.size(), p) == 0; };
+  const bool known = starts("\x89PNG") || starts("\xFF\xD8\xFF") || starts("BM") || starts("II*") ||
+                     starts(std::string_view("MM\0*", 4)) || starts("#?RADIANCE") || starts("#?RGBE") ||
+                     starts("Pf") || starts("PF") || (starts("RIFF") && h.size() >= 12 && h.compare(8, 4, "WEBP") == 0) ||
+                     (h.size() >= 2 && h[0] == 'P' && h[1] >= '1' && h[1] <= '6') || starts("v/1\x01");
+  if (!known)
+    detail::fail("Texture file '", path,
+                 "' is not an image format histvs reads (PNG, JPEG, PGM/PPM/PBM, BMP, TIFF, WebP, Radiance HDR, PFM, "
+                 "OpenEXR).");
+}
+
+}  // namespace
+
 cv::Mat loadTexture(const std::string& path) {
   if (path.empty()) detail::fail("The texture file name is empty.");
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) detail::fail("Texture file '", path, "' does not exist or is not a file.");
+  requireKnownImageFormat(path);
   cv::Mat m;
   try {
     m = cv::imread(path, cv::IMREAD_GRAYSCALE);

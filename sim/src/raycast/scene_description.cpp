@@ -44,7 +44,8 @@ void TextureSpec::validate() const {
   if (kind == TextureKind::image && path.empty()) detail::fail("An image texture needs a file path.");
   if (kind == TextureKind::procedural && (width < 2 || height < 2 || width > 8192 || height > 8192))
     detail::fail("A procedural texture's size must be within 2..8192 pixels, got ", width, " x ", height, ".");
-  if (!positive(scale_m)) detail::fail("The texture's scale_m must be finite and positive, got ", scale_m, ".");
+  if (!positive(scale_m) || scale_m < 1e-6 || scale_m > 1e6)
+    detail::fail("The texture's scale_m must be between 1e-6 and 1e6 metres, got ", scale_m, ".");
 }
 
 void Surface::validate() const {

@@ -21,19 +21,21 @@ double sampleClamped(const cv::Mat& t, double tu, double tv) {
   return (1 - b) * ((1 - a) * r0[u0] + a * r0[u0 + 1]) + b * ((1 - a) * r1[u0] + a * r1[u0 + 1]);
 }
 
-int wrap(long i, int n) {
-  const long m = i % n;
-  return static_cast<int>(m < 0 ? m + n : m);
+// floor(x) modulo n in 0..n-1, computed in double so that coordinates far
+// beyond the range of an integer (a tiny texture scale) stay defined.
+int wrap(double floored, int n) {
+  const double m = floored - n * std::floor(floored / n);
+  return std::clamp(static_cast<int>(m), 0, n - 1);
 }
 
 // Bilinear on the image repeated in both directions, for the projections.
 double sampleRepeated(const cv::Mat& t, double tu, double tv) {
   const double fu = std::floor(tu), fv = std::floor(tv);
   const double a = tu - fu, b = tv - fv;
-  const long iu = static_cast<long>(fu), iv = static_cast<long>(fv);
-  const int u0 = wrap(iu, t.cols), u1 = wrap(iu + 1, t.cols);
-  const std::uint8_t* r0 = t.ptr<std::uint8_t>(wrap(iv, t.rows));
-  const std::uint8_t* r1 = t.ptr<std::uint8_t>(wrap(iv + 1, t.rows));
+  const int u0 = wrap(fu, t.cols), u1 = u0 + 1 == t.cols ? 0 : u0 + 1;
+  const int v0 = wrap(fv, t.rows), v1 = v0 + 1 == t.rows ? 0 : v0 + 1;
+  const std::uint8_t* r0 = t.ptr<std::uint8_t>(v0);
+  const std::uint8_t* r1 = t.ptr<std::uint8_t>(v1);
   return (1 - b) * ((1 - a) * r0[u0] + a * r0[u1]) + b * ((1 - a) * r1[u0] + a * r1[u1]);
 }
 
