@@ -4,32 +4,18 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "histvs/error.hpp"
 #include "histvs_sim/depth_study.hpp"
+#include "shell_support.hpp"
 
 namespace {
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using histvs::test::shell;
+using histvs::test::slurp;
 
-int shell(const std::string& cmd) {
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::filesystem::path fresh(const std::string& name) {
-  const auto d = std::filesystem::temp_directory_path() / ("histvs-depth-study-test-" + name);
-  std::filesystem::remove_all(d);
-  return d;
-}
+std::filesystem::path fresh(const std::string& name) { return histvs::test::freshDir("depth-study-test", name); }
 
 // 2 scenes x 1 draw x 2 features x 2 modes = 8 short runs.
 const std::string kStudy = std::string(HISTVS_CLI) +

@@ -5,30 +5,16 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "histvs_sim/compare_study.hpp"
+#include "shell_support.hpp"
 
 namespace {
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using histvs::test::shell;
+using histvs::test::slurp;
 
-int shell(const std::string& cmd) {
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::filesystem::path fresh(const std::string& name) {
-  const auto d = std::filesystem::temp_directory_path() / ("histvs-study-test-" + name);
-  std::filesystem::remove_all(d);
-  return d;
-}
+std::filesystem::path fresh(const std::string& name) { return histvs::test::freshDir("study-test", name); }
 
 const std::string kStudy = std::string(HISTVS_CLI) +
                            " study compare --quiet --scenario paper-4dof --draws 6 --seed 3 --max-translation 0.01 "

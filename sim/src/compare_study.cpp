@@ -35,6 +35,19 @@ void histogramLaw(Scenario& s, WindowShape window, JacobianForm form, HistogramL
   s.normalize_intensity = false;
 }
 
+// bins-kernel, then the photometric finishing stage: histvs's default.
+void kernelPhotometric(Scenario& s) {
+  histogramLaw(s, WindowShape::cos2, JacobianForm::kernel, HistogramLaw::bins);
+  s.finish = FinishKind::photometric;
+  s.photometric = PhotometricServoOptions{};
+}
+
+void robust(Scenario& s) {
+  kernelPhotometric(s);
+  s.histogram.robust = true;
+  s.photometric.robust = true;
+}
+
 const Method kMethods[] = {
     {"photometric", "ViSP's photometric servo: LM, lambda 30, mu 0.01 then 1e-4 from iteration 90, L at I*",
      [](Scenario& s) {
@@ -56,43 +69,25 @@ const Method kMethods[] = {
     {"bins-kernel", "Bin-residual law with the kernel-gradient Jacobian on cos^2 windows (MATH.md s.7)",
      [](Scenario& s) { histogramLaw(s, WindowShape::cos2, JacobianForm::kernel, HistogramLaw::bins); }},
     {"kernel-photometric", "bins-kernel, then the photometric finishing stage (the histvs default)",
-     [](Scenario& s) {
-       histogramLaw(s, WindowShape::cos2, JacobianForm::kernel, HistogramLaw::bins);
-       s.finish = FinishKind::photometric;
-       s.photometric = PhotometricServoOptions{};
-     }},
+     kernelPhotometric},
     {"coarse-to-fine",
      "kernel-photometric after a first histogram stage on images Gaussian-filtered with sigma 3 px (the paper's "
      "s. IV-5)",
      [](Scenario& s) {
-       histogramLaw(s, WindowShape::cos2, JacobianForm::kernel, HistogramLaw::bins);
-       s.finish = FinishKind::photometric;
-       s.photometric = PhotometricServoOptions{};
+       kernelPhotometric(s);
        s.coarse_sigma = 3;
      }},
     {"robust", "kernel-photometric with robust weights: Tukey on histogram windows and on photometric pixels",
-     [](Scenario& s) {
-       histogramLaw(s, WindowShape::cos2, JacobianForm::kernel, HistogramLaw::bins);
-       s.finish = FinishKind::photometric;
-       s.photometric = PhotometricServoOptions{};
-       s.histogram.robust = true;
-       s.photometric.robust = true;
-     }},
+     robust},
     {"robust-normalized", "robust, on intensity-normalised images (5th/95th percentiles to 32/224) at every stage",
      [](Scenario& s) {
-       histogramLaw(s, WindowShape::cos2, JacobianForm::kernel, HistogramLaw::bins);
-       s.finish = FinishKind::photometric;
-       s.photometric = PhotometricServoOptions{};
-       s.histogram.robust = true;
-       s.photometric.robust = true;
+       robust(s);
        s.normalize_intensity = true;
      }},
     {"kernel-photometric-adaptive",
      "kernel-photometric with adaptive LM damping starting at mu 0.1 (--adaptive-mu)",
      [](Scenario& s) {
-       histogramLaw(s, WindowShape::cos2, JacobianForm::kernel, HistogramLaw::bins);
-       s.finish = FinishKind::photometric;
-       s.photometric = PhotometricServoOptions{};
+       kernelPhotometric(s);
        s.servo.control.mu = 0.1;
        s.servo.control.adaptive_mu = true;
      }},
