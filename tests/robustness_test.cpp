@@ -84,13 +84,7 @@ TEST(Perturbation, LightingIsTheAffineMapWithItsRampFromItsIteration) {
 }
 
 TEST(Perturbation, OccluderCoversItsAreaSlidesAndStays) {
-  sim::Occluder o;
-  o.area_fraction = 0.15;
-  o.start_iteration = 10;
-  o.centre_x = 1.2;
-  o.centre_y = 0.65;
-  o.velocity_x_px = -6;
-  o.travel_iterations = 21;
+  sim::Occluder o = sim::paperOccluder();
   EXPECT_TRUE(sim::occluderRect(o, 9, 320, 240).empty());
   const cv::Rect first = sim::occluderRect(o, 10, 320, 240), whole = sim::occluderRect(o, 31, 320, 240);
   EXPECT_LT(first.area(), whole.area());

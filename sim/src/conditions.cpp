@@ -12,33 +12,26 @@ struct Condition {
   void (*apply)(Perturbations&);
 };
 
+void exposure(Perturbations& p) {
+  p = Perturbations{};
+  p.lighting.gain = 1.2;
+  p.lighting.offset = -10;
+  p.lighting.start_iteration = 10;
+}
+
 const Condition kConditions[] = {
     {"nominal", "no perturbation", [](Perturbations& p) { p = Perturbations{}; }},
     {"occlusion", "a textured occluder of 15% of the image slides in from the right edge from iteration 10 (6 px per "
                   "iteration, whole from iteration 31) and stays: the paper's experiment 4",
      [](Perturbations& p) {
        p = Perturbations{};
-       p.occluder.area_fraction = 0.15;
-       p.occluder.start_iteration = 10;
-       p.occluder.centre_x = 1.2;
-       p.occluder.centre_y = 0.65;
-       p.occluder.velocity_x_px = -6;
-       p.occluder.travel_iterations = 21;
+       p.occluder = paperOccluder();
      }},
-    {"exposure", "from iteration 10: a global exposure change, gain 1.2 and offset -10 grey levels",
-     [](Perturbations& p) {
-       p = Perturbations{};
-       p.lighting.gain = 1.2;
-       p.lighting.offset = -10;
-       p.lighting.start_iteration = 10;
-     }},
+    {"exposure", "from iteration 10: a global exposure change, gain 1.2 and offset -10 grey levels", exposure},
     {"lighting", "from iteration 10: gain 1.2, offset -10 grey levels and a 40-level gradient across the image",
      [](Perturbations& p) {
-       p = Perturbations{};
-       p.lighting.gain = 1.2;
-       p.lighting.offset = -10;
+       exposure(p);
        p.lighting.ramp = 40;
-       p.lighting.start_iteration = 10;
      }},
     {"noise", "Gaussian sensor noise of 4 grey levels on every frame",
      [](Perturbations& p) {

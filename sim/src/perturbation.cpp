@@ -36,6 +36,17 @@ void Occluder::validate() const {
   if (grey > 255) detail::fail("The occluder's grey level must be 0..255 (or < 0: textured), got ", grey, ".");
 }
 
+Occluder paperOccluder() {
+  Occluder o;
+  o.area_fraction = 0.15;
+  o.start_iteration = 10;
+  o.centre_x = 1.2;
+  o.centre_y = 0.65;
+  o.velocity_x_px = -6;
+  o.travel_iterations = 21;
+  return o;
+}
+
 void Lighting::validate() const {
   if (!(finite(gain) && gain > 0 && gain <= 10)) detail::fail("The lighting gain must be in (0, 10], got ", gain, ".");
   if (!(finite(offset) && std::abs(offset) <= 255))

@@ -133,13 +133,7 @@ Scenario paperOcclusion() {
   Scenario s = paper6dof();
   s.name = "paper-occlusion";
   s.description = "Paper experiment 4: paper-6dof with a 15% occluder sliding in from iteration 10, robust weights";
-  Occluder& o = s.perturb.occluder;
-  o.area_fraction = 0.15;
-  o.start_iteration = 10;
-  o.centre_x = 1.2;
-  o.centre_y = 0.65;
-  o.velocity_x_px = -6;
-  o.travel_iterations = 21;
+  s.perturb.occluder = paperOccluder();
   s.histogram.robust = true;
   s.photometric.robust = true;
   return s;

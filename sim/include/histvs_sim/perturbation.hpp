@@ -27,6 +27,12 @@ struct Occluder {
   void validate() const;
 };
 
+// The paper's experiment 4, as the paper-occlusion preset and the study's
+// occlusion condition use it: a textured patch of 15% of the image (124 x 93
+// px at 320 x 240) that slides in from the right edge from iteration 10, 6 px
+// per iteration, and stays once whole (iteration 31).
+Occluder paperOccluder();
+
 // I' = gain * I + offset + ramp * (u / (W - 1) - 1/2): a global change of
 // exposure and a smooth lighting gradient across the image, from
 // `start_iteration` on.
