@@ -1,81 +1,117 @@
 // Vectorised histogram pass (MATH.md s.3, s.6, s.7), compiled once per
 // Highway target by foreach_target.h, plus the target control of simd.hpp.
 //
-// Per window and window row, vectors of Lanes(RowTag) pixels compute the 8
-// quantities a pixel adds (w, six Jacobian moments, a visit count); a
-// transpose makes them one 8-float row per pixel, and a scalar loop adds each
-// row to the row of its 8-bit level in a float level table. The kernel form
-// with constant Z skips the vectors and the transpose: its row is separable
-// (KernelWindow), two products of per-column and per-row factors. Indexing
-// by level rather than by bin keeps bin, fraction and their double rounding
-// out of the scatter: the float tables are flushed into a double level
-// table, and each level's (i0, f) is applied once per window, in double,
-// when the window is finished. Each window starts from cleared tables, so its
-// result does not depend on the other windows of the call.
+// Every pixel of a window adds one row of 8 floats (w and the six Jacobian
+// moments, then an unused lane) to the row of its 8-bit level in that
+// window's float level table. Indexing by level rather than by bin keeps
+// bin, fraction and their double rounding out of the scatter: the float
+// tables are flushed into a double level table, and each level's (i0, f) is
+// applied once per window, in double, when the window is finished.
+//
+// The kernel form at constant Z (the default path) is separable: a pixel's
+// row is F1(u) W1(v) + F2(u) W2(v), lane-wise (ChainPass). Windows that share
+// their columns (a column of a window grid) are walked together: bands of
+// kBandRows image rows, and in each band blocks of a few columns whose F1, F2
+// stay in registers while the block's rows go by, each pixel read once and
+// added to every window of the column that holds it. A pixel then costs its
+// level load and one table add per window. The other paths (spline form,
+// depth maps) compute each window on its own: vectors of pixels give the 8
+// quantities, a transpose makes them rows.
+//
+// A window's result depends on nothing but that window: its pixels are added
+// in an order set by its own rectangle and the fixed band grid, to the table
+// copy of their column's parity, in the same float operations whichever
+// other windows share the walk, and its float rows are flushed on a schedule
+// set by its own size. Hence calls may group windows in any way, and the
+// thread count (which sets the parts, histogramPass) cannot change a bit.
 #include "histvs_kernels/simd.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 
 #ifndef HISTVS_KERNELS_HISTOGRAM_PASS_SIMD_SHARED_
 #define HISTVS_KERNELS_HISTOGRAM_PASS_SIMD_SHARED_
 namespace histvs::kernels::histogram_simd {
 
 constexpr int kLevels = 256;
-constexpr int kRowFloats = 8;  // w, 6 moments, visit count
-// Interleaved copies of the level table, chosen by column: neighbouring
-// pixels, which in smooth images share a level, add to different copies, so
-// a row add need not wait for the previous pixel's store (MATH.md s.6). Two
-// measured as fast as four, and keep the tables (16 KB) inside L1.
-constexpr int kCopies = 2;
-constexpr std::size_t kCopyFloats = static_cast<std::size_t>(kLevels) * kRowFloats;
-// Pixel visits between flushes of the float tables into double: one float
-// accumulator then takes at most ~kFlushVisits / kCopies additions, which
-// keeps its rounding near 1e-6 relative.
-constexpr int kFlushVisits = 4096;
-constexpr int kMaxLanes = 8;  // Lanes(RowTag) on every target
+constexpr int kRowFloats = 8;  // one window's row: w, 6 moments, 1 unused lane
+// One copy of one window's float level table.
+constexpr std::size_t kLevelFloats = static_cast<std::size_t>(kLevels) * kRowFloats;
+// Interleaved copies of a window's level table, chosen by column: pixels
+// added one after the other, which in smooth images share a level, go to
+// different copies, so a row add need not wait for the previous one's store
+// (MATH.md s.6). The per-window path adds neighbouring pixels back to back
+// and takes four; the chained path, two per window (three windows' tables,
+// 48 KB, then fit in L1 with the image rows).
+constexpr int kCopies = 4;
+constexpr int kChainCopies = 2;
+// Windows a chained walk carries at once: the two a row can meet in a
+// half-overlapping grid, and a third that starts in the band where one ends.
+constexpr int kChainSlots = 3;
+constexpr std::size_t kTableFloats =
+    std::max(static_cast<std::size_t>(kCopies), static_cast<std::size_t>(kChainSlots * kChainCopies)) * kLevelFloats;
+// Image rows per band of the chained walk. Bands sit on a fixed grid of
+// image rows (not of window rows), so that every window meets the same bands
+// whichever windows it is walked with.
+constexpr int kBandRows = 16;
+// Pixel visits of a window between flushes of its float rows into double:
+// one float accumulator (two copies at least) then takes at most
+// kFlushVisits / 2 additions, which keeps its rounding near 1e-6 relative.
+// Windows of a 5 x 5 grid on 320 x 240 images stay under it: never flushed
+// before they end.
+constexpr int kFlushVisits = 8192;
+constexpr int kMaxLanes = 16;  // Lanes of the widest vector any path uses
 constexpr std::size_t kAlignFloats = 16;
-
-// Floats per column of the kernel form's u-factors F1, F2 (see KernelWindow).
+// Per column of a chain: F1, then F2 (see ChainPass).
 constexpr int kFactorFloats = 2 * kRowFloats;
+// Per row of a band: W1, then W2, of each slot.
+constexpr int kWeightFloats = kChainSlots * 2 * kRowFloats;
+// Windows planned at once; longer lists are cut into batches of this many.
+constexpr int kMaxBatch = 256;
 
 struct Scratch {
-  float* tables;   // kCopies x kLevels x kRowFloats
+  float* tables;   // float level tables: kCopies of slot 0, or kChainCopies of each slot
+  double* sums;    // kChainSlots double level tables, kLevels x kRowFloats each
+  float* rows;     // kMaxLanes transposed pixel rows
+  float* weights;  // kBandRows x kWeightFloats
+  float* factors;  // a chain's F1(u), F2(u), kFactorFloats per column
   float* wu;       // current window's wu in float, from u_begin
   float* gu;       // current window's dwu * px in float, from u_begin
-  float* rows;     // kMaxLanes transposed pixel rows
-  float* factors;  // current window's F1(u), F2(u) (kFactorFloats per column)
 };
 
+constexpr std::size_t kSumFloats = 2 * static_cast<std::size_t>(kChainSlots) * kLevelFloats;
+
+inline std::size_t perColumn(int width) { return static_cast<std::size_t>(std::max(width, 0)) + kMaxLanes; }
+
 inline std::size_t scratchFloats(int width) {
-  const std::size_t per_column = static_cast<std::size_t>(std::max(width, 0)) + kMaxLanes;
-  return kAlignFloats + kCopies * kCopyFloats + kMaxLanes * kRowFloats + (2 + kFactorFloats) * per_column;
+  return kAlignFloats + kTableFloats + kSumFloats + kMaxLanes * kRowFloats + kBandRows * kWeightFloats +
+         (2 + kFactorFloats) * perColumn(width);
 }
 
 inline Scratch carve(float* scratch, int width) {
   constexpr std::uintptr_t bytes = kAlignFloats * sizeof(float);
   const auto addr = reinterpret_cast<std::uintptr_t>(scratch);
   float* p = scratch + (((addr + bytes - 1) & ~(bytes - 1)) - addr) / sizeof(float);
-  const std::size_t per_column = static_cast<std::size_t>(std::max(width, 0)) + kMaxLanes;
+  // Every block keeps the 64-byte alignment of the first.
   Scratch s;
   s.tables = p;
-  s.rows = s.tables + kCopies * kCopyFloats;
-  s.factors = s.rows + kMaxLanes * kRowFloats;  // aligned, like tables and rows
-  s.wu = s.factors + kFactorFloats * per_column;
-  s.gu = s.wu + per_column;
+  s.sums = reinterpret_cast<double*>(s.tables + kTableFloats);
+  s.rows = s.tables + kTableFloats + kSumFloats;
+  s.weights = s.rows + kMaxLanes * kRowFloats;
+  s.factors = s.weights + kBandRows * kWeightFloats;
+  s.wu = s.factors + kFactorFloats * perColumn(width);
+  s.gu = s.wu + perColumn(width);
   return s;
 }
 
 // Base bin and fraction of every 8-bit level, computed exactly as
 // histogramPassScalar does (MATH.md s.3, floor convention), so that levels on
-// a knot land in the same bin as in the reference; and the current window's
-// level table in double, into which each flush adds the float tables. Levels
-// are mapped to bins once per window, when the window is finished.
+// a knot land in the same bin as in the reference.
 struct Levels {
   int i0[kLevels];
   double f[kLevels];
-  alignas(64) double sums[kLevels * kRowFloats];
 };
 
 inline void levelBins(int bins, Levels* lb) {
@@ -84,6 +120,64 @@ inline void levelBins(int bins, Levels* lb) {
     const double ibar = l * scale;
     lb->i0[l] = std::clamp(static_cast<int>(std::floor(ibar)), 0, bins - 2);
     lb->f[l] = ibar - lb->i0[l];
+  }
+}
+
+inline bool sameColumns(const Window& a, const Window& b) {
+  return a.u_begin == b.u_begin && a.u_end == b.u_end && a.wu == b.wu && a.dwu == b.dwu;
+}
+
+inline long pixelCount(const Window& w) {
+  return static_cast<long>(std::max(w.u_end - w.u_begin, 0)) * std::max(w.v_end - w.v_begin, 0);
+}
+
+// The windows of one batch that one part computes, in processing order:
+// windows with the same columns together (in order of first appearance), by
+// first row within them. Parts are consecutive runs of that order of about
+// equal pixel counts, so a part keeps most of its column chains whole.
+struct Plan {
+  int count = 0;
+  int index[kMaxBatch];  // into the call's windows
+  int group[kMaxBatch];  // equal for windows with the same columns
+};
+
+inline void plan(const Window* windows, int first, int n, int part, int parts, Plan* out) {
+  int order[kMaxBatch], group[kMaxBatch];
+  for (int i = 0; i < n; ++i) {
+    group[i] = i;
+    for (int j = 0; j < i; ++j)
+      if (sameColumns(windows[first + i], windows[first + j])) {
+        group[i] = group[j];
+        break;
+      }
+  }
+  auto before = [&](int a, int b) {
+    if (group[a] != group[b]) return group[a] < group[b];
+    const int va = windows[first + a].v_begin, vb = windows[first + b].v_begin;
+    return va != vb ? va < vb : a < b;
+  };
+  for (int i = 0; i < n; ++i) {
+    int j = i;
+    while (j > 0 && before(i, order[j - 1])) {
+      order[j] = order[j - 1];
+      --j;
+    }
+    order[j] = i;
+  }
+  long total = 0;
+  for (int i = 0; i < n; ++i) total += pixelCount(windows[first + i]);
+  out->count = 0;
+  long done = 0;
+  for (int i = 0; i < n; ++i) {
+    const long cost = pixelCount(windows[first + order[i]]);
+    // The part whose share holds the middle of this window's pixels.
+    const long middle2 = 2 * done + cost;
+    const int p = total > 0 ? static_cast<int>(std::min<long>(parts - 1, middle2 * parts / (2 * total))) : 0;
+    done += cost;
+    if (p != part) continue;
+    out->index[out->count] = first + order[i];
+    out->group[out->count] = group[order[i]];
+    ++out->count;
   }
 }
 
@@ -123,7 +217,7 @@ static_assert(hn::MaxLanes(RowTag()) <= kMaxLanes);
 
 // The 8 quantities of pixels u .. u + Lanes(d) of the row, transposed into
 // `rows` (8 floats per pixel): w, then w L_I (spline, MATH.md s.2-3) or c(x)
-// (kernel, MATH.md s.7), then a visit count of 1.
+// (kernel, MATH.md s.7), then an unused zero.
 template <JacobianForm kForm, GradientFilter kFilter, bool kDepthMap, class D>
 HWY_INLINE void ComputeRows(D d, const RowParams& r, int u, float* HWY_RESTRICT rows) {
   using V = hn::Vec<D>;
@@ -177,48 +271,68 @@ HWY_INLINE void ComputeRows(D d, const RowParams& r, int u, float* HWY_RESTRICT 
     p[5] = c5;
     p[6] = hn::MulSub(gx, y, hn::Mul(gy, x));
   }
-  p[7] = one;
+  p[7] = hn::Zero(d);
   StoreRows8(d, p, rows);
 }
 
-// Adds pixel rows first .. count - 1 to the rows of their levels; pixel u + j
-// goes to copy (u + j) mod kCopies.
+// Adds pixel rows first .. count - 1 to the rows of their levels in
+// window table 0; pixel u + j goes to copy (u + j) mod kCopies.
 HWY_INLINE void Scatter(const std::uint8_t* levels, int u, int first, int count, const float* HWY_RESTRICT rows,
                         float* HWY_RESTRICT tables) {
   const RowTag d;
   constexpr int kL = static_cast<int>(hn::MaxLanes(RowTag()));
   for (int j = first; j < count; ++j) {
-    float* t = tables + static_cast<std::size_t>((u + j) & (kCopies - 1)) * kCopyFloats +
+    float* t = tables + static_cast<std::size_t>((u + j) & (kCopies - 1)) * kLevelFloats +
                static_cast<std::size_t>(levels[j]) * kRowFloats;
     const float* s = rows + j * kRowFloats;
     for (int o = 0; o < kRowFloats; o += kL) hn::StoreU(hn::Add(hn::LoadU(d, t + o), hn::LoadU(d, s + o)), d, t + o);
   }
 }
 
-// Adds the float level tables (all copies) into the double level table
-// lb.sums and clears them: branch-free, whole tables, in double.
-HWY_NOINLINE void Flush(float* HWY_RESTRICT tables, Levels& lb) {
-  const hn::CappedTag<double, kRowFloats> dd;
-  const hn::Rebind<float, decltype(dd)> df;
-  const std::size_t n = hn::Lanes(dd);
-  double* HWY_RESTRICT sums = lb.sums;
-  for (std::size_t i = 0; i < kCopyFloats; i += n) {
-    auto acc = hn::Load(dd, sums + i);
-    for (int c = 0; c < kCopies; ++c) {
-      float* p = tables + c * kCopyFloats + i;
-      acc = hn::Add(acc, hn::PromoteTo(dd, hn::Load(df, p)));
-      hn::Store(hn::Zero(df), df, p);
-    }
-    hn::Store(acc, dd, sums + i);
+// Level l of one window's float tables (kN copies from `copies`), in double
+// and cleared, plus its double level row when kSums.
+template <int kN, bool kSums, class DD>
+HWY_INLINE hn::Vec<DD> TakeLevel(DD dd, float* HWY_RESTRICT copies, const double* HWY_RESTRICT sums, int l,
+                                 std::size_t o) {
+  const hn::Rebind<float, DD> df;
+  const std::size_t at = static_cast<std::size_t>(l) * kRowFloats + o;
+  auto acc = kSums ? hn::Load(dd, sums + at) : hn::Zero(dd);
+  for (int c = 0; c < kN; ++c) {
+    float* p = copies + c * kLevelFloats + at;
+    acc = hn::Add(acc, hn::PromoteTo(dd, hn::Load(df, p)));
+    hn::Store(hn::Zero(df), df, p);
   }
+  return acc;
 }
 
-// Maps the window's double level table onto its bins (columns as in
-// histogram_pass.hpp) and clears it. Levels map to bins in increasing runs
-// (i0 is non-decreasing in the level), so each bin sums its run's rows and
-// their f-weighted rows in vectors, then adds them to its table row once.
-template <JacobianForm kForm>
-void Finish(Levels& lb, double* HWY_RESTRICT window_table) {
+// Moves one window's float tables into its double level table `sums`, within
+// a window, to keep each float accumulator short. The first flush of a
+// window (kSums false) overwrites whatever `sums` held.
+template <int kN, bool kSums>
+HWY_NOINLINE void Flush(float* HWY_RESTRICT copies, double* HWY_RESTRICT sums) {
+  const hn::CappedTag<double, kRowFloats> dd;
+  const std::size_t n = hn::Lanes(dd);
+  for (int l = 0; l < kLevels; ++l)
+    for (std::size_t o = 0; o < kRowFloats; o += n)
+      hn::Store(TakeLevel<kN, kSums>(dd, copies, sums, l, o), dd, sums + static_cast<std::size_t>(l) * kRowFloats + o);
+}
+
+template <int kN>
+void Flush(float* copies, double* sums, bool flushed) {
+  if (flushed)
+    Flush<kN, true>(copies, sums);
+  else
+    Flush<kN, false>(copies, sums);
+}
+
+// Ends a window: its level rows (the float tables, plus `sums` when it was
+// flushed before) go onto its bins (columns as in histogram_pass.hpp), and
+// the float tables are cleared. Levels map to bins in increasing runs (i0 is
+// non-decreasing in the level), so each bin sums its run's rows and their
+// f-weighted rows in vectors, then adds them to its table row once.
+template <JacobianForm kForm, int kN, bool kSums>
+HWY_NOINLINE void Finish(const Levels& lb, float* HWY_RESTRICT copies, const double* HWY_RESTRICT sums,
+                         double* HWY_RESTRICT window_table) {
   const hn::CappedTag<double, kRowFloats> dd;
   const std::size_t n = hn::Lanes(dd);
   constexpr int cols = tableColumns(kForm);
@@ -230,11 +344,9 @@ void Finish(Levels& lb, double* HWY_RESTRICT window_table) {
     for (std::size_t o = 0; o < kRowFloats; o += n) {
       auto acc = hn::Zero(dd), facc = hn::Zero(dd);
       for (int l = first; l < end; ++l) {
-        double* p = lb.sums + static_cast<std::size_t>(l) * kRowFloats + o;
-        const auto x = hn::Load(dd, p);
+        const auto x = TakeLevel<kN, kSums>(dd, copies, sums, l, o);
         acc = hn::Add(acc, x);
         facc = hn::MulAdd(hn::Set(dd, lb.f[l]), x, facc);
-        hn::Store(hn::Zero(dd), dd, p);
       }
       hn::Store(acc, dd, sum + o);
       hn::Store(facc, dd, fsum + o);
@@ -250,92 +362,215 @@ void Finish(Levels& lb, double* HWY_RESTRICT window_table) {
   }
 }
 
-// The kernel form with constant Z (MATH.md s.7), one window. Its c(x) is a
-// sum of products of u-only and v-only factors: with a = wu, b = dwu px and
-// x = (u - u0) / px per column, and wv, g = dwv py and y = (v - v0) / py per
-// row, a pixel's 8 quantities (w, c_1..c_6, visit count) are, lane-wise,
-//   F1(u) W1(v) + F2(u) W2(v)
-//   F1 = [a, b, a, b x, b x, b (1 + x^2), b, 1]
-//   F2 = [0, 0, 0, a, a, a x, a x, 0]
-//   W1 = [wv, -wv/Z, -g/Z, wv/Z, wv y, -wv, wv y, 1]
-//   W2 = [0, 0, 0, (g y + 2 wv)/Z, g (1 + y^2) + 3 wv y, -(g y + 3 wv), -g, 0].
-// F1, F2 are tabulated once per window (in double, rounded to float), W1, W2
-// once per row, so a pixel costs one multiply, one multiply-add and the
-// table add, already in row layout: no per-pixel transpose.
-template <JacobianForm kForm>
-void KernelWindow(const HistogramPassInput& in, const Window& win, const Scratch& s, Levels& lb,
-                  double* HWY_RESTRICT window_table) {
-  const RowTag d;
-  using V = hn::Vec<RowTag>;
-  constexpr int kL = static_cast<int>(hn::MaxLanes(RowTag()));
-  constexpr int kParts = kRowFloats / kL;
-  const Intrinsics& cam = in.camera;
-  const int width = win.u_end - win.u_begin;
-  const double iz = 1.0 / in.depth.constant_z;
-  static_assert(kCopies == 2);
-  float* HWY_RESTRICT even = s.tables;
-  float* HWY_RESTRICT odd = s.tables + kCopyFloats;
-  const float* HWY_RESTRICT factors = s.factors;
-  const int u_begin = win.u_begin, u_end = win.u_end;
-  for (int i = 0; i < width; ++i) {
-    const double a = win.wu[i], b = win.dwu[i] * cam.px, x = (win.u_begin + i - cam.u0) / cam.px;
-    const double f[kFactorFloats] = {a, b, a, b * x, b * x, b * (1 + x * x), b, 1,
-                                     0, 0, 0, a, a, a * x, a * x, 0};
-    float* out = s.factors + static_cast<std::size_t>(i) * kFactorFloats;
-    for (int j = 0; j < kFactorFloats; ++j) out[j] = static_cast<float>(f[j]);
-  }
-  int visits = 0;
-  for (int v = win.v_begin; v < win.v_end; ++v) {
-    const double wv = win.wv[v - win.v_begin], g = win.dwv[v - win.v_begin] * cam.py, y = (v - cam.v0) / cam.py;
-    const double w1[kRowFloats] = {wv, -wv * iz, -g * iz, wv * iz, wv * y, -wv, wv * y, 1};
-    const double w2[kRowFloats] = {0, 0, 0, (g * y + 2 * wv) * iz, g * (1 + y * y) + 3 * wv * y, -(g * y + 3 * wv), -g, 0};
-    HWY_ALIGN float w12[2 * kRowFloats];
-    for (int j = 0; j < kRowFloats; ++j) {
-      w12[j] = static_cast<float>(w1[j]);
-      w12[kRowFloats + j] = static_cast<float>(w2[j]);
-    }
-    V W1[kParts], W2[kParts];
-    for (int p = 0; p < kParts; ++p) {
-      W1[p] = hn::Load(d, w12 + p * kL);
-      W2[p] = hn::Load(d, w12 + kRowFloats + p * kL);
-    }
-    const std::uint8_t* HWY_RESTRICT image = in.image.data + static_cast<std::ptrdiff_t>(v) * in.image.stride;
-    auto add = [&](float* HWY_RESTRICT t, const float* HWY_RESTRICT f) HWY_ATTR {
-      for (int p = 0; p < kParts; ++p) {
-        const V r = hn::MulAdd(hn::Load(d, f + kRowFloats + p * kL), W2[p], hn::Mul(hn::Load(d, f + p * kL), W1[p]));
-        hn::Store(hn::Add(hn::Load(d, t + p * kL), r), d, t + p * kL);
-      }
-    };
-    // Column u adds to copy u mod 2 (kCopies == 2), in pairs of columns.
-    const float* HWY_RESTRICT f = factors;
-    int u = u_begin;
-    if (u & 1) {
-      add(odd + static_cast<std::size_t>(image[u]) * kRowFloats, f);
-      ++u;
-      f += kFactorFloats;
-    }
-    for (; u + 1 < u_end; u += 2, f += 2 * kFactorFloats) {
-      add(even + static_cast<std::size_t>(image[u]) * kRowFloats, f);
-      add(odd + static_cast<std::size_t>(image[u + 1]) * kRowFloats, f + kFactorFloats);
-    }
-    if (u < u_end) add(even + static_cast<std::size_t>(image[u]) * kRowFloats, f);
-    visits += width;
-    if (visits >= kFlushVisits) {
-      Flush(s.tables, lb);
-      visits = 0;
-    }
-  }
-  if (visits > 0) Flush(s.tables, lb);
-  Finish<kForm>(lb, window_table);
+template <JacobianForm kForm, int kN>
+void Finish(const Levels& lb, float* copies, const double* sums, bool flushed, double* window_table) {
+  if (flushed)
+    Finish<kForm, kN, true>(lb, copies, sums, window_table);
+  else
+    Finish<kForm, kN, false>(lb, copies, sums, window_table);
 }
 
+// What a pass shares between its windows.
+struct Context {
+  const HistogramPassInput* in;
+  double* table;  // the call's whole table
+  Scratch s;
+  Levels lb;
+  std::size_t window_floats;
+
+  double* windowTable(int k) const { return table + static_cast<std::size_t>(k) * window_floats; }
+};
+
+// Columns per block of the chained walk: as many as keep F1 and F2 of every
+// column in registers with room for the weights (32 vector registers on
+// AVX-512, 16 elsewhere).
+constexpr int kBlockColumns = HWY_MAX(1, (HWY_TARGET <= HWY_AVX3 && HWY_ARCH_X86 ? 8 : 4) /
+                                             static_cast<int>(kRowFloats / hn::MaxLanes(RowTag())));
+
+using RowVec = hn::Vec<RowTag>;
+constexpr int kRowParts = static_cast<int>(kRowFloats / hn::MaxLanes(RowTag()));
+
+// One image row of a block of kCB columns: each pixel adds F1 W1 + F2 W2 to
+// the table of every slot in kMask. `w` is the row's W1, W2 of each slot;
+// tables[s][c & 1] is slot s's table copy for the block's column c.
+template <int kMask, int kCB>
+HWY_INLINE void BlockRow(const std::uint8_t* HWY_RESTRICT levels, const RowVec (&F1)[kCB][kRowParts],
+                         const RowVec (&F2)[kCB][kRowParts], const float* HWY_RESTRICT w,
+                         float* const (&tables)[kChainSlots][2]) {
+  const RowTag d;
+  constexpr int kL = static_cast<int>(hn::MaxLanes(d));
+  RowVec W1[kChainSlots][kRowParts], W2[kChainSlots][kRowParts];
+  for (int s = 0; s < kChainSlots; ++s)
+    for (int p = 0; p < kRowParts; ++p) {
+      const bool on = (kMask >> s) & 1;
+      W1[s][p] = on ? hn::Load(d, w + s * 2 * kRowFloats + p * kL) : hn::Zero(d);
+      W2[s][p] = on ? hn::Load(d, w + s * 2 * kRowFloats + kRowFloats + p * kL) : hn::Zero(d);
+    }
+  for (int c = 0; c < kCB; ++c) {
+    const std::size_t at = static_cast<std::size_t>(levels[c]) * kRowFloats;
+    for (int s = 0; s < kChainSlots; ++s) {
+      if (!((kMask >> s) & 1)) continue;
+      float* HWY_RESTRICT t = tables[s][c & 1] + at;
+      for (int p = 0; p < kRowParts; ++p) {
+        const RowVec r = hn::MulAdd(F2[c][p], W2[s][p], hn::Mul(F1[c][p], W1[s][p]));
+        hn::Store(hn::Add(hn::Load(d, t + p * kL), r), d, t + p * kL);
+      }
+    }
+  }
+}
+
+// kCB columns from column u over the band's rows: their F1, F2 are loaded
+// once; row r has the slots of masks[r] and the weights at
+// weights + r * kWeightFloats. `copies[s]` is slot s's first table copy.
+template <int kCB>
+HWY_INLINE void Block(const std::uint8_t* HWY_RESTRICT image, std::ptrdiff_t stride, int rows,
+                      const std::uint8_t* masks, const float* HWY_RESTRICT weights, const float* HWY_RESTRICT factors,
+                      int u, float* const (&copies)[kChainSlots]) {
+  const RowTag d;
+  constexpr int kL = static_cast<int>(hn::MaxLanes(d));
+  RowVec F1[kCB][kRowParts], F2[kCB][kRowParts];
+  for (int c = 0; c < kCB; ++c)
+    for (int p = 0; p < kRowParts; ++p) {
+      F1[c][p] = hn::Load(d, factors + c * kFactorFloats + p * kL);
+      F2[c][p] = hn::Load(d, factors + c * kFactorFloats + kRowFloats + p * kL);
+    }
+  // Column u + c adds to copy (u + c) mod 2.
+  float* tables[kChainSlots][2];
+  for (int s = 0; s < kChainSlots; ++s) {
+    tables[s][0] = copies[s] + (u & 1) * kLevelFloats;
+    tables[s][1] = copies[s] + ((u + 1) & 1) * kLevelFloats;
+  }
+  for (int r = 0; r < rows; ++r) {
+    const std::uint8_t* levels = image + r * stride + u;
+    const float* w = weights + r * kWeightFloats;
+    switch (masks[r]) {
+      case 1: BlockRow<1, kCB>(levels, F1, F2, w, tables); break;
+      case 2: BlockRow<2, kCB>(levels, F1, F2, w, tables); break;
+      case 3: BlockRow<3, kCB>(levels, F1, F2, w, tables); break;
+      case 4: BlockRow<4, kCB>(levels, F1, F2, w, tables); break;
+      case 5: BlockRow<5, kCB>(levels, F1, F2, w, tables); break;
+      case 6: BlockRow<6, kCB>(levels, F1, F2, w, tables); break;
+      case 7: BlockRow<7, kCB>(levels, F1, F2, w, tables); break;
+      default: break;
+    }
+  }
+}
+
+// The kernel form with constant Z (MATH.md s.7) for windows sharing their
+// columns. A pixel's c(x) is a sum of products of u-only and v-only factors:
+// with a = wu, b = dwu px and x = (u - u0) / px per column, and wv, g = dwv py
+// and y = (v - v0) / py per row, its 8 lanes (w, c_1..c_6, unused) are
+//   F1(u) W1(v) + F2(u) W2(v)
+//   F1 = [a, b, a, b x, b x, b (1 + x^2), b, 0]
+//   F2 = [0, 0, 0, a, a, a x, a x, 0]
+//   W1 = [wv, -wv/Z, -g/Z, wv/Z, wv y, -wv, wv y, 0]
+//   W2 = [0, 0, 0, (g y + 2 wv)/Z, g (1 + y^2) + 3 wv y, -(g y + 3 wv), -g, 0].
+// F1, F2 are tabulated once per chain and W1, W2 once per window row, in
+// double, rounded to float; a pixel costs one multiply, one multiply-add and
+// the table add per window that holds it, already in row layout.
+//
+// `chain` lists windows (indices into the call's windows) sharing their
+// columns, by first row, with `slot` 0 .. kChainSlots - 1 each: a slot's
+// windows meet disjoint sets of bands, so a band carries one window per slot.
+void ChainPass(Context& cx, const int* chain, const int* slot, int n) {
+  const HistogramPassInput& in = *cx.in;
+  const Intrinsics& cam = in.camera;
+  const Window& lead = in.windows[chain[0]];
+  const int u_begin = lead.u_begin, u_end = lead.u_end, width = u_end - u_begin;
+  const double iz = 1.0 / in.depth.constant_z;
+  for (int i = 0; i < width; ++i) {
+    const double a = lead.wu[i], b = lead.dwu[i] * cam.px, x = (u_begin + i - cam.u0) / cam.px;
+    const double f1[kRowFloats] = {a, b, a, b * x, b * x, b * (1 + x * x), b, 0};
+    const double f2[kRowFloats] = {0, 0, 0, a, a, a * x, a * x, 0};
+    float* out = cx.s.factors + static_cast<std::size_t>(i) * kFactorFloats;
+    for (int j = 0; j < kRowFloats; ++j) {
+      out[j] = static_cast<float>(f1[j]);
+      out[kRowFloats + j] = static_cast<float>(f2[j]);
+    }
+  }
+  float* copies[kChainSlots];
+  double* sums[kChainSlots];
+  for (int s = 0; s < kChainSlots; ++s) {
+    copies[s] = cx.s.tables + static_cast<std::size_t>(s) * kChainCopies * kLevelFloats;
+    sums[s] = cx.s.sums + static_cast<std::size_t>(s) * kLevelFloats;
+  }
+  int v_last = lead.v_end;
+  for (int i = 1; i < n; ++i) v_last = std::max(v_last, in.windows[chain[i]].v_end);
+  // Per slot: position in `chain` of its next window; its window in the
+  // current band (-1: none), visits since its last flush, whether it has one.
+  int next[kChainSlots], active[kChainSlots], visits[kChainSlots];
+  bool flushed[kChainSlots];
+  for (int s = 0; s < kChainSlots; ++s) {
+    next[s] = 0;
+    while (next[s] < n && slot[next[s]] != s) ++next[s];
+    active[s] = -1;
+  }
+  std::uint8_t masks[kBandRows];
+  for (int band = lead.v_begin / kBandRows; band * kBandRows < v_last; ++band) {
+    const int r0 = std::max(band * kBandRows, lead.v_begin), r1 = std::min((band + 1) * kBandRows, v_last);
+    for (int s = 0; s < kChainSlots; ++s)
+      if (active[s] < 0 && next[s] < n && in.windows[chain[next[s]]].v_begin < (band + 1) * kBandRows) {
+        active[s] = chain[next[s]];
+        visits[s] = 0;
+        flushed[s] = false;
+        do ++next[s];
+        while (next[s] < n && slot[next[s]] != s);
+      }
+    for (int v = r0; v < r1; ++v) {
+      std::uint8_t mask = 0;
+      float* w = cx.s.weights + (v - r0) * kWeightFloats;
+      for (int s = 0; s < kChainSlots; ++s) {
+        if (active[s] < 0) continue;
+        const Window& win = in.windows[active[s]];
+        if (v < win.v_begin || v >= win.v_end) continue;
+        mask |= static_cast<std::uint8_t>(1 << s);
+        const double wv = win.wv[v - win.v_begin], g = win.dwv[v - win.v_begin] * cam.py, y = (v - cam.v0) / cam.py;
+        const double w1[kRowFloats] = {wv, -wv * iz, -g * iz, wv * iz, wv * y, -wv, wv * y, 0};
+        const double w2[kRowFloats] = {
+            0, 0, 0, (g * y + 2 * wv) * iz, g * (1 + y * y) + 3 * wv * y, -(g * y + 3 * wv), -g, 0};
+        for (int j = 0; j < kRowFloats; ++j) {
+          w[s * 2 * kRowFloats + j] = static_cast<float>(w1[j]);
+          w[s * 2 * kRowFloats + kRowFloats + j] = static_cast<float>(w2[j]);
+        }
+      }
+      masks[v - r0] = mask;
+    }
+    const std::uint8_t* image = in.image.data + static_cast<std::ptrdiff_t>(r0) * in.image.stride;
+    int u = u_begin;
+    for (; u + kBlockColumns <= u_end; u += kBlockColumns)
+      Block<kBlockColumns>(image, in.image.stride, r1 - r0, masks, cx.s.weights,
+                           cx.s.factors + static_cast<std::size_t>(u - u_begin) * kFactorFloats, u, copies);
+    for (; u < u_end; ++u)
+      Block<1>(image, in.image.stride, r1 - r0, masks, cx.s.weights,
+               cx.s.factors + static_cast<std::size_t>(u - u_begin) * kFactorFloats, u, copies);
+    for (int s = 0; s < kChainSlots; ++s) {
+      if (active[s] < 0) continue;
+      const Window& win = in.windows[active[s]];
+      visits[s] += (std::min(r1, win.v_end) - std::max(r0, win.v_begin)) * width;
+      if (win.v_end <= r1) {
+        Finish<JacobianForm::kernel, kChainCopies>(cx.lb, copies[s], sums[s], flushed[s], cx.windowTable(active[s]));
+        active[s] = -1;
+      } else if (visits[s] + (std::min(r1 + kBandRows, win.v_end) - r1) * width > kFlushVisits) {
+        Flush<kChainCopies>(copies[s], sums[s], flushed[s]);
+        visits[s] = 0;
+        flushed[s] = true;
+      }
+    }
+  }
+}
+
+// One window on its own (spline form, or a depth map): vectors of pixels,
+// transposed into rows, scattered into window table 0.
 template <JacobianForm kForm, GradientFilter kFilter, bool kDepthMap>
-void WindowsPass(const HistogramPassInput& in, double* table, const Scratch& s, Levels& lb) {
+void WindowPass(Context& cx, int k) {
+  const HistogramPassInput& in = *cx.in;
+  const Window& win = in.windows[k];
+  const Scratch& s = cx.s;
   const RowTag d;
   const hn::CappedTag<float, 1> d1;
   const int lanes = static_cast<int>(hn::Lanes(d));
   const Intrinsics& cam = in.camera;
-  const std::size_t window_floats = static_cast<std::size_t>(in.bins) * tableColumns(kForm);
+  const int width = win.u_end - win.u_begin;
 
   RowParams r;
   r.stride = in.image.stride;
@@ -349,88 +584,124 @@ void WindowsPass(const HistogramPassInput& in, double* table, const Scratch& s, 
   r.half_py = static_cast<float>(0.5 * cam.py);
   r.u0 = static_cast<float>(cam.u0);
   r.inv_px = static_cast<float>(1.0 / cam.px);
-
-  for (int k = 0; k < in.window_count; ++k) {
-    const Window& win = in.windows[k];
-    const int width = win.u_end - win.u_begin;
-    if (width <= 0 || win.v_end <= win.v_begin) continue;
-    double* window_table = table + static_cast<std::size_t>(k) * window_floats;
-    if constexpr (kForm == JacobianForm::kernel && !kDepthMap) {
-      KernelWindow<kForm>(in, win, s, lb, window_table);
-      continue;
-    }
-    for (int i = 0; i < width; ++i) {
-      s.wu[i] = static_cast<float>(win.wu[i]);
-      if constexpr (kForm == JacobianForm::kernel) s.gu[i] = static_cast<float>(win.dwu[i] * cam.px);
-    }
-    r.u_begin = win.u_begin;
-    int visits = 0;
-    for (int v = win.v_begin; v < win.v_end; ++v) {
-      r.image = in.image.data + static_cast<std::ptrdiff_t>(v) * in.image.stride;
-      if constexpr (kDepthMap) r.depth = in.depth.data + static_cast<std::ptrdiff_t>(v) * in.depth.stride;
-      r.wv = static_cast<float>(win.wv[v - win.v_begin]);
-      if constexpr (kForm == JacobianForm::kernel) r.gv = static_cast<float>(win.dwv[v - win.v_begin] * cam.py);
-      r.y = static_cast<float>((v - cam.v0) / cam.py);
-      if (width >= lanes) {
-        // The last block is shifted back to end at u_end and adds only the
-        // pixels the previous blocks did not, so no load leaves the window.
-        for (int u = win.u_begin; u < win.u_end; u += lanes) {
-          const int start = std::min(u, win.u_end - lanes);
-          ComputeRows<kForm, kFilter, kDepthMap>(d, r, start, s.rows);
-          Scatter(r.image + start, start, u - start, lanes, s.rows, s.tables);
-        }
-      } else {
-        for (int u = win.u_begin; u < win.u_end; ++u) {
-          ComputeRows<kForm, kFilter, kDepthMap>(d1, r, u, s.rows);
-          Scatter(r.image + u, u, 0, 1, s.rows, s.tables);
-        }
-      }
-      visits += width;
-      if (visits >= kFlushVisits) {
-        Flush(s.tables, lb);
-        visits = 0;
-      }
-    }
-    if (visits > 0) Flush(s.tables, lb);
-    Finish<kForm>(lb, window_table);
+  for (int i = 0; i < width; ++i) {
+    s.wu[i] = static_cast<float>(win.wu[i]);
+    if constexpr (kForm == JacobianForm::kernel) s.gu[i] = static_cast<float>(win.dwu[i] * cam.px);
   }
+  r.u_begin = win.u_begin;
+  int visits = 0;
+  bool flushed = false;
+  for (int v = win.v_begin; v < win.v_end; ++v) {
+    r.image = in.image.data + static_cast<std::ptrdiff_t>(v) * in.image.stride;
+    if constexpr (kDepthMap) r.depth = in.depth.data + static_cast<std::ptrdiff_t>(v) * in.depth.stride;
+    r.wv = static_cast<float>(win.wv[v - win.v_begin]);
+    if constexpr (kForm == JacobianForm::kernel) r.gv = static_cast<float>(win.dwv[v - win.v_begin] * cam.py);
+    r.y = static_cast<float>((v - cam.v0) / cam.py);
+    if (width >= lanes) {
+      // The last block is shifted back to end at u_end and adds only the
+      // pixels the previous blocks did not, so no load leaves the window.
+      for (int u = win.u_begin; u < win.u_end; u += lanes) {
+        const int start = std::min(u, win.u_end - lanes);
+        ComputeRows<kForm, kFilter, kDepthMap>(d, r, start, s.rows);
+        Scatter(r.image + start, start, u - start, lanes, s.rows, s.tables);
+      }
+    } else {
+      for (int u = win.u_begin; u < win.u_end; ++u) {
+        ComputeRows<kForm, kFilter, kDepthMap>(d1, r, u, s.rows);
+        Scatter(r.image + u, u, 0, 1, s.rows, s.tables);
+      }
+    }
+    visits += width;
+    if (visits + width > kFlushVisits && v + 1 < win.v_end) {
+      Flush<kCopies>(s.tables, s.sums, flushed);
+      visits = 0;
+      flushed = true;
+    }
+  }
+  Finish<kForm, kCopies>(cx.lb, s.tables, s.sums, flushed, cx.windowTable(k));
 }
 
 template <JacobianForm kForm, bool kDepthMap>
-void WithFilter(const HistogramPassInput& in, double* table, const Scratch& s, Levels& lb) {
+void WindowsOnTheirOwn(Context& cx, const Plan& p) {
+  auto each = [&](auto filter) {
+    constexpr GradientFilter kFilter = decltype(filter)::value;
+    for (int i = 0; i < p.count; ++i) WindowPass<kForm, kFilter, kDepthMap>(cx, p.index[i]);
+  };
+  using F = GradientFilter;
   if constexpr (kForm == JacobianForm::kernel) {
-    // The kernel form never reads the image gradient.
-    WindowsPass<kForm, GradientFilter::central, kDepthMap>(in, table, s, lb);
+    each(std::integral_constant<F, F::central>());  // the kernel form never reads the image gradient
   } else {
-    switch (in.gradient) {
-      case GradientFilter::central:
-        return WindowsPass<kForm, GradientFilter::central, kDepthMap>(in, table, s, lb);
-      case GradientFilter::sobel:
-        return WindowsPass<kForm, GradientFilter::sobel, kDepthMap>(in, table, s, lb);
-      case GradientFilter::visp7:
-        return WindowsPass<kForm, GradientFilter::visp7, kDepthMap>(in, table, s, lb);
+    switch (cx.in->gradient) {
+      case F::central: return each(std::integral_constant<F, F::central>());
+      case F::sobel: return each(std::integral_constant<F, F::sobel>());
+      case F::visp7: return each(std::integral_constant<F, F::visp7>());
     }
   }
 }
 
-void HistogramPassTarget(const HistogramPassInput& in, double* table, float* scratch) {
-  std::fill(table, table + tableSize(in), 0.0);
-  const Scratch s = carve(scratch, in.image.width);
-  std::fill(s.tables, s.tables + kCopies * kCopyFloats, 0.0f);
-  Levels lb;
-  levelBins(in.bins, &lb);
-  std::fill(lb.sums, lb.sums + kLevels * kRowFloats, 0.0);
+// Cuts each run of windows with the same columns into chains (ChainPass):
+// in order of first row, each window takes the first slot whose previous
+// window has left the bands it meets, or waits for a later chain.
+void Chains(Context& cx, const Plan& p) {
+  const Window* windows = cx.in->windows;
+  bool taken[kMaxBatch] = {};
+  int chain[kMaxBatch], slot[kMaxBatch];
+  auto band = [](int row) { return row / kBandRows; };
+  for (int first = 0; first < p.count;) {
+    int end = first + 1;
+    while (end < p.count && p.group[end] == p.group[first]) ++end;
+    for (int left = end - first; left > 0;) {
+      int n = 0, last_band[kChainSlots];
+      std::fill(last_band, last_band + kChainSlots, -1);
+      for (int i = first; i < end; ++i) {
+        if (taken[i]) continue;
+        const Window& w = windows[p.index[i]];
+        for (int s = 0; s < kChainSlots; ++s) {
+          if (last_band[s] >= band(w.v_begin)) continue;
+          last_band[s] = band(w.v_end - 1);
+          taken[i] = true;
+          chain[n] = p.index[i];
+          slot[n++] = s;
+          break;
+        }
+      }
+      ChainPass(cx, chain, slot, n);
+      left -= n;
+    }
+    first = end;
+  }
+}
+
+void HistogramPassTarget(const HistogramPassInput& in, double* table, float* scratch, int part, int parts) {
+  Context cx;
+  cx.in = &in;
+  cx.table = table;
+  cx.s = carve(scratch, in.image.width);
+  cx.window_floats = static_cast<std::size_t>(in.bins) * tableColumns(in.form);
+  std::fill(cx.s.tables, cx.s.tables + kTableFloats, 0.0f);
+  levelBins(in.bins, &cx.lb);
   const bool depth_map = in.depth.data != nullptr;
-  if (in.form == JacobianForm::spline) {
-    if (depth_map)
-      WithFilter<JacobianForm::spline, true>(in, table, s, lb);
+  for (int first = 0; first < in.window_count; first += kMaxBatch) {
+    Plan all;
+    plan(in.windows, first, std::min(kMaxBatch, in.window_count - first), part, parts, &all);
+    // Empty windows keep zero tables; the others are started from zero.
+    Plan p;
+    p.count = 0;
+    for (int i = 0; i < all.count; ++i) {
+      const int k = all.index[i];
+      std::fill(cx.windowTable(k), cx.windowTable(k) + cx.window_floats, 0.0);
+      if (pixelCount(in.windows[k]) == 0) continue;
+      p.index[p.count] = k;
+      p.group[p.count++] = all.group[i];
+    }
+    if (in.form == JacobianForm::kernel && !depth_map)
+      Chains(cx, p);
+    else if (in.form == JacobianForm::kernel)
+      WindowsOnTheirOwn<JacobianForm::kernel, true>(cx, p);
+    else if (depth_map)
+      WindowsOnTheirOwn<JacobianForm::spline, true>(cx, p);
     else
-      WithFilter<JacobianForm::spline, false>(in, table, s, lb);
-  } else {
-    if (depth_map)
-      WithFilter<JacobianForm::kernel, true>(in, table, s, lb);
-    else
-      WithFilter<JacobianForm::kernel, false>(in, table, s, lb);
+      WindowsOnTheirOwn<JacobianForm::spline, false>(cx, p);
   }
 }
 
@@ -449,12 +720,25 @@ std::size_t histogramScratchFloats(const HistogramPassInput& in) {
   return histogram_simd::scratchFloats(in.image.width);
 }
 
-void histogramPass(const HistogramPassInput& in, double* table, float* scratch) {
-  if (in.float_image) {
-    histogramPassScalar(in, table);
+void histogramPass(const HistogramPassInput& in, double* table, float* scratch, int part, int parts) {
+  if (parts < 1 || part < 0 || part >= parts) return;
+  if (!in.float_image) {
+    HWY_DYNAMIC_DISPATCH(HistogramPassTarget)(in, table, scratch, part, parts);
     return;
   }
-  HWY_DYNAMIC_DISPATCH(HistogramPassTarget)(in, table, scratch);
+  // The reference, one window at a time, for the windows of this part.
+  const std::size_t per_window = static_cast<std::size_t>(in.bins) * tableColumns(in.form);
+  for (int first = 0; first < in.window_count; first += histogram_simd::kMaxBatch) {
+    histogram_simd::Plan p;
+    histogram_simd::plan(in.windows, first, std::min(histogram_simd::kMaxBatch, in.window_count - first), part,
+                         parts, &p);
+    for (int i = 0; i < p.count; ++i) {
+      HistogramPassInput one = in;
+      one.windows = in.windows + p.index[i];
+      one.window_count = 1;
+      histogramPassScalar(one, table + static_cast<std::size_t>(p.index[i]) * per_window);
+    }
+  }
 }
 
 namespace {

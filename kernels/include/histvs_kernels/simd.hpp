@@ -25,10 +25,19 @@ namespace histvs::kernels {
 // image width.
 std::size_t histogramScratchFloats(const HistogramPassInput& in);
 
-// Same table as histogramPassScalar (tableSize(in) doubles, overwritten).
-// Window weights are read as doubles and rounded to float per window. With
+// Same table as histogramPassScalar (tableSize(in) doubles, laid out the
+// same way). Window weights are read as doubles and rounded to float. With
 // in.float_image set, this is the scalar reference.
-void histogramPass(const HistogramPassInput& in, double* table, float* scratch);
+//
+// Parts, for running one pass on several threads: the pass splits the
+// windows into `parts` disjoint sets of about equal pixel counts (keeping
+// windows that share their columns together, which the pass walks as one),
+// and computes set `part` only: it overwrites the table rows of those
+// windows and leaves every other row untouched, so calls on parts
+// 0 .. parts - 1 (each with its own scratch) may run concurrently on one
+// table and fill it whole. A window's rows do not depend, bit for bit, on
+// `parts`, nor on which other windows are in the call.
+void histogramPass(const HistogramPassInput& in, double* table, float* scratch, int part = 0, int parts = 1);
 
 // Floats of scratch photometricPass needs; currently 0 (scratch may then be
 // null), kept so that callers need not change if that ever changes.
