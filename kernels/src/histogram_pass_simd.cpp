@@ -290,19 +290,23 @@ HWY_INLINE void Scatter(const std::uint8_t* levels, int u, int first, int count,
 }
 
 // Level l of one window's float tables (kN copies from `copies`), in double
-// and cleared, plus its double level row when kSums.
+// and cleared, plus its double level row when kSums. The copies are added in
+// float first: one more rounding of partial sums, and half the conversions.
 template <int kN, bool kSums, class DD>
 HWY_INLINE hn::Vec<DD> TakeLevel(DD dd, float* HWY_RESTRICT copies, const double* HWY_RESTRICT sums, int l,
                                  std::size_t o) {
   const hn::Rebind<float, DD> df;
   const std::size_t at = static_cast<std::size_t>(l) * kRowFloats + o;
-  auto acc = kSums ? hn::Load(dd, sums + at) : hn::Zero(dd);
-  for (int c = 0; c < kN; ++c) {
+  auto f = hn::Load(df, copies + at);
+  hn::Store(hn::Zero(df), df, copies + at);
+  for (int c = 1; c < kN; ++c) {
     float* p = copies + c * kLevelFloats + at;
-    acc = hn::Add(acc, hn::PromoteTo(dd, hn::Load(df, p)));
+    f = hn::Add(f, hn::Load(df, p));
     hn::Store(hn::Zero(df), df, p);
   }
-  return acc;
+  const auto x = hn::PromoteTo(dd, f);
+  if constexpr (kSums) return hn::Add(hn::Load(dd, sums + at), x);
+  return x;
 }
 
 // Moves one window's float tables into its double level table `sums`, within
