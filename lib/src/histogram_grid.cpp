@@ -171,21 +171,25 @@ void HistogramGrid::run(const kernels::HistogramPassInput& base) {
   const std::size_t per_window = static_cast<std::size_t>(bins) * cols;
 
   // A window's moments do not depend on which other windows share its call
-  // (the kernels guarantee it and tests/kernels checks it bit for bit), so
-  // the thread count cannot change the result. One thread makes one call,
-  // where the kernels share each image row's gradient across windows; more
-  // threads cut the windows into 2 chunks per thread, to balance the load.
+  // or its part (the kernels guarantee it and tests/kernels checks it bit
+  // for bit), so the thread count cannot change the result. One thread makes
+  // one call; more threads run 2 parts per thread, to balance the load: the
+  // vectorised pass splits the windows itself (keeping windows that share
+  // their columns together, which it walks as one), the reference takes
+  // consecutive runs of windows.
   const int chunks = static_cast<int>(scratch_.size());
   auto chunk = [&](int c) {
-    const int k0 = n * c / chunks, k1 = n * (c + 1) / chunks;
     kernels::HistogramPassInput part = in;
-    part.windows = layout_.windows().data() + k0;
+    part.windows = layout_.windows().data();
+    part.window_count = n;
+    if (options_.implementation == Implementation::simd) {
+      kernels::histogramPass(part, table_.data(), scratch_[c].data(), c, chunks);
+      return;
+    }
+    const int k0 = n * c / chunks, k1 = n * (c + 1) / chunks;
+    part.windows += k0;
     part.window_count = k1 - k0;
-    double* table = table_.data() + static_cast<std::size_t>(k0) * per_window;
-    if (options_.implementation == Implementation::simd)
-      kernels::histogramPass(part, table, scratch_[c].data());
-    else
-      kernels::histogramPassScalar(part, table);
+    kernels::histogramPassScalar(part, table_.data() + static_cast<std::size_t>(k0) * per_window);
   };
   if (threads_) {
     threads_->arena.execute([&] {
