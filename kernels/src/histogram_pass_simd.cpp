@@ -181,7 +181,7 @@ inline void plan(const Window* windows, int first, int n, int part, int parts, P
   }
 }
 
-// What ComputeRows needs for one window row; float copies of the doubles.
+// What ComputeQuantities needs for one window row; float copies of the doubles.
 struct RowParams {
   const std::uint8_t* image = nullptr;  // pixel (0, v)
   std::ptrdiff_t stride = 0;
@@ -215,11 +215,11 @@ using namespace histvs::kernels::histogram_simd;
 
 static_assert(hn::MaxLanes(RowTag()) <= kMaxLanes);
 
-// The 8 quantities of pixels u .. u + Lanes(d) of the row, transposed into
-// `rows` (8 floats per pixel): w, then w L_I (spline, MATH.md s.2-3) or c(x)
-// (kernel, MATH.md s.7), then an unused zero.
+// The 8 quantities of pixels u .. u + Lanes(d) of the row, one vector each:
+// w, then w L_I (spline, MATH.md s.2-3) or c(x) (kernel, MATH.md s.7), then
+// an unused zero.
 template <JacobianForm kForm, GradientFilter kFilter, bool kDepthMap, class D>
-HWY_INLINE void ComputeRows(D d, const RowParams& r, int u, float* HWY_RESTRICT rows) {
+HWY_INLINE void ComputeQuantities(D d, const RowParams& r, int u, hn::Vec<D> (&p)[8]) {
   using V = hn::Vec<D>;
   const V x = hn::Mul(hn::Iota(d, static_cast<float>(u) - r.u0), hn::Set(d, r.inv_px));
   const V y = hn::Set(d, r.y);
@@ -230,7 +230,6 @@ HWY_INLINE void ComputeRows(D d, const RowParams& r, int u, float* HWY_RESTRICT 
   V iz = hn::Set(d, r.iz);
   if constexpr (kDepthMap) iz = hn::Div(one, hn::LoadU(d, r.depth + u));
 
-  V p[8];
   p[0] = w;
   if constexpr (kForm == JacobianForm::spline) {
     V du, dv;
@@ -272,7 +271,6 @@ HWY_INLINE void ComputeRows(D d, const RowParams& r, int u, float* HWY_RESTRICT 
     p[6] = hn::MulSub(gx, y, hn::Mul(gy, x));
   }
   p[7] = hn::Zero(d);
-  StoreRows8(d, p, rows);
 }
 
 // Adds pixel rows first .. count - 1 to the rows of their levels in
@@ -288,6 +286,22 @@ HWY_INLINE void Scatter(const std::uint8_t* levels, int u, int first, int count,
     for (int o = 0; o < kRowFloats; o += kL) hn::StoreU(hn::Add(hn::LoadU(d, t + o), hn::LoadU(d, s + o)), d, t + o);
   }
 }
+
+// Adds the rows of the 8 pixels u .. u + 7 (quantities q, transposed in
+// registers) to window table 0, pixel u + j to copy (u + j) mod kCopies.
+#if HWY_TARGET != HWY_SCALAR
+template <class D>
+HWY_INLINE void ScatterRows(D d, const hn::Vec<D> (&q)[8], const std::uint8_t* levels, int u,
+                            float* HWY_RESTRICT tables) {
+  hn::Vec<D> row[8];
+  Transpose8(d, q, row);
+  for (int j = 0; j < 8; ++j) {
+    float* t = tables + static_cast<std::size_t>((u + j) & (kCopies - 1)) * kLevelFloats +
+               static_cast<std::size_t>(levels[j]) * kRowFloats;
+    hn::Store(hn::Add(hn::Load(d, t), row[j]), d, t);
+  }
+}
+#endif
 
 // Level l of one window's float tables (kN copies from `copies`), in double
 // and cleared, plus its double level row when kSums. The copies are added in
@@ -606,12 +620,24 @@ void WindowPass(Context& cx, int k) {
       // pixels the previous blocks did not, so no load leaves the window.
       for (int u = win.u_begin; u < win.u_end; u += lanes) {
         const int start = std::min(u, win.u_end - lanes);
-        ComputeRows<kForm, kFilter, kDepthMap>(d, r, start, s.rows);
+        hn::Vec<RowTag> q[8];
+        ComputeQuantities<kForm, kFilter, kDepthMap>(d, r, start, q);
+#if HWY_TARGET != HWY_SCALAR
+        if constexpr (hn::MaxLanes(RowTag()) == kRowFloats) {
+          if (start == u) {
+            ScatterRows(d, q, r.image + start, start, s.tables);
+            continue;
+          }
+        }
+#endif
+        StoreRows8(d, q, s.rows);
         Scatter(r.image + start, start, u - start, lanes, s.rows, s.tables);
       }
     } else {
       for (int u = win.u_begin; u < win.u_end; ++u) {
-        ComputeRows<kForm, kFilter, kDepthMap>(d1, r, u, s.rows);
+        hn::Vec<decltype(d1)> q[8];
+        ComputeQuantities<kForm, kFilter, kDepthMap>(d1, r, u, q);
+        StoreRows8(d1, q, s.rows);
         Scatter(r.image + u, u, 0, 1, s.rows, s.tables);
       }
     }

@@ -70,43 +70,66 @@ HWY_INLINE void GradientSums(D d, const std::uint8_t* p, std::ptrdiff_t stride, 
   }
 }
 
-// Writes row[c] (c = 0..7, one vector per quantity, lane j = pixel j) as
-// out[8 j + c]: each pixel's 8 quantities become one contiguous row that the
-// scatter adds with one or two vector ops (MATH.md s.6).
+// The 8 x 8 transpose of one vector per quantity (lane j = pixel j) into
+// one vector per pixel (lane c = quantity c), for 8-lane vectors: each
+// pixel's 8 quantities become one row that the scatter adds with one vector
+// op (MATH.md s.6). Per 128-bit block: 4 x 4 transposes of quantities 0-3 and
+// 4-7, then the blocks are paired.
+#if HWY_TARGET != HWY_SCALAR
 template <class D>
-HWY_INLINE void StoreRows8(D d, const hn::Vec<D> (&row)[8], float* HWY_RESTRICT out) {
+HWY_INLINE void Transpose8(D d, const hn::Vec<D> (&q)[8], hn::Vec<D> (&row)[8]) {
+  static_assert(hn::MaxLanes(D()) == 8);
+  const hn::Repartition<double, D> dd;
+  hn::Vec<D> lo[4], hi[4];
+  auto transpose4 = [&](const hn::Vec<D>* r, hn::Vec<D>* out) {
+    const auto t0 = hn::BitCast(dd, hn::InterleaveLower(d, r[0], r[1]));
+    const auto t1 = hn::BitCast(dd, hn::InterleaveUpper(d, r[0], r[1]));
+    const auto t2 = hn::BitCast(dd, hn::InterleaveLower(d, r[2], r[3]));
+    const auto t3 = hn::BitCast(dd, hn::InterleaveUpper(d, r[2], r[3]));
+    out[0] = hn::BitCast(d, hn::InterleaveLower(dd, t0, t2));
+    out[1] = hn::BitCast(d, hn::InterleaveUpper(dd, t0, t2));
+    out[2] = hn::BitCast(d, hn::InterleaveLower(dd, t1, t3));
+    out[3] = hn::BitCast(d, hn::InterleaveUpper(dd, t1, t3));
+  };
+  transpose4(q, lo);
+  transpose4(q + 4, hi);
+  for (int j = 0; j < 4; ++j) {
+    row[j] = hn::ConcatLowerLower(d, hi[j], lo[j]);
+    row[j + 4] = hn::ConcatUpperUpper(d, hi[j], lo[j]);
+  }
+}
+#endif
+
+// Writes q[c] (c = 0..7, one vector per quantity, lane j = pixel j) as
+// out[8 j + c], one 8-float row per pixel.
+template <class D>
+HWY_INLINE void StoreRows8(D d, const hn::Vec<D> (&q)[8], float* HWY_RESTRICT out) {
   constexpr std::size_t kLanes = hn::MaxLanes(D());
 #if HWY_TARGET != HWY_SCALAR
-  if constexpr (kLanes == 4 || kLanes == 8) {
-    // Per 128-bit block: 4 x 4 transposes of quantities 0-3 and 4-7.
+  if constexpr (kLanes == 8) {
+    hn::Vec<D> row[8];
+    Transpose8(d, q, row);
+    for (int j = 0; j < 8; ++j) hn::StoreU(row[j], d, out + 8 * j);
+    return;
+  } else if constexpr (kLanes == 4) {
     const hn::Repartition<double, D> dd;
-    hn::Vec<D> lo[4], hi[4];
-    auto transpose4 = [&](const hn::Vec<D>* r, hn::Vec<D>* q) {
+    auto transpose4 = [&](const hn::Vec<D>* r, float* o) {
       const auto t0 = hn::BitCast(dd, hn::InterleaveLower(d, r[0], r[1]));
       const auto t1 = hn::BitCast(dd, hn::InterleaveUpper(d, r[0], r[1]));
       const auto t2 = hn::BitCast(dd, hn::InterleaveLower(d, r[2], r[3]));
       const auto t3 = hn::BitCast(dd, hn::InterleaveUpper(d, r[2], r[3]));
-      q[0] = hn::BitCast(d, hn::InterleaveLower(dd, t0, t2));
-      q[1] = hn::BitCast(d, hn::InterleaveUpper(dd, t0, t2));
-      q[2] = hn::BitCast(d, hn::InterleaveLower(dd, t1, t3));
-      q[3] = hn::BitCast(d, hn::InterleaveUpper(dd, t1, t3));
+      hn::StoreU(hn::BitCast(d, hn::InterleaveLower(dd, t0, t2)), d, o);
+      hn::StoreU(hn::BitCast(d, hn::InterleaveUpper(dd, t0, t2)), d, o + 8);
+      hn::StoreU(hn::BitCast(d, hn::InterleaveLower(dd, t1, t3)), d, o + 16);
+      hn::StoreU(hn::BitCast(d, hn::InterleaveUpper(dd, t1, t3)), d, o + 24);
     };
-    transpose4(row, lo);
-    transpose4(row + 4, hi);
-    for (int j = 0; j < 4; ++j) {
-      if constexpr (kLanes == 8) {
-        hn::StoreU(hn::ConcatLowerLower(d, hi[j], lo[j]), d, out + 8 * j);
-        hn::StoreU(hn::ConcatUpperUpper(d, hi[j], lo[j]), d, out + 8 * (j + 4));
-      } else {
-        hn::StoreU(lo[j], d, out + 8 * j);
-        hn::StoreU(hi[j], d, out + 8 * j + 4);
-      }
-    }
+    transpose4(q, out);
+    transpose4(q + 4, out + 4);
     return;
   }
 #endif
   HWY_ALIGN float lanes[8 * kLanes];
-  for (int c = 0; c < 8; ++c) hn::StoreU(row[c], d, lanes + c * kLanes);
+  for (int c = 0; c < 8; ++c) hn::StoreU(q[c], d, lanes + c * kLanes);
   for (std::size_t j = 0; j < kLanes; ++j)
     for (int c = 0; c < 8; ++c) out[8 * j + c] = lanes[c * kLanes + j];
 }
