@@ -273,31 +273,30 @@ HWY_INLINE void ComputeQuantities(D d, const RowParams& r, int u, hn::Vec<D> (&p
   p[7] = hn::Zero(d);
 }
 
-// Adds pixel rows first .. count - 1 to the rows of their levels in
-// window table 0; pixel u + j goes to copy (u + j) mod kCopies.
-HWY_INLINE void Scatter(const std::uint8_t* levels, int u, int first, int count, const float* HWY_RESTRICT rows,
+// Adds pixel rows first .. count - 1 of a block to the rows of their levels
+// in window table 0; the block's pixel j goes to copy j mod kCopies.
+HWY_INLINE void Scatter(const std::uint8_t* levels, int first, int count, const float* HWY_RESTRICT rows,
                         float* HWY_RESTRICT tables) {
   const RowTag d;
   constexpr int kL = static_cast<int>(hn::MaxLanes(RowTag()));
   for (int j = first; j < count; ++j) {
-    float* t = tables + static_cast<std::size_t>((u + j) & (kCopies - 1)) * kLevelFloats +
+    float* t = tables + static_cast<std::size_t>(j & (kCopies - 1)) * kLevelFloats +
                static_cast<std::size_t>(levels[j]) * kRowFloats;
     const float* s = rows + j * kRowFloats;
     for (int o = 0; o < kRowFloats; o += kL) hn::StoreU(hn::Add(hn::LoadU(d, t + o), hn::LoadU(d, s + o)), d, t + o);
   }
 }
 
-// Adds the rows of the 8 pixels u .. u + 7 (quantities q, transposed in
-// registers) to window table 0, pixel u + j to copy (u + j) mod kCopies.
+// Adds the rows of a block of 8 pixels (quantities q, transposed in
+// registers) to window table 0, pixel j to copy j mod kCopies.
 #if HWY_TARGET != HWY_SCALAR
 template <class D>
-HWY_INLINE void ScatterRows(D d, const hn::Vec<D> (&q)[8], const std::uint8_t* levels, int u,
-                            float* HWY_RESTRICT tables) {
+HWY_INLINE void ScatterRows(D d, const hn::Vec<D> (&q)[8], const std::uint8_t* levels,
+                            float* const (&copies)[kCopies]) {
   hn::Vec<D> row[8];
   Transpose8(d, q, row);
   for (int j = 0; j < 8; ++j) {
-    float* t = tables + static_cast<std::size_t>((u + j) & (kCopies - 1)) * kLevelFloats +
-               static_cast<std::size_t>(levels[j]) * kRowFloats;
+    float* t = copies[j & (kCopies - 1)] + static_cast<std::size_t>(levels[j]) * kRowFloats;
     hn::Store(hn::Add(hn::Load(d, t), row[j]), d, t);
   }
 }
@@ -607,6 +606,8 @@ void WindowPass(Context& cx, int k) {
     if constexpr (kForm == JacobianForm::kernel) s.gu[i] = static_cast<float>(win.dwu[i] * cam.px);
   }
   r.u_begin = win.u_begin;
+  [[maybe_unused]] float* copies[kCopies];
+  for (int c = 0; c < kCopies; ++c) copies[c] = s.tables + static_cast<std::size_t>(c) * kLevelFloats;
   int visits = 0;
   bool flushed = false;
   for (int v = win.v_begin; v < win.v_end; ++v) {
@@ -625,20 +626,20 @@ void WindowPass(Context& cx, int k) {
 #if HWY_TARGET != HWY_SCALAR
         if constexpr (hn::MaxLanes(RowTag()) == kRowFloats) {
           if (start == u) {
-            ScatterRows(d, q, r.image + start, start, s.tables);
+            ScatterRows(d, q, r.image + start, copies);
             continue;
           }
         }
 #endif
         StoreRows8(d, q, s.rows);
-        Scatter(r.image + start, start, u - start, lanes, s.rows, s.tables);
+        Scatter(r.image + start, u - start, lanes, s.rows, s.tables);
       }
     } else {
       for (int u = win.u_begin; u < win.u_end; ++u) {
         hn::Vec<decltype(d1)> q[8];
         ComputeQuantities<kForm, kFilter, kDepthMap>(d1, r, u, q);
         StoreRows8(d1, q, s.rows);
-        Scatter(r.image + u, u, 0, 1, s.rows, s.tables);
+        Scatter(r.image + u, 0, 1, s.rows, s.tables);
       }
     }
     visits += width;
