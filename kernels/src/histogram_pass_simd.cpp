@@ -302,24 +302,43 @@ HWY_INLINE void ScatterRows(D d, const hn::Vec<D> (&q)[8], const std::uint8_t* l
 }
 #endif
 
+// Doubles of one level row as vectors: halves of RowTag vectors.
+#if HWY_TARGET == HWY_SCALAR
+using LevelTag = hn::Rebind<double, RowTag>;
+#else
+using LevelTag = hn::Rebind<double, hn::Half<RowTag>>;
+#endif
+constexpr int kLevelVecs = static_cast<int>(kRowFloats / hn::MaxLanes(LevelTag()));
+
 // Level l of one window's float tables (kN copies from `copies`), in double
 // and cleared, plus its double level row when kSums. The copies are added in
-// float first: one more rounding of partial sums, and half the conversions.
-template <int kN, bool kSums, class DD>
-HWY_INLINE hn::Vec<DD> TakeLevel(DD dd, float* HWY_RESTRICT copies, const double* HWY_RESTRICT sums, int l,
-                                 std::size_t o) {
-  const hn::Rebind<float, DD> df;
-  const std::size_t at = static_cast<std::size_t>(l) * kRowFloats + o;
-  auto f = hn::Load(df, copies + at);
-  hn::Store(hn::Zero(df), df, copies + at);
-  for (int c = 1; c < kN; ++c) {
-    float* p = copies + c * kLevelFloats + at;
-    f = hn::Add(f, hn::Load(df, p));
-    hn::Store(hn::Zero(df), df, p);
+// float first (one more rounding of partial sums, a quarter of the
+// conversions), a row at a time.
+template <int kN, bool kSums>
+HWY_INLINE void TakeLevel(float* HWY_RESTRICT copies, const double* HWY_RESTRICT sums, int l,
+                          hn::Vec<LevelTag> (&x)[kLevelVecs]) {
+  const RowTag df;
+  const LevelTag dd;
+  constexpr int kL = static_cast<int>(hn::MaxLanes(df));
+  constexpr int kD = static_cast<int>(hn::MaxLanes(dd));
+  const std::size_t at = static_cast<std::size_t>(l) * kRowFloats;
+  for (int p = 0; p < kRowFloats / kL; ++p) {
+    float* row = copies + at + p * kL;
+    auto f = hn::Load(df, row);
+    hn::Store(hn::Zero(df), df, row);
+    for (int c = 1; c < kN; ++c) {
+      f = hn::Add(f, hn::Load(df, row + c * kLevelFloats));
+      hn::Store(hn::Zero(df), df, row + c * kLevelFloats);
+    }
+#if HWY_TARGET == HWY_SCALAR
+    x[p] = hn::PromoteTo(dd, f);
+#else
+    x[2 * p] = hn::PromoteTo(dd, hn::LowerHalf(f));
+    x[2 * p + 1] = hn::PromoteTo(dd, hn::UpperHalf(hn::Half<RowTag>(), f));
+#endif
   }
-  const auto x = hn::PromoteTo(dd, f);
-  if constexpr (kSums) return hn::Add(hn::Load(dd, sums + at), x);
-  return x;
+  if constexpr (kSums)
+    for (int i = 0; i < kLevelVecs; ++i) x[i] = hn::Add(x[i], hn::Load(dd, sums + at + i * kD));
 }
 
 // Moves one window's float tables into its double level table `sums`, within
@@ -327,11 +346,13 @@ HWY_INLINE hn::Vec<DD> TakeLevel(DD dd, float* HWY_RESTRICT copies, const double
 // window (kSums false) overwrites whatever `sums` held.
 template <int kN, bool kSums>
 HWY_NOINLINE void Flush(float* HWY_RESTRICT copies, double* HWY_RESTRICT sums) {
-  const hn::CappedTag<double, kRowFloats> dd;
-  const std::size_t n = hn::Lanes(dd);
-  for (int l = 0; l < kLevels; ++l)
-    for (std::size_t o = 0; o < kRowFloats; o += n)
-      hn::Store(TakeLevel<kN, kSums>(dd, copies, sums, l, o), dd, sums + static_cast<std::size_t>(l) * kRowFloats + o);
+  const LevelTag dd;
+  constexpr int kD = static_cast<int>(hn::MaxLanes(dd));
+  for (int l = 0; l < kLevels; ++l) {
+    hn::Vec<LevelTag> x[kLevelVecs];
+    TakeLevel<kN, kSums>(copies, sums, l, x);
+    for (int i = 0; i < kLevelVecs; ++i) hn::Store(x[i], dd, sums + static_cast<std::size_t>(l) * kRowFloats + i * kD);
+  }
 }
 
 template <int kN>
@@ -350,23 +371,28 @@ void Flush(float* copies, double* sums, bool flushed) {
 template <JacobianForm kForm, int kN, bool kSums>
 HWY_NOINLINE void Finish(const Levels& lb, float* HWY_RESTRICT copies, const double* HWY_RESTRICT sums,
                          double* HWY_RESTRICT window_table) {
-  const hn::CappedTag<double, kRowFloats> dd;
-  const std::size_t n = hn::Lanes(dd);
+  const LevelTag dd;
+  constexpr int kD = static_cast<int>(hn::MaxLanes(dd));
   constexpr int cols = tableColumns(kForm);
   HWY_ALIGN double sum[kRowFloats], fsum[kRowFloats];
   for (int first = 0; first < kLevels;) {
     const int bin = lb.i0[first];
     int end = first + 1;
     while (end < kLevels && lb.i0[end] == bin) ++end;
-    for (std::size_t o = 0; o < kRowFloats; o += n) {
-      auto acc = hn::Zero(dd), facc = hn::Zero(dd);
-      for (int l = first; l < end; ++l) {
-        const auto x = TakeLevel<kN, kSums>(dd, copies, sums, l, o);
-        acc = hn::Add(acc, x);
-        facc = hn::MulAdd(hn::Set(dd, lb.f[l]), x, facc);
+    hn::Vec<LevelTag> acc[kLevelVecs], facc[kLevelVecs];
+    for (int i = 0; i < kLevelVecs; ++i) acc[i] = facc[i] = hn::Zero(dd);
+    for (int l = first; l < end; ++l) {
+      hn::Vec<LevelTag> x[kLevelVecs];
+      TakeLevel<kN, kSums>(copies, sums, l, x);
+      const auto f = hn::Set(dd, lb.f[l]);
+      for (int i = 0; i < kLevelVecs; ++i) {
+        acc[i] = hn::Add(acc[i], x[i]);
+        facc[i] = hn::MulAdd(f, x[i], facc[i]);
       }
-      hn::Store(acc, dd, sum + o);
-      hn::Store(facc, dd, fsum + o);
+    }
+    for (int i = 0; i < kLevelVecs; ++i) {
+      hn::Store(acc[i], dd, sum + i * kD);
+      hn::Store(facc[i], dd, fsum + i * kD);
     }
     double* b = window_table + static_cast<std::size_t>(bin) * cols;
     b[0] += sum[0];
