@@ -1,5 +1,8 @@
 #include "histvs_kernels/photometric_pass.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "histvs_kernels/gradient.hpp"
 
 namespace histvs::kernels {
@@ -43,6 +46,72 @@ void photometricPassScalar(const PhotometricPassInput& in, PhotometricNormalEqua
     for (int r = 0; r < 6; ++r) {
       out->g[r] += li[r] * e;
       for (int c = r; c < 6; ++c) out->H[r * 6 + c] += li[r] * li[c];
+    }
+    out->sum_squared_error += e * e;
+    ++out->pixel_count;
+  });
+  for (int r = 0; r < 6; ++r)
+    for (int c = 0; c < r; ++c) out->H[r * 6 + c] = out->H[c * 6 + r];
+}
+
+void photometricErrorHistogramScalar(const PhotometricPassInput& in, PhotometricErrorHistogram* out) {
+  *out = PhotometricErrorHistogram{};
+  for (int v = in.border; v < in.current.height - in.border; ++v) {
+    const std::uint8_t* cur = in.current.data + static_cast<std::ptrdiff_t>(v) * in.current.stride;
+    const std::uint8_t* des = in.desired.data + static_cast<std::ptrdiff_t>(v) * in.desired.stride;
+    for (int u = in.border; u < in.current.width - in.border; ++u) {
+      ++out->count[cur[u] - des[u] + 255];
+      ++out->pixel_count;
+    }
+  }
+}
+
+void addErrorHistogram(const PhotometricErrorHistogram& part, PhotometricErrorHistogram* total) {
+  for (int i = 0; i < kErrorLevels; ++i) total->count[i] += part.count[i];
+  total->pixel_count += part.pixel_count;
+}
+
+namespace {
+
+// Element k (0-based) of the sorted values whose counts are count[0 .. n).
+int orderStatistic(const long* count, int n, long k) {
+  long seen = 0;
+  for (int i = 0; i < n; ++i) {
+    seen += count[i];
+    if (seen > k) return i;
+  }
+  return n - 1;
+}
+
+}  // namespace
+
+TukeyScale tukeyScale(const PhotometricErrorHistogram& h) {
+  TukeyScale s;
+  const long n = h.pixel_count;
+  if (n <= 0) return s;
+  long count[kErrorLevels];
+  for (int i = 0; i < kErrorLevels; ++i) count[i] = h.count[i];
+  const int med = orderStatistic(count, kErrorLevels, n / 2) - 255;
+  // |e - med| = d gathers the errors med - d and med + d.
+  for (int d = 0; d < kErrorLevels; ++d) {
+    const int lo = med - d + 255, hi = med + d + 255;
+    count[d] = (lo >= 0 && lo < kErrorLevels ? h.count[lo] : 0) + (d > 0 && hi < kErrorLevels ? h.count[hi] : 0);
+  }
+  s.median = med;
+  s.mad = orderStatistic(count, kErrorLevels, n / 2);
+  s.cut = 4.685 * std::max(1.4826 * s.mad, 1.0);
+  return s;
+}
+
+void robustPhotometricPassScalar(const PhotometricPassInput& in, const TukeyScale& scale,
+                                 PhotometricNormalEquations* out) {
+  *out = PhotometricNormalEquations{};
+  forEachPixel(in, [&](const double* li, double e) {
+    const double r = (e - scale.median) / scale.cut;
+    const double w = std::abs(r) < 1 ? (1 - r * r) * (1 - r * r) : 0.0;
+    for (int a = 0; a < 6; ++a) {
+      out->g[a] += w * e * li[a];
+      for (int b = a; b < 6; ++b) out->H[a * 6 + b] += w * li[a] * li[b];
     }
     out->sum_squared_error += e * e;
     ++out->pixel_count;

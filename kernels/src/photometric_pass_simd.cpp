@@ -1,7 +1,9 @@
-// Vectorised photometric pass (MATH.md s.2, s.5), compiled once per Highway
-// target by foreach_target.h. Vectors of pixels compute L_I and e = I - I*
-// and accumulate the 21 distinct entries of H, the 6 of g and sum e^2 in
-// float lanes, which are moved into double every kFlushBlocks vectors.
+// Vectorised photometric passes (MATH.md s.2, s.5), compiled once per
+// Highway target by foreach_target.h. Vectors of pixels compute L_I and
+// e = I - I* and accumulate the 21 distinct entries of H, the 6 of g and
+// sum e^2 in float lanes, which are moved into double every kFlushBlocks
+// vectors; the robust pass weighs them by Tukey's biweight of e, from the
+// median and MAD that the error histogram pass gives (photometric_pass.hpp).
 #include "histvs_kernels/simd.hpp"
 
 #include <algorithm>
@@ -18,6 +20,11 @@ constexpr int kSums = 21 + 6 + 1;  // upper triangle of H, g, sum e^2
 // kFlushBlocks * 255^2 per lane) stays an exact float integer.
 constexpr int kFlushBlocks = 128;
 
+// Interleaved copies of the error histogram, chosen by column: errors of
+// neighbouring pixels, often equal, go to different copies, so an increment
+// need not wait for the previous one's store.
+constexpr int kHistogramCopies = 8;
+
 struct RowParams {
   const std::uint8_t* current = nullptr;   // pixel (0, v)
   const std::uint8_t* desired = nullptr;   // pixel (0, v)
@@ -27,6 +34,7 @@ struct RowParams {
   float y = 0, iz = 0;
   float kx = 0, ky = 0;  // px, py times the filter's normalisation
   float u0 = 0, inv_px = 0;
+  float median = 0, inv_cut = 0;  // robust pass: r = (e - median) inv_cut
 };
 
 }  // namespace histvs::kernels::photometric_simd
@@ -68,8 +76,9 @@ struct Accumulators {
 
 // Pixels u + skip .. u + Lanes(d) of the row; the first `skip` lanes were
 // counted by the previous block and are zeroed (their e and gradient, which
-// makes L_I zero too).
-template <GradientFilter kFilter, bool kDepthMap, class D>
+// makes L_I zero too). kRobust weighs each pixel's L_I^T L_I and L_I^T e by
+// Tukey's biweight of its error (photometric_pass.hpp).
+template <GradientFilter kFilter, bool kDepthMap, bool kRobust, class D>
 HWY_INLINE void AccumulateBlock(D d, const RowParams& r, int u, int skip, Accumulators<D>& acc, double* total) {
   using V = hn::Vec<D>;
   V du, dv;
@@ -97,16 +106,26 @@ HWY_INLINE void AccumulateBlock(D d, const RowParams& r, int u, int skip, Accumu
                    hn::NegMulSub(xy, ix, hn::Mul(hn::Set(d, 1.0f + r.y * r.y), iy)),
                    hn::MulAdd(hn::MulAdd(x, x, one), ix, hn::Mul(xy, iy)),
                    hn::MulSub(x, iy, hn::Mul(y, ix))};
+  // wl = w L_I (the robust pass) or L_I.
+  V wl[6];
+  if constexpr (kRobust) {
+    const V rr = hn::Mul(hn::Sub(e, hn::Set(d, r.median)), hn::Set(d, r.inv_cut));
+    const V t = hn::NegMulAdd(rr, rr, one);  // 1 - r^2, positive exactly when |r| < 1
+    const V w = hn::IfThenElseZero(hn::Gt(t, hn::Zero(d)), hn::Mul(t, t));
+    for (int a = 0; a < 6; ++a) wl[a] = hn::Mul(w, li[a]);
+  } else {
+    for (int a = 0; a < 6; ++a) wl[a] = li[a];
+  }
   int i = 0;
   for (int a = 0; a < 6; ++a)
-    for (int b = a; b < 6; ++b, ++i) acc.sum[i] = hn::MulAdd(li[a], li[b], acc.sum[i]);
-  for (int a = 0; a < 6; ++a, ++i) acc.sum[i] = hn::MulAdd(li[a], e, acc.sum[i]);
+    for (int b = a; b < 6; ++b, ++i) acc.sum[i] = hn::MulAdd(wl[a], li[b], acc.sum[i]);
+  for (int a = 0; a < 6; ++a, ++i) acc.sum[i] = hn::MulAdd(wl[a], e, acc.sum[i]);
   acc.sum[i] = hn::MulAdd(e, e, acc.sum[i]);
   if (++acc.blocks >= kFlushBlocks) acc.flushInto(d, total);
 }
 
-template <GradientFilter kFilter, bool kDepthMap>
-void Pass(const PhotometricPassInput& in, double* total) {
+template <GradientFilter kFilter, bool kDepthMap, bool kRobust>
+void Pass(const PhotometricPassInput& in, const TukeyScale& scale, double* total) {
   const RowTag d;
   const hn::CappedTag<float, 1> d1;
   const int lanes = static_cast<int>(hn::Lanes(d));
@@ -122,6 +141,8 @@ void Pass(const PhotometricPassInput& in, double* total) {
   r.ky = static_cast<float>(cam.py) * gradientScale(kFilter);
   r.u0 = static_cast<float>(cam.u0);
   r.inv_px = static_cast<float>(1.0 / cam.px);
+  r.median = static_cast<float>(scale.median);
+  r.inv_cut = static_cast<float>(1.0 / scale.cut);
 
   Accumulators<RowTag> acc(d);
   Accumulators<hn::CappedTag<float, 1>> acc1(d1);
@@ -135,17 +156,18 @@ void Pass(const PhotometricPassInput& in, double* total) {
       // The last block is shifted back to end at u_end (see AccumulateBlock).
       for (int u = u_begin; u < u_end; u += lanes) {
         const int start = std::min(u, u_end - lanes);
-        AccumulateBlock<kFilter, kDepthMap>(d, r, start, u - start, acc, total);
+        AccumulateBlock<kFilter, kDepthMap, kRobust>(d, r, start, u - start, acc, total);
       }
     } else {
-      for (int u = u_begin; u < u_end; ++u) AccumulateBlock<kFilter, kDepthMap>(d1, r, u, 0, acc1, total);
+      for (int u = u_begin; u < u_end; ++u) AccumulateBlock<kFilter, kDepthMap, kRobust>(d1, r, u, 0, acc1, total);
     }
   }
   acc.flushInto(d, total);
   acc1.flushInto(d1, total);
 }
 
-void PhotometricPassTarget(const PhotometricPassInput& in, PhotometricNormalEquations* out) {
+template <bool kRobust>
+void NormalEquationsTarget(const PhotometricPassInput& in, const TukeyScale& scale, PhotometricNormalEquations* out) {
   *out = PhotometricNormalEquations{};
   if (in.current.width - 2 * in.border <= 0 || in.current.height - 2 * in.border <= 0) return;
   double total[kSums] = {};
@@ -153,9 +175,9 @@ void PhotometricPassTarget(const PhotometricPassInput& in, PhotometricNormalEqua
   auto run = [&](auto filter) {
     constexpr GradientFilter kFilter = decltype(filter)::value;
     if (depth_map)
-      Pass<kFilter, true>(in, total);
+      Pass<kFilter, true, kRobust>(in, scale, total);
     else
-      Pass<kFilter, false>(in, total);
+      Pass<kFilter, false, kRobust>(in, scale, total);
   };
   switch (in.gradient) {
     case GradientFilter::central:
@@ -176,6 +198,43 @@ void PhotometricPassTarget(const PhotometricPassInput& in, PhotometricNormalEqua
   out->pixel_count = static_cast<long>(photometricPixelCount(in));
 }
 
+void PhotometricPassTarget(const PhotometricPassInput& in, PhotometricNormalEquations* out) {
+  NormalEquationsTarget<false>(in, TukeyScale{}, out);
+}
+
+void RobustPhotometricPassTarget(const PhotometricPassInput& in, const TukeyScale& scale,
+                                 PhotometricNormalEquations* out) {
+  NormalEquationsTarget<true>(in, scale, out);
+}
+
+// The error histogram: vectors of pixels give e + 255 as 16-bit indices,
+// which kHistogramCopies interleaved histograms count, added at the end.
+void ErrorHistogramTarget(const PhotometricPassInput& in, PhotometricErrorHistogram* out) {
+  *out = PhotometricErrorHistogram{};
+  const int u_begin = in.border, u_end = in.current.width - in.border;
+  if (u_end <= u_begin || in.current.height - 2 * in.border <= 0) return;
+  const hn::CappedTag<std::int16_t, 16> d16;
+  const hn::Rebind<std::uint8_t, decltype(d16)> d8;
+  const int lanes = static_cast<int>(hn::Lanes(d16));
+  std::uint32_t copies[kHistogramCopies][kErrorLevels] = {};
+  HWY_ALIGN std::int16_t index[hn::MaxLanes(d16)];
+  const auto offset = hn::Set(d16, 255);
+  for (int v = in.border; v < in.current.height - in.border; ++v) {
+    const std::uint8_t* cur = in.current.data + static_cast<std::ptrdiff_t>(v) * in.current.stride;
+    const std::uint8_t* des = in.desired.data + static_cast<std::ptrdiff_t>(v) * in.desired.stride;
+    int u = u_begin;
+    for (; u + lanes <= u_end; u += lanes) {
+      const auto e = hn::Sub(hn::PromoteTo(d16, hn::LoadU(d8, cur + u)), hn::PromoteTo(d16, hn::LoadU(d8, des + u)));
+      hn::Store(hn::Add(e, offset), d16, index);
+      for (int j = 0; j < lanes; ++j) ++copies[j & (kHistogramCopies - 1)][index[j]];
+    }
+    for (; u < u_end; ++u) ++copies[u & (kHistogramCopies - 1)][cur[u] - des[u] + 255];
+  }
+  for (int c = 0; c < kHistogramCopies; ++c)
+    for (int i = 0; i < kErrorLevels; ++i) out->count[i] += copies[c][i];
+  out->pixel_count = static_cast<long>(photometricPixelCount(in));
+}
+
 }  // namespace histvs::kernels::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -183,11 +242,22 @@ HWY_AFTER_NAMESPACE();
 namespace histvs::kernels {
 
 HWY_EXPORT(PhotometricPassTarget);
+HWY_EXPORT(RobustPhotometricPassTarget);
+HWY_EXPORT(ErrorHistogramTarget);
 
 std::size_t photometricScratchFloats(const PhotometricPassInput&) { return 0; }
 
 void photometricPass(const PhotometricPassInput& in, PhotometricNormalEquations* out, float*) {
   HWY_DYNAMIC_DISPATCH(PhotometricPassTarget)(in, out);
+}
+
+void photometricErrorHistogram(const PhotometricPassInput& in, PhotometricErrorHistogram* out) {
+  HWY_DYNAMIC_DISPATCH(ErrorHistogramTarget)(in, out);
+}
+
+void robustPhotometricPass(const PhotometricPassInput& in, const TukeyScale& scale, PhotometricNormalEquations* out,
+                           float*) {
+  HWY_DYNAMIC_DISPATCH(RobustPhotometricPassTarget)(in, scale, out);
 }
 
 }  // namespace histvs::kernels

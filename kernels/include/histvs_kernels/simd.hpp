@@ -46,6 +46,13 @@ std::size_t photometricScratchFloats(const PhotometricPassInput& in);
 // Same normal equations as photometricPassScalar.
 void photometricPass(const PhotometricPassInput& in, PhotometricNormalEquations* out, float* scratch);
 
+// The robust photometric pass (photometric_pass.hpp): the same histogram as
+// photometricErrorHistogramScalar (exactly), and the same normal equations
+// as robustPhotometricPassScalar. `scratch` as for photometricPass.
+void photometricErrorHistogram(const PhotometricPassInput& in, PhotometricErrorHistogram* out);
+void robustPhotometricPass(const PhotometricPassInput& in, const TukeyScale& scale, PhotometricNormalEquations* out,
+                           float* scratch);
+
 // Target control, for tests and benchmarks. Not thread-safe: it changes the
 // process-wide choice that every vectorised pass dispatches on.
 struct SimdTarget {
