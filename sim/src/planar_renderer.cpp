@@ -1,8 +1,14 @@
 #include "histvs_sim/planar_renderer.hpp"
 
+#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/task_arena.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <vector>
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -23,6 +29,7 @@ void PlanarScene::validate() const {
 void RenderOptions::validate() const {
   if (supersampling < 1 || supersampling > 16) detail::fail("Supersampling must be in 1..16, got ", supersampling, ".");
   if (background < 0 || background > 255) detail::fail("Background grey level must be in 0..255, got ", background, ".");
+  if (threads < 1 || threads > 256) detail::fail("Renderer threads must be in 1..256, got ", threads, ".");
 }
 
 namespace {
@@ -179,14 +186,95 @@ __attribute__((target("avx2,fma"))) void sampleRunAvx2(const RunInput& in, const
   }
   sampleRunScalar<kPixels>({in.A, in.B, in.D, in.no, m, in.last}, tex, out);
 }
+
+// Eight samples at a time with AVX-512, lane for lane the arithmetic of
+// sampleRunAvx2, so that both give the same images bit for bit. The taps
+// are the same 32-bit words too; where the eight samples read one texture
+// row and a span of at most kSpan texels (true of most of a view that is not
+// rotated far about the optical axis: along an image row the texture
+// coordinates are monotonic, so the first and last samples bound the span),
+// two 32-byte loads and byte permutes fetch them instead of the gathers.
+// GCC 12's AVX-512 intrinsics start some results from deliberately undefined
+// vectors, which its -Wmaybe-uninitialized reports inside its own headers.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+template <bool kPixels>
+__attribute__((target("avx512f,avx512vl,avx512bw,avx512dq,avx512vbmi,avx2,fma"))) void sampleRunAvx512(
+    const RunInput& in, const Sampler& tex, const RunOutput& out) {
+  constexpr int kSpan = 28;  // + 4 bytes per word: inside the 32 loaded
+  const __m512d a0 = _mm512_set1_pd(in.A.f0), a1 = _mm512_set1_pd(in.A.f1);
+  const __m512d b0 = _mm512_set1_pd(in.B.f0), b1 = _mm512_set1_pd(in.B.f1);
+  const __m512d d0 = _mm512_set1_pd(in.D.f0), d1 = _mm512_set1_pd(in.D.f1);
+  const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0), half = _mm512_set1_pd(0.5);
+  const __m512d no = _mm512_set1_pd(in.no);
+  const __m512d umax = _mm512_set1_pd(tex.cols - 1.0), vmax = _mm512_set1_pd(tex.rows - 1.0);
+  const __m256i u0max = _mm256_set1_epi32(tex.cols - 2), v0max = _mm256_set1_epi32(tex.rows - 2);
+  const __m256i step = _mm256_set1_epi32(static_cast<int>(tex.step)), byte = _mm256_set1_epi32(0xff);
+  const __m256i spread = _mm256_set1_epi32(0x01010101), word = _mm256_set1_epi32(0x03020100);
+  const int* top_base = reinterpret_cast<const int*>(tex.data);
+  const int* bottom_base = reinterpret_cast<const int*>(tex.data + tex.step - 2);
+  float* const depth = out.depth;
+  std::uint8_t* const image = out.image;
+  double* const grey = out.grey;
+  const int last = in.last;
+  int m = in.first;
+  __m512d mm = _mm512_add_pd(_mm512_set1_pd(m), _mm512_setr_pd(0, 1, 2, 3, 4, 5, 6, 7));
+  for (; m + 8 <= last; m += 8, mm = _mm512_add_pd(mm, _mm512_set1_pd(8))) {
+    const __m512d r = _mm512_div_pd(one, _mm512_fmadd_pd(d1, mm, d0));
+    const __m512d tu = _mm512_min_pd(_mm512_max_pd(_mm512_mul_pd(_mm512_fmadd_pd(a1, mm, a0), r), zero), umax);
+    const __m512d tv = _mm512_min_pd(_mm512_max_pd(_mm512_mul_pd(_mm512_fmadd_pd(b1, mm, b0), r), zero), vmax);
+    const __m256i iu = _mm256_min_epi32(_mm512_cvttpd_epi32(tu), u0max);
+    const __m256i iv = _mm256_min_epi32(_mm512_cvttpd_epi32(tv), v0max);
+    const __m512d fa = _mm512_sub_pd(tu, _mm512_cvtepi32_pd(iu)), fb = _mm512_sub_pd(tv, _mm512_cvtepi32_pd(iv));
+    __m256i top, bottom;
+    const int u_first = _mm256_extract_epi32(iu, 0), u_last = _mm256_extract_epi32(iu, 7);
+    const int v_first = _mm256_extract_epi32(iv, 0);
+    const int base = std::min(u_first, u_last);
+    // The bottom word starts 2 texels left of its sample, so its 32 bytes
+    // end at base + 30, which must stay inside the texture's last row.
+    if (v_first == _mm256_extract_epi32(iv, 7) && std::abs(u_last - u_first) <= kSpan && base + 30 <= tex.cols) {
+      const std::uint8_t* row = tex.data + static_cast<std::size_t>(v_first) * tex.step + base;
+      const __m256i above = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row));
+      const __m256i below = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row + tex.step - 2));
+      const __m256i bytes =
+          _mm256_add_epi32(_mm256_mullo_epi32(_mm256_sub_epi32(iu, _mm256_set1_epi32(base)), spread), word);
+      top = _mm256_permutexvar_epi8(bytes, above);
+      bottom = _mm256_permutexvar_epi8(bytes, below);
+    } else {
+      const __m256i offset = _mm256_add_epi32(_mm256_mullo_epi32(iv, step), iu);
+      top = _mm256_i32gather_epi32(top_base, offset, 1);
+      bottom = _mm256_i32gather_epi32(bottom_base, offset, 1);
+    }
+    const __m512d p00 = _mm512_cvtepi32_pd(_mm256_and_si256(top, byte));
+    const __m512d p01 = _mm512_cvtepi32_pd(_mm256_and_si256(_mm256_srli_epi32(top, 8), byte));
+    const __m512d p10 = _mm512_cvtepi32_pd(_mm256_and_si256(_mm256_srli_epi32(bottom, 16), byte));
+    const __m512d p11 = _mm512_cvtepi32_pd(_mm256_srli_epi32(bottom, 24));
+    const __m512d t = _mm512_fmadd_pd(fa, _mm512_sub_pd(p01, p00), p00);
+    const __m512d bt = _mm512_fmadd_pd(fa, _mm512_sub_pd(p11, p10), p10);
+    const __m512d g = _mm512_fmadd_pd(fb, _mm512_sub_pd(bt, t), t);
+    if constexpr (kPixels) {
+      _mm256_storeu_ps(depth + m, _mm512_cvtpd_ps(_mm512_mul_pd(no, r)));
+      // g + 1/2 lies in [0, 256): the int32 to int8 narrowing keeps it.
+      const __m256i g32 = _mm512_cvttpd_epi32(_mm512_add_pd(g, half));
+      _mm_storel_epi64(reinterpret_cast<__m128i*>(image + m), _mm256_cvtepi32_epi8(g32));
+    } else {
+      _mm512_storeu_pd(grey + m, g);
+    }
+  }
+  sampleRunAvx2<kPixels>({in.A, in.B, in.D, in.no, m, in.last}, tex, out);
+}
+#pragma GCC diagnostic pop
 #endif
 
 template <bool kPixels>
 void sampleRun(const RunInput& in, const Sampler& tex, const RunOutput& out) {
 #if defined(__x86_64__) && defined(__GNUC__)
   static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  static const bool avx512 = avx2 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+                             __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq") &&
+                             __builtin_cpu_supports("avx512vbmi");
   if (avx2 && tex.cols >= 2 && tex.rows >= 2 && static_cast<double>(tex.rows) * tex.step < 2147483647.0)
-    return sampleRunAvx2<kPixels>(in, tex, out);
+    return avx512 ? sampleRunAvx512<kPixels>(in, tex, out) : sampleRunAvx2<kPixels>(in, tex, out);
 #endif
   sampleRunScalar<kPixels>(in, tex, out);
 }
@@ -252,6 +340,21 @@ inline std::uint8_t toGrey(double g) { return static_cast<std::uint8_t>(std::lro
 
 }  // namespace
 
+namespace {
+
+// One arena per thread count, made on first use and kept: a frame then
+// starts no thread.
+tbb::task_arena& arena(int threads) {
+  static std::mutex lock;
+  static std::map<int, std::unique_ptr<tbb::task_arena>> arenas;
+  std::lock_guard guard(lock);
+  std::unique_ptr<tbb::task_arena>& a = arenas[threads];
+  if (!a) a = std::make_unique<tbb::task_arena>(threads);
+  return *a;
+}
+
+}  // namespace
+
 void renderPlanar(const PlanarScene& scene, const Pose& cMo, const CameraParameters& cam, int width, int height,
                   const RenderOptions& options, Rendering& out) {
   scene.validate();
@@ -261,42 +364,61 @@ void renderPlanar(const PlanarScene& scene, const Pose& cMo, const CameraParamet
   if (!cMo.matrix().allFinite()) detail::fail("The camera pose is not finite.");
   out.image.create(height, width, CV_8UC1);
   out.depth.create(height, width, CV_32FC1);
-  out.uncovered = 0;
 
   const Homography h = homography(scene, cMo);
   const Sampler tex(scene.texture);
   const int k = options.supersampling;
   const auto background = static_cast<std::uint8_t>(options.background);
-  // The grey levels of a line of supersamples.
-  std::vector<double> grey(k > 1 ? static_cast<std::size_t>(width) * k : 0);
-  // k x k supersampling: per pixel, the background k^2 times plus, for each
-  // sample that sees the texture, its grey minus the background.
-  std::vector<double> acc(k > 1 ? width : 0);
-
-  for (int v = 0; v < height; ++v) {
-    std::uint8_t* irow = out.image.ptr<std::uint8_t>(v);
-    float* drow = out.depth.ptr<float>(v);
-    // The pixel centres: depth, coverage, and the grey level when k = 1
-    // (with k > 1 it is overwritten below: 1 / k^2 more work for one code path).
-    const Run run = scanline<true>(h, cam, tex, v, 0.0, 1.0, width, {drow, irow, nullptr});
-    std::fill(drow, drow + run.first, 0.0f);
-    std::fill(drow + run.last, drow + width, 0.0f);
-    out.uncovered += width - (run.last - run.first);
-    if (k == 1) {
-      std::fill(irow, irow + run.first, background);
-      std::fill(irow + run.last, irow + width, background);
-      continue;
+  // Rows [v0, v1); returns how many of their pixels see no texture. Every
+  // pixel depends on its own ray only, so any split of the rows gives the
+  // same image.
+  auto rows = [&](int v0, int v1) {
+    // The grey levels of a line of supersamples.
+    std::vector<double> grey(k > 1 ? static_cast<std::size_t>(width) * k : 0);
+    // k x k supersampling: per pixel, the background k^2 times plus, for each
+    // sample that sees the texture, its grey minus the background.
+    std::vector<double> acc(k > 1 ? width : 0);
+    long uncovered = 0;
+    for (int v = v0; v < v1; ++v) {
+      std::uint8_t* irow = out.image.ptr<std::uint8_t>(v);
+      float* drow = out.depth.ptr<float>(v);
+      // The pixel centres: depth, coverage, and the grey level when k = 1
+      // (with k > 1 it is overwritten below: 1 / k^2 more work for one code path).
+      const Run run = scanline<true>(h, cam, tex, v, 0.0, 1.0, width, {drow, irow, nullptr});
+      std::fill(drow, drow + run.first, 0.0f);
+      std::fill(drow + run.last, drow + width, 0.0f);
+      uncovered += width - (run.last - run.first);
+      if (k == 1) {
+        std::fill(irow, irow + run.first, background);
+        std::fill(irow + run.last, irow + width, background);
+        continue;
+      }
+      std::fill(acc.begin(), acc.end(), static_cast<double>(k * k * options.background));
+      // Sample (i, j) of pixel (u, v) is at (u + (i + 1/2) / k - 1/2, v + (j + 1/2) / k - 1/2):
+      // sample m = k u + i of a sample row sits at m / k + (1/2) / k - 1/2.
+      for (int j = 0; j < k; ++j) {
+        const Run sub = scanline<false>(h, cam, tex, v + (j + 0.5) / k - 0.5, 0.5 / k - 0.5, 1.0 / k, width * k,
+                                        {nullptr, nullptr, grey.data()});
+        for (int m = sub.first; m < sub.last; ++m) acc[m / k] += grey[m] - options.background;
+      }
+      for (int u = 0; u < width; ++u) irow[u] = toGrey(acc[u] / (k * k));
     }
-    std::fill(acc.begin(), acc.end(), static_cast<double>(k * k * options.background));
-    // Sample (i, j) of pixel (u, v) is at (u + (i + 1/2) / k - 1/2, v + (j + 1/2) / k - 1/2):
-    // sample m = k u + i of a sample row sits at m / k + (1/2) / k - 1/2.
-    for (int j = 0; j < k; ++j) {
-      const Run sub = scanline<false>(h, cam, tex, v + (j + 0.5) / k - 0.5, 0.5 / k - 0.5, 1.0 / k, width * k,
-                                      {nullptr, nullptr, grey.data()});
-      for (int m = sub.first; m < sub.last; ++m) acc[m / k] += grey[m] - options.background;
-    }
-    for (int u = 0; u < width; ++u) irow[u] = toGrey(acc[u] / (k * k));
+    return uncovered;
+  };
+  if (options.threads == 1 || height < 2) {
+    out.uncovered = rows(0, height);
+    return;
   }
+  // Two strips per thread balance rows that see more or less of the plane.
+  const int strips = std::min(height, 2 * options.threads);
+  std::vector<long> uncovered(static_cast<std::size_t>(strips), 0);
+  arena(options.threads).execute([&] {
+    tbb::parallel_for(0, strips, [&](int s) {
+      uncovered[static_cast<std::size_t>(s)] = rows(height * s / strips, height * (s + 1) / strips);
+    });
+  });
+  out.uncovered = 0;
+  for (long u : uncovered) out.uncovered += u;
 }
 
 PlanarRenderer::PlanarRenderer(PlanarScene scene, RenderOptions options)

@@ -19,6 +19,7 @@ namespace histvs::sim {
 struct RenderOptions {
   int supersampling = 1;  // k: k x k samples per pixel, averaged
   int background = 0;     // grey level of pixels that see no texture
+  int threads = 1;        // 1..256; the image does not depend on it
   void validate() const;
 };
 
