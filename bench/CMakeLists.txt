@@ -21,9 +21,11 @@ if(VISP_FOUND)
   # Headers only, not histvs_sim itself: its usage requirements demand C++20.
   target_include_directories(histvs_visp_peers PRIVATE
     $<TARGET_PROPERTY:histvs_sim,INTERFACE_INCLUDE_DIRECTORIES>)
-  target_link_libraries(histvs_visp_peers PRIVATE benchmark::benchmark ${VISP_LIBRARIES})
+  # ViSP parallelises with OpenMP; the peers set its thread count.
+  find_package(OpenMP REQUIRED COMPONENTS CXX)
+  target_link_libraries(histvs_visp_peers PRIVATE benchmark::benchmark ${VISP_LIBRARIES} OpenMP::OpenMP_CXX)
   target_sources(histvs_bench PRIVATE $<TARGET_OBJECTS:histvs_visp_peers>)
-  target_link_libraries(histvs_bench PRIVATE ${VISP_LIBRARIES})
+  target_link_libraries(histvs_bench PRIVATE ${VISP_LIBRARIES} OpenMP::OpenMP_CXX)
 else()
   message(STATUS "histvs_bench: ViSP not found (libvisp-dev), peer/visp_* benchmarks disabled")
 endif()

@@ -40,6 +40,19 @@ void histogramFrame(benchmark::State& state, HistogramGridOptions o, int w, int 
   state.SetItemsProcessed(state.iterations() * static_cast<long>(w) * h);
 }
 
+// The histogram pass alone: histograms and dp/dr of every window
+// (HistogramGrid::compute), the work cv::calcHist's one histogram compares
+// with.
+void histogramPass(benchmark::State& state, HistogramGridOptions o, int w, int h) {
+  const BenchImages& im = benchImages(w, h);
+  HistogramGrid grid(o, im.camera, w, h);
+  for (auto _ : state) {
+    grid.compute(greyView(im.current), 0.8);
+    benchmark::DoNotOptimize(grid.histogramJacobian().data());
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(w) * h);
+}
+
 void photometricFrame(benchmark::State& state, PhotometricOptions o, int w, int h) {
   const BenchImages& im = benchImages(w, h);
   Photometric ph(o, im.camera, w, h);
@@ -51,14 +64,16 @@ void photometricFrame(benchmark::State& state, PhotometricOptions o, int w, int 
   state.SetItemsProcessed(state.iterations() * static_cast<long>(w) * h);
 }
 
-void renderFrame(benchmark::State& state, int w, int h) {
+void renderFrame(benchmark::State& state, int w, int h, int threads) {
   const BenchImages& im = benchImages(w, h);
   Vector6d c;
   c << 0.01, -0.02, 0.81, 0.02, 0.01, 0.03;
   const Pose cMo = poseFromVector(c);
   sim::Rendering r;
+  sim::RenderOptions ro;
+  ro.threads = threads;
   for (auto _ : state) {
-    sim::renderPlanar(im.scene, cMo, im.camera, w, h, {}, r);
+    sim::renderPlanar(im.scene, cMo, im.camera, w, h, ro, r);
     benchmark::DoNotOptimize(r.image.data);
   }
   state.SetItemsProcessed(state.iterations() * static_cast<long>(w) * h);
@@ -66,18 +81,23 @@ void renderFrame(benchmark::State& state, int w, int h) {
 
 // One closed-loop iteration as the simulator runs it: render the current
 // view, evaluate the default histogram feature (cos2, kernel form, bin
-// residuals) and compute the LM velocity.
-void loopIteration(benchmark::State& state, int w, int h) {
+// residuals) and compute the LM velocity; renderer and histogram pass on
+// `threads` threads.
+void loopIteration(benchmark::State& state, int w, int h, int threads) {
   const BenchImages& im = benchImages(w, h);
-  HistogramServoFeature feature({}, im.camera, w, h);
+  HistogramServoOptions options;
+  options.grid.threads = threads;
+  HistogramServoFeature feature(options, im.camera, w, h);
   feature.setDesired({greyView(im.desired), {}, 0.8});
   Vector6d c;
   c << 0.01, -0.02, 0.81, 0.02, 0.01, 0.03;
   const Pose cMo = poseFromVector(c);
   sim::Rendering r;
+  sim::RenderOptions ro;
+  ro.threads = threads;
   const ControlOptions control;
   for (auto _ : state) {
-    sim::renderPlanar(im.scene, cMo, im.camera, w, h, {}, r);
+    sim::renderPlanar(im.scene, cMo, im.camera, w, h, ro, r);
     const NormalEquations ne = feature.evaluate({greyView(r.image), {}, 0.8}, 0);
     const Vector6d v = velocity(ne.H, ne.g, control);
     benchmark::DoNotOptimize(v.data());
@@ -85,10 +105,27 @@ void loopIteration(benchmark::State& state, int w, int h) {
   state.SetItemsProcessed(state.iterations());
 }
 
-
 bool registerAll() {
   for (Implementation impl : {Implementation::scalar, Implementation::simd})
     for (auto [w, h] : kSizes) {
+      // The pass alone: the default configuration (cos2 windows, kernel
+      // form, 16 bins) and the paper's (Gaussian cells, spline form, 32 bins).
+      for (const bool paper : {false, true})
+        for (int threads : {1, 2}) {
+          HistogramGridOptions o;
+          o.implementation = impl;
+          o.threads = threads;
+          if (paper) {
+            o.window = WindowShape::gaussian;
+            o.jacobian = JacobianForm::spline;
+            o.bins = 32;
+          }
+          const std::string name = std::string("histogram_pass/") + (paper ? "paper" : "default") + "/impl:" +
+                                   toString(impl) + "/size:" + sizeName(w, h) + "/threads:" + std::to_string(threads);
+          benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& s) { histogramPass(s, o, w, h); })
+              ->Unit(benchmark::kMicrosecond)
+              ->UseRealTime();
+        }
       // The paper's configuration: Gaussian-weighted cells, spline form, rho and L_rho.
       for (int grid : {1, 3, 5, 7})
         for (int bins : {16, 32, 64, 128})
@@ -139,15 +176,17 @@ bool registerAll() {
       }
     }
   for (auto [w, h] : kSizes)
-    benchmark::RegisterBenchmark(("render/planar/size:" + sizeName(w, h)).c_str(),
-                                 [=](benchmark::State& s) { renderFrame(s, w, h); })
-        ->Unit(benchmark::kMicrosecond)
-        ->UseRealTime();
-  for (auto [w, h] : kSizes)
-    benchmark::RegisterBenchmark(("loop/iteration/size:" + sizeName(w, h)).c_str(),
-                                 [=](benchmark::State& s) { loopIteration(s, w, h); })
-        ->Unit(benchmark::kMicrosecond)
-        ->UseRealTime();
+    for (int threads : {1, 2}) {
+      const std::string t = "/threads:" + std::to_string(threads);
+      benchmark::RegisterBenchmark(("render/planar/size:" + sizeName(w, h) + t).c_str(),
+                                   [=](benchmark::State& s) { renderFrame(s, w, h, threads); })
+          ->Unit(benchmark::kMicrosecond)
+          ->UseRealTime();
+      benchmark::RegisterBenchmark(("loop/iteration/size:" + sizeName(w, h) + t).c_str(),
+                                   [=](benchmark::State& s) { loopIteration(s, w, h, threads); })
+          ->Unit(benchmark::kMicrosecond)
+          ->UseRealTime();
+    }
   return true;
 }
 

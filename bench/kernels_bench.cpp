@@ -1,19 +1,18 @@
 // Scalar reference against vectorised kernel passes, one thread, on a
 // deterministic textured image. Registers
 //   kernel/histogram/impl:{scalar,simd}/size:WxH/grid:5/bins:B/form:{spline,kernel}
-//   kernel/photometric/impl:{scalar,simd}/size:WxH
+//   kernel/{photometric,photometric_robust,photometric_error_histogram}/impl:{scalar,simd}/size:WxH[/gradient:visp7]
 // The spline form runs on hard cells (the paper's setting), the kernel form
 // on the half-overlapping cos^2 windows it needs (MATH.md s.7); constant Z,
 // central-difference gradient.
 #include <benchmark/benchmark.h>
-
-#include <numbers>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "histvs_kernels/histogram_pass.hpp"
@@ -115,23 +114,51 @@ void histogramBench(benchmark::State& state, bool simd, int width, int height, i
   if (simd) state.SetLabel(activeTarget());
 }
 
-void photometricBench(benchmark::State& state, bool simd, int width, int height) {
-  const std::vector<std::uint8_t> current = texture(width, height, 0.3), desired = texture(width, height, 0.0);
+// The photometric passes on the same pair of images. Plain: the normal
+// equations. Robust: the error histogram, its Tukey scale and the weighted
+// normal equations, what a robust frame costs. The current image covers a
+// fifth of the view with a flat occluder, as paper-occlusion does.
+enum class PhotometricKind { plain, robust, error_histogram };
+
+void photometricBench(benchmark::State& state, bool simd, int width, int height, PhotometricKind kind,
+                      GradientFilter filter) {
+  std::vector<std::uint8_t> current = texture(width, height, 0.3);
+  const std::vector<std::uint8_t> desired = texture(width, height, 0.0);
+  for (int v = 0; v < 2 * height / 5; ++v)
+    std::fill(current.begin() + static_cast<std::ptrdiff_t>(v) * width,
+              current.begin() + static_cast<std::ptrdiff_t>(v) * width + width / 2, std::uint8_t{250});
   PhotometricPassInput in;
   in.current = {current.data(), width, height, width};
   in.desired = {desired.data(), width, height, width};
   in.depth.constant_z = 1.0;
   in.camera = {1.1 * width, 1.1 * width, (width - 1) / 2.0, (height - 1) / 2.0};
-  in.gradient = GradientFilter::central;
-  in.border = 1;
+  in.gradient = filter;
+  // The library's border for ViSP's filter, the filter's reach otherwise.
+  in.border = filter == GradientFilter::visp7 ? 10 : gradientRadius(filter);
   std::vector<float> scratch(photometricScratchFloats(in));
   PhotometricNormalEquations out;
+  PhotometricErrorHistogram histogram;
   for (auto _ : state) {
-    if (simd)
-      photometricPass(in, &out, scratch.data());
-    else
-      photometricPassScalar(in, &out);
+    if (kind != PhotometricKind::plain) {
+      if (simd)
+        photometricErrorHistogram(in, &histogram);
+      else
+        photometricErrorHistogramScalar(in, &histogram);
+    }
+    if (kind == PhotometricKind::robust) {
+      const TukeyScale scale = tukeyScale(histogram);
+      if (simd)
+        robustPhotometricPass(in, scale, &out, scratch.data());
+      else
+        robustPhotometricPassScalar(in, scale, &out);
+    } else if (kind == PhotometricKind::plain) {
+      if (simd)
+        photometricPass(in, &out, scratch.data());
+      else
+        photometricPassScalar(in, &out);
+    }
     benchmark::DoNotOptimize(&out);
+    benchmark::DoNotOptimize(&histogram);
     benchmark::ClobberMemory();
   }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(width) * height);
@@ -153,11 +180,19 @@ const bool registered = [] {
           benchmark::RegisterBenchmark(name.c_str(), histogramBench, simd, size[0], size[1], 5, bins, form)
               ->Unit(benchmark::kMicrosecond);
         }
-    for (const auto& size : sizes) {
-      const std::string name = "kernel/photometric/impl:" + impl + "/size:" + sizeName(size[0], size[1]);
-      benchmark::RegisterBenchmark(name.c_str(), photometricBench, simd, size[0], size[1])
-          ->Unit(benchmark::kMicrosecond);
-    }
+    for (const auto& size : sizes)
+      for (const auto& [kind, kind_name] : {std::pair{PhotometricKind::plain, "photometric"},
+                                            std::pair{PhotometricKind::robust, "photometric_robust"},
+                                            std::pair{PhotometricKind::error_histogram, "photometric_error_histogram"}})
+        for (GradientFilter filter : {GradientFilter::central, GradientFilter::visp7}) {
+          // Central differences keep the names of earlier runs; ViSP's
+          // filter (the library's default) is named.
+          const std::string name = std::string("kernel/") + kind_name + "/impl:" + impl + "/size:" +
+                                   sizeName(size[0], size[1]) +
+                                   (filter == GradientFilter::visp7 ? "/gradient:visp7" : "");
+          benchmark::RegisterBenchmark(name.c_str(), photometricBench, simd, size[0], size[1], kind, filter)
+              ->Unit(benchmark::kMicrosecond);
+        }
   }
   return true;
 }();

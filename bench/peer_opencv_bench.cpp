@@ -1,5 +1,6 @@
 // Peers measured in the same run on the same images: OpenCV's histogram
-// and Sobel filter, one thread.
+// and Sobel filter, pinned to one thread (cv::setNumThreads(1)) beside the
+// one-thread histvs rows, and on two threads beside the two-thread ones.
 #include <benchmark/benchmark.h>
 
 #include <opencv2/core.hpp>
@@ -12,8 +13,8 @@ namespace histvs::bench {
 
 namespace {
 
-void calcHist(benchmark::State& state, int w, int h, int bins) {
-  cv::setNumThreads(1);
+void calcHist(benchmark::State& state, int w, int h, int bins, int threads) {
+  cv::setNumThreads(threads);
   const cv::Mat& im = benchImages(w, h).current;
   cv::Mat hist;
   const int channels[] = {0};
@@ -27,8 +28,8 @@ void calcHist(benchmark::State& state, int w, int h, int bins) {
   state.SetItemsProcessed(state.iterations() * static_cast<long>(w) * h);
 }
 
-void sobel(benchmark::State& state, int w, int h) {
-  cv::setNumThreads(1);
+void sobel(benchmark::State& state, int w, int h, int threads) {
+  cv::setNumThreads(threads);
   const cv::Mat& im = benchImages(w, h).current;
   cv::Mat dx, dy;
   for (auto _ : state) {
@@ -43,15 +44,18 @@ void sobel(benchmark::State& state, int w, int h) {
 bool registerAll() {
   for (auto [w, h] : {std::pair{320, 240}, {640, 480}, {1280, 960}}) {
     const std::string size = std::to_string(w) + "x" + std::to_string(h);
-    for (int bins : {16, 32, 64, 128})
-      benchmark::RegisterBenchmark(("peer/opencv_calchist/size:" + size + "/bins:" + std::to_string(bins)).c_str(),
-                                   [=](benchmark::State& s) { calcHist(s, w, h, bins); })
+    for (int threads : {1, 2}) {
+      const std::string t = "/threads:" + std::to_string(threads);
+      for (int bins : {16, 32, 64, 128})
+        benchmark::RegisterBenchmark(("peer/opencv_calchist/size:" + size + "/bins:" + std::to_string(bins) + t).c_str(),
+                                     [=](benchmark::State& s) { calcHist(s, w, h, bins, threads); })
+            ->Unit(benchmark::kMicrosecond)
+            ->UseRealTime();
+      benchmark::RegisterBenchmark(("peer/opencv_sobel/size:" + size + t).c_str(),
+                                   [=](benchmark::State& s) { sobel(s, w, h, threads); })
           ->Unit(benchmark::kMicrosecond)
           ->UseRealTime();
-    benchmark::RegisterBenchmark(("peer/opencv_sobel/size:" + size).c_str(),
-                                 [=](benchmark::State& s) { sobel(s, w, h); })
-        ->Unit(benchmark::kMicrosecond)
-        ->UseRealTime();
+    }
   }
   return true;
 }

@@ -1,7 +1,11 @@
 // ViSP peers, measured on the same images as histvs (built when libvisp-dev
 // is found): vpFeatureLuminance buildFrom + interaction, the LM step of ViSP's
-// photometricVisualServoing example, and vpImageSimulator::getImage.
+// photometricVisualServoing example, and vpImageSimulator::getImage. ViSP
+// parallelises with OpenMP: each benchmark sets its thread count
+// (omp_set_num_threads, 1 beside the one-thread histvs rows, 2 beside the
+// two-thread ones) before it starts.
 #include <benchmark/benchmark.h>
+#include <omp.h>
 
 #include <string>
 #include <visp3/core/vpCameraParameters.h>
@@ -26,7 +30,8 @@ vpImage<unsigned char> toVisp(const cv::Mat& m) {
 
 vpCameraParameters toVisp(const CameraParameters& c) { return vpCameraParameters(c.px, c.py, c.u0, c.v0); }
 
-void luminance(benchmark::State& state, int w, int h) {
+void luminance(benchmark::State& state, int w, int h, int threads) {
+  omp_set_num_threads(threads);
   const BenchImages& im = benchImages(w, h);
   vpImage<unsigned char> I = toVisp(im.current);
   vpFeatureLuminance s;
@@ -44,7 +49,8 @@ void luminance(benchmark::State& state, int w, int h) {
 
 // What the example does per frame after buildFrom: the error and the LM
 // step with the interaction and Hessian taken once at the desired image.
-void lmStep(benchmark::State& state, int w, int h) {
+void lmStep(benchmark::State& state, int w, int h, int threads) {
+  omp_set_num_threads(threads);
   const BenchImages& im = benchImages(w, h);
   vpImage<unsigned char> I = toVisp(im.current), Id = toVisp(im.desired);
   vpCameraParameters cam = toVisp(im.camera);
@@ -72,7 +78,8 @@ void lmStep(benchmark::State& state, int w, int h) {
   state.SetItemsProcessed(state.iterations() * static_cast<long>(w) * h);
 }
 
-void imageSimulator(benchmark::State& state, int w, int h) {
+void imageSimulator(benchmark::State& state, int w, int h, int threads) {
+  omp_set_num_threads(threads);
   const BenchImages& im = benchImages(w, h);
   vpImage<unsigned char> texture = toVisp(im.scene.texture);
   vpColVector X[4];
@@ -101,18 +108,21 @@ void imageSimulator(benchmark::State& state, int w, int h) {
 bool registerAll() {
   for (auto [w, h] : {std::pair{320, 240}, {640, 480}, {1280, 960}}) {
     const std::string size = std::to_string(w) + "x" + std::to_string(h);
-    benchmark::RegisterBenchmark(("peer/visp_luminance/size:" + size).c_str(),
-                                 [=](benchmark::State& s) { luminance(s, w, h); })
-        ->Unit(benchmark::kMicrosecond)
-        ->UseRealTime();
-    benchmark::RegisterBenchmark(("peer/visp_lm_step/size:" + size).c_str(),
-                                 [=](benchmark::State& s) { lmStep(s, w, h); })
-        ->Unit(benchmark::kMicrosecond)
-        ->UseRealTime();
-    benchmark::RegisterBenchmark(("peer/visp_image_simulator/size:" + size).c_str(),
-                                 [=](benchmark::State& s) { imageSimulator(s, w, h); })
-        ->Unit(benchmark::kMicrosecond)
-        ->UseRealTime();
+    for (int threads : {1, 2}) {
+      const std::string t = "/threads:" + std::to_string(threads);
+      benchmark::RegisterBenchmark(("peer/visp_luminance/size:" + size + t).c_str(),
+                                   [=](benchmark::State& s) { luminance(s, w, h, threads); })
+          ->Unit(benchmark::kMicrosecond)
+          ->UseRealTime();
+      benchmark::RegisterBenchmark(("peer/visp_lm_step/size:" + size + t).c_str(),
+                                   [=](benchmark::State& s) { lmStep(s, w, h, threads); })
+          ->Unit(benchmark::kMicrosecond)
+          ->UseRealTime();
+      benchmark::RegisterBenchmark(("peer/visp_image_simulator/size:" + size + t).c_str(),
+                                   [=](benchmark::State& s) { imageSimulator(s, w, h, threads); })
+          ->Unit(benchmark::kMicrosecond)
+          ->UseRealTime();
+    }
   }
   return true;
 }
