@@ -12,7 +12,8 @@
 // whole window, where the gradients of a hard cell telescope; the kernel
 // form, whose columns integrate to nearly zero, MATH.md s.7): there no float
 // computation of the terms can meet 1e-5 of M. T is itself computed by
-// histogramPassScalar, on one single-pixel window per pixel.
+// histogramPassScalar, on one single-pixel window per pixel. Images of one
+// grey level are held to another bound (OneLevelImagesStayAccurate).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -43,19 +44,23 @@ struct Case {
   // When set, these windows replace the cells x cells grid (they must keep
   // the filter's reach inside the image).
   const std::vector<Window>* windows = nullptr;
+  double tolerance = kTolerance;
+  bool l1_terms = false;  // T as the sum of |t_c(x)| (OneLevelImagesStayAccurate)
 };
 
 std::string describe(const Case& c) {
   std::ostringstream s;
-  s << c.width << "x" << c.height << (c.texture == Texture::random ? " random" : " smooth") << " " << c.cells << "x"
+  s << c.width << "x" << c.height
+    << (c.texture == Texture::random ? " random" : c.texture == Texture::smooth ? " smooth" : " flat") << " " << c.cells << "x"
     << c.cells << " " << name(c.kind) << " bins=" << c.bins
     << (c.form == JacobianForm::spline ? " spline" : " kernel") << " filter=" << static_cast<int>(c.gradient)
     << (c.depth_map ? " depth-map" : " constant-Z") << " border+" << c.extra_border;
   return s.str();
 }
 
-// T[k][c] of the criterion above, window-major.
-std::vector<double> termNorms(const HistogramPassInput& in) {
+// T[k][c] of the criterion above, window-major; with `l1`, sum_x |t_c(x)|
+// instead of the root sum of squares.
+std::vector<double> termNorms(const HistogramPassInput& in, bool l1) {
   const int cols = tableColumns(in.form);
   std::vector<double> norms(static_cast<std::size_t>(in.window_count) * cols, 0.0);
   HistogramPassInput single = in;
@@ -75,7 +80,7 @@ std::vector<double> termNorms(const HistogramPassInput& in) {
         for (int col = 0; col < cols; ++col) {
           const int source = col == 1 ? 0 : col >= 8 ? col - 6 : col;
           const double t = rows[p * 2 * cols + source];
-          norm[col] += t * t;
+          norm[col] += l1 ? std::abs(t) : t * t;
         }
       pixels.clear();
     };
@@ -86,7 +91,8 @@ std::vector<double> termNorms(const HistogramPassInput& in) {
         if (pixels.size() == kChunk) flush();
       }
     if (!pixels.empty()) flush();
-    for (int col = 0; col < cols; ++col) norm[col] = std::sqrt(norm[col]);
+    if (!l1)
+      for (int col = 0; col < cols; ++col) norm[col] = std::sqrt(norm[col]);
   }
   return norms;
 }
@@ -116,7 +122,7 @@ void expectMatchesScalar(const Case& c) {
   histogramPass(in, actual.data(), scratch.data() + 1);
 
   const int cols = tableColumns(c.form);
-  const std::vector<double> norms = termNorms(in);
+  const std::vector<double> norms = termNorms(in, c.l1_terms);
   int failures = 0;
   for (int k = 0; k < in.window_count; ++k) {
     const double* e = expected.data() + static_cast<std::size_t>(k) * c.bins * cols;
@@ -127,7 +133,7 @@ void expectMatchesScalar(const Case& c) {
       scale = std::max(scale, norms[static_cast<std::size_t>(k) * cols + col]);
       for (int i = 0; i < c.bins; ++i) {
         const double diff = std::abs(a[i * cols + col] - e[i * cols + col]);
-        if (diff > kTolerance * scale && ++failures <= 5)
+        if (diff > c.tolerance * scale && ++failures <= 5)
           ADD_FAILURE() << "window " << k << " bin " << i << " column " << col << ": simd " << a[i * cols + col]
                         << " scalar " << e[i * cols + col] << " scale " << scale;
       }
@@ -309,6 +315,114 @@ TEST_P(HistogramSimd, WindowResultsIndependentOfCallGrouping) {
       }
       EXPECT_EQ(rows, whole);
     }
+}
+
+// Windows of one column of a grid that a chained walk (the kernel form at
+// constant Z) must share out: three and four overlapping at once, gaps,
+// ends and starts inside one 16-row band, identical windows, windows taller
+// than a float accumulator may grow before it is flushed, and windows of
+// other columns interleaved in the list.
+TEST_P(HistogramSimd, ArbitraryOverlapsInOneColumnMatchScalar) {
+  const int width = 97, height = 700;
+  const std::vector<Axis> us = makeAxes(width, 1, 3, WindowKind::cos2), vs = makeAxes(height, 1, 1, WindowKind::cos2);
+  const Axis& v = vs[0];
+  const int rows[][2] = {{1, 40},    {5, 23},   {17, 18},  {20, 60},  {20, 60}, {23, 90},  {40, 41},
+                         {61, 79},   {80, 96},  {96, 113}, {100, 101}, {150, 698}, {1, 698}, {300, 330},
+                         {330, 346}, {346, 360}};
+  std::vector<Window> windows;
+  int n = 0;
+  for (const auto& r : rows) {
+    const Axis& u = us[n++ % 2 == 0 ? 1 : n % 3 == 0 ? 0 : 2];
+    const int dv = r[0] - v.begin;
+    windows.push_back({u.begin, u.end, r[0], r[1], u.w.data(), v.w.data() + dv, u.dw.data(), v.dw.data() + dv});
+  }
+  for (JacobianForm form : {JacobianForm::kernel, JacobianForm::spline})
+    for (bool depth_map : {false, true}) {
+      Case c;
+      c.width = width;
+      c.height = height;
+      c.form = form;
+      c.depth_map = depth_map;
+      c.bins = 16;
+      c.texture = Texture::smooth;
+      c.windows = &windows;
+      expectMatchesScalar(c);
+    }
+}
+
+// One grey level everywhere: every pixel of a window adds to the same table
+// row, the worst case for the float accumulators. Between two moves into
+// double one accumulator then sums thousands of terms, whose roundings need
+// not cancel: a float sum of n terms is only held to about n 2^-24 of the
+// sum of their magnitudes. So here T is sum_x |t_c(x)| and the tolerance
+// 1e-4 (several thousand additions).
+TEST_P(HistogramSimd, OneLevelImagesStayAccurate) {
+  for (JacobianForm form : {JacobianForm::kernel, JacobianForm::spline})
+    for (WindowKind kind : {WindowKind::hard, WindowKind::gaussian, WindowKind::cos2})
+      for (int cells : {1, 2}) {
+        Case c;
+        c.width = 401;
+        c.height = 333;
+        c.texture = Texture::flat;
+        c.cells = cells;
+        c.kind = kind;
+        c.form = form;
+        c.bins = 16;
+        c.tolerance = 1e-4;
+        c.l1_terms = true;
+        expectMatchesScalar(c);
+      }
+}
+
+// The threads of HistogramGrid run parts of one call: every part count
+// fills the same table bit for bit, and a part writes only its windows' rows.
+TEST_P(HistogramSimd, PartsFillTheSameTableBitForBit) {
+  for (JacobianForm form : {JacobianForm::kernel, JacobianForm::spline})
+    for (WindowKind kind : {WindowKind::cos2, WindowKind::gaussian})
+      for (bool depth_map : {false, true}) {
+        SCOPED_TRACE(std::string(form == JacobianForm::spline ? "spline " : "kernel ") + name(kind) +
+                     (depth_map ? " depth-map" : " constant-Z"));
+        const TestImage img = makeImage(323, 239, Texture::random, 9);
+        const TestDepth depth = makeDepth(323, 239, 4);
+        const WindowGrid grid = makeGrid(323, 239, 3, 5, kind);
+        HistogramPassInput in;
+        in.image = img.view();
+        in.depth = depth_map ? depth.view() : Depth{nullptr, 0, 0.8};
+        in.camera = cameraFor(323, 239);
+        in.form = form;
+        in.bins = 16;
+        in.windows = grid.windows.data();
+        in.window_count = static_cast<int>(grid.windows.size());
+        std::vector<float> scratch(histogramScratchFloats(in));
+        std::vector<double> whole(tableSize(in));
+        histogramPass(in, whole.data(), scratch.data());
+        const std::size_t per_window = tableSize(in) / grid.windows.size();
+        for (int parts : {2, 3, 4, 7, 25, 40}) {
+          std::vector<double> table(tableSize(in), std::nan(""));
+          std::vector<int> owner(grid.windows.size(), -1);
+          for (int p = parts - 1; p >= 0; --p) {
+            const std::vector<double> before = table;
+            histogramPass(in, table.data(), scratch.data(), p, parts);
+            for (std::size_t k = 0; k < grid.windows.size(); ++k) {
+              const auto row = [&](const std::vector<double>& t) {
+                return std::vector<double>(t.begin() + static_cast<std::ptrdiff_t>(k * per_window),
+                                           t.begin() + static_cast<std::ptrdiff_t>((k + 1) * per_window));
+              };
+              const std::vector<double> was = row(before), now = row(table);
+              if (std::isnan(was[0]) && !std::isnan(now[0])) {
+                owner[k] = p;
+              } else {
+                // Untouched rows stay as they were (NaN rows compare unequal to themselves).
+                for (std::size_t i = 0; i < per_window; ++i)
+                  EXPECT_TRUE(was[i] == now[i] || (std::isnan(was[i]) && std::isnan(now[i])))
+                      << "part " << p << " of " << parts << " wrote window " << k;
+              }
+            }
+          }
+          EXPECT_EQ(std::count(owner.begin(), owner.end(), -1), 0) << parts << " parts";
+          EXPECT_EQ(table, whole) << parts << " parts";
+        }
+      }
 }
 
 TEST_P(HistogramSimd, FloatImageFallsBackToScalar) {

@@ -32,7 +32,7 @@ inline std::uint32_t hash(std::uint32_t a) {
   return a;
 }
 
-enum class Texture { random, smooth };
+enum class Texture { random, smooth, flat };
 
 // An 8-bit image with a stride wider than its width, so that stride and
 // width are never confused.
@@ -52,6 +52,8 @@ inline TestImage makeImage(int width, int height, Texture texture, std::uint32_t
       double value;
       if (texture == Texture::random) {
         value = hash(seed * 2654435761U + static_cast<std::uint32_t>(v * 4099 + u)) & 0xff;
+      } else if (texture == Texture::flat) {
+        value = 77 + seed % 100;  // one level
       } else {
         // Slow sinusoids: long runs of equal levels, all 256 levels reached.
         value = 127.5 + 90 * std::sin(u / 7.3 + seed) * std::cos(v / 11.1) + 37 * std::sin((u + 2 * v) / 23.0);

@@ -5,7 +5,9 @@
 // runs, at run time. They fill exactly the outputs of their scalar
 // references (histogramPassScalar, photometricPassScalar) up to float
 // rounding: arithmetic is in float, and partial sums are moved into double
-// often enough to keep ~1e-6 relative accuracy (tests hold them to 1e-5).
+// often enough to keep ~1e-6 relative accuracy (tests hold them to 1e-5;
+// for a histogram window whose pixels all share one grey level, the worst
+// case, to 1e-4 of the sum of the terms' magnitudes).
 //
 // No Highway header leaks from here. Calls never allocate: the caller
 // allocates `...ScratchFloats(in)` floats once per configuration (image
