@@ -643,9 +643,27 @@ void WindowPass(Context& cx, int k) {
     if constexpr (kForm == JacobianForm::kernel) r.gv = static_cast<float>(win.dwv[v - win.v_begin] * cam.py);
     r.y = static_cast<float>((v - cam.v0) / cam.py);
     if (width >= lanes) {
+      int u = win.u_begin;
+#if HWY_TARGET != HWY_SCALAR && HWY_MAX_BYTES >= 64
+      // Where vectors hold 16 lanes, blocks of 16 pixels: their quantities
+      // in 16 lanes (half the instructions), transposed and added as two
+      // blocks of 8.
+      const hn::CappedTag<float, 2 * kRowFloats> d16;
+      if constexpr (hn::MaxLanes(d16) == 2 * kRowFloats && hn::MaxLanes(RowTag()) == kRowFloats) {
+        for (; u + 2 * kRowFloats <= win.u_end; u += 2 * kRowFloats) {
+          hn::Vec<decltype(d16)> q16[8];
+          ComputeQuantities<kForm, kFilter, kDepthMap>(d16, r, u, q16);
+          hn::Vec<RowTag> q[8];
+          for (int c = 0; c < 8; ++c) q[c] = hn::LowerHalf(q16[c]);
+          ScatterRows(d, q, r.image + u, copies);
+          for (int c = 0; c < 8; ++c) q[c] = hn::UpperHalf(d, q16[c]);
+          ScatterRows(d, q, r.image + u + kRowFloats, copies);
+        }
+      }
+#endif
       // The last block is shifted back to end at u_end and adds only the
       // pixels the previous blocks did not, so no load leaves the window.
-      for (int u = win.u_begin; u < win.u_end; u += lanes) {
+      for (; u < win.u_end; u += lanes) {
         const int start = std::min(u, win.u_end - lanes);
         hn::Vec<RowTag> q[8];
         ComputeQuantities<kForm, kFilter, kDepthMap>(d, r, start, q);
