@@ -189,15 +189,22 @@ __attribute__((target("avx2,fma"))) void sampleRunAvx2(const RunInput& in, const
 
 // Eight samples at a time with AVX-512, lane for lane the arithmetic of
 // sampleRunAvx2, so that both give the same images bit for bit. The taps
-// are the same 32-bit words too; where the eight samples read one texture
-// row and a span of at most kSpan texels (true of most of a view that is not
-// rotated far about the optical axis: along an image row the texture
-// coordinates are monotonic, so the first and last samples bound the span),
-// two 32-byte loads and byte permutes fetch them instead of the gathers.
+// are the same 32-bit words too; where the eight samples read one or two
+// texture rows and a span of at most kSpan texels (true of most of a view
+// that is not minified or rotated far about the optical axis: along an image
+// row the texture coordinates are monotonic, so the first and last samples
+// bound the span), 32-byte loads and byte permutes fetch them instead of the
+// gathers.
 // GCC 12's AVX-512 intrinsics start some results from deliberately undefined
 // vectors, which its -Wmaybe-uninitialized reports inside its own headers.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+// Per 32-bit lane, the 4 bytes from p + (lane's byte index in `bytes`).
+__attribute__((target("avx512f,avx512vl,avx512bw,avx512dq,avx512vbmi,avx2,fma"))) inline __m256i textureWords(
+    __m256i bytes, const std::uint8_t* p) {
+  return _mm256_permutexvar_epi8(bytes, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)));
+}
+
 template <bool kPixels>
 __attribute__((target("avx512f,avx512vl,avx512bw,avx512dq,avx512vbmi,avx2,fma"))) void sampleRunAvx512(
     const RunInput& in, const Sampler& tex, const RunOutput& out) {
@@ -228,18 +235,23 @@ __attribute__((target("avx512f,avx512vl,avx512bw,avx512dq,avx512vbmi,avx2,fma"))
     const __m512d fa = _mm512_sub_pd(tu, _mm512_cvtepi32_pd(iu)), fb = _mm512_sub_pd(tv, _mm512_cvtepi32_pd(iv));
     __m256i top, bottom;
     const int u_first = _mm256_extract_epi32(iu, 0), u_last = _mm256_extract_epi32(iu, 7);
-    const int v_first = _mm256_extract_epi32(iv, 0);
-    const int base = std::min(u_first, u_last);
+    const int v_first = _mm256_extract_epi32(iv, 0), v_last = _mm256_extract_epi32(iv, 7);
+    const int base = std::min(u_first, u_last), v_low = std::min(v_first, v_last);
     // The bottom word starts 2 texels left of its sample, so its 32 bytes
-    // end at base + 30, which must stay inside the texture's last row.
-    if (v_first == _mm256_extract_epi32(iv, 7) && std::abs(u_last - u_first) <= kSpan && base + 30 <= tex.cols) {
-      const std::uint8_t* row = tex.data + static_cast<std::size_t>(v_first) * tex.step + base;
-      const __m256i above = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row));
-      const __m256i below = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row + tex.step - 2));
+    // end at base + 30, which must stay inside the texture's last row. The
+    // samples may straddle two texture rows: those of the upper one read
+    // rows v_low + 1 and v_low + 2 (v_low + 2 <= rows - 1 as iv <= rows - 2).
+    if (std::abs(v_last - v_first) <= 1 && std::abs(u_last - u_first) <= kSpan && base + 30 <= tex.cols) {
+      const std::uint8_t* row = tex.data + static_cast<std::size_t>(v_low) * tex.step + base;
       const __m256i bytes =
           _mm256_add_epi32(_mm256_mullo_epi32(_mm256_sub_epi32(iu, _mm256_set1_epi32(base)), spread), word);
-      top = _mm256_permutexvar_epi8(bytes, above);
-      bottom = _mm256_permutexvar_epi8(bytes, below);
+      top = textureWords(bytes, row);
+      bottom = textureWords(bytes, row + tex.step - 2);
+      if (v_first != v_last) {
+        const __mmask8 upper = _mm256_cmpgt_epi32_mask(iv, _mm256_set1_epi32(v_low));
+        top = _mm256_mask_blend_epi32(upper, top, textureWords(bytes, row + tex.step));
+        bottom = _mm256_mask_blend_epi32(upper, bottom, textureWords(bytes, row + 2 * tex.step - 2));
+      }
     } else {
       const __m256i offset = _mm256_add_epi32(_mm256_mullo_epi32(iv, step), iu);
       top = _mm256_i32gather_epi32(top_base, offset, 1);
