@@ -97,6 +97,21 @@ std::vector<double> termNorms(const HistogramPassInput& in, bool l1) {
   return norms;
 }
 
+// A pass over `windows` of `img`, with the depth map when one is given, else
+// at constant depth z.
+HistogramPassInput passInput(const TestImage& img, const TestDepth* depth, double z, JacobianForm form, int bins,
+                             const std::vector<Window>& windows) {
+  HistogramPassInput in;
+  in.image = img.view();
+  in.depth = depth ? depth->view() : Depth{nullptr, 0, z};
+  in.camera = cameraFor(img.width, img.height);
+  in.form = form;
+  in.bins = bins;
+  in.windows = windows.data();
+  in.window_count = static_cast<int>(windows.size());
+  return in;
+}
+
 void expectMatchesScalar(const Case& c) {
   SCOPED_TRACE(describe(c));
   const TestImage img = makeImage(c.width, c.height, c.texture, static_cast<std::uint32_t>(c.bins + c.cells));
@@ -105,15 +120,8 @@ void expectMatchesScalar(const Case& c) {
   const WindowGrid grid = makeGrid(c.width, c.height, border, c.cells, c.kind);
   const std::vector<Window>& windows = c.windows ? *c.windows : grid.windows;
 
-  HistogramPassInput in;
-  in.image = img.view();
-  in.depth = c.depth_map ? depth.view() : Depth{nullptr, 0, 1.7};
-  in.camera = cameraFor(c.width, c.height);
+  HistogramPassInput in = passInput(img, c.depth_map ? &depth : nullptr, 1.7, c.form, c.bins, windows);
   in.gradient = c.gradient;
-  in.form = c.form;
-  in.bins = c.bins;
-  in.windows = windows.data();
-  in.window_count = static_cast<int>(windows.size());
 
   std::vector<double> expected(tableSize(in)), actual(tableSize(in), -1.0);
   histogramPassScalar(in, expected.data());
@@ -291,14 +299,7 @@ TEST_P(HistogramSimd, WindowResultsIndependentOfCallGrouping) {
       const TestImage img = makeImage(321, 241, Texture::random, 7);
       const TestDepth depth = makeDepth(321, 241, 5);
       const WindowGrid grid = makeGrid(321, 241, 1, kCells, WindowKind::cos2);
-      HistogramPassInput in;
-      in.image = img.view();
-      in.depth = depth_map ? depth.view() : Depth{nullptr, 0, 1.3};
-      in.camera = cameraFor(321, 241);
-      in.form = form;
-      in.bins = 32;
-      in.windows = grid.windows.data();
-      in.window_count = static_cast<int>(grid.windows.size());
+      const HistogramPassInput in = passInput(img, depth_map ? &depth : nullptr, 1.3, form, 32, grid.windows);
       std::vector<double> whole(tableSize(in)), again(tableSize(in), -1.0);
       std::vector<float> scratch(histogramScratchFloats(in));
       histogramPass(in, whole.data(), scratch.data());
@@ -385,14 +386,7 @@ TEST_P(HistogramSimd, PartsFillTheSameTableBitForBit) {
         const TestImage img = makeImage(323, 239, Texture::random, 9);
         const TestDepth depth = makeDepth(323, 239, 4);
         const WindowGrid grid = makeGrid(323, 239, 3, 5, kind);
-        HistogramPassInput in;
-        in.image = img.view();
-        in.depth = depth_map ? depth.view() : Depth{nullptr, 0, 0.8};
-        in.camera = cameraFor(323, 239);
-        in.form = form;
-        in.bins = 16;
-        in.windows = grid.windows.data();
-        in.window_count = static_cast<int>(grid.windows.size());
+        const HistogramPassInput in = passInput(img, depth_map ? &depth : nullptr, 0.8, form, 16, grid.windows);
         std::vector<float> scratch(histogramScratchFloats(in));
         std::vector<double> whole(tableSize(in));
         histogramPass(in, whole.data(), scratch.data());
@@ -430,13 +424,8 @@ TEST_P(HistogramSimd, FloatImageFallsBackToScalar) {
   std::vector<double> intensities(img.pixels.size());
   for (std::size_t i = 0; i < intensities.size(); ++i) intensities[i] = img.pixels[i] + 0.25;
   const WindowGrid grid = makeGrid(37, 29, 1, 2, WindowKind::cos2);
-  HistogramPassInput in;
-  in.image = img.view();
+  HistogramPassInput in = passInput(img, nullptr, 1.0, JacobianForm::kernel, 16, grid.windows);
   in.float_image = intensities.data();
-  in.camera = cameraFor(37, 29);
-  in.form = JacobianForm::kernel;
-  in.windows = grid.windows.data();
-  in.window_count = static_cast<int>(grid.windows.size());
   std::vector<double> expected(tableSize(in)), actual(tableSize(in));
   histogramPassScalar(in, expected.data());
   std::vector<float> scratch(histogramScratchFloats(in));

@@ -133,24 +133,31 @@ PhotometricNormalEquations materialisedRobust(const PhotometricPassInput& in, Tu
 
 class PhotometricSimd : public PerTarget {};
 
-TEST_P(PhotometricSimd, MatchesScalar) {
-  const int sizes[][2] = {{37, 29}, {321, 241}, {320, 240}, {12, 9}};
+// Every filter, both sources of the gradient and both depths on each size;
+// texture and border cycle.
+std::vector<Case> sweep(const std::vector<std::pair<int, int>>& sizes) {
+  std::vector<Case> cases;
   int n = 0;
-  for (const auto& size : sizes)
+  for (const auto& [width, height] : sizes)
     for (GradientFilter f : {GradientFilter::central, GradientFilter::sobel, GradientFilter::visp7})
       for (bool from_desired : {true, false})
         for (bool depth_map : {false, true}) {
           Case c;
-          c.width = size[0];
-          c.height = size[1];
+          c.width = width;
+          c.height = height;
           c.gradient = f;
           c.from_desired = from_desired;
           c.depth_map = depth_map;
           c.texture = n % 2 == 0 ? Texture::random : Texture::smooth;
-          c.extra_border = n % 3 == 0 ? 0 : n % 3 == 1 ? 1 : 2;
+          c.extra_border = n % 3;
           ++n;
-          expectMatchesScalar(c);
+          cases.push_back(c);
         }
+  return cases;
+}
+
+TEST_P(PhotometricSimd, MatchesScalar) {
+  for (const Case& c : sweep({{37, 29}, {321, 241}, {320, 240}, {12, 9}})) expectMatchesScalar(c);
 }
 
 TEST_P(PhotometricSimd, EmptyInteriorGivesZero) {
@@ -168,26 +175,11 @@ TEST_P(PhotometricSimd, EmptyInteriorGivesZero) {
   EXPECT_EQ(out.sum_squared_error, 0.0);
 }
 
-// The cases of MatchesScalar, on clean and occluded current images.
+// Cases like MatchesScalar's, each on a clean and an occluded current image.
 std::vector<std::pair<Case, bool>> robustCases() {
   std::vector<std::pair<Case, bool>> cases;
-  const int sizes[][2] = {{37, 29}, {321, 241}, {12, 9}, {7, 7}};
-  int n = 0;
-  for (const auto& size : sizes)
-    for (GradientFilter f : {GradientFilter::central, GradientFilter::sobel, GradientFilter::visp7})
-      for (bool from_desired : {true, false})
-        for (bool occluded : {false, true}) {
-          Case c;
-          c.width = size[0];
-          c.height = size[1];
-          c.gradient = f;
-          c.from_desired = from_desired;
-          c.depth_map = n % 2 == 1;
-          c.texture = n % 3 == 0 ? Texture::smooth : Texture::random;
-          c.extra_border = n % 3;
-          ++n;
-          cases.push_back({c, occluded});
-        }
+  for (const Case& c : sweep({{37, 29}, {321, 241}, {12, 9}, {7, 7}}))
+    for (bool occluded : {false, true}) cases.push_back({c, occluded});
   return cases;
 }
 
