@@ -42,16 +42,13 @@ constexpr std::size_t kLevelFloats = static_cast<std::size_t>(kLevels) * kRowFlo
 // Interleaved copies of a window's level table, chosen by column: pixels
 // added one after the other, which in smooth images share a level, go to
 // different copies, so a row add need not wait for the previous one's store
-// (MATH.md s.6). The per-window path adds neighbouring pixels back to back
-// and takes four; the chained path, two per window (three windows' tables,
-// 48 KB, then fit in L1 with the image rows).
-constexpr int kCopies = 4;
-constexpr int kChainCopies = 2;
+// (MATH.md s.6). Two: four measured slower, every copy costing its read when
+// the window is finished, and three windows' tables (48 KB) then fit in L1.
+constexpr int kCopies = 2;
 // Windows a chained walk carries at once: the two a row can meet in a
 // half-overlapping grid, and a third that starts in the band where one ends.
 constexpr int kChainSlots = 3;
-constexpr std::size_t kTableFloats =
-    std::max(static_cast<std::size_t>(kCopies), static_cast<std::size_t>(kChainSlots * kChainCopies)) * kLevelFloats;
+constexpr std::size_t kTableFloats = static_cast<std::size_t>(kChainSlots) * kCopies * kLevelFloats;
 // Image rows per band of the chained walk. Bands sit on a fixed grid of
 // image rows (not of window rows), so that every window meets the same bands
 // whichever windows it is walked with.
@@ -72,7 +69,7 @@ constexpr int kWeightFloats = kChainSlots * 2 * kRowFloats;
 constexpr int kMaxBatch = 256;
 
 struct Scratch {
-  float* tables;   // float level tables: kCopies of slot 0, or kChainCopies of each slot
+  float* tables;   // float level tables: kCopies per slot
   double* sums;    // kChainSlots double level tables, kLevels x kRowFloats each
   float* rows;     // kMaxLanes transposed pixel rows
   float* weights;  // kBandRows x kWeightFloats
@@ -478,6 +475,7 @@ HWY_INLINE void Block(const std::uint8_t* HWY_RESTRICT image, std::ptrdiff_t str
       F2[c][p] = hn::Load(d, factors + c * kFactorFloats + kRowFloats + p * kL);
     }
   // Column u + c adds to copy (u + c) mod 2.
+  static_assert(kCopies == 2);
   float* tables[kChainSlots][2];
   for (int s = 0; s < kChainSlots; ++s) {
     tables[s][0] = copies[s] + (u & 1) * kLevelFloats;
@@ -534,7 +532,7 @@ void ChainPass(Context& cx, const int* chain, const int* slot, int n) {
   float* copies[kChainSlots];
   double* sums[kChainSlots];
   for (int s = 0; s < kChainSlots; ++s) {
-    copies[s] = cx.s.tables + static_cast<std::size_t>(s) * kChainCopies * kLevelFloats;
+    copies[s] = cx.s.tables + static_cast<std::size_t>(s) * kCopies * kLevelFloats;
     sums[s] = cx.s.sums + static_cast<std::size_t>(s) * kLevelFloats;
   }
   int v_last = lead.v_end;
@@ -591,10 +589,10 @@ void ChainPass(Context& cx, const int* chain, const int* slot, int n) {
       const Window& win = in.windows[active[s]];
       visits[s] += (std::min(r1, win.v_end) - std::max(r0, win.v_begin)) * width;
       if (win.v_end <= r1) {
-        Finish<JacobianForm::kernel, kChainCopies>(cx.lb, copies[s], sums[s], flushed[s], cx.windowTable(active[s]));
+        Finish<JacobianForm::kernel, kCopies>(cx.lb, copies[s], sums[s], flushed[s], cx.windowTable(active[s]));
         active[s] = -1;
       } else if (visits[s] + (std::min(r1 + kBandRows, win.v_end) - r1) * width > kFlushVisits) {
-        Flush<kChainCopies>(copies[s], sums[s], flushed[s]);
+        Flush<kCopies>(copies[s], sums[s], flushed[s]);
         visits[s] = 0;
         flushed[s] = true;
       }
