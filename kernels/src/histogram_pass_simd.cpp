@@ -600,6 +600,13 @@ void ChainPass(Context& cx, const int* chain, const int* slot, int n) {
   }
 }
 
+// Zeroes lanes 0 .. n - 1 of every quantity.
+template <class D>
+HWY_INLINE void ZeroFirst(D d, int n, hn::Vec<D> (&q)[8]) {
+  const auto keep = hn::Not(hn::FirstN(d, static_cast<std::size_t>(n)));
+  for (auto& x : q) x = hn::IfThenElseZero(keep, x);
+}
+
 // One window on its own (spline form, or a depth map): vectors of pixels,
 // transposed into rows, scattered into window table 0.
 template <JacobianForm kForm, GradientFilter kFilter, bool kDepthMap>
@@ -640,49 +647,59 @@ void WindowPass(Context& cx, int k) {
     r.wv = static_cast<float>(win.wv[v - win.v_begin]);
     if constexpr (kForm == JacobianForm::kernel) r.gv = static_cast<float>(win.dwv[v - win.v_begin] * cam.py);
     r.y = static_cast<float>((v - cam.v0) / cam.py);
-    if (width >= lanes) {
-      int u = win.u_begin;
+    // Blocks of pixels; the last is shifted back to end at u_end, so that no
+    // load leaves the window, and the lanes of pixels the blocks before it
+    // added are zeroed (adding a zero row changes no sum).
+    int u = win.u_begin;
 #if HWY_TARGET != HWY_SCALAR && HWY_MAX_BYTES >= 64
-      // Where vectors hold 16 lanes, blocks of 16 pixels: their quantities
-      // in 16 lanes (half the instructions), transposed and added as two
-      // blocks of 8.
-      const hn::CappedTag<float, 2 * kRowFloats> d16;
-      if constexpr (hn::MaxLanes(d16) == 2 * kRowFloats && hn::MaxLanes(RowTag()) == kRowFloats) {
-        for (; u + 2 * kRowFloats <= win.u_end; u += 2 * kRowFloats) {
+    // Where vectors hold 16 lanes, blocks of 16 pixels: their quantities in
+    // 16 lanes (half the instructions), transposed and added as two blocks
+    // of 8.
+    const hn::CappedTag<float, 2 * kRowFloats> d16;
+    if constexpr (hn::MaxLanes(d16) == 2 * kRowFloats && hn::MaxLanes(RowTag()) == kRowFloats) {
+      if (width >= 2 * kRowFloats)
+        for (; u < win.u_end; u += 2 * kRowFloats) {
+          const int start = std::min(u, win.u_end - 2 * kRowFloats);
           hn::Vec<decltype(d16)> q16[8];
-          ComputeQuantities<kForm, kFilter, kDepthMap>(d16, r, u, q16);
+          ComputeQuantities<kForm, kFilter, kDepthMap>(d16, r, start, q16);
+          if (start < u) ZeroFirst(d16, u - start, q16);
           hn::Vec<RowTag> q[8];
           for (int c = 0; c < 8; ++c) q[c] = hn::LowerHalf(q16[c]);
-          ScatterRows(d, q, r.image + u, copies);
+          ScatterRows(d, q, r.image + start, copies);
           for (int c = 0; c < 8; ++c) q[c] = hn::UpperHalf(d, q16[c]);
-          ScatterRows(d, q, r.image + u + kRowFloats, copies);
+          ScatterRows(d, q, r.image + start + kRowFloats, copies);
         }
-      }
+    }
 #endif
-      // The last block is shifted back to end at u_end and adds only the
-      // pixels the previous blocks did not, so no load leaves the window.
+#if HWY_TARGET != HWY_SCALAR
+    // Blocks of 8 transposed in registers.
+    if constexpr (hn::MaxLanes(RowTag()) == kRowFloats) {
+      if (width >= kRowFloats)
+        for (; u < win.u_end; u += kRowFloats) {
+          const int start = std::min(u, win.u_end - kRowFloats);
+          hn::Vec<RowTag> q[8];
+          ComputeQuantities<kForm, kFilter, kDepthMap>(d, r, start, q);
+          if (start < u) ZeroFirst(d, u - start, q);
+          ScatterRows(d, q, r.image + start, copies);
+        }
+    }
+#endif
+    // Other vector widths, and windows narrower than a vector: rows
+    // transposed through memory.
+    if (width >= lanes) {
       for (; u < win.u_end; u += lanes) {
         const int start = std::min(u, win.u_end - lanes);
         hn::Vec<RowTag> q[8];
         ComputeQuantities<kForm, kFilter, kDepthMap>(d, r, start, q);
-#if HWY_TARGET != HWY_SCALAR
-        if constexpr (hn::MaxLanes(RowTag()) == kRowFloats) {
-          if (start == u) {
-            ScatterRows(d, q, r.image + start, copies);
-            continue;
-          }
-        }
-#endif
         StoreRows8(d, q, s.rows);
         Scatter(r.image + start, u - start, lanes, s.rows, s.tables);
       }
-    } else {
-      for (int u = win.u_begin; u < win.u_end; ++u) {
-        hn::Vec<decltype(d1)> q[8];
-        ComputeQuantities<kForm, kFilter, kDepthMap>(d1, r, u, q);
-        StoreRows8(d1, q, s.rows);
-        Scatter(r.image + u, 0, 1, s.rows, s.tables);
-      }
+    }
+    for (; u < win.u_end; ++u) {
+      hn::Vec<decltype(d1)> q[8];
+      ComputeQuantities<kForm, kFilter, kDepthMap>(d1, r, u, q);
+      StoreRows8(d1, q, s.rows);
+      Scatter(r.image + u, 0, 1, s.rows, s.tables);
     }
     visits += width;
     if (visits + width > kFlushVisits && v + 1 < win.v_end) {
