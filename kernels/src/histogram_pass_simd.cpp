@@ -131,14 +131,14 @@ inline long pixelCount(const Window& w) {
 // The windows of one batch that one part computes, in processing order:
 // windows with the same columns together (in order of first appearance), by
 // first row within them. Parts are consecutive runs of that order of about
-// equal pixel counts, so a part keeps most of its column chains whole.
+// equal cost, so a part keeps most of its column chains whole.
 struct Plan {
   int count = 0;
   int index[kMaxBatch];  // into the call's windows
   int group[kMaxBatch];  // equal for windows with the same columns
 };
 
-inline void plan(const Window* windows, int first, int n, int part, int parts, Plan* out) {
+inline void plan(const Window* windows, int first, int n, int part, int parts, bool chained, Plan* out) {
   int order[kMaxBatch], group[kMaxBatch];
   for (int i = 0; i < n; ++i) {
     group[i] = i;
@@ -161,21 +161,52 @@ inline void plan(const Window* windows, int first, int n, int part, int parts, P
     }
     order[j] = i;
   }
-  long total = 0;
-  for (int i = 0; i < n; ++i) total += pixelCount(windows[first + i]);
-  out->count = 0;
-  long done = 0;
+  // What each window costs, in fifths of a pixel visit. Walked in a chain,
+  // a row a window shares with the previous one of its column costs 3/5 of
+  // one of its own (measured: a row adding to two windows costs 1.6 rows
+  // adding to one), and the previous window paid the rest.
+  long cost[kMaxBatch], total = 0;
   for (int i = 0; i < n; ++i) {
-    const long cost = pixelCount(windows[first + order[i]]);
-    // The part whose share holds the middle of this window's pixels.
-    const long middle2 = 2 * done + cost;
-    const int p = total > 0 ? static_cast<int>(std::min<long>(parts - 1, middle2 * parts / (2 * total))) : 0;
-    done += cost;
-    if (p != part) continue;
+    const Window& w = windows[first + order[i]];
+    const long rows = std::max(w.v_end - w.v_begin, 0);
+    long shared = 0;
+    if (chained && i > 0 && group[order[i - 1]] == group[order[i]])
+      shared = std::clamp<long>(windows[first + order[i - 1]].v_end - w.v_begin, 0, rows);
+    cost[i] = std::max(w.u_end - w.u_begin, 0) * (5 * rows - 2 * shared);
+    total += cost[i];
+  }
+  // Parts are filled in order up to the least cost `most` that lets `parts`
+  // of them take every window (found by bisection): the costliest part, the
+  // one the others wait for, is as cheap as consecutive runs allow.
+  auto filled = [&](long most, auto&& take) {
+    int p = 0;
+    long sum = 0;
+    for (int i = 0; i < n; ++i) {
+      if (sum > 0 && sum + cost[i] > most) {
+        ++p;
+        sum = 0;
+      }
+      sum += cost[i];
+      take(i, p);
+    }
+    return p + 1;
+  };
+  long lo = 0, hi = total;
+  for (int i = 0; i < n; ++i) lo = std::max(lo, cost[i]);
+  while (lo < hi) {
+    const long mid = lo + (hi - lo) / 2;
+    if (filled(mid, [](int, int) {}) <= parts)
+      hi = mid;
+    else
+      lo = mid + 1;
+  }
+  out->count = 0;
+  filled(lo, [&](int i, int p) {
+    if (p != part) return;
     out->index[out->count] = first + order[i];
     out->group[out->count] = group[order[i]];
     ++out->count;
-  }
+  });
 }
 
 // What ComputeQuantities needs for one window row; float copies of the doubles.
@@ -773,7 +804,8 @@ void HistogramPassTarget(const HistogramPassInput& in, double* table, float* scr
   const bool depth_map = in.depth.data != nullptr;
   for (int first = 0; first < in.window_count; first += kMaxBatch) {
     Plan all;
-    plan(in.windows, first, std::min(kMaxBatch, in.window_count - first), part, parts, &all);
+    plan(in.windows, first, std::min(kMaxBatch, in.window_count - first), part, parts,
+         in.form == JacobianForm::kernel && !depth_map, &all);
     // Empty windows keep zero tables; the others are started from zero.
     Plan p;
     p.count = 0;
@@ -821,7 +853,7 @@ void histogramPass(const HistogramPassInput& in, double* table, float* scratch, 
   for (int first = 0; first < in.window_count; first += histogram_simd::kMaxBatch) {
     histogram_simd::Plan p;
     histogram_simd::plan(in.windows, first, std::min(histogram_simd::kMaxBatch, in.window_count - first), part,
-                         parts, &p);
+                         parts, false, &p);
     for (int i = 0; i < p.count; ++i) {
       HistogramPassInput one = in;
       one.windows = in.windows + p.index[i];
