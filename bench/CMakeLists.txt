@@ -8,7 +8,8 @@ add_executable(histvs_bench
   bench_images.cpp
   peer_opencv_bench.cpp
   kernels_bench.cpp
-  raycast_bench.cpp)
+  raycast_bench.cpp
+  servo_bench.cpp)
 target_link_libraries(histvs_bench PRIVATE histvs_sim benchmark::benchmark ${OpenCV_LIBS})
 target_compile_options(histvs_bench PRIVATE ${HISTVS_WARNINGS})
 if(VISP_FOUND)

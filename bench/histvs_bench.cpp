@@ -78,7 +78,7 @@ void loopIteration(benchmark::State& state, int w, int h) {
   const ControlOptions control;
   for (auto _ : state) {
     sim::renderPlanar(im.scene, cMo, im.camera, w, h, {}, r);
-    const NormalEquations ne = feature.evaluate({greyView(r.image), {}, 0.8}, 0);
+    const NormalEquations ne = feature.evaluate({greyView(r.image), {}, 0.8});
     const Vector6d v = velocity(ne.H, ne.g, control);
     benchmark::DoNotOptimize(v.data());
   }

@@ -8,7 +8,9 @@ add_library(histvs_kernels
   src/photometric_pass.cpp
   src/histogram_pass_simd.cpp
   src/photometric_pass_simd.cpp
-  src/gaussian_blur.cpp)
+  src/gaussian_blur.cpp
+  src/tile_range.cpp
+  src/tile_range_simd.cpp)
 add_library(histvs::kernels ALIAS histvs_kernels)
 target_include_directories(histvs_kernels PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -19,4 +21,4 @@ target_include_directories(histvs_kernels PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/sr
 target_link_libraries(histvs_kernels PRIVATE hwy::hwy)
 target_compile_options(histvs_kernels PRIVATE ${HISTVS_WARNINGS})
 set_target_properties(histvs_kernels PROPERTIES EXPORT_NAME kernels)
-target_compile_features(histvs_kernels PUBLIC cxx_std_20)
+target_compile_features(histvs_kernels PUBLIC cxx_std_17)  # as histvs_lib: C++17 public headers

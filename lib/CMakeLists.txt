@@ -10,9 +10,13 @@ add_library(histvs_lib
   src/control_law.cpp
   src/histogram_servo_feature.cpp
   src/photometric_servo_feature.cpp
-  src/staged_servo_feature.cpp
   src/preprocessed_servo_feature.cpp
-  src/servo_loop.cpp)
+  src/names.cpp
+  src/method.cpp
+  src/texture_coverage.cpp
+  src/servo.cpp
+  src/servo_loop.cpp
+  src/report.cpp)
 add_library(histvs::histvs ALIAS histvs_lib)
 target_include_directories(histvs_lib PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -20,4 +24,8 @@ target_include_directories(histvs_lib PUBLIC
 target_link_libraries(histvs_lib PUBLIC histvs_kernels Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE TBB::tbb)
 target_compile_options(histvs_lib PRIVATE ${HISTVS_WARNINGS})
 set_target_properties(histvs_lib PROPERTIES OUTPUT_NAME histvs EXPORT_NAME histvs)
-target_compile_features(histvs_lib PUBLIC cxx_std_20)
+# The library builds as C++20 (CMAKE_CXX_STANDARD); its public headers are
+# C++17 and so is what it asks of a consumer, so that C++17 code bases (ViSP
+# 3.5's headers are not valid C++20) can include it. tests/CMakeLists.txt
+# compiles every public header on its own as C++17.
+target_compile_features(histvs_lib PUBLIC cxx_std_17)

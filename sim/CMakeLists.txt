@@ -47,7 +47,7 @@ add_library(histvs_cli_commands STATIC
   cli/study_command.cpp
   cli/fidelity_command.cpp
   cli/render_command.cpp
-  cli/report.cpp)
+  cli/difference_image.cpp)
 target_link_libraries(histvs_cli_commands PUBLIC histvs_sim CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(histvs_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_compile_options(histvs_cli_commands PRIVATE ${HISTVS_WARNINGS})

@@ -17,7 +17,8 @@ add_executable(histvs_tests
   robustness_test.cpp
   simd_parity_test.cpp
   study_test.cpp
-  kernel_form_test.cpp)
+  kernel_form_test.cpp
+  servo_test.cpp)
 target_link_libraries(histvs_tests PRIVATE histvs_sim GTest::gtest_main)
 target_compile_options(histvs_tests PRIVATE ${HISTVS_WARNINGS})
 target_compile_definitions(histvs_tests PRIVATE HISTVS_CLI="$<TARGET_FILE:histvs_cli>"
@@ -30,3 +31,29 @@ add_executable(histvs_alloc_tests alloc_test.cpp)
 target_link_libraries(histvs_alloc_tests PRIVATE histvs_sim GTest::gtest_main)
 target_compile_options(histvs_alloc_tests PRIVATE ${HISTVS_WARNINGS})
 gtest_discover_tests(histvs_alloc_tests DISCOVERY_TIMEOUT 60)
+
+# Every public header compiles on its own as C++17 (what the exported targets
+# ask of a consumer), with the project's warnings as errors: one translation
+# unit per header, built by a test so that a C++20-only construct in a header
+# fails the suite.
+file(GLOB _histvs_public_headers CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/lib/include/histvs/*.hpp
+  ${PROJECT_SOURCE_DIR}/kernels/include/histvs_kernels/*.hpp)
+set(_histvs_header_units "")
+foreach(_h IN LISTS _histvs_public_headers)
+  get_filename_component(_dir ${_h} DIRECTORY)
+  get_filename_component(_dir ${_dir} NAME)
+  get_filename_component(_name ${_h} NAME)
+  string(MAKE_C_IDENTIFIER "${_dir}_${_name}" _id)
+  set(_unit ${CMAKE_CURRENT_BINARY_DIR}/cxx17_headers/${_id}.cpp)
+  file(CONFIGURE OUTPUT ${_unit} CONTENT
+       "#include <${_dir}/${_name}>\nstatic_assert(__cplusplus == 201703L, \"compiled as C++17\");\n")
+  list(APPEND _histvs_header_units ${_unit})
+endforeach()
+add_library(histvs_headers_cxx17 OBJECT EXCLUDE_FROM_ALL ${_histvs_header_units})
+set_target_properties(histvs_headers_cxx17 PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+target_link_libraries(histvs_headers_cxx17 PRIVATE histvs_lib)
+target_include_directories(histvs_headers_cxx17 SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_options(histvs_headers_cxx17 PRIVATE -Wall -Wextra -Wpedantic -Werror)
+add_test(NAME PublicHeaders.EachCompilesOnItsOwnAsCxx17
+         COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target histvs_headers_cxx17)

@@ -10,6 +10,7 @@
 #include "histvs/histogram_servo_feature.hpp"
 #include "histvs/photometric_servo_feature.hpp"
 #include "histvs/preprocessed_servo_feature.hpp"
+#include "histvs/servo.hpp"
 #include "test_scenes.hpp"
 
 namespace {
@@ -44,10 +45,10 @@ namespace {
 
 template <class Feature>
 long allocationsPerFrame(Feature& feature, const Frame& a, const Frame& b) {
-  feature.evaluate(a, 0);  // the first call with this configuration may allocate
+  feature.evaluate(a);  // the first call with this configuration may allocate
   const long before = g_allocations.load();
   for (int i = 0; i < 5; ++i) {
-    const NormalEquations ne = feature.evaluate(i % 2 ? a : b, i + 1);
+    const NormalEquations ne = feature.evaluate(i % 2 ? a : b);
     EXPECT_TRUE(ne.H.allFinite());
   }
   return g_allocations.load() - before;
@@ -105,5 +106,21 @@ TEST(Allocation, RobustAndPreprocessedHistogramFeaturesAllocateNothingPerFrame) 
     f->setDesired({greyView(des), {}, 0.8});
     EXPECT_EQ(allocationsPerFrame(*f, Frame{greyView(cur), {}, 0.8}, Frame{greyView(des), {}, 0.8}), 0)
         << "blur " << p.blur_sigma << " normalize " << p.normalize;
+  }
+}
+
+TEST(Allocation, ServoStepAllocatesNothingPerFrame) {
+  const test::View view = test::paperView(test::Texture::klimt);
+  const cv::Mat des = view.image(), cur = view.image(poseFromVector(Vector6d::Constant(0.004)));
+  for (const char* name : {"kernel-photometric", "photometric", "robust", "coarse-to-fine"}) {
+    Servo servo(method(name), view.camera, 320, 240);
+    servo.setDesired({greyView(des), {}, 0.8});
+    servo.step({greyView(cur), {}, 0.8});  // the first call with this configuration may allocate
+    const long before = g_allocations.load();
+    for (int i = 0; i < 4; ++i) {
+      const ServoStep s = servo.step({greyView(cur), {}, 0.8});
+      EXPECT_EQ(s.status, ServoStatus::running) << name << ": " << s.message;
+    }
+    EXPECT_EQ(g_allocations.load() - before, 0) << name;
   }
 }

@@ -44,12 +44,15 @@ TEST(Cli, ServoWritesTheCompleteReport) {
     EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(out) / f)) << f;
   std::ifstream js(std::filesystem::path(out) / "summary.json");
   const nlohmann::json j = nlohmann::json::parse(js);
-  for (const char* k : {"scenario", "feature", "control", "converged", "iterations", "initial_translation_error_m",
-                        "initial_rotation_error_deg", "final_translation_error_m", "final_rotation_error_deg",
-                        "mean_feature_ms", "wall_time_s"})
+  for (const char* k : {"scenario", "method", "stop", "loop", "servo", "success", "termination", "message",
+                        "iterations", "switch_iterations", "initial_translation_error_m", "initial_rotation_error_deg",
+                        "final_translation_error_m", "final_rotation_error_deg", "mean_step_ms", "wall_time_s"})
     EXPECT_TRUE(j.contains(k)) << k;
   EXPECT_EQ(j["scenario"], "paper-4dof");
-  EXPECT_TRUE(j["converged"].get<bool>());
+  EXPECT_EQ(j["method"]["name"], "kernel-photometric");
+  EXPECT_EQ(j["method"]["stages"].size(), 2u);
+  EXPECT_TRUE(j["success"].get<bool>());
+  EXPECT_FALSE(j["message"].get<std::string>().empty());
   EXPECT_LT(j["final_translation_error_m"].get<double>(), 1e-3);
   std::ifstream csv(std::filesystem::path(out) / "trajectory.csv");
   std::string header;
@@ -73,6 +76,11 @@ TEST(Cli, BadInputExitsWithTwoAndAMessage) {
       {"--depth map", "map"},
       {"--scene /nonexistent.yaml", "/nonexistent.yaml"},
       {"--scenario paper-nonplanar --texture /tmp/t.png", "--texture"},
+      {"--control lm", "levenberg-marquardt"},
+      {"--method photometric --bins 8", "--bins"},
+      {"--method nope", "kernel-photometric"},
+      {"--feature photometric --coarse-sigma 2", "--coarse-sigma"},
+      {"--lost-untextured 2", "lost_untextured"},
   };
   for (const auto& [args, needle] : cases) {
     const Result r = run("servo --quiet --max-iterations 2 --out " + out + " " + args);

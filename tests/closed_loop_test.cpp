@@ -17,8 +17,10 @@ void expectConverges(const std::string& name) {
   EXPECT_GT(r.initial_error.translation_m, 0.02);
   EXPECT_LT(r.final_error.translation_m, 1e-3) << name;
   EXPECT_LT(r.final_error.rotation_deg, 0.1) << name;
-  EXPECT_TRUE(r.converged);
-  EXPECT_NE(r.stop_reason, "iteration limit");
+  EXPECT_TRUE(r.success);
+  // Ended by a rule on image information, as a robot's servo must.
+  EXPECT_TRUE(r.termination == ServoStatus::stalled || r.termination == ServoStatus::converged)
+      << toString(r.termination) << ": " << r.message;
   // The record follows the true error down.
   EXPECT_NEAR(r.records.front().translation_error_m, r.initial_error.translation_m, 1e-12);
   EXPECT_LT(r.records.back().translation_error_m, 1e-3);
@@ -34,10 +36,10 @@ TEST(ClosedLoop, VispPhotometricConverges) { expectConverges("visp-photometric")
 
 TEST(ClosedLoop, ADivergentSetUpIsReportedAsNotConverged) {
   sim::Scenario s = sim::scenario("paper-4dof");
-  s.servo.max_iterations = 5;
+  s.stop.max_iterations = 5;
   const sim::ScenarioRun run = sim::runScenario(s);
-  EXPECT_FALSE(run.summary.converged);
-  EXPECT_EQ(run.summary.stop_reason, "iteration limit");
+  EXPECT_FALSE(run.summary.success);
+  EXPECT_EQ(run.summary.termination, ServoStatus::iteration_limit);
   EXPECT_EQ(run.summary.iterations, 5);
 }
 
@@ -51,23 +53,25 @@ TEST(ClosedLoop, WideSixDofConvergesToPhotometricPrecisionWherePhotometricServoi
   EXPECT_LT(run.summary.final_error.rotation_deg, 0.01);
   // The switch to the photometric stage happened, on image information,
   // and is visible in the records.
-  const int sw = run.feature["switch_iteration"].get<int>();
+  ASSERT_EQ(run.summary.switch_iterations.size(), 1u);
+  const int sw = run.summary.switch_iterations[0];
   EXPECT_GT(sw, 0);
-  EXPECT_EQ(run.summary.records[sw - 1].phase, 0);
-  EXPECT_EQ(run.summary.records[sw].phase, 1);
+  EXPECT_EQ(run.summary.records[sw - 1].stage, 0);
+  EXPECT_EQ(run.summary.records[sw - 1].status, ServoStatus::stage_switched);
+  EXPECT_EQ(run.summary.records[sw].stage, 1);
 
-  s.feature = sim::FeatureKind::photometric;
+  s.method = method("photometric");
   const sim::ScenarioRun photometric = sim::runScenario(s);
   std::printf("  wide-6dof, photometric alone: %s\n", photometric.summary.briefReport().c_str());
-  EXPECT_FALSE(photometric.summary.converged);
+  EXPECT_FALSE(photometric.summary.success);
 }
 
 TEST(ClosedLoop, AdaptiveDampingConvergesAndValidates) {
   sim::Scenario s = sim::scenario("paper-6dof");
-  s.servo.control.adaptive_mu = true;
-  s.servo.control.mu = 0.1;
+  s.method.control.adaptive_mu = true;
+  s.method.control.mu = 0.1;
   const sim::ScenarioRun run = sim::runScenario(s);
-  EXPECT_TRUE(run.summary.converged) << run.summary.briefReport();
-  s.servo.control.mu_decrease = 0;
+  EXPECT_TRUE(run.summary.success) << run.summary.briefReport();
+  s.method.control.mu_decrease = 0;
   EXPECT_THROW(sim::runScenario(s), InvalidArgument);
 }

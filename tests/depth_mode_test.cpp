@@ -65,9 +65,9 @@ Pose offGoal() {
 
 TEST(DepthMode, NamesRoundTripAndBadNamesAreRefused) {
   for (DepthMode m : {DepthMode::constant, DepthMode::exact, DepthMode::desired})
-    EXPECT_EQ(parseDepthMode(toString(m)), m);
+    EXPECT_EQ(parse<DepthMode>(toString(m)), m);
   try {
-    parseDepthMode("map");
+    parse<DepthMode>("map");
     FAIL() << "no exception";
   } catch (const InvalidArgument& e) {
     EXPECT_NE(std::string(e.what()).find("'map'"), std::string::npos) << e.what();

@@ -1,8 +1,7 @@
 // Robustness machinery: the perturbations are what they say and repeat for
-// a seed; the staged feature walks its stages in order; the preprocessing
-// matches OpenCV's filter and undoes a global exposure change; robust
-// weights and normalisation are what make the occluded and relit runs
-// converge, judged against the true pose error.
+// a seed; the preprocessing matches OpenCV's filter and undoes a global
+// exposure change; robust weights and normalisation are what make the
+// occluded and relit runs converge, judged against the true pose error.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,7 +10,6 @@
 #include "histvs/error.hpp"
 #include "histvs/opencv_interop.hpp"
 #include "histvs/preprocessed_servo_feature.hpp"
-#include "histvs/staged_servo_feature.hpp"
 #include "histvs_kernels/gaussian_blur.hpp"
 #include "histvs_sim/perturbation.hpp"
 #include "histvs_sim/scenario_run.hpp"
@@ -28,7 +26,7 @@ class Probe : public ServoFeature {
  public:
   explicit Probe(std::string name) : name_(std::move(name)) {}
   void setDesired(const Frame& f) override { desired_mean = cv::mean(toMat(f.image))[0]; }
-  NormalEquations evaluate(const Frame& f, int) override {
+  NormalEquations evaluate(const Frame& f) override {
     ++evaluations;
     current_mean = cv::mean(toMat(f.image))[0];
     NormalEquations ne;
@@ -36,7 +34,6 @@ class Probe : public ServoFeature {
     return ne;
   }
   std::string name() const override { return name_; }
-  nlohmann::json describe() const override { return {{"type", name_}}; }
   static cv::Mat toMat(const GreyView& v) {
     return cv::Mat(v.height, v.width, CV_8UC1, const_cast<std::uint8_t*>(v.data), static_cast<std::size_t>(v.stride));
   }
@@ -127,42 +124,9 @@ TEST(Preprocessing, NormalisationUndoesAGlobalExposureChange) {
   Probe* seen = probe.get();
   PreprocessedServoFeature f(std::move(probe), {0, true}, 320, 240);
   f.setDesired({greyView(t), {}, 1});
-  f.evaluate({greyView(relit), {}, 1}, 0);
+  f.evaluate({greyView(relit), {}, 1});
   EXPECT_NEAR(seen->current_mean, seen->desired_mean, 1.5);
   EXPECT_THROW(PreprocessedServoFeature(std::make_unique<Probe>("p"), {25, false}, 320, 240), InvalidArgument);
-}
-
-TEST(Staged, StagesRunInOrderAndRecordTheirSwitches) {
-  std::vector<std::unique_ptr<ServoFeature>> stages;
-  std::vector<Probe*> probes;
-  for (const char* n : {"coarse", "fine", "finish"}) {
-    auto p = std::make_unique<Probe>(n);
-    probes.push_back(p.get());
-    stages.push_back(std::move(p));
-  }
-  SwitchRule rule;
-  rule.patience = 2;
-  StagedServoFeature f(std::move(stages), rule);
-  const cv::Mat image = flat(10);
-  f.setDesired({greyView(image), {}, 1});
-  EXPECT_EQ(f.name(), "coarse+fine+finish");
-  int it = 0;
-  auto step = [&](double speed) {
-    f.evaluate({greyView(image), {}, 1}, it++);
-    f.observeVelocity(Vector6d::Constant(speed));
-  };
-  step(1);
-  step(0);
-  step(0);  // two slow iterations: the second stage from iteration 3
-  EXPECT_EQ(f.phase(), 1);
-  step(1);
-  EXPECT_TRUE(f.advance());  // a stall moves on at once
-  EXPECT_EQ(f.phase(), 2);
-  EXPECT_FALSE(f.advance());  // the last stage has nowhere to go
-  EXPECT_EQ(f.switchIterations(), (std::vector<int>{3, 4}));
-  EXPECT_EQ(probes[0]->evaluations, 3);
-  EXPECT_EQ(probes[1]->evaluations, 1);
-  EXPECT_THROW(StagedServoFeature(std::vector<std::unique_ptr<ServoFeature>>{}, rule), InvalidArgument);
 }
 
 TEST(RobustServo, OcclusionNeedsTheRobustWeightsAndConvergesWithThem) {
@@ -170,8 +134,8 @@ TEST(RobustServo, OcclusionNeedsTheRobustWeightsAndConvergesWithThem) {
   const ServoSummary robust = run(s);
   std::printf("  paper-occlusion robust: %s\n", robust.briefReport().c_str());
   EXPECT_TRUE(success(robust));
-  EXPECT_TRUE(robust.converged);
-  s.histogram.robust = s.photometric.robust = false;
+  EXPECT_TRUE(robust.success);
+  s.method = method("kernel-photometric");
   const ServoSummary plain = run(s);
   std::printf("  paper-occlusion without robust weights: %s\n", plain.briefReport().c_str());
   EXPECT_FALSE(success(plain));
@@ -181,7 +145,7 @@ TEST(RobustServo, NormalisationUndoesAnExposureChangeInTheLoop) {
   sim::Scenario s = sim::scenario("paper-6dof");
   s.perturb.lighting = {1.25, -15, 0, 10};
   const ServoSummary plain = run(s);
-  s.normalize_intensity = true;
+  for (Stage& st : s.method.stages) st.preprocessing.normalize = true;
   const ServoSummary normalised = run(s);
   std::printf("  exposure change: plain %s | normalised %s\n", plain.briefReport().c_str(),
               normalised.briefReport().c_str());
@@ -191,12 +155,12 @@ TEST(RobustServo, NormalisationUndoesAnExposureChangeInTheLoop) {
 
 TEST(RobustServo, CoarseToFineSwitchesTwiceAndConverges) {
   sim::Scenario s = sim::scenario("paper-6dof");
-  s.coarse_sigma = 3;
+  s.method = method("coarse-to-fine");
   const sim::ScenarioRun r = sim::runScenario(s);
   std::printf("  coarse-to-fine: %s, switches %s\n", r.summary.briefReport().c_str(),
-              r.feature["switch_iterations"].dump().c_str());
+              r.servo["switch_iterations"].dump().c_str());
   EXPECT_TRUE(success(r.summary));
-  const auto sw = r.feature["switch_iterations"].get<std::vector<int>>();
+  const std::vector<int>& sw = r.summary.switch_iterations;
   ASSERT_EQ(sw.size(), 2u);
   EXPECT_GT(sw[0], 0);
   EXPECT_GT(sw[1], sw[0]);

@@ -4,21 +4,6 @@
 
 namespace histvs {
 
-std::string toString(DepthMode mode) {
-  switch (mode) {
-    case DepthMode::constant: return "constant";
-    case DepthMode::exact: return "exact";
-    case DepthMode::desired: return "desired";
-  }
-  return "?";
-}
-
-DepthMode parseDepthMode(const std::string& text) {
-  for (DepthMode m : {DepthMode::constant, DepthMode::exact, DepthMode::desired})
-    if (text == toString(m)) return m;
-  detail::fail("Unknown depth mode '", text, "'; expected constant, exact or desired.");
-}
-
 void DepthSelector::setDesired(const Frame& desired) {
   desired_.clear();
   desired_view_ = {};

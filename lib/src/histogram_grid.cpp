@@ -12,26 +12,6 @@
 
 namespace histvs {
 
-std::string toString(WindowShape s) {
-  switch (s) {
-    case WindowShape::cell: return "cell";
-    case WindowShape::gaussian: return "gaussian";
-    case WindowShape::cos2: return "cos2";
-  }
-  return "?";
-}
-
-std::string toString(JacobianForm f) { return f == JacobianForm::spline ? "spline" : "kernel"; }
-
-std::string toString(GradientFilter f) {
-  switch (f) {
-    case GradientFilter::central: return "central";
-    case GradientFilter::sobel: return "sobel";
-    case GradientFilter::visp7: return "visp7";
-  }
-  return "?";
-}
-
 void HistogramGridOptions::validate() const {
   if (grid_x < 1 || grid_x > 16) detail::fail("Grid width grid_x must be in 1..16, got ", grid_x, ".");
   if (grid_y < 1 || grid_y > 16) detail::fail("Grid height grid_y must be in 1..16, got ", grid_y, ".");

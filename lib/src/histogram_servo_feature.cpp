@@ -7,8 +7,6 @@
 
 namespace histvs {
 
-std::string toString(HistogramLaw law) { return law == HistogramLaw::rho ? "rho" : "bins"; }
-
 void HistogramServoOptions::validate() const {
   grid.validate();
   if (law == HistogramLaw::rho && robust)
@@ -40,7 +38,7 @@ void HistogramServoFeature::setDesired(const Frame& desired) {
   has_desired_ = true;
 }
 
-NormalEquations HistogramServoFeature::evaluate(const Frame& frame, int /*iteration*/) {
+NormalEquations HistogramServoFeature::evaluate(const Frame& frame) {
   if (!has_desired_) detail::fail("The histogram feature has no desired image: call setDesired first.");
   compute(current_, frame, depth_.select(frame));
   if (options_.law == HistogramLaw::rho)
@@ -84,27 +82,6 @@ void HistogramServoFeature::reweight() {
     e_.segment(rows, bins) *= root;
     J_.middleRows(rows, bins) *= root;
   }
-}
-
-std::string HistogramServoFeature::name() const { return "histogram"; }
-
-nlohmann::json HistogramServoFeature::describe() const {
-  const HistogramGridOptions& g = options_.grid;
-  return {{"type", "histogram"},
-          {"grid", {g.grid_x, g.grid_y}},
-          {"bins", g.bins},
-          {"spline_order", g.spline_order},
-          {"window", toString(g.window)},
-          {"gaussian_sigma", g.gaussian_sigma},
-          {"jacobian", toString(g.jacobian)},
-          {"gradient", toString(g.gradient)},
-          {"border", g.effectiveBorder()},
-          {"sqrt_epsilon", g.sqrt_epsilon},
-          {"threads", g.threads},
-          {"law", toString(options_.law)},
-          {"interaction", options_.interaction_at_desired ? "desired" : "current"},
-          {"depth", toString(options_.depth)},
-          {"robust", options_.robust}};
 }
 
 }  // namespace histvs

@@ -7,16 +7,18 @@
 
 namespace histvs {
 
+void PhotometricServoOptions::validate() const { photometric.validate(); }
+
 PhotometricServoFeature::PhotometricServoFeature(const PhotometricServoOptions& options,
                                                  const CameraParameters& camera, int width, int height)
-    : options_(options), feature_(options.photometric, camera, width, height), depth_(options.depth) {}
+    : options_((options.validate(), options)), feature_(options.photometric, camera, width, height), depth_(options.depth) {}
 
 void PhotometricServoFeature::setDesired(const Frame& desired) {
   feature_.setDesired(desired.image);
   depth_.setDesired(desired);
 }
 
-NormalEquations PhotometricServoFeature::evaluate(const Frame& frame, int /*iteration*/) {
+NormalEquations PhotometricServoFeature::evaluate(const Frame& frame) {
   // The interaction at the desired image takes that image's own depth in
   // both map modes.
   const DepthView depth = options_.photometric.interaction_at_desired ? depth_.desired() : depth_.select(frame);
@@ -52,16 +54,6 @@ NormalEquations PhotometricServoFeature::robustEquations(const Frame& frame, con
   }
   ne.feature_error = ne.sum_squared_error / static_cast<double>(n);
   return ne;
-}
-
-nlohmann::json PhotometricServoFeature::describe() const {
-  const PhotometricOptions& p = options_.photometric;
-  return {{"type", "photometric"},
-          {"gradient", toString(p.gradient)},
-          {"border", p.border},
-          {"interaction", p.interaction_at_desired ? "desired" : "current"},
-          {"depth", toString(options_.depth)},
-          {"robust", options_.robust}};
 }
 
 }  // namespace histvs

@@ -81,8 +81,8 @@ void PreprocessedServoFeature::setDesired(const Frame& desired) {
   inner_->setDesired(preprocessed(desired, desired_));
 }
 
-NormalEquations PreprocessedServoFeature::evaluate(const Frame& current, int iteration) {
-  return inner_->evaluate(preprocessed(current, current_), iteration);
+NormalEquations PreprocessedServoFeature::evaluate(const Frame& current) {
+  return inner_->evaluate(preprocessed(current, current_));
 }
 
 std::string PreprocessedServoFeature::name() const {
@@ -90,13 +90,6 @@ std::string PreprocessedServoFeature::name() const {
   if (pre_.normalize) n = "normalised " + n;
   if (pre_.blur_sigma > 0) n = "blurred " + n;
   return n;
-}
-
-nlohmann::json PreprocessedServoFeature::describe() const {
-  return {{"type", "preprocessed"},
-          {"blur_sigma_px", pre_.blur_sigma},
-          {"normalize", pre_.normalize},
-          {"feature", inner_->describe()}};
 }
 
 }  // namespace histvs

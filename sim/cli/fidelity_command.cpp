@@ -69,15 +69,15 @@ int runFidelity(const FidelityArgs& a) {
                       sim::FidelityCase fc;
                       sim::PlanarScene scene;
                       scene.texture = c.texture == "klimt" ? sim::defaultTexture() : sim::proceduralTexture(640, 480, 7);
-                      scene.width_m = s.plane_width_m;
-                      scene.height_m = s.plane_height_m;
+                      scene.width_m = s.scene.plane_width_m;
+                      scene.height_m = s.scene.plane_height_m;
                       sim::RenderOptions render;
                       render.supersampling = c.supersampling;
                       fc.renderer = std::make_shared<sim::PlanarRenderer>(std::move(scene), render);
-                      fc.camera = s.camera;
-                      fc.width = s.width;
-                      fc.height = s.height;
-                      fc.distance_m = s.distance_m;
+                      fc.camera = s.scene.camera;
+                      fc.width = s.scene.width;
+                      fc.height = s.scene.height;
+                      fc.distance_m = s.scene.distance_m;
                       fc.prefilter_sigma = c.prefilter;
                       fc.step_pixels = a.step;
                       if (c.off_goal) {

@@ -71,4 +71,13 @@ CameraParameters parseCamera(const std::string& option, const std::string& text)
   return c;
 }
 
+std::string join(const std::vector<std::string>& items, const char* separator) {
+  std::string out;
+  for (const std::string& i : items) {
+    if (!out.empty()) out += separator;
+    out += i;
+  }
+  return out;
+}
+
 }  // namespace histvs::cli

@@ -2,6 +2,7 @@
 // Parsing of the CLI's compound values; each throws InvalidArgument with a
 // sentence naming the option and the bad text.
 #include <string>
+#include <vector>
 
 #include "histvs/camera.hpp"
 #include "histvs/pose.hpp"
@@ -15,6 +16,8 @@ std::pair<int, int> parseIntSize(const std::string& option, const std::string& t
 std::pair<double, double> parseRealSize(const std::string& option, const std::string& text);
 // "x,y": two finite reals of any sign.
 std::pair<double, double> parseRealPair(const std::string& option, const std::string& text);
+// The items with `separator` between them, for help texts and messages.
+std::string join(const std::vector<std::string>& items, const char* separator);
 // "px,py,u0,v0".
 CameraParameters parseCamera(const std::string& option, const std::string& text);
 

@@ -1,237 +1,178 @@
-// histvs servo: one closed-loop run on a preset, with every option of the
-// feature, the law and the scene overridable, writing its report.
+// histvs servo: one closed-loop run on a preset, with every part of it (the
+// scene, the method, the stopping rules, the perturbations) changeable from
+// the command line, writing its report.
 #include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <iostream>
-#include <map>
 #include <memory>
 #include <opencv2/core.hpp>
 
 #include "commands.hpp"
 #include "histvs/error.hpp"
+#include "histvs/report.hpp"
 #include "histvs_sim/atomic_file.hpp"
 #include "histvs_sim/raycast/scene_loader.hpp"
 #include "histvs_sim/scenario.hpp"
-#include "histvs_sim/compare_study.hpp"
 #include "histvs_sim/scenario_run.hpp"
 #include "parse.hpp"
-#include "report.hpp"
+#include "difference_image.hpp"
 
 namespace histvs::cli {
 
 namespace {
 
+using Edit = std::function<void(sim::Scenario&)>;
+
 struct ServoArgs {
   std::string scenario = "paper-6dof";
   std::string out = "out/servo";
-  std::string method, impl, feature, finish, window, jacobian, gradient, law, interaction, depth, control;
-  std::string grid, init, texture, plane_size, camera, image_size, scene;
-  int switch_patience = 0, bins = 0, border = -1, max_iterations = 0, supersampling = 0, threads = 0;
-  double switch_translation = -1, switch_rotation = -1, gaussian_sigma = 0, sqrt_epsilon = 0, lambda = 0, mu = -1, distance = 0, z = 0, dt = 0, stop_velocity = -1, stop_error = -1;
+  std::string method;
   bool quiet = false;
-  bool adaptive_mu = false;
   bool dry_run = false;
-  bool robust = false;
-  bool normalize = false;
-  double occlusion = -1, light_gain = 0, light_offset = 0, light_ramp = 0, noise = -1, coarse_sigma = -1;
-  int occlusion_start = -1, occlusion_travel = -1, occlusion_grey = -2, light_start = -1;
-  std::string occlusion_centre, occlusion_velocity;
-  long long noise_seed = -1;
+  // One per option given, in the order the options are defined below (the
+  // order CLI11 runs their callbacks in), applied after the preset and
+  // --method.
+  std::vector<Edit> edits;
 };
 
-
+// "a | b | c" for a help text.
 template <class E>
-E pick(const std::string& option, const std::string& text, const std::map<std::string, E>& choices) {
-  auto it = choices.find(text);
-  if (it == choices.end()) {
-    std::string known;
-    for (const auto& [k, v] : choices) known += (known.empty() ? "" : ", ") + k;
-    detail::fail("Option ", option, " must be one of ", known, "; got '", text, "'.");
-  }
-  return it->second;
+std::string choices() {
+  return join(names<E>(), " | ");
 }
 
-// Applies the overrides given on the command line to the preset.
+// Applies `f` to every stage of kind `kind`; an option that sets a kind the
+// method does not have is an error, not a silent no-op.
+void forStages(sim::Scenario& s, StageKind kind, const char* option, const std::function<void(Stage&)>& f) {
+  bool any = false;
+  for (Stage& st : s.method.stages)
+    if (st.kind == kind) {
+      f(st);
+      any = true;
+    }
+  if (!any)
+    detail::fail("Option ", option, " sets the ", toString(kind), " stages; method ", s.method.name, " (",
+                 s.method.stageNames(), ") has none.");
+}
+
+void forHistograms(sim::Scenario& s, const char* option, const std::function<void(HistogramServoOptions&)>& f) {
+  forStages(s, StageKind::histogram, option, [&](Stage& st) { f(st.histogram); });
+}
+
+// --feature K: the method keeps only its stages of kind K (one default stage
+// of that kind if it has none).
+void keepOnly(sim::Scenario& s, StageKind kind) {
+  std::vector<Stage> kept;
+  for (const Stage& st : s.method.stages)
+    if (st.kind == kind) kept.push_back(st);
+  if (kept.empty()) kept.emplace_back(kind);
+  s.method.stages = kept;
+  s.method.name = "custom";
+}
+
+// --finish none | photometric: the photometric stages after the histogram
+// stages are dropped, or one is added when the method does not end with one.
+void setFinish(sim::Scenario& s, const std::string& finish) {
+  std::vector<Stage>& st = s.method.stages;
+  if (finish == "none") {
+    while (st.size() > 1 && st.back().kind == StageKind::photometric) st.pop_back();
+  } else if (finish == "photometric") {
+    if (st.back().kind != StageKind::photometric) st.emplace_back(StageKind::photometric);
+  } else {
+    detail::fail("Option --finish must be none or photometric, got '", finish, "'.");
+  }
+  s.method.name = "custom";
+}
+
+// --coarse-sigma S: a first histogram stage on images blurred with sigma S
+// before the unfiltered one (S = 0 removes it).
+void setCoarse(sim::Scenario& s, double sigma) {
+  std::vector<Stage>& st = s.method.stages;
+  const bool has = st.size() > 1 && st[0].kind == StageKind::histogram && st[0].preprocessing.blur_sigma > 0;
+  if (sigma == 0) {
+    if (has) st.erase(st.begin());
+  } else if (has) {
+    st[0].preprocessing.blur_sigma = sigma;
+  } else {
+    if (st[0].kind != StageKind::histogram)
+      detail::fail("Option --coarse-sigma prefilters a histogram stage; method ", s.method.name, " (",
+                   s.method.stageNames(), ") starts with a ", toString(st[0].kind), " stage.");
+    Stage coarse = st[0];
+    coarse.preprocessing.blur_sigma = sigma;
+    st.insert(st.begin(), coarse);
+  }
+  s.method.name = "custom";
+}
+
+// Registers an option whose value edits the scenario.
+template <class T>
+CLI::Option* edit(CLI::App* c, const std::shared_ptr<ServoArgs>& a, const std::string& name,
+                  const std::string& help, std::function<void(sim::Scenario&, const T&)> f) {
+  return c->add_option_function<T>(
+      name, [a, f](const T& v) { a->edits.push_back([f, v](sim::Scenario& s) { f(s, v); }); }, help);
+}
+
+CLI::Option* flag(CLI::App* c, const std::shared_ptr<ServoArgs>& a, const std::string& name, const std::string& help,
+                  std::function<void(sim::Scenario&)> f) {
+  return c->add_flag_callback(name, [a, f] { a->edits.push_back(f); }, help);
+}
+
 sim::Scenario configure(const ServoArgs& a) {
   sim::Scenario s = sim::scenario(a.scenario);
-  if (!a.method.empty()) s = sim::applyMethod(s, a.method);
-  HistogramGridOptions& g = s.histogram.grid;
-  if (!a.feature.empty())
-    s.feature = pick<sim::FeatureKind>("--feature", a.feature,
-                                       {{"histogram", sim::FeatureKind::histogram},
-                                        {"photometric", sim::FeatureKind::photometric}});
-  if (!a.finish.empty())
-    s.finish = pick<sim::FinishKind>("--finish", a.finish,
-                                     {{"none", sim::FinishKind::none}, {"photometric", sim::FinishKind::photometric}});
-  if (a.switch_translation >= 0) s.switch_rule.translation = a.switch_translation;
-  if (a.switch_rotation >= 0) s.switch_rule.rotation = a.switch_rotation;
-  if (a.switch_patience) s.switch_rule.patience = a.switch_patience;
-  if (!a.grid.empty()) {
-    if (a.grid.find('x') == std::string::npos) {
-      const auto n = parseIntSize("--grid", a.grid + "x" + a.grid);
-      g.grid_x = n.first;
-      g.grid_y = n.second;
-    } else {
-      const auto n = parseIntSize("--grid", a.grid);
-      g.grid_x = n.first;
-      g.grid_y = n.second;
-    }
-  }
-  if (a.bins) g.bins = a.bins;
-  if (!a.window.empty())
-    g.window = pick<WindowShape>("--window", a.window,
-                                 {{"cell", WindowShape::cell}, {"gaussian", WindowShape::gaussian}, {"cos2", WindowShape::cos2}});
-  if (a.gaussian_sigma) g.gaussian_sigma = a.gaussian_sigma;
-  if (a.sqrt_epsilon) g.sqrt_epsilon = a.sqrt_epsilon;
-  if (!a.jacobian.empty())
-    g.jacobian = pick<JacobianForm>("--jacobian", a.jacobian, {{"spline", JacobianForm::spline}, {"kernel", JacobianForm::kernel}});
-  if (!a.gradient.empty()) {
-    const auto f = pick<GradientFilter>(
-        "--gradient", a.gradient,
-        {{"central", GradientFilter::central}, {"sobel", GradientFilter::sobel}, {"visp7", GradientFilter::visp7}});
-    g.gradient = f;
-    s.photometric.photometric.gradient = f;
-  }
-  if (a.border >= 0) {
-    g.border = a.border;
-    s.photometric.photometric.border = a.border;
-  }
-  if (a.threads) {
-    g.threads = a.threads;
-    s.photometric.photometric.threads = a.threads;
-  }
-  if (!a.impl.empty()) {
-    const auto i = pick<Implementation>("--impl", a.impl, {{"scalar", Implementation::scalar}, {"simd", Implementation::simd}});
-    g.implementation = i;
-    s.photometric.photometric.implementation = i;
-  }
-  if (!a.law.empty()) s.histogram.law = pick<HistogramLaw>("--law", a.law, {{"rho", HistogramLaw::rho}, {"bins", HistogramLaw::bins}});
-  if (!a.interaction.empty()) {
-    const bool at_desired = pick<bool>("--interaction", a.interaction, {{"current", false}, {"desired", true}});
-    s.histogram.interaction_at_desired = at_desired;
-    s.photometric.photometric.interaction_at_desired = at_desired;
-  }
-  if (!a.depth.empty()) {
-    const DepthMode mode = pick<DepthMode>(
-        "--depth", a.depth,
-        {{"constant", DepthMode::constant}, {"exact", DepthMode::exact}, {"desired", DepthMode::desired}});
-    s.histogram.depth = mode;
-    s.photometric.depth = mode;
-  }
-  if (!a.control.empty())
-    s.servo.control.law = pick<ControlLaw>("--control", a.control,
-                                           {{"gn", ControlLaw::gauss_newton}, {"lm", ControlLaw::levenberg_marquardt}});
-  if (a.lambda) s.servo.control.lambda = a.lambda;
-  if (a.mu >= 0) {
-    s.servo.control.mu = a.mu;
-    s.servo.control.mu_switch_iteration = -1;
-  }
-  if (a.adaptive_mu) s.servo.control.adaptive_mu = true;
-  if (a.robust) s.histogram.robust = s.photometric.robust = true;
-  if (a.normalize) s.normalize_intensity = true;
-  if (a.max_iterations) s.servo.max_iterations = a.max_iterations;
-  if (a.dt) s.servo.dt = a.dt;
-  if (a.stop_velocity >= 0) s.servo.stop_velocity = a.stop_velocity;
-  if (a.stop_error >= 0) s.servo.stop_feature_error = a.stop_error;
-  if (a.supersampling) s.render.supersampling = s.raycast.supersampling = a.supersampling;
-  if (!a.scene.empty()) {
-    s.raycast_scene = std::make_shared<const sim::RaycastScene>(sim::loadSceneFile(a.scene));
-    s.scene_name = a.scene;
-  }
-  if (s.raycast_scene && !(a.texture.empty() && a.plane_size.empty()))
-    detail::fail("Options --texture and --plane-size shape the planar scene; a ray-cast scene (", s.scene_name,
-                 ") names its own surfaces and textures.");
-  if (!a.init.empty()) s.init = parsePose("--init", a.init);
-  sim::Perturbations& p = s.perturb;
-  if (a.occlusion >= 0) p.occluder.area_fraction = a.occlusion;
-  if (a.occlusion_start >= 0) p.occluder.start_iteration = a.occlusion_start;
-  if (a.occlusion_travel >= 0) p.occluder.travel_iterations = a.occlusion_travel;
-  if (a.occlusion_grey != -2) p.occluder.grey = a.occlusion_grey;
-  if (!a.occlusion_centre.empty())
-    std::tie(p.occluder.centre_x, p.occluder.centre_y) = parseRealPair("--occlusion-centre", a.occlusion_centre);
-  if (!a.occlusion_velocity.empty())
-    std::tie(p.occluder.velocity_x_px, p.occluder.velocity_y_px) = parseRealPair("--occlusion-velocity", a.occlusion_velocity);
-  if (a.light_gain) p.lighting.gain = a.light_gain;
-  if (a.light_offset) p.lighting.offset = a.light_offset;
-  if (a.light_ramp) p.lighting.ramp = a.light_ramp;
-  if (a.light_start >= 0) p.lighting.start_iteration = a.light_start;
-  if (a.noise >= 0) p.noise.sigma = a.noise;
-  if (a.noise_seed >= 0) p.noise.seed = static_cast<unsigned long long>(a.noise_seed);
-  p.validate();
-  if (a.coarse_sigma >= 0) s.coarse_sigma = a.coarse_sigma;
-  if (s.coarse_sigma > 0 && s.feature != sim::FeatureKind::histogram)
-    detail::fail("Option --coarse-sigma prefilters the histogram stage; the feature is ", sim::toString(s.feature), ".");
-  if (!a.texture.empty()) s.texture_path = a.texture;
-  if (!a.plane_size.empty()) std::tie(s.plane_width_m, s.plane_height_m) = parseRealSize("--plane-size", a.plane_size);
-  if (a.distance) {
-    if (!(a.distance > 0)) detail::fail("Option --distance must be positive, got ", a.distance, ".");
-    // The paper's constant depth follows the desired distance unless --z says otherwise.
-    if (s.constant_z == s.distance_m) s.constant_z = a.distance;
-    s.distance_m = a.distance;
-  }
-  if (a.z) s.constant_z = a.z;
-  if (!a.camera.empty()) s.camera = parseCamera("--camera", a.camera);
-  if (!a.image_size.empty()) std::tie(s.width, s.height) = parseIntSize("--image-size", a.image_size);
-  s.histogram.validate();
-  s.switch_rule.validate();
-  s.servo.validate();
-  s.render.validate();
-  s.raycast.validate();
+  if (!a.method.empty()) s.method = method(a.method);
+  for (const Edit& e : a.edits) e(s);
+  s.method.validate();
+  s.scene.validate();
+  s.stop.validate();
+  s.loop.validate();
+  s.perturb.validate();
   return s;
 }
 
-nlohmann::json controlJson(const ServoOptions& o) {
-  return {{"law", toString(o.control.law)},
-          {"lambda", o.control.lambda},
-          {"mu", o.control.mu},
-          {"mu_switch_iteration", o.control.mu_switch_iteration},
-          {"mu_final", o.control.mu_final},
-          {"dt", o.dt},
-          {"max_iterations", o.max_iterations},
-          {"stop_velocity", o.stop_velocity},
-          {"stop_patience", o.stop_patience}};
+nlohmann::json perturbationsJson(const sim::Perturbations& p) {
+  return {{"occluder",
+           {{"area_fraction", p.occluder.area_fraction},
+            {"start_iteration", p.occluder.start_iteration},
+            {"centre", {p.occluder.centre_x, p.occluder.centre_y}},
+            {"velocity_px", {p.occluder.velocity_x_px, p.occluder.velocity_y_px}},
+            {"travel_iterations", p.occluder.travel_iterations},
+            {"grey", p.occluder.grey}}},
+          {"lighting",
+           {{"gain", p.lighting.gain},
+            {"offset", p.lighting.offset},
+            {"ramp", p.lighting.ramp},
+            {"start_iteration", p.lighting.start_iteration}}},
+          {"noise", {{"sigma", p.noise.sigma}, {"seed", p.noise.seed}}}};
 }
 
-// Everything a run was set up with: scenario, feature, law, camera, scene, offset.
-nlohmann::json setupJson(const sim::Scenario& s, const nlohmann::json& feature, const std::string& texture) {
+// Everything a run was set up with: scenario, scene, method, rules, offset.
+nlohmann::json setupJson(const sim::Scenario& s, const std::string& texture) {
+  const sim::Scene& sc = s.scene;
   nlohmann::json j;
   j["scenario"] = s.name;
   j["description"] = s.description;
-  j["feature"] = feature;
-  j["control"] = controlJson(s.servo);
-  j["camera"] = {{"px", s.camera.px}, {"py", s.camera.py}, {"u0", s.camera.u0}, {"v0", s.camera.v0}};
-  j["image_size"] = {s.width, s.height};
-  if (s.raycast_scene)
-    j["scene"] = {{"raycast", s.scene_name},
-                  {"surfaces", s.raycast_scene->description().surfaces.size()},
-                  {"triangles", s.raycast_scene->triangleCount()},
-                  {"distance_m", s.distance_m},
-                  {"constant_z_m", s.constant_z},
-                  {"supersampling", s.raycast.supersampling}};
+  j["method"] = toJson(s.method);
+  j["stop"] = toJson(s.stop);
+  j["loop"] = toJson(s.loop);
+  j["camera"] = {{"px", sc.camera.px}, {"py", sc.camera.py}, {"u0", sc.camera.u0}, {"v0", sc.camera.v0}};
+  j["image_size"] = {sc.width, sc.height};
+  if (sc.raycast_scene)
+    j["scene"] = {{"raycast", sc.scene_name},
+                  {"surfaces", sc.raycast_scene->description().surfaces.size()},
+                  {"triangles", sc.raycast_scene->triangleCount()},
+                  {"distance_m", sc.distance_m},
+                  {"constant_z_m", sc.constant_z},
+                  {"supersampling", sc.raycast.supersampling}};
   else
-    j["scene"] = {{"plane_size_m", {s.plane_width_m, s.plane_height_m}},
+    j["scene"] = {{"plane_size_m", {sc.plane_width_m, sc.plane_height_m}},
                   {"texture", texture},
-                  {"distance_m", s.distance_m},
-                  {"constant_z_m", s.constant_z},
-                  {"supersampling", s.render.supersampling}};
-  const sim::Perturbations& p = s.perturb;
-  j["perturbations"] = {{"occluder",
-                         {{"area_fraction", p.occluder.area_fraction},
-                          {"start_iteration", p.occluder.start_iteration},
-                          {"centre", {p.occluder.centre_x, p.occluder.centre_y}},
-                          {"velocity_px", {p.occluder.velocity_x_px, p.occluder.velocity_y_px}},
-                          {"travel_iterations", p.occluder.travel_iterations},
-                          {"grey", p.occluder.grey}}},
-                        {"lighting",
-                         {{"gain", p.lighting.gain},
-                          {"offset", p.lighting.offset},
-                          {"ramp", p.lighting.ramp},
-                          {"start_iteration", p.lighting.start_iteration}}},
-                        {"noise", {{"sigma", p.noise.sigma}, {"seed", p.noise.seed}}}};
-  j["coarse_sigma_px"] = s.coarse_sigma;
-  j["normalize_intensity"] = s.normalize_intensity;
+                  {"distance_m", sc.distance_m},
+                  {"constant_z_m", sc.constant_z},
+                  {"supersampling", sc.render.supersampling}};
+  j["perturbations"] = perturbationsJson(s.perturb);
   j["init"] = {s.init(0), s.init(1), s.init(2), s.init(3) * 180 / M_PI, s.init(4) * 180 / M_PI, s.init(5) * 180 / M_PI};
   return j;
 }
@@ -239,10 +180,11 @@ nlohmann::json setupJson(const sim::Scenario& s, const nlohmann::json& feature, 
 int runServoCommand(const ServoArgs& a) {
   const sim::Scenario s = configure(a);
   if (a.dry_run) {
-    // Builds what the run would (scene, renderer, feature) without running it.
+    // Builds what the run would (scene, renderer, servo) without running it.
     std::string texture;
-    (void)sim::makeRenderer(s, texture);
-    std::printf("%s\n", setupJson(s, sim::makeFeature(s)->describe(), texture).dump(2).c_str());
+    (void)sim::makeRenderer(s.scene, texture);
+    (void)Servo(s.method, s.scene.camera, s.scene.width, s.scene.height, s.stop);
+    std::printf("%s\n", setupJson(s, texture).dump(2).c_str());
     return 0;
   }
   std::filesystem::create_directories(a.out);
@@ -251,21 +193,23 @@ int runServoCommand(const ServoArgs& a) {
   auto progress = [&](const IterationRecord& r) {
     if (a.quiet) return;
     if (tty ? r.iteration % 5 == 0 : r.iteration % 100 == 0) {
-      std::fprintf(stderr, "%siteration %5d  error %.4g  pose %.3f mm %.4f deg  %.3f ms%s", tty ? "\r" : "",
-                   r.iteration, r.feature_error, r.translation_error_m * 1e3, r.rotation_error_deg, r.feature_ms,
-                   tty ? "   " : "\n");
+      std::fprintf(stderr, "%siteration %5d  stage %d  error %.4g  pose %.3f mm %.4f deg  %.3f ms%s",
+                   tty ? "\r" : "", r.iteration, r.stage + 1, r.feature_error, r.translation_error_m * 1e3,
+                   r.rotation_error_deg, r.step_ms, tty ? "   " : "\n");
       std::fflush(stderr);
     }
   };
   if (!a.quiet)
-    std::fprintf(stderr, "histvs servo: %s, %s feature, initial offset %.2f mm %.3f deg\n", s.name.c_str(),
-                 sim::toString(s.feature).c_str(), s.init.head<3>().norm() * 1e3, s.init.tail<3>().norm() * 180 / M_PI);
+    std::fprintf(stderr, "histvs servo: %s, method %s (%s), initial offset %.2f mm %.3f deg\n", s.name.c_str(),
+                 s.method.name.c_str(), s.method.stageNames().c_str(), s.init.head<3>().norm() * 1e3,
+                 s.init.tail<3>().norm() * 180 / M_PI);
   const sim::ScenarioRun run = sim::runScenario(s, progress);
   if (tty && !a.quiet) std::fprintf(stderr, "\n");
   const ServoSummary& summary = run.summary;
 
-  nlohmann::json j = summaryJson(summary);
-  j.update(setupJson(s, run.feature, run.texture));
+  nlohmann::json j = toJson(summary);
+  j.update(setupJson(s, run.texture));
+  j["servo"] = run.servo;
   sim::writeFileAtomic(path("summary.json"), j.dump(2) + "\n");
   sim::writeFileAtomic(path("trajectory.csv"), trajectoryCsv(summary));
   sim::writeImageAtomic(path("desired.png"), run.desired);
@@ -274,7 +218,193 @@ int runServoCommand(const ServoArgs& a) {
   sim::writeImageAtomic(path("diff_initial.png"), differenceImage(run.initial, run.desired));
   sim::writeImageAtomic(path("diff_final.png"), differenceImage(run.final_image, run.desired));
   std::printf("%s: %s (report in %s)\n", s.name.c_str(), summary.briefReport().c_str(), a.out.c_str());
-  return summary.converged ? 0 : 1;
+  if (!a.quiet) std::fprintf(stderr, "%s\n", summary.message.c_str());
+  return summary.success ? 0 : 1;
+}
+
+void addMethodOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
+  using S = sim::Scenario;
+  edit<std::string>(c, a, "--feature", "Keep only the stages of this kind: histogram | photometric",
+                    [](S& s, const std::string& v) { keepOnly(s, parse<StageKind>(v)); });
+  edit<std::string>(c, a, "--finish", "Photometric finishing stage after the histogram stages: none | photometric",
+                    [](S& s, const std::string& v) { setFinish(s, v); });
+  edit<double>(c, a, "--coarse-sigma",
+               "Coarse-to-fine: a first histogram stage on images Gaussian-filtered with this sigma (px; 0: none)",
+               [](S& s, const double& v) { setCoarse(s, v); });
+  edit<double>(c, a, "--switch-translation", "Switch threshold on |v|/Z (1/s)",
+               [](S& s, const double& v) { s.method.switch_rule.translation = v; });
+  edit<double>(c, a, "--switch-rotation", "Switch threshold on |w| (rad/s)",
+               [](S& s, const double& v) { s.method.switch_rule.rotation = v; });
+  edit<int>(c, a, "--switch-patience", "Consecutive slow iterations before the switch",
+            [](S& s, const int& v) { s.method.switch_rule.patience = v; });
+  edit<std::string>(c, a, "--grid", "Windows: G or GXxGY (1..16 each)", [](S& s, const std::string& v) {
+    const auto n = parseIntSize("--grid", v.find('x') == std::string::npos ? v + "x" + v : v);
+    forHistograms(s, "--grid", [&](HistogramServoOptions& h) { std::tie(h.grid.grid_x, h.grid.grid_y) = n; });
+  });
+  edit<int>(c, a, "--bins", "Histogram bins Nc (2..256)", [](S& s, const int& v) {
+    forHistograms(s, "--bins", [&](HistogramServoOptions& h) { h.grid.bins = v; });
+  });
+  edit<std::string>(c, a, "--window", choices<WindowShape>(), [](S& s, const std::string& v) {
+    const WindowShape w = parse<WindowShape>(v);
+    forHistograms(s, "--window", [&](HistogramServoOptions& h) { h.grid.window = w; });
+  });
+  edit<double>(c, a, "--gaussian-sigma", "Gaussian window sigma, fraction of the cell size", [](S& s, const double& v) {
+    forHistograms(s, "--gaussian-sigma", [&](HistogramServoOptions& h) { h.grid.gaussian_sigma = v; });
+  });
+  edit<double>(c, a, "--sqrt-epsilon", "Regularisation of sqrt(p + eps) in the Matusita distance",
+               [](S& s, const double& v) {
+                 forHistograms(s, "--sqrt-epsilon", [&](HistogramServoOptions& h) { h.grid.sqrt_epsilon = v; });
+               });
+  edit<std::string>(c, a, "--jacobian",
+                    "spline (the paper) | kernel (docs/derivation.md [kernel-form])", [](S& s, const std::string& v) {
+                      const JacobianForm f = parse<JacobianForm>(v);
+                      forHistograms(s, "--jacobian", [&](HistogramServoOptions& h) { h.grid.jacobian = f; });
+                    });
+  edit<std::string>(c, a, "--law", "Histogram law: rho (the paper) | bins (bin residuals)",
+                    [](S& s, const std::string& v) {
+                      const HistogramLaw l = parse<HistogramLaw>(v);
+                      forHistograms(s, "--law", [&](HistogramServoOptions& h) { h.law = l; });
+                    });
+  // The options below set every stage that has them.
+  edit<std::string>(c, a, "--gradient", choices<GradientFilter>(), [](S& s, const std::string& v) {
+    const GradientFilter f = parse<GradientFilter>(v);
+    for (Stage& st : s.method.stages) st.histogram.grid.gradient = st.photometric.photometric.gradient = f;
+  });
+  edit<int>(c, a, "--border", "Pixels left out on each side", [](S& s, const int& v) {
+    for (Stage& st : s.method.stages) st.histogram.grid.border = st.photometric.photometric.border = v;
+  });
+  edit<std::string>(c, a, "--interaction", "current | desired", [](S& s, const std::string& v) {
+    if (v != "current" && v != "desired")
+      detail::fail("Option --interaction must be current or desired, got '", v, "'.");
+    for (Stage& st : s.method.stages)
+      st.histogram.interaction_at_desired = st.photometric.photometric.interaction_at_desired = v == "desired";
+  });
+  edit<std::string>(c, a, "--depth",
+                    "constant (the paper) | exact (the current view's depth map) | desired (the desired view's map)",
+                    [](S& s, const std::string& v) { setDepthMode(s.method, parse<DepthMode>(v)); });
+  edit<int>(c, a, "--threads", "Threads for the feature passes (results identical for any count)",
+            [](S& s, const int& v) {
+              for (Stage& st : s.method.stages) st.histogram.grid.threads = st.photometric.photometric.threads = v;
+            });
+  edit<std::string>(c, a, "--impl", "Kernels: simd (vectorised) | scalar (the double reference)",
+                    [](S& s, const std::string& v) {
+                      const Implementation i = parse<Implementation>(v);
+                      for (Stage& st : s.method.stages)
+                        st.histogram.grid.implementation = st.photometric.photometric.implementation = i;
+                    });
+  flag(c, a, "--robust",
+       "Robust weights: histogram windows (bins law) and photometric pixels spoilt by an occluder or a local "
+       "lighting change lose their say",
+       [](S& s) {
+         for (Stage& st : s.method.stages) st.histogram.robust = st.photometric.robust = true;
+       });
+  flag(c, a, "--normalize",
+       "Intensity normalisation of both images for every stage (5th/95th percentiles to 32/224): undoes a global "
+       "change of exposure",
+       [](S& s) {
+         for (Stage& st : s.method.stages) st.preprocessing.normalize = true;
+       });
+  edit<std::string>(c, a, "--control", choices<ControlLaw>(),
+                    [](S& s, const std::string& v) { s.method.control.law = parse<ControlLaw>(v); });
+  edit<double>(c, a, "--lambda", "Gain lambda (1/s)", [](S& s, const double& v) { s.method.control.lambda = v; });
+  edit<double>(c, a, "--mu", "LM damping mu (replaces the method's mu schedule)", [](S& s, const double& v) {
+    s.method.control.mu = v;
+    s.method.control.mu_switch_iteration = -1;
+  });
+  flag(c, a, "--adaptive-mu",
+       "LM damping that falls while the feature error falls and rises when it rises (--mu is the start)",
+       [](S& s) { s.method.control.adaptive_mu = true; });
+}
+
+void addRuleOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
+  using S = sim::Scenario;
+  edit<int>(c, a, "--max-iterations", "Iteration limit", [](S& s, const int& v) { s.stop.max_iterations = v; });
+  edit<double>(c, a, "--stop-velocity", "Converged when |v| stays below this (0: never)",
+               [](S& s, const double& v) { s.stop.velocity = v; });
+  edit<double>(c, a, "--stop-error", "Converged when the feature error falls to this (0: never)",
+               [](S& s, const double& v) { s.stop.feature_error = v; });
+  edit<double>(c, a, "--lost-untextured",
+               "Scene lost when the untextured fraction of the image exceeds the desired view's by this (0: never)",
+               [](S& s, const double& v) { s.stop.lost_untextured = v; });
+  edit<int>(c, a, "--lost-rising", "Scene lost when the feature error rises this many iterations in a row (0: never)",
+            [](S& s, const int& v) { s.stop.lost_rising_iterations = v; });
+  edit<double>(c, a, "--dt", "Sampling time (s)", [](S& s, const double& v) { s.loop.dt = v; });
+}
+
+void addSceneOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
+  using S = sim::Scenario;
+  edit<std::string>(c, a, "--scene",
+                    "A YAML scene for the ray caster (docs/scene-format.md) in place of the textured plane; the "
+                    "desired camera looks at its origin along +z from --distance",
+                    [](S& s, const std::string& v) {
+                      s.scene.raycast_scene = std::make_shared<const sim::RaycastScene>(sim::loadSceneFile(v));
+                      s.scene.scene_name = v;
+                    });
+  auto planar = [](S& s, const char* option) {
+    if (s.scene.raycast_scene)
+      detail::fail("Option ", option, " shapes the planar scene; a ray-cast scene (", s.scene.scene_name,
+                   ") names its own surfaces and textures.");
+  };
+  edit<std::string>(c, a, "--texture", "Texture image file (default: Klimt from visp-images-data)",
+                    [planar](S& s, const std::string& v) {
+                      planar(s, "--texture");
+                      s.scene.texture_path = v;
+                    });
+  edit<std::string>(c, a, "--plane-size", "Plane size WxH in metres", [planar](S& s, const std::string& v) {
+    planar(s, "--plane-size");
+    std::tie(s.scene.plane_width_m, s.scene.plane_height_m) = parseRealSize("--plane-size", v);
+  });
+  edit<double>(c, a, "--distance", "Desired camera to scene distance (m)", [](S& s, const double& v) {
+    if (!(v > 0)) detail::fail("Option --distance must be positive, got ", v, ".");
+    // The paper's constant depth follows the desired distance unless --z says otherwise.
+    if (s.scene.constant_z == s.scene.distance_m) s.scene.constant_z = v;
+    s.scene.distance_m = v;
+  });
+  edit<double>(c, a, "--z", "Constant depth Z in metres (default: the desired distance)",
+               [](S& s, const double& v) { s.scene.constant_z = v; });
+  edit<std::string>(c, a, "--camera", "Intrinsics px,py,u0,v0",
+                    [](S& s, const std::string& v) { s.scene.camera = parseCamera("--camera", v); });
+  edit<std::string>(c, a, "--image-size", "Image size WxH in pixels", [](S& s, const std::string& v) {
+    std::tie(s.scene.width, s.scene.height) = parseIntSize("--image-size", v);
+  });
+  edit<int>(c, a, "--supersampling", "k x k samples per pixel in the renderer",
+            [](S& s, const int& v) { s.scene.render.supersampling = s.scene.raycast.supersampling = v; });
+  edit<std::string>(c, a, "--init", "Initial camera in the desired frame: tx,ty,tz,rx,ry,rz (m, deg)",
+                    [](S& s, const std::string& v) { s.init = parsePose("--init", v); });
+}
+
+void addPerturbationOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
+  using S = sim::Scenario;
+  edit<double>(c, a, "--occlusion", "Occluder covering this fraction of the image (0..1)",
+               [](S& s, const double& v) { s.perturb.occluder.area_fraction = v; });
+  edit<int>(c, a, "--occlusion-start", "Iteration at which the occluder appears",
+            [](S& s, const int& v) { s.perturb.occluder.start_iteration = v; });
+  edit<std::string>(c, a, "--occlusion-centre", "Its centre x,y as fractions of the image size",
+                    [](S& s, const std::string& v) {
+                      std::tie(s.perturb.occluder.centre_x, s.perturb.occluder.centre_y) =
+                          parseRealPair("--occlusion-centre", v);
+                    });
+  edit<std::string>(c, a, "--occlusion-velocity", "Its motion vx,vy in pixels per iteration",
+                    [](S& s, const std::string& v) {
+                      std::tie(s.perturb.occluder.velocity_x_px, s.perturb.occluder.velocity_y_px) =
+                          parseRealPair("--occlusion-velocity", v);
+                    });
+  edit<int>(c, a, "--occlusion-travel", "Iterations it moves for, then stays",
+            [](S& s, const int& v) { s.perturb.occluder.travel_iterations = v; });
+  edit<int>(c, a, "--occlusion-grey", "Uniform grey level of its face (-1: textured)",
+            [](S& s, const int& v) { s.perturb.occluder.grey = v; });
+  edit<double>(c, a, "--light-gain", "Lighting change: I' = gain I + offset + ramp (u/(W-1) - 1/2)",
+               [](S& s, const double& v) { s.perturb.lighting.gain = v; });
+  edit<double>(c, a, "--light-offset", "Lighting offset (grey levels)",
+               [](S& s, const double& v) { s.perturb.lighting.offset = v; });
+  edit<double>(c, a, "--light-ramp", "Lighting gradient across the image width (grey levels)",
+               [](S& s, const double& v) { s.perturb.lighting.ramp = v; });
+  edit<int>(c, a, "--light-start", "Iteration at which the lighting changes",
+            [](S& s, const int& v) { s.perturb.lighting.start_iteration = v; });
+  edit<double>(c, a, "--noise", "Gaussian sensor noise, sigma in grey levels",
+               [](S& s, const double& v) { s.perturb.noise.sigma = v; });
+  edit<unsigned long long>(c, a, "--noise-seed", "Seed of the noise",
+                           [](S& s, const unsigned long long& v) { s.perturb.noise.seed = v; });
 }
 
 }  // namespace
@@ -282,75 +412,18 @@ int runServoCommand(const ServoArgs& a) {
 void addServoCommand(CLI::App& root, Run& run) {
   auto args = std::make_shared<ServoArgs>();
   CLI::App* c = root.add_subcommand("servo", "Run one closed-loop servo and write its report");
-  std::string names;
-  for (const auto& n : sim::scenarioNames()) names += (names.empty() ? "" : ", ") + n;
-  c->add_option("--scenario", args->scenario, "Preset: " + names)->capture_default_str();
+  c->add_option("--scenario", args->scenario, "Preset: " + join(sim::scenarioNames(), ", "))->capture_default_str();
   c->add_option("--out", args->out, "Output folder for the report")->capture_default_str();
   c->add_option("--method", args->method,
-                 "A whole method, as in histvs study compare: photometric | paper | bins-spline | bins-kernel | "
-                 "kernel-photometric; the options below refine it");
-  c->add_option("--feature", args->feature, "histogram | photometric");
-  c->add_option("--finish", args->finish,
-                 "Finishing stage after the histogram law: none | photometric (switch when |v|/Z and |w| stay "
-                 "below the thresholds, or the histogram error stalls)");
-  c->add_option("--switch-translation", args->switch_translation, "Switch threshold on |v|/Z (1/s)");
-  c->add_option("--switch-rotation", args->switch_rotation, "Switch threshold on |w| (rad/s)");
-  c->add_option("--switch-patience", args->switch_patience, "Consecutive slow iterations before the switch");
-  c->add_option("--grid", args->grid, "Windows: G or GXxGY (1..16 each)");
-  c->add_option("--bins", args->bins, "Histogram bins Nc (2..256)");
-  c->add_option("--window", args->window, "cell | gaussian | cos2");
-  c->add_option("--gaussian-sigma", args->gaussian_sigma, "Gaussian window sigma, fraction of the cell size");
-  c->add_option("--sqrt-epsilon", args->sqrt_epsilon, "Regularisation of sqrt(p + eps) in the Matusita distance");
-  c->add_option("--jacobian", args->jacobian, "spline (the paper) | kernel (MATH.md s.7)");
-  c->add_option("--gradient", args->gradient, "central | sobel | visp7");
-  c->add_option("--border", args->border, "Pixels left out on each side");
-  c->add_option("--law", args->law, "Histogram law: rho (the paper) | bins (bin residuals)");
-  c->add_option("--interaction", args->interaction, "current | desired");
-  c->add_option("--depth", args->depth, "constant (the paper) | exact (the current view's depth map) | desired (the desired view's map)");
-  c->add_option("--z", args->z, "Constant depth Z in metres (default: the desired distance)");
-  c->add_option("--control", args->control, "gn | lm");
-  c->add_option("--lambda", args->lambda, "Gain lambda (1/s)");
-  c->add_option("--mu", args->mu, "LM damping mu");
-  c->add_flag("--adaptive-mu", args->adaptive_mu,
-              "LM damping that falls while the feature error falls and rises when it rises (--mu is the start)");
-  c->add_option("--max-iterations", args->max_iterations, "Iteration limit");
-  c->add_option("--dt", args->dt, "Sampling time (s)");
-  c->add_option("--stop-velocity", args->stop_velocity, "Stop when |v| stays below this");
-  c->add_option("--stop-error", args->stop_error, "Stop when the feature error falls to this (0: never)");
-  c->add_option("--threads", args->threads, "Threads for the feature passes");
-  c->add_option("--impl", args->impl, "Kernels: simd (default, vectorised) | scalar (the double reference)");
-  c->add_option("--supersampling", args->supersampling, "k x k samples per pixel in the renderer");
-  c->add_option("--init", args->init, "Initial camera in the desired frame: tx,ty,tz,rx,ry,rz (m, deg)");
-  c->add_option("--scene", args->scene,
-                 "A YAML scene for the ray caster (docs/scene-format.md) in place of the textured plane; the "
-                 "desired camera looks at its origin along +z from --distance");
-  c->add_option("--texture", args->texture, "Texture image file (default: Klimt from visp-images-data)");
-  c->add_option("--plane-size", args->plane_size, "Plane size WxH in metres");
-  c->add_option("--distance", args->distance, "Desired camera to plane distance (m)");
-  c->add_option("--camera", args->camera, "Intrinsics px,py,u0,v0");
-  c->add_option("--image-size", args->image_size, "Image size WxH in pixels");
-  c->add_flag("--robust", args->robust,
-              "Robust weights: histogram windows (bins law) and photometric pixels spoilt by an occluder or a local "
-              "lighting change lose their say");
-  c->add_flag("--normalize", args->normalize,
-              "Intensity normalisation of both images for every stage (5th/95th percentiles to 32/224): undoes a "
-              "global change of exposure");
-  c->add_option("--coarse-sigma", args->coarse_sigma,
-                 "Coarse-to-fine: a first histogram stage on images Gaussian-filtered with this sigma (px; 0: none)");
-  c->add_option("--occlusion", args->occlusion, "Occluder covering this fraction of the image (0..1)");
-  c->add_option("--occlusion-start", args->occlusion_start, "Iteration at which the occluder appears");
-  c->add_option("--occlusion-centre", args->occlusion_centre, "Its centre x,y as fractions of the image size");
-  c->add_option("--occlusion-velocity", args->occlusion_velocity, "Its motion vx,vy in pixels per iteration");
-  c->add_option("--occlusion-travel", args->occlusion_travel, "Iterations it moves for, then stays");
-  c->add_option("--occlusion-grey", args->occlusion_grey, "Uniform grey level of its face (-1: textured)");
-  c->add_option("--light-gain", args->light_gain, "Lighting change: I' = gain I + offset + ramp (u/(W-1) - 1/2)");
-  c->add_option("--light-offset", args->light_offset, "Lighting offset (grey levels)");
-  c->add_option("--light-ramp", args->light_ramp, "Lighting gradient across the image width (grey levels)");
-  c->add_option("--light-start", args->light_start, "Iteration at which the lighting changes");
-  c->add_option("--noise", args->noise, "Gaussian sensor noise, sigma in grey levels");
-  c->add_option("--noise-seed", args->noise_seed, "Seed of the noise");
+                "A whole method in place of the preset's: " + join(methodNames(), " | ") +
+                    "; the options below refine it");
+  addMethodOptions(c, args);
+  addRuleOptions(c, args);
+  addSceneOptions(c, args);
+  addPerturbationOptions(c, args);
   c->add_flag("--quiet", args->quiet, "No progress line");
   c->add_flag("--dry-run", args->dry_run, "Validate the options, print the resolved set-up as JSON, do not run");
+  c->footer("Methods:\n" + describeMethods());
   c->callback([&run, args] { run = [args] { return runServoCommand(*args); }; });
 }
 

@@ -189,7 +189,7 @@ int runAny(const nlohmann::json& opts, const std::vector<sim::StudyJob>& jobs, c
 }
 
 int runCompare(CompareArgs a) {
-  a.study.methods = a.methods.empty() ? sim::compareMethods() : splitList(a.methods);
+  a.study.methods = a.methods.empty() ? methodNames() : splitList(a.methods);
   a.study.validate();
   return runAny(compareOptionsJson(a.study), sim::compareJobs(a.study), a.common, "study compare");
 }
@@ -197,7 +197,7 @@ int runCompare(CompareArgs a) {
 int runDepth(DepthArgs a) {
   if (!a.modes.empty()) {
     a.study.modes.clear();
-    for (const std::string& m : a.modes) a.study.modes.push_back(parseDepthMode(m));
+    for (const std::string& m : a.modes) a.study.modes.push_back(parse<DepthMode>(m));
   }
   a.study.validate();
   return runAny(sim::toJson(a.study), sim::depthStudyJobs(a.study), a.common, "study depth");
@@ -258,7 +258,7 @@ void addStudyCommand(CLI::App& root, Run& run) {
 
   auto a = std::make_shared<CompareArgs>();
   CLI::App* c = study->add_subcommand("compare", "Servo methods side by side from the same random offsets");
-  c->footer("Methods:\n" + sim::describeMethods() + "Conditions:\n" + sim::describeConditions());
+  c->footer("Methods:\n" + describeMethods() + "Conditions:\n" + sim::describeConditions());
   c->add_option("--scenario", a->study.scenario, "Scene, camera and desired pose from this preset")->capture_default_str();
   c->add_option("--draws", a->study.draws, "Random initial offsets")->capture_default_str();
   c->add_option("--seed", a->study.seed, "Seed of the draws")->capture_default_str();

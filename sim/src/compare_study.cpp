@@ -17,90 +17,6 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-struct Method {
-  const char* name;
-  const char* description;
-  void (*apply)(Scenario&);
-};
-
-void histogramLaw(Scenario& s, WindowShape window, JacobianForm form, HistogramLaw law) {
-  s.feature = FeatureKind::histogram;
-  s.finish = FinishKind::none;
-  s.histogram = HistogramServoOptions{};
-  s.histogram.grid.window = window;
-  s.histogram.grid.jacobian = form;
-  s.histogram.law = law;
-  s.servo.control = ControlOptions{};
-  s.coarse_sigma = 0;
-  s.normalize_intensity = false;
-}
-
-// bins-kernel, then the photometric finishing stage: histvs's default.
-void kernelPhotometric(Scenario& s) {
-  histogramLaw(s, WindowShape::cos2, JacobianForm::kernel, HistogramLaw::bins);
-  s.finish = FinishKind::photometric;
-  s.photometric = PhotometricServoOptions{};
-}
-
-void robust(Scenario& s) {
-  kernelPhotometric(s);
-  s.histogram.robust = true;
-  s.photometric.robust = true;
-}
-
-const Method kMethods[] = {
-    {"photometric", "ViSP's photometric servo: LM, lambda 30, mu 0.01 then 1e-4 from iteration 90, L at I*",
-     [](Scenario& s) {
-       s.feature = FeatureKind::photometric;
-       s.finish = FinishKind::none;
-       s.coarse_sigma = 0;
-       s.normalize_intensity = false;
-       s.photometric = PhotometricServoOptions{};
-       s.servo.control = ControlOptions{};
-       s.servo.control.lambda = 30;
-       s.servo.control.mu = 0.01;
-       s.servo.control.mu_switch_iteration = 90;
-       s.servo.control.mu_final = 1e-4;
-     }},
-    {"paper", "The paper: Gaussian-weighted cells, spline-form Jacobian, rho law, LM lambda 25 mu 1e-3",
-     [](Scenario& s) { histogramLaw(s, WindowShape::gaussian, JacobianForm::spline, HistogramLaw::rho); }},
-    {"bins-spline", "Bin-residual law with the paper's spline-form Jacobian (Gaussian-weighted cells)",
-     [](Scenario& s) { histogramLaw(s, WindowShape::gaussian, JacobianForm::spline, HistogramLaw::bins); }},
-    {"bins-kernel", "Bin-residual law with the kernel-gradient Jacobian on cos^2 windows (MATH.md s.7)",
-     [](Scenario& s) { histogramLaw(s, WindowShape::cos2, JacobianForm::kernel, HistogramLaw::bins); }},
-    {"kernel-photometric", "bins-kernel, then the photometric finishing stage (the histvs default)",
-     kernelPhotometric},
-    {"coarse-to-fine",
-     "kernel-photometric after a first histogram stage on images Gaussian-filtered with sigma 3 px (the paper's "
-     "s. IV-5)",
-     [](Scenario& s) {
-       kernelPhotometric(s);
-       s.coarse_sigma = 3;
-     }},
-    {"robust", "kernel-photometric with robust weights: Tukey on histogram windows and on photometric pixels",
-     robust},
-    {"robust-normalized", "robust, on intensity-normalised images (5th/95th percentiles to 32/224) at every stage",
-     [](Scenario& s) {
-       robust(s);
-       s.normalize_intensity = true;
-     }},
-    {"kernel-photometric-adaptive",
-     "kernel-photometric with adaptive LM damping starting at mu 0.1 (--adaptive-mu)",
-     [](Scenario& s) {
-       kernelPhotometric(s);
-       s.servo.control.mu = 0.1;
-       s.servo.control.adaptive_mu = true;
-     }},
-};
-
-const Method& method(const std::string& name) {
-  for (const Method& m : kMethods)
-    if (name == m.name) return m;
-  std::string known;
-  for (const Method& m : kMethods) known += (known.empty() ? "" : ", ") + std::string(m.name);
-  detail::fail("Unknown method '", name, "'; known methods: ", known, ".");
-}
-
 // Uniform double in [0, 1) from 53 random bits: the same on every platform,
 // unlike std::uniform_real_distribution.
 double uniform(std::mt19937_64& g) { return static_cast<double>(g() >> 11) * 0x1.0p-53; }
@@ -120,7 +36,7 @@ void CompareOptions::validate() const {
   if (!(std::isfinite(max_rotation_deg) && max_rotation_deg >= 0 && max_rotation_deg < 90))
     detail::fail("--max-rotation must be in [0, 90) degrees, got ", max_rotation_deg, ".");
   if (max_iterations < 1) detail::fail("--max-iterations must be at least 1, got ", max_iterations, ".");
-  for (const std::string& m : methods) method(m);
+  for (const std::string& m : methods) histvs::method(m);
   if (conditions.empty()) detail::fail("--conditions must name at least one condition.");
   Scenario probe;
   for (const std::string& c : conditions) applyCondition(probe, c);
@@ -131,23 +47,6 @@ void CompareOptions::validate() const {
     if (!(std::isfinite(k) && k > 0 && k * max_rotation_deg < 90))
       detail::fail("--scales must be positive and keep the rotation below 90 deg, got ", k, ".");
   (void)sim::scenario(scenario);
-}
-
-std::vector<std::string> compareMethods() {
-  std::vector<std::string> out;
-  for (const Method& m : kMethods) out.push_back(m.name);
-  return out;
-}
-
-std::string describeMethods() {
-  std::string s;
-  for (const Method& m : kMethods) s += std::string("  ") + m.name + ": " + m.description + "\n";
-  return s;
-}
-
-Scenario applyMethod(Scenario s, const std::string& name) {
-  method(name).apply(s);
-  return s;
 }
 
 Vector6d drawOffset(unsigned long long seed, int index, double max_t, double max_r_deg) {
@@ -172,7 +71,7 @@ Vector6d initialOffset(const Vector6d& draw, const std::string& offset_frame, do
 
 std::vector<StudyJob> compareJobs(const CompareOptions& o) {
   o.validate();
-  const std::vector<std::string> methods = o.methods.empty() ? compareMethods() : o.methods;
+  const std::vector<std::string> methods = o.methods.empty() ? methodNames() : o.methods;
   const Scenario base = scenario(o.scenario);
   const int m_count = static_cast<int>(methods.size()), c_count = static_cast<int>(o.conditions.size());
   std::vector<StudyJob> jobs;
@@ -187,13 +86,14 @@ std::vector<StudyJob> compareJobs(const CompareOptions& o) {
           const std::string condition = o.conditions[static_cast<std::size_t>(ci)];
           const double scale = o.scales[static_cast<std::size_t>(si)];
           jobs.push_back({id, [=] {
-                            Scenario s = applyMethod(base, name);
+                            Scenario s = base;
+                            s.method = histvs::method(name);
                             applyCondition(s, condition);
                             s.init = initialOffset(
                                 drawOffset(o.seed, d, scale * o.max_translation_m, scale * o.max_rotation_deg),
-                                o.offset_frame, s.distance_m);
-                            s.servo.max_iterations = o.max_iterations;
-                            s.raycast.threads = 1;  // the study's threads are the runs
+                                o.offset_frame, s.scene.distance_m);
+                            s.stop.max_iterations = o.max_iterations;
+                            s.scene.raycast.threads = 1;  // the study's threads are the runs
                             StudyRow row = servoRunRow(id, d, name, s, runScenario(s));
                             row.push_back({"condition", condition});
                             row.push_back({"scale", csvNumber(scale)});

@@ -103,7 +103,7 @@ DepthStudyOptions depthStudyOptionsFromJson(const nlohmann::json& j) {
     o.max_translation_m = j.at("max_translation_m");
     o.max_rotation_deg = j.at("max_rotation_deg");
     o.modes.clear();
-    for (const std::string& m : j.at("modes").get<std::vector<std::string>>()) o.modes.push_back(parseDepthMode(m));
+    for (const std::string& m : j.at("modes").get<std::vector<std::string>>()) o.modes.push_back(parse<DepthMode>(m));
     o.features = j.at("features").get<std::vector<std::string>>();
     o.max_iterations = j.at("max_iterations");
   } catch (const nlohmann::json::exception& e) {
@@ -129,14 +129,15 @@ std::vector<StudyJob> depthStudyJobs(const DepthStudyOptions& o) {
         for (DepthMode mode : o.modes) {
           const std::string method = feature + "/" + toString(mode);
           jobs.push_back({id, [=] {
-                            Scenario s = applyMethod(base, methodOf(feature));
-                            s.raycast_scene = sc.scene;
-                            s.scene_name = sc.name;
-                            s.raycast.threads = 1;  // the study's threads are the runs
-                            s.distance_m = s.constant_z = o.distance_m;
-                            s.histogram.depth = s.photometric.depth = mode;
+                            Scenario s = base;
+                            s.method = histvs::method(methodOf(feature));
+                            setDepthMode(s.method, mode);
+                            s.scene.raycast_scene = sc.scene;
+                            s.scene.scene_name = sc.name;
+                            s.scene.raycast.threads = 1;  // the study's threads are the runs
+                            s.scene.distance_m = s.scene.constant_z = o.distance_m;
                             s.init = drawOffset(o.seed, d, o.max_translation_m, o.max_rotation_deg);
-                            s.servo.max_iterations = o.max_iterations;
+                            s.stop.max_iterations = o.max_iterations;
                             const ScenarioRun run = runScenario(s);
                             StudyRow row = servoRunRow(id, d, method, s, run);
                             row.push_back({"scene", sc.name});

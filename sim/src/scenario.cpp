@@ -19,20 +19,15 @@ Vector6d offset(double tx, double ty, double tz, double rx_deg, double ry_deg, d
 
 // The paper's set-up: 320 x 240, about 45 deg horizontal field of view
 // (2 atan(160 / 386) = 45.1 deg), 5 x 5 windows, 16 bins, LM with
-// lambda = 25 (lambda dt = 1), mu = 1e-3. The feature and law are histvs's
-// (cos^2 windows, kernel-gradient Jacobian, bin residuals, photometric
-// finish): the paper's own choices (Gaussian cells, spline form, rho law)
-// converge from about 5 in 8 offsets near these (docs/presets.md) and stay
-// one option away: --method paper.
+// lambda = 25 (lambda dt = 1), mu = 1e-3. The method is histvs's default
+// (kernel-photometric: cos^2 windows, kernel-gradient Jacobian, bin
+// residuals, photometric finish): the paper's own choices (Gaussian cells,
+// spline form, rho law) converge from about 5 in 8 offsets near these
+// (docs/presets.md) and stay one option away: --method paper.
 Scenario paperBase() {
   Scenario s;
-  s.camera = {386.0, 386.0, 160.0, 120.0};
-  s.histogram.grid.grid_x = s.histogram.grid.grid_y = 5;
-  s.histogram.grid.bins = 16;
-  s.finish = FinishKind::photometric;
-  s.servo.control.law = ControlLaw::levenberg_marquardt;
-  s.servo.control.lambda = 25.0;
-  s.servo.control.mu = 1e-3;
+  s.scene.camera = {386.0, 386.0, 160.0, 120.0};
+  s.method = method("kernel-photometric");
   return s;
 }
 
@@ -42,9 +37,9 @@ Scenario paper4dof() {
   s.description = "Paper experiment 1: 4-DoF offset (1, -1, -2.5 cm, 0, 0, 10 deg), plane 0.2 m away";
   // The plane spans 0.36 x 0.258 m: at 0.2 m the view covers 0.166 x 0.124 m,
   // and the offset never uncovers its edge.
-  s.plane_width_m = 0.36;
-  s.plane_height_m = 0.258;
-  s.distance_m = s.constant_z = 0.2;
+  s.scene.plane_width_m = 0.36;
+  s.scene.plane_height_m = 0.258;
+  s.scene.distance_m = s.scene.constant_z = 0.2;
   s.init = offset(0.01, -0.01, -0.025, 0, 0, 10);
   return s;
 }
@@ -53,9 +48,9 @@ Scenario paper6dof() {
   Scenario s = paperBase();
   s.name = "paper-6dof";
   s.description = "Paper experiment 2: 6-DoF offset (-2, 16, 6 cm, 16, 1, 0 deg), plane 0.8 m away";
-  s.plane_width_m = 1.44;
-  s.plane_height_m = 1.032;
-  s.distance_m = s.constant_z = 0.8;
+  s.scene.plane_width_m = 1.44;
+  s.scene.plane_height_m = 1.032;
+  s.scene.distance_m = s.scene.constant_z = 0.8;
   s.init = offset(-0.02, 0.16, 0.06, 16, 1, 0);
   return s;
 }
@@ -64,36 +59,25 @@ Scenario paper6dof() {
 // Klimt image on a 0.6 x 0.43 m plane, desired camera 1 m above it, initial
 // cMo = (0, 0, 1.2 m, theta-u 15, -5, 20 deg), Z = 1, the photometric
 // feature with the interaction at the desired image, LM with lambda = 30 and
-// mu = 0.01, then mu = 1e-4 from iteration 90 on.
+// mu = 0.01, then mu = 1e-4 from iteration 90 on: the photometric method.
 Scenario vispPhotometric() {
   Scenario s;
   s.name = "visp-photometric";
   s.description = "ViSP's photometricVisualServoing example with the photometric baseline";
-  s.camera = {870.0, 870.0, 160.0, 120.0};
-  s.plane_width_m = 0.6;
-  s.plane_height_m = 0.43;
-  s.distance_m = 1.0;
-  s.constant_z = 1.0;
+  s.scene.camera = {870.0, 870.0, 160.0, 120.0};
+  s.scene.plane_width_m = 0.6;
+  s.scene.plane_height_m = 0.43;
+  s.scene.distance_m = 1.0;
+  s.scene.constant_z = 1.0;
   const Pose cdMo = poseFromVector(offset(0, 0, 1.0, 0, 0, 0));
   const Pose cMo = poseFromVector(offset(0, 0, 1.2, 15, -5, 20));
   s.init = vectorFromPose(cdMo * cMo.inverse());
-  s.feature = FeatureKind::photometric;
-  s.photometric.photometric.gradient = GradientFilter::visp7;
-  s.photometric.photometric.border = 10;
-  s.photometric.photometric.interaction_at_desired = true;
-  s.servo.control.law = ControlLaw::levenberg_marquardt;
-  s.servo.control.lambda = 30.0;
-  s.servo.control.mu = 0.01;
-  s.servo.control.mu_switch_iteration = 90;
-  s.servo.control.mu_final = 1e-4;
-  s.servo.max_iterations = 1500;
+  s.method = method("photometric");
   return s;
 }
 
-// Beyond the paper (docs/interaction.md): cos^2 windows with the
-// kernel-gradient Jacobian (MATH.md s.7), the bin-residual Gauss-Newton law,
-// then a photometric finishing stage, on the paper-6dof scene from an offset
-// where photometric servoing alone fails.
+// Beyond the paper (docs/interaction.md): histvs's default method on the
+// paper-6dof scene from an offset where photometric servoing alone fails.
 Scenario wide6dof() {
   Scenario s = paper6dof();
   s.name = "wide-6dof";
@@ -113,11 +97,11 @@ Scenario paperNonplanar() {
   PlaneWithObjectOptions o;
   o.object_size_m = 0.15;
   o.object_position_m = {0.06, -0.04};
-  s.raycast_scene = std::make_shared<const RaycastScene>(planeWithObject(o));
-  s.scene_name = "plane with a 15 cm box";
-  s.plane_width_m = o.plane_width_m;
-  s.plane_height_m = o.plane_height_m;
-  s.distance_m = s.constant_z = 0.8;
+  s.scene.raycast_scene = std::make_shared<const RaycastScene>(planeWithObject(o));
+  s.scene.scene_name = "plane with a 15 cm box";
+  s.scene.plane_width_m = o.plane_width_m;
+  s.scene.plane_height_m = o.plane_height_m;
+  s.scene.distance_m = s.scene.constant_z = 0.8;
   s.init = offset(-0.01, 0, -0.10, 0, 0, -19);
   return s;
 }
@@ -125,24 +109,34 @@ Scenario paperNonplanar() {
 // Paper experiment 4: the paper-6dof run with an occluder covering 15% of
 // the image (a textured patch, 124 x 93 px) that slides in from the right
 // edge from iteration 10 on, 6 px per iteration, and stays once whole
-// (iteration 31), long before the goal. Both stages weigh their rows
-// robustly (--robust): without it the histogram law chases the occluder
-// and runs away, and the photometric finish stops 1.4 mm short
+// (iteration 31), long before the goal. The method is robust (robust
+// weights in both stages): without them the histogram law chases the
+// occluder and runs away, and the photometric finish stops 1.4 mm short
 // (docs/robustness.md).
 Scenario paperOcclusion() {
   Scenario s = paper6dof();
   s.name = "paper-occlusion";
   s.description = "Paper experiment 4: paper-6dof with a 15% occluder sliding in from iteration 10, robust weights";
   s.perturb.occluder = paperOccluder();
-  s.histogram.robust = true;
-  s.photometric.robust = true;
+  s.method = method("robust");
   return s;
 }
 
 }  // namespace
 
-std::string toString(FeatureKind f) { return f == FeatureKind::histogram ? "histogram" : "photometric"; }
-std::string toString(FinishKind f) { return f == FinishKind::none ? "none" : "photometric"; }
+void Scene::validate() const {
+  camera.validate();
+  if (width < 1 || height < 1) detail::fail("Image size must be positive, got ", width, " x ", height, ".");
+  if (!(std::isfinite(distance_m) && distance_m > 0))
+    detail::fail("The desired distance must be finite and positive, got ", distance_m, " m.");
+  if (!(std::isfinite(constant_z) && constant_z > 0))
+    detail::fail("Constant depth Z must be finite and positive, got ", constant_z, " m.");
+  if (!raycast_scene && !(std::isfinite(plane_width_m) && plane_width_m > 0 && std::isfinite(plane_height_m) &&
+                          plane_height_m > 0))
+    detail::fail("The plane's size must be finite and positive, got ", plane_width_m, " x ", plane_height_m, " m.");
+  render.validate();
+  raycast.validate();
+}
 
 std::vector<std::string> scenarioNames() { return {"paper-4dof", "paper-6dof", "paper-nonplanar", "paper-occlusion", "visp-photometric", "wide-6dof"};
 }

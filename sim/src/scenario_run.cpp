@@ -2,36 +2,13 @@
 
 #include "histvs/error.hpp"
 #include "histvs/opencv_interop.hpp"
-#include "histvs/preprocessed_servo_feature.hpp"
+#include "histvs/report.hpp"
 #include "histvs_sim/simulated_plant.hpp"
 #include "histvs_sim/texture.hpp"
 
 namespace histvs::sim {
 
-std::unique_ptr<ServoFeature> makeFeature(const Scenario& s) {
-  // Every stage sees the images through the same normalisation; the coarse
-  // stage blurs them as well.
-  auto preprocessed = [&](std::unique_ptr<ServoFeature> f, double sigma) -> std::unique_ptr<ServoFeature> {
-    const Preprocessing p{sigma, s.normalize_intensity};
-    if (!p.any()) return f;
-    return std::make_unique<PreprocessedServoFeature>(std::move(f), p, s.width, s.height);
-  };
-  auto photometric = [&] {
-    return preprocessed(std::make_unique<PhotometricServoFeature>(s.photometric, s.camera, s.width, s.height), 0);
-  };
-  auto histogram = [&](double sigma) {
-    return preprocessed(std::make_unique<HistogramServoFeature>(s.histogram, s.camera, s.width, s.height), sigma);
-  };
-  if (s.feature == FeatureKind::photometric) return photometric();
-  std::vector<std::unique_ptr<ServoFeature>> stages;
-  if (s.coarse_sigma > 0) stages.push_back(histogram(s.coarse_sigma));
-  stages.push_back(histogram(0));
-  if (s.finish == FinishKind::photometric) stages.push_back(photometric());
-  if (stages.size() == 1) return std::move(stages.front());
-  return std::make_unique<StagedServoFeature>(std::move(stages), s.switch_rule);
-}
-
-std::unique_ptr<SceneRenderer> makeRenderer(const Scenario& s, std::string& label) {
+std::unique_ptr<SceneRenderer> makeRenderer(const Scene& s, std::string& label) {
   if (s.raycast_scene) {
     label = s.scene_name.empty() ? "raycast scene" : s.scene_name;
     return std::make_unique<RaycastRenderer>(s.raycast_scene, s.raycast);
@@ -51,16 +28,15 @@ std::unique_ptr<SceneRenderer> makeRenderer(const Scenario& s, std::string& labe
 
 ScenarioRun runScenario(const Scenario& s, const ProgressCallback& progress) {
   ScenarioRun run;
-  if (!(std::isfinite(s.distance_m) && s.distance_m > 0))
-    detail::fail("The desired distance must be finite and positive, got ", s.distance_m, " m.");
+  const Scene& sc = s.scene;
+  sc.validate();
   Vector6d desired;
-  desired << 0, 0, s.distance_m, 0, 0, 0;
+  desired << 0, 0, sc.distance_m, 0, 0, 0;
   const Pose cdMo = poseFromVector(desired);
-  SimulatedPlant plant(makeRenderer(s, run.texture), s.camera, s.width, s.height, cdMo, poseFromVector(s.init),
-                       s.constant_z);
+  SimulatedPlant plant(makeRenderer(sc, run.texture), sc.camera, sc.width, sc.height, cdMo, poseFromVector(s.init),
+                       sc.constant_z);
   plant.setPerturbations(s.perturb);
-  std::unique_ptr<ServoFeature> feature = makeFeature(s);
-  run.feature = feature->describe();
+  Servo servo(s.method, sc.camera, sc.width, sc.height, s.stop);
 
   // The plant reuses its render buffer: the desired frame is copied out.
   const Rendering& rd = plant.renderAt(cdMo);
@@ -69,11 +45,11 @@ ScenarioRun runScenario(const Scenario& s, const ProgressCallback& progress) {
                  " pixels see no surface; enlarge the scene or move the camera closer.");
   run.desired = rd.image.clone();
   const cv::Mat desired_depth = rd.depth.clone();
-  feature->setDesired(Frame{greyView(run.desired), depthView(desired_depth), s.constant_z});
+  servo.setDesired(Frame{greyView(run.desired), depthView(desired_depth), sc.constant_z});
   run.initial = plant.renderAt(plant.cMo()).image.clone();
-  run.summary = runServo(plant, *feature, s.servo, progress);
-  run.feature = feature->describe();
-  // The last frame the feature saw, perturbations included, at the final pose.
+  run.summary = runServo(plant, servo, s.loop, progress);
+  run.servo = toJson(servo);
+  // The last frame the servo saw, perturbations included, at the final pose.
   run.final_image = plant.last().image.clone();
   return run;
 }

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <map>
 
+#include "histvs/names.hpp"
+
 namespace histvs::sim {
 
 std::string csvNumber(double v) {
@@ -18,7 +20,7 @@ StudyRow servoRunRow(int id, int draw, const std::string& method, const Scenario
   const ServoSummary& r = run.summary;
   const bool success = r.final_error.translation_m < 1e-3 && r.final_error.rotation_deg < 0.1;
   const bool precise = r.final_error.translation_m < 1e-4 && r.final_error.rotation_deg < 0.01;
-  const int sw = run.feature.contains("switch_iteration") ? run.feature["switch_iteration"].get<int>() : -1;
+  const int sw = r.switch_iterations.empty() ? -1 : r.switch_iterations.front();
   return StudyRow{{"run", std::to_string(id)},
                   {"draw", std::to_string(draw)},
                   {"method", method},
@@ -36,7 +38,7 @@ StudyRow servoRunRow(int id, int draw, const std::string& method, const Scenario
                   {"switch_iteration", std::to_string(sw)},
                   {"final_translation_m", csvNumber(r.final_error.translation_m)},
                   {"final_rotation_deg", csvNumber(r.final_error.rotation_deg)},
-                  {"stop_reason", r.stop_reason}};
+                  {"stop_reason", toString(r.termination)}};
 }
 
 nlohmann::json successByGroup(const std::vector<StudyRow>& rows, const std::string& key) {

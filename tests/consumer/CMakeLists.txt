@@ -1,9 +1,11 @@
 # A downstream project using the installed histvs package; built by scripts/test
-# with -DCMAKE_PREFIX_PATH=<install prefix>. Not part of the main build.
+# with -DCMAKE_PREFIX_PATH=<install prefix>. Not part of the main build. It is
+# C++17 on purpose: the package asks no more of its consumers.
 cmake_minimum_required(VERSION 3.22)
 project(histvs_consumer LANGUAGES CXX)
-set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
 
 find_package(histvs CONFIG REQUIRED)
 add_executable(app main.cpp)

@@ -4,22 +4,18 @@
 // an RGB-D sensor knows the depth of every pixel at the current pose; the
 // depth map seen at the desired pose is what a teach-and-repeat set-up can
 // record once.
-#include <string>
 #include <vector>
 
+#include "histvs/names.hpp"
 #include "histvs/servo_feature.hpp"
 
 namespace histvs {
 
-enum class DepthMode {
+enum class DepthMode : int {
   constant,  // the frame's constant_z everywhere (the paper)
   exact,     // the current frame's depth map
   desired,   // the desired frame's depth map, kept from setDesired
 };
-
-std::string toString(DepthMode mode);
-// "constant", "exact" or "desired"; throws InvalidArgument naming the text.
-DepthMode parseDepthMode(const std::string& text);
 
 // The depth a feature works with, frame after frame, in a given mode.
 class DepthSelector {

@@ -58,10 +58,6 @@ struct HistogramGridOptions {
   int effectiveBorder() const;
 };
 
-std::string toString(WindowShape s);
-std::string toString(JacobianForm f);
-std::string toString(GradientFilter f);
-
 class HistogramGrid {
  public:
   // Validates options, camera and size; lays out the windows. Throws

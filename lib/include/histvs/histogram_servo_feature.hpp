@@ -11,12 +11,10 @@
 
 namespace histvs {
 
-enum class HistogramLaw {
+enum class HistogramLaw : int {
   rho,   // e = (rho_1 .. rho_n), L = L_rho: the paper's law
   bins,  // e = bin residuals sqrt(p) - sqrt(p*), J their Jacobian: Gauss-Newton on sum rho
 };
-
-std::string toString(HistogramLaw law);
 
 struct HistogramServoOptions {
   HistogramGridOptions grid;
@@ -41,9 +39,9 @@ class HistogramServoFeature : public ServoFeature {
   HistogramServoFeature(const HistogramServoOptions& options, const CameraParameters& camera, int width, int height);
 
   void setDesired(const Frame& desired) override;
-  NormalEquations evaluate(const Frame& current, int iteration) override;
-  std::string name() const override;
-  nlohmann::json describe() const override;
+  NormalEquations evaluate(const Frame& current) override;
+  std::string name() const override { return "histogram"; }
+  const HistogramServoOptions& options() const { return options_; }
 
   const HistogramGrid& current() const { return current_; }
   const HistogramGrid& desired() const { return desired_; }

@@ -1,12 +1,11 @@
 #pragma once
+#include "histvs/names.hpp"
 
 namespace histvs {
 
 // Which kernels a feature runs: the hand-vectorised ones (the default,
 // dispatched at run time to the best instruction set the CPU has) or the
 // scalar double-precision references they are tested against.
-enum class Implementation { scalar, simd };
-
-inline const char* toString(Implementation i) { return i == Implementation::scalar ? "scalar" : "simd"; }
+enum class Implementation : int { scalar, simd };
 
 }  // namespace histvs

@@ -9,6 +9,7 @@
 #include "histvs/camera.hpp"
 #include "histvs/image_view.hpp"
 #include "histvs/implementation.hpp"
+#include "histvs/normal_equations.hpp"
 #include "histvs/pose.hpp"
 #include "histvs_kernels/photometric_pass.hpp"
 
@@ -28,16 +29,6 @@ struct PhotometricOptions {
   Implementation implementation = Implementation::simd;
 
   void validate() const;
-};
-
-struct NormalEquations {
-  Matrix6d H = Matrix6d::Zero();  // L^T L
-  Vector6d g = Vector6d::Zero();  // L^T e
-  double sum_squared_error = 0;  // |e|^2
-  long count = 0;                // rows of e
-  // The figure the servo loop records: sum of rho_k for histograms, the mean
-  // squared intensity error for the photometric feature.
-  double feature_error = 0;
 };
 
 class Photometric {

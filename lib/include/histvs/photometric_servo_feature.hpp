@@ -1,7 +1,8 @@
 #pragma once
 // The photometric baseline in the servo loop (Collewet & Marchand).
-#include "histvs/depth_mode.hpp"
 #include <vector>
+
+#include "histvs/depth_mode.hpp"
 
 #include "histvs/photometric.hpp"
 #include "histvs/servo_feature.hpp"
@@ -18,6 +19,9 @@ struct PhotometricServoOptions {
   // per frame). It takes the materialised path (L formed, scalar), about
   // ten times slower than the fused pass.
   bool robust = false;
+
+  // Throws InvalidArgument naming the first bad field.
+  void validate() const;
 };
 
 class PhotometricServoFeature : public ServoFeature {
@@ -26,9 +30,9 @@ class PhotometricServoFeature : public ServoFeature {
                           int height);
 
   void setDesired(const Frame& desired) override;
-  NormalEquations evaluate(const Frame& current, int iteration) override;
+  NormalEquations evaluate(const Frame& current) override;
   std::string name() const override { return "photometric"; }
-  nlohmann::json describe() const override;
+  const PhotometricServoOptions& options() const { return options_; }
 
  private:
   PhotometricServoOptions options_;

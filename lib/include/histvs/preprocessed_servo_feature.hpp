@@ -1,10 +1,10 @@
 #pragma once
 // A feature that sees both images, desired and current, through the same
 // preprocessing:
-// - a Gaussian pre-filter: the coarse phase of coarse-to-fine servoing (the
+// - a Gaussian pre-filter: the coarse stage of coarse-to-fine servoing (the
 //   paper's s. IV-5). Smoothing widens the basin of an image-based feature
 //   (the error changes more slowly with the pose) at the cost of precision,
-//   which unfiltered stages after it recover (staged_servo_feature.hpp);
+//   which unfiltered stages after it recover (method.hpp);
 // - an intensity normalisation: an affine remap that sends each image's 5th
 //   and 95th grey-level percentiles to 32 and 224, which undoes a global
 //   change of exposure (gain and offset) and, being a percentile, barely
@@ -31,9 +31,8 @@ class PreprocessedServoFeature : public ServoFeature {
                            int height);
 
   void setDesired(const Frame& desired) override;
-  NormalEquations evaluate(const Frame& current, int iteration) override;
+  NormalEquations evaluate(const Frame& current) override;
   std::string name() const override;
-  nlohmann::json describe() const override;
 
  private:
   Frame preprocessed(const Frame& frame, std::vector<std::uint8_t>& buffer);

@@ -1,12 +1,11 @@
 #pragma once
-// What the servo loop needs of a feature: set the goal from the desired
-// frame, then turn each current frame into normal equations.
+// What the servo needs of a feature (one stage of a method): set the goal
+// from the desired frame, then turn each current frame into normal
+// equations. Implement it to give the servo a feature of your own.
 #include <string>
 
-#include <nlohmann/json.hpp>
-
 #include "histvs/image_view.hpp"
-#include "histvs/photometric.hpp"
+#include "histvs/normal_equations.hpp"
 
 namespace histvs {
 
@@ -21,21 +20,12 @@ struct Frame {
 class ServoFeature {
  public:
   virtual ~ServoFeature() = default;
+  // Keeps what it needs of the desired frame; the caller's buffers may change afterwards.
   virtual void setDesired(const Frame& desired) = 0;
-  // Normal equations at the current frame, with the feature error that the
-  // loop records.
-  virtual NormalEquations evaluate(const Frame& current, int iteration) = 0;
-  // Human-readable name and every option, for reports.
+  // Normal equations at the current frame, with the feature error.
+  virtual NormalEquations evaluate(const Frame& current) = 0;
+  // A short name for reports ("histogram", "photometric", ...).
   virtual std::string name() const = 0;
-  virtual nlohmann::json describe() const = 0;
-  // Which stage of a multi-stage feature is active (0 for single-stage ones).
-  virtual int phase() const { return 0; }
-  // Called by the loop after each velocity, with it; a staged feature may
-  // use it to decide when to switch.
-  virtual void observeVelocity(const Vector6d& /*v*/) {}
-  // Called when a stopping rule fires: a staged feature moves to its next
-  // stage and returns true (the loop goes on), a single-stage one returns false.
-  virtual bool advance() { return false; }
 };
 
 }  // namespace histvs

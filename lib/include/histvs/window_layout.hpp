@@ -4,11 +4,12 @@
 // shapes are separable, w(u, v) = wu(u) wv(v), which is what the kernels take.
 #include <vector>
 
+#include "histvs/names.hpp"
 #include "histvs_kernels/histogram_pass.hpp"
 
 namespace histvs {
 
-enum class WindowShape {
+enum class WindowShape : int {
   cell,      // hard cells, w = 1 (the paper without its kernel)
   gaussian,  // hard cells weighted by a Gaussian centred on the cell (the paper)
   cos2,      // half-overlapping cos^2 windows, zero on the region border (MATH.md s.7)

@@ -18,7 +18,7 @@ struct CompareOptions {
   unsigned long long seed = 1;
   double max_translation_m = 0.05;
   double max_rotation_deg = 5.0;
-  std::vector<std::string> methods;  // empty: every method
+  std::vector<std::string> methods;  // names of histvs/method.hpp; empty: every method
   int max_iterations = 1000;
   std::vector<std::string> conditions{"nominal"};
   // Each draw is repeated with its offset times each scale: the same
@@ -35,15 +35,6 @@ struct CompareOptions {
 
   void validate() const;
 };
-
-// photometric, paper, bins-spline, bins-kernel, kernel-photometric, kernel-photometric-adaptive,
-// coarse-to-fine, robust, robust-normalized.
-std::vector<std::string> compareMethods();
-// What each method means, one line each (for --help and the docs).
-std::string describeMethods();
-
-// The scenario with method `name` applied; throws InvalidArgument on an unknown name.
-Scenario applyMethod(Scenario s, const std::string& name);
 
 // The initial offset of draw `index` (c*Mc: metres, theta-u radians).
 Vector6d drawOffset(unsigned long long seed, int index, double max_translation_m, double max_rotation_deg);

@@ -1,0 +1,87 @@
+#pragma once
+// A servo method as a value: the stages a servo runs one after the other,
+// the velocity law, and the rule that moves it from one stage to the next.
+// A coarse stage brings the camera into the next stage's basin, the last
+// reaches its precision: histvs's default is the histogram law, then the
+// photometric law. The named methods (methodNames()) are what the CLI, the
+// studies and the bindings call by name; a Method is also an ordinary
+// struct to build or edit by hand.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "histvs/camera.hpp"
+#include "histvs/control_law.hpp"
+#include "histvs/histogram_servo_feature.hpp"
+#include "histvs/names.hpp"
+#include "histvs/photometric_servo_feature.hpp"
+#include "histvs/preprocessed_servo_feature.hpp"
+
+namespace histvs {
+
+enum class StageKind : int {
+  histogram,    // the multiple-histogram feature (histogram_servo_feature.hpp)
+  photometric,  // the photometric feature (photometric_servo_feature.hpp)
+};
+
+struct Stage {
+  Stage() = default;
+  explicit Stage(StageKind k) : kind(k) {}
+
+  StageKind kind = StageKind::histogram;
+  HistogramServoOptions histogram;      // read when kind is histogram
+  PhotometricServoOptions photometric;  // read when kind is photometric
+  // What the stage's images, desired and current, go through first.
+  Preprocessing preprocessing;
+
+  void validate() const;
+  // "histogram", "photometric", "blurred histogram", "normalised photometric", ...
+  std::string name() const;
+};
+
+// When the servo moves to the next stage (docs/derivation.md [switch-rule]):
+// once |v_translation| / Z and |v_rotation| have stayed below these (1/s and
+// rad/s) for `patience` consecutive iterations, or when a stopping rule
+// fires before the last stage (the velocity settled, or the feature error
+// stalled), whichever comes first. Image information only: never the true
+// pose, which a robot does not know.
+struct SwitchRule {
+  double translation = 0.002;
+  double rotation = 0.002;
+  int patience = 5;
+  void validate() const;
+};
+
+struct Method {
+  // The registry name it was built from, or "custom".
+  std::string name = "kernel-photometric";
+  // Default: histvs's own method, the kernel-form histogram law (cos^2
+  // windows, bin residuals) then the photometric finish.
+  std::vector<Stage> stages{Stage{StageKind::histogram}, Stage{StageKind::photometric}};
+  ControlOptions control;
+  SwitchRule switch_rule;
+
+  // Throws InvalidArgument naming the first bad field (and its stage).
+  void validate() const;
+  // "histogram+photometric", from the stages' names.
+  std::string stageNames() const;
+};
+
+// Every named method, in the order the documentation lists them:
+// photometric, paper, bins-spline, bins-kernel, kernel-photometric,
+// coarse-to-fine, robust, robust-normalized, kernel-photometric-adaptive.
+std::vector<std::string> methodNames();
+// The method of that name; throws InvalidArgument listing the known names.
+Method method(const std::string& name);
+// One sentence on what a named method is and when to pick it.
+std::string methodDescription(const std::string& name);
+// "  name: description" lines for every method, for help texts.
+std::string describeMethods();
+
+// Sets the depth mode of every stage.
+void setDepthMode(Method& m, DepthMode mode);
+
+// The feature a stage asks for, at an image size and camera.
+std::unique_ptr<ServoFeature> makeFeature(const Stage& stage, const CameraParameters& camera, int width, int height);
+
+}  // namespace histvs

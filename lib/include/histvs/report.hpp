@@ -1,0 +1,33 @@
+#pragma once
+// Reports as JSON and CSV: every option of a method and a servo, the
+// summary of a run and its trajectory. The only public header that needs
+// nlohmann::json; the features and the servo do not.
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "histvs/method.hpp"
+#include "histvs/servo.hpp"
+#include "histvs/servo_loop.hpp"
+
+namespace histvs {
+
+nlohmann::json toJson(const HistogramServoOptions& o);
+nlohmann::json toJson(const PhotometricServoOptions& o);
+nlohmann::json toJson(const Stage& s);
+nlohmann::json toJson(const ControlOptions& o);
+nlohmann::json toJson(const SwitchRule& r);
+nlohmann::json toJson(const Method& m);
+nlohmann::json toJson(const StopRules& r);
+nlohmann::json toJson(const LoopOptions& o);
+// The servo's set-up and state: method (or stage names), law, rules,
+// current stage, status and the iterations at which stages switched.
+nlohmann::json toJson(const Servo& s);
+// The summary without its records (trajectoryCsv has those).
+nlohmann::json toJson(const ServoSummary& s);
+
+// One row per iteration: iteration, time, velocity, feature error, true pose
+// error (-1 when unknown), step time, stage, status.
+std::string trajectoryCsv(const ServoSummary& s);
+
+}  // namespace histvs

@@ -1,0 +1,159 @@
+#pragma once
+// The servo: the whole of a visual-servoing method behind two calls, for
+// any loop (histvs's simulator, ViSP's, a robot's). It owns the feature
+// stages, the velocity law and its state (mu schedule, adaptive damping),
+// the rule that switches stages, and the rules that end the servo. Each
+// step takes the current frame and returns the camera velocity to send,
+// with a status that says, in a sentence, what happened:
+//
+//   histvs::Servo servo(histvs::method("kernel-photometric"), camera, 320, 240);
+//   servo.setDesired(desired_frame);
+//   for (;;) {
+//     const histvs::ServoStep s = servo.step(grab());
+//     robot.setVelocity(s.velocity);          // zero once the servo has stopped
+//     if (s.finished()) break;                 // s.status, s.message say why
+//   }
+//
+// Every rule uses image information only (the velocities and feature errors
+// it computed), never the true pose (docs/derivation.md [switch-rule],
+// [stop-rules], [scene-lost]).
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "histvs/control_law.hpp"
+#include "histvs/method.hpp"
+#include "histvs/names.hpp"
+#include "histvs/servo_feature.hpp"
+#include "histvs/texture_coverage.hpp"
+
+namespace histvs {
+
+enum class ServoStatus : int {
+  running,          // the step ran; send its velocity
+  stage_switched,   // the step ran and the next frame goes to the next stage
+  converged,        // final: the velocity (or the feature error) fell below its tolerance
+  stalled,          // final: the last stage's error stopped improving (how 8-bit runs end at the goal)
+  scene_lost,       // final: the view has left the scene, or the error keeps growing
+  iteration_limit,  // final: max_iterations steps taken
+  failed,           // final: the normal equations or the velocity are not finite
+};
+
+// Whether a status ends the servo.
+bool isFinal(ServoStatus status);
+
+// When the servo stops (docs/derivation.md [stop-rules], [scene-lost]).
+struct StopRules {
+  int max_iterations = 1500;
+  // converged: the feature error falls to this (0: never).
+  double feature_error = 0;
+  // converged: |v| (m/s and rad/s in one norm) stays below this for
+  // velocity_patience consecutive iterations (0: never).
+  double velocity = 1e-5;
+  int velocity_patience = 3;
+  // stalled: the feature error's best value over the last stall_iterations
+  // iterations of the stage improves on its best before them by less than
+  // the fraction stall_ratio (0 iterations: never). With 8-bit images the
+  // error and the velocity settle on a noise floor instead of zero, so this
+  // is the rule that ends converged runs. Before the last stage it switches
+  // stages instead.
+  int stall_iterations = 60;
+  double stall_ratio = 0.01;
+  // scene lost, by texture: the fraction of the current image without
+  // texture (texture_coverage.hpp) exceeds the desired image's by more than
+  // this (0: never).
+  double lost_untextured = 0.3;
+  TextureCoverageOptions texture;
+  // scene lost, by error: the feature error has risen at each of the last
+  // lost_rising_iterations iterations (0: never) and stands above
+  // lost_rising_ratio times its best in the stage.
+  int lost_rising_iterations = 25;
+  double lost_rising_ratio = 2.0;
+
+  // Throws InvalidArgument naming the first bad field.
+  void validate() const;
+};
+
+struct ServoStep {
+  // The camera velocity (v, w) in the camera frame to send to the robot;
+  // zero once the servo has stopped.
+  Vector6d velocity = Vector6d::Zero();
+  ServoStatus status = ServoStatus::running;
+  // A sentence on what happened, for every status but running (empty then).
+  std::string message;
+  double feature_error = 0;
+  int stage = 0;      // the stage that evaluated this frame (0-based)
+  int iteration = 0;  // steps before this one since setDesired
+  double mu = 0;      // the LM damping this step used
+  bool finished() const { return isFinal(status); }
+};
+
+class Servo {
+ public:
+  // The stages, law and switch rule of a method, at an image size and camera.
+  Servo(const Method& method, const CameraParameters& camera, int width, int height, const StopRules& stop = {});
+  // Stages of your own (at least one, none null), in the order they run.
+  Servo(std::vector<std::unique_ptr<ServoFeature>> stages, const ControlOptions& control, const SwitchRule& rule,
+        const StopRules& stop = {}, const std::string& name = "custom");
+
+  // Sets the goal and (re)starts the servo: stage 0, iteration 0, the law's
+  // state cleared. The caller's buffers may change afterwards.
+  void setDesired(const Frame& desired);
+  // One iteration. Throws InvalidArgument before setDesired, after a final
+  // status (call setDesired to servo again), or on a bad frame.
+  ServoStep step(const Frame& current);
+
+  bool hasDesired() const { return has_desired_; }
+  bool finished() const { return isFinal(status_); }
+  // The last step's status and sentence (running before the first step).
+  ServoStatus status() const { return status_; }
+  const std::string& message() const { return message_; }
+  int iteration() const { return iteration_; }
+  int stage() const { return stage_; }
+  int stageCount() const { return static_cast<int>(stages_.size()); }
+  std::string stageName(int stage) const;
+  ServoFeature& feature(int stage);
+  // Iteration at which stage k + 1 began (-1 until it has), k = 0 .. stageCount() - 2.
+  const std::vector<int>& switchIterations() const { return switch_iterations_; }
+  const std::string& name() const { return name_; }
+  // The method the servo was built from (none for stages of your own).
+  const std::optional<Method>& method() const { return method_; }
+  const ControlOptions& control() const { return law_.options(); }
+  const SwitchRule& switchRule() const { return rule_; }
+  const StopRules& stopRules() const { return stop_; }
+
+ private:
+  void finish(ServoStep& out, ServoStatus status, std::string message);
+  void advance(int iteration, ServoStep& out, const char* why);
+  void resetStageHistory();
+  bool stalled() const;
+
+  std::optional<Method> method_;
+  std::string name_;
+  std::vector<std::unique_ptr<ServoFeature>> stages_;
+  VelocityLaw law_;
+  SwitchRule rule_;
+  StopRules stop_;
+  bool has_desired_ = false;
+  double z_ = 1.0;
+  double desired_untextured_ = 0;
+  int iteration_ = 0;
+  int stage_ = 0;
+  ServoStatus status_ = ServoStatus::running;
+  std::string message_;
+  std::vector<int> switch_iterations_;
+  int slow_switch_ = 0;  // consecutive iterations under the switch thresholds
+  int slow_stop_ = 0;    // consecutive iterations under the velocity tolerance
+  // The stage's errors for the stall rule: the last stall_iterations in a
+  // ring, the minimum of the older ones, and how many in all.
+  std::vector<double> recent_;
+  std::size_t recent_next_ = 0;
+  double older_min_ = 0;
+  long stage_count_ = 0;
+  // The scene-lost rule on the error.
+  double stage_best_ = 0, previous_error_ = 0;
+  int rising_ = 0;
+};
+
+}  // namespace histvs

@@ -1,0 +1,197 @@
+#include "histvs/method.hpp"
+
+#include <cmath>
+
+#include "histvs/error.hpp"
+
+namespace histvs {
+
+void Stage::validate() const {
+  if (kind == StageKind::histogram)
+    histogram.validate();
+  else
+    photometric.validate();
+  preprocessing.validate();
+}
+
+std::string Stage::name() const {
+  std::string n = toString(kind);
+  if (preprocessing.normalize) n = "normalised " + n;
+  if (preprocessing.blur_sigma > 0) n = "blurred " + n;
+  return n;
+}
+
+void SwitchRule::validate() const {
+  if (!(std::isfinite(translation) && translation >= 0))
+    detail::fail("Switch threshold on translation must be finite and non-negative, got ", translation, ".");
+  if (!(std::isfinite(rotation) && rotation >= 0))
+    detail::fail("Switch threshold on rotation must be finite and non-negative, got ", rotation, ".");
+  if (patience < 1) detail::fail("Switch patience must be at least 1, got ", patience, ".");
+}
+
+void Method::validate() const {
+  if (stages.empty()) detail::fail("Method '", name, "' has no stage; a method needs at least one.");
+  for (std::size_t i = 0; i < stages.size(); ++i) {
+    try {
+      stages[i].validate();
+    } catch (const InvalidArgument& e) {
+      detail::fail("Method '", name, "', stage ", i + 1, " (", stages[i].name(), "): ", e.what());
+    }
+  }
+  control.validate();
+  switch_rule.validate();
+}
+
+std::string Method::stageNames() const {
+  std::string n;
+  for (const Stage& s : stages) {
+    if (!n.empty()) n += '+';
+    n += s.name();
+  }
+  return n;
+}
+
+namespace {
+
+Stage histogramStage(WindowShape window, JacobianForm form, HistogramLaw law) {
+  Stage s{StageKind::histogram};
+  s.histogram.grid.window = window;
+  s.histogram.grid.jacobian = form;
+  s.histogram.law = law;
+  return s;
+}
+
+Method histogramOnly(const char* name, WindowShape window, JacobianForm form, HistogramLaw law) {
+  Method m;
+  m.name = name;
+  m.stages = {histogramStage(window, form, law)};
+  return m;
+}
+
+Method kernelPhotometric() { return Method{}; }
+
+Method robust() {
+  Method m = kernelPhotometric();
+  m.name = "robust";
+  m.stages[0].histogram.robust = true;
+  m.stages[1].photometric.robust = true;
+  return m;
+}
+
+struct Entry {
+  const char* name;
+  const char* description;
+  Method (*make)();
+};
+
+// The descriptions say what each method is and what it is for; the
+// measurements behind them are in docs/robustness.md and docs/interaction.md.
+const Entry kMethods[] = {
+    {"photometric",
+     "ViSP's photometric servo (LM, lambda 30, mu 0.01 then 1e-4 from iteration 90, L at the desired image): the "
+     "reference peer; precise, with a narrow basin",
+     [] {
+       Method m;
+       m.name = "photometric";
+       m.stages = {Stage{StageKind::photometric}};
+       m.control.lambda = 30;
+       m.control.mu = 0.01;
+       m.control.mu_switch_iteration = 90;
+       m.control.mu_final = 1e-4;
+       return m;
+     }},
+    {"paper",
+     "The paper: Gaussian-weighted cells, spline-form Jacobian, the rho law, LM lambda 25 mu 1e-3; for "
+     "reproducing the paper",
+     [] { return histogramOnly("paper", WindowShape::gaussian, JacobianForm::spline, HistogramLaw::rho); }},
+    {"bins-spline",
+     "Bin-residual law with the paper's spline-form Jacobian (Gaussian-weighted cells): isolates the law from the "
+     "Jacobian",
+     [] { return histogramOnly("bins-spline", WindowShape::gaussian, JacobianForm::spline, HistogramLaw::bins); }},
+    {"bins-kernel",
+     "Bin-residual law with the kernel-gradient Jacobian on cos^2 windows, no finish: the widest basin, "
+     "sub-millimetre precision",
+     [] { return histogramOnly("bins-kernel", WindowShape::cos2, JacobianForm::kernel, HistogramLaw::bins); }},
+    {"kernel-photometric",
+     "bins-kernel, then the photometric finishing stage: histvs's default, for a static, evenly lit scene",
+     kernelPhotometric},
+    {"coarse-to-fine",
+     "kernel-photometric after a first histogram stage on images Gaussian-filtered with sigma 3 px (the paper's "
+     "s. IV-5)",
+     [] {
+       Method m = kernelPhotometric();
+       m.name = "coarse-to-fine";
+       Stage coarse = m.stages[0];
+       coarse.preprocessing.blur_sigma = 3;
+       m.stages.insert(m.stages.begin(), coarse);
+       return m;
+     }},
+    {"robust",
+     "kernel-photometric with robust weights (Tukey) on histogram windows and on photometric pixels: for scenes "
+     "where something occludes the view",
+     robust},
+    {"robust-normalized",
+     "robust, on intensity-normalised images (5th/95th percentiles to 32/224) at every stage: for a global change "
+     "of exposure",
+     [] {
+       Method m = robust();
+       m.name = "robust-normalized";
+       for (Stage& s : m.stages) s.preprocessing.normalize = true;
+       return m;
+     }},
+    {"kernel-photometric-adaptive",
+     "kernel-photometric with adaptive LM damping starting at mu 0.1",
+     [] {
+       Method m = kernelPhotometric();
+       m.name = "kernel-photometric-adaptive";
+       m.control.mu = 0.1;
+       m.control.adaptive_mu = true;
+       return m;
+     }},
+};
+
+const Entry& entry(const std::string& name) {
+  for (const Entry& e : kMethods)
+    if (name == e.name) return e;
+  std::string known;
+  for (const Entry& e : kMethods) {
+    if (!known.empty()) known += ", ";
+    known += e.name;
+  }
+  detail::fail("Unknown method '", name, "'; known methods: ", known, ".");
+}
+
+}  // namespace
+
+std::vector<std::string> methodNames() {
+  std::vector<std::string> out;
+  for (const Entry& e : kMethods) out.emplace_back(e.name);
+  return out;
+}
+
+Method method(const std::string& name) { return entry(name).make(); }
+
+std::string methodDescription(const std::string& name) { return entry(name).description; }
+
+std::string describeMethods() {
+  std::string s;
+  for (const Entry& e : kMethods) s += std::string("  ") + e.name + ": " + e.description + "\n";
+  return s;
+}
+
+void setDepthMode(Method& m, DepthMode mode) {
+  for (Stage& s : m.stages) s.histogram.depth = s.photometric.depth = mode;
+}
+
+std::unique_ptr<ServoFeature> makeFeature(const Stage& stage, const CameraParameters& camera, int width, int height) {
+  stage.validate();
+  std::unique_ptr<ServoFeature> f;
+  if (stage.kind == StageKind::histogram)
+    f = std::make_unique<HistogramServoFeature>(stage.histogram, camera, width, height);
+  else
+    f = std::make_unique<PhotometricServoFeature>(stage.photometric, camera, width, height);
+  if (stage.preprocessing.any()) f = std::make_unique<PreprocessedServoFeature>(std::move(f), stage.preprocessing, width, height);
+  return f;
+}
+
+}  // namespace histvs

@@ -1,0 +1,147 @@
+#include "histvs/report.hpp"
+
+#include <cstdio>
+
+namespace histvs {
+
+nlohmann::json toJson(const HistogramServoOptions& o) {
+  const HistogramGridOptions& g = o.grid;
+  return {{"grid", {g.grid_x, g.grid_y}},
+          {"bins", g.bins},
+          {"spline_order", g.spline_order},
+          {"window", toString(g.window)},
+          {"gaussian_sigma", g.gaussian_sigma},
+          {"jacobian", toString(g.jacobian)},
+          {"gradient", toString(g.gradient)},
+          {"border", g.effectiveBorder()},
+          {"sqrt_epsilon", g.sqrt_epsilon},
+          {"min_window_pixels", g.min_window_pixels},
+          {"threads", g.threads},
+          {"implementation", toString(g.implementation)},
+          {"law", toString(o.law)},
+          {"interaction", o.interaction_at_desired ? "desired" : "current"},
+          {"depth", toString(o.depth)},
+          {"robust", o.robust}};
+}
+
+nlohmann::json toJson(const PhotometricServoOptions& o) {
+  const PhotometricOptions& p = o.photometric;
+  return {{"gradient", toString(p.gradient)},
+          {"border", p.border},
+          {"interaction", p.interaction_at_desired ? "desired" : "current"},
+          {"threads", p.threads},
+          {"implementation", toString(p.implementation)},
+          {"depth", toString(o.depth)},
+          {"robust", o.robust}};
+}
+
+nlohmann::json toJson(const Stage& s) {
+  nlohmann::json j = s.kind == StageKind::histogram ? toJson(s.histogram) : toJson(s.photometric);
+  j["kind"] = toString(s.kind);
+  j["name"] = s.name();
+  j["blur_sigma_px"] = s.preprocessing.blur_sigma;
+  j["normalize"] = s.preprocessing.normalize;
+  return j;
+}
+
+nlohmann::json toJson(const ControlOptions& o) {
+  nlohmann::json j = {{"law", toString(o.law)},
+                      {"lambda", o.lambda},
+                      {"mu", o.mu},
+                      {"mu_switch_iteration", o.mu_switch_iteration},
+                      {"mu_final", o.mu_final},
+                      {"adaptive_mu", o.adaptive_mu}};
+  if (o.adaptive_mu) {
+    j["mu_min"] = o.mu_min;
+    j["mu_max"] = o.mu_max;
+    j["mu_decrease"] = o.mu_decrease;
+    j["mu_increase"] = o.mu_increase;
+  }
+  return j;
+}
+
+nlohmann::json toJson(const SwitchRule& r) {
+  return {{"translation_over_z", r.translation},
+          {"rotation", r.rotation},
+          {"patience", r.patience},
+          {"or", "a stopping rule fires before the last stage"}};
+}
+
+nlohmann::json toJson(const Method& m) {
+  nlohmann::json stages = nlohmann::json::array();
+  for (const Stage& s : m.stages) stages.push_back(toJson(s));
+  return {{"name", m.name}, {"stages", stages}, {"control", toJson(m.control)}, {"switch", toJson(m.switch_rule)}};
+}
+
+nlohmann::json toJson(const StopRules& r) {
+  return {{"max_iterations", r.max_iterations},
+          {"feature_error", r.feature_error},
+          {"velocity", r.velocity},
+          {"velocity_patience", r.velocity_patience},
+          {"stall_iterations", r.stall_iterations},
+          {"stall_ratio", r.stall_ratio},
+          {"lost_untextured", r.lost_untextured},
+          {"texture_tile", r.texture.tile},
+          {"texture_max_range", r.texture.max_range},
+          {"lost_rising_iterations", r.lost_rising_iterations},
+          {"lost_rising_ratio", r.lost_rising_ratio}};
+}
+
+nlohmann::json toJson(const LoopOptions& o) {
+  return {{"dt", o.dt},
+          {"success_translation_m", o.success.translation_m},
+          {"success_rotation_deg", o.success.rotation_deg}};
+}
+
+nlohmann::json toJson(const Servo& s) {
+  nlohmann::json j;
+  if (s.method()) {
+    j["method"] = toJson(*s.method());
+  } else {
+    nlohmann::json stages = nlohmann::json::array();
+    for (int k = 0; k < s.stageCount(); ++k) stages.push_back(s.stageName(k));
+    j["method"] = {{"name", s.name()},
+                   {"stages", stages},
+                   {"control", toJson(s.control())},
+                   {"switch", toJson(s.switchRule())}};
+  }
+  j["stop"] = toJson(s.stopRules());
+  j["stage"] = s.stage();
+  j["iteration"] = s.iteration();
+  j["status"] = toString(s.status());
+  j["message"] = s.message();
+  j["switch_iterations"] = s.switchIterations();
+  return j;
+}
+
+nlohmann::json toJson(const ServoSummary& s) {
+  return {{"success", s.success},
+          {"termination", toString(s.termination)},
+          {"message", s.message},
+          {"iterations", s.iterations},
+          {"switch_iterations", s.switch_iterations},
+          {"pose_known", s.pose_known},
+          {"initial_translation_error_m", s.initial_error.translation_m},
+          {"initial_rotation_error_deg", s.initial_error.rotation_deg},
+          {"final_translation_error_m", s.final_error.translation_m},
+          {"final_rotation_error_deg", s.final_error.rotation_deg},
+          {"mean_step_ms", s.mean_step_ms},
+          {"wall_time_s", s.wall_time_s}};
+}
+
+std::string trajectoryCsv(const ServoSummary& s) {
+  std::string out =
+      "iteration,time_s,vx,vy,vz,wx,wy,wz,feature_error,translation_error_m,rotation_error_deg,step_ms,stage,"
+      "status\n";
+  char line[512];
+  for (const IterationRecord& r : s.records) {
+    std::snprintf(line, sizeof line, "%d,%.4f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.4f,%d,%s\n", r.iteration,
+                  r.time_s, r.velocity(0), r.velocity(1), r.velocity(2), r.velocity(3), r.velocity(4), r.velocity(5),
+                  r.feature_error, r.translation_error_m, r.rotation_error_deg, r.step_ms, r.stage,
+                  toString(r.status).c_str());
+    out += line;
+  }
+  return out;
+}
+
+}  // namespace histvs

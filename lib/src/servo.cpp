@@ -1,0 +1,231 @@
+#include "histvs/servo.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "histvs/error.hpp"
+
+namespace histvs {
+
+bool isFinal(ServoStatus s) { return s != ServoStatus::running && s != ServoStatus::stage_switched; }
+
+void StopRules::validate() const {
+  if (max_iterations < 1) detail::fail("max_iterations must be at least 1, got ", max_iterations, ".");
+  if (!(std::isfinite(feature_error) && feature_error >= 0))
+    detail::fail("The feature-error tolerance must be finite and non-negative, got ", feature_error, ".");
+  if (!(std::isfinite(velocity) && velocity >= 0))
+    detail::fail("The velocity tolerance must be finite and non-negative, got ", velocity, ".");
+  if (velocity_patience < 1) detail::fail("velocity_patience must be at least 1, got ", velocity_patience, ".");
+  if (stall_iterations < 0) detail::fail("stall_iterations must be non-negative, got ", stall_iterations, ".");
+  if (!(std::isfinite(stall_ratio) && stall_ratio >= 0 && stall_ratio < 1))
+    detail::fail("stall_ratio must be in [0, 1), got ", stall_ratio, ".");
+  if (!(std::isfinite(lost_untextured) && lost_untextured >= 0 && lost_untextured <= 1))
+    detail::fail("lost_untextured must be in [0, 1], got ", lost_untextured, ".");
+  texture.validate();
+  if (lost_rising_iterations < 0)
+    detail::fail("lost_rising_iterations must be non-negative, got ", lost_rising_iterations, ".");
+  if (!(std::isfinite(lost_rising_ratio) && lost_rising_ratio >= 1))
+    detail::fail("lost_rising_ratio must be finite and at least 1, got ", lost_rising_ratio, ".");
+}
+
+namespace {
+
+std::vector<std::unique_ptr<ServoFeature>> featuresOf(const Method& m, const CameraParameters& camera, int width,
+                                                      int height) {
+  m.validate();
+  std::vector<std::unique_ptr<ServoFeature>> out;
+  for (const Stage& s : m.stages) out.push_back(makeFeature(s, camera, width, height));
+  return out;
+}
+
+std::string format(const char* fmt, double a, double b = 0, double c = 0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, fmt, a, b, c);
+  return buf;
+}
+
+}  // namespace
+
+Servo::Servo(const Method& method, const CameraParameters& camera, int width, int height, const StopRules& stop)
+    : Servo(featuresOf(method, camera, width, height), method.control, method.switch_rule, stop, method.name) {
+  method_ = method;
+}
+
+Servo::Servo(std::vector<std::unique_ptr<ServoFeature>> stages, const ControlOptions& control,
+             const SwitchRule& rule, const StopRules& stop, const std::string& name)
+    : name_(name), stages_(std::move(stages)), law_(control), rule_(rule), stop_(stop) {
+  if (stages_.empty()) detail::fail("A servo needs at least one stage, got none.");
+  for (const auto& s : stages_)
+    if (!s) detail::fail("A servo's stages must not be null.");
+  rule_.validate();
+  stop_.validate();
+  switch_iterations_.assign(stages_.size() - 1, -1);
+  recent_.assign(static_cast<std::size_t>(stop_.stall_iterations), 0.0);
+}
+
+std::string Servo::stageName(int stage) const {
+  if (stage < 0 || stage >= stageCount())
+    detail::fail("Stage ", stage, " does not exist; the servo has stages 0..", stageCount() - 1, ".");
+  if (method_) return method_->stages[static_cast<std::size_t>(stage)].name();
+  return stages_[static_cast<std::size_t>(stage)]->name();
+}
+
+ServoFeature& Servo::feature(int stage) {
+  stageName(stage);  // checks the index
+  return *stages_[static_cast<std::size_t>(stage)];
+}
+
+void Servo::setDesired(const Frame& desired) {
+  if (desired.image.empty()) detail::fail("The desired frame has no image.");
+  if (!(std::isfinite(desired.constant_z) && desired.constant_z > 0))
+    detail::fail("The desired frame's constant depth must be finite and positive, got ", desired.constant_z, ".");
+  for (auto& s : stages_) s->setDesired(desired);
+  z_ = desired.constant_z;
+  desired_untextured_ = stop_.lost_untextured > 0 ? untexturedFraction(desired.image, stop_.texture) : 0.0;
+  has_desired_ = true;
+  iteration_ = 0;
+  stage_ = 0;
+  status_ = ServoStatus::running;
+  message_.clear();
+  switch_iterations_.assign(stages_.size() - 1, -1);
+  slow_switch_ = slow_stop_ = 0;
+  law_.reset();
+  resetStageHistory();
+}
+
+void Servo::resetStageHistory() {
+  recent_next_ = 0;
+  older_min_ = 0;
+  stage_count_ = 0;
+  stage_best_ = previous_error_ = 0;
+  rising_ = 0;
+}
+
+// docs/derivation.md [stop-rules]: the best error of the last w iterations
+// against the best of the stage's iterations before them.
+bool Servo::stalled() const {
+  const auto w = static_cast<long>(recent_.size());
+  if (w == 0 || stage_count_ < 2 * w) return false;
+  const double recent = *std::min_element(recent_.begin(), recent_.end());
+  return recent > (1.0 - stop_.stall_ratio) * older_min_;
+}
+
+void Servo::finish(ServoStep& out, ServoStatus status, std::string message) {
+  out.velocity.setZero();
+  out.status = status;
+  out.message = std::move(message);
+}
+
+void Servo::advance(int iteration, ServoStep& out, const char* why) {
+  switch_iterations_[static_cast<std::size_t>(stage_)] = iteration + 1;
+  const std::string from = stageName(stage_);
+  ++stage_;
+  slow_switch_ = 0;
+  resetStageHistory();
+  out.status = ServoStatus::stage_switched;
+  out.message = "Switched from stage " + std::to_string(stage_) + " (" + from + ") to stage " +
+                std::to_string(stage_ + 1) + " (" + stageName(stage_) + ") after iteration " +
+                std::to_string(iteration) + ": " + why + ".";
+}
+
+ServoStep Servo::step(const Frame& frame) {
+  if (!has_desired_) detail::fail("The servo has no desired frame: call setDesired first.");
+  if (finished())
+    detail::fail("The servo has stopped (", toString(status_), ": ", message_,
+                 ") Call setDesired to servo again.");
+  ServoStep out;
+  out.iteration = iteration_;
+  out.stage = stage_;
+  const int it = iteration_++;
+  const NormalEquations ne = stages_[static_cast<std::size_t>(stage_)]->evaluate(frame);
+  out.feature_error = ne.feature_error;
+
+  if (!ne.H.allFinite() || !ne.g.allFinite() || !std::isfinite(ne.feature_error)) {
+    finish(out, ServoStatus::failed, "The normal equations of stage " + std::to_string(stage_ + 1) + " (" +
+                                         stageName(stage_) + ") are not finite (NaN or infinity).");
+  } else if (stop_.lost_untextured > 0) {
+    const double f = untexturedFraction(frame.image, stop_.texture);
+    if (f > desired_untextured_ + stop_.lost_untextured)
+      finish(out, ServoStatus::scene_lost,
+             format("The view has left the scene: %.0f%% of the image has no texture, against %.0f%% in the "
+                    "desired view.",
+                    100 * f, 100 * desired_untextured_));
+  }
+  if (out.finished()) {
+    status_ = out.status;
+    message_ = out.message;
+    return out;
+  }
+
+  const Vector6d v = law_.step(ne, it, stage_);
+  out.mu = law_.mu();
+  out.velocity = v;
+  if (!v.allFinite()) {
+    finish(out, ServoStatus::failed, "The velocity law gave a non-finite velocity.");
+    status_ = out.status;
+    message_ = out.message;
+    return out;
+  }
+
+  // The stage's error history: the stall rule's ring and the rise count.
+  const double e = ne.feature_error;
+  if (!recent_.empty()) {
+    const double leaving = recent_[recent_next_];
+    if (stage_count_ >= static_cast<long>(recent_.size()))
+      older_min_ = stage_count_ == static_cast<long>(recent_.size()) ? leaving : std::min(older_min_, leaving);
+    recent_[recent_next_] = e;
+    recent_next_ = (recent_next_ + 1) % recent_.size();
+  }
+  rising_ = stage_count_ > 0 && e > previous_error_ ? rising_ + 1 : 0;
+  stage_best_ = stage_count_ == 0 ? e : std::min(stage_best_, e);
+  previous_error_ = e;
+  ++stage_count_;
+
+  const int last = stageCount() - 1;
+  bool switched = false;
+  if (stage_ < last) {
+    const bool slow = v.head<3>().norm() / z_ < rule_.translation && v.tail<3>().norm() < rule_.rotation;
+    slow_switch_ = slow ? slow_switch_ + 1 : 0;
+    if (slow_switch_ >= rule_.patience) {
+      advance(it, out, "|v|/Z and |w| stayed below the switch thresholds");
+      switched = true;
+    }
+  }
+
+  slow_stop_ = v.norm() < stop_.velocity ? slow_stop_ + 1 : 0;
+  if (stop_.feature_error > 0 && e <= stop_.feature_error) {
+    finish(out, ServoStatus::converged, format("The feature error fell to %.3g, below the tolerance %.3g.", e,
+                                               stop_.feature_error));
+  } else if (stop_.lost_rising_iterations > 0 && rising_ >= stop_.lost_rising_iterations &&
+             e > stop_.lost_rising_ratio * stage_best_) {
+    finish(out, ServoStatus::scene_lost,
+           format("The feature error rose at each of the last %.0f iterations, to %.3g times its best in the stage.",
+                  rising_, e / stage_best_));
+  } else {
+    const bool settled = stop_.velocity > 0 && slow_stop_ >= stop_.velocity_patience;
+    // A stage switched by the velocity rule in this step has no history yet.
+    const bool stall = !switched && stalled();
+    if (settled || stall) {
+      if (stage_ < last) {
+        advance(it, out, settled ? "the velocity settled below its tolerance" : "the feature error stalled");
+        slow_stop_ = 0;
+      } else if (settled) {
+        finish(out, ServoStatus::converged,
+               format("|v| stayed below %.3g for %.0f iterations.", stop_.velocity, stop_.velocity_patience));
+      } else {
+        finish(out, ServoStatus::stalled,
+               format("The feature error improved by less than %.3g%% over the last %.0f iterations.",
+                      100 * stop_.stall_ratio, stop_.stall_iterations));
+      }
+    }
+  }
+  if (!out.finished() && iteration_ >= stop_.max_iterations)
+    finish(out, ServoStatus::iteration_limit,
+           format("The iteration limit (%.0f) was reached.", stop_.max_iterations));
+  status_ = out.status;
+  message_ = out.message;
+  return out;
+}
+
+}  // namespace histvs

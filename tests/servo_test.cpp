@@ -1,0 +1,307 @@
+// The servo object: a loop of one's own that calls step() gets runServo's
+// trajectory exactly; stages switch, the law adapts and the run ends by the
+// servo's own rules, each with its status and sentence; a view that leaves
+// the scene is caught; bad use gets a sentence.
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <opencv2/core.hpp>
+
+#include "histvs/error.hpp"
+#include "histvs/opencv_interop.hpp"
+#include "histvs/report.hpp"
+#include "histvs/servo.hpp"
+#include "histvs_sim/scenario_run.hpp"
+#include "histvs_sim/simulated_plant.hpp"
+
+using namespace histvs;
+
+namespace {
+
+// A stage whose error and normal equations are scripted: error[i] at its
+// i-th evaluation, and a gradient that gives a velocity of |v| = speed[i].
+class Scripted : public ServoFeature {
+ public:
+  Scripted(std::vector<double> error, std::vector<double> speed)
+      : error_(std::move(error)), speed_(std::move(speed)) {}
+  void setDesired(const Frame&) override { n = 0; }
+  NormalEquations evaluate(const Frame&) override {
+    const auto i = static_cast<std::size_t>(n++);
+    NormalEquations ne;
+    ne.H = Matrix6d::Identity();
+    ne.g(0) = speed_[std::min(i, speed_.size() - 1)];  // GN with lambda 1: v = -g
+    ne.feature_error = error_[std::min(i, error_.size() - 1)];
+    return ne;
+  }
+  std::string name() const override { return "scripted"; }
+  int n = 0;
+
+ private:
+  std::vector<double> error_, speed_;
+};
+
+ControlOptions gaussNewton() {
+  ControlOptions c;
+  c.law = ControlLaw::gauss_newton;
+  c.lambda = 1;
+  return c;
+}
+
+cv::Mat textured() {
+  cv::Mat m(240, 320, CV_8UC1);
+  cv::randu(m, 0, 255);
+  return m;
+}
+
+Frame frameOf(const cv::Mat& m) { return {greyView(m), {}, 1.0}; }
+
+// The scenario's plant and servo, as runScenario builds them.
+struct Loop {
+  explicit Loop(const sim::Scenario& s)
+      : plant(sim::makeRenderer(s.scene, label), s.scene.camera, s.scene.width, s.scene.height, cdMo(s),
+              poseFromVector(s.init), s.scene.constant_z),
+        servo(s.method, s.scene.camera, s.scene.width, s.scene.height, s.stop) {
+    plant.setPerturbations(s.perturb);
+    const sim::Rendering& rd = plant.renderAt(cdMo(s));
+    desired = rd.image.clone();
+    depth = rd.depth.clone();
+    servo.setDesired({greyView(desired), depthView(depth), s.scene.constant_z});
+  }
+  static Pose cdMo(const sim::Scenario& s) {
+    Vector6d d;
+    d << 0, 0, s.scene.distance_m, 0, 0, 0;
+    return poseFromVector(d);
+  }
+  std::string label;
+  sim::SimulatedPlant plant;
+  Servo servo;
+  cv::Mat desired, depth;
+};
+
+}  // namespace
+
+TEST(Servo, AHandWrittenLoopGetsRunServosTrajectoryBitForBit) {
+  // Adaptive damping on paper-6dof (the law's state must live in the servo
+  // too), robust weights and an occluder on paper-occlusion.
+  for (const auto& [name, adaptive] : {std::pair<const char*, bool>{"paper-6dof", true}, {"paper-occlusion", false}}) {
+    sim::Scenario s = sim::scenario(name);
+    s.method.control.adaptive_mu = adaptive;
+    s.method.control.mu = adaptive ? 0.1 : s.method.control.mu;
+    const sim::ScenarioRun reference = sim::runScenario(s);
+    ASSERT_TRUE(reference.summary.success) << name << ": " << reference.summary.briefReport();
+
+    Loop loop(s);
+    std::vector<ServoStep> steps;
+    for (;;) {
+      const ServoStep st = loop.servo.step(loop.plant.observe());
+      steps.push_back(st);
+      if (st.finished()) break;
+      loop.plant.actuate(st.velocity, s.loop.dt);
+    }
+    const auto& records = reference.summary.records;
+    ASSERT_EQ(steps.size(), records.size()) << name;
+    for (std::size_t i = 0; i < steps.size(); ++i) {
+      ASSERT_EQ(steps[i].velocity, records[i].velocity) << name << " iteration " << i;
+      ASSERT_EQ(steps[i].feature_error, records[i].feature_error) << name << " iteration " << i;
+      ASSERT_EQ(steps[i].stage, records[i].stage) << name << " iteration " << i;
+      ASSERT_EQ(steps[i].status, records[i].status) << name << " iteration " << i;
+    }
+    EXPECT_EQ(steps.back().status, reference.summary.termination);
+    EXPECT_EQ(steps.back().message, reference.summary.message);
+    EXPECT_EQ(loop.servo.switchIterations(), reference.summary.switch_iterations);
+    EXPECT_EQ(poseError(loop.plant.cdMc()).translation_m, reference.summary.final_error.translation_m);
+    if (adaptive) {
+      // The adaptive damping moved: it is the servo's, not the caller's.
+      double lo = 1e9, hi = 0;
+      for (const ServoStep& st : steps) lo = std::min(lo, st.mu), hi = std::max(hi, st.mu);
+      EXPECT_LT(lo, 0.1 * hi) << name;
+    }
+  }
+}
+
+TEST(Servo, TheStallRuleSwitchesStagesInAUsersLoop) {
+  // A switch rule that never fires on the velocity: only the stall rule can
+  // take the servo to its photometric stage, as in a ViSP loop where the
+  // velocity never drops below the thresholds.
+  sim::Scenario s = sim::scenario("paper-6dof");
+  s.method.switch_rule.translation = s.method.switch_rule.rotation = 0;
+  Loop loop(s);
+  ServoStep st;
+  std::string switch_message;
+  do {
+    st = loop.servo.step(loop.plant.observe());
+    if (st.status == ServoStatus::stage_switched) switch_message = st.message;
+    if (!st.finished()) loop.plant.actuate(st.velocity, s.loop.dt);
+  } while (!st.finished());
+  EXPECT_EQ(st.stage, 1);
+  EXPECT_GT(loop.servo.switchIterations()[0], 0);
+  EXPECT_NE(switch_message.find("stalled"), std::string::npos) << switch_message;
+  EXPECT_EQ(st.status, ServoStatus::stalled) << st.message;
+  EXPECT_TRUE(st.velocity.isZero());
+  const PoseError e = poseError(loop.plant.cdMc());
+  EXPECT_LT(e.translation_m, 1e-4);
+  EXPECT_LT(e.rotation_deg, 0.01);
+}
+
+TEST(Servo, StagesRunInOrderAndRecordTheirSwitches) {
+  std::vector<std::unique_ptr<ServoFeature>> stages;
+  std::vector<Scripted*> probes;
+  // Stage 1 is slow at once; stage 2 never is, and stalls; stage 3 settles.
+  for (auto [error, speed] : {std::pair<std::vector<double>, std::vector<double>>{{1.0}, {1.0, 0, 0}},
+                              {{1.0}, {1.0}},
+                              {{1.0}, {0.0}}}) {
+    auto p = std::make_unique<Scripted>(error, speed);
+    probes.push_back(p.get());
+    stages.push_back(std::move(p));
+  }
+  SwitchRule rule;
+  rule.patience = 2;
+  StopRules stop;
+  stop.stall_iterations = 3;
+  stop.lost_untextured = 0;
+  Servo servo(std::move(stages), gaussNewton(), rule, stop);
+  const cv::Mat image = textured();
+  EXPECT_THROW(servo.step(frameOf(image)), InvalidArgument);  // no desired frame yet
+  servo.setDesired(frameOf(image));
+  std::vector<ServoStatus> statuses;
+  ServoStep st;
+  do {
+    st = servo.step(frameOf(image));
+    statuses.push_back(st.status);
+  } while (!st.finished());
+  // Stage 1: fast, slow, slow: switch after iteration 2. Stage 2: a flat
+  // error stalls after 2 x 3 iterations (3..8). Stage 3: |v| = 0 for 3
+  // iterations (9..11): converged.
+  EXPECT_EQ(servo.switchIterations(), (std::vector<int>{3, 9}));
+  EXPECT_EQ(probes[0]->n, 3);
+  EXPECT_EQ(probes[1]->n, 6);
+  EXPECT_EQ(probes[2]->n, 3);
+  EXPECT_EQ(statuses[2], ServoStatus::stage_switched);
+  EXPECT_EQ(statuses[8], ServoStatus::stage_switched);
+  EXPECT_EQ(st.status, ServoStatus::converged);
+  EXPECT_EQ(st.iteration, 11);
+  EXPECT_EQ(servo.status(), ServoStatus::converged);
+  EXPECT_FALSE(servo.message().empty());
+  // A stopped servo says so, and starts again from setDesired.
+  try {
+    servo.step(frameOf(image));
+    ADD_FAILURE() << "step after the end did not throw";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("setDesired"), std::string::npos) << e.what();
+  }
+  servo.setDesired(frameOf(image));
+  EXPECT_EQ(servo.stage(), 0);
+  EXPECT_EQ(servo.step(frameOf(image)).status, ServoStatus::running);
+  const nlohmann::json j = toJson(servo);
+  EXPECT_EQ(j["method"]["stages"].size(), 3u);
+}
+
+TEST(Servo, AViewThatLeavesTheSceneIsReportedAndStopped) {
+  std::vector<std::unique_ptr<ServoFeature>> one;
+  one.push_back(std::make_unique<Scripted>(std::vector<double>{1.0}, std::vector<double>{1.0}));
+  Servo servo(std::move(one), gaussNewton(), SwitchRule{});
+  const cv::Mat scene = textured();
+  servo.setDesired(frameOf(scene));
+  EXPECT_EQ(servo.step(frameOf(scene)).status, ServoStatus::running);
+  // Half of the view sees the black background: 50% without texture
+  // against 0% in the desired view, over the 30% allowed.
+  cv::Mat half = scene.clone();
+  half(cv::Rect(0, 0, 160, 240)).setTo(0);
+  const ServoStep st = servo.step(frameOf(half));
+  EXPECT_EQ(st.status, ServoStatus::scene_lost);
+  EXPECT_NE(st.message.find("50%"), std::string::npos) << st.message;
+  EXPECT_TRUE(st.velocity.isZero());
+  EXPECT_DOUBLE_EQ(untexturedFraction(greyView(half)), 0.5);
+}
+
+TEST(Servo, AnErrorThatKeepsGrowingIsASceneLost) {
+  std::vector<double> error;
+  for (int i = 0; i < 40; ++i) error.push_back(i < 10 ? 1.0 - 0.05 * i : 0.55 * std::pow(1.1, i - 9));
+  std::vector<std::unique_ptr<ServoFeature>> one;
+  one.push_back(std::make_unique<Scripted>(error, std::vector<double>{1.0}));
+  Servo servo(std::move(one), gaussNewton(), SwitchRule{});
+  const cv::Mat scene = textured();
+  servo.setDesired(frameOf(scene));
+  ServoStep st;
+  do st = servo.step(frameOf(scene));
+  while (!st.finished());
+  // The error falls to 0.55 (iteration 9), then rises from iteration 10:
+  // 25 rises in a row at iteration 34, when it stands at 0.55 * 1.1^25.
+  EXPECT_EQ(st.status, ServoStatus::scene_lost);
+  EXPECT_EQ(st.iteration, 34);
+  EXPECT_NE(st.message.find("rose"), std::string::npos) << st.message;
+}
+
+TEST(Servo, TheIterationLimitAndNonFiniteEquationsEndTheServo) {
+  std::vector<std::unique_ptr<ServoFeature>> one;
+  one.push_back(std::make_unique<Scripted>(std::vector<double>{1.0, 0.9, 0.8, 0.7}, std::vector<double>{1.0}));
+  StopRules stop;
+  stop.max_iterations = 3;
+  Servo servo(std::move(one), gaussNewton(), SwitchRule{}, stop);
+  const cv::Mat scene = textured();
+  servo.setDesired(frameOf(scene));
+  servo.step(frameOf(scene));
+  servo.step(frameOf(scene));
+  const ServoStep st = servo.step(frameOf(scene));
+  EXPECT_EQ(st.status, ServoStatus::iteration_limit);
+  EXPECT_NE(st.message.find("3"), std::string::npos);
+
+  std::vector<std::unique_ptr<ServoFeature>> nan;
+  nan.push_back(std::make_unique<Scripted>(std::vector<double>{std::nan("")}, std::vector<double>{1.0}));
+  Servo broken(std::move(nan), gaussNewton(), SwitchRule{});
+  broken.setDesired(frameOf(scene));
+  EXPECT_EQ(broken.step(frameOf(scene)).status, ServoStatus::failed);
+}
+
+TEST(Servo, BadSetUpsGetASentence) {
+  auto expectMessage = [](const std::function<void()>& f, const std::string& needle) {
+    try {
+      f();
+      ADD_FAILURE() << "no exception; expected one naming " << needle;
+    } catch (const InvalidArgument& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  const CameraParameters camera;
+  StopRules stop;
+  stop.stall_ratio = 1.5;
+  expectMessage([&] { Servo(method("kernel-photometric"), camera, 320, 240, stop); }, "stall_ratio");
+  Method m = method("kernel-photometric");
+  m.stages[1].photometric.photometric.border = -3;
+  expectMessage([&] { Servo(m, camera, 320, 240); }, "stage 2");
+  m.stages.clear();
+  expectMessage([&] { Servo(m, camera, 320, 240); }, "no stage");
+  expectMessage([&] { method("fastest"); }, "kernel-photometric");
+  expectMessage([&] { Servo(std::vector<std::unique_ptr<ServoFeature>>{}, ControlOptions{}, SwitchRule{}); },
+                "at least one stage");
+  Servo servo(method("photometric"), camera, 320, 240);
+  expectMessage([&] { servo.setDesired(Frame{}); }, "no image");
+}
+
+TEST(Methods, EveryNamedMethodIsAValidValueWithADescription) {
+  for (const std::string& name : methodNames()) {
+    const Method m = method(name);
+    EXPECT_EQ(m.name, name);
+    EXPECT_NO_THROW(m.validate()) << name;
+    EXPECT_FALSE(methodDescription(name).empty());
+    EXPECT_NO_THROW(Servo(m, CameraParameters{}, 320, 240)) << name;
+  }
+  EXPECT_EQ(method("coarse-to-fine").stageNames(), "blurred histogram+histogram+photometric");
+  EXPECT_EQ(method("robust-normalized").stageNames(), "normalised histogram+normalised photometric");
+  EXPECT_EQ(Method{}.name, "kernel-photometric");
+  EXPECT_EQ(toJson(Method{}), toJson(method("kernel-photometric")));
+}
+
+TEST(Names, EveryEnumHasOneSpellingThatParsesBack) {
+  for (const std::string& n : names<ServoStatus>()) EXPECT_EQ(toString(parse<ServoStatus>(n)), n);
+  for (const std::string& n : names<ControlLaw>()) EXPECT_EQ(toString(parse<ControlLaw>(n)), n);
+  for (const std::string& n : names<WindowShape>()) EXPECT_EQ(toString(parse<WindowShape>(n)), n);
+  for (const std::string& n : names<StageKind>()) EXPECT_EQ(toString(parse<StageKind>(n)), n);
+  EXPECT_EQ(names<DepthMode>(), (std::vector<std::string>{"constant", "exact", "desired"}));
+  try {
+    parse<ControlLaw>("lm");
+    ADD_FAILURE() << "parsed lm";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("gauss-newton, levenberg-marquardt"), std::string::npos) << e.what();
+  }
+}
