@@ -124,7 +124,7 @@ TEST(DepthMode, ExactDepthFollowsTheRenderedImagesBetterThanConstantZ) {
                     h[m].overall_bins.cosine, h[m].overall_bins.norm_ratio, p[m].overall.cosine,
                     p[m].overall.norm_ratio);
       }
-      // Depth enters the translation columns only (MATH.md s.2): judge those.
+      // Depth enters the translation columns only (docs/derivation.md [point-motion]): judge those.
       const Translation hc = translation(h[0].bins), he = translation(h[1].bins);
       const Translation pc = translation(p[0].axis), pe = translation(p[1].axis);
       std::printf("  %-10s translation columns: histogram cos %.3f -> %.3f, |ratio - 1| %.3f -> %.3f; "

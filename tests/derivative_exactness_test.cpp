@@ -1,4 +1,4 @@
-// Exactness where the math is exact (MATH.md s.3-5): perturbing the image
+// Exactness where the math is exact (docs/derivation.md [histogram] to [l-rho]): perturbing the image
 // intensities along a column of the luminance interaction, I + eps L_I[:, j],
 // is what the spline form differentiates, so its dp/dr, L_rho and
 // bin-residual Jacobian must match central finite differences to rounding.

@@ -77,7 +77,7 @@ TEST(Fidelity, SplineFormIsGoodOnlyWhereGradientsAreSmallAgainstABin) {
 }
 
 TEST(Fidelity, HardCellsWithoutTheBoundaryTermMissTheTranslations) {
-  // MATH.md s.7: the kernel form drops the boundary integral, which is the
+  // docs/derivation.md [boundary-term]: the kernel form drops the boundary integral, which is the
   // whole derivative for hard cells (w = 1 inside, dw = 0): tx, ty vanish.
   const auto r = measure(test::Texture::klimt, JacobianForm::kernel, WindowShape::cell, Pose::Identity());
   EXPECT_LT(r.dp[0].norm_ratio, 0.05);

@@ -53,7 +53,7 @@ TEST(HistogramGrid, EveryHistogramSumsToOne) {
 
 TEST(HistogramGrid, UniformImagesGiveTheSplineWeightsExactly) {
   // A uniform image of level I puts 1 - f in bin floor(Ibar) and f in the
-  // next (MATH.md s.3): the hat spline's two weights, a partition of unity.
+  // next (docs/derivation.md [floor-convention]): the hat spline's two weights, a partition of unity.
   for (int bins : {2, 16, 52, 256})
     for (int level = 0; level < 256; ++level) {
       cv::Mat im(60, 80, CV_8UC1, cv::Scalar(level));

@@ -1,4 +1,4 @@
-// The kernel-gradient form (MATH.md s.7): mass conservation and agreement
+// The kernel-gradient form (docs/derivation.md [kernel-form]): mass conservation and agreement
 // with the spline form where both are exact.
 #include <gtest/gtest.h>
 

@@ -11,7 +11,7 @@ std::vector<WindowLayout::Axis> WindowLayout::makeAxis(int border, int extent, i
   for (int j = 0; j < cells; ++j) {
     Axis& a = axes[j];
     if (shape == WindowShape::cos2) {
-      // MATH.md s.7: centres at (j + 1) n / (G + 1) from the region's outer
+      // docs/derivation.md [cos2-window]: centres at (j + 1) n / (G + 1) from the region's outer
       // pixel edge (border - 0.5), half-width s; neighbours overlap by half,
       // so the weights sum to one wherever two windows overlap.
       const double s = static_cast<double>(n) / (cells + 1);
@@ -25,7 +25,7 @@ std::vector<WindowLayout::Axis> WindowLayout::makeAxis(int border, int extent, i
         a.dw.push_back(-(M_PI / (2 * s)) * std::sin(M_PI * t));
       }
     } else {
-      // Equal cells, the remainder pixels spread evenly (MATH.md s.3).
+      // Equal cells, the remainder pixels spread evenly (docs/derivation.md section 3).
       a.begin = border + static_cast<int>(static_cast<long>(j) * n / cells);
       a.end = border + static_cast<int>(static_cast<long>(j + 1) * n / cells);
       const double c = 0.5 * (a.begin + a.end - 1);

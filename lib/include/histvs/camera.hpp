@@ -3,7 +3,7 @@
 
 namespace histvs {
 
-// Pinhole intrinsics in pixels: u = u0 + px x, v = v0 + py y (MATH.md s.1).
+// Pinhole intrinsics in pixels: u = u0 + px x, v = v0 + py y (docs/derivation.md [pinhole]).
 struct CameraParameters {
   double px = 386.0;
   double py = 386.0;

@@ -1,5 +1,5 @@
 #pragma once
-// Which depth the interaction matrices are built with (MATH.md s.2: every
+// Which depth the interaction matrices are built with (docs/derivation.md [point-motion]: every
 // row of L_x carries 1/Z). The paper assumes one constant Z; a simulator or
 // an RGB-D sensor knows the depth of every pixel at the current pose; the
 // depth map seen at the desired pose is what a teach-and-repeat set-up can

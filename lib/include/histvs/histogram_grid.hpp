@@ -1,5 +1,5 @@
 #pragma once
-// The multiple-histogram feature (MATH.md s.3-4, s.7): the image's active
+// The multiple-histogram feature (docs/derivation.md [histogram], [kernel-form]): the image's active
 // region is covered by gx x gy weighting windows; each window gives a
 // B-spline-smoothed, weighted intensity histogram p_k and its derivative
 // dp_k/dr with respect to the camera velocity.
@@ -29,11 +29,11 @@ struct HistogramGridOptions {
   // for the smoother splines of mutual-information servoing and rejected
   // until they are implemented.
   int spline_order = 2;
-  // Window shape: cos2 (MATH.md s.7) is the default, gaussian the paper's.
+  // Window shape: cos2 (docs/derivation.md [cos2-window]) is the default, gaussian the paper's.
   WindowShape window = WindowShape::cos2;
   // Gaussian window standard deviation, as a fraction of the cell size.
   double gaussian_sigma = 0.5;
-  // How dp/dr is formed: kernel (MATH.md s.7, measured far closer to the
+  // How dp/dr is formed: kernel (docs/derivation.md [kernel-form], measured far closer to the
   // truth) or spline (the paper, through the image gradient).
   JacobianForm jacobian = JacobianForm::kernel;
   // Image gradient filter, used by the spline form.
@@ -42,7 +42,7 @@ struct HistogramGridOptions {
   // filter's reach if smaller (the depth map's gradient needs one pixel).
   int border = 3;
   // Regularisation of the square roots of the Matusita distance:
-  // sqrt(p + sqrt_epsilon) (MATH.md s.4); keeps near-empty bins finite.
+  // sqrt(p + sqrt_epsilon) (docs/derivation.md [bin-residuals]); keeps near-empty bins finite.
   double sqrt_epsilon = 1e-6;
   // A window must hold at least this many pixels.
   int min_window_pixels = 64;
@@ -85,7 +85,7 @@ class HistogramGrid {
 
   // p_k(i): windowCount() x bins; each row sums to one.
   const Eigen::MatrixXd& histograms() const { return hist_; }
-  // dp_k(i)/dr: row k * bins + i, six columns (MATH.md s.3 or s.7).
+  // dp_k(i)/dr: row k * bins + i, six columns (docs/derivation.md [spline-form] or [kernel-form]).
   const Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>& histogramJacobian() const { return dhist_; }
   // Sum of the window weights W_k.
   const Eigen::VectorXd& weightSums() const { return weight_sum_; }

@@ -1,6 +1,6 @@
 #pragma once
 // The histogram-grid feature in the servo loop, with the paper's law on
-// rho or the bin-residual least-squares law (MATH.md s.5).
+// rho or the bin-residual least-squares law (docs/derivation.md [l-rho], [bin-residuals]).
 #include <optional>
 #include <vector>
 

@@ -1,6 +1,6 @@
 #pragma once
 // The Matusita distance between two histogram grids and its derivatives
-// (MATH.md s.4-5), with the square roots regularised as sqrt(p + eps),
+// (docs/derivation.md [matusita] to [l-rho]), with the square roots regularised as sqrt(p + eps),
 // eps = HistogramGridOptions::sqrt_epsilon:
 //
 //   e_k(i)   = sqrt(p_k(i) + eps) - sqrt(p*_k(i) + eps)     bin residuals

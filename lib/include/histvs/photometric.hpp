@@ -1,7 +1,7 @@
 #pragma once
-// The photometric baseline (Collewet & Marchand, T-RO 2011; MATH.md s.5):
+// The photometric baseline (Collewet & Marchand, T-RO 2011; docs/derivation.md [photometric-error]):
 // the feature is the image itself, e = I - I* over the pixels inside the
-// border, with the luminance interaction L_I of MATH.md s.2.
+// border, with the luminance interaction L_I of docs/derivation.md [luminance-interaction].
 #include <Eigen/Core>
 #include <memory>
 #include <vector>

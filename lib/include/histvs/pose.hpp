@@ -1,5 +1,5 @@
 #pragma once
-// Poses and the SE(3) exponential and logarithm (MATH.md s.1).
+// Poses and the SE(3) exponential and logarithm (docs/derivation.md [pose-error], [exp-map]).
 #include <Eigen/Geometry>
 
 namespace histvs {

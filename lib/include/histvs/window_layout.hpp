@@ -1,5 +1,5 @@
 #pragma once
-// The weighting windows of a histogram grid (MATH.md s.3 and s.7), laid out
+// The weighting windows of a histogram grid (docs/derivation.md [gaussian-window], [cos2-window]), laid out
 // over the active region of the image (the image less its border). All
 // shapes are separable, w(u, v) = wu(u) wv(v), which is what the kernels take.
 #include <vector>
@@ -12,7 +12,7 @@ namespace histvs {
 enum class WindowShape : int {
   cell,      // hard cells, w = 1 (the paper without its kernel)
   gaussian,  // hard cells weighted by a Gaussian centred on the cell (the paper)
-  cos2,      // half-overlapping cos^2 windows, zero on the region border (MATH.md s.7)
+  cos2,      // half-overlapping cos^2 windows, zero on the region border (docs/derivation.md [cos2-window])
 };
 
 class WindowLayout {

@@ -43,7 +43,7 @@ struct FidelityReport {
 
 FidelityReport measureFidelity(const FidelityCase& c, const HistogramGridOptions& options);
 
-// The photometric interaction L_I (MATH.md s.2) at cdMc against central
+// The photometric interaction L_I (docs/derivation.md [luminance-interaction]) at cdMc against central
 // differences of the rendered images: per axis and over all six axes.
 struct PhotometricFidelity {
   std::array<AxisFidelity, 6> axis;

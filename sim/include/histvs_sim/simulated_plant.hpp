@@ -1,5 +1,5 @@
 #pragma once
-// A free-flying camera in front of a scene (MATH.md s.1), planar or not: the
+// A free-flying camera in front of a scene (docs/derivation.md [integration]), planar or not: the
 // plant the servo loop drives in simulation. It integrates the velocity with the
 // SE(3) exponential, wMc <- wMc exp(v dt), renders the image and exact depth
 // at each pose, and knows the true pose error c*Mc.
