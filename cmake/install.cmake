@@ -37,6 +37,23 @@ if(TARGET histvs_lib)
           FILES_MATCHING PATTERN "*.hpp")
 endif()
 
+# --- the optional ViSP component: its own export set, so that the package
+# works without ViSP and find_package(histvs COMPONENTS visp) asks for it ----
+if(TARGET histvs_visp)
+  install(TARGETS histvs_visp
+          EXPORT histvsVispTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT Development
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT Runtime)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/lib/visp/include/histvs/visp
+          DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/histvs COMPONENT Development
+          FILES_MATCHING PATTERN "*.hpp")
+  install(EXPORT histvsVispTargets
+          FILE histvsVispTargets.cmake
+          NAMESPACE histvs::
+          DESTINATION ${HISTVS_INSTALL_CMAKEDIR}
+          COMPONENT Development)
+endif()
+
 # --- the command-line program -----------------------------------------------
 if(TARGET histvs_cli)
   install(TARGETS histvs_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT Runtime)

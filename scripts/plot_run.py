@@ -39,15 +39,15 @@ def fail(msg):
 
 
 def read_trajectory(path):
-    """Return a dict column -> numpy array; 'phase' is included when present."""
+    """Return a dict column -> numpy array; 'stage' is included when present."""
     if not os.path.isfile(path):
         fail(f"{path} not found")
     with open(path, newline="") as f:
         reader = csv.reader(f)
         header = [h.strip() for h in next(reader, [])]
         if header[:len(COLUMNS)] != COLUMNS:
-            fail(f"{path}: unexpected header {header!r}, expected {','.join(COLUMNS)}[,phase]")
-        names = header if "phase" in header else COLUMNS
+            fail(f"{path}: unexpected header {header!r}, expected {','.join(COLUMNS)}[,...,stage,...]")
+        names = COLUMNS + (["stage"] if "stage" in header else [])
         rows = []
         for lineno, row in enumerate(reader, start=2):
             if not row:
@@ -86,23 +86,32 @@ def read_grey(path):
     return img * 255.0 if img.dtype.kind == "f" else img.astype(float)
 
 
+def stage_kinds(summary):
+    """The kinds of the method's stages ('histogram', 'photometric'), in order."""
+    method = summary.get("method", {})
+    stages = method.get("stages", []) if isinstance(method, dict) else []
+    return [st.get("kind", "?") if isinstance(st, dict) else str(st) for st in stages]
+
+
 def title_text(summary, traj):
-    feature = summary.get("feature", {})
-    ftype = feature.get("type", "?") if isinstance(feature, dict) else str(feature)
-    converged = summary.get("converged")
-    conv = "?" if converged is None else ("yes" if converged else "no")
+    method = summary.get("method", {})
+    name = method.get("name", "?") if isinstance(method, dict) else str(method)
+    success = summary.get("success")
+    ok = "?" if success is None else ("yes" if success else "no")
     iters = summary.get("iterations", len(traj["iteration"]))
     t_mm = summary.get("final_translation_error_m", traj["translation_error_m"][-1]) * 1e3
     r_deg = summary.get("final_rotation_error_deg", traj["rotation_error_deg"][-1])
-    return (f"{summary.get('scenario', '?')} | feature: {ftype} | converged: {conv} | "
+    return (f"{summary.get('scenario', '?')} | method: {name} ({'+'.join(stage_kinds(summary))}) | "
+            f"converged: {ok} ({summary.get('termination', '?')}) | "
             f"iterations: {iters} | final error: {t_mm:.3g} mm, {r_deg:.3g} deg")
 
 
-def mark_phases(ax, traj):
-    if "phase" not in traj:
+def mark_stages(ax, traj):
+    """A dotted line where the servo switched to its next stage."""
+    if "stage" not in traj:
         return
-    it, phase = traj["iteration"], traj["phase"]
-    for i in np.nonzero(np.diff(phase))[0]:
+    it, stage = traj["iteration"], traj["stage"]
+    for i in np.nonzero(np.diff(stage))[0]:
         ax.axvline(it[i + 1], color="0.4", linestyle=":", linewidth=1)
 
 
@@ -139,10 +148,10 @@ def make_figure(run_dir, traj, summary):
                "rad/s", "(b) rotational velocity")
     axes.append(ax)
 
-    feature = summary.get("feature", {})
-    ftype = feature.get("type") if isinstance(feature, dict) else feature
-    flabel = {"histogram": "Matusita distance (sum over cells)",
-              "photometric": "mean squared intensity error"}.get(ftype, "feature error")
+    kinds = set(stage_kinds(summary))
+    flabel = {frozenset({"histogram"}): "Matusita distance (sum over windows)",
+              frozenset({"photometric"}): "mean squared intensity error"}.get(
+                  frozenset(kinds), "feature error of the current stage")
     specs = [(traj["feature_error"], None, flabel, "(c) feature error"),
              (traj["translation_error_m"] * 1e3, TRANSLATION_THRESHOLD_MM, "mm",
               "(d) translation error"),
@@ -154,7 +163,7 @@ def make_figure(run_dir, traj, summary):
     for ax in axes:
         ax.grid(True, alpha=0.3)
         ax.set_xlim(it[0], it[-1] if it[-1] > it[0] else it[0] + 1)
-        mark_phases(ax, traj)
+        mark_stages(ax, traj)
 
     images = grid[2, :].subgridspec(1, len(IMAGES))
     for col, (name, label) in enumerate(IMAGES):

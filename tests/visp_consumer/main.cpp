@@ -4,7 +4,7 @@
 // from random offsets of up to 5 cm and 5 deg. Every run must end below
 // 0.1 mm and 0.01 deg, judged on the true pose, which the loop knows and
 // the servo does not.
-//   visp_servo [runs] [seed]      (defaults: 12 runs, seed 1)
+//   visp_servo [runs] [seed] [method]   (defaults: 12 runs, seed 1, kernel-photometric)
 #include <visp3/core/vpCameraParameters.h>
 #include <visp3/core/vpExponentialMap.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
@@ -44,9 +44,10 @@ vpHomogeneousMatrix drawOffset(std::mt19937_64& g, double max_t, double max_r) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv) try {
   const int runs = argc > 1 ? std::atoi(argv[1]) : 12;
   const unsigned long long seed = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1;
+  const std::string method = argc > 3 ? argv[3] : "kernel-photometric";
   if (runs < 1) {
     std::fprintf(stderr, "visp_servo: the run count must be at least 1, got '%s'\n", argv[1]);
     return 2;
@@ -72,8 +73,8 @@ int main(int argc, char** argv) {
   sim.setCameraPosition(cdMo);
   sim.getImage(Id, cam);
 
-  // histvs's default method; the plane is 1 m away at the goal.
-  histvs::Servo servo(histvs::method("kernel-photometric"), camera, 320, 240);
+  // The plane is 1 m away at the goal.
+  histvs::Servo servo(histvs::method(method), camera, 320, 240);
   std::mt19937_64 g(seed);
   int precise = 0;
   for (int run = 0; run < runs; ++run) {
@@ -102,8 +103,11 @@ int main(int argc, char** argv) {
     precise += ok;
     std::printf("run %2d: from %5.1f mm %4.2f deg to %.4f mm %.5f deg in %4d iterations (%s, switch at %d) %s\n", run,
                 t0, r0, t, r, step.iteration + 1, histvs::toString(step.status).c_str(),
-                servo.switchIterations()[0], ok ? "ok" : "NOT PRECISE");
+                servo.switchIterations().empty() ? -1 : servo.switchIterations()[0], ok ? "ok" : "NOT PRECISE");
   }
-  std::printf("%d of %d runs below 0.1 mm and 0.01 deg\n", precise, runs);
+  std::printf("%s: %d of %d runs below 0.1 mm and 0.01 deg\n", method.c_str(), precise, runs);
   return precise == runs ? 0 : 1;
+} catch (const std::exception& e) {
+  std::fprintf(stderr, "visp_servo: %s\n", e.what());
+  return 2;
 }
