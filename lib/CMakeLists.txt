@@ -6,11 +6,14 @@ add_library(histvs_lib
   src/window_layout.cpp
   src/histogram_grid.cpp
   src/matusita.cpp
+  src/robust_windows.cpp
   src/photometric.cpp
   src/control_law.cpp
   src/histogram_servo_feature.cpp
   src/photometric_servo_feature.cpp
   src/preprocessed_servo_feature.cpp
+  src/zncc_servo_feature.cpp
+  src/orientation_servo_feature.cpp
   src/names.cpp
   src/method.cpp
   src/texture_coverage.cpp

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "histvs/error.hpp"
+#include "robust_windows.hpp"
 
 namespace histvs {
 
@@ -47,7 +48,7 @@ NormalEquations HistogramServoFeature::evaluate(const Frame& frame) {
     binResiduals(current_, desired_, e_, &J_, options_.interaction_at_desired ? &desired_ : nullptr);
   // The loop records the unweighted error: sum_k rho_k over every window.
   const double error = e_.squaredNorm();
-  if (options_.robust && options_.law == HistogramLaw::bins) reweight();
+  if (options_.robust && options_.law == HistogramLaw::bins) detail::weighWindows(e_, J_, current_.bins(), distance_, scratch_);
   NormalEquations ne;
   ne.H.noalias() = J_.transpose() * J_;
   ne.g.noalias() = J_.transpose() * e_;
@@ -56,32 +57,6 @@ NormalEquations HistogramServoFeature::evaluate(const Frame& frame) {
   // |e|^2 of the bin residuals is sum_k rho_k; for the rho law, sum_k rho_k.
   ne.feature_error = options_.law == HistogramLaw::rho ? e_.sum() : error;
   return ne;
-}
-
-void HistogramServoFeature::reweight() {
-  const int bins = current_.bins();
-  const std::size_t n = distance_.size();
-  for (std::size_t k = 0; k < n; ++k)
-    distance_[k] = e_.segment(static_cast<Eigen::Index>(k) * bins, bins).norm();
-  auto median = [&](std::vector<double>& v) {
-    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(n / 2), v.end());
-    return v[n / 2];
-  };
-  scratch_ = distance_;
-  const double med = median(scratch_);
-  for (std::size_t k = 0; k < n; ++k) scratch_[k] = std::abs(distance_[k] - med);
-  // 1.4826 MAD estimates a normal spread; the floor keeps windows that are
-  // all alike (a clean view) from being cut on noise.
-  const double spread = std::max(1.4826 * median(scratch_), 0.1 * med + 1e-9);
-  constexpr double kTukey = 4.685;
-  for (std::size_t k = 0; k < n; ++k) {
-    const double r = std::max(0.0, distance_[k] - med) / (kTukey * spread);
-    const double w = r < 1 ? (1 - r * r) * (1 - r * r) : 0.0;
-    const double root = std::sqrt(w);
-    const auto rows = static_cast<Eigen::Index>(k) * bins;
-    e_.segment(rows, bins) *= root;
-    J_.middleRows(rows, bins) *= root;
-  }
 }
 
 }  // namespace histvs

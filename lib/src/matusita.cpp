@@ -34,23 +34,31 @@ void matusita(const HistogramGrid& current, const HistogramGrid& desired, Eigen:
   }
 }
 
+void binResiduals(const Eigen::MatrixXd& p, const Eigen::MatrixXd& ps, double eps, Eigen::VectorXd& e,
+                  const RowsX6* dp, const Eigen::MatrixXd* pj, RowsX6* J) {
+  if (p.rows() != ps.rows() || p.cols() != ps.cols())
+    detail::fail("Cannot compare ", p.rows(), " windows x ", p.cols(), " bins with ", ps.rows(), " windows x ",
+                 ps.cols(), " bins.");
+  if (J && !dp) detail::fail("binResiduals: a Jacobian was asked for without the histograms' one.");
+  const Eigen::Index n = p.rows(), bins = p.cols();
+  e.resize(n * bins);
+  if (J) J->resize(n * bins, 6);
+  const Eigen::MatrixXd& at = pj ? *pj : p;
+  for (Eigen::Index k = 0; k < n; ++k)
+    for (Eigen::Index i = 0; i < bins; ++i) {
+      const Eigen::Index r = k * bins + i;
+      e(r) = std::sqrt(p(k, i) + eps) - std::sqrt(ps(k, i) + eps);
+      if (J) J->row(r) = dp->row(r) / (2.0 * std::sqrt(at(k, i) + eps));
+    }
+}
+
 void binResiduals(const HistogramGrid& current, const HistogramGrid& desired, Eigen::VectorXd& e, RowsX6* J,
                   const HistogramGrid* jacobian_from) {
   checkComparable(current, desired);
   const HistogramGrid& src = jacobian_from ? *jacobian_from : current;
   if (J) checkComparable(src, desired);
-  const int n = current.windowCount(), bins = current.bins();
-  const double eps = current.options().sqrt_epsilon;
-  const auto& p = current.histograms();
-  const auto& ps = desired.histograms();
-  e.resize(static_cast<Eigen::Index>(n) * bins);
-  if (J) J->resize(static_cast<Eigen::Index>(n) * bins, 6);
-  for (int k = 0; k < n; ++k)
-    for (int i = 0; i < bins; ++i) {
-      const Eigen::Index r = static_cast<Eigen::Index>(k) * bins + i;
-      e(r) = std::sqrt(p(k, i) + eps) - std::sqrt(ps(k, i) + eps);
-      if (J) J->row(r) = src.histogramJacobian().row(r) / (2.0 * std::sqrt(src.histograms()(k, i) + eps));
-    }
+  binResiduals(current.histograms(), desired.histograms(), current.options().sqrt_epsilon, e,
+               J ? &src.histogramJacobian() : nullptr, &src.histograms(), J);
 }
 
 }  // namespace histvs

@@ -7,10 +7,12 @@
 namespace histvs {
 
 void Stage::validate() const {
-  if (kind == StageKind::histogram)
-    histogram.validate();
-  else
-    photometric.validate();
+  switch (kind) {
+    case StageKind::histogram: histogram.validate(); break;
+    case StageKind::photometric: photometric.validate(); break;
+    case StageKind::zncc: zncc.validate(); break;
+    case StageKind::orientation: orientation.validate(); break;
+  }
   preprocessing.validate();
 }
 
@@ -139,6 +141,25 @@ const Entry kMethods[] = {
        for (Stage& s : m.stages) s.preprocessing.normalize = true;
        return m;
      }},
+    {"normalized-zncc",
+     "robust histogram stage on intensity-normalised images, then the zero-mean normalised photometric finish per "
+     "tile: for lighting that changes during the run",
+     [] {
+       Method m = robust();
+       m.name = "normalized-zncc";
+       m.stages[0].preprocessing.normalize = true;
+       m.stages[1] = Stage{StageKind::zncc};
+       return m;
+     }},
+    {"orientation-zncc",
+     "gradient-orientation histograms (kernel form), then the zero-mean normalised photometric finish per tile: "
+     "nothing in it compares raw grey levels, for lighting that changes during the run",
+     [] {
+       Method m;
+       m.name = "orientation-zncc";
+       m.stages = {Stage{StageKind::orientation}, Stage{StageKind::zncc}};
+       return m;
+     }},
     {"kernel-photometric-adaptive",
      "kernel-photometric with adaptive LM damping starting at mu 0.1",
      [] {
@@ -180,16 +201,26 @@ std::string describeMethods() {
 }
 
 void setDepthMode(Method& m, DepthMode mode) {
-  for (Stage& s : m.stages) s.histogram.depth = s.photometric.depth = mode;
+  for (Stage& s : m.stages) s.histogram.depth = s.photometric.depth = s.zncc.depth = s.orientation.depth = mode;
 }
 
 std::unique_ptr<ServoFeature> makeFeature(const Stage& stage, const CameraParameters& camera, int width, int height) {
   stage.validate();
   std::unique_ptr<ServoFeature> f;
-  if (stage.kind == StageKind::histogram)
-    f = std::make_unique<HistogramServoFeature>(stage.histogram, camera, width, height);
-  else
-    f = std::make_unique<PhotometricServoFeature>(stage.photometric, camera, width, height);
+  switch (stage.kind) {
+    case StageKind::histogram:
+      f = std::make_unique<HistogramServoFeature>(stage.histogram, camera, width, height);
+      break;
+    case StageKind::photometric:
+      f = std::make_unique<PhotometricServoFeature>(stage.photometric, camera, width, height);
+      break;
+    case StageKind::zncc:
+      f = std::make_unique<ZnccServoFeature>(stage.zncc, camera, width, height);
+      break;
+    case StageKind::orientation:
+      f = std::make_unique<OrientationServoFeature>(stage.orientation, camera, width, height);
+      break;
+  }
   if (stage.preprocessing.any()) f = std::make_unique<PreprocessedServoFeature>(std::move(f), stage.preprocessing, width, height);
   return f;
 }

@@ -69,8 +69,11 @@ struct Table<Implementation> {
 template <>
 struct Table<StageKind> {
   static constexpr const char* what = "stage kind";
-  static constexpr Spelling<StageKind> rows[] = {{StageKind::histogram, "histogram"},
-                                                 {StageKind::photometric, "photometric"}};
+  static constexpr Spelling<StageKind> rows[] = {
+      {StageKind::histogram, "histogram"},
+      {StageKind::photometric, "photometric"},
+      {StageKind::zncc, "zncc"},
+      {StageKind::orientation, "orientation"}};
 };
 template <>
 struct Table<ServoStatus> {

@@ -35,8 +35,38 @@ nlohmann::json toJson(const PhotometricServoOptions& o) {
           {"robust", o.robust}};
 }
 
+nlohmann::json toJson(const ZnccServoOptions& o) {
+  return {{"tiles", {o.tiles_x, o.tiles_y}},
+          {"gradient", toString(o.gradient)},
+          {"border", o.border},
+          {"interaction", o.interaction_at_desired ? "desired" : "current"},
+          {"min_sigma", o.min_sigma},
+          {"implementation", toString(o.implementation)},
+          {"depth", toString(o.depth)}};
+}
+
+nlohmann::json toJson(const OrientationServoOptions& o) {
+  return {{"grid", {o.grid_x, o.grid_y}},
+          {"bins", o.bins},
+          {"window", toString(o.window)},
+          {"jacobian", toString(o.jacobian)},
+          {"gradient", toString(o.gradient)},
+          {"border", o.effectiveBorder()},
+          {"sqrt_epsilon", o.sqrt_epsilon},
+          {"interaction", o.interaction_at_desired ? "desired" : "current"},
+          {"depth", toString(o.depth)},
+          {"robust", o.robust},
+          {"implementation", toString(o.implementation)}};
+}
+
 nlohmann::json toJson(const Stage& s) {
-  nlohmann::json j = s.kind == StageKind::histogram ? toJson(s.histogram) : toJson(s.photometric);
+  nlohmann::json j;
+  switch (s.kind) {
+    case StageKind::histogram: j = toJson(s.histogram); break;
+    case StageKind::photometric: j = toJson(s.photometric); break;
+    case StageKind::zncc: j = toJson(s.zncc); break;
+    case StageKind::orientation: j = toJson(s.orientation); break;
+  }
   j["kind"] = toString(s.kind);
   j["name"] = s.name();
   j["blur_sigma_px"] = s.preprocessing.blur_sigma;

@@ -73,16 +73,22 @@ void keepOnly(sim::Scenario& s, StageKind kind) {
   s.method.name = "custom";
 }
 
-// --finish none | photometric: the photometric stages after the histogram
-// stages are dropped, or one is added when the method does not end with one.
+// --finish none | photometric | zncc: the finishing stages (photometric or
+// zncc) after the histogram stages are dropped, or the last one becomes (or a
+// new last one is) a stage of that kind.
 void setFinish(sim::Scenario& s, const std::string& finish) {
   std::vector<Stage>& st = s.method.stages;
+  auto finishing = [](const Stage& x) { return x.kind == StageKind::photometric || x.kind == StageKind::zncc; };
   if (finish == "none") {
-    while (st.size() > 1 && st.back().kind == StageKind::photometric) st.pop_back();
-  } else if (finish == "photometric") {
-    if (st.back().kind != StageKind::photometric) st.emplace_back(StageKind::photometric);
+    while (st.size() > 1 && finishing(st.back())) st.pop_back();
+  } else if (finish == "photometric" || finish == "zncc") {
+    const StageKind kind = parse<StageKind>(finish);
+    if (st.size() > 1 && finishing(st.back()))
+      st.back().kind = kind;
+    else
+      st.emplace_back(kind);
   } else {
-    detail::fail("Option --finish must be none or photometric, got '", finish, "'.");
+    detail::fail("Option --finish must be none, photometric or zncc, got '", finish, "'.");
   }
   s.method.name = "custom";
 }
@@ -226,7 +232,7 @@ void addMethodOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
   using S = sim::Scenario;
   edit<std::string>(c, a, "--feature", "Keep only the stages of this kind: histogram | photometric",
                     [](S& s, const std::string& v) { keepOnly(s, parse<StageKind>(v)); });
-  edit<std::string>(c, a, "--finish", "Photometric finishing stage after the histogram stages: none | photometric",
+  edit<std::string>(c, a, "--finish", "Finishing stage after the histogram stages: none | photometric | zncc",
                     [](S& s, const std::string& v) { setFinish(s, v); });
   edit<double>(c, a, "--coarse-sigma",
                "Coarse-to-fine: a first histogram stage on images Gaussian-filtered with this sigma (px; 0: none)",
@@ -265,19 +271,26 @@ void addMethodOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
                       const HistogramLaw l = parse<HistogramLaw>(v);
                       forHistograms(s, "--law", [&](HistogramServoOptions& h) { h.law = l; });
                     });
+  edit<std::string>(c, a, "--zncc-tiles", "ZNCC tiles: G or GXxGY (1..32 each)", [](S& s, const std::string& v) {
+    const auto n = parseIntSize("--zncc-tiles", v.find('x') == std::string::npos ? v + "x" + v : v);
+    forStages(s, StageKind::zncc, "--zncc-tiles", [&](Stage& st) { std::tie(st.zncc.tiles_x, st.zncc.tiles_y) = n; });
+  });
   // The options below set every stage that has them.
   edit<std::string>(c, a, "--gradient", choices<GradientFilter>(), [](S& s, const std::string& v) {
     const GradientFilter f = parse<GradientFilter>(v);
-    for (Stage& st : s.method.stages) st.histogram.grid.gradient = st.photometric.photometric.gradient = f;
+    for (Stage& st : s.method.stages)
+      st.histogram.grid.gradient = st.photometric.photometric.gradient = st.zncc.gradient = f;
   });
   edit<int>(c, a, "--border", "Pixels left out on each side", [](S& s, const int& v) {
-    for (Stage& st : s.method.stages) st.histogram.grid.border = st.photometric.photometric.border = v;
+    for (Stage& st : s.method.stages)
+      st.histogram.grid.border = st.photometric.photometric.border = st.zncc.border = v;
   });
   edit<std::string>(c, a, "--interaction", "current | desired", [](S& s, const std::string& v) {
     if (v != "current" && v != "desired")
       detail::fail("Option --interaction must be current or desired, got '", v, "'.");
     for (Stage& st : s.method.stages)
-      st.histogram.interaction_at_desired = st.photometric.photometric.interaction_at_desired = v == "desired";
+      st.histogram.interaction_at_desired = st.photometric.photometric.interaction_at_desired =
+          st.zncc.interaction_at_desired = v == "desired";
   });
   edit<std::string>(c, a, "--depth",
                     "constant (the paper) | exact (the current view's depth map) | desired (the desired view's map)",
@@ -290,7 +303,8 @@ void addMethodOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
                     [](S& s, const std::string& v) {
                       const Implementation i = parse<Implementation>(v);
                       for (Stage& st : s.method.stages)
-                        st.histogram.grid.implementation = st.photometric.photometric.implementation = i;
+                        st.histogram.grid.implementation = st.photometric.photometric.implementation =
+                            st.zncc.implementation = i;
                     });
   flag(c, a, "--robust",
        "Robust weights: histogram windows (bins law) and photometric pixels spoilt by an occluder or a local "

@@ -104,6 +104,46 @@ FidelityReport measureFidelity(const FidelityCase& c, const HistogramGridOptions
   return rep;
 }
 
+FidelityReport measureHistogramFidelity(const FidelityCase& c, const HistogramFunction& compute, double eps) {
+  Views views(c);
+  const cv::Mat none;
+  auto at = [&](const Pose& cdMc, Eigen::MatrixXd& h, RowsX6& dh) {
+    cv::Mat image, depth;
+    views.render(cdMc, image, depth);
+    compute(image, c.depth == DepthMode::constant ? none : views.depthFor(depth), h, dh);
+  };
+  Eigen::MatrixXd h0, hd, hp, hm;
+  RowsX6 dh0, unused;
+  at(c.cdMc, h0, dh0);
+  at(Pose::Identity(), hd, unused);
+  Eigen::VectorXd e, ep, em;
+  RowsX6 J;
+  binResiduals(h0, hd, eps, e, &dh0, &h0, &J);
+  const std::array<double, 6> h = steps(c);
+  const Eigen::Index rows = dh0.rows();
+  Eigen::MatrixXd An(rows, 6), Fd(rows, 6), Bn(rows, 6), Bf(rows, 6);
+  FidelityReport rep;
+  for (int j = 0; j < 6; ++j) {
+    Vector6d xi = Vector6d::Zero();
+    xi(j) = h[j];
+    at(c.cdMc * expSE3(xi), hp, unused);
+    at(c.cdMc * expSE3(-xi), hm, unused);
+    const Eigen::MatrixXd dPt = ((hp - hm) / 2).transpose();
+    Fd.col(j) = Eigen::Map<const Eigen::VectorXd>(dPt.data(), dPt.size());
+    An.col(j) = dh0.col(j) * h[j];
+    binResiduals(hp, hd, eps, ep);
+    binResiduals(hm, hd, eps, em);
+    Bf.col(j) = (ep - em) / 2;
+    Bn.col(j) = J.col(j) * h[j];
+    rep.dp[j] = compare(An.col(j), Fd.col(j));
+    rep.bins[j] = compare(Bn.col(j), Bf.col(j));
+  }
+  auto flat = [](const Eigen::MatrixXd& m) { return Eigen::Map<const Eigen::VectorXd>(m.data(), m.size()); };
+  rep.overall_dp = compare(flat(An), flat(Fd));
+  rep.overall_bins = compare(flat(Bn), flat(Bf));
+  return rep;
+}
+
 PhotometricFidelity measurePhotometricFidelity(const FidelityCase& c, const PhotometricOptions& options) {
   PhotometricOptions o = options;
   o.interaction_at_desired = false;  // L at cdMc itself

@@ -51,7 +51,6 @@ class HistogramServoFeature : public ServoFeature {
 
   HistogramServoOptions options_;
   HistogramGrid current_, desired_;
-  void reweight();
 
   DepthSelector depth_;
   bool has_desired_ = false;

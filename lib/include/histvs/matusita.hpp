@@ -24,6 +24,12 @@ void checkComparable(const HistogramGrid& current, const HistogramGrid& desired)
 // current image.
 void matusita(const HistogramGrid& current, const HistogramGrid& desired, Eigen::VectorXd& rho, RowsX6* L = nullptr);
 
+// The same from raw histograms, for every windowed histogram feature: p and
+// p* (windows x bins) and, when J is given, dp (row k * bins + i, six
+// columns) at the current image (or wherever the Jacobian is taken).
+void binResiduals(const Eigen::MatrixXd& p, const Eigen::MatrixXd& p_star, double eps, Eigen::VectorXd& e,
+                  const RowsX6* dp = nullptr, const Eigen::MatrixXd* p_jacobian = nullptr, RowsX6* J = nullptr);
+
 // Bin residuals (windowCount * bins) and, when J is given, their Jacobian,
 // taken from `jacobian_from`: the current grid (the true derivative) or the
 // desired one (its value at the goal, constant over the run).

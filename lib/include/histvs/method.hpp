@@ -14,14 +14,18 @@
 #include "histvs/control_law.hpp"
 #include "histvs/histogram_servo_feature.hpp"
 #include "histvs/names.hpp"
+#include "histvs/orientation_servo_feature.hpp"
 #include "histvs/photometric_servo_feature.hpp"
 #include "histvs/preprocessed_servo_feature.hpp"
+#include "histvs/zncc_servo_feature.hpp"
 
 namespace histvs {
 
 enum class StageKind : int {
   histogram,    // the multiple-histogram feature (histogram_servo_feature.hpp)
   photometric,  // the photometric feature (photometric_servo_feature.hpp)
+  zncc,         // the zero-mean normalised photometric feature per tile (zncc_servo_feature.hpp)
+  orientation,  // gradient-orientation histograms per window (orientation_servo_feature.hpp)
 };
 
 struct Stage {
@@ -31,6 +35,8 @@ struct Stage {
   StageKind kind = StageKind::histogram;
   HistogramServoOptions histogram;      // read when kind is histogram
   PhotometricServoOptions photometric;  // read when kind is photometric
+  ZnccServoOptions zncc;                // read when kind is zncc
+  OrientationServoOptions orientation;  // read when kind is orientation
   // What the stage's images, desired and current, go through first.
   Preprocessing preprocessing;
 

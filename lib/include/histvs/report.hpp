@@ -14,6 +14,8 @@ namespace histvs {
 
 nlohmann::json toJson(const HistogramServoOptions& o);
 nlohmann::json toJson(const PhotometricServoOptions& o);
+nlohmann::json toJson(const ZnccServoOptions& o);
+nlohmann::json toJson(const OrientationServoOptions& o);
 nlohmann::json toJson(const Stage& s);
 nlohmann::json toJson(const ControlOptions& o);
 nlohmann::json toJson(const SwitchRule& r);

@@ -3,10 +3,13 @@
 // does: the histogram Jacobians against central finite differences of
 // images re-rendered at poses displaced along each of the six axes.
 #include <array>
+#include <functional>
 #include <memory>
+#include <opencv2/core/mat.hpp>
 
 #include "histvs/depth_mode.hpp"
 #include "histvs/histogram_grid.hpp"
+#include "histvs/matusita.hpp"
 #include "histvs/photometric.hpp"
 #include "histvs_sim/scene_renderer.hpp"
 
@@ -42,6 +45,14 @@ struct FidelityReport {
 };
 
 FidelityReport measureFidelity(const FidelityCase& c, const HistogramGridOptions& options);
+
+// The same for any windowed histogram feature: `compute` turns a rendered
+// image (and its depth, as the case's depth mode gives it; empty for
+// constant depth) into histograms (windows x bins) and their Jacobian (row
+// k * bins + i); the bin residuals use sqrt(h + sqrt_epsilon).
+using HistogramFunction =
+    std::function<void(const cv::Mat& image, const cv::Mat& depth, Eigen::MatrixXd& h, RowsX6& dh)>;
+FidelityReport measureHistogramFidelity(const FidelityCase& c, const HistogramFunction& compute, double sqrt_epsilon);
 
 // The photometric interaction L_I (docs/derivation.md [luminance-interaction]) at cdMc against central
 // differences of the rendered images: per axis and over all six axes.

@@ -1,0 +1,60 @@
+#pragma once
+// The per-window gradient-orientation histogram pass (docs/derivation.md
+// [orientation-histogram], [orientation-kernel-form],
+// [orientation-spline-form]): per pixel, the gradient G in normalised
+// units, its magnitude m and its angle, binned over the circle with the hat
+// spline (bins centred at 2 pi j / bins, the last bin's upper neighbour is
+// bin 0), weighted by the window and by m. One walk over each window's
+// pixels accumulates, per base bin i0 and fraction f,
+//
+//   column 0         A[i0] += w m
+//   column 1         B[i0] += w m f
+//   columns 2..7     X[i0] += x            (the terms carried by the spline value)
+//   columns 8..13    Y[i0] += f x
+//   columns 14..19   R[i0] += r            (the terms carried by its derivative)
+//
+// from which the library rebuilds, with a = bins / (2 pi) and circular bin
+// indices, F(j) = A[j] - B[j] + B[j-1] and
+// dF(j)/dv = X[j] - Y[j] + Y[j-1] + a (R[j] - R[j-1]). x and r are, per form:
+//   kernel:  x = m c_k - w m alpha,                r = w m beta
+//   spline:  x = -w ((H g).[Lx; Ly] + m alpha),    r = w ((H g_perp).[Lx; Ly] + m beta)
+// with alpha, beta the flow-Jacobian terms and H the image Hessian.
+#include <cstddef>
+
+#include "histvs_kernels/histogram_pass.hpp"
+#include "histvs_kernels/types.hpp"
+
+namespace histvs::kernels {
+
+constexpr int kOrientationColumns = 20;
+
+struct OrientationPassInput {
+  GreyImage image;
+  // When set, intensities are read from here instead (same size and
+  // stride): for derivative checks on perturbed images.
+  const double* float_image = nullptr;
+  Depth depth;
+  Intrinsics camera;
+  GradientFilter gradient = GradientFilter::central;
+  // spline: through the image's second derivatives; kernel: the derivative
+  // moved onto the window weights (needs cos^2-like windows).
+  JacobianForm form = JacobianForm::kernel;
+  int bins = 12;
+  const Window* windows = nullptr;  // at least gradientRadius + 1 pixels inside the image
+  int window_count = 0;
+};
+
+constexpr std::size_t orientationTableSize(const OrientationPassInput& in) {
+  return static_cast<std::size_t>(in.window_count) * static_cast<std::size_t>(in.bins) * kOrientationColumns;
+}
+
+// Scalar double reference; the table (window-major, then bin, then column)
+// is overwritten.
+void orientationPassScalar(const OrientationPassInput& in, double* table);
+// Vectorised (Highway, run-time dispatch); the same table to float rounding
+// (a pixel whose angle lies within float rounding of a bin's edge may fall
+// on the other side of it). With in.float_image set, this is the scalar
+// reference. Never allocates.
+void orientationPass(const OrientationPassInput& in, double* table);
+
+}  // namespace histvs::kernels

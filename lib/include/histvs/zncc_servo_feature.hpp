@@ -1,0 +1,69 @@
+#pragma once
+// A finishing stage that does not assume brightness constancy: the
+// zero-mean normalised photometric error per tile (docs/derivation.md
+// [zncc-error]). Each tile of the image is compared after removing its own
+// mean (or plane, [zncc-plane]) and scaling by its own standard deviation,
+// in the current image and in the desired one, so that a change of gain and
+// offset, and with the plane a smooth lighting gradient, leave the error
+// unchanged. Its normal equations come from one pass of per-tile sums
+// (histvs_kernels/zncc_pass.hpp), without forming L.
+#include <vector>
+
+#include "histvs/camera.hpp"
+#include "histvs/depth_mode.hpp"
+#include "histvs/implementation.hpp"
+#include "histvs/servo_feature.hpp"
+#include "histvs_kernels/zncc_pass.hpp"
+
+namespace histvs {
+
+struct ZnccServoOptions {
+  // Tiles along u and v (1..32 each), equal cells inside the border.
+  int tiles_x = 8;
+  int tiles_y = 6;
+  kernels::GradientFilter gradient = kernels::GradientFilter::visp7;
+  // Pixels left out on each side; at least the gradient filter's reach.
+  int border = 10;
+  // L_I from the desired image (constant over the run) or the current one.
+  bool interaction_at_desired = false;
+  // A tile whose standard deviation (grey levels), in either image, is
+  // below this carries no texture to normalise and is left out.
+  double min_sigma = 1.0;
+  // Pixels whose grey level, in either image, lies outside [valid_low,
+  // valid_high] are left out: a saturated pixel does not follow a change of
+  // gain and offset, and would pull the goal away.
+  int valid_low = 1, valid_high = 254;
+  // Remove from each tile a plane a + b u + c v fitted to its grey levels,
+  // not only their mean: a lighting gradient across the tile then cancels
+  // too (docs/derivation.md [zncc-plane]).
+  bool plane = true;
+  DepthMode depth = DepthMode::constant;
+  Implementation implementation = Implementation::simd;
+
+  // Throws InvalidArgument naming the first bad field.
+  void validate() const;
+};
+
+class ZnccServoFeature : public ServoFeature {
+ public:
+  ZnccServoFeature(const ZnccServoOptions& options, const CameraParameters& camera, int width, int height);
+
+  void setDesired(const Frame& desired) override;
+  NormalEquations evaluate(const Frame& current) override;
+  std::string name() const override { return "zncc"; }
+  const ZnccServoOptions& options() const { return options_; }
+  // Tiles that took part in the last evaluation.
+  int activeTiles() const { return active_; }
+
+ private:
+  ZnccServoOptions options_;
+  CameraParameters camera_;
+  int width_, height_;
+  std::vector<kernels::Tile> tiles_;
+  DepthSelector depth_;
+  std::vector<std::uint8_t> desired_;
+  std::vector<double> sums_;
+  int active_ = 0;
+};
+
+}  // namespace histvs

@@ -1,0 +1,34 @@
+#include "robust_windows.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace histvs::detail {
+
+void weighWindows(Eigen::VectorXd& e, RowsX6& J, int bins, std::vector<double>& distance,
+                  std::vector<double>& scratch) {
+  const std::size_t n = distance.size();
+  for (std::size_t k = 0; k < n; ++k)
+    distance[k] = e.segment(static_cast<Eigen::Index>(k) * bins, bins).norm();
+  auto median = [&](std::vector<double>& v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(n / 2), v.end());
+    return v[n / 2];
+  };
+  scratch = distance;
+  const double med = median(scratch);
+  for (std::size_t k = 0; k < n; ++k) scratch[k] = std::abs(distance[k] - med);
+  // 1.4826 MAD estimates a normal spread; the floor keeps windows that are
+  // all alike (a clean view) from being cut on noise.
+  const double spread = std::max(1.4826 * median(scratch), 0.1 * med + 1e-9);
+  constexpr double kTukey = 4.685;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double r = std::max(0.0, distance[k] - med) / (kTukey * spread);
+    const double w = r < 1 ? (1 - r * r) * (1 - r * r) : 0.0;
+    const double root = std::sqrt(w);
+    const auto rows = static_cast<Eigen::Index>(k) * bins;
+    e.segment(rows, bins) *= root;
+    J.middleRows(rows, bins) *= root;
+  }
+}
+
+}  // namespace histvs::detail

@@ -1,0 +1,204 @@
+// The zero-mean normalised photometric feature (docs/derivation.md
+// [zncc-error], [zncc-plane], [zncc-normal-equations]): its one-pass normal
+// equations equal the ones formed from its residuals and Jacobian pixel by
+// pixel; its gradient follows the re-rendered images; it does not see a
+// change of gain and offset, nor a plane with the plane option; bad input
+// gets a sentence.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+
+#include "histvs/error.hpp"
+#include "histvs/photometric.hpp"
+#include "histvs/window_layout.hpp"
+#include "histvs/zncc_servo_feature.hpp"
+#include "test_scenes.hpp"
+
+using namespace histvs;
+
+namespace {
+
+// H = sum J^T J and g = sum J^T r from the residuals r = n - n* and their
+// Jacobian J = (Q L - n c) / sigma, tile by tile, pixel by pixel.
+NormalEquations materialised(const ZnccServoOptions& o, const test::View& view, const cv::Mat& des,
+                             const cv::Mat& cur) {
+  PhotometricOptions po;
+  po.gradient = o.gradient;
+  po.border = o.border;
+  po.interaction_at_desired = o.interaction_at_desired;
+  po.implementation = Implementation::scalar;
+  Photometric photometric(po, view.camera, 320, 240);
+  photometric.setDesired(greyView(des));
+  Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor> L;
+  Eigen::VectorXd e;
+  photometric.interaction(greyView(cur), 0.8, L, e);
+  const int inner_w = 320 - 2 * o.border;
+  const WindowLayout layout(320, 240, o.border, o.tiles_x, o.tiles_y, WindowShape::cell, 0.5);
+  NormalEquations ne;
+  for (const kernels::Window& w : layout.windows()) {
+    std::vector<int> rows;
+    std::vector<double> I, D, pu, pv;
+    for (int v = w.v_begin; v < w.v_end; ++v)
+      for (int u = w.u_begin; u < w.u_end; ++u) {
+        const int i = cur.at<std::uint8_t>(v, u), d = des.at<std::uint8_t>(v, u);
+        if (i < o.valid_low || i > o.valid_high || d < o.valid_low || d > o.valid_high) continue;
+        rows.push_back((v - o.border) * inner_w + (u - o.border));
+        I.push_back(i);
+        D.push_back(d);
+        pu.push_back((u - 0.5 * (w.u_begin + w.u_end - 1)) / (w.u_end - w.u_begin));
+        pv.push_back((v - 0.5 * (w.v_begin + w.v_end - 1)) / (w.v_end - w.v_begin));
+      }
+    const int N = static_cast<int>(rows.size());
+    Eigen::MatrixXd B(N, o.plane ? 3 : 1), Lt(N, 6);
+    Eigen::VectorXd vi(N), vd(N);
+    for (int k = 0; k < N; ++k) {
+      B(k, 0) = 1;
+      if (o.plane) B(k, 1) = pu[k], B(k, 2) = pv[k];
+      vi(k) = I[k];
+      vd(k) = D[k];
+      Lt.row(k) = L.row(rows[k]);
+    }
+    const Eigen::MatrixXd Q = Eigen::MatrixXd::Identity(N, N) - B * (B.transpose() * B).ldlt().solve(B.transpose());
+    const Eigen::VectorXd qi = Q * vi, qd = Q * vd;
+    const double sigma = std::sqrt(qi.squaredNorm() / N), sigma_d = std::sqrt(qd.squaredNorm() / N);
+    if (sigma < o.min_sigma || sigma_d < o.min_sigma) continue;
+    const Eigen::VectorXd n = qi / sigma, nd = qd / sigma_d, r = n - nd;
+    const Eigen::VectorXd& nj = o.interaction_at_desired ? nd : n;
+    const double sj = o.interaction_at_desired ? sigma_d : sigma;
+    const Eigen::RowVectorXd c = nj.transpose() * Lt / N;
+    const Eigen::MatrixXd J = (Q * Lt - nj * c) / sj;
+    ne.H += J.transpose() * J;
+    ne.g += J.transpose() * r;
+    ne.sum_squared_error += r.squaredNorm();
+  }
+  return ne;
+}
+
+void expectClose(const NormalEquations& a, const NormalEquations& b, double tol, const char* what) {
+  for (int i = 0; i < 6; ++i) {
+    for (int j = 0; j < 6; ++j)
+      EXPECT_NEAR(a.H(i, j), b.H(i, j), tol * std::sqrt(b.H(i, i) * b.H(j, j))) << what << " H " << i << j;
+    EXPECT_NEAR(a.g(i), b.g(i), tol * std::sqrt(b.H(i, i) * b.sum_squared_error)) << what << " g " << i;
+  }
+  EXPECT_NEAR(a.sum_squared_error, b.sum_squared_error, tol * b.sum_squared_error) << what;
+}
+
+cv::Mat relit(const cv::Mat& m, double gain, double offset, double ramp_per_px) {
+  cv::Mat out(m.size(), CV_8UC1);
+  for (int v = 0; v < m.rows; ++v)
+    for (int u = 0; u < m.cols; ++u)
+      out.at<std::uint8_t>(v, u) = cv::saturate_cast<std::uint8_t>(gain * m.at<std::uint8_t>(v, u) + offset +
+                                                                    ramp_per_px * u);
+  return out;
+}
+
+}  // namespace
+
+TEST(Zncc, OnePassNormalEquationsEqualThePixelByPixelOnes) {
+  const test::View view = test::paperView(test::Texture::klimt);
+  const cv::Mat des = view.image();
+  Vector6d r;
+  r << 0.004, -0.003, 0.006, 0.004, 0.003, -0.005;
+  const cv::Mat cur = relit(view.image(poseFromVector(r)), 1.2, -10, 0.1);  // some pixels saturate
+  for (bool plane : {false, true})
+    for (bool at_desired : {false, true}) {
+      ZnccServoOptions o;
+      o.plane = plane;
+      o.interaction_at_desired = at_desired;
+      const NormalEquations ref = materialised(o, view, des, cur);
+      for (Implementation impl : {Implementation::scalar, Implementation::simd}) {
+        o.implementation = impl;
+        ZnccServoFeature f(o, view.camera, 320, 240);
+        f.setDesired({greyView(des), {}, 0.8});
+        const NormalEquations ne = f.evaluate({greyView(cur), {}, 0.8});
+        EXPECT_EQ(f.activeTiles(), 48);
+        expectClose(ne, ref, impl == Implementation::scalar ? 1e-9 : 1e-5,
+                    (std::string(plane ? "plane " : "mean ") + (at_desired ? "desired " : "current ") + toString(impl))
+                        .c_str());
+      }
+    }
+}
+
+TEST(Zncc, ItsGradientFollowsTheReRenderedImages) {
+  // d|r|^2/dv = 2 J^T r = 2 g: against central differences of the error of
+  // re-rendered images, axis by axis, at a pose a little off the goal.
+  const test::View view = test::paperView(test::Texture::klimt);
+  const cv::Mat des = view.image();
+  Vector6d off;
+  off << 0.01, -0.008, 0.012, 0.6 * M_PI / 180, -0.5 * M_PI / 180, 0.8 * M_PI / 180;
+  const Pose cdMc = poseFromVector(off);
+  ZnccServoOptions o;
+  ZnccServoFeature f(o, view.camera, 320, 240);
+  f.setDesired({greyView(des), {}, 0.8});
+  const cv::Mat cur = view.image(cdMc);
+  const NormalEquations ne = f.evaluate({greyView(cur), {}, 0.8});
+  Vector6d numeric;
+  for (int j = 0; j < 6; ++j) {
+    const double h = 1e-3;  // 1 mm or 1 mrad: about a pixel of image motion
+    Vector6d step = Vector6d::Zero();
+    step(j) = h;
+    const cv::Mat plus = view.image(cdMc * expSE3(step)), minus = view.image(cdMc * expSE3(-step));
+    numeric(j) = (f.evaluate({greyView(plus), {}, 0.8}).sum_squared_error -
+                  f.evaluate({greyView(minus), {}, 0.8}).sum_squared_error) /
+                 (2 * h);
+  }
+  const Vector6d analytic = 2 * ne.g;
+  const double cosine = analytic.dot(numeric) / (analytic.norm() * numeric.norm());
+  std::printf("  zncc gradient: cosine %.4f, norm ratio %.3f\n", cosine, analytic.norm() / numeric.norm());
+  EXPECT_GT(cosine, 0.95);
+  EXPECT_NEAR(analytic.norm() / numeric.norm(), 1.0, 0.2);
+}
+
+TEST(Zncc, AGainAnOffsetAndWithThePlaneALightingGradientLeaveItUnchanged) {
+  const test::View view = test::paperView(test::Texture::klimt);
+  const cv::Mat des = view.image();
+  Vector6d r;
+  r << 0.003, 0.002, -0.004, 0.002, -0.003, 0.004;
+  // Grey levels in 40..142, so that 2 I - 30 stays an exact integer inside 1..254.
+  const cv::Mat base = relit(view.image(poseFromVector(r)), 0.4, 40, 0);
+  const cv::Mat desired = relit(des, 0.4, 40, 0);
+  auto evaluate = [&](const ZnccServoOptions& o, const cv::Mat& cur) {
+    ZnccServoFeature f(o, view.camera, 320, 240);
+    f.setDesired({greyView(desired), {}, 0.8});
+    return f.evaluate({greyView(cur), {}, 0.8});
+  };
+  ZnccServoOptions mean;
+  mean.plane = false;
+  ZnccServoOptions plane;
+  for (const ZnccServoOptions& o : {mean, plane}) {
+    const NormalEquations a = evaluate(o, base), b = evaluate(o, relit(base, 2, -30, 0));
+    EXPECT_NEAR(a.feature_error, b.feature_error, 1e-6 * a.feature_error);  // float sums
+    for (int i = 0; i < 6; ++i) EXPECT_NEAR(a.g(i), b.g(i), 1e-6 * a.g.norm());
+  }
+  // A lighting gradient of 0.25 grey levels per pixel (80 across the image):
+  // the plane takes it out, up to the rounding to 8 bits; the mean alone
+  // does not.
+  const cv::Mat ramp = relit(base, 1, 0, 0.25);
+  const double plane_change = std::abs(evaluate(plane, ramp).feature_error - evaluate(plane, base).feature_error);
+  const double mean_change = std::abs(evaluate(mean, ramp).feature_error - evaluate(mean, base).feature_error);
+  std::printf("  ramp: error change %.3g with the plane, %.3g with the mean\n", plane_change, mean_change);
+  EXPECT_LT(plane_change, 0.1 * mean_change);
+}
+
+TEST(Zncc, BadInputGetsASentence) {
+  const CameraParameters camera{386, 386, 160, 120};
+  ZnccServoOptions o;
+  o.tiles_x = 40;
+  EXPECT_THROW(ZnccServoFeature(o, camera, 320, 240), InvalidArgument);
+  o = {};
+  o.border = 1;  // under the 7-tap filter's reach
+  EXPECT_THROW(ZnccServoFeature(o, camera, 320, 240), InvalidArgument);
+  o = {};
+  o.valid_low = 200;
+  o.valid_high = 100;
+  EXPECT_THROW(o.validate(), InvalidArgument);
+  ZnccServoFeature f({}, camera, 320, 240);
+  cv::Mat small(100, 100, CV_8UC1, cv::Scalar(0));
+  try {
+    f.setDesired({greyView(small), {}, 1});
+    ADD_FAILURE() << "no exception";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("100 x 100"), std::string::npos) << e.what();
+  }
+}
