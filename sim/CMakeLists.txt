@@ -45,6 +45,7 @@ add_library(histvs_cli_commands STATIC
   cli/parse.cpp
   cli/servo_command.cpp
   cli/study_command.cpp
+  cli/submit_command.cpp
   cli/fidelity_command.cpp
   cli/render_command.cpp
   cli/report.cpp)

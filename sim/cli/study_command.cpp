@@ -12,6 +12,7 @@
 
 #include "commands.hpp"
 #include "histvs/error.hpp"
+#include "submit_command.hpp"
 #include "histvs_sim/atomic_file.hpp"
 #include "histvs_sim/compare_study.hpp"
 #include "histvs_sim/conditions.hpp"
@@ -31,6 +32,7 @@ struct CommonArgs {
   int threads = 2;
   bool quiet = false;
   bool no_plots = false;
+  bool dry_run = false;
 };
 
 struct CompareArgs {
@@ -158,6 +160,12 @@ void plot(const std::filesystem::path& dir) {
 int runAny(const nlohmann::json& opts, const std::vector<sim::StudyJob>& jobs, const CommonArgs& c,
            const std::string& label) {
   const sim::Shard shard = sim::parseShard(c.shard);
+  // What study submit asks before it writes any job script: the options are
+  // valid, and how many runs there are to split.
+  if (c.dry_run) {
+    std::printf("%s\n", nlohmann::json{{"study", opts}, {"runs", kindOf(opts).runs}}.dump(2).c_str());
+    return 0;
+  }
   const std::filesystem::path dir(c.out);
   std::filesystem::create_directories(dir);
   // A rerun into the same folder resumes the same study, never a different one.
@@ -239,6 +247,7 @@ void addCommon(CLI::App* c, CommonArgs& a) {
   c->add_option("--out", a.out, "Output folder")->capture_default_str();
   c->add_flag("--quiet", a.quiet, "No progress line");
   c->add_flag("--no-plots", a.no_plots, "Do not draw the figures");
+  c->add_flag("--dry-run", a.dry_run, "Validate the options, print the study's definition and run count as JSON, run nothing");
 }
 
 std::string joined(const std::vector<double>& v) {
@@ -315,6 +324,8 @@ void addStudyCommand(CLI::App& root, Run& run) {
   m->callback([&run, out, inputs, no_plots] {
     run = [out, inputs, no_plots] { return runMerge(*out, *inputs, *no_plots); };
   });
+
+  addSubmitCommands(*study, run);
 }
 
 }  // namespace histvs::cli
