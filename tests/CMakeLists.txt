@@ -17,8 +17,10 @@ add_executable(histvs_tests
   robustness_test.cpp
   simd_parity_test.cpp
   study_test.cpp
+  submit_test.cpp
   kernel_form_test.cpp)
-target_link_libraries(histvs_tests PRIVATE histvs_sim GTest::gtest_main)
+# histvs_cli_commands for submit_test, which feeds the Slurm output parsers directly.
+target_link_libraries(histvs_tests PRIVATE histvs_sim histvs_cli_commands GTest::gtest_main)
 target_compile_options(histvs_tests PRIVATE ${HISTVS_WARNINGS})
 target_compile_definitions(histvs_tests PRIVATE HISTVS_CLI="$<TARGET_FILE:histvs_cli>"
                                                HISTVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
