@@ -41,8 +41,8 @@ fs::path fakeSlurm(const fs::path& dir) {
   std::ofstream(dir / "next_id") << "100\n";
   std::ofstream(dir / "squeue.txt");
   writeProgram(dir / "sbatch", "echo \"$*\" >> '" + (dir / "sbatch.log").string() + "'\nn=$(cat '" +
-                                   (dir / "next_id").string() + "')\necho $((n + 1)) > '" +
-                                   (dir / "next_id").string() + "'\necho \"$n\"\n");
+                                   (dir / "next_id").string() + "')\necho $((n + 1)) > '" + (dir / "next_id").string() +
+                                   "'\necho \"$n\"\n");
   writeProgram(dir / "squeue", "cat '" + (dir / "squeue.txt").string() + "'\n");
   writeProgram(dir / "sacct", "echo 'Slurm accounting storage is disabled' >&2\nexit 1\n");
   return dir;
@@ -87,7 +87,8 @@ TEST(Submit, BadInputExitsWithTwoAndASentence) {
       {submit + "--shards 2 --out " + out.string(), "needs a study"},
       {submit + "sweep --shards 2 --out " + out.string(), "Unknown study 'sweep'"},
       {submit + "compare " + kStudyOptions + " --shards 0 --out " + out.string(), "--shards must be at least 1"},
-      {submit + "compare " + kStudyOptions + " --shards 5 --out " + out.string(), "more than the study's number of runs (4)"},
+      {submit + "compare " + kStudyOptions + " --shards 5 --out " + out.string(),
+       "more than the study's number of runs (4)"},
       {submit + "compare " + kStudyOptions + " --threads 4 --shards 2 --out " + out.string(), "--cpus-per-task"},
       {submit + "compare " + kStudyOptions + " --shard 1/2 --shards 2 --out " + out.string(), "--shards N splits"},
       {submit + "compare --methods nope --shards 2 --out " + out.string(), "Unknown method 'nope'"},
@@ -111,14 +112,14 @@ TEST(Submit, BadInputExitsWithTwoAndASentence) {
 
 TEST(Submit, DryRunPrintsTheJobScriptsAndWritesNothing) {
   const auto out = fresh("dry");
-  const auto r = shellOutput(kHistvs + " study submit compare " + kStudyOptions + " --shards 2 --cpus-per-task 3 " +
-                             "--partition short --time 1:00:00 --sbatch=--account=vs --out " + out.string() +
-                             " --dry-run");
+  const auto r =
+      shellOutput(kHistvs + " study submit compare " + kStudyOptions + " --shards 2 --cpus-per-task 3 " +
+                  "--partition short --time 1:00:00 --sbatch=--account=vs --out " + out.string() + " --dry-run");
   ASSERT_EQ(r.code, 0) << r.output;
-  for (const char* s : {"#SBATCH --array=1-2", "#SBATCH --cpus-per-task=3", "#SBATCH --partition=short",
-                        "#SBATCH --time=1:00:00", "#SBATCH --account=vs", "--shard \"${SLURM_ARRAY_TASK_ID}/2\"",
-                        "--threads \"${SLURM_CPUS_PER_TASK:-1}\"", "study merge --no-plots --out",
-                        "--dependency=afterok:ARRAY_JOB --kill-on-invalid-dep=yes"})
+  for (const char* s :
+       {"#SBATCH --array=1-2", "#SBATCH --cpus-per-task=3", "#SBATCH --partition=short", "#SBATCH --time=1:00:00",
+        "#SBATCH --account=vs", "--shard \"${SLURM_ARRAY_TASK_ID}/2\"", "--threads \"${SLURM_CPUS_PER_TASK:-1}\"",
+        "study merge --no-plots --out", "--dependency=afterok:ARRAY_JOB --kill-on-invalid-dep=yes"})
     EXPECT_NE(r.output.find(s), std::string::npos) << s << "\n" << r.output;
   EXPECT_FALSE(fs::exists(out));
 }
@@ -126,16 +127,15 @@ TEST(Submit, DryRunPrintsTheJobScriptsAndWritesNothing) {
 TEST(Submit, TasksRunByHandMergeIntoTheUnsplitOutputAndOnlyFailedShardsAreResubmitted) {
   const auto bin = fakeSlurm(fresh("flow-bin"));
   const auto whole = fresh("flow-whole"), dir = fresh("flow");
-  ASSERT_EQ(shell(kHistvs + " study compare " + kStudyOptions + " --threads 2 --out " + whole.string() + " > /dev/null"),
-            0);
+  ASSERT_EQ(
+      shell(kHistvs + " study compare " + kStudyOptions + " --threads 2 --out " + whole.string() + " > /dev/null"), 0);
   const std::string submit = kHistvs + " study submit compare " + kStudyOptions + " --shards 2 --out " + dir.string();
   auto r = shellOutput(withPath(bin, submit));
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("array job: 100\nmerge job: 101\n"), std::string::npos) << r.output;
-  EXPECT_EQ(slurp(bin / "sbatch.log"),
-            "--parsable --array=1-2 " + (dir / "slurm/shard.sbatch").string() +
-                "\n--parsable --dependency=afterok:100 --kill-on-invalid-dep=yes " +
-                (dir / "slurm/merge.sbatch").string() + "\n");
+  EXPECT_EQ(slurp(bin / "sbatch.log"), "--parsable --array=1-2 " + (dir / "slurm/shard.sbatch").string() +
+                                           "\n--parsable --dependency=afterok:100 --kill-on-invalid-dep=yes " +
+                                           (dir / "slurm/merge.sbatch").string() + "\n");
   const nlohmann::json m = nlohmann::json::parse(slurp(dir / "submit.json"));
   EXPECT_EQ(m["runs"], 4);
   EXPECT_EQ(m["submissions"][0]["array_job"], "100");
@@ -169,8 +169,9 @@ TEST(Submit, TasksRunByHandMergeIntoTheUnsplitOutputAndOnlyFailedShardsAreResubm
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("resubmitted shards 2 of 2\narray job: 102\nmerge job: 103\n"), std::string::npos)
       << r.output;
-  EXPECT_NE(slurp(bin / "sbatch.log").find("--parsable --array=2 " + (dir / "slurm/shard.sbatch").string() +
-                                           "\n--parsable --dependency=afterok:102 --kill-on-invalid-dep=yes"),
+  EXPECT_NE(slurp(bin / "sbatch.log")
+                .find("--parsable --array=2 " + (dir / "slurm/shard.sbatch").string() +
+                      "\n--parsable --dependency=afterok:102 --kill-on-invalid-dep=yes"),
             std::string::npos)
       << slurp(bin / "sbatch.log");
 

@@ -12,12 +12,12 @@
 
 #include "commands.hpp"
 #include "histvs/error.hpp"
-#include "submit_command.hpp"
 #include "histvs_sim/atomic_file.hpp"
 #include "histvs_sim/compare_study.hpp"
 #include "histvs_sim/conditions.hpp"
 #include "histvs_sim/depth_study.hpp"
 #include "histvs_sim/servo_run_row.hpp"
+#include "submit_command.hpp"
 
 extern char** environ;
 
@@ -247,7 +247,8 @@ void addCommon(CLI::App* c, CommonArgs& a) {
   c->add_option("--out", a.out, "Output folder")->capture_default_str();
   c->add_flag("--quiet", a.quiet, "No progress line");
   c->add_flag("--no-plots", a.no_plots, "Do not draw the figures");
-  c->add_flag("--dry-run", a.dry_run, "Validate the options, print the study's definition and run count as JSON, run nothing");
+  c->add_flag("--dry-run", a.dry_run,
+              "Validate the options, print the study's definition and run count as JSON, run nothing");
 }
 
 std::string joined(const std::vector<double>& v) {

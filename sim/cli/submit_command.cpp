@@ -12,7 +12,6 @@
 
 #include <fcntl.h>
 #include <spawn.h>
-#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -183,12 +182,12 @@ std::size_t countRuns(const fs::path& p) {
 // ---- where a submission stands ----
 
 struct ShardStatus {
-  std::size_t runs = 0;      // runs this shard owns
-  std::size_t logged = 0;    // finished runs in its runs.log
-  bool complete = false;     // its results.csv holds all its runs: what the merge reads
-  std::string job;           // "12_3": the latest array task submitted for it
-  std::string slurm;         // that task's Slurm state, empty when Slurm does not say
-  std::string state;         // done, pending, running, failed, or unknown when Slurm cannot be asked
+  std::size_t runs = 0;    // runs this shard owns
+  std::size_t logged = 0;  // finished runs in its runs.log
+  bool complete = false;   // its results.csv holds all its runs: what the merge reads
+  std::string job;         // "12_3": the latest array task submitted for it
+  std::string slurm;       // that task's Slurm state, empty when Slurm does not say
+  std::string state;       // done, pending, running, failed, or unknown when Slurm cannot be asked
 };
 
 struct Survey {
@@ -202,8 +201,8 @@ bool isPending(const std::string& state) { return state == "PENDING" || state ==
 
 // States of a job that is still queued or running, as squeue prints them.
 bool isActive(const std::string& state) {
-  static const std::set<std::string> active{"PENDING",   "RUNNING",  "CONFIGURING", "COMPLETING",
-                                            "SUSPENDED", "REQUEUED", "REQUEUE_HOLD", "RESIZING",
+  static const std::set<std::string> active{"PENDING",   "RUNNING",   "CONFIGURING",  "COMPLETING",
+                                            "SUSPENDED", "REQUEUED",  "REQUEUE_HOLD", "RESIZING",
                                             "SIGNALING", "STAGE_OUT", "STOPPED"};
   return active.count(state) > 0;
 }
@@ -231,9 +230,9 @@ Survey survey(const fs::path& dir, const nlohmann::json& m) {
   // the cluster keeps accounting, the older ones.
   std::map<std::string, std::string> states;
   if (onPath("squeue")) {
-    const Output q = capture({"squeue", "--noheader", "--array", "--states=all", "--format=%i|%T",
-                              "--user=" + std::to_string(::getuid())},
-                             false);
+    const Output q = capture(
+        {"squeue", "--noheader", "--array", "--states=all", "--format=%i|%T", "--user=" + std::to_string(::getuid())},
+        false);
     if (q.code == 0) {
       s.slurm_answered = true;
       states = parseJobStates(q.out);
@@ -293,9 +292,7 @@ std::string directives(const std::string& name, int cpus, const std::string& log
   return s;
 }
 
-bool isFlag(const std::string& arg, const std::string& name) {
-  return arg == name || arg.rfind(name + "=", 0) == 0;
-}
+bool isFlag(const std::string& arg, const std::string& name) { return arg == name || arg.rfind(name + "=", 0) == 0; }
 
 std::string shardScriptText(const fs::path& dir, const nlohmann::json& m) {
   const int n = m["shards"].get<int>();
@@ -330,8 +327,7 @@ std::string mergeScriptText(const fs::path& dir, const nlohmann::json& m) {
   return "#!/bin/bash\n"
          "# Written by histvs study submit: merges the shards into what an unsplit run\n"
          "# of the study writes, in " +
-         dir.string() + ".\n" +
-         directives("histvs-merge", 1, (dir / "slurm" / "merge-%j.out").string(), m["slurm"]) +
+         dir.string() + ".\n" + directives("histvs-merge", 1, (dir / "slurm" / "merge-%j.out").string(), m["slurm"]) +
          "set -euo pipefail\n"
          "shards=()\n"
          "for k in $(seq 1 " +
@@ -368,15 +364,15 @@ std::string sbatch(const std::vector<std::string>& args, const std::string& what
   const Output r = capture(args);
   std::string id = r.out.substr(0, r.out.find_first_of(";\n"));
   if (r.code != 0 || id.empty() || id.find_first_not_of("0123456789") != std::string::npos)
-    detail::fail("sbatch refused the ", what, " (exit code ", r.code, ", its message is above): ",
-                 commandLine(args));
+    detail::fail("sbatch refused the ", what, " (exit code ", r.code, ", its message is above): ", commandLine(args));
   return id;
 }
 
 void requireSbatch() {
   if (!onPath("sbatch"))
-    detail::fail("sbatch is not on PATH: study submit needs a Slurm client (--dry-run prints the job scripts "
-                 "without one).");
+    detail::fail(
+        "sbatch is not on PATH: study submit needs a Slurm client (--dry-run prints the job scripts "
+        "without one).");
 }
 
 // What a merge waits for: the tasks of `array` to succeed (when there are
@@ -398,9 +394,9 @@ void printFollowUp(const fs::path& dir, const std::string& array) {
   std::printf("resubmit: histvs study submit --resubmit %s   (its failed or cancelled tasks)\n",
               shellQuote(dir.string()).c_str());
   std::printf("  or by hand: %s\n", commandLine(arrayCommand(dir, "K")).c_str());
-  std::printf("  and then:   %s\n",
-              commandLine(mergeCommand(dir, mergeDependency("NEW_ARRAY_JOB", array.empty() ? "" : ":" + array)))
-                  .c_str());
+  std::printf(
+      "  and then:   %s\n",
+      commandLine(mergeCommand(dir, mergeDependency("NEW_ARRAY_JOB", array.empty() ? "" : ":" + array))).c_str());
 }
 
 // ---- submit, resubmit, status ----
@@ -417,17 +413,19 @@ int runSubmit(const SubmitArgs& a) {
   if (a.out.empty()) detail::fail("study submit needs --out DIR, the submission folder.");
   for (const std::string& arg : a.study_args) {
     if (isFlag(arg, "--threads"))
-      detail::fail("--threads is not for study submit: each task runs as many threads as its allocation has "
-                   "(SLURM_CPUS_PER_TASK); set --cpus-per-task.");
+      detail::fail(
+          "--threads is not for study submit: each task runs as many threads as its allocation has "
+          "(SLURM_CPUS_PER_TASK); set --cpus-per-task.");
     if (isFlag(arg, "--shard")) detail::fail("--shard is not for study submit: --shards N splits the study.");
-    if (isFlag(arg, "--dry-run")) detail::fail("--dry-run of study submit goes before the study's name.");
   }
   if (!a.dry_run) requireSbatch();
   const fs::path dir = fs::absolute(a.out).lexically_normal();
   checkFolderName(dir);
   if (fs::exists(manifestPath(dir)))
-    detail::fail("'", dir.string(), "' already holds a submitted study; resubmit its failed shards with "
-                 "--resubmit ", dir.string(), ", or choose another --out.");
+    detail::fail("'", dir.string(),
+                 "' already holds a submitted study; resubmit its failed shards with "
+                 "--resubmit ",
+                 dir.string(), ", or choose another --out.");
   const std::string histvs = a.histvs.empty() ? fs::read_symlink("/proc/self/exe").string()
                                               : fs::absolute(a.histvs).lexically_normal().string();
   if (::access(histvs.c_str(), X_OK) != 0) detail::fail("--histvs '", histvs, "' is not an executable program.");
@@ -439,7 +437,8 @@ int runSubmit(const SubmitArgs& a) {
   plan_cmd.insert(plan_cmd.end(), {"--shard", "1/" + std::to_string(a.shards), "--dry-run"});
   const Output plan = capture(plan_cmd);
   if (plan.code != 0)
-    detail::fail("The ", a.study, " study's options are not valid (the message above says why); nothing was submitted.");
+    detail::fail("The ", a.study,
+                 " study's options are not valid (the message above says why); nothing was submitted.");
   std::size_t runs = 0;
   try {
     runs = nlohmann::json::parse(plan.out).at("runs").get<std::size_t>();
@@ -451,19 +450,19 @@ int runSubmit(const SubmitArgs& a) {
     detail::fail("--shards ", a.shards, " is more than the study's number of runs (", runs,
                  "); some tasks would have nothing to do.");
 
-  nlohmann::json m{{"study", a.study},
-                   {"args", a.study_args},
-                   {"shards", a.shards},
-                   {"runs", runs},
-                   {"histvs", histvs},
-                   {"slurm", {{"cpus_per_task", a.cpus_per_task}, {"partition", a.partition}, {"time", a.time},
-                              {"sbatch", a.sbatch}}},
-                   {"submissions", nlohmann::json::array()}};
+  nlohmann::json m{
+      {"study", a.study},
+      {"args", a.study_args},
+      {"shards", a.shards},
+      {"runs", runs},
+      {"histvs", histvs},
+      {"slurm",
+       {{"cpus_per_task", a.cpus_per_task}, {"partition", a.partition}, {"time", a.time}, {"sbatch", a.sbatch}}},
+      {"submissions", nlohmann::json::array()}};
   const std::string all = "1-" + std::to_string(a.shards);
   if (a.dry_run) {
-    std::printf("# %s\n%s\n# %s\n%s\n# would run:\n%s\n%s\n", shardScript(dir).c_str(),
-                shardScriptText(dir, m).c_str(), mergeScript(dir).c_str(), mergeScriptText(dir, m).c_str(),
-                commandLine(arrayCommand(dir, all)).c_str(),
+    std::printf("# %s\n%s\n# %s\n%s\n# would run:\n%s\n%s\n", shardScript(dir).c_str(), shardScriptText(dir, m).c_str(),
+                mergeScript(dir).c_str(), mergeScriptText(dir, m).c_str(), commandLine(arrayCommand(dir, all)).c_str(),
                 commandLine(mergeCommand(dir, mergeDependency("ARRAY_JOB", ""))).c_str());
     return 0;
   }
@@ -480,8 +479,8 @@ int runSubmit(const SubmitArgs& a) {
   const std::string merge = sbatch(mergeCommand(dir, mergeDependency(array, "")), "merge job");
   m["submissions"].back()["merge_job"] = merge;
   writeManifest(dir, m);
-  std::printf("study %s, %zu runs in %d shards, %d CPUs per task, submitted from %s\n", a.study.c_str(), runs,
-              a.shards, a.cpus_per_task, dir.c_str());
+  std::printf("study %s, %zu runs in %d shards, %d CPUs per task, submitted from %s\n", a.study.c_str(), runs, a.shards,
+              a.cpus_per_task, dir.c_str());
   std::printf("array job: %s\nmerge job: %s\n", array.c_str(), merge.c_str());
   printFollowUp(dir, array);
   return 0;
@@ -497,8 +496,9 @@ int runResubmit(const SubmitArgs& a) {
   if (!a.dry_run) requireSbatch();
   const Survey s = survey(dir, m);
   if (!s.slurm_answered)
-    detail::fail("squeue did not answer, so which shards are still queued or running is unknown; resubmit when "
-                 "it does.");
+    detail::fail(
+        "squeue did not answer, so which shards are still queued or running is unknown; resubmit when "
+        "it does.");
 
   std::vector<int> tasks;
   if (!a.tasks.empty()) {
@@ -532,9 +532,9 @@ int runResubmit(const SubmitArgs& a) {
   const std::string list = formatTaskList(tasks);
   if (a.dry_run) {
     if (!tasks.empty()) std::printf("%s\n", commandLine(arrayCommand(dir, list)).c_str());
-    std::printf("%s\n",
-                commandLine(mergeCommand(dir, mergeDependency(tasks.empty() ? "" : "NEW_ARRAY_JOB", after_any)))
-                    .c_str());
+    std::printf(
+        "%s\n",
+        commandLine(mergeCommand(dir, mergeDependency(tasks.empty() ? "" : "NEW_ARRAY_JOB", after_any))).c_str());
     return 0;
   }
   // An earlier merge still queued would wait on tasks that failed: it never
@@ -656,8 +656,8 @@ std::map<std::string, std::string> parseJobStates(const std::string& text) {
 
 void addSubmitCommands(CLI::App& study, Run& run) {
   auto a = std::make_shared<SubmitArgs>();
-  CLI::App* s = study.add_subcommand(
-      "submit", "Run a study on Slurm: one job array (a shard per task) and a merge job after it");
+  CLI::App* s =
+      study.add_subcommand("submit", "Run a study on Slurm: one job array (a shard per task) and a merge job after it");
   s->footer(
       "Usage: histvs study submit compare|depth [that study's options] --shards N --out DIR [Slurm options]\n"
       "       histvs study submit --resubmit DIR [--tasks LIST]\n"
@@ -667,12 +667,12 @@ void addSubmitCommands(CLI::App& study, Run& run) {
   s->add_option("study", a->study, "compare or depth, followed by that study's options");
   s->add_option("--shards", a->shards, "Array tasks: the study is split into this many shards");
   s->add_option("--out", a->out, "Submission folder; the merged results end up in it");
-  s->add_option("--cpus-per-task", a->cpus_per_task, "CPUs per task, and so threads per shard")
-      ->capture_default_str();
+  s->add_option("--cpus-per-task", a->cpus_per_task, "CPUs per task, and so threads per shard")->capture_default_str();
   s->add_option("--partition", a->partition, "Slurm partition for both jobs");
   s->add_option("--time", a->time, "Time limit of each task (Slurm's --time)");
   // One value per --sbatch, so that it never swallows the study's name.
-  s->add_option("--sbatch", a->sbatch, "Another #SBATCH option for both jobs, e.g. --sbatch=--account=proj (repeatable)")
+  s->add_option("--sbatch", a->sbatch,
+                "Another #SBATCH option for both jobs, e.g. --sbatch=--account=proj (repeatable)")
       ->allow_extra_args(false);
   s->add_option("--histvs", a->histvs,
                 "The histvs program the jobs run (default: this one); the compute nodes must reach it");
