@@ -1,5 +1,5 @@
 # Installation and packaging: the two static libraries and their headers, the
-# histvs program, an exported CMake package (find_package(histvs CONFIG)) and
+# histvs program, the Python package, an exported CMake package (find_package(histvs CONFIG)) and
 # a pkg-config file (histvs.pc). Included at the end of the top-level
 # CMakeLists.txt, after all targets are defined.
 include(GNUInstallDirs)
@@ -57,6 +57,19 @@ endif()
 # --- the command-line program -----------------------------------------------
 if(TARGET histvs_cli)
   install(TARGETS histvs_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT Runtime)
+endif()
+
+# --- the Python package (sim/python) ----------------------------------------
+# Debian's python3 reads <prefix>/lib/python3/dist-packages for prefix /usr;
+# for any other prefix, put that folder on PYTHONPATH (docs/python.md).
+set(HISTVS_PYTHON_INSTALL_DIR "lib/python3/dist-packages"
+    CACHE STRING "Where the histvs Python package is installed (relative to the prefix)")
+if(TARGET _histvs)
+  install(TARGETS _histvs LIBRARY DESTINATION ${HISTVS_PYTHON_INSTALL_DIR}/histvs COMPONENT Python)
+  install(FILES ${PROJECT_SOURCE_DIR}/sim/python/histvs/__init__.py
+                ${PROJECT_SOURCE_DIR}/sim/python/histvs/__init__.pyi
+                ${PROJECT_SOURCE_DIR}/sim/python/histvs/py.typed
+          DESTINATION ${HISTVS_PYTHON_INSTALL_DIR}/histvs COMPONENT Python)
 endif()
 
 # --- CMake package: histvsTargets.cmake, histvsConfig.cmake, version --------

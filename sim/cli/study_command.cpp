@@ -45,39 +45,6 @@ struct DepthArgs {
   CommonArgs common{"out/depth"};
 };
 
-nlohmann::json compareOptionsJson(const sim::CompareOptions& o) {
-  return {{"study", "compare"},
-          {"scenario", o.scenario},
-          {"draws", o.draws},
-          {"seed", o.seed},
-          {"max_translation_m", o.max_translation_m},
-          {"max_rotation_deg", o.max_rotation_deg},
-          {"max_iterations", o.max_iterations},
-          {"methods", o.methods},
-          {"conditions", o.conditions},
-          {"scales", o.scales},
-          {"offset_frame", o.offset_frame}};
-}
-
-sim::CompareOptions compareOptionsFromJson(const nlohmann::json& j) {
-  sim::CompareOptions o;
-  try {
-    o.scenario = j.at("scenario");
-    o.draws = j.at("draws");
-    o.seed = j.at("seed");
-    o.max_translation_m = j.at("max_translation_m");
-    o.max_rotation_deg = j.at("max_rotation_deg");
-    o.max_iterations = j.at("max_iterations");
-    o.methods = j.at("methods").get<std::vector<std::string>>();
-    o.conditions = j.at("conditions").get<std::vector<std::string>>();
-    o.scales = j.at("scales").get<std::vector<double>>();
-    o.offset_frame = j.at("offset_frame");
-  } catch (const nlohmann::json::exception& e) {
-    detail::fail("The compare study's description is incomplete or malformed: ", e.what());
-  }
-  return o;
-}
-
 // A study as its study.json describes it: the summary of its rows and the
 // number of runs it has in all.
 struct StudyKind {
@@ -88,7 +55,7 @@ struct StudyKind {
 StudyKind kindOf(const nlohmann::json& opts) {
   const std::string study = opts.value("study", "");
   if (study == "compare") {
-    const sim::CompareOptions o = compareOptionsFromJson(opts);
+    const sim::CompareOptions o = sim::compareOptionsFromJson(opts);
     return {[o](const std::vector<sim::StudyRow>& rows) { return sim::compareSummary(rows, o); },
             static_cast<std::size_t>(o.draws) * o.methods.size() * o.conditions.size() * o.scales.size()};
   }
@@ -191,7 +158,7 @@ int runAny(const nlohmann::json& opts, const std::vector<sim::StudyJob>& jobs, c
 int runCompare(CompareArgs a) {
   a.study.methods = a.methods.empty() ? methodNames() : splitList(a.methods);
   a.study.validate();
-  return runAny(compareOptionsJson(a.study), sim::compareJobs(a.study), a.common, "study compare");
+  return runAny(sim::toJson(a.study), sim::compareJobs(a.study), a.common, "study compare");
 }
 
 int runDepth(DepthArgs a) {

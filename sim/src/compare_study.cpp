@@ -49,6 +49,39 @@ void CompareOptions::validate() const {
   (void)sim::scenario(scenario);
 }
 
+nlohmann::json toJson(const CompareOptions& o) {
+  return {{"study", "compare"},
+          {"scenario", o.scenario},
+          {"draws", o.draws},
+          {"seed", o.seed},
+          {"max_translation_m", o.max_translation_m},
+          {"max_rotation_deg", o.max_rotation_deg},
+          {"max_iterations", o.max_iterations},
+          {"methods", o.methods},
+          {"conditions", o.conditions},
+          {"scales", o.scales},
+          {"offset_frame", o.offset_frame}};
+}
+
+CompareOptions compareOptionsFromJson(const nlohmann::json& j) {
+  CompareOptions o;
+  try {
+    o.scenario = j.at("scenario");
+    o.draws = j.at("draws");
+    o.seed = j.at("seed");
+    o.max_translation_m = j.at("max_translation_m");
+    o.max_rotation_deg = j.at("max_rotation_deg");
+    o.max_iterations = j.at("max_iterations");
+    o.methods = j.at("methods").get<std::vector<std::string>>();
+    o.conditions = j.at("conditions").get<std::vector<std::string>>();
+    o.scales = j.at("scales").get<std::vector<double>>();
+    o.offset_frame = j.at("offset_frame");
+  } catch (const nlohmann::json::exception& e) {
+    detail::fail("The compare study's description is incomplete or malformed: ", e.what());
+  }
+  return o;
+}
+
 Vector6d drawOffset(unsigned long long seed, int index, double max_t, double max_r_deg) {
   // One generator per draw, so a draw does not depend on which others run.
   std::mt19937_64 g(seed * 0x9E3779B97F4A7C15ull + static_cast<unsigned long long>(index) * 0xBF58476D1CE4E5B9ull + 1);

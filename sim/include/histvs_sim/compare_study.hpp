@@ -36,6 +36,12 @@ struct CompareOptions {
   void validate() const;
 };
 
+// The study's definition as study.json holds it (what a resumed run or a
+// merge checks it against), and back; fromJson throws InvalidArgument when
+// a key is missing or has the wrong type.
+nlohmann::json toJson(const CompareOptions& o);
+CompareOptions compareOptionsFromJson(const nlohmann::json& j);
+
 // The initial offset of draw `index` (c*Mc: metres, theta-u radians).
 Vector6d drawOffset(unsigned long long seed, int index, double max_translation_m, double max_rotation_deg);
 

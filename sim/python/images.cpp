@@ -1,0 +1,140 @@
+// NumPy arrays in and out of the library. Images go in as views of the
+// array's own memory: the library reads each row's pixels from adjacent
+// addresses, so the column stride must be the element size, while rows may
+// be any whole number of elements apart (a crop of a larger image, a
+// cv::Mat with padding). Anything else is a ValueError saying what was
+// wrong and what is expected, never a silent copy or conversion.
+#include <cstdint>
+#include <sstream>
+
+#include "bindings.hpp"
+
+namespace histvs::python {
+
+namespace {
+
+std::string shapeText(const py::array& a) {
+  std::ostringstream os;
+  os << '(';
+  for (py::ssize_t i = 0; i < a.ndim(); ++i) os << (i ? ", " : "") << a.shape(i);
+  os << (a.ndim() == 1 ? ",)" : ")");
+  return os.str();
+}
+
+template <class T>
+ImageView<T> view(py::handle obj, const char* what, const char* dtype, int width, int height) {
+  if (!py::array_t<T>::check_(obj)) {
+    if (py::isinstance<py::array>(obj))
+      detail::fail(what, " must be a NumPy array of ", dtype, ", got dtype ",
+                   py::str(obj.attr("dtype")).cast<std::string>(), "; convert it with .astype(np.", dtype, ").");
+    detail::fail(what, " must be a NumPy array of ", dtype, ", got ", Py_TYPE(obj.ptr())->tp_name, ".");
+  }
+  const auto a = py::reinterpret_borrow<py::array>(obj);
+  if (a.ndim() != 2)
+    detail::fail(what, " must be a 2-dimensional array (height, width), got ", a.ndim(), " dimensions of shape ",
+                 shapeText(a), a.ndim() == 3 ? "; convert a colour image to grey first." : ".");
+  const py::ssize_t h = a.shape(0), w = a.shape(1);
+  if (width >= 0 && (w != width || h != height))
+    detail::fail(what, " has shape ", shapeText(a), ", expected (", height, ", ", width,
+                 "): the size the object was built for.");
+  if (w < 1 || h < 1) detail::fail(what, " is empty (shape ", shapeText(a), ").");
+  constexpr auto item = static_cast<py::ssize_t>(sizeof(T));
+  // A dimension of size 1 has no meaningful stride (NumPy may store any).
+  if (w > 1 && a.strides(1) != item)
+    detail::fail(what, "'s pixels in a row must be adjacent (column stride ", item, " bytes), got a column stride of ",
+                 a.strides(1), " bytes; pass np.ascontiguousarray(", what, ").");
+  const py::ssize_t row = h > 1 ? a.strides(0) : w * item;
+  if (row % item != 0 || row < w * item)
+    detail::fail(what, "'s row stride must be a whole number of ", item, "-byte elements and at least one row (", w * item,
+                 " bytes), got ", row, " bytes; pass np.ascontiguousarray(", what, ").");
+  if (reinterpret_cast<std::uintptr_t>(a.data()) % alignof(T) != 0)
+    detail::fail(what, "'s data must be aligned to ", alignof(T), " bytes; pass np.ascontiguousarray(", what, ").");
+  return ImageView<T>(static_cast<const T*>(a.data()), static_cast<int>(w), static_cast<int>(h), row / item);
+}
+
+}  // namespace
+
+GreyView greyView(py::handle array, const char* what, int width, int height) {
+  return view<std::uint8_t>(array, what, "uint8", width, height);
+}
+
+DepthView depthView(py::handle array, const char* what, int width, int height) {
+  return view<float>(array, what, "float32", width, height);
+}
+
+ImageView<double> intensityView(py::handle array, const char* what, int width, int height) {
+  return view<double>(array, what, "float64", width, height);
+}
+
+Frame frameOf(py::handle image, py::handle depth, double z, int width, int height) {
+  Frame f;
+  f.image = greyView(image, "image", width, height);
+  if (!depth.is_none()) f.depth_map = depthView(depth, "depth", width, height);
+  f.constant_z = z;
+  return f;
+}
+
+ArrayMat newImage(int width, int height, int cv_type) {
+  const std::vector<py::ssize_t> shape{height, width};
+  py::array a;
+  if (cv_type == CV_8UC1)
+    a = py::array_t<std::uint8_t>(shape);
+  else if (cv_type == CV_32FC1)
+    a = py::array_t<float>(shape);
+  else
+    a = py::array_t<std::int32_t>(shape);
+  return {a, cv::Mat(height, width, cv_type, a.mutable_data())};
+}
+
+py::array matToArray(const cv::Mat& m) {
+  ArrayMat out = newImage(m.cols, m.rows, m.type());
+  m.copyTo(out.mat);
+  return out.array;
+}
+
+py::object toPython(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
+
+Method methodOf(py::handle method) {
+  if (py::isinstance<py::str>(method)) return histvs::method(method.cast<std::string>());
+  if (py::isinstance<Method>(method)) return method.cast<Method>();
+  detail::fail("method must be a method name (histvs.method_names()) or a histvs.Method, got ",
+               Py_TYPE(method.ptr())->tp_name, ".");
+}
+
+}  // namespace histvs::python
+
+namespace pybind11::detail {
+
+bool type_caster<histvs::Pose>::load(handle src, bool) {
+  if (!isinstance<array>(src) && !isinstance<sequence>(src)) return false;
+  const auto a = array_t<double, array::c_style | array::forcecast>::ensure(src);
+  if (!a) return false;
+  if (a.ndim() != 2 || a.shape(0) != 4 || a.shape(1) != 4)
+    histvs::detail::fail("A pose must be a 4 x 4 homogeneous matrix, got an array of shape ",
+                         histvs::python::shapeText(a), ".");
+  const double* d = a.data();
+  Eigen::Matrix4d M;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) M(r, c) = d[r * 4 + c];
+  if (!M.allFinite()) histvs::detail::fail("A pose must be finite, got a matrix with NaN or infinity.");
+  if (M(3, 0) != 0 || M(3, 1) != 0 || M(3, 2) != 0 || M(3, 3) != 1)
+    histvs::detail::fail("A pose's last row must be (0, 0, 0, 1), got (", M(3, 0), ", ", M(3, 1), ", ", M(3, 2), ", ",
+                         M(3, 3), ").");
+  const Eigen::Matrix3d R = M.topLeftCorner<3, 3>();
+  const double off = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (!(off < 1e-6) || R.determinant() < 0)
+    histvs::detail::fail("A pose's rotation must be orthonormal with determinant 1, got R^T R off the identity by ", off,
+                         ".");
+  value.matrix() = M;
+  return true;
+}
+
+handle type_caster<histvs::Pose>::cast(const histvs::Pose& p, return_value_policy, handle) {
+  array_t<double> a({4, 4});
+  double* d = a.mutable_data();
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) d[r * 4 + c] = p.matrix()(r, c);
+  return a.release();
+}
+
+}  // namespace pybind11::detail

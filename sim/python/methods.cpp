@@ -1,0 +1,149 @@
+// Methods as values (method.hpp): the stages a servo runs, each with its
+// feature's options and preprocessing, the law and the switch rule; the
+// registry of named methods; and one stage's feature on its own
+// (makeFeature), which is what a servo steps through.
+#include <pybind11/stl_bind.h>
+
+#include "bindings.hpp"
+#include "histvs/report.hpp"
+
+namespace histvs::python {
+
+namespace {
+
+void bindStageOptions(py::module_& m) {
+  py::class_<HistogramServoOptions> h(m, "HistogramServoOptions",
+                                      "A histogram stage: its grid, its law and its depth (docs/derivation.md "
+                                      "[l-rho], [bin-residuals]).");
+  h.def(py::init<>(), "The kernel-form grid with the bin-residual law at constant depth.")
+      .def_readwrite("grid", &HistogramServoOptions::grid, "The HistogramGridOptions.")
+      .def_readwrite("law", &HistogramServoOptions::law, "'bins' (Gauss-Newton on the bin residuals) or 'rho' (the paper's).")
+      .def_readwrite("interaction_at_desired", &HistogramServoOptions::interaction_at_desired,
+                     "Take the bin-residual Jacobian at the desired image (bins law only).")
+      .def_readwrite("depth", &HistogramServoOptions::depth, "Depth of the interaction: 'constant', 'exact' or 'desired'.")
+      .def_readwrite("robust", &HistogramServoOptions::robust,
+                     "Tukey weights on each window's distance (bins law only; docs/derivation.md [robust-windows]).")
+      .def("validate", &HistogramServoOptions::validate, "Raises ValueError naming the first bad field.")
+      .def("to_json", [](const HistogramServoOptions& o) { return toPython(toJson(o)); }, "Every option, as a dict.");
+  copyable(h);
+
+  py::class_<PhotometricServoOptions> p(m, "PhotometricServoOptions", "A photometric stage: its feature and depth.");
+  p.def(py::init<>(), "ViSP's photometric feature at constant depth.")
+      .def_readwrite("photometric", &PhotometricServoOptions::photometric, "The PhotometricOptions.")
+      .def_readwrite("depth", &PhotometricServoOptions::depth, "'constant', 'exact' or 'desired'.")
+      .def_readwrite("robust", &PhotometricServoOptions::robust,
+                     "Tukey weights on each pixel's error (docs/derivation.md [robust-pixels]).")
+      .def("validate", &PhotometricServoOptions::validate, "Raises ValueError naming the first bad field.")
+      .def("to_json", [](const PhotometricServoOptions& o) { return toPython(toJson(o)); }, "Every option, as a dict.");
+  copyable(p);
+
+  py::class_<Preprocessing> pre(m, "Preprocessing", "What a stage's images, desired and current, go through first.");
+  pre.def(py::init<>(), "None.")
+      .def_readwrite("blur_sigma", &Preprocessing::blur_sigma,
+                     "Gaussian pre-filter, pixels, 0..20; 0: none (docs/derivation.md [gaussian-prefilter]).")
+      .def_readwrite("normalize", &Preprocessing::normalize,
+                     "Intensity normalisation after the blur (docs/derivation.md [intensity-normalisation]).")
+      .def("any", &Preprocessing::any, "Whether any preprocessing is on.")
+      .def("validate", &Preprocessing::validate, "Raises ValueError naming the bad field.");
+  copyable(pre);
+}
+
+void bindMethod(py::module_& m) {
+  py::class_<Stage> s(m, "Stage", "One stage of a method: a feature kind with its options and preprocessing.");
+  s.def(py::init([](StageKind kind) { return Stage{kind}; }), py::arg("kind") = StageKind::histogram,
+        "A stage of kind 'histogram' or 'photometric' with default options.")
+      .def_readwrite("kind", &Stage::kind, "'histogram' or 'photometric'.")
+      .def_readwrite("histogram", &Stage::histogram, "HistogramServoOptions, read when kind is 'histogram'.")
+      .def_readwrite("photometric", &Stage::photometric, "PhotometricServoOptions, read when kind is 'photometric'.")
+      .def_readwrite("preprocessing", &Stage::preprocessing, "The stage's Preprocessing.")
+      .def("validate", &Stage::validate, "Raises ValueError naming the first bad field.")
+      .def("name", &Stage::name, "'histogram', 'photometric', 'blurred histogram', 'normalised photometric', ...")
+      .def("to_json", [](const Stage& st) { return toPython(toJson(st)); }, "Every option, as a dict.")
+      .def("__repr__", [](const Stage& st) { return "Stage('" + st.name() + "')"; });
+  copyable(s);
+
+  py::bind_vector<std::vector<Stage>>(m, "StageList",
+                                      "A method's stages, in the order they run; items are the stages themselves "
+                                      "(editing one edits the method).");
+
+  py::class_<SwitchRule> r(m, "SwitchRule",
+                           "When the servo moves to the next stage: |v|/Z and |w| below these for `patience` "
+                           "iterations (docs/derivation.md [switch-rule]).");
+  r.def(py::init<>(), "0.002 1/s, 0.002 rad/s, 5 iterations.")
+      .def_readwrite("translation", &SwitchRule::translation, "Threshold on |v| / Z, 1/s.")
+      .def_readwrite("rotation", &SwitchRule::rotation, "Threshold on |w|, rad/s.")
+      .def_readwrite("patience", &SwitchRule::patience, "Consecutive iterations below both.")
+      .def("validate", &SwitchRule::validate, "Raises ValueError naming the bad field.");
+  copyable(r);
+
+  py::class_<Method> me(m, "Method", "A servo method as a value: stages, velocity law, switch rule (method.hpp).");
+  me.def(py::init<>(), "histvs's default: the kernel-form histogram stage, then the photometric finish.")
+      .def_readwrite("name", &Method::name, "The registry name it was built from, or 'custom'.")
+      .def_readwrite("stages", &Method::stages, "The StageList, in the order the stages run.")
+      .def_readwrite("control", &Method::control, "The ControlOptions of the velocity law.")
+      .def_readwrite("switch_rule", &Method::switch_rule, "The SwitchRule between stages.")
+      .def("validate", &Method::validate, "Raises ValueError naming the first bad field and its stage.")
+      .def("stage_names", &Method::stageNames, "'histogram+photometric', from the stages' names.")
+      .def("to_json", [](const Method& x) { return toPython(toJson(x)); }, "Every option of every stage, as a dict.")
+      .def("__repr__", [](const Method& x) { return "Method('" + x.name + "': " + x.stageNames() + ")"; });
+  copyable(me);
+
+  m.def("method_names", &methodNames, "Every named method, in the order the documentation lists them.");
+  m.def("method", &method, py::arg("name"), "A new Method of that name; raises ValueError listing the known names.");
+  m.def("method_description", &methodDescription, py::arg("name"), "One sentence on a named method and when to pick it.");
+  m.def("describe_methods", &describeMethods, "'  name: description' lines for every method.");
+  m.def("set_depth_mode", &setDepthMode, py::arg("method"), py::arg("mode"),
+        "Sets the depth mode ('constant', 'exact' or 'desired') of every stage of the method, in place.");
+}
+
+// One stage's feature with the size it was built for.
+struct PyFeature {
+  std::unique_ptr<ServoFeature> feature;
+  int width, height;
+};
+
+void bindFeature(py::module_& m) {
+  py::class_<PyFeature>(m, "Feature",
+                        "One stage's feature (histvs.make_feature): the goal from the desired frame, then the "
+                        "normal equations of each current frame.")
+      .def(
+          "set_desired",
+          [](PyFeature& f, py::handle image, py::handle depth, double z) {
+            const Frame fr = frameOf(image, depth, z, f.width, f.height);
+            py::gil_scoped_release nogil;
+            f.feature->setDesired(fr);
+          },
+          py::arg("image"), py::arg("depth") = py::none(), py::arg("z") = 1.0,
+          "Keeps what it needs of the desired frame (copies): the arrays may change afterwards.")
+      .def(
+          "evaluate",
+          [](PyFeature& f, py::handle image, py::handle depth, double z) {
+            const Frame fr = frameOf(image, depth, z, f.width, f.height);
+            py::gil_scoped_release nogil;
+            return f.feature->evaluate(fr);
+          },
+          py::arg("image"), py::arg("depth") = py::none(), py::arg("z") = 1.0,
+          "The NormalEquations at the current frame, with the feature error.")
+      .def_property_readonly(
+          "name", [](const PyFeature& f) { return f.feature->name(); }, "'histogram', 'photometric', ...")
+      .def_readonly("width", &PyFeature::width, "Image width, pixels.")
+      .def_readonly("height", &PyFeature::height, "Image height, pixels.");
+
+  m.def(
+      "make_feature",
+      [](const Stage& stage, const CameraParameters& camera, int width, int height) {
+        return PyFeature{makeFeature(stage, camera, width, height), width, height};
+      },
+      py::arg("stage"), py::arg("camera") = CameraParameters{}, py::arg("width") = 320, py::arg("height") = 240,
+      "The Feature a Stage asks for, at an image size and camera.");
+}
+
+}  // namespace
+
+void bindMethods(py::module_& m) {
+  bindStageOptions(m);
+  bindMethod(m);
+  bindFeature(m);
+}
+
+}  // namespace histvs::python

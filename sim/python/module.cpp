@@ -1,0 +1,59 @@
+// The histvs Python module (_histvs, re-exported by the histvs package).
+// Errors keep the library's sentence: histvs::InvalidArgument (bad input)
+// becomes ValueError, every other exception RuntimeError.
+#include "bindings.hpp"
+
+namespace py = pybind11;
+
+namespace histvs::python {
+namespace {
+
+template <class E>
+void addSpellings(py::dict& d, const char* name) {
+  d[name] = names<E>();
+}
+
+}  // namespace
+}  // namespace histvs::python
+
+PYBIND11_MODULE(_histvs, m) {
+  namespace hp = histvs::python;
+  m.doc() =
+      "histvs: direct visual servoing from multiple intensity histograms (Bateux & Marchand, ICRA 2015). "
+      "Servo, features, velocity laws, renderers, scenarios and studies; images are NumPy arrays read in place.";
+  m.attr("__version__") = HISTVS_VERSION;
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const histvs::InvalidArgument& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+  hp::bindGeometry(m);
+  hp::bindFeatures(m);
+  hp::bindLaws(m);
+  hp::bindMethods(m);
+  hp::bindServo(m);
+  hp::bindLoop(m);
+  hp::bindRenderers(m);
+  hp::bindScenarios(m);
+  hp::bindStudies(m);
+  hp::bindTiming(m);
+
+  m.def(
+      "spellings",
+      [] {
+        py::dict d;
+        hp::addSpellings<histvs::kernels::GradientFilter>(d, "gradient");
+        hp::addSpellings<histvs::kernels::JacobianForm>(d, "jacobian");
+        hp::addSpellings<histvs::WindowShape>(d, "window");
+        hp::addSpellings<histvs::HistogramLaw>(d, "histogram_law");
+        hp::addSpellings<histvs::ControlLaw>(d, "control_law");
+        hp::addSpellings<histvs::DepthMode>(d, "depth");
+        hp::addSpellings<histvs::Implementation>(d, "implementation");
+        hp::addSpellings<histvs::StageKind>(d, "stage_kind");
+        hp::addSpellings<histvs::ServoStatus>(d, "status");
+        return d;
+      },
+      "Every enum's spellings (histvs/names.hpp), the only values its fields take: a dict of kind -> list of str.");
+}

@@ -1,0 +1,107 @@
+"""Studies from Python run the C++ study runner: the rows and summary the
+CLI writes for the same options, resumable, shardable, and merged by the
+CLI like its own shards."""
+
+import json
+import pathlib
+import subprocess
+
+import pytest
+
+import histvs
+
+METHODS = ["photometric", "bins-kernel"]
+
+
+def small_compare():
+    o = histvs.CompareOptions()
+    o.scenario = "visp-photometric"
+    o.draws = 2
+    o.seed = 3
+    o.methods = METHODS
+    o.max_iterations = 120
+    return o
+
+
+def cli_compare(cli, out, *extra):
+    subprocess.run([cli, "study", "compare", "--scenario", "visp-photometric", "--draws", "2", "--seed", "3",
+                    "--methods", ",".join(METHODS), "--max-iterations", "120", "--threads", "2", "--quiet",
+                    "--no-plots", "--out", str(out), *extra], check=True, stdout=subprocess.DEVNULL)
+
+
+@pytest.fixture(scope="module")
+def python_study(tmp_path_factory):
+    out = tmp_path_factory.mktemp("py-compare")
+    return histvs.run_compare(small_compare(), str(out), threads=2)
+
+
+def test_a_compare_study_gives_the_cli_rows_and_summary(python_study, cli, tmp_path):
+    r = python_study
+    assert r.ran == 4 and r.skipped == 0 and not r.interrupted and len(r.rows) == 4
+    cli_compare(cli, tmp_path)
+    assert r.rows == histvs.read_rows(str(tmp_path / "results.csv"))
+    assert r.summary == json.loads((tmp_path / "summary.json").read_text())
+    out = pathlib.Path(r.out_dir)
+    assert json.loads((out / "study.json").read_text()) == json.loads((tmp_path / "study.json").read_text())
+    assert histvs.read_rows(str(out / "results.csv")) == r.rows
+
+
+def test_a_rerun_resumes_and_a_different_study_is_refused(python_study):
+    again = histvs.run_compare(small_compare(), python_study.out_dir)
+    assert again.ran == 0 and again.skipped == 4 and again.rows == python_study.rows
+    other = small_compare()
+    other.seed = 4
+    with pytest.raises(ValueError, match="describes a different study"):
+        histvs.run_compare(other, python_study.out_dir)
+
+
+def test_a_torn_log_resumes_the_missing_runs(python_study, tmp_path):
+    log = (pathlib.Path(python_study.out_dir) / "runs.log").read_text().splitlines(keepends=True)
+    (tmp_path / "study.json").write_text((pathlib.Path(python_study.out_dir) / "study.json").read_text())
+    (tmp_path / "runs.log").write_text("".join(log[:3]) + log[3][:10])  # a header, two rows, a cut line
+    r = histvs.run_compare(small_compare(), str(tmp_path))
+    assert (r.ran, r.skipped) == (2, 2) and r.rows == python_study.rows
+
+
+def test_python_shards_merge_with_the_cli(python_study, cli, tmp_path):
+    shards = []
+    for k, shard in enumerate(["1/2", (2, 2)]):
+        out = tmp_path / f"shard{k}"
+        r = histvs.run_compare(small_compare(), str(out), shard=shard)
+        assert len(r.rows) == 2
+        shards.append(str(out))
+    subprocess.run([cli, "study", "merge", "--no-plots", "--out", str(tmp_path / "merged"), *shards], check=True,
+                   stdout=subprocess.DEVNULL)
+    assert histvs.read_rows(str(tmp_path / "merged" / "results.csv")) == python_study.rows
+
+
+def test_study_options_are_checked_with_the_cli_sentences(tmp_path):
+    o = small_compare()
+    o.draws = 0
+    with pytest.raises(ValueError, match="--draws must be in 1..1000000"):
+        histvs.run_compare(o, str(tmp_path))
+    with pytest.raises(ValueError, match="--shard expects k/N"):
+        histvs.run_compare(small_compare(), str(tmp_path), shard="3/2")
+    d = histvs.DepthStudyOptions()
+    d.modes = ["exact"]
+    assert d.modes == ["exact"] and d.to_json()["modes"] == ["exact"]
+    with pytest.raises(ValueError, match="depth mode"):
+        d.modes = ["sideways"]
+    blocker = tmp_path / "a-file"
+    blocker.write_text("")
+    with pytest.raises(RuntimeError):
+        histvs.run_compare(small_compare(), str(blocker / "out"))
+
+
+def test_a_depth_study_runs_from_python(tmp_path):
+    d = histvs.DepthStudyOptions()
+    d.relief_ratios = [0.1]
+    d.object_ratios = []
+    d.draws = 1
+    d.modes = ["constant"]
+    d.features = ["photometric"]
+    d.max_iterations = 60
+    r = histvs.run_depth_study(d, str(tmp_path))
+    assert r.ran == d.run_count() == 1
+    assert r.rows[0]["depth_mode"] == "constant" and r.rows[0]["feature"] == "photometric"
+    assert r.summary["methods"]["photometric/constant"]["draws"] == 1 and "relief-0.1" in r.summary["by_scene"]
