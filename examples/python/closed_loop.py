@@ -60,7 +60,8 @@ def plot(steps, errors, path, title):
     axes[1].axhline(0.1, color="grey", lw=0.5, ls="--")
     axes[1].legend()
     axes[1].set_title("true pose error")
-    axes[2].plot(it, np.array([s.velocity for s in steps]))
+    axes[2].plot(it, np.array([s.velocity for s in steps]), label=["vx", "vy", "vz", "wx", "wy", "wz"])
+    axes[2].legend(ncol=2, fontsize="small")
     axes[2].set_title("velocity (m/s, rad/s)")
     for a in axes:
         a.set_xlabel("iteration")

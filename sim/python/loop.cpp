@@ -33,7 +33,13 @@ class PythonPlant : public Plant {
       detail::fail("The plant's observe() must return a tuple (image, depth or None, z), got ",
                    Py_TYPE(frame_.ptr())->tp_name, py::isinstance<py::tuple>(frame_) ? " of another length" : "", ".");
     const auto t = py::reinterpret_borrow<py::tuple>(frame_);
-    return frameOf(t[0], t[1], t[2].cast<double>(), width_, height_);
+    double z = 0;
+    try {
+      z = t[2].cast<double>();
+    } catch (const py::cast_error&) {
+      detail::fail("The plant's observe() must give z as a number (metres), got ", Py_TYPE(t[2].ptr())->tp_name, ".");
+    }
+    return frameOf(t[0], t[1], z, width_, height_);
   }
 
   void actuate(const Vector6d& v, double dt) override {
@@ -47,8 +53,13 @@ class PythonPlant : public Plant {
     const py::object e = plant_.attr("pose_error")();
     if (e.is_none()) return std::nullopt;
     if (py::isinstance<PoseError>(e)) return e.cast<PoseError>();
-    const auto pair = e.cast<std::pair<double, double>>();
-    return PoseError{pair.first, pair.second};
+    try {
+      const auto pair = e.cast<std::pair<double, double>>();
+      return PoseError{pair.first, pair.second};
+    } catch (const py::cast_error&) {
+      detail::fail("The plant's pose_error() must return a PoseError, (translation_m, rotation_deg) or None, got ",
+                   Py_TYPE(e.ptr())->tp_name, ".");
+    }
   }
 
  private:

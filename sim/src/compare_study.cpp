@@ -143,20 +143,13 @@ nlohmann::json compareSummary(const std::vector<StudyRow>& rows, const CompareOp
   nlohmann::json by_condition = nlohmann::json::object();
   for (const auto& [condition, scales] : split)
     for (const auto& [scale, rs] : scales) by_condition[condition][scale] = successByGroup(rs, "method");
-  return {{"study", "compare"},
-          {"scenario", o.scenario},
-          {"draws", o.draws},
-          {"seed", o.seed},
-          {"max_translation_m", o.max_translation_m},
-          {"max_rotation_deg", o.max_rotation_deg},
-          {"max_iterations", o.max_iterations},
-          {"success", "final error below 1 mm and 0.1 deg"},
-          {"precise", "final error below 0.1 mm and 0.01 deg"},
-          {"offset_frame", o.offset_frame},
-          {"conditions", o.conditions},
-          {"scales", o.scales},
-          {"methods", methods},
-          {"by_condition", by_condition}};
+  // The study's definition, its method names replaced by their results.
+  nlohmann::json j = toJson(o);
+  j["success"] = "final error below 1 mm and 0.1 deg";
+  j["precise"] = "final error below 0.1 mm and 0.01 deg";
+  j["methods"] = methods;
+  j["by_condition"] = by_condition;
+  return j;
 }
 
 }  // namespace histvs::sim

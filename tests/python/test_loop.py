@@ -137,3 +137,17 @@ def test_a_plant_without_pose_error_and_errors_from_the_plant(paper6dof, views):
         histvs.run_servo(NotATuple(views["current"]), servo)
     with pytest.raises(ValueError, match="must have observe"):
         histvs.run_servo(object(), servo)
+
+    class BadDepthValue(Still):
+        def observe(self):
+            return self.image, None, "0.8"
+
+    with pytest.raises(ValueError, match="z as a number"):
+        histvs.run_servo(BadDepthValue(views["current"]), servo)
+
+    class BadPoseError(Still):
+        def pose_error(self):
+            return "close"
+
+    with pytest.raises(ValueError, match=r"pose_error\(\) must return a PoseError"):
+        histvs.run_servo(BadPoseError(views["current"]), servo)
