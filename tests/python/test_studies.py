@@ -3,8 +3,11 @@ CLI writes for the same options, resumable, shardable, and merged by the
 CLI like its own shards."""
 
 import json
+import os
 import pathlib
+import signal
 import subprocess
+import threading
 
 import pytest
 
@@ -61,6 +64,16 @@ def test_a_torn_log_resumes_the_missing_runs(python_study, tmp_path):
     (tmp_path / "runs.log").write_text("".join(log[:3]) + log[3][:10])  # a header, two rows, a cut line
     r = histvs.run_compare(small_compare(), str(tmp_path))
     assert (r.ran, r.skipped) == (2, 2) and r.rows == python_study.rows
+
+
+def test_sigint_lets_running_runs_finish_and_the_same_call_resumes(tmp_path):
+    o = histvs.CompareOptions()
+    o.draws, o.methods, o.max_iterations = 40, ["photometric"], 100
+    threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+    first = histvs.run_compare(o, str(tmp_path), threads=1)
+    assert first.interrupted and first.ran < 40 and len(first.rows) == first.ran
+    again = histvs.run_compare(o, str(tmp_path), threads=1)
+    assert not again.interrupted and again.skipped == first.ran and len(again.rows) == 40
 
 
 def test_python_shards_merge_with_the_cli(python_study, cli, tmp_path):
