@@ -8,6 +8,7 @@ import pathlib
 import signal
 import subprocess
 import threading
+import time
 
 import pytest
 
@@ -69,7 +70,16 @@ def test_a_torn_log_resumes_the_missing_runs(python_study, tmp_path):
 def test_sigint_lets_running_runs_finish_and_the_same_call_resumes(tmp_path):
     o = histvs.CompareOptions()
     o.draws, o.methods, o.max_iterations = 40, ["photometric"], 100
-    threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+
+    def interrupt():
+        # Once the runner has opened its log it holds SIGINT; before that,
+        # the signal would be Python's KeyboardInterrupt.
+        while not (tmp_path / "runs.log").exists():
+            time.sleep(0.01)
+        time.sleep(0.05)
+        os.kill(os.getpid(), signal.SIGINT)
+
+    threading.Thread(target=interrupt).start()
     first = histvs.run_compare(o, str(tmp_path), threads=1)
     assert first.interrupted and first.ran < 40 and len(first.rows) == first.ran
     again = histvs.run_compare(o, str(tmp_path), threads=1)
