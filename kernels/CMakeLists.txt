@@ -8,7 +8,8 @@ add_library(histvs_kernels
   src/photometric_pass.cpp
   src/histogram_pass_simd.cpp
   src/photometric_pass_simd.cpp
-  src/gaussian_blur.cpp)
+  src/gaussian_blur.cpp
+  src/depth_edges.cpp)
 add_library(histvs::kernels ALIAS histvs_kernels)
 target_include_directories(histvs_kernels PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -16,17 +16,20 @@ add_library(histvs_sim
   src/scenario.cpp
   src/scenario_run.cpp
   src/fidelity.cpp
+  src/occlusion_fidelity.cpp
   src/study_runner.cpp
   src/compare_study.cpp
   src/conditions.cpp
   src/servo_run_row.cpp
   src/depth_study.cpp
   src/atomic_file.cpp
+  src/depth_map_io.cpp
   src/perturbation.cpp
   src/raycast/embree_handles.cpp
   src/raycast/scene_description.cpp
   src/raycast/scene_loader.cpp
   src/raycast/scene_presets.cpp
+  src/raycast/occlusion_scenes.cpp
   src/raycast/obj_mesh.cpp
   src/raycast/exact_hit.cpp
   src/raycast/texture_mapping.cpp
@@ -46,6 +49,7 @@ add_library(histvs_cli_commands STATIC
   cli/servo_command.cpp
   cli/study_command.cpp
   cli/fidelity_command.cpp
+  cli/occlusion_fidelity_command.cpp
   cli/render_command.cpp
   cli/report.cpp)
 target_link_libraries(histvs_cli_commands PUBLIC histvs_sim CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -13,6 +13,8 @@ add_executable(histvs_tests
   bad_input_test.cpp
   cli_test.cpp
   depth_mode_test.cpp
+  depth_map_io_test.cpp
+  occlusion_test.cpp
   depth_study_test.cpp
   robustness_test.cpp
   simd_parity_test.cpp

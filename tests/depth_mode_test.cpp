@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -94,6 +95,60 @@ TEST(DepthMode, SelectorKeepsItsOwnCopyOfTheDesiredDepthAndRefusesMissingMaps) {
   DepthSelector constant(DepthMode::constant);
   constant.setDesired(without);
   EXPECT_TRUE(constant.select(with).empty());
+}
+
+TEST(DepthMode, BadDepthIsRefusedWithThePixelAndTheValue) {
+  std::vector<std::uint8_t> image(12 * 10, 100);
+  for (float bad : {std::nanf(""), -0.25f}) {
+    std::vector<float> depth(12 * 10, 0.5f);
+    depth[4 * 12 + 7] = bad;
+    const Frame f{GreyView(image.data(), 12, 10), DepthView(depth.data(), 12, 10), 0.8};
+    for (DepthMode m : {DepthMode::exact, DepthMode::desired}) {
+      DepthSelector selector(m);
+      try {
+        selector.setDesired(f);
+        if (m == DepthMode::exact) selector.select(f);
+        FAIL() << "no exception for " << bad;
+      } catch (const InvalidArgument& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("(7, 4)"), std::string::npos) << what;
+        EXPECT_NE(what.find(std::isnan(bad) ? "nan" : "-0.25"), std::string::npos) << what;
+      }
+    }
+    // Constant depth never reads the map.
+    DepthSelector constant(DepthMode::constant);
+    constant.setDesired(f);
+    EXPECT_TRUE(constant.select(f).empty());
+  }
+}
+
+TEST(DepthMode, HolesAndEmptyPixelsBecomeFiniteDepthsByTheDocumentedRule) {
+  // docs/derivation.md [depth-holes], [no-surface-depth]: a plane at 0.5 m
+  // with one hole, a band of nothing at the right (u >= 9), and a hole in it.
+  std::vector<float> depth(12 * 10, 0.5f);
+  for (int v = 0; v < 10; ++v)
+    for (int u = 9; u < 12; ++u) depth[v * 12 + u] = std::numeric_limits<float>::infinity();
+  depth[3 * 12 + 2] = 0;
+  depth[5 * 12 + 11] = 0;
+  std::vector<std::uint8_t> image(12 * 10, 100);
+  const Frame f{GreyView(image.data(), 12, 10), DepthView(depth.data(), 12, 10), 0.8};
+  DepthSelector raw(DepthMode::exact, DepthEdgeOptions{0, 1.05, 8});
+  const DepthView z = raw.select(f);
+  EXPECT_FLOAT_EQ(z(2, 3), 0.5f);  // filled from the surface around it
+  EXPECT_GT(z(11, 5), 1e5f);       // beside nothing: the farthest there is
+  EXPECT_GT(z(10, 0), 1e5f);
+  for (int v = 0; v < 10; ++v)
+    for (int u = 0; u < 12; ++u) EXPECT_TRUE(std::isfinite(z(u, v)) && z(u, v) > 0) << u << ", " << v;
+  // The edge rule (on by default) gives the near depth to the empty pixels
+  // next to the plane's edge, and leaves the others far.
+  DepthSelector edges(DepthMode::exact);
+  EXPECT_EQ(edges.edges().edge_radius, 1);
+  const DepthView e = edges.select(f);
+  EXPECT_FLOAT_EQ(e(9, 5), 0.5f);
+  EXPECT_GT(e(10, 5), 1e5f);
+  EXPECT_FLOAT_EQ(e(8, 5), 0.5f);
+  EXPECT_THROW(DepthSelector(DepthMode::exact, DepthEdgeOptions{-1, 1.05, 8}), InvalidArgument);
+  EXPECT_THROW(DepthSelector(DepthMode::exact, DepthEdgeOptions{1, 1.0, 8}), InvalidArgument);
 }
 
 TEST(DepthMode, ExactDepthFollowsTheRenderedImagesBetterThanConstantZ) {

@@ -22,7 +22,7 @@ HistogramServoFeature::HistogramServoFeature(const HistogramServoOptions& option
     : options_((options.validate(), options)),
       current_(options.grid, camera, width, height),
       desired_(options.grid, camera, width, height),
-      depth_(options.depth),
+      depth_(options.depth, options.depth_edges),
       distance_(static_cast<std::size_t>(current_.windowCount())),
       scratch_(distance_.size()) {}
 

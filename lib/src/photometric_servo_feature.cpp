@@ -9,7 +9,7 @@ namespace histvs {
 
 PhotometricServoFeature::PhotometricServoFeature(const PhotometricServoOptions& options,
                                                  const CameraParameters& camera, int width, int height)
-    : options_(options), feature_(options.photometric, camera, width, height), depth_(options.depth) {}
+    : options_(options), feature_(options.photometric, camera, width, height), depth_(options.depth, options.depth_edges) {}
 
 void PhotometricServoFeature::setDesired(const Frame& desired) {
   feature_.setDesired(desired.image);

@@ -11,6 +11,7 @@ void addAllCommands(CLI::App& app, Run& run) {
   addServoCommand(app, run);
   addStudyCommand(app, run);
   addFidelityCommand(app, run);
+  addOcclusionFidelityCommand(app, run);
   addRenderCommand(app, run);
 }
 

@@ -12,6 +12,7 @@ using Run = std::function<int()>;
 void addServoCommand(CLI::App& root, Run& run);
 void addStudyCommand(CLI::App& root, Run& run);
 void addFidelityCommand(CLI::App& root, Run& run);
+void addOcclusionFidelityCommand(CLI::App& root, Run& run);
 void addRenderCommand(CLI::App& root, Run& run);
 
 // The histvs program's root app with every subcommand registered.

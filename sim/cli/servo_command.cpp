@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "histvs/error.hpp"
 #include "histvs_sim/atomic_file.hpp"
+#include "histvs_sim/depth_map_io.hpp"
 #include "histvs_sim/raycast/scene_loader.hpp"
 #include "histvs_sim/scenario.hpp"
 #include "histvs_sim/compare_study.hpp"
@@ -28,6 +29,9 @@ struct ServoArgs {
   std::string out = "out/servo";
   std::string method, impl, feature, finish, window, jacobian, gradient, law, interaction, depth, control;
   std::string grid, init, texture, plane_size, camera, image_size, scene;
+  std::string desired_depth, depth_size;  // a measured desired depth map (depth_map_io.hpp)
+  double depth_scale = 0;
+  int depth_edge_radius = -1;
   int switch_patience = 0, bins = 0, border = -1, max_iterations = 0, supersampling = 0, threads = 0;
   double switch_translation = -1, switch_rotation = -1, gaussian_sigma = 0, sqrt_epsilon = 0, lambda = 0, mu = -1, distance = 0, z = 0, dt = 0, stop_velocity = -1, stop_error = -1;
   bool quiet = false;
@@ -174,6 +178,13 @@ sim::Scenario configure(const ServoArgs& a) {
   if (a.z) s.constant_z = a.z;
   if (!a.camera.empty()) s.camera = parseCamera("--camera", a.camera);
   if (!a.image_size.empty()) std::tie(s.width, s.height) = parseIntSize("--image-size", a.image_size);
+  if (a.depth_edge_radius >= 0)
+    s.histogram.depth_edges.edge_radius = s.photometric.depth_edges.edge_radius = a.depth_edge_radius;
+  if (!a.desired_depth.empty()) {
+    sim::DepthMapFormat f{a.depth_scale, 0, 0};
+    if (!a.depth_size.empty()) std::tie(f.width, f.height) = parseIntSize("--depth-size", a.depth_size);
+    s.desired_depth = std::make_shared<const cv::Mat>(sim::loadDepthMap(a.desired_depth, f, s.width, s.height));
+  }
   s.histogram.validate();
   s.switch_rule.validate();
   s.servo.validate();
@@ -329,6 +340,12 @@ void addServoCommand(CLI::App& root, Run& run) {
   c->add_option("--distance", args->distance, "Desired camera to plane distance (m)");
   c->add_option("--camera", args->camera, "Intrinsics px,py,u0,v0");
   c->add_option("--image-size", args->image_size, "Image size WxH in pixels");
+  c->add_option("--desired-depth", args->desired_depth,
+                 "Measured depth map of the desired view: 16-bit PNG/TIFF or raw float32 (.raw, .f32, .bin)");
+  c->add_option("--depth-scale", args->depth_scale, "Metres per depth unit (default 0.001 for 16-bit, 1 for float32)");
+  c->add_option("--depth-size", args->depth_size, "Size WxH of a raw float32 depth map (default: the image size)");
+  c->add_option("--depth-edge-radius", args->depth_edge_radius,
+                 "Occlusion-edge rule radius in pixels for the depth maps (docs/derivation.md s.8; 0: off)");
   c->add_flag("--robust", args->robust,
               "Robust weights: histogram windows (bins law) and photometric pixels spoilt by an occluder or a local "
               "lighting change lose their say");

@@ -1,11 +1,13 @@
 #include "histvs_sim/depth_study.hpp"
 
 #include <cmath>
+#include <limits>
 #include <map>
 #include <memory>
 
 #include "histvs/error.hpp"
 #include "histvs_sim/compare_study.hpp"
+#include "histvs_sim/raycast/occlusion_scenes.hpp"
 #include "histvs_sim/raycast/scene_presets.hpp"
 #include "histvs_sim/scenario_run.hpp"
 #include "histvs_sim/servo_run_row.hpp"
@@ -18,7 +20,14 @@ struct SceneCase {
   std::string name, kind;
   double nonplanarity;
   std::shared_ptr<const RaycastScene> scene;
+  double distance_m;  // desired camera to the scene's origin, and the constant Z
 };
+
+std::vector<Backdrop> backdropsOf(const DepthStudyOptions& o) {
+  std::vector<Backdrop> out;
+  for (const std::string& b : o.backdrops) out.push_back(parseBackdrop(b));
+  return out;
+}
 
 // The family: reliefs of amplitude ratio * Z about the mean plane z = 0,
 // then a 0.2 x 0.2 m box of height ratio * Z standing on the paper-6dof
@@ -27,7 +36,8 @@ std::vector<SceneCase> scenes(const DepthStudyOptions& o) {
   std::vector<SceneCase> out;
   for (double r : o.relief_ratios)
     out.push_back({"relief-" + csvNumber(r), "relief", r,
-                   std::make_shared<const RaycastScene>(relief(r * o.distance_m, o.relief_frequency_per_m), 1)});
+                   std::make_shared<const RaycastScene>(relief(r * o.distance_m, o.relief_frequency_per_m), 1),
+                   o.distance_m});
   for (double r : o.object_ratios) {
     PlaneWithObjectOptions p;
     p.object_size_m = 0.2;
@@ -36,8 +46,16 @@ std::vector<SceneCase> scenes(const DepthStudyOptions& o) {
     Surface& box = d.surfaces.at(1);
     box.depth_m = r * o.distance_m;
     box.world_from_surface.translation().z() = -0.5 * box.depth_m;
-    out.push_back({"box-" + csvNumber(r), "object", r, std::make_shared<const RaycastScene>(d, 1)});
+    out.push_back({"box-" + csvNumber(r), "object", r, std::make_shared<const RaycastScene>(d, 1), o.distance_m});
   }
+  // Non-planarity of the occlusion scenes: the wall's depth ratio (+inf
+  // before nothing); scene_kind: the backdrop and the objects' texture.
+  for (const OcclusionSceneSpec& spec : occlusionFamilies(backdropsOf(o), o.wall_ratios))
+    out.push_back({spec.name(),
+                   std::string(toString(spec.backdrop)) + (spec.textured_objects ? "-textured" : "-flat"),
+                   spec.backdrop == Backdrop::nothing ? std::numeric_limits<double>::infinity() : spec.depth_ratio,
+                   std::make_shared<const RaycastScene>(occlusionScene(spec, o.occlusion_distance_m), 1),
+                   o.occlusion_distance_m});
   return out;
 }
 
@@ -55,8 +73,16 @@ void DepthStudyOptions::validate() const {
   };
   ratios("--relief-ratios", relief_ratios, 0.9);
   ratios("--object-ratios", object_ratios, 0.9);
-  if (relief_ratios.empty() && object_ratios.empty())
-    detail::fail("The depth study needs at least one scene: give --relief-ratios or --object-ratios.");
+  if (relief_ratios.empty() && object_ratios.empty() && backdrops.empty())
+    detail::fail("The depth study needs at least one scene: give --relief-ratios, --object-ratios or --backdrops.");
+  for (const std::string& b : backdrops) parseBackdrop(b);
+  for (double r : wall_ratios)
+    if (!(std::isfinite(r) && r >= 1.3 && r <= 1000)) detail::fail("--wall-ratios values must be in [1.3, 1000], got ", r, ".");
+  if (!(std::isfinite(occlusion_distance_m) && occlusion_distance_m > 0))
+    detail::fail("--occlusion-distance must be finite and positive, got ", occlusion_distance_m, ".");
+  DepthEdgeOptions edges;
+  edges.edge_radius = depth_edge_radius;
+  edges.validate();
   if (!(std::isfinite(distance_m) && distance_m > 0))
     detail::fail("--distance must be finite and positive, got ", distance_m, ".");
   if (!(std::isfinite(relief_frequency_per_m) && relief_frequency_per_m > 0 && relief_frequency_per_m <= 100))
@@ -88,7 +114,11 @@ nlohmann::json toJson(const DepthStudyOptions& o) {
           {"max_rotation_deg", o.max_rotation_deg},
           {"modes", modes},
           {"features", o.features},
-          {"max_iterations", o.max_iterations}};
+          {"max_iterations", o.max_iterations},
+          {"backdrops", o.backdrops},
+          {"wall_ratios", o.wall_ratios},
+          {"occlusion_distance_m", o.occlusion_distance_m},
+          {"depth_edge_radius", o.depth_edge_radius}};
 }
 
 DepthStudyOptions depthStudyOptionsFromJson(const nlohmann::json& j) {
@@ -106,6 +136,11 @@ DepthStudyOptions depthStudyOptionsFromJson(const nlohmann::json& j) {
     for (const std::string& m : j.at("modes").get<std::vector<std::string>>()) o.modes.push_back(parseDepthMode(m));
     o.features = j.at("features").get<std::vector<std::string>>();
     o.max_iterations = j.at("max_iterations");
+    // Studies written before the occlusion scenes existed have none.
+    o.backdrops = j.value("backdrops", std::vector<std::string>{});
+    o.wall_ratios = j.value("wall_ratios", o.wall_ratios);
+    o.occlusion_distance_m = j.value("occlusion_distance_m", o.occlusion_distance_m);
+    o.depth_edge_radius = j.value("depth_edge_radius", o.depth_edge_radius);
   } catch (const nlohmann::json::exception& e) {
     detail::fail("The depth study's description is incomplete or malformed: ", e.what());
   }
@@ -114,8 +149,9 @@ DepthStudyOptions depthStudyOptionsFromJson(const nlohmann::json& j) {
 }
 
 std::size_t depthStudyRunCount(const DepthStudyOptions& o) {
-  return (o.relief_ratios.size() + o.object_ratios.size()) * static_cast<std::size_t>(o.draws) * o.features.size() *
-         o.modes.size();
+  const std::size_t scenes =
+      o.relief_ratios.size() + o.object_ratios.size() + occlusionFamilies(backdropsOf(o), o.wall_ratios).size();
+  return scenes * static_cast<std::size_t>(o.draws) * o.features.size() * o.modes.size();
 }
 
 std::vector<StudyJob> depthStudyJobs(const DepthStudyOptions& o) {
@@ -133,8 +169,10 @@ std::vector<StudyJob> depthStudyJobs(const DepthStudyOptions& o) {
                             s.raycast_scene = sc.scene;
                             s.scene_name = sc.name;
                             s.raycast.threads = 1;  // the study's threads are the runs
-                            s.distance_m = s.constant_z = o.distance_m;
+                            s.distance_m = s.constant_z = sc.distance_m;
                             s.histogram.depth = s.photometric.depth = mode;
+                            s.histogram.depth_edges.edge_radius = o.depth_edge_radius;
+                            s.photometric.depth_edges.edge_radius = o.depth_edge_radius;
                             s.init = drawOffset(o.seed, d, o.max_translation_m, o.max_rotation_deg);
                             s.servo.max_iterations = o.max_iterations;
                             const ScenarioRun run = runScenario(s);

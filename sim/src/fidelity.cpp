@@ -6,6 +6,7 @@
 #include "histvs/error.hpp"
 #include "histvs/matusita.hpp"
 #include "histvs/opencv_interop.hpp"
+#include "histvs_sim/simulated_plant.hpp"
 
 namespace histvs::sim {
 
@@ -15,38 +16,43 @@ struct Views {
   const FidelityCase& c;
   Pose cdMo;
   Rendering r;
-  cv::Mat desired_depth;
+  // The features' own depth selection, edge rule and all.
+  DepthSelector selector;
 
-  explicit Views(const FidelityCase& fc) : c(fc) {
+  explicit Views(const FidelityCase& fc) : c(fc), selector(fc.depth, fc.depth_edges) {
     if (!c.renderer) detail::fail("The fidelity case has no renderer.");
     Vector6d d;
     d << 0, 0, fc.distance_m, 0, 0, 0;
     cdMo = poseFromVector(d);
     if (c.depth == DepthMode::desired) {
-      cv::Mat image;
-      render(Pose::Identity(), image, desired_depth);
+      cv::Mat image, depth;
+      render(Pose::Identity(), image, depth);
+      selector.setDesired(Frame{greyView(image), depthView(depth), fc.distance_m});
     }
   }
   // Image and depth of the camera at cdMc; the image pre-filtered.
   void render(const Pose& cdMc, cv::Mat& image, cv::Mat& depth) {
     c.renderer->render(cdMc.inverse() * cdMo, c.camera, c.width, c.height, r);
+    markNothingSeen(r);
     if (c.prefilter_sigma > 0)
       cv::GaussianBlur(r.image, image, cv::Size(0, 0), c.prefilter_sigma, c.prefilter_sigma, cv::BORDER_REPLICATE);
     else
       image = r.image.clone();
     depth = r.depth.clone();
   }
-  // The depth the mode gives the feature at a view whose own depth is `depth`.
-  const cv::Mat& depthFor(const cv::Mat& depth) const {
-    return c.depth == DepthMode::desired ? desired_depth : depth;
+  // The depth the mode gives the feature at a view whose own depth is
+  // `depth`: empty for constant Z; valid until the next call.
+  DepthView depthFor(const cv::Mat& image, const cv::Mat& depth) {
+    return selector.select(Frame{greyView(image), depthView(depth), c.distance_m});
   }
   void compute(HistogramGrid& g, const Pose& cdMc) {
     cv::Mat image, depth;
     render(cdMc, image, depth);
-    if (c.depth == DepthMode::constant)
+    const DepthView z = depthFor(image, depth);
+    if (z.empty())
       g.compute(greyView(image), c.distance_m);
     else
-      g.compute(greyView(image), depthView(depthFor(depth)));
+      g.compute(greyView(image), z);
   }
 };
 
@@ -114,10 +120,11 @@ PhotometricFidelity measurePhotometricFidelity(const FidelityCase& c, const Phot
   feature.setDesired(greyView(image));
   Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor> L, scratch;
   Eigen::VectorXd e, ep, em;
-  if (c.depth == DepthMode::constant)
+  const DepthView z = views.depthFor(image, depth);
+  if (z.empty())
     feature.interaction(greyView(image), c.distance_m, L, e);
   else
-    feature.interaction(greyView(image), depthView(views.depthFor(depth)), L, e);
+    feature.interaction(greyView(image), z, L, e);
   const std::array<double, 6> h = steps(c);
   Eigen::MatrixXd An(L.rows(), 6), Fd(L.rows(), 6);
   PhotometricFidelity rep;

@@ -64,11 +64,18 @@ ScenarioRun runScenario(const Scenario& s, const ProgressCallback& progress) {
 
   // The plant reuses its render buffer: the desired frame is copied out.
   const Rendering& rd = plant.renderAt(cdMo);
-  if (rd.uncovered > 0)
-    detail::fail("The desired view is not covered by the scene: ", rd.uncovered,
-                 " pixels see no surface; enlarge the scene or move the camera closer.");
+  // Pixels that see nothing show a uniform background and carry no motion
+  // of their own (docs/derivation.md [no-surface-depth]); a view that is
+  // mostly background leaves too little texture to servo on.
+  const long pixels = static_cast<long>(s.width) * s.height;
+  if (rd.uncovered * 4 > pixels * 3)
+    detail::fail("The desired view sees too little of the scene: ", rd.uncovered, " of ", pixels,
+                 " pixels see no surface, more than three quarters; enlarge the scene or move the camera closer.");
   run.desired = rd.image.clone();
-  const cv::Mat desired_depth = rd.depth.clone();
+  const cv::Mat desired_depth = s.desired_depth ? *s.desired_depth : rd.depth.clone();
+  if (desired_depth.cols != s.width || desired_depth.rows != s.height || desired_depth.type() != CV_32FC1)
+    detail::fail("The desired depth map is ", desired_depth.cols, " x ", desired_depth.rows,
+                 " (float metres expected) but the images are ", s.width, " x ", s.height, ".");
   feature->setDesired(Frame{greyView(run.desired), depthView(desired_depth), s.constant_z});
   run.initial = plant.renderAt(plant.cMo()).image.clone();
   run.summary = runServo(plant, *feature, s.servo, progress);

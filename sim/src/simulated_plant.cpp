@@ -1,9 +1,15 @@
 #include "histvs_sim/simulated_plant.hpp"
 
+#include <limits>
+
 #include "histvs/error.hpp"
 #include "histvs/opencv_interop.hpp"
 
 namespace histvs::sim {
+
+void markNothingSeen(Rendering& r) {
+  if (r.uncovered > 0) r.depth.setTo(std::numeric_limits<float>::infinity(), r.depth <= 0);
+}
 
 SimulatedPlant::SimulatedPlant(std::unique_ptr<SceneRenderer> renderer, const CameraParameters& camera, int width,
                                int height, const Pose& cdMo, const Pose& cdMc, double constant_z)
@@ -22,15 +28,12 @@ SimulatedPlant::SimulatedPlant(std::unique_ptr<SceneRenderer> renderer, const Ca
 
 const Rendering& SimulatedPlant::renderAt(const Pose& cMo) {
   renderer_->render(cMo, camera_, width_, height_, rendering_);
+  markNothingSeen(rendering_);
   return rendering_;
 }
 
 Frame SimulatedPlant::observe() {
   renderAt(cMo());
-  // Pixels that see nothing have no depth; they carry the constant Z, so a
-  // feature given the depth map never meets a hole (their grey level is the
-  // flat background: away from the scene's silhouette they carry no gradient).
-  if (rendering_.uncovered > 0) rendering_.depth.setTo(constant_z_, rendering_.depth <= 0);
   if (perturbations_.any()) applyPerturbations(perturbations_, frames_, rendering_.image, occluder_face_);
   ++frames_;
   Frame f;

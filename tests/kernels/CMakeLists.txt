@@ -4,6 +4,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 add_executable(histvs_kernel_tests
+  depth_edges_test.cpp
   histogram_pass_simd_test.cpp
   photometric_pass_simd_test.cpp)
 target_link_libraries(histvs_kernel_tests PRIVATE histvs::kernels GTest::gtest_main)

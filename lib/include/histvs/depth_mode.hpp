@@ -3,7 +3,9 @@
 // row of L_x carries 1/Z). The paper assumes one constant Z; a simulator or
 // an RGB-D sensor knows the depth of every pixel at the current pose; the
 // depth map seen at the desired pose is what a teach-and-repeat set-up can
-// record once.
+// record once. The map modes prepare each map before use: holes filled, the
+// empty background put far away, occlusion edges given to the surface that
+// owns them (docs/derivation.md s.8).
 #include <string>
 #include <vector>
 
@@ -21,23 +23,51 @@ std::string toString(DepthMode mode);
 // "constant", "exact" or "desired"; throws InvalidArgument naming the text.
 DepthMode parseDepthMode(const std::string& text);
 
+// How a depth map is prepared for the interaction matrices
+// (kernels/depth_edges.hpp, docs/derivation.md s.8).
+struct DepthEdgeOptions {
+  // Pixels within this many pixels of an occlusion edge take the nearest
+  // depth there (docs/derivation.md [edge-owner-rule]); 0 turns the rule off.
+  int edge_radius = 1;
+  // Neighbouring depths farther apart than this factor are an occlusion edge.
+  double edge_ratio = 1.05;
+  // A hole (depth 0) takes the largest depth measured within this many
+  // pixels, or else counts as empty (docs/derivation.md [depth-holes]).
+  int hole_radius = 8;
+  void validate() const;
+};
+
+// Every depth must be positive metres, 0 (not measured) or +inf (nothing
+// there); throws InvalidArgument naming the first pixel that is NaN or
+// negative, and its value.
+void checkDepthMap(const DepthView& depth);
+
+// `depth` checked and prepared into `out` (width * height floats, dense):
+// every value finite and positive. `scratch` is resized as needed.
+void prepareDepthMap(const DepthView& depth, const DepthEdgeOptions& options, std::vector<float>& out,
+                     std::vector<float>& scratch);
+
 // The depth a feature works with, frame after frame, in a given mode.
 class DepthSelector {
  public:
-  explicit DepthSelector(DepthMode mode = DepthMode::constant) : mode_(mode) {}
+  explicit DepthSelector(DepthMode mode = DepthMode::constant, const DepthEdgeOptions& edges = {});
   DepthMode mode() const { return mode_; }
-  // Keeps a copy of the desired frame's depth map when the mode needs it.
-  // Throws InvalidArgument when the mode needs a depth map and the frame has none.
+  const DepthEdgeOptions& edges() const { return edges_; }
+  // Keeps the desired frame's depth map, prepared, when the mode needs it.
+  // Throws InvalidArgument when the mode needs a depth map and the frame has
+  // none, or when the map holds a NaN or negative depth.
   void setDesired(const Frame& desired);
-  // The depth map to use for `current`, or an empty view for constant Z.
-  // Throws InvalidArgument when the exact mode meets a frame without a depth map.
-  DepthView select(const Frame& current) const;
-  // The desired frame's depth map (empty when the mode is constant).
+  // The prepared depth map to use for `current`, or an empty view for
+  // constant Z; valid until the next call. Throws InvalidArgument when the
+  // exact mode meets a frame without a depth map, or a bad depth.
+  DepthView select(const Frame& current);
+  // The desired frame's prepared depth map (empty when the mode is constant).
   DepthView desired() const { return desired_view_; }
 
  private:
   DepthMode mode_;
-  std::vector<float> desired_;
+  DepthEdgeOptions edges_;
+  std::vector<float> desired_, current_, scratch_;
   DepthView desired_view_;
 };
 

@@ -26,6 +26,7 @@ struct HistogramServoOptions {
   bool interaction_at_desired = false;
   // The depth of the interaction matrices (depth_mode.hpp).
   DepthMode depth = DepthMode::constant;
+  DepthEdgeOptions depth_edges;  // how the map modes prepare each map
   // Robust window weights (bins law only): each window's rows are weighted
   // by Tukey's biweight of its Hellinger distance above the median, scaled
   // by the median absolute deviation, so that the windows an occluder or a

@@ -12,6 +12,7 @@ struct PhotometricServoOptions {
   PhotometricOptions photometric;
   // The depth of the interaction matrix (depth_mode.hpp).
   DepthMode depth = DepthMode::constant;
+  DepthEdgeOptions depth_edges;  // how the map modes prepare each map
   // Robust pixel weights: Tukey's biweight of each pixel's error, scaled by
   // the median absolute deviation (at least one grey level), so that
   // occluded or relit pixels lose their say (M-estimation, one reweighting

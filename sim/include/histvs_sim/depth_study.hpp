@@ -1,7 +1,8 @@
 #pragma once
 // histvs study depth: how far the paper's constant-depth assumption holds.
 // Closed-loop runs on ray-cast scenes of growing non-planarity (a sinusoidal
-// relief, a box standing on the plane), from the same random initial
+// relief, a box standing on the plane, objects floating before a far wall
+// or before nothing), from the same random initial
 // offsets, with the interaction matrices built from each depth mode
 // (constant Z, the exact depth of the current view, the desired view's
 // depth map), for the histogram feature and for photometric servoing.
@@ -19,6 +20,16 @@ struct DepthStudyOptions {
   // depth: the non-planarity of each scene of the family.
   std::vector<double> relief_ratios{0.0, 0.1, 0.2, 0.3, 0.5};
   std::vector<double> object_ratios{0.1, 0.2, 0.3, 0.5};
+  // Scenes with large depth jumps (raycast/occlusion_scenes.hpp): objects
+  // before each backdrop named ("wall", "slanted", "nothing"; none by
+  // default), textured and flat, at each wall depth ratio, seen from
+  // occlusion_distance_m.
+  std::vector<std::string> backdrops;
+  std::vector<double> wall_ratios{1.5, 3, 10, 30};
+  double occlusion_distance_m = 0.5;
+  // The map modes' occlusion-edge radius (DepthEdgeOptions; 0: the maps as
+  // rendered), to compare the edge rule with its absence in closed loop.
+  int depth_edge_radius = DepthEdgeOptions{}.edge_radius;
   double distance_m = 0.8;            // desired camera to the mean plane
   double relief_frequency_per_m = 1.25;  // one relief period spans most of the view
   int draws = 10;

@@ -26,6 +26,8 @@ struct FidelityCase {
   // Depth given to the feature: the desired distance (constant, the
   // paper), the exact map of the view at cdMc, or the map of the desired view.
   DepthMode depth = DepthMode::constant;
+  // How the map modes prepare the map, as the features do (depth_mode.hpp).
+  DepthEdgeOptions depth_edges;
 };
 
 struct AxisFidelity {

@@ -56,6 +56,9 @@ struct Scenario {
   RenderOptions render;
   // Occluder, lighting change and sensor noise on the current images.
   Perturbations perturb;
+  // A measured depth map of the desired view (depth_map_io.hpp) that the
+  // features get in place of the rendered one; empty: the rendered one.
+  std::shared_ptr<const cv::Mat> desired_depth;
 };
 
 std::vector<std::string> scenarioNames();

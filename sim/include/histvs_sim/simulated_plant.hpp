@@ -11,6 +11,11 @@
 
 namespace histvs::sim {
 
+// Depth +inf where the renderer saw nothing (it writes 0 there, which the
+// depth modes would read as a sensor's hole): nothing there, as far as
+// motion goes (docs/derivation.md [no-surface-depth]).
+void markNothingSeen(Rendering& r);
+
 class SimulatedPlant : public Plant {
  public:
   // cdMo: the desired camera's pose of the scene; cdMc: the initial camera
@@ -20,7 +25,7 @@ class SimulatedPlant : public Plant {
                  const Pose& cdMo, const Pose& cdMc, double constant_z);
 
   // The frame at the current pose, perturbed as set (the n-th call is
-  // iteration n); where the view sees nothing, the depth map holds constant_z.
+  // iteration n); where the view sees nothing, the depth map holds +inf.
   Frame observe() override;
   // Occluder, lighting and noise for the frames observe() returns from now on.
   void setPerturbations(const Perturbations& p);
@@ -29,7 +34,10 @@ class SimulatedPlant : public Plant {
 
   Pose cMo() const { return wMc_.inverse(); }
   Pose cdMc() const { return cdMo_ * wMc_; }
-  // The image and depth at an arbitrary pose, with this plant's scene and camera.
+  // The image and depth at an arbitrary pose, with this plant's scene and
+  // camera. A pixel that sees nothing shows the renderer's uniform
+  // background and has depth +inf: nothing there, as far as motion goes
+  // (docs/derivation.md [no-surface-depth]).
   const Rendering& renderAt(const Pose& cMo);
   const Rendering& last() const { return rendering_; }
   const SceneRenderer& renderer() const { return *renderer_; }
