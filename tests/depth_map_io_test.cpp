@@ -1,5 +1,7 @@
 // Depth maps from files (sim/depth_map_io.hpp): 16-bit images in sensor
 // units, raw float32 maps, and every way the input can be wrong.
+#include "histvs_sim/depth_map_io.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,7 +13,6 @@
 #include <vector>
 
 #include "histvs/error.hpp"
-#include "histvs_sim/depth_map_io.hpp"
 
 using namespace histvs;
 
@@ -52,8 +53,7 @@ TEST(DepthMapIo, SixteenBitImagesAreMillimetresByDefaultAndZeroStaysAHole) {
   EXPECT_EQ(z.at<float>(2, 3), 0.0f);
   const cv::Mat tenths = sim::loadDepthMap((dir / "d.png").string(), {0.0001, 0, 0}, 8, 6);
   EXPECT_FLOAT_EQ(tenths.at<float>(1, 1), 0.075f);
-  EXPECT_NE(messageOf([&] { sim::loadDepthMap((dir / "d.png").string(), {}, 9, 6); }).find("8 x 6"),
-            std::string::npos);
+  EXPECT_NE(messageOf([&] { sim::loadDepthMap((dir / "d.png").string(), {}, 9, 6); }).find("8 x 6"), std::string::npos);
   // An 8-bit image is not a depth map.
   ASSERT_TRUE(cv::imwrite((dir / "grey.png").string(), cv::Mat(6, 8, CV_8UC1, cv::Scalar(3))));
   EXPECT_NE(messageOf([&] { sim::loadDepthMap((dir / "grey.png").string(), {}, 8, 6); }).find("16-bit"),
@@ -72,9 +72,10 @@ TEST(DepthMapIo, RawFloatMapsHaveASizeAndKeepInfinityForNothingThere) {
   const cv::Mat cm = sim::loadDepthMap((dir / "d.f32").string(), {0.01, 4, 3}, 4, 3);
   EXPECT_FLOAT_EQ(cm.at<float>(0, 0), 0.0125f);
   // A size that does not match the file, or the images.
-  EXPECT_NE(messageOf([&] { sim::loadDepthMap((dir / "d.f32").string(), {}, 5, 3); }).find("bytes"),
-            std::string::npos);
-  EXPECT_NE(messageOf([&] { sim::loadDepthMap((dir / "d.f32").string(), {1, 3, 4}, 4, 3); }).find("3 x 4"),
+  EXPECT_NE(messageOf([&] { sim::loadDepthMap((dir / "d.f32").string(), {}, 5, 3); }).find("bytes"), std::string::npos);
+  EXPECT_NE(messageOf([&] {
+              sim::loadDepthMap((dir / "d.f32").string(), {1, 3, 4}, 4, 3);
+            }).find("3 x 4"),
             std::string::npos);
   // NaN and negative depths name their pixel.
   v[6] = std::nanf("");
@@ -84,8 +85,7 @@ TEST(DepthMapIo, RawFloatMapsHaveASizeAndKeepInfinityForNothingThere) {
   EXPECT_NE(nan.find("nan"), std::string::npos) << nan;
   v[6] = -1;
   writeRaw(dir / "neg.bin", v);
-  EXPECT_NE(messageOf([&] { sim::loadDepthMap((dir / "neg.bin").string(), {}, 4, 3); }).find("-1"),
-            std::string::npos);
+  EXPECT_NE(messageOf([&] { sim::loadDepthMap((dir / "neg.bin").string(), {}, 4, 3); }).find("-1"), std::string::npos);
   std::filesystem::remove_all(dir);
 }
 
@@ -99,7 +99,9 @@ TEST(DepthMapIo, UnreadableFilesAreRefusedWithTheirName) {
   std::ofstream((dir / "d.txt").string()) << "1 2 3";
   EXPECT_NE(messageOf([&] { sim::loadDepthMap((dir / "d.txt").string(), {}, 4, 3); }).find("extension"),
             std::string::npos);
-  EXPECT_NE(messageOf([&] { sim::loadDepthMap((dir / "junk.png").string(), {-1, 0, 0}, 4, 3); }).find("scale"),
+  EXPECT_NE(messageOf([&] {
+              sim::loadDepthMap((dir / "junk.png").string(), {-1, 0, 0}, 4, 3);
+            }).find("scale"),
             std::string::npos);
   std::filesystem::remove_all(dir);
 }

@@ -132,7 +132,7 @@ TEST(DepthMode, HolesAndEmptyPixelsBecomeFiniteDepthsByTheDocumentedRule) {
   depth[5 * 12 + 11] = 0;
   std::vector<std::uint8_t> image(12 * 10, 100);
   const Frame f{GreyView(image.data(), 12, 10), DepthView(depth.data(), 12, 10), 0.8};
-  DepthSelector raw(DepthMode::exact, DepthEdgeOptions{0, 1.05, 8});
+  DepthSelector raw(DepthMode::exact, DepthEdgeOptions{0, 0, 1.05, 8});
   const DepthView z = raw.select(f);
   EXPECT_FLOAT_EQ(z(2, 3), 0.5f);  // filled from the surface around it
   EXPECT_GT(z(11, 5), 1e5f);       // beside nothing: the farthest there is
@@ -147,8 +147,8 @@ TEST(DepthMode, HolesAndEmptyPixelsBecomeFiniteDepthsByTheDocumentedRule) {
   EXPECT_FLOAT_EQ(e(9, 5), 0.5f);
   EXPECT_GT(e(10, 5), 1e5f);
   EXPECT_FLOAT_EQ(e(8, 5), 0.5f);
-  EXPECT_THROW(DepthSelector(DepthMode::exact, DepthEdgeOptions{-1, 1.05, 8}), InvalidArgument);
-  EXPECT_THROW(DepthSelector(DepthMode::exact, DepthEdgeOptions{1, 1.0, 8}), InvalidArgument);
+  EXPECT_THROW(DepthSelector(DepthMode::exact, DepthEdgeOptions{-1, 6, 1.05, 8}), InvalidArgument);
+  EXPECT_THROW(DepthSelector(DepthMode::exact, DepthEdgeOptions{1, 6, 1.0, 8}), InvalidArgument);
 }
 
 TEST(DepthMode, ExactDepthFollowsTheRenderedImagesBetterThanConstantZ) {

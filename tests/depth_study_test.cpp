@@ -67,6 +67,15 @@ TEST(DepthStudy, OptionsRoundTripThroughJsonAndBadOnesAreRefused) {
   const histvs::sim::DepthStudyOptions back = histvs::sim::depthStudyOptionsFromJson(histvs::sim::toJson(o));
   EXPECT_EQ(histvs::sim::toJson(back), histvs::sim::toJson(o));
   EXPECT_EQ(histvs::sim::depthStudyRunCount(o), (2u + 4u) * 10u * 2u * 1u);
+  // The occlusion families: 4 wall ratios x 2 textures, one slanted wall x 2, nothing x 2.
+  o.families = {"wall", "slanted", "nothing"};
+  EXPECT_EQ(histvs::sim::depthStudyRunCount(o), 12u * 10u * 2u * 1u);
+  o.depth_edge_radius = 0;
+  EXPECT_EQ(histvs::sim::toJson(histvs::sim::depthStudyOptionsFromJson(histvs::sim::toJson(o))),
+            histvs::sim::toJson(o));
+  o.families = {"sky"};
+  EXPECT_THROW(o.validate(), histvs::InvalidArgument);
+  o.families = {"relief"};
   o.relief_ratios = {1.5};
   EXPECT_THROW(o.validate(), histvs::InvalidArgument);
   EXPECT_EQ(shell(std::string(HISTVS_CLI) + " study depth --modes map --out /tmp/x 2>/dev/null"), 2);

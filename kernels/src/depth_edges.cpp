@@ -41,8 +41,8 @@ std::size_t depthEdgesScratchFloats(int width, int height) {
   return width > 0 && height > 0 ? 2 * static_cast<std::size_t>(width) * static_cast<std::size_t>(height) : 0;
 }
 
-void prepareDepthScalar(const float* in, std::ptrdiff_t stride, int width, int height,
-                        const DepthEdgeParameters& p, float* out, float* scratch) {
+void prepareDepthScalar(const float* in, std::ptrdiff_t stride, int width, int height, const DepthEdgeParameters& p,
+                        float* out, float* scratch) {
   const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
   float* s1 = scratch;
   float* s2 = scratch + n;

@@ -9,9 +9,12 @@ namespace histvs {
 
 std::string toString(DepthMode mode) {
   switch (mode) {
-    case DepthMode::constant: return "constant";
-    case DepthMode::exact: return "exact";
-    case DepthMode::desired: return "desired";
+    case DepthMode::constant:
+      return "constant";
+    case DepthMode::exact:
+      return "exact";
+    case DepthMode::desired:
+      return "desired";
   }
   return "?";
 }
@@ -23,10 +26,14 @@ DepthMode parseDepthMode(const std::string& text) {
 }
 
 void DepthEdgeOptions::validate() const {
-  if (edge_radius < 0 || edge_radius > 16) detail::fail("The depth edge radius must be in 0..16 pixels, got ", edge_radius, ".");
+  if (edge_radius < 0 || edge_radius > 16)
+    detail::fail("The depth edge radius must be in 0..16 pixels, got ", edge_radius, ".");
+  if (desired_edge_radius < 0 || desired_edge_radius > 16)
+    detail::fail("The desired depth's edge radius must be in 0..16 pixels, got ", desired_edge_radius, ".");
   if (!(std::isfinite(edge_ratio) && edge_ratio > 1))
     detail::fail("The depth edge ratio must be finite and above 1, got ", edge_ratio, ".");
-  if (hole_radius < 0 || hole_radius > 256) detail::fail("The depth hole radius must be in 0..256 pixels, got ", hole_radius, ".");
+  if (hole_radius < 0 || hole_radius > 256)
+    detail::fail("The depth hole radius must be in 0..256 pixels, got ", hole_radius, ".");
 }
 
 void checkDepthMap(const DepthView& d) {
@@ -39,12 +46,12 @@ void checkDepthMap(const DepthView& d) {
     }
 }
 
-void prepareDepthMap(const DepthView& d, const DepthEdgeOptions& o, std::vector<float>& out,
+void prepareDepthMap(const DepthView& d, const DepthEdgeOptions& o, int edge_radius, std::vector<float>& out,
                      std::vector<float>& scratch) {
   if (d.empty()) detail::fail("The depth map is empty.");
   checkDepthMap(d);
   kernels::DepthEdgeParameters p;
-  p.edge_radius = o.edge_radius;
+  p.edge_radius = edge_radius;
   p.edge_ratio = o.edge_ratio;
   p.hole_radius = o.hole_radius;
   out.resize(static_cast<std::size_t>(d.width) * d.height);
@@ -58,27 +65,33 @@ DepthSelector::DepthSelector(DepthMode mode, const DepthEdgeOptions& edges) : mo
 
 void DepthSelector::setDesired(const Frame& desired) {
   desired_.clear();
-  desired_view_ = {};
+  desired_view_ = desired_at_current_view_ = {};
   if (mode_ == DepthMode::constant) return;
   const DepthView& d = desired.depth_map;
   if (d.empty())
     detail::fail("Depth mode '", toString(mode_), "' needs the desired frame's depth map, and the frame has none.");
-  prepareDepthMap(d, edges_, desired_, scratch_);
+  prepareDepthMap(d, edges_, edges_.edge_radius, desired_, scratch_);
   desired_view_ = DepthView(desired_.data(), d.width, d.height);
+  desired_at_current_view_ = {};
+  if (mode_ != DepthMode::desired) return;
+  prepareDepthMap(d, edges_, edges_.desired_edge_radius, desired_at_current_, scratch_);
+  desired_at_current_view_ = DepthView(desired_at_current_.data(), d.width, d.height);
 }
 
 DepthView DepthSelector::select(const Frame& current) {
   switch (mode_) {
-    case DepthMode::constant: return {};
+    case DepthMode::constant:
+      return {};
     case DepthMode::exact: {
       const DepthView& d = current.depth_map;
       if (d.empty()) detail::fail("Depth mode 'exact' needs each frame's depth map, and this frame has none.");
-      prepareDepthMap(d, edges_, current_, scratch_);
+      prepareDepthMap(d, edges_, edges_.edge_radius, current_, scratch_);
       return DepthView(current_.data(), d.width, d.height);
     }
     case DepthMode::desired:
-      if (desired_view_.empty()) detail::fail("Depth mode 'desired' has no desired depth map: call setDesired first.");
-      return desired_view_;
+      if (desired_at_current_view_.empty())
+        detail::fail("Depth mode 'desired' has no desired depth map: call setDesired first.");
+      return desired_at_current_view_;
   }
   return {};
 }

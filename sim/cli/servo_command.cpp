@@ -179,7 +179,8 @@ sim::Scenario configure(const ServoArgs& a) {
   if (!a.camera.empty()) s.camera = parseCamera("--camera", a.camera);
   if (!a.image_size.empty()) std::tie(s.width, s.height) = parseIntSize("--image-size", a.image_size);
   if (a.depth_edge_radius >= 0)
-    s.histogram.depth_edges.edge_radius = s.photometric.depth_edges.edge_radius = a.depth_edge_radius;
+    for (DepthEdgeOptions* e : {&s.histogram.depth_edges, &s.photometric.depth_edges})
+      e->edge_radius = e->desired_edge_radius = a.depth_edge_radius;
   if (!a.desired_depth.empty()) {
     sim::DepthMapFormat f{a.depth_scale, 0, 0};
     if (!a.depth_size.empty()) std::tie(f.width, f.height) = parseIntSize("--depth-size", a.depth_size);
@@ -345,7 +346,8 @@ void addServoCommand(CLI::App& root, Run& run) {
   c->add_option("--depth-scale", args->depth_scale, "Metres per depth unit (default 0.001 for 16-bit, 1 for float32)");
   c->add_option("--depth-size", args->depth_size, "Size WxH of a raw float32 depth map (default: the image size)");
   c->add_option("--depth-edge-radius", args->depth_edge_radius,
-                 "Occlusion-edge rule radius in pixels for the depth maps (docs/derivation.md s.8; 0: off)");
+                 "Occlusion-edge rule radius of both map modes (docs/derivation.md s.8; default 1, and 6 for the "
+                 "desired map with current images; 0: off)");
   c->add_flag("--robust", args->robust,
               "Robust weights: histogram windows (bins law) and photometric pixels spoilt by an occluder or a local "
               "lighting change lose their say");

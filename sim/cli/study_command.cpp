@@ -302,16 +302,17 @@ void addStudyCommand(CLI::App& root, Run& run) {
   dc->add_option("--modes", d->modes, "Depth modes: constant, exact, desired (default: all)")->delimiter(',');
   dc->add_option("--features", d->study.features, "histogram, photometric (default: both)")->delimiter(',');
   dc->add_option("--max-iterations", d->study.max_iterations, "Iteration limit per run")->capture_default_str();
-  dc->add_option("--backdrops", d->study.backdrops,
-                  "Objects floating before: wall, slanted, nothing (default: none of these scenes)")
-      ->delimiter(',');
+  dc->add_option("--families", d->study.families,
+                 "Scene families: relief, box; objects floating before a wall, slanted (wall), nothing")
+      ->delimiter(',')
+      ->default_str("relief,box");
   dc->add_option("--wall-ratios", d->study.wall_ratios, "Wall depth over object depth")
       ->delimiter(',')
       ->default_str(joined(d->study.wall_ratios));
   dc->add_option("--occlusion-distance", d->study.occlusion_distance_m, "Desired camera to the floating objects (m)")
       ->capture_default_str();
   dc->add_option("--depth-edge-radius", d->study.depth_edge_radius,
-                 "Occlusion-edge rule radius of the map modes (docs/derivation.md s.8; 0: off)")
+                 "Occlusion-edge rule radius of both map modes (docs/derivation.md s.8; 0: off; -1: defaults 1 and 6)")
       ->capture_default_str();
   addCommon(dc, d->common);
   dc->callback([&run, d] { run = [d] { return runDepth(*d); }; });

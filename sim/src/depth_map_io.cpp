@@ -43,7 +43,8 @@ cv::Mat loadImage(const std::string& path, double scale) {
   }
   if (m.empty()) detail::fail("Depth map '", path, "' is not a readable image.");
   if (m.depth() != CV_16U)
-    detail::fail("Depth map '", path, "' is not a 16-bit image; depth images store 16-bit units (--depth-scale "
+    detail::fail("Depth map '", path,
+                 "' is not a 16-bit image; depth images store 16-bit units (--depth-scale "
                  "metres each).");
   cv::Mat out;
   m.convertTo(out, CV_32F, scale);

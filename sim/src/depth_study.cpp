@@ -1,5 +1,6 @@
 #include "histvs_sim/depth_study.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -23,9 +24,14 @@ struct SceneCase {
   double distance_m;  // desired camera to the scene's origin, and the constant Z
 };
 
+bool has(const DepthStudyOptions& o, const std::string& family) {
+  return std::find(o.families.begin(), o.families.end(), family) != o.families.end();
+}
+
 std::vector<Backdrop> backdropsOf(const DepthStudyOptions& o) {
   std::vector<Backdrop> out;
-  for (const std::string& b : o.backdrops) out.push_back(parseBackdrop(b));
+  for (const std::string& f : o.families)
+    if (f != "relief" && f != "box") out.push_back(parseBackdrop(f));
   return out;
 }
 
@@ -34,11 +40,11 @@ std::vector<Backdrop> backdropsOf(const DepthStudyOptions& o) {
 // plane, off the optical axis so that its sides show as the camera moves.
 std::vector<SceneCase> scenes(const DepthStudyOptions& o) {
   std::vector<SceneCase> out;
-  for (double r : o.relief_ratios)
+  for (double r : has(o, "relief") ? o.relief_ratios : std::vector<double>{})
     out.push_back({"relief-" + csvNumber(r), "relief", r,
                    std::make_shared<const RaycastScene>(relief(r * o.distance_m, o.relief_frequency_per_m), 1),
                    o.distance_m});
-  for (double r : o.object_ratios) {
+  for (double r : has(o, "box") ? o.object_ratios : std::vector<double>{}) {
     PlaneWithObjectOptions p;
     p.object_size_m = 0.2;
     p.object_position_m = {0.05, -0.03};
@@ -51,8 +57,7 @@ std::vector<SceneCase> scenes(const DepthStudyOptions& o) {
   // Non-planarity of the occlusion scenes: the wall's depth ratio (+inf
   // before nothing); scene_kind: the backdrop and the objects' texture.
   for (const OcclusionSceneSpec& spec : occlusionFamilies(backdropsOf(o), o.wall_ratios))
-    out.push_back({spec.name(),
-                   std::string(toString(spec.backdrop)) + (spec.textured_objects ? "-textured" : "-flat"),
+    out.push_back({spec.name(), std::string(toString(spec.backdrop)) + (spec.textured_objects ? "-textured" : "-flat"),
                    spec.backdrop == Backdrop::nothing ? std::numeric_limits<double>::infinity() : spec.depth_ratio,
                    std::make_shared<const RaycastScene>(occlusionScene(spec, o.occlusion_distance_m), 1),
                    o.occlusion_distance_m});
@@ -73,16 +78,16 @@ void DepthStudyOptions::validate() const {
   };
   ratios("--relief-ratios", relief_ratios, 0.9);
   ratios("--object-ratios", object_ratios, 0.9);
-  if (relief_ratios.empty() && object_ratios.empty() && backdrops.empty())
-    detail::fail("The depth study needs at least one scene: give --relief-ratios, --object-ratios or --backdrops.");
-  for (const std::string& b : backdrops) parseBackdrop(b);
+  for (const std::string& f : families)
+    if (f != "relief" && f != "box" && f != "wall" && f != "slanted" && f != "nothing")
+      detail::fail("Unknown scene family '", f, "' for the depth study; expected relief, box, wall, slanted or nothing.");
   for (double r : wall_ratios)
-    if (!(std::isfinite(r) && r >= 1.3 && r <= 1000)) detail::fail("--wall-ratios values must be in [1.3, 1000], got ", r, ".");
+    if (!(std::isfinite(r) && r >= 1.3 && r <= 1000))
+      detail::fail("--wall-ratios values must be in [1.3, 1000], got ", r, ".");
   if (!(std::isfinite(occlusion_distance_m) && occlusion_distance_m > 0))
     detail::fail("--occlusion-distance must be finite and positive, got ", occlusion_distance_m, ".");
-  DepthEdgeOptions edges;
-  edges.edge_radius = depth_edge_radius;
-  edges.validate();
+  if (depth_edge_radius < -1 || depth_edge_radius > 16)
+    detail::fail("--depth-edge-radius must be -1 (the defaults) or in 0..16, got ", depth_edge_radius, ".");
   if (!(std::isfinite(distance_m) && distance_m > 0))
     detail::fail("--distance must be finite and positive, got ", distance_m, ".");
   if (!(std::isfinite(relief_frequency_per_m) && relief_frequency_per_m > 0 && relief_frequency_per_m <= 100))
@@ -98,6 +103,8 @@ void DepthStudyOptions::validate() const {
     if (f != "histogram" && f != "photometric")
       detail::fail("Unknown feature '", f, "' for the depth study; expected histogram or photometric.");
   if (max_iterations < 1) detail::fail("--max-iterations must be at least 1, got ", max_iterations, ".");
+  if (depthStudyRunCount(*this) == 0)
+    detail::fail("The depth study needs at least one scene: give --families and their ratios.");
 }
 
 nlohmann::json toJson(const DepthStudyOptions& o) {
@@ -115,7 +122,7 @@ nlohmann::json toJson(const DepthStudyOptions& o) {
           {"modes", modes},
           {"features", o.features},
           {"max_iterations", o.max_iterations},
-          {"backdrops", o.backdrops},
+          {"families", o.families},
           {"wall_ratios", o.wall_ratios},
           {"occlusion_distance_m", o.occlusion_distance_m},
           {"depth_edge_radius", o.depth_edge_radius}};
@@ -136,8 +143,8 @@ DepthStudyOptions depthStudyOptionsFromJson(const nlohmann::json& j) {
     for (const std::string& m : j.at("modes").get<std::vector<std::string>>()) o.modes.push_back(parseDepthMode(m));
     o.features = j.at("features").get<std::vector<std::string>>();
     o.max_iterations = j.at("max_iterations");
-    // Studies written before the occlusion scenes existed have none.
-    o.backdrops = j.value("backdrops", std::vector<std::string>{});
+    // Studies written before the occlusion scenes existed have reliefs and boxes.
+    o.families = j.value("families", o.families);
     o.wall_ratios = j.value("wall_ratios", o.wall_ratios);
     o.occlusion_distance_m = j.value("occlusion_distance_m", o.occlusion_distance_m);
     o.depth_edge_radius = j.value("depth_edge_radius", o.depth_edge_radius);
@@ -149,8 +156,9 @@ DepthStudyOptions depthStudyOptionsFromJson(const nlohmann::json& j) {
 }
 
 std::size_t depthStudyRunCount(const DepthStudyOptions& o) {
-  const std::size_t scenes =
-      o.relief_ratios.size() + o.object_ratios.size() + occlusionFamilies(backdropsOf(o), o.wall_ratios).size();
+  const std::size_t scenes = (has(o, "relief") ? o.relief_ratios.size() : 0) +
+                             (has(o, "box") ? o.object_ratios.size() : 0) +
+                             occlusionFamilies(backdropsOf(o), o.wall_ratios).size();
   return scenes * static_cast<std::size_t>(o.draws) * o.features.size() * o.modes.size();
 }
 
@@ -171,8 +179,9 @@ std::vector<StudyJob> depthStudyJobs(const DepthStudyOptions& o) {
                             s.raycast.threads = 1;  // the study's threads are the runs
                             s.distance_m = s.constant_z = sc.distance_m;
                             s.histogram.depth = s.photometric.depth = mode;
-                            s.histogram.depth_edges.edge_radius = o.depth_edge_radius;
-                            s.photometric.depth_edges.edge_radius = o.depth_edge_radius;
+                            for (DepthEdgeOptions* e : {&s.histogram.depth_edges, &s.photometric.depth_edges})
+                              if (o.depth_edge_radius >= 0)
+                                e->edge_radius = e->desired_edge_radius = o.depth_edge_radius;
                             s.init = drawOffset(o.seed, d, o.max_translation_m, o.max_rotation_deg);
                             s.servo.max_iterations = o.max_iterations;
                             const ScenarioRun run = runScenario(s);

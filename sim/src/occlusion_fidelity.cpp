@@ -9,21 +9,24 @@ namespace histvs::sim {
 
 std::string DepthVariant::name() const {
   std::string s = toString(mode);
-  if (mode == DepthMode::constant || edge_radius == 1) return s;
+  if (mode == DepthMode::constant || edge_radius < 0) return s;
   return s + (edge_radius == 0 ? "-raw" : "-r" + std::to_string(edge_radius));
 }
 
 DepthVariant parseDepthVariant(const std::string& text) {
   for (DepthMode m : {DepthMode::constant, DepthMode::exact, DepthMode::desired}) {
     const std::string base = toString(m);
-    if (text == base) return {m, 1};
+    if (text == base) return {m, -1};
     if (m == DepthMode::constant || text.rfind(base + "-", 0) != 0) continue;
     const std::string tail = text.substr(base.size() + 1);
     if (tail == "raw") return {m, 0};
-    if (tail.size() == 2 && tail[0] == 'r' && tail[1] >= '2' && tail[1] <= '9') return {m, tail[1] - '0'};
+    const bool digits = tail.size() >= 2 && tail.size() <= 3 && tail[0] == 'r' &&
+                        tail.find_first_not_of("0123456789", 1) == std::string::npos;
+    if (digits && std::stoi(tail.substr(1)) >= 1 && std::stoi(tail.substr(1)) <= 16)
+      return {m, std::stoi(tail.substr(1))};
   }
   detail::fail("Unknown depth variant '", text,
-               "'; expected constant, exact, desired, or exact/desired followed by -raw (no edge rule) or -r2..-r9 "
+               "'; expected constant, exact, desired, or exact/desired followed by -raw (no edge rule) or -r1..-r16 "
                "(edge radius).");
 }
 
@@ -40,7 +43,7 @@ FidelityCase fidelityCaseFor(const OcclusionFidelityCase& oc) {
     c.cdMc = poseFromVector(r);
   }
   c.depth = oc.depth.mode;
-  c.depth_edges.edge_radius = oc.depth.edge_radius;
+  if (oc.depth.edge_radius >= 0) c.depth_edges.edge_radius = c.depth_edges.desired_edge_radius = oc.depth.edge_radius;
   return c;
 }
 

@@ -2,6 +2,8 @@
 // (docs/derivation.md [depth-holes], [no-surface-depth], [edge-owner-rule]),
 // and the cases the rule exists for. The kernel is scalar only: one pass of
 // a few comparisons per pixel, small beside the passes it feeds.
+#include "histvs_kernels/depth_edges.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,7 +11,6 @@
 #include <limits>
 #include <vector>
 
-#include "histvs_kernels/depth_edges.hpp"
 #include "kernel_test_support.hpp"
 
 namespace histvs::kernels::test {

@@ -28,7 +28,14 @@ DepthMode parseDepthMode(const std::string& text);
 struct DepthEdgeOptions {
   // Pixels within this many pixels of an occlusion edge take the nearest
   // depth there (docs/derivation.md [edge-owner-rule]); 0 turns the rule off.
+  // For a map used with its own image: each frame's map, the desired map at
+  // the desired image.
   int edge_radius = 1;
+  // The same for the desired map used with the current images (the desired
+  // mode's select): wider, so that the jump stays on far-surface pixels while
+  // the silhouettes are a few pixels from where the desired view saw them
+  // (docs/derivation.md [desired-edge-radius]).
+  int desired_edge_radius = 6;
   // Neighbouring depths farther apart than this factor are an occlusion edge.
   double edge_ratio = 1.05;
   // A hole (depth 0) takes the largest depth measured within this many
@@ -42,10 +49,11 @@ struct DepthEdgeOptions {
 // negative, and its value.
 void checkDepthMap(const DepthView& depth);
 
-// `depth` checked and prepared into `out` (width * height floats, dense):
-// every value finite and positive. `scratch` is resized as needed.
-void prepareDepthMap(const DepthView& depth, const DepthEdgeOptions& options, std::vector<float>& out,
-                     std::vector<float>& scratch);
+// `depth` checked and prepared into `out` (width * height floats, dense)
+// with the edge radius `edge_radius`: every value finite and positive.
+// `scratch` is resized as needed.
+void prepareDepthMap(const DepthView& depth, const DepthEdgeOptions& options, int edge_radius,
+                     std::vector<float>& out, std::vector<float>& scratch);
 
 // The depth a feature works with, frame after frame, in a given mode.
 class DepthSelector {
@@ -57,18 +65,19 @@ class DepthSelector {
   // Throws InvalidArgument when the mode needs a depth map and the frame has
   // none, or when the map holds a NaN or negative depth.
   void setDesired(const Frame& desired);
-  // The prepared depth map to use for `current`, or an empty view for
-  // constant Z; valid until the next call. Throws InvalidArgument when the
-  // exact mode meets a frame without a depth map, or a bad depth.
+  // The prepared depth map to use with the image of `current`, or an empty
+  // view for constant Z; valid until the next call. Throws InvalidArgument
+  // when the exact mode meets a frame without a depth map, or a bad depth.
   DepthView select(const Frame& current);
-  // The desired frame's prepared depth map (empty when the mode is constant).
+  // The desired frame's map prepared for use with the desired image (empty
+  // when the mode is constant).
   DepthView desired() const { return desired_view_; }
 
  private:
   DepthMode mode_;
   DepthEdgeOptions edges_;
-  std::vector<float> desired_, current_, scratch_;
-  DepthView desired_view_;
+  std::vector<float> desired_, desired_at_current_, current_, scratch_;
+  DepthView desired_view_, desired_at_current_view_;
 };
 
 }  // namespace histvs

@@ -20,16 +20,18 @@ struct DepthStudyOptions {
   // depth: the non-planarity of each scene of the family.
   std::vector<double> relief_ratios{0.0, 0.1, 0.2, 0.3, 0.5};
   std::vector<double> object_ratios{0.1, 0.2, 0.3, 0.5};
-  // Scenes with large depth jumps (raycast/occlusion_scenes.hpp): objects
-  // before each backdrop named ("wall", "slanted", "nothing"; none by
-  // default), textured and flat, at each wall depth ratio, seen from
-  // occlusion_distance_m.
-  std::vector<std::string> backdrops;
+  // The scene families: "relief" (at relief_ratios), "box" (at
+  // object_ratios), and the scenes with large depth jumps
+  // (raycast/occlusion_scenes.hpp): objects before a "wall" (at each of
+  // wall_ratios), a "slanted" wall or "nothing", textured and flat, seen
+  // from occlusion_distance_m.
+  std::vector<std::string> families{"relief", "box"};
   std::vector<double> wall_ratios{1.5, 3, 10, 30};
   double occlusion_distance_m = 0.5;
-  // The map modes' occlusion-edge radius (DepthEdgeOptions; 0: the maps as
-  // rendered), to compare the edge rule with its absence in closed loop.
-  int depth_edge_radius = DepthEdgeOptions{}.edge_radius;
+  // The map modes' occlusion-edge radii (DepthEdgeOptions) set to this when
+  // it is not -1 (their defaults); 0 gives the maps as rendered, to compare
+  // the edge rule with its absence in closed loop.
+  int depth_edge_radius = -1;
   double distance_m = 0.8;            // desired camera to the mean plane
   double relief_frequency_per_m = 1.25;  // one relief period spans most of the view
   int draws = 10;

@@ -12,11 +12,13 @@
 
 namespace histvs::sim {
 
-// One way of giving the features depth: a mode and an edge radius (0: the
-// map as rendered, holes and empty pixels prepared but no edge rule).
+// One way of giving the features depth: a mode and the edge radius of the
+// map it gives with the current image (-1: DepthEdgeOptions' default for
+// the mode; 0: the map as rendered, holes and empty pixels prepared but no
+// edge rule).
 struct DepthVariant {
   DepthMode mode = DepthMode::constant;
-  int edge_radius = 1;
+  int edge_radius = -1;
   // "constant", "exact", "exact-raw", "desired", "desired-raw", "exact-r2", ...
   std::string name() const;
 };

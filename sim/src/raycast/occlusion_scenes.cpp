@@ -11,9 +11,12 @@ namespace histvs::sim {
 
 const char* toString(Backdrop b) {
   switch (b) {
-    case Backdrop::wall: return "wall";
-    case Backdrop::slanted: return "slanted";
-    case Backdrop::nothing: return "nothing";
+    case Backdrop::wall:
+      return "wall";
+    case Backdrop::slanted:
+      return "slanted";
+    case Backdrop::nothing:
+      return "nothing";
   }
   return "?";
 }
@@ -44,9 +47,9 @@ SceneDescription occlusionScene(const OcclusionSceneSpec& spec, double z) {
   const TextureSpec flat{TextureKind::procedural, {}, 5, 640, 480, TextureMapping::triplanar, 1e5};
   auto objectTexture = [&](unsigned seed) {
     // 2 z across the texture: about a texel per pixel, no aliasing.
-    return spec.textured_objects ? TextureSpec{TextureKind::procedural, {}, seed, 640, 480, TextureMapping::triplanar,
-                                               2 * z}
-                                 : flat;
+    return spec.textured_objects
+               ? TextureSpec{TextureKind::procedural, {}, seed, 640, 480, TextureMapping::triplanar, 2 * z}
+               : flat;
   };
   // Sizes scale with z, so the image is the same at any distance: the box
   // covers about a quarter of a 45 deg view, the sphere an eighth, apart.
