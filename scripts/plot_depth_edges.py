@@ -2,6 +2,7 @@
 """Figures for the scenes with large depth jumps (docs/depth-study.md).
 
     plot_depth_edges.py fidelity DIR   # DIR from `histvs fidelity-depth`: DIR/fidelity_vs_ratio.png
+                                       # (off the goal, where the desired map differs from the exact one)
     plot_depth_edges.py study DIR      # DIR from `histvs study depth --backdrops ...`: DIR/success_vs_ratio.png
 
 Walls are plotted at their depth ratio (log axis), the slanted wall as a
@@ -48,7 +49,7 @@ def x_of(backdrop, ratio):
 
 
 def fidelity(directory):
-    rows = [r for r in read_csv(os.path.join(directory, "results.csv")) if r["pose"] == "goal"]
+    rows = [r for r in read_csv(os.path.join(directory, "results.csv")) if r["pose"] == "off-goal"]
     variants = list(dict.fromkeys(r["depth"] for r in rows))
     fig, axes = plt.subplots(2, 2, figsize=(12, 8), squeeze=False)
     panels = [("histogram_cos", "histogram J: cosine"), ("histogram_ratio", "histogram J: norm ratio"),
@@ -70,8 +71,8 @@ def fidelity(directory):
         if column.endswith("ratio"):
             ax.axhline(1.0, color="k", linewidth=0.8)
     axes[0][1].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1))
-    fig.suptitle("Interaction matrices against re-rendered images, at the goal (stars: slanted wall; "
-                 "dashed and hollow: flat-shaded objects)", fontsize=10)
+    fig.suptitle("Interaction matrices against re-rendered images, 4-5 mm and 0.2-0.4 deg off the goal "
+                 "(stars: slanted wall; dashed and hollow: flat-shaded objects)", fontsize=10)
     fig.tight_layout()
     save_atomic(fig, os.path.join(directory, "fidelity_vs_ratio.png"))
 

@@ -137,3 +137,20 @@ TEST(Cli, RenderWritesImageDepthAndMask) {
   EXPECT_EQ(run("render --scene " + scene + " --supersampling 0 --out " + out).code, 2);
   EXPECT_EQ(run("render --scene /nonexistent.yaml --out " + out).code, 2);
 }
+
+TEST(Cli, ServoTakesAMeasuredDesiredDepthMapAndRefusesABadOne) {
+  // A scene before nothing, and the desired view's depth as a 16-bit
+  // millimetre PNG (0 where nothing is hit: a sensor's holes), rendered.
+  const std::string out = tempDir("desired-depth");
+  const std::string scene = std::string(HISTVS_SOURCE_DIR) + "/sim/scenes/box-before-nothing.yaml";
+  ASSERT_EQ(run("render --scene " + scene + " --pose 0,0,0.5,0,0,0 --out " + out + "/render").code, 0);
+  const std::string depth = out + "/render/depth_mm.png";
+  const Result r = run("servo --scene " + scene + " --distance 0.5 --depth desired --desired-depth " + depth +
+                       " --init 0.005,0,0,0,0,0.5 --max-iterations 5 --quiet --out " + out + "/servo");
+  EXPECT_EQ(r.code, 1) << r.output;  // ran its 5 iterations, not converged
+  EXPECT_NE(r.output.find("5 iterations"), std::string::npos) << r.output;
+  const Result bad = run("servo --scene " + scene + " --distance 0.5 --depth desired --desired-depth " + depth +
+                         " --image-size 160x120 --camera 193,193,80,60 --quiet --out " + out + "/bad");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.output.find("but the images are 160 x 120"), std::string::npos) << bad.output;
+}

@@ -135,7 +135,7 @@ TEST(DepthMode, HolesAndEmptyPixelsBecomeFiniteDepthsByTheDocumentedRule) {
   DepthSelector raw(DepthMode::exact, DepthEdgeOptions{0, 0, 1.05, 8});
   const DepthView z = raw.select(f);
   EXPECT_FLOAT_EQ(z(2, 3), 0.5f);  // filled from the surface around it
-  EXPECT_GT(z(11, 5), 1e5f);       // beside nothing: the farthest there is
+  EXPECT_FLOAT_EQ(z(11, 5), 0.5f);  // beside nothing: the farthest surface measured
   EXPECT_GT(z(10, 0), 1e5f);
   for (int v = 0; v < 10; ++v)
     for (int u = 0; u < 12; ++u) EXPECT_TRUE(std::isfinite(z(u, v)) && z(u, v) > 0) << u << ", " << v;
@@ -144,9 +144,9 @@ TEST(DepthMode, HolesAndEmptyPixelsBecomeFiniteDepthsByTheDocumentedRule) {
   DepthSelector edges(DepthMode::exact);
   EXPECT_EQ(edges.edges().edge_radius, 1);
   const DepthView e = edges.select(f);
-  EXPECT_FLOAT_EQ(e(9, 5), 0.5f);
-  EXPECT_GT(e(10, 5), 1e5f);
-  EXPECT_FLOAT_EQ(e(8, 5), 0.5f);
+  EXPECT_FLOAT_EQ(e(9, 2), 0.5f);
+  EXPECT_GT(e(10, 2), 1e5f);
+  EXPECT_FLOAT_EQ(e(8, 2), 0.5f);
   EXPECT_THROW(DepthSelector(DepthMode::exact, DepthEdgeOptions{-1, 6, 1.05, 8}), InvalidArgument);
   EXPECT_THROW(DepthSelector(DepthMode::exact, DepthEdgeOptions{1, 6, 1.0, 8}), InvalidArgument);
 }

@@ -72,40 +72,50 @@ TEST(OcclusionScenes, AViewBeforeNothingRunsAndAViewOfAlmostNothingIsRefused) {
 // errs (docs/derivation.md [central-difference-error]). Measured (goal):
 // wall-3-textured 0.974 / 0.921 / 0.951, wall-30-flat 0.985 / 0.886 / 0.929,
 // slanted-3-flat 0.991 / 0.949 / 0.957 (exact / constant / raw).
-TEST(OcclusionFidelity, BeforeAWallTheEdgeRuleBeatsConstantDepthAndTheRawMap) {
-  for (const sim::OcclusionSceneSpec& scene :
-       {sim::OcclusionSceneSpec{sim::Backdrop::wall, 3, true}, sim::OcclusionSceneSpec{sim::Backdrop::wall, 30, false},
-        sim::OcclusionSceneSpec{sim::Backdrop::slanted, 3, false}}) {
-    const auto constant = measure(scene, "constant"), exact = measure(scene, "exact"),
-               raw = measure(scene, "exact-raw");
-    const double c = constant.histogram.overall_bins.cosine, e = exact.histogram.overall_bins.cosine;
-    EXPECT_GE(e, 0.96) << scene.name();
-    EXPECT_GT(e, c + 0.02) << scene.name();
-    EXPECT_GT(e, raw.histogram.overall_bins.cosine + 0.01) << scene.name();
-    EXPECT_NEAR(exact.histogram.overall_bins.norm_ratio, 1.0, 0.05) << scene.name();
-    // L_I: the owning surface's depth at the silhouettes beats one Z.
-    EXPECT_GT(exact.photometric.overall.cosine, constant.photometric.overall.cosine + 0.02) << scene.name();
-    EXPECT_GE(exact.photometric.overall.cosine, raw.photometric.overall.cosine) << scene.name();
-  }
+static void expectTheEdgeRuleBeatsConstantDepthAndTheRawMap(const sim::OcclusionSceneSpec& scene) {
+  const auto constant = measure(scene, "constant"), exact = measure(scene, "exact"), raw = measure(scene, "exact-raw");
+  const double c = constant.histogram.overall_bins.cosine, e = exact.histogram.overall_bins.cosine;
+  EXPECT_GE(e, 0.96);
+  EXPECT_GT(e, c + 0.02);
+  EXPECT_GT(e, raw.histogram.overall_bins.cosine + 0.01);
+  EXPECT_NEAR(exact.histogram.overall_bins.norm_ratio, 1.0, 0.05);
+  // L_I: the owning surface's depth at the silhouettes beats one Z.
+  EXPECT_GT(exact.photometric.overall.cosine, constant.photometric.overall.cosine + 0.02);
+  EXPECT_GE(exact.photometric.overall.cosine, raw.photometric.overall.cosine);
+}
+
+TEST(OcclusionFidelity, BeforeAWallAtThreeTimesTheEdgeRuleBeatsConstantDepthAndTheRawMap) {
+  expectTheEdgeRuleBeatsConstantDepthAndTheRawMap({sim::Backdrop::wall, 3, true});
+}
+TEST(OcclusionFidelity, BeforeAWallAtThirtyTimesTheEdgeRuleBeatsConstantDepthAndTheRawMap) {
+  expectTheEdgeRuleBeatsConstantDepthAndTheRawMap({sim::Backdrop::wall, 30, false});
+}
+TEST(OcclusionFidelity, BeforeASlantedWallTheEdgeRuleBeatsConstantDepthAndTheRawMap) {
+  expectTheEdgeRuleBeatsConstantDepthAndTheRawMap({sim::Backdrop::slanted, 3, false});
 }
 
 // Before nothing the rendered map is worse than one constant Z, as the user
 // of issue 14 measured (0.931 against 0.997), and the rule repairs it
 // (0.997): constant Z_F is exact before a uniform background
 // (docs/derivation.md [constant-depth-error]), so that is the bar.
-TEST(OcclusionFidelity, BeforeNothingTheRawMapLosesToConstantDepthAndTheRuleRepairsIt) {
+static void expectTheRuleRepairsTheRawMapBeforeNothing(bool off) {
   const sim::OcclusionSceneSpec scene{sim::Backdrop::nothing, 0, true};
-  for (bool off : {false, true}) {
-    const auto constant = measure(scene, "constant", off), exact = measure(scene, "exact", off);
-    const auto raw = measure(scene, "exact-raw", off);
-    EXPECT_LT(raw.histogram.overall_bins.cosine, 0.95);
-    EXPECT_GE(exact.histogram.overall_bins.cosine, constant.histogram.overall_bins.cosine);
-    EXPECT_GE(exact.histogram.overall_bins.cosine, 0.99);
-    EXPECT_NEAR(exact.histogram.overall_bins.norm_ratio, 1.0, 0.03);
-    // Measured 0.896 / 0.899 (goal), 0.900 / 0.899 (off goal): a tie.
-    EXPECT_GE(exact.photometric.overall.cosine, constant.photometric.overall.cosine - 0.01);
-    EXPECT_GT(exact.photometric.overall.cosine, raw.photometric.overall.cosine + 0.05);
-  }
+  const auto constant = measure(scene, "constant", off), exact = measure(scene, "exact", off);
+  const auto raw = measure(scene, "exact-raw", off);
+  EXPECT_LT(raw.histogram.overall_bins.cosine, 0.95);
+  EXPECT_GE(exact.histogram.overall_bins.cosine, constant.histogram.overall_bins.cosine);
+  EXPECT_GE(exact.histogram.overall_bins.cosine, 0.99);
+  EXPECT_NEAR(exact.histogram.overall_bins.norm_ratio, 1.0, 0.03);
+  // Measured 0.896 / 0.899 (goal), 0.900 / 0.899 (off goal): a tie.
+  EXPECT_GE(exact.photometric.overall.cosine, constant.photometric.overall.cosine - 0.01);
+  EXPECT_GT(exact.photometric.overall.cosine, raw.photometric.overall.cosine + 0.05);
+}
+
+TEST(OcclusionFidelity, BeforeNothingTheRawMapLosesToConstantDepthAndTheRuleRepairsIt) {
+  expectTheRuleRepairsTheRawMapBeforeNothing(false);
+}
+TEST(OcclusionFidelity, BeforeNothingOffTheGoalTheRuleRepairsTheRawMapToo) {
+  expectTheRuleRepairsTheRawMapBeforeNothing(true);
 }
 
 // Off the goal (about 5 px of silhouette motion) the desired map needs its

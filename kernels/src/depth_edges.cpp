@@ -8,32 +8,37 @@ namespace histvs::kernels {
 
 namespace {
 
-// dst(u, v) = op over src(u - r .. u + r, v), the window cut at the image's
-// left and right edges; dst is dense.
+// dst(u, v) = op over src(u - r .. u + r, v) from `identity`, the window cut
+// at the image's left and right edges; dst is dense.
 template <class Op>
-void rowFilter(const float* src, std::ptrdiff_t stride, int width, int height, int r, Op op, float* dst) {
+void rowFilter(const float* src, std::ptrdiff_t stride, int width, int height, int r, Op op, float identity,
+               float* dst) {
   for (int v = 0; v < height; ++v) {
     const float* s = src + static_cast<std::ptrdiff_t>(v) * stride;
     float* d = dst + static_cast<std::ptrdiff_t>(v) * width;
     for (int u = 0; u < width; ++u) {
-      float m = s[u];
+      float m = identity;
       for (int k = std::max(0, u - r); k <= std::min(width - 1, u + r); ++k) m = op(m, s[k]);
       d[u] = m;
     }
   }
 }
 
-// op over column u of the dense `src`, rows v - r .. v + r cut at the image's top and bottom.
+// op over column u of the dense `src` from `identity`, rows v - r .. v + r
+// cut at the image's top and bottom.
 template <class Op>
-float columnAt(const float* src, int width, int height, int u, int v, int r, Op op) {
-  float m = src[static_cast<std::ptrdiff_t>(v) * width + u];
+float columnAt(const float* src, int width, int height, int u, int v, int r, Op op, float identity) {
+  float m = identity;
   for (int k = std::max(0, v - r); k <= std::min(height - 1, v + r); ++k)
     m = op(m, src[static_cast<std::ptrdiff_t>(k) * width + u]);
   return m;
 }
 
+constexpr float kInf = std::numeric_limits<float>::infinity();
 const auto kMax = [](float a, float b) { return std::max(a, b); };
 const auto kMin = [](float a, float b) { return std::min(a, b); };
+// Holes (0) and empty pixels (+inf) never win: the largest measured depth.
+const auto kMaxMeasured = [](float a, float b) { return b == kInf ? a : std::max(a, b); };
 
 }  // namespace
 
@@ -46,10 +51,8 @@ void prepareDepthScalar(const float* in, std::ptrdiff_t stride, int width, int h
   const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
   float* s1 = scratch;
   float* s2 = scratch + n;
-  constexpr float kInf = std::numeric_limits<float>::infinity();
 
-  // docs/derivation.md [depth-holes]: depths are positive, so a hole (0)
-  // never wins the maximum over a neighbourhood that measured something.
+  // docs/derivation.md [depth-holes].
   bool holes = false;
   for (int v = 0; v < height; ++v)
     for (int u = 0; u < width; ++u) {
@@ -58,12 +61,12 @@ void prepareDepthScalar(const float* in, std::ptrdiff_t stride, int width, int h
       holes = holes || z == 0;
     }
   if (holes) {
-    if (p.hole_radius > 0) rowFilter(in, stride, width, height, p.hole_radius, kMax, s1);
+    if (p.hole_radius > 0) rowFilter(in, stride, width, height, p.hole_radius, kMaxMeasured, 0.0f, s1);
     for (int v = 0; v < height; ++v)
       for (int u = 0; u < width; ++u) {
         float& z = out[static_cast<std::size_t>(v) * width + u];
         if (z != 0) continue;
-        const float m = p.hole_radius > 0 ? columnAt(s1, width, height, u, v, p.hole_radius, kMax) : 0.0f;
+        const float m = p.hole_radius > 0 ? columnAt(s1, width, height, u, v, p.hole_radius, kMaxMeasured, 0.0f) : 0.0f;
         z = m > 0 ? m : kInf;
       }
   }
@@ -74,13 +77,13 @@ void prepareDepthScalar(const float* in, std::ptrdiff_t stride, int width, int h
   // docs/derivation.md [edge-owner-rule].
   if (p.edge_radius <= 0) return;
   const int r = p.edge_radius;
-  rowFilter(out, width, width, height, r, kMin, s1);
-  rowFilter(out, width, width, height, r, kMax, s2);
+  rowFilter(out, width, width, height, r, kMin, kInf, s1);
+  rowFilter(out, width, width, height, r, kMax, 0.0f, s2);
   const auto ratio = static_cast<float>(p.edge_ratio);
   for (int v = 0; v < height; ++v)
     for (int u = 0; u < width; ++u) {
-      const float lo = columnAt(s1, width, height, u, v, r, kMin);
-      const float hi = columnAt(s2, width, height, u, v, r, kMax);
+      const float lo = columnAt(s1, width, height, u, v, r, kMin, kInf);
+      const float hi = columnAt(s2, width, height, u, v, r, kMax, 0.0f);
       if (hi > ratio * lo) out[static_cast<std::size_t>(v) * width + u] = lo;
     }
 }

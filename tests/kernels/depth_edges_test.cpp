@@ -52,7 +52,9 @@ std::vector<float> reference(const Map& m, const DepthEdgeParameters& p) {
       float z = m.at(u, v);
       if (z == 0) {
         float best = 0;
-        neighbourhood(u, v, p.hole_radius, [&](int uu, int vv) { best = std::max(best, m.at(uu, vv)); });
+        neighbourhood(u, v, p.hole_radius, [&](int uu, int vv) {
+          if (!std::isinf(m.at(uu, vv))) best = std::max(best, m.at(uu, vv));
+        });
         z = best > 0 ? best : kInf;
       }
       filled[static_cast<std::size_t>(v) * w + u] = std::isinf(z) ? p.far_depth : z;
@@ -106,10 +108,11 @@ TEST(DepthEdges, MatchesTheRuleWrittenOutPixelByPixel) {
     }
 }
 
+// Neighbouring depths within 5%: at most 1.5% across a 3 x 3 neighbourhood here.
 TEST(DepthEdges, SmoothSurfacesAreLeftAlone) {
   Map m = makeMap(64, 48, 0);
   for (int v = 0; v < 48; ++v)
-    for (int u = 0; u < 64; ++u) m.at(u, v) = 0.8f + 0.1f * std::sin(0.1f * static_cast<float>(u + 2 * v));
+    for (int u = 0; u < 64; ++u) m.at(u, v) = 0.8f + 0.1f * std::sin(0.05f * static_cast<float>(u + 2 * v));
   const std::vector<float> out = prepare(m, {});
   for (int v = 0; v < 48; ++v)
     for (int u = 0; u < 64; ++u) EXPECT_EQ(out[static_cast<std::size_t>(v) * 64 + u], m.at(u, v));
@@ -139,7 +142,7 @@ TEST(DepthEdgesHoles, AHoleTakesTheFarthestDepthAroundItOrElseIsEmpty) {
   }
   DepthEdgeParameters p;
   p.edge_radius = 0;
-  p.hole_radius = 3;
+  p.hole_radius = 5;  // every pixel of the 4-pixel hole sees the far surface
   std::vector<float> out = prepare(m, p);
   for (int u = 20; u < 24; ++u) EXPECT_EQ(out[5 * 40 + u], 2.0f) << u;
   // All holes: nothing measured anywhere.

@@ -3,8 +3,8 @@
 // measured or rendered one (docs/derivation.md s.8):
 //
 // 1. A hole (depth 0: a sensor measured nothing there) takes the largest
-//    depth measured within `hole_radius` pixels (square neighbourhood), or
-//    else counts as empty [depth-holes].
+//    finite depth measured within `hole_radius` pixels (square
+//    neighbourhood), or else counts as empty [depth-holes].
 // 2. An empty pixel (+inf: nothing there, the ray caster's miss) stands at
 //    `far_depth`, finite so that 1/Z and its differences stay finite; it moves
 //    with the rotation only [no-surface-depth].
