@@ -3,13 +3,15 @@
 
     plot_depth_edges.py fidelity DIR   # DIR from `histvs fidelity-depth`: DIR/fidelity_vs_ratio.png
                                        # (off the goal, where the desired map differs from the exact one)
-    plot_depth_edges.py study DIR      # DIR from `histvs study depth --backdrops ...`: DIR/success_vs_ratio.png
+    plot_depth_edges.py study DIR [MORE ...]   # from `histvs study depth --families wall,slanted,nothing`:
+                                               # DIR/success_vs_ratio.png; a run (scene, draw, method) in a
+                                               # later folder replaces the same run in an earlier one
 
 Walls are plotted at their depth ratio (log axis), the slanted wall as a
 separate marker at its ratio, and the scenes before nothing at the right
 end, labelled "none".
 
-Usage: /usr/bin/python3 scripts/plot_depth_edges.py {fidelity,study} DIR
+Usage: /usr/bin/python3 scripts/plot_depth_edges.py {fidelity,study} DIR [MORE ...]
 """
 import argparse
 import csv
@@ -77,11 +79,14 @@ def fidelity(directory):
     save_atomic(fig, os.path.join(directory, "fidelity_vs_ratio.png"))
 
 
-def study(directory):
-    rows = [r for r in read_csv(os.path.join(directory, "results.csv"))
-            if r.get("scene_kind", "").split("-")[0] in ("wall", "slanted", "nothing")]
+def study(directory, more=()):
+    runs = {}
+    for d in (directory, *more):
+        for r in read_csv(os.path.join(d, "results.csv")):
+            runs[(r["scene"], r["draw"], r["method"])] = r
+    rows = [r for r in runs.values() if r.get("scene_kind", "").split("-")[0] in ("wall", "slanted", "nothing")]
     if not rows:
-        fail(f"{directory}/results.csv has no occlusion scenes (run the study with --backdrops)")
+        fail(f"{directory}/results.csv has no occlusion scenes (run the study with --families wall,slanted,nothing)")
     methods = list(dict.fromkeys(r["method"] for r in rows))
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.5), squeeze=False)
     for ax, objects in zip(axes[0], ("textured", "flat")):
@@ -116,8 +121,12 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("what", choices=["fidelity", "study"])
     parser.add_argument("dir")
+    parser.add_argument("more", nargs="*", help="study only: further folders whose runs replace the same runs")
     a = parser.parse_args()
-    (fidelity if a.what == "fidelity" else study)(a.dir)
+    if a.what == "fidelity":
+        fidelity(a.dir)
+    else:
+        study(a.dir, a.more)
 
 
 if __name__ == "__main__":

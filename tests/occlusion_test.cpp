@@ -106,7 +106,7 @@ static void expectTheRuleRepairsTheRawMapBeforeNothing(bool off) {
   EXPECT_GE(exact.histogram.overall_bins.cosine, constant.histogram.overall_bins.cosine);
   EXPECT_GE(exact.histogram.overall_bins.cosine, 0.99);
   EXPECT_NEAR(exact.histogram.overall_bins.norm_ratio, 1.0, 0.03);
-  // Measured 0.896 / 0.899 (goal), 0.900 / 0.899 (off goal): a tie.
+  // Measured 0.898 / 0.899 at the goal and off it: a tie.
   EXPECT_GE(exact.photometric.overall.cosine, constant.photometric.overall.cosine - 0.01);
   EXPECT_GT(exact.photometric.overall.cosine, raw.photometric.overall.cosine + 0.05);
 }

@@ -1,5 +1,6 @@
 #include "histvs/depth_mode.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "histvs/error.hpp"
@@ -34,6 +35,12 @@ void DepthEdgeOptions::validate() const {
     detail::fail("The depth edge ratio must be finite and above 1, got ", edge_ratio, ".");
   if (hole_radius < 0 || hole_radius > 256)
     detail::fail("The depth hole radius must be in 0..256 pixels, got ", hole_radius, ".");
+}
+
+DepthEdgeOptions widenedToReach(DepthEdgeOptions o, int reach) {
+  for (int* r : {&o.edge_radius, &o.desired_edge_radius})
+    if (*r > 0) *r = std::max(*r, reach);
+  return o;
 }
 
 void checkDepthMap(const DepthView& d) {

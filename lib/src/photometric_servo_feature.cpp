@@ -9,7 +9,10 @@ namespace histvs {
 
 PhotometricServoFeature::PhotometricServoFeature(const PhotometricServoOptions& options,
                                                  const CameraParameters& camera, int width, int height)
-    : options_(options), feature_(options.photometric, camera, width, height), depth_(options.depth, options.depth_edges) {}
+    : options_(options),
+      feature_(options.photometric, camera, width, height),
+      depth_(options.depth,
+             widenedToReach(options.depth_edges, kernels::gradientRadius(options.photometric.gradient))) {}
 
 void PhotometricServoFeature::setDesired(const Frame& desired) {
   feature_.setDesired(desired.image);

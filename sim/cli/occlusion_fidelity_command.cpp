@@ -60,6 +60,10 @@ int runOcclusionFidelity(const Args& a) {
                             row.emplace_back(std::string("histogram_cos_") + axes[j], fmt(r.histogram.bins[j].cosine));
                             row.emplace_back(std::string("histogram_ratio_") + axes[j],
                                              fmt(r.histogram.bins[j].norm_ratio));
+                            row.emplace_back(std::string("photometric_cos_") + axes[j],
+                                             fmt(r.photometric.axis[j].cosine));
+                            row.emplace_back(std::string("photometric_ratio_") + axes[j],
+                                             fmt(r.photometric.axis[j].norm_ratio));
                           }
                           return row;
                         }});

@@ -19,7 +19,7 @@ struct Views {
   // The features' own depth selection, edge rule and all.
   DepthSelector selector;
 
-  explicit Views(const FidelityCase& fc) : c(fc), selector(fc.depth, fc.depth_edges) {
+  Views(const FidelityCase& fc, const DepthEdgeOptions& edges) : c(fc), selector(fc.depth, edges) {
     if (!c.renderer) detail::fail("The fidelity case has no renderer.");
     Vector6d d;
     d << 0, 0, fc.distance_m, 0, 0, 0;
@@ -76,7 +76,7 @@ std::array<double, 6> steps(const FidelityCase& c) {
 }  // namespace
 
 FidelityReport measureFidelity(const FidelityCase& c, const HistogramGridOptions& options) {
-  Views views(c);
+  Views views(c, c.depth_edges);
   HistogramGrid at(options, c.camera, c.width, c.height), des(options, c.camera, c.width, c.height);
   HistogramGrid plus(options, c.camera, c.width, c.height), minus(options, c.camera, c.width, c.height);
   views.compute(at, c.cdMc);
@@ -113,7 +113,8 @@ FidelityReport measureFidelity(const FidelityCase& c, const HistogramGridOptions
 PhotometricFidelity measurePhotometricFidelity(const FidelityCase& c, const PhotometricOptions& options) {
   PhotometricOptions o = options;
   o.interaction_at_desired = false;  // L at cdMc itself
-  Views views(c);
+  // As the photometric feature prepares its maps.
+  Views views(c, widenedToReach(c.depth_edges, kernels::gradientRadius(o.gradient)));
   Photometric feature(o, c.camera, c.width, c.height);
   cv::Mat image, depth, plus, minus, unused;
   views.render(c.cdMc, image, depth);

@@ -44,6 +44,12 @@ struct DepthEdgeOptions {
   void validate() const;
 };
 
+// The options for a feature whose intensity gradient reaches `reach` pixels
+// (kernels::gradientRadius): the pixels whose gradient spans an occlusion
+// edge must carry the near depth (docs/derivation.md [photometric-edge]), so
+// both radii are at least `reach`, unless the rule is off (0).
+DepthEdgeOptions widenedToReach(DepthEdgeOptions options, int reach);
+
 // Every depth must be positive metres, 0 (not measured) or +inf (nothing
 // there); throws InvalidArgument naming the first pixel that is NaN or
 // negative, and its value.
