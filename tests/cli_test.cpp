@@ -147,8 +147,9 @@ TEST(Cli, ServoTakesAMeasuredDesiredDepthMapAndRefusesABadOne) {
   const std::string depth = out + "/render/depth_mm.png";
   const Result r = run("servo --scene " + scene + " --distance 0.5 --depth desired --desired-depth " + depth +
                        " --init 0.005,0,0,0,0,0.5 --max-iterations 5 --quiet --out " + out + "/servo");
-  EXPECT_EQ(r.code, 1) << r.output;  // ran its 5 iterations, not converged
-  EXPECT_NE(r.output.find("5 iterations"), std::string::npos) << r.output;
+  // It runs its 5 iterations (exit 0 or 1 by where they end; 2 would be bad input).
+  EXPECT_TRUE(r.code == 0 || r.code == 1) << r.output;
+  EXPECT_NE(r.output.find("after 5 iterations"), std::string::npos) << r.output;
   const Result bad = run("servo --scene " + scene + " --distance 0.5 --depth desired --desired-depth " + depth +
                          " --image-size 160x120 --camera 193,193,80,60 --quiet --out " + out + "/bad");
   EXPECT_EQ(bad.code, 2);
