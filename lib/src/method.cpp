@@ -204,6 +204,13 @@ void setDepthMode(Method& m, DepthMode mode) {
   for (Stage& s : m.stages) s.histogram.depth = s.photometric.depth = s.zncc.depth = s.orientation.depth = mode;
 }
 
+void setDepthEdgeRadius(Method& m, int radius) {
+  for (Stage& s : m.stages)
+    for (DepthEdgeOptions* e :
+         {&s.histogram.depth_edges, &s.photometric.depth_edges, &s.zncc.depth_edges, &s.orientation.depth_edges})
+      e->edge_radius = e->desired_edge_radius = radius;
+}
+
 std::unique_ptr<ServoFeature> makeFeature(const Stage& stage, const CameraParameters& camera, int width, int height) {
   stage.validate();
   std::unique_ptr<ServoFeature> f;

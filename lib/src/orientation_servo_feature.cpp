@@ -46,7 +46,7 @@ OrientationServoFeature::OrientationServoFeature(const OrientationServoOptions& 
       width_(width),
       height_(height),
       layout_(orientationLayout(options, camera, width, height)),
-      depth_(options.depth),
+      depth_(options.depth, options.depth_edges),
       distance_(static_cast<std::size_t>(layout_.count())),
       scratch_(distance_.size()) {
   table_.assign(static_cast<std::size_t>(layout_.count()) * options_.bins * kernels::kOrientationColumns, 0.0);

@@ -11,7 +11,10 @@ void PhotometricServoOptions::validate() const { photometric.validate(); }
 
 PhotometricServoFeature::PhotometricServoFeature(const PhotometricServoOptions& options,
                                                  const CameraParameters& camera, int width, int height)
-    : options_((options.validate(), options)), feature_(options.photometric, camera, width, height), depth_(options.depth) {}
+    : options_((options.validate(), options)),
+      feature_(options.photometric, camera, width, height),
+      depth_(options.depth,
+             widenedToReach(options.depth_edges, kernels::gradientRadius(options.photometric.gradient))) {}
 
 void PhotometricServoFeature::setDesired(const Frame& desired) {
   feature_.setDesired(desired.image);

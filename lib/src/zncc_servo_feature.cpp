@@ -21,7 +21,11 @@ void ZnccServoOptions::validate() const {
 
 ZnccServoFeature::ZnccServoFeature(const ZnccServoOptions& options, const CameraParameters& camera, int width,
                                    int height)
-    : options_((options.validate(), options)), camera_(camera), width_(width), height_(height), depth_(options.depth) {
+    : options_((options.validate(), options)),
+      camera_(camera),
+      width_(width),
+      height_(height),
+      depth_(options.depth, widenedToReach(options.depth_edges, kernels::gradientRadius(options.gradient))) {
   camera_.validate();
   const int inner_w = width - 2 * options_.border, inner_h = height - 2 * options_.border;
   if (inner_w < 4 * options_.tiles_x || inner_h < 4 * options_.tiles_y)

@@ -14,6 +14,7 @@
 #include "histvs/error.hpp"
 #include "histvs/report.hpp"
 #include "histvs_sim/atomic_file.hpp"
+#include "histvs_sim/depth_map_io.hpp"
 #include "histvs_sim/raycast/scene_loader.hpp"
 #include "histvs_sim/scenario.hpp"
 #include "histvs_sim/scenario_run.hpp"
@@ -30,6 +31,10 @@ struct ServoArgs {
   std::string scenario = "paper-6dof";
   std::string out = "out/servo";
   std::string method;
+  // A measured depth map of the desired view, loaded once the scene is known
+  // (depth_map_io.hpp).
+  std::string desired_depth, depth_size;
+  double depth_scale = 0;
   bool quiet = false;
   bool dry_run = false;
   // One per option given, in the order the options are defined below (the
@@ -130,6 +135,12 @@ sim::Scenario configure(const ServoArgs& a) {
   sim::Scenario s = sim::scenario(a.scenario);
   if (!a.method.empty()) s.method = method(a.method);
   for (const Edit& e : a.edits) e(s);
+  if (!a.desired_depth.empty()) {
+    sim::DepthMapFormat f{a.depth_scale, 0, 0};
+    if (!a.depth_size.empty()) std::tie(f.width, f.height) = parseIntSize("--depth-size", a.depth_size);
+    s.scene.desired_depth =
+        std::make_shared<const cv::Mat>(sim::loadDepthMap(a.desired_depth, f, s.scene.width, s.scene.height));
+  }
   s.method.validate();
   s.scene.validate();
   s.stop.validate();
@@ -295,6 +306,10 @@ void addMethodOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
   edit<std::string>(c, a, "--depth",
                     "constant (the paper) | exact (the current view's depth map) | desired (the desired view's map)",
                     [](S& s, const std::string& v) { setDepthMode(s.method, parse<DepthMode>(v)); });
+  edit<int>(c, a, "--depth-edge-radius",
+            "Occlusion-edge rule radius of the depth-map modes (docs/derivation.md [edge-owner-rule]; default 1, "
+            "and 6 for the desired map with current images; 0: off)",
+            [](S& s, const int& v) { setDepthEdgeRadius(s.method, v); });
   edit<int>(c, a, "--threads", "Threads for the feature passes (results identical for any count)",
             [](S& s, const int& v) {
               for (Stage& st : s.method.stages) st.histogram.grid.threads = st.photometric.photometric.threads = v;
@@ -381,6 +396,10 @@ void addSceneOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
   edit<std::string>(c, a, "--image-size", "Image size WxH in pixels", [](S& s, const std::string& v) {
     std::tie(s.scene.width, s.scene.height) = parseIntSize("--image-size", v);
   });
+  c->add_option("--desired-depth", a->desired_depth,
+                "Measured depth map of the desired view: 16-bit PNG/TIFF or raw float32 (.raw, .f32, .bin)");
+  c->add_option("--depth-scale", a->depth_scale, "Metres per depth unit (default 0.001 for 16-bit, 1 for float32)");
+  c->add_option("--depth-size", a->depth_size, "Size WxH of a raw float32 depth map (default: the image size)");
   edit<int>(c, a, "--supersampling", "k x k samples per pixel in the renderer",
             [](S& s, const int& v) { s.scene.render.supersampling = s.scene.raycast.supersampling = v; });
   edit<std::string>(c, a, "--init", "Initial camera in the desired frame: tx,ty,tz,rx,ry,rz (m, deg)",

@@ -86,6 +86,9 @@ std::string describeMethods();
 
 // Sets the depth mode of every stage.
 void setDepthMode(Method& m, DepthMode mode);
+// Sets every stage's occlusion-edge radii (DepthEdgeOptions::edge_radius and
+// desired_edge_radius; 0 turns the rule off).
+void setDepthEdgeRadius(Method& m, int radius);
 
 // The feature a stage asks for, at an image size and camera.
 std::unique_ptr<ServoFeature> makeFeature(const Stage& stage, const CameraParameters& camera, int width, int height);

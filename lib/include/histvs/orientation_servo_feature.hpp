@@ -35,6 +35,7 @@ struct OrientationServoOptions {
   double sqrt_epsilon = 1e-6;  // sqrt(h + eps) in the residuals
   bool interaction_at_desired = false;
   DepthMode depth = DepthMode::constant;
+  DepthEdgeOptions depth_edges;  // how depth maps are prepared at occlusion edges
   // Tukey weights on the windows, as the intensity feature's ([robust-windows]).
   bool robust = false;
   Implementation implementation = Implementation::simd;

@@ -38,6 +38,9 @@ struct ZnccServoOptions {
   // too (docs/derivation.md [zncc-plane]).
   bool plane = true;
   DepthMode depth = DepthMode::constant;
+  // How depth maps are prepared at occlusion edges; the radii are widened to
+  // the gradient filter's reach ([photometric-edge]).
+  DepthEdgeOptions depth_edges;
   Implementation implementation = Implementation::simd;
 
   // Throws InvalidArgument naming the first bad field.

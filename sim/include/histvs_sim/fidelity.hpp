@@ -29,6 +29,8 @@ struct FidelityCase {
   // Depth given to the feature: the desired distance (constant, the
   // paper), the exact map of the view at cdMc, or the map of the desired view.
   DepthMode depth = DepthMode::constant;
+  // How the map modes prepare the map, as the features do (depth_mode.hpp).
+  DepthEdgeOptions depth_edges;
 };
 
 struct AxisFidelity {
@@ -47,12 +49,13 @@ struct FidelityReport {
 FidelityReport measureFidelity(const FidelityCase& c, const HistogramGridOptions& options);
 
 // The same for any windowed histogram feature: `compute` turns a rendered
-// image (and its depth, as the case's depth mode gives it; empty for
-// constant depth) into histograms (windows x bins) and their Jacobian (row
-// k * bins + i); the bin residuals use sqrt(h + sqrt_epsilon).
+// image (and its depth, as the case's depth mode prepares it with `edges`;
+// empty for constant depth) into histograms (windows x bins) and their
+// Jacobian (row k * bins + i); the bin residuals use sqrt(h + sqrt_epsilon).
 using HistogramFunction =
-    std::function<void(const cv::Mat& image, const cv::Mat& depth, Eigen::MatrixXd& h, RowsX6& dh)>;
-FidelityReport measureHistogramFidelity(const FidelityCase& c, const HistogramFunction& compute, double sqrt_epsilon);
+    std::function<void(const cv::Mat& image, const DepthView& depth, Eigen::MatrixXd& h, RowsX6& dh)>;
+FidelityReport measureHistogramFidelity(const FidelityCase& c, const HistogramFunction& compute, double sqrt_epsilon,
+                                        const DepthEdgeOptions& edges = {});
 
 // The photometric interaction L_I (docs/derivation.md [luminance-interaction]) at cdMc against central
 // differences of the rendered images: per axis and over all six axes.
