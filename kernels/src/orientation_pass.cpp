@@ -43,6 +43,11 @@ void pass(const OrientationPassInput& in, const Pixel* pixels, double* table) {
         // docs/derivation.md [orientation-histogram]: the angle over the
         // circle, the floor convention of [floor-convention] wrapped.
         double tbar = std::atan2(gy, gx) * a;
+        // An angle within kSnap of a bin edge is taken on it: 8-bit images
+        // put many gradients exactly on an edge (0, 45, 90 deg...), and the
+        // vectorised pass, computing in float, must see them there too.
+        const double edge = std::round(tbar);
+        if (std::abs(tbar - edge) < kOrientationSnap) tbar = edge;
         if (tbar < 0) tbar += in.bins;
         int i0 = static_cast<int>(std::floor(tbar));
         if (i0 >= in.bins) i0 = 0, tbar = 0;

@@ -50,6 +50,9 @@ OrientationServoFeature::OrientationServoFeature(const OrientationServoOptions& 
       distance_(static_cast<std::size_t>(layout_.count())),
       scratch_(distance_.size()) {
   table_.assign(static_cast<std::size_t>(layout_.count()) * options_.bins * kernels::kOrientationColumns, 0.0);
+  kernels::OrientationPassInput probe;
+  probe.image.width = width;
+  scratch_floats_.assign(kernels::orientationScratchFloats(probe), 0.0f);
   for (Histograms* h : {&current_, &desired_}) {
     h->h.setZero(layout_.count(), options_.bins);
     h->dh.setZero(static_cast<Eigen::Index>(layout_.count()) * options_.bins, 6);
@@ -60,7 +63,7 @@ OrientationServoFeature::OrientationServoFeature(const OrientationServoOptions& 
 // table's moments into h and dh, bins taken around the circle.
 void OrientationServoFeature::run(const kernels::OrientationPassInput& in, Histograms& out) {
   if (options_.implementation == Implementation::simd)
-    kernels::orientationPass(in, table_.data());
+    kernels::orientationPass(in, table_.data(), scratch_floats_.data());
   else
     kernels::orientationPassScalar(in, table_.data());
   const int bins = options_.bins, cols = kernels::kOrientationColumns;

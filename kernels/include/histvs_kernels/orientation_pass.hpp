@@ -27,6 +27,9 @@
 namespace histvs::kernels {
 
 constexpr int kOrientationColumns = 20;
+// Angles closer than this (in bins) to a bin edge are taken on the edge
+// (docs/derivation.md [orientation-histogram]).
+constexpr double kOrientationSnap = 1e-4;
 
 struct OrientationPassInput {
   GreyImage image;
@@ -51,10 +54,13 @@ constexpr std::size_t orientationTableSize(const OrientationPassInput& in) {
 // Scalar double reference; the table (window-major, then bin, then column)
 // is overwritten.
 void orientationPassScalar(const OrientationPassInput& in, double* table);
+// Floats of scratch orientationPass needs; depends only on the image width.
+std::size_t orientationScratchFloats(const OrientationPassInput& in);
 // Vectorised (Highway, run-time dispatch); the same table to float rounding
 // (a pixel whose angle lies within float rounding of a bin's edge may fall
-// on the other side of it). With in.float_image set, this is the scalar
-// reference. Never allocates.
-void orientationPass(const OrientationPassInput& in, double* table);
+// on the other side of it). With in.float_image set, or more than 64 bins,
+// this is the scalar reference. Never allocates: the caller gives
+// orientationScratchFloats(in) floats of scratch.
+void orientationPass(const OrientationPassInput& in, double* table, float* scratch);
 
 }  // namespace histvs::kernels

@@ -76,6 +76,7 @@ class OrientationServoFeature : public ServoFeature {
   WindowLayout layout_;
   DepthSelector depth_;
   std::vector<double> table_;
+  std::vector<float> scratch_floats_;
   Histograms current_, desired_;
   bool has_desired_ = false;
   std::vector<double> distance_, scratch_;
