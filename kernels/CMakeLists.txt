@@ -10,7 +10,9 @@ add_library(histvs_kernels
   src/photometric_pass_simd.cpp
   src/gaussian_blur.cpp
   src/tile_range.cpp
-  src/tile_range_simd.cpp)
+  src/tile_range_simd.cpp
+  src/joint_histogram.cpp
+  src/joint_histogram_simd.cpp)
 add_library(histvs::kernels ALIAS histvs_kernels)
 target_include_directories(histvs_kernels PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

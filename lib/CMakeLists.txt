@@ -10,6 +10,8 @@ add_library(histvs_lib
   src/control_law.cpp
   src/histogram_servo_feature.cpp
   src/photometric_servo_feature.cpp
+  src/mutual_information.cpp
+  src/mutual_information_servo_feature.cpp
   src/preprocessed_servo_feature.cpp
   src/names.cpp
   src/method.cpp

@@ -18,7 +18,10 @@ add_executable(histvs_tests
   simd_parity_test.cpp
   study_test.cpp
   kernel_form_test.cpp
-  servo_test.cpp)
+  servo_test.cpp
+  mutual_information_test.cpp
+  mi_fidelity_test.cpp
+  mi_servo_test.cpp)
 target_link_libraries(histvs_tests PRIVATE histvs_sim GTest::gtest_main)
 target_compile_options(histvs_tests PRIVATE ${HISTVS_WARNINGS})
 target_compile_definitions(histvs_tests PRIVATE HISTVS_CLI="$<TARGET_FILE:histvs_cli>"

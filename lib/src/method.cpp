@@ -9,8 +9,10 @@ namespace histvs {
 void Stage::validate() const {
   if (kind == StageKind::histogram)
     histogram.validate();
-  else
+  else if (kind == StageKind::photometric)
     photometric.validate();
+  else
+    mutual_information.validate();
   preprocessing.validate();
 }
 
@@ -69,6 +71,16 @@ Method histogramOnly(const char* name, WindowShape window, JacobianForm form, Hi
 }
 
 Method kernelPhotometric() { return Method{}; }
+
+// Mutual-information servoing (Dame & Marchand, T-RO 2011): one MI stage and
+// the Newton step v = -lambda H^-1 G (docs/derivation.md [mi-newton]).
+Method mutualInformation(const char* name) {
+  Method m;
+  m.name = name;
+  m.stages = {Stage{StageKind::mutual_information}};
+  m.control.law = ControlLaw::gauss_newton;
+  return m;
+}
 
 Method robust() {
   Method m = kernelPhotometric();
@@ -148,6 +160,10 @@ const Entry kMethods[] = {
        m.control.adaptive_mu = true;
        return m;
      }},
+    {"mi",
+     "Mutual-information servoing as in Dame & Marchand's T-RO 2011, a peer: joint histogram of 8 bins with cubic "
+     "B-splines, Newton step with the Hessian taken at the desired image",
+     [] { return mutualInformation("mi"); }},
 };
 
 const Entry& entry(const std::string& name) {
@@ -180,7 +196,7 @@ std::string describeMethods() {
 }
 
 void setDepthMode(Method& m, DepthMode mode) {
-  for (Stage& s : m.stages) s.histogram.depth = s.photometric.depth = mode;
+  for (Stage& s : m.stages) s.histogram.depth = s.photometric.depth = s.mutual_information.depth = mode;
 }
 
 std::unique_ptr<ServoFeature> makeFeature(const Stage& stage, const CameraParameters& camera, int width, int height) {
@@ -188,8 +204,10 @@ std::unique_ptr<ServoFeature> makeFeature(const Stage& stage, const CameraParame
   std::unique_ptr<ServoFeature> f;
   if (stage.kind == StageKind::histogram)
     f = std::make_unique<HistogramServoFeature>(stage.histogram, camera, width, height);
-  else
+  else if (stage.kind == StageKind::photometric)
     f = std::make_unique<PhotometricServoFeature>(stage.photometric, camera, width, height);
+  else
+    f = std::make_unique<MutualInformationServoFeature>(stage.mutual_information, camera, width, height);
   if (stage.preprocessing.any()) f = std::make_unique<PreprocessedServoFeature>(std::move(f), stage.preprocessing, width, height);
   return f;
 }

@@ -8,6 +8,7 @@
 #include "histvs/histogram_servo_feature.hpp"
 #include "histvs/implementation.hpp"
 #include "histvs/method.hpp"
+#include "histvs/mutual_information.hpp"
 #include "histvs/servo.hpp"
 
 namespace histvs {
@@ -70,7 +71,18 @@ template <>
 struct Table<StageKind> {
   static constexpr const char* what = "stage kind";
   static constexpr Spelling<StageKind> rows[] = {{StageKind::histogram, "histogram"},
-                                                 {StageKind::photometric, "photometric"}};
+                                                 {StageKind::photometric, "photometric"},
+                                                 {StageKind::mutual_information, "mutual-information"}};
+};
+template <>
+struct Table<MiHessian> {
+  static constexpr const char* what = "MI Hessian";
+  static constexpr Spelling<MiHessian> rows[] = {{MiHessian::desired, "desired"}, {MiHessian::current, "current"}};
+};
+template <>
+struct Table<MiHessianForm> {
+  static constexpr const char* what = "MI Hessian form";
+  static constexpr Spelling<MiHessianForm> rows[] = {{MiHessianForm::paper, "paper"}, {MiHessianForm::exact, "exact"}};
 };
 template <>
 struct Table<ServoStatus> {
@@ -123,6 +135,8 @@ HISTVS_ENUM_NAMES(ControlLaw)
 HISTVS_ENUM_NAMES(DepthMode)
 HISTVS_ENUM_NAMES(Implementation)
 HISTVS_ENUM_NAMES(StageKind)
+HISTVS_ENUM_NAMES(MiHessian)
+HISTVS_ENUM_NAMES(MiHessianForm)
 HISTVS_ENUM_NAMES(ServoStatus)
 
 #undef HISTVS_ENUM_NAMES

@@ -35,8 +35,29 @@ nlohmann::json toJson(const PhotometricServoOptions& o) {
           {"robust", o.robust}};
 }
 
+namespace {
+
+nlohmann::json toJson(const MutualInformationServoOptions& o) {
+  const MutualInformationOptions& m = o.mi;
+  return {{"bins", m.bins},
+          {"spline_order", m.spline_order},
+          {"jacobian", toString(m.jacobian)},
+          {"hessian", toString(m.hessian)},
+          {"hessian_form", toString(m.hessian_form)},
+          {"grid", {m.grid_x, m.grid_y}},
+          {"window", toString(m.window)},
+          {"gradient", toString(m.gradient)},
+          {"border", m.effectiveBorder()},
+          {"implementation", toString(m.implementation)},
+          {"depth", toString(o.depth)}};
+}
+
+}  // namespace
+
 nlohmann::json toJson(const Stage& s) {
-  nlohmann::json j = s.kind == StageKind::histogram ? toJson(s.histogram) : toJson(s.photometric);
+  nlohmann::json j = s.kind == StageKind::histogram     ? toJson(s.histogram)
+                     : s.kind == StageKind::photometric ? toJson(s.photometric)
+                                                        : toJson(s.mutual_information);
   j["kind"] = toString(s.kind);
   j["name"] = s.name();
   j["blur_sigma_px"] = s.preprocessing.blur_sigma;

@@ -62,6 +62,10 @@ void forHistograms(sim::Scenario& s, const char* option, const std::function<voi
   forStages(s, StageKind::histogram, option, [&](Stage& st) { f(st.histogram); });
 }
 
+void forMi(sim::Scenario& s, const char* option, const std::function<void(MutualInformationOptions&)>& f) {
+  forStages(s, StageKind::mutual_information, option, [&](Stage& st) { f(st.mutual_information.mi); });
+}
+
 // --feature K: the method keeps only its stages of kind K (one default stage
 // of that kind if it has none).
 void keepOnly(sim::Scenario& s, StageKind kind) {
@@ -224,7 +228,7 @@ int runServoCommand(const ServoArgs& a) {
 
 void addMethodOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
   using S = sim::Scenario;
-  edit<std::string>(c, a, "--feature", "Keep only the stages of this kind: histogram | photometric",
+  edit<std::string>(c, a, "--feature", "Keep only the stages of this kind: " + choices<StageKind>(),
                     [](S& s, const std::string& v) { keepOnly(s, parse<StageKind>(v)); });
   edit<std::string>(c, a, "--finish", "Photometric finishing stage after the histogram stages: none | photometric",
                     [](S& s, const std::string& v) { setFinish(s, v); });
@@ -265,13 +269,45 @@ void addMethodOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
                       const HistogramLaw l = parse<HistogramLaw>(v);
                       forHistograms(s, "--law", [&](HistogramServoOptions& h) { h.law = l; });
                     });
+  edit<int>(c, a, "--mi-bins", "MI bins Nc (2..64; the histograms carry Nc + 2)", [](S& s, const int& v) {
+    forMi(s, "--mi-bins", [&](MutualInformationOptions& m) { m.bins = v; });
+  });
+  edit<int>(c, a, "--mi-spline-order", "MI B-spline order: 3 (quadratic) | 4 (cubic)", [](S& s, const int& v) {
+    forMi(s, "--mi-spline-order", [&](MutualInformationOptions& m) { m.spline_order = v; });
+  });
+  edit<std::string>(c, a, "--mi-hessian", "Where the MI Hessian is taken: " + choices<MiHessian>(),
+                    [](S& s, const std::string& v) {
+                      const MiHessian h = parse<MiHessian>(v);
+                      forMi(s, "--mi-hessian", [&](MutualInformationOptions& m) { m.hessian = h; });
+                    });
+  edit<std::string>(c, a, "--mi-hessian-form", "First-order part of the MI Hessian: " + choices<MiHessianForm>(),
+                    [](S& s, const std::string& v) {
+                      const MiHessianForm h = parse<MiHessianForm>(v);
+                      forMi(s, "--mi-hessian-form", [&](MutualInformationOptions& m) { m.hessian_form = h; });
+                    });
+  edit<std::string>(c, a, "--mi-jacobian", "MI gradient: spline (the paper) | kernel (docs/derivation.md [mi-kernel-form])",
+                    [](S& s, const std::string& v) {
+                      const JacobianForm f = parse<JacobianForm>(v);
+                      forMi(s, "--mi-jacobian", [&](MutualInformationOptions& m) { m.jacobian = f; });
+                    });
+  edit<std::string>(c, a, "--mi-grid", "MI windows: G or GXxGY (1..16 each; 1: one MI over the image)",
+                    [](S& s, const std::string& v) {
+                      const auto n = parseIntSize("--mi-grid", v.find('x') == std::string::npos ? v + "x" + v : v);
+                      forMi(s, "--mi-grid", [&](MutualInformationOptions& m) { std::tie(m.grid_x, m.grid_y) = n; });
+                    });
+  edit<std::string>(c, a, "--mi-window", "MI window shape: " + choices<WindowShape>(), [](S& s, const std::string& v) {
+    const WindowShape w = parse<WindowShape>(v);
+    forMi(s, "--mi-window", [&](MutualInformationOptions& m) { m.window = w; });
+  });
   // The options below set every stage that has them.
   edit<std::string>(c, a, "--gradient", choices<GradientFilter>(), [](S& s, const std::string& v) {
     const GradientFilter f = parse<GradientFilter>(v);
-    for (Stage& st : s.method.stages) st.histogram.grid.gradient = st.photometric.photometric.gradient = f;
+    for (Stage& st : s.method.stages)
+      st.histogram.grid.gradient = st.photometric.photometric.gradient = st.mutual_information.mi.gradient = f;
   });
   edit<int>(c, a, "--border", "Pixels left out on each side", [](S& s, const int& v) {
-    for (Stage& st : s.method.stages) st.histogram.grid.border = st.photometric.photometric.border = v;
+    for (Stage& st : s.method.stages)
+      st.histogram.grid.border = st.photometric.photometric.border = st.mutual_information.mi.border = v;
   });
   edit<std::string>(c, a, "--interaction", "current | desired", [](S& s, const std::string& v) {
     if (v != "current" && v != "desired")
@@ -290,7 +326,8 @@ void addMethodOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
                     [](S& s, const std::string& v) {
                       const Implementation i = parse<Implementation>(v);
                       for (Stage& st : s.method.stages)
-                        st.histogram.grid.implementation = st.photometric.photometric.implementation = i;
+                        st.histogram.grid.implementation = st.photometric.photometric.implementation =
+                            st.mutual_information.mi.implementation = i;
                     });
   flag(c, a, "--robust",
        "Robust weights: histogram windows (bins law) and photometric pixels spoilt by an occluder or a local "

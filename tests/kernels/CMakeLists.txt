@@ -6,7 +6,8 @@ include(GoogleTest)
 add_executable(histvs_kernel_tests
   histogram_pass_simd_test.cpp
   photometric_pass_simd_test.cpp
-  tile_range_simd_test.cpp)
+  tile_range_simd_test.cpp
+  joint_histogram_simd_test.cpp)
 target_link_libraries(histvs_kernel_tests PRIVATE histvs::kernels GTest::gtest_main)
 target_compile_options(histvs_kernel_tests PRIVATE ${HISTVS_WARNINGS})
 gtest_discover_tests(histvs_kernel_tests DISCOVERY_TIMEOUT 60)

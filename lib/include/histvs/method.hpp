@@ -13,6 +13,7 @@
 #include "histvs/camera.hpp"
 #include "histvs/control_law.hpp"
 #include "histvs/histogram_servo_feature.hpp"
+#include "histvs/mutual_information_servo_feature.hpp"
 #include "histvs/names.hpp"
 #include "histvs/photometric_servo_feature.hpp"
 #include "histvs/preprocessed_servo_feature.hpp"
@@ -22,6 +23,7 @@ namespace histvs {
 enum class StageKind : int {
   histogram,    // the multiple-histogram feature (histogram_servo_feature.hpp)
   photometric,  // the photometric feature (photometric_servo_feature.hpp)
+  mutual_information,  // mutual-information servoing, a peer (mutual_information_servo_feature.hpp)
 };
 
 struct Stage {
@@ -31,6 +33,7 @@ struct Stage {
   StageKind kind = StageKind::histogram;
   HistogramServoOptions histogram;      // read when kind is histogram
   PhotometricServoOptions photometric;  // read when kind is photometric
+  MutualInformationServoOptions mutual_information;  // read when kind is mutual_information
   // What the stage's images, desired and current, go through first.
   Preprocessing preprocessing;
 
@@ -69,7 +72,8 @@ struct Method {
 
 // Every named method, in the order the documentation lists them:
 // photometric, paper, bins-spline, bins-kernel, kernel-photometric,
-// coarse-to-fine, robust, robust-normalized, kernel-photometric-adaptive.
+// coarse-to-fine, robust, robust-normalized, kernel-photometric-adaptive,
+// then the mutual-information peer and its variants (mi, ...).
 std::vector<std::string> methodNames();
 // The method of that name; throws InvalidArgument listing the known names.
 Method method(const std::string& name);

@@ -19,6 +19,8 @@ enum class ControlLaw : int;
 enum class DepthMode : int;
 enum class Implementation : int;
 enum class StageKind : int;
+enum class MiHessian : int;
+enum class MiHessianForm : int;
 enum class ServoStatus : int;
 
 std::string toString(kernels::GradientFilter v);
@@ -29,6 +31,8 @@ std::string toString(ControlLaw v);
 std::string toString(DepthMode v);
 std::string toString(Implementation v);
 std::string toString(StageKind v);
+std::string toString(MiHessian v);
+std::string toString(MiHessianForm v);
 std::string toString(ServoStatus v);
 
 // Defined for each enum above.

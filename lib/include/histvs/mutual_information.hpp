@@ -1,0 +1,117 @@
+#pragma once
+// Mutual information between the current and the desired image, with its
+// gradient and Hessian with respect to the camera pose (Dame & Marchand,
+// "Mutual information-based visual servoing", IEEE T-RO 27(5), 2011;
+// docs/derivation.md section 12): a joint intensity histogram smoothed by
+// B-splines, MI in nats, G = dMI/dr through the image gradient (or the
+// kernel-gradient form), and H, taken at the desired image (the paper's
+// approximation, constant over a run) or at the current one.
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "histvs/camera.hpp"
+#include "histvs/image_view.hpp"
+#include "histvs/implementation.hpp"
+#include "histvs/names.hpp"
+#include "histvs/pose.hpp"
+#include "histvs/window_layout.hpp"
+#include "histvs_kernels/joint_histogram.hpp"
+
+namespace histvs {
+
+// Where the Hessian is taken (docs/derivation.md [mi-hessian-desired]).
+enum class MiHessian : int {
+  desired,  // at the desired image, once per setDesired (the paper)
+  current,  // at each current image
+};
+
+// The first-order part of the Hessian (docs/derivation.md [mi-hessian]).
+enum class MiHessianForm : int {
+  paper,  // sum dp dp^T (1/p_ij - 1/p_i): the paper's eq., and ViSP's template tracker
+  exact,  // sum dp dp^T / p_ij - sum_i dp_i dp_i^T / p_i: the derivative of G
+};
+
+struct MutualInformationOptions {
+  // Nc, the bins over 0..255 (2..64); the histograms carry Nc + 2 with the
+  // spline's tails. The paper's experiments use 8.
+  int bins = 8;
+  // B-spline order of the Parzen windows: 3 (quadratic) or 4 (cubic).
+  int spline_order = 4;
+  // spline: dp/dr through the current image's gradient (the paper);
+  // kernel: the derivative moved onto the window weights and the desired
+  // image (docs/derivation.md [mi-kernel-form]), which needs windows that
+  // vanish on their border (cos2).
+  kernels::JacobianForm jacobian = kernels::JacobianForm::spline;
+  MiHessian hessian = MiHessian::desired;
+  MiHessianForm hessian_form = MiHessianForm::paper;
+  // One MI over the whole image (1 x 1, the paper) or the sum of the MI of
+  // every window of a grid (docs/derivation.md [mi-windows]).
+  int grid_x = 1;
+  int grid_y = 1;
+  // cell: every pixel weighs one (the paper); cos2: smooth windows.
+  WindowShape window = WindowShape::cell;
+  kernels::GradientFilter gradient = kernels::GradientFilter::central;
+  // Pixels left out on each side (raised to the gradient filter's reach
+  // and, for the kernel form, one more for the desired image's gradient).
+  int border = 10;
+  Implementation implementation = Implementation::simd;
+
+  // Throws InvalidArgument naming the first bad field.
+  void validate() const;
+  int effectiveBorder() const;
+};
+
+// MI, its gradient and its Hessian at one image (sums over the windows).
+struct MiDerivatives {
+  double mi = 0;
+  Vector6d gradient = Vector6d::Zero();
+  Matrix6d hessian = Matrix6d::Zero();
+};
+
+class MutualInformation {
+ public:
+  MutualInformation(const MutualInformationOptions& options, const CameraParameters& camera, int width, int height);
+
+  // Keeps a copy of the desired image, its own MI (the maximum the servo
+  // aims at) and, in the desired mode, the Hessian there.
+  void setDesired(const GreyView& desired, const DepthView& depth, double z);
+  bool hasDesired() const { return !desired_.empty(); }
+
+  // MI of the current image against the desired one, G and H (depth: the
+  // map to use, or empty for the constant z).
+  const MiDerivatives& evaluate(const GreyView& current, const DepthView& depth, double z);
+  // The same for non-integer intensities (same size, stride width), with
+  // L_I from a fixed 8-bit image: for derivative checks. hessian: compute H
+  // at these intensities whatever the mode.
+  const MiDerivatives& evaluate(const double* intensities, const GreyView& gradient_image, double z);
+
+  // MI of the desired image with itself.
+  double desiredMi() const { return desired_mi_; }
+  // The Hessian kept from setDesired (desired mode).
+  const Matrix6d& desiredHessian() const { return desired_hessian_; }
+  // p_ij and dp_ij/dr of the last evaluation: window k's (Nc + 2)^2 bins,
+  // row-major (current bin, desired bin), and their six derivatives.
+  const std::vector<double>& table() const { return table_; }
+  int windowCount() const { return layout_.count(); }
+  const MutualInformationOptions& options() const { return options_; }
+
+ private:
+  kernels::JointHistogramInput input(const GreyView& current, const DepthView& depth, double z) const;
+  // MI and G from the table of `in`, and H when asked.
+  void reduce(kernels::JointHistogramInput in, bool with_hessian, MiDerivatives& out);
+  void pass(const kernels::JointHistogramInput& in, double* table) const;
+
+  MutualInformationOptions options_;
+  CameraParameters camera_;
+  int width_, height_;
+  WindowLayout layout_;
+  std::vector<std::uint8_t> desired_;
+  std::vector<float> desired_depth_;
+  std::vector<double> table_, spline_table_, weights_, curvature_;
+  double desired_mi_ = 0;
+  Matrix6d desired_hessian_ = Matrix6d::Zero();
+  MiDerivatives result_;
+};
+
+}  // namespace histvs
