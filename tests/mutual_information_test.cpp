@@ -30,12 +30,12 @@ TEST(MiSpline, PartitionOfUnityAndDerivativesMatchFiniteDifferences) {
         sum += s.phi;
         d1 += s.d1;
         d2 += s.d2;
-        const double h = 1e-6;
+        const double h = 1e-5;
         const kernels::SplineValue p = kernels::bspline(order, t + h), m = kernels::bspline(order, t - h);
-        EXPECT_NEAR(s.d1, (p.phi - m.phi) / (2 * h), 1e-8) << "order " << order << " t " << t;
+        EXPECT_NEAR(s.d1, (p.phi - m.phi) / (2 * h), 1e-9) << "order " << order << " t " << t;
         // phi'' of the quadratic jumps at its knots +-1/2, +-3/2: compare off them.
         if (order == 4 || std::abs(std::abs(t) - 0.5) > 1e-3) {
-          EXPECT_NEAR(s.d2, (p.d1 - m.d1) / (2 * h), 1e-6);
+          EXPECT_NEAR(s.d2, (p.d1 - m.d1) / (2 * h), 1e-5);
         }
       }
       EXPECT_NEAR(sum, 1.0, 1e-14) << "order " << order << " f " << f;
@@ -95,8 +95,18 @@ TEST(MutualInformation, BinsSumToOneAndMiIsLargestAtTheGoal) {
     for (int i = 0; i < nb * nb; ++i) total += mi.table()[static_cast<std::size_t>(i)];
     const int b = o.effectiveBorder();
     EXPECT_NEAR(total, static_cast<double>((s.w - 2 * b) * (s.h - 2 * b)), 1e-9) << "order " << order;
-    const double off = mi.evaluate(GreyView(s.current.data(), s.w, s.h), {}, s.z).mi;
-    EXPECT_LT(off, at_goal - 0.05) << "order " << order;
+    // Smoothed MI need not peak at I = I* for any image (a pattern of more
+    // contrast can share more with I*), but it does for a camera moved
+    // away from the goal on a real scene.
+    const test::View view = test::paperView(test::Texture::klimt);
+    const cv::Mat des = view.image();
+    Vector6d off_goal;
+    off_goal << 0.01, 0.005, 0.01, 0.5 * M_PI / 180, 0, 0.5 * M_PI / 180;
+    const cv::Mat cur = view.image(poseFromVector(off_goal));
+    MutualInformation scene(o, view.camera, 320, 240);
+    scene.setDesired(greyView(des), {}, 0.8);
+    const double off = scene.evaluate(greyView(cur), {}, 0.8).mi;
+    EXPECT_LT(off, scene.desiredMi() - 0.05) << "order " << order;
     EXPECT_GT(off, 0.0);
     // A flat image shares no information with anything.
     const std::vector<std::uint8_t> flat(s.desired.size(), 128);

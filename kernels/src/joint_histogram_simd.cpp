@@ -154,6 +154,7 @@ void JointCurvaturePassTarget(const JointHistogramInput& in, const double* weigh
   const std::uint8_t* gimg = in.gradient_image ? in.gradient_image : in.current.data;
   const std::ptrdiff_t gstride = in.gradient_image ? in.gradient_stride : in.current.stride;
   const Run4 d;
+  const int lanes = static_cast<int>(hn::Lanes(d));
   HWY_ALIGN double sum[48], li[8] = {};
   for (int k = 0; k < in.window_count; ++k) {
     const Window& win = in.windows[k];
@@ -168,10 +169,12 @@ void JointCurvaturePassTarget(const JointHistogramInput& in, const double* weigh
         const Level& c = lv[cur[u]];
         const Level& t = lv[des[u]];
         // sum_ab phi''_a psi_b t_ab: one 4-wide product per current bin.
-        const auto psi = hn::LoadU(d, t.phi);
         auto acc = hn::Zero(d);
-        for (int a = 0; a < 4; ++a)
-          acc = hn::MulAdd(hn::Mul(hn::Set(d, c.d2[a]), psi), hn::LoadU(d, tk + (c.row + a) * nb + t.row), acc);
+        for (int b = 0; b < 4; b += lanes) {
+          const auto psi = hn::LoadU(d, t.phi + b);
+          for (int a = 0; a < 4; ++a)
+            acc = hn::MulAdd(hn::Mul(hn::Set(d, c.d2[a]), psi), hn::LoadU(d, tk + (c.row + a) * nb + t.row + b), acc);
+        }
         const double weight = hn::GetLane(hn::SumOfLanes(d, acc)) * win.wu[u - win.u_begin] * wv * s * s;
         if (weight == 0) continue;
         const double x = (u - cam.u0) / cam.px, iz = 1.0 / depthAt(in.depth, u, v);

@@ -164,6 +164,18 @@ const Entry kMethods[] = {
      "Mutual-information servoing as in Dame & Marchand's T-RO 2011, a peer: joint histogram of 8 bins with cubic "
      "B-splines, Newton step with the Hessian taken at the desired image",
      [] { return mutualInformation("mi"); }},
+    {"mi-coarse-to-fine",
+     "mi with the LM-damped step (mu 0.01), first on images Gaussian-filtered with sigma 3 px, then on the images "
+     "themselves: widens MI's basin enough to converge on the paper and ViSP scenes",
+     [] {
+       Method m = mutualInformation("mi-coarse-to-fine");
+       m.control.law = ControlLaw::levenberg_marquardt;
+       m.control.mu = 0.01;
+       Stage coarse = m.stages[0];
+       coarse.preprocessing.blur_sigma = 3;
+       m.stages.insert(m.stages.begin(), coarse);
+       return m;
+     }},
 };
 
 const Entry& entry(const std::string& name) {
