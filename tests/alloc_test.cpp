@@ -8,6 +8,7 @@
 #include <new>
 
 #include "histvs/histogram_servo_feature.hpp"
+#include "histvs/mutual_information_servo_feature.hpp"
 #include "histvs/photometric_servo_feature.hpp"
 #include "histvs/preprocessed_servo_feature.hpp"
 #include "histvs/servo.hpp"
@@ -109,10 +110,34 @@ TEST(Allocation, RobustAndPreprocessedHistogramFeaturesAllocateNothingPerFrame) 
   }
 }
 
+TEST(Allocation, MutualInformationFeatureAllocatesNothingPerFrame) {
+  const test::View view = test::paperView(test::Texture::klimt);
+  const cv::Mat des = view.image(), cur = view.image(poseFromVector(Vector6d::Constant(0.002)));
+  cv::Mat depth(240, 320, CV_32FC1, cv::Scalar(0.8f));
+  for (JacobianForm form : {JacobianForm::spline, JacobianForm::kernel})
+    for (MiHessian hessian : {MiHessian::desired, MiHessian::current})
+      for (Implementation impl : {Implementation::simd, Implementation::scalar})
+        for (DepthMode mode : {DepthMode::constant, DepthMode::exact}) {
+          MutualInformationServoOptions o;
+          o.mi.jacobian = form;
+          o.mi.window = form == JacobianForm::kernel ? WindowShape::cos2 : WindowShape::cell;
+          o.mi.grid_x = o.mi.grid_y = form == JacobianForm::kernel ? 3 : 1;
+          o.mi.hessian = hessian;
+          o.mi.implementation = impl;
+          o.depth = mode;
+          MutualInformationServoFeature f(o, view.camera, 320, 240);
+          f.setDesired({greyView(des), depthView(depth), 0.8});
+          EXPECT_EQ(allocationsPerFrame(f, Frame{greyView(cur), depthView(depth), 0.8},
+                                        Frame{greyView(des), depthView(depth), 0.8}),
+                    0)
+              << toString(form) << " " << toString(hessian) << " " << toString(impl) << " " << toString(mode);
+        }
+}
+
 TEST(Allocation, ServoStepAllocatesNothingPerFrame) {
   const test::View view = test::paperView(test::Texture::klimt);
   const cv::Mat des = view.image(), cur = view.image(poseFromVector(Vector6d::Constant(0.004)));
-  for (const char* name : {"kernel-photometric", "photometric", "robust", "coarse-to-fine"}) {
+  for (const char* name : {"kernel-photometric", "photometric", "robust", "coarse-to-fine", "mi", "mi-coarse-to-fine"}) {
     Servo servo(method(name), view.camera, 320, 240);
     servo.setDesired({greyView(des), {}, 0.8});
     servo.step({greyView(cur), {}, 0.8});  // the first call with this configuration may allocate

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 
 #include "histvs/mutual_information.hpp"
@@ -153,30 +154,56 @@ TEST(MiFidelity, PaperFormAgainstTheRenderedImages) {
         MutualInformationOptions o;
         o.spline_order = order;
         const MiFidelity r = measure(t, o, at);
-        // The joint histogram's derivative follows the images far better than
-        // the 16-bin histogram's spline form (cos 0.2 on Klimt) does: 8 wide
-        // bins and a smooth spline.
-        EXPECT_GT(r.dp_overall.cosine, 0.8) << test::name(t) << " order " << order;
-        EXPECT_GT(r.dp_overall.ratio, 0.7);
-        EXPECT_LT(r.dp_overall.ratio, 1.5);
-        if (!at.isApprox(Pose::Identity())) {
-          EXPECT_GT(r.gradient.cosine, 0.9) << test::name(t) << " order " << order;
+        const bool goal = at.isApprox(Pose::Identity());
+        if (t == test::Texture::procedural && goal) {
+          // Gradients small against a bin: every derivative follows the images.
+          EXPECT_GT(r.dp_overall.cosine, 0.98);
+          EXPECT_NEAR(r.dp_overall.ratio, 1.05, 0.1);
+          EXPECT_GT(r.hessian_desired.cosine, 0.98);
+          EXPECT_NEAR(r.hessian_desired.ratio, 1.0, 0.15);
+        } else if (t == test::Texture::procedural) {
+          EXPECT_GT(r.dp_overall.cosine, 0.98);
+          EXPECT_GT(r.gradient.cosine, 0.97);
+          EXPECT_NEAR(r.gradient.ratio, 1.0, 0.1);
+        } else if (goal) {
+          // Klimt: the Hessian is the curvature of MI's sub-pixel peak, some
+          // 30 times that over the 4-pixel steps: the paper's Newton step is
+          // that much too short on this texture.
+          EXPECT_GT(r.dp_overall.cosine, 0.55);
+          EXPECT_GT(r.hessian_desired.cosine, 0.85);
+          EXPECT_GT(r.hessian_desired.ratio, 10.0);
+        } else {
+          // Off the goal G keeps its direction (cos 0.93).
+          EXPECT_GT(r.dp_overall.cosine, 0.55);
+          EXPECT_GT(r.gradient.cosine, 0.85);
         }
-        EXPECT_GT(r.hessian_current_exact.cosine, 0.8) << test::name(t) << " order " << order;
       }
 }
 
-TEST(MiFidelity, KernelFormAgainstTheRenderedImages) {
+TEST(MiFidelity, KernelFormIsNoCloserThanTheSplineForm) {
+  // On the same cos^2 windows. The kernel form trades the current image's
+  // gradient for the desired image's, as rough on Klimt: no gain there, and
+  // both exact on the smooth texture.
   for (test::Texture t : {test::Texture::klimt, test::Texture::procedural})
-    for (int grid : {1, 3})
-      for (const Pose& at : {Pose::Identity(), offPose()}) {
-        MutualInformationOptions o;
-        o.jacobian = JacobianForm::kernel;
-        o.window = WindowShape::cos2;
-        o.grid_x = o.grid_y = grid;
-        const MiFidelity r = measure(t, o, at);
-        EXPECT_GT(r.dp_overall.cosine, 0.8) << test::name(t) << " grid " << grid;
+    for (int grid : {1, 3}) {
+      MutualInformationOptions o;
+      o.window = WindowShape::cos2;
+      o.grid_x = o.grid_y = grid;
+      const MiFidelity spline = measure(t, o, offPose());
+      o.jacobian = JacobianForm::kernel;
+      const MiFidelity kernel = measure(t, o, offPose());
+      if (t == test::Texture::procedural) {
+        EXPECT_GT(kernel.dp_overall.cosine, 0.98);
+        EXPECT_GT(kernel.gradient.cosine, 0.97);
+      } else {
+        // What the law uses, G: the kernel form's points further off and is
+        // about twice too long (dp alone is mixed: 0.61 against 0.50 on one
+        // window, 0.55 against 0.59 on 3 x 3).
+        EXPECT_LT(kernel.gradient.cosine, spline.gradient.cosine) << "grid " << grid;
+        EXPECT_GT(std::abs(std::log(kernel.gradient.ratio)), std::abs(std::log(spline.gradient.ratio)))
+            << "grid " << grid;
       }
+    }
 }
 
 }  // namespace

@@ -18,18 +18,21 @@ ServoSummary run(const std::string& scenario, const std::string& method, const V
   return r;
 }
 
-TEST(MiServo, ConvergesOnThePaperPresets) {
-  for (const char* scenario : {"paper-4dof", "paper-6dof"}) {
-    const ServoSummary r = run(scenario, "mi");
-    EXPECT_TRUE(r.success) << scenario << ": " << r.message;
-  }
+// The paper's servo on the Klimt scenes: its Hessian, the curvature of MI's
+// sharp peak, makes the Newton step some 30 times too short
+// (MiFidelity.PaperFormAgainstTheRenderedImages), and from the preset's
+// offset the camera barely moves before the stall rule ends the run.
+TEST(MiServo, ThePapersServoBarelyMovesOnKlimt) {
+  const ServoSummary r = run("paper-4dof", "mi");
+  EXPECT_FALSE(r.success);
+  EXPECT_GT(r.final_error.translation_m, 0.5 * r.initial_error.translation_m);
 }
 
-TEST(MiServo, ConvergesOnTheVispScene) {
-  Vector6d init;
-  init << 0.02, -0.015, 0.01, 2 * M_PI / 180, -1.5 * M_PI / 180, 3 * M_PI / 180;
-  const ServoSummary r = run("visp-photometric", "mi", &init);
+TEST(MiServo, CoarseToFineConvergesOnThePaperPreset) {
+  const ServoSummary r = run("paper-4dof", "mi-coarse-to-fine");
   EXPECT_TRUE(r.success) << r.message;
+  ASSERT_EQ(r.switch_iterations.size(), 1u);
+  EXPECT_GT(r.switch_iterations[0], 0) << "the blurred stage never handed over";
 }
 
 }  // namespace

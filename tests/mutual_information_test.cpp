@@ -21,8 +21,11 @@ using namespace histvs;
 namespace {
 
 TEST(MiSpline, PartitionOfUnityAndDerivativesMatchFiniteDifferences) {
+  // Off the knots: 8-bit intensities never land on the quadratic's, where
+  // phi'' jumps (Ibar = k + 1/2 needs 2 I (Nc - 1) = 255 (2k + 1), even =
+  // odd); the cubic is C^2 across its own.
   for (int order : {3, 4})
-    for (double f = 0; f <= 1.0; f += 0.0625) {
+    for (double f = 0.03; f < 1.0; f += 0.0625) {
       double sum = 0, d1 = 0, d2 = 0;
       for (int q = 0; q < 4; ++q) {
         const double t = f + 1 - q;
@@ -33,10 +36,7 @@ TEST(MiSpline, PartitionOfUnityAndDerivativesMatchFiniteDifferences) {
         const double h = 1e-5;
         const kernels::SplineValue p = kernels::bspline(order, t + h), m = kernels::bspline(order, t - h);
         EXPECT_NEAR(s.d1, (p.phi - m.phi) / (2 * h), 1e-9) << "order " << order << " t " << t;
-        // phi'' of the quadratic jumps at its knots +-1/2, +-3/2: compare off them.
-        if (order == 4 || std::abs(std::abs(t) - 0.5) > 1e-3) {
-          EXPECT_NEAR(s.d2, (p.d1 - m.d1) / (2 * h), 1e-5);
-        }
+        EXPECT_NEAR(s.d2, (p.d1 - m.d1) / (2 * h), 1e-6) << "order " << order << " t " << t;
       }
       EXPECT_NEAR(sum, 1.0, 1e-14) << "order " << order << " f " << f;
       EXPECT_NEAR(d1, 0.0, 1e-14);
