@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "histvs_kernels/gradient.hpp"
+#include "joint_histogram_pixel.hpp"
 
 namespace histvs::kernels {
 
@@ -23,36 +24,11 @@ SplineValue bspline(int order, double t) {
 
 namespace {
 
-// docs/derivation.md [mi-bins]: the base bin i0 = floor(Ibar) (at most
-// Nc - 2, so that Ibar = Nc - 1 keeps f = 1) and the four bins i0 - 1 ..
-// i0 + 2 it reaches, stored at rows i0 .. i0 + 3.
-struct Footprint {
-  int row = 0;                           // stored index of bin i0 - 1
-  SplineValue s[4];                      // phi(Ibar - i) for i = i0 - 1 .. i0 + 2
-};
+using joint_detail::depthAt;
+using joint_detail::luminanceRow;
 
-inline Footprint footprint(double ibar, int bins, int order) {
-  Footprint fp;
-  const int i0 = std::clamp(static_cast<int>(std::floor(ibar)), 0, bins - 2);
-  fp.row = i0;
-  const double f = ibar - i0;
-  for (int q = 0; q < 4; ++q) fp.s[q] = bspline(order, f + 1 - q);
-  return fp;
-}
-
-inline double depthAt(const Depth& d, int u, int v) {
-  return d.data ? d.data[static_cast<std::ptrdiff_t>(v) * d.stride + u] : d.constant_z;
-}
-
-// docs/derivation.md [luminance-interaction]: L_I = -(Ix Lx + Iy Ly).
-inline void luminanceRow(double ix, double iy, double x, double y, double iz, double* li) {
-  li[0] = ix * iz;
-  li[1] = iy * iz;
-  li[2] = -(x * ix + y * iy) * iz;
-  li[3] = -x * y * ix - (1 + y * y) * iy;
-  li[4] = (1 + x * x) * ix + x * y * iy;
-  li[5] = -y * ix + x * iy;
-}
+using joint_detail::footprint;
+using joint_detail::Footprint;
 
 struct Pixel {
   int u, v;
@@ -131,12 +107,8 @@ void jointHistogramPassScalar(const JointHistogramInput& in, double* table) {
     for (int b = 0; b < 4; ++b) {
       const double psi = fd.s[b].phi, dpsi = fd.s[b].d1;
       const double Gx = psi * p.gx + p.w * dpsi * dx, Gy = psi * p.gy + p.w * dpsi * dy, wd = p.w * psi;
-      const double c[6] = {-Gx * iz + wd * div[0],
-                           -Gy * iz + wd * div[1],
-                           (Gx * x + Gy * y) * iz + wd * div[2],
-                           Gx * x * y + Gy * (1 + y * y) + wd * div[3],
-                           -Gx * (1 + x * x) - Gy * x * y + wd * div[4],
-                           Gx * y - Gy * x};
+      double c[6];
+      joint_detail::kernelWeight(Gx, Gy, wd, x, y, iz, div, c);
       for (int a = 0; a < 4; ++a) {
         double* row = D + ((fc.row + a) * nb + fd.row + b) * 6;
         for (int j = 0; j < 6; ++j) row[j] += fc.s[a].phi * c[j];

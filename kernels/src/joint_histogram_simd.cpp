@@ -13,6 +13,7 @@
 #include <cmath>
 
 #include "histvs_kernels/gradient.hpp"
+#include "joint_histogram_pixel.hpp"
 
 #ifndef HISTVS_KERNELS_JOINT_HISTOGRAM_SIMD_SHARED_
 #define HISTVS_KERNELS_JOINT_HISTOGRAM_SIMD_SHARED_
@@ -27,32 +28,18 @@ struct Level {
 inline void levels(int bins, int order, Level* out) {
   const double s = (bins - 1) / 255.0;
   for (int i = 0; i < 256; ++i) {
-    const double ibar = i * s;
-    const int i0 = std::clamp(static_cast<int>(std::floor(ibar)), 0, bins - 2);
-    const double f = ibar - i0;
-    out[i].row = i0;
+    const joint_detail::Footprint fp = joint_detail::footprint(i * s, bins, order);
+    out[i].row = fp.row;
     for (int q = 0; q < 4; ++q) {
-      const SplineValue v = bspline(order, f + 1 - q);
-      out[i].phi[q] = v.phi;
-      out[i].d1[q] = v.d1;
-      out[i].d2[q] = v.d2;
+      out[i].phi[q] = fp.s[q].phi;
+      out[i].d1[q] = fp.s[q].d1;
+      out[i].d2[q] = fp.s[q].d2;
     }
   }
 }
 
-inline double depthAt(const Depth& d, int u, int v) {
-  return d.data ? d.data[static_cast<std::ptrdiff_t>(v) * d.stride + u] : d.constant_z;
-}
-
-// docs/derivation.md [luminance-interaction].
-inline void luminanceRow(double ix, double iy, double x, double y, double iz, double* li) {
-  li[0] = ix * iz;
-  li[1] = iy * iz;
-  li[2] = -(x * ix + y * iy) * iz;
-  li[3] = -x * y * ix - (1 + y * y) * iy;
-  li[4] = (1 + x * x) * ix + x * y * iy;
-  li[5] = -y * ix + x * iy;
-}
+using joint_detail::depthAt;
+using joint_detail::luminanceRow;
 
 }  // namespace histvs::kernels::joint_simd
 #endif  // HISTVS_KERNELS_JOINT_HISTOGRAM_SIMD_SHARED_
@@ -130,13 +117,7 @@ void JointHistogramPassTarget(const JointHistogramInput& in, double* table) {
         for (int b = 0; b < 4; ++b) {
           const double psi = t.phi[b], dpsi = t.d1[b];
           const double Gx = psi * gx + w * dpsi * dx, Gy = psi * gy + w * dpsi * dy, wd = w * psi;
-          double* r = rowD + 6 * b;
-          r[0] = -Gx * iz + wd * div[0];
-          r[1] = -Gy * iz + wd * div[1];
-          r[2] = (Gx * x + Gy * y) * iz + wd * div[2];
-          r[3] = Gx * x * y + Gy * (1 + y * y) + wd * div[3];
-          r[4] = -Gx * (1 + x * x) - Gy * x * y + wd * div[4];
-          r[5] = Gx * y - Gy * x;
+          joint_detail::kernelWeight(Gx, Gy, wd, x, y, iz, div, rowD + 6 * b);
         }
         for (int a = 0; a < 4; ++a) AddScaled(Drow + a * nb * 6, rowD, c.phi[a], 24);
       }
