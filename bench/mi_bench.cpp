@@ -13,6 +13,7 @@
 #include "histvs/mutual_information_servo_feature.hpp"
 #include "histvs/opencv_interop.hpp"
 #include "histvs/photometric_servo_feature.hpp"
+#include "histvs/servo.hpp"
 #include "histvs/window_layout.hpp"
 
 namespace histvs::bench {
@@ -76,7 +77,35 @@ void featureFrame(benchmark::State& state, const Options& o, int w, int h) {
   state.SetItemsProcessed(state.iterations() * static_cast<long>(w) * h);
 }
 
+// One Servo::step (feature, law, rules) of a method's first or last stage,
+// with the rules that would end or switch it turned off.
+void servoStep(benchmark::State& state, const std::string& name, bool last, int w, int h) {
+  const BenchImages& im = benchImages(w, h);
+  Method m = method(name);
+  m.stages = {last ? m.stages.back() : m.stages.front()};
+  StopRules stop;
+  stop.max_iterations = 1 << 30;
+  stop.velocity = 0;
+  stop.stall_iterations = 0;
+  stop.lost_rising_iterations = 0;
+  Servo servo(m, im.camera, w, h, stop);
+  servo.setDesired({greyView(im.desired), {}, 0.8});
+  for (auto _ : state) {
+    const ServoStep s = servo.step({greyView(im.current), {}, 0.8});
+    benchmark::DoNotOptimize(s.velocity.data());
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(w) * h);
+}
+
 bool registerAll() {
+  for (const char* name : {"photometric", "kernel-photometric", "robust", "robust-normalized", "mi", "mi-coarse-to-fine"})
+    for (bool last : {false, true})
+      benchmark::RegisterBenchmark(("mi/servo_step/method:" + std::string(name) + (last ? "/stage:last" : "/stage:first") +
+                                    "/size:320x240")
+                                       .c_str(),
+                                   [=](benchmark::State& s) { servoStep(s, name, last, 320, 240); })
+          ->Unit(benchmark::kMicrosecond)
+          ->UseRealTime();
   for (auto [w, h] : {std::pair{320, 240}, {640, 480}}) {
     const std::string size = "/size:" + std::to_string(w) + "x" + std::to_string(h);
     for (bool simd : {false, true}) {
