@@ -14,6 +14,7 @@ void MutualInformationOptions::validate() const {
   if (grid_x < 1 || grid_x > 16) detail::fail("MI grid width grid_x must be in 1..16, got ", grid_x, ".");
   if (grid_y < 1 || grid_y > 16) detail::fail("MI grid height grid_y must be in 1..16, got ", grid_y, ".");
   if (border < 0) detail::fail("MI border must be non-negative, got ", border, ".");
+  // An enum field holding no declared value fails here, with its sentence.
   (void)toString(jacobian);
   (void)toString(hessian);
   (void)toString(hessian_form);
@@ -32,6 +33,7 @@ WindowLayout makeLayout(const MutualInformationOptions& o, const CameraParameter
   o.validate();
   camera.validate();
   const int b = o.effectiveBorder();
+  // At least four pixels per window along each axis.
   if (width - 2 * b < 4 * o.grid_x || height - 2 * b < 4 * o.grid_y)
     detail::fail("A ", width, " x ", height, " image with a border of ", b, " pixels has no room for a ", o.grid_x,
                  " x ", o.grid_y, " grid of MI windows.");

@@ -49,11 +49,12 @@ struct MutualInformationOptions {
   // every window of a grid (docs/derivation.md [mi-windows]).
   int grid_x = 1;
   int grid_y = 1;
-  // cell: every pixel weighs one (the paper); cos2: smooth windows.
+  // cell: every pixel weighs one (the paper); cos2: smooth windows;
+  // gaussian: cells weighted with sigma half the cell size.
   WindowShape window = WindowShape::cell;
   kernels::GradientFilter gradient = kernels::GradientFilter::central;
-  // Pixels left out on each side (raised to the gradient filter's reach
-  // and, for the kernel form, one more for the desired image's gradient).
+  // Pixels left out on each side (raised to the gradient filter's reach,
+  // and to one for the depth map's gradient in the kernel form).
   int border = 10;
   Implementation implementation = Implementation::simd;
 
@@ -82,16 +83,18 @@ class MutualInformation {
   // map to use, or empty for the constant z).
   const MiDerivatives& evaluate(const GreyView& current, const DepthView& depth, double z);
   // The same for non-integer intensities (same size, stride width), with
-  // L_I from a fixed 8-bit image: for derivative checks. hessian: compute H
-  // at these intensities whatever the mode.
+  // L_I from a fixed 8-bit image and H taken at these intensities whatever
+  // the mode: for derivative checks.
   const MiDerivatives& evaluate(const double* intensities, const GreyView& gradient_image, double z);
 
   // MI of the desired image with itself.
   double desiredMi() const { return desired_mi_; }
   // The Hessian kept from setDesired (desired mode).
   const Matrix6d& desiredHessian() const { return desired_hessian_; }
-  // p_ij and dp_ij/dr of the last evaluation: window k's (Nc + 2)^2 bins,
-  // row-major (current bin, desired bin), and their six derivatives.
+  // The last evaluation's sums P and D (kernels/joint_histogram.hpp), per
+  // window: (Nc + 2)^2 bins row-major (current bin, desired bin), then
+  // their six derivatives; divided by the window's total (the sum of P)
+  // they are p_ij and dp_ij/dr.
   const std::vector<double>& table() const { return table_; }
   int windowCount() const { return layout_.count(); }
   const MutualInformationOptions& options() const { return options_; }
