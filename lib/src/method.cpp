@@ -166,7 +166,7 @@ const Entry kMethods[] = {
      [] { return mutualInformation("mi"); }},
     {"mi-coarse-to-fine",
      "mi with the LM-damped step (mu 0.01), first on images Gaussian-filtered with sigma 3 px, then on the images "
-     "themselves: widens MI's basin enough to converge on the paper and ViSP scenes",
+     "themselves: the MI peer with a basin wide enough to compare (MI's answer to exposure changes)",
      [] {
        Method m = mutualInformation("mi-coarse-to-fine");
        m.control.law = ControlLaw::levenberg_marquardt;
