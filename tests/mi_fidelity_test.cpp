@@ -12,6 +12,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include <opencv2/imgproc.hpp>
+
 #include "histvs/mutual_information.hpp"
 #include "test_scenes.hpp"
 
@@ -72,11 +74,19 @@ Eigen::MatrixXd histogramJacobian(const MutualInformation& mi) {
   return d;
 }
 
-MiFidelity measure(test::Texture t, MutualInformationOptions o, const Pose& at) {
+// The view at cdMc, Gaussian-filtered with sigma `blur` px when positive
+// (the pre-filter of mi-coarse-to-fine's first stage).
+cv::Mat render(const test::View& view, const Pose& cdMc, double blur) {
+  cv::Mat image = view.image(cdMc);
+  if (blur > 0) cv::GaussianBlur(image, image, cv::Size(0, 0), blur, blur, cv::BORDER_REPLICATE);
+  return image;
+}
+
+MiFidelity measure(test::Texture t, MutualInformationOptions o, const Pose& at, double blur = 0) {
   const test::View view = test::paperView(t);
   o.hessian = MiHessian::desired;
   MutualInformation mi(o, view.camera, view.width, view.height);
-  const cv::Mat des = view.image(), cur = view.image(at);
+  const cv::Mat des = render(view, Pose::Identity(), blur), cur = render(view, at, blur);
   mi.setDesired(greyView(des), {}, view.distance);
   const Matrix6d h_desired = mi.desiredHessian();
   const MiDerivatives here = mi.evaluate(greyView(cur), {}, view.distance);
@@ -100,7 +110,7 @@ MiFidelity measure(test::Texture t, MutualInformationOptions o, const Pose& at) 
   for (int j = 0; j < 6; ++j) {
     Vector6d xi = Vector6d::Zero();
     xi(j) = h[j];
-    const cv::Mat plus = view.image(at * expSE3(xi)), minus = view.image(at * expSE3(-xi));
+    const cv::Mat plus = render(view, at * expSE3(xi), blur), minus = render(view, at * expSE3(-xi), blur);
     const MiDerivatives dplus = mi.evaluate(greyView(plus), {}, view.distance);
     const Eigen::VectorXd pp = histogram(mi);
     const MiDerivatives dminus = mi.evaluate(greyView(minus), {}, view.distance);
@@ -128,8 +138,8 @@ MiFidelity measure(test::Texture t, MutualInformationOptions o, const Pose& at) 
   rep.hessian_desired = agree(flat(hd_an), flat(h_fd));
   rep.hessian_current_paper = agree(flat(hp_an), flat(h_fd));
   rep.hessian_current_exact = agree(flat(he_an), flat(h_fd));
-  std::printf("  %-10s %-6s %dx%d %-4s order %d bins %d %s | dp cos/ratio per axis:", test::name(t).c_str(),
-              toString(o.jacobian).c_str(), o.grid_x, o.grid_y, toString(o.window).c_str(), o.spline_order, o.bins,
+  std::printf("  %-10s blur %.0f %-6s %dx%d %-4s order %d bins %d %s | dp cos/ratio per axis:", test::name(t).c_str(),
+              blur, toString(o.jacobian).c_str(), o.grid_x, o.grid_y, toString(o.window).c_str(), o.spline_order, o.bins,
               at.isApprox(Pose::Identity()) ? "goal    " : "off-goal");
   for (const Agreement& a : rep.dp) std::printf(" %.2f/%.2f", a.cosine, a.ratio);
   std::printf(" | dp %.3f/%.2f | G %.3f/%.2f | H desired %.3f/%.2f, current paper %.3f/%.2f, exact %.3f/%.2f\n",
@@ -178,6 +188,17 @@ TEST(MiFidelity, PaperFormAgainstTheRenderedImages) {
           EXPECT_GT(r.gradient.cosine, 0.85);
         }
       }
+}
+
+TEST(MiFidelity, APrefilterBringsTheHessianToTheMotionOnKlimt) {
+  // mi-coarse-to-fine's first stage: blurred with sigma 3 px, MI's peak
+  // widens and the Hessian at the goal comes within a small factor of the
+  // curvature the 4-pixel steps see (30 times without).
+  const MiFidelity r = measure(test::Texture::klimt, {}, Pose::Identity(), 3);
+  EXPECT_GT(r.hessian_desired.cosine, 0.95);
+  EXPECT_LT(r.hessian_desired.ratio, 3.0);
+  const MiFidelity off = measure(test::Texture::klimt, {}, offPose(), 3);
+  EXPECT_GT(off.gradient.cosine, 0.95);
 }
 
 TEST(MiFidelity, KernelFormIsNoCloserThanTheSplineForm) {
