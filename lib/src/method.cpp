@@ -82,6 +82,18 @@ Method mutualInformation(const char* name) {
   return m;
 }
 
+// The first stage on images blurred with sigma 3 px and the LM step
+// (docs/peers.md section 3 says why MI needs both).
+Method miCoarseToFine(const char* name) {
+  Method m = mutualInformation(name);
+  m.control.law = ControlLaw::levenberg_marquardt;
+  m.control.mu = 0.01;
+  Stage coarse = m.stages[0];
+  coarse.preprocessing.blur_sigma = 3;
+  m.stages.insert(m.stages.begin(), coarse);
+  return m;
+}
+
 Method robust() {
   Method m = kernelPhotometric();
   m.name = "robust";
@@ -167,13 +179,15 @@ const Entry kMethods[] = {
     {"mi-coarse-to-fine",
      "mi with the LM-damped step (mu 0.01), first on images Gaussian-filtered with sigma 3 px, then on the images "
      "themselves: the MI peer with a basin wide enough to compare (MI's answer to exposure changes)",
+     [] { return miCoarseToFine("mi-coarse-to-fine"); }},
+    {"mi-grid",
+     "mi-coarse-to-fine with the MI of each of 3 x 3 cos^2 windows summed: slower, and finer at the end",
      [] {
-       Method m = mutualInformation("mi-coarse-to-fine");
-       m.control.law = ControlLaw::levenberg_marquardt;
-       m.control.mu = 0.01;
-       Stage coarse = m.stages[0];
-       coarse.preprocessing.blur_sigma = 3;
-       m.stages.insert(m.stages.begin(), coarse);
+       Method m = miCoarseToFine("mi-grid");
+       for (Stage& s : m.stages) {
+         s.mutual_information.mi.grid_x = s.mutual_information.mi.grid_y = 3;
+         s.mutual_information.mi.window = WindowShape::cos2;
+       }
        return m;
      }},
 };
