@@ -98,7 +98,8 @@ void servoStep(benchmark::State& state, const std::string& name, bool last, int 
 }
 
 bool registerAll() {
-  for (const char* name : {"photometric", "kernel-photometric", "robust", "robust-normalized", "mi", "mi-coarse-to-fine"})
+  for (const char* name :
+       {"photometric", "kernel-photometric", "robust", "robust-normalized", "mi", "mi-coarse-to-fine", "mi-grid"})
     for (bool last : {false, true})
       benchmark::RegisterBenchmark(("mi/servo_step/method:" + std::string(name) + (last ? "/stage:last" : "/stage:first") +
                                     "/size:320x240")
