@@ -15,7 +15,10 @@ add_library(histvs_kernels
   src/zncc_pass_simd.cpp
   src/orientation_pass.cpp
   src/orientation_pass_simd.cpp
-  src/depth_edges.cpp)
+  src/depth_edges.cpp
+
+  src/joint_histogram.cpp
+  src/joint_histogram_simd.cpp)
 add_library(histvs::kernels ALIAS histvs_kernels)
 target_include_directories(histvs_kernels PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -23,6 +23,9 @@ add_executable(histvs_tests
   servo_test.cpp
   zncc_test.cpp
   orientation_test.cpp
+  mutual_information_test.cpp
+  mi_fidelity_test.cpp
+  mi_servo_test.cpp
   submit_test.cpp)
 # histvs_cli_commands for submit_test, which feeds the Slurm output parsers directly.
 target_link_libraries(histvs_tests PRIVATE histvs_sim histvs_cli_commands GTest::gtest_main)

@@ -8,10 +8,21 @@ namespace histvs {
 
 void Stage::validate() const {
   switch (kind) {
-    case StageKind::histogram: histogram.validate(); break;
-    case StageKind::photometric: photometric.validate(); break;
-    case StageKind::zncc: zncc.validate(); break;
-    case StageKind::orientation: orientation.validate(); break;
+    case StageKind::histogram:
+      histogram.validate();
+      break;
+    case StageKind::photometric:
+      photometric.validate();
+      break;
+    case StageKind::zncc:
+      zncc.validate();
+      break;
+    case StageKind::orientation:
+      orientation.validate();
+      break;
+    case StageKind::mutual_information:
+      mutual_information.validate();
+      break;
   }
   preprocessing.validate();
 }
@@ -71,6 +82,28 @@ Method histogramOnly(const char* name, WindowShape window, JacobianForm form, Hi
 }
 
 Method kernelPhotometric() { return Method{}; }
+
+// Mutual-information servoing (Dame & Marchand, T-RO 2011): one MI stage and
+// the Newton step v = -lambda H^-1 G (docs/derivation.md [mi-newton]).
+Method mutualInformation(const char* name) {
+  Method m;
+  m.name = name;
+  m.stages = {Stage{StageKind::mutual_information}};
+  m.control.law = ControlLaw::gauss_newton;
+  return m;
+}
+
+// The first stage on images blurred with sigma 3 px and the LM step
+// (docs/peers.md section 3 says why MI needs both).
+Method miCoarseToFine(const char* name) {
+  Method m = mutualInformation(name);
+  m.control.law = ControlLaw::levenberg_marquardt;
+  m.control.mu = 0.01;
+  Stage coarse = m.stages[0];
+  coarse.preprocessing.blur_sigma = 3;
+  m.stages.insert(m.stages.begin(), coarse);
+  return m;
+}
 
 Method robust() {
   Method m = kernelPhotometric();
@@ -160,13 +193,29 @@ const Entry kMethods[] = {
        m.stages = {Stage{StageKind::orientation}, Stage{StageKind::zncc}};
        return m;
      }},
-    {"kernel-photometric-adaptive",
-     "kernel-photometric with adaptive LM damping starting at mu 0.1",
+    {"kernel-photometric-adaptive", "kernel-photometric with adaptive LM damping starting at mu 0.1",
      [] {
        Method m = kernelPhotometric();
        m.name = "kernel-photometric-adaptive";
        m.control.mu = 0.1;
        m.control.adaptive_mu = true;
+       return m;
+     }},
+    {"mi",
+     "Mutual-information servoing as in Dame & Marchand's T-RO 2011, a peer: joint histogram of 8 bins with cubic "
+     "B-splines, Newton step with the Hessian taken at the desired image",
+     [] { return mutualInformation("mi"); }},
+    {"mi-coarse-to-fine",
+     "mi with the LM-damped step (mu 0.01), first on images Gaussian-filtered with sigma 3 px, then on the images "
+     "themselves: the MI peer with a basin wide enough to compare (MI's answer to exposure changes)",
+     [] { return miCoarseToFine("mi-coarse-to-fine"); }},
+    {"mi-grid", "mi-coarse-to-fine with the MI of each of 3 x 3 cos^2 windows summed: slower, and finer at the end",
+     [] {
+       Method m = miCoarseToFine("mi-grid");
+       for (Stage& s : m.stages) {
+         s.mutual_information.mi.grid_x = s.mutual_information.mi.grid_y = 3;
+         s.mutual_information.mi.window = WindowShape::cos2;
+       }
        return m;
      }},
 };
@@ -201,13 +250,14 @@ std::string describeMethods() {
 }
 
 void setDepthMode(Method& m, DepthMode mode) {
-  for (Stage& s : m.stages) s.histogram.depth = s.photometric.depth = s.zncc.depth = s.orientation.depth = mode;
+  for (Stage& s : m.stages)
+    s.histogram.depth = s.photometric.depth = s.zncc.depth = s.orientation.depth = s.mutual_information.depth = mode;
 }
 
 void setDepthEdgeRadius(Method& m, int radius) {
   for (Stage& s : m.stages)
-    for (DepthEdgeOptions* e :
-         {&s.histogram.depth_edges, &s.photometric.depth_edges, &s.zncc.depth_edges, &s.orientation.depth_edges})
+    for (DepthEdgeOptions* e : {&s.histogram.depth_edges, &s.photometric.depth_edges, &s.zncc.depth_edges,
+                                &s.orientation.depth_edges, &s.mutual_information.depth_edges})
       e->edge_radius = e->desired_edge_radius = radius;
 }
 
@@ -227,8 +277,12 @@ std::unique_ptr<ServoFeature> makeFeature(const Stage& stage, const CameraParame
     case StageKind::orientation:
       f = std::make_unique<OrientationServoFeature>(stage.orientation, camera, width, height);
       break;
+    case StageKind::mutual_information:
+      f = std::make_unique<MutualInformationServoFeature>(stage.mutual_information, camera, width, height);
+      break;
   }
-  if (stage.preprocessing.any()) f = std::make_unique<PreprocessedServoFeature>(std::move(f), stage.preprocessing, width, height);
+  if (stage.preprocessing.any())
+    f = std::make_unique<PreprocessedServoFeature>(std::move(f), stage.preprocessing, width, height);
   return f;
 }
 

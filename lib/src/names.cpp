@@ -8,6 +8,7 @@
 #include "histvs/histogram_servo_feature.hpp"
 #include "histvs/implementation.hpp"
 #include "histvs/method.hpp"
+#include "histvs/mutual_information.hpp"
 #include "histvs/servo.hpp"
 
 namespace histvs {
@@ -69,19 +70,29 @@ struct Table<Implementation> {
 template <>
 struct Table<StageKind> {
   static constexpr const char* what = "stage kind";
-  static constexpr Spelling<StageKind> rows[] = {
-      {StageKind::histogram, "histogram"},
-      {StageKind::photometric, "photometric"},
-      {StageKind::zncc, "zncc"},
-      {StageKind::orientation, "orientation"}};
+  static constexpr Spelling<StageKind> rows[] = {{StageKind::histogram, "histogram"},
+                                                 {StageKind::photometric, "photometric"},
+                                                 {StageKind::zncc, "zncc"},
+                                                 {StageKind::orientation, "orientation"},
+                                                 {StageKind::mutual_information, "mutual-information"}};
+};
+template <>
+struct Table<MiHessian> {
+  static constexpr const char* what = "MI Hessian";
+  static constexpr Spelling<MiHessian> rows[] = {{MiHessian::desired, "desired"}, {MiHessian::current, "current"}};
+};
+template <>
+struct Table<MiHessianForm> {
+  static constexpr const char* what = "MI Hessian form";
+  static constexpr Spelling<MiHessianForm> rows[] = {{MiHessianForm::paper, "paper"}, {MiHessianForm::exact, "exact"}};
 };
 template <>
 struct Table<ServoStatus> {
   static constexpr const char* what = "servo status";
   static constexpr Spelling<ServoStatus> rows[] = {
-      {ServoStatus::running, "running"},         {ServoStatus::stage_switched, "stage-switched"},
-      {ServoStatus::converged, "converged"},     {ServoStatus::stalled, "stalled"},
-      {ServoStatus::scene_lost, "scene-lost"},   {ServoStatus::iteration_limit, "iteration-limit"},
+      {ServoStatus::running, "running"},       {ServoStatus::stage_switched, "stage-switched"},
+      {ServoStatus::converged, "converged"},   {ServoStatus::stalled, "stalled"},
+      {ServoStatus::scene_lost, "scene-lost"}, {ServoStatus::iteration_limit, "iteration-limit"},
       {ServoStatus::failed, "failed"}};
 };
 
@@ -113,9 +124,9 @@ E parse(const std::string& text) {
   detail::fail("Unknown ", Table<E>::what, " '", text, "'; expected one of: ", known, ".");
 }
 
-#define HISTVS_ENUM_NAMES(E)                            \
-  std::string toString(E v) { return spell(v); }        \
-  template E parse<E>(const std::string&);              \
+#define HISTVS_ENUM_NAMES(E)                     \
+  std::string toString(E v) { return spell(v); } \
+  template E parse<E>(const std::string&);       \
   template std::vector<std::string> names<E>();
 
 HISTVS_ENUM_NAMES(kernels::GradientFilter)
@@ -126,6 +137,8 @@ HISTVS_ENUM_NAMES(ControlLaw)
 HISTVS_ENUM_NAMES(DepthMode)
 HISTVS_ENUM_NAMES(Implementation)
 HISTVS_ENUM_NAMES(StageKind)
+HISTVS_ENUM_NAMES(MiHessian)
+HISTVS_ENUM_NAMES(MiHessianForm)
 HISTVS_ENUM_NAMES(ServoStatus)
 
 #undef HISTVS_ENUM_NAMES

@@ -16,13 +16,13 @@ void OrientationServoOptions::validate() const {
   if (!(std::isfinite(sqrt_epsilon) && sqrt_epsilon > 0))
     detail::fail("Orientation sqrt_epsilon must be finite and positive, got ", sqrt_epsilon, ".");
   if (jacobian == JacobianForm::kernel && window != WindowShape::cos2)
-    detail::fail("The kernel form of the orientation Jacobian needs windows that vanish on their border (cos2); "
-                 "got ", toString(window), " windows.");
+    detail::fail(
+        "The kernel form of the orientation Jacobian needs windows that vanish on their border (cos2); "
+        "got ",
+        toString(window), " windows.");
 }
 
-int OrientationServoOptions::effectiveBorder() const {
-  return std::max(border, kernels::gradientRadius(gradient) + 1);
-}
+int OrientationServoOptions::effectiveBorder() const { return std::max(border, kernels::gradientRadius(gradient) + 1); }
 
 namespace {
 
@@ -39,14 +39,14 @@ WindowLayout orientationLayout(const OrientationServoOptions& o, const CameraPar
 
 }  // namespace
 
-OrientationServoFeature::OrientationServoFeature(const OrientationServoOptions& options,
-                                                 const CameraParameters& camera, int width, int height)
+OrientationServoFeature::OrientationServoFeature(const OrientationServoOptions& options, const CameraParameters& camera,
+                                                 int width, int height)
     : options_(options),
       camera_(camera),
       width_(width),
       height_(height),
       layout_(orientationLayout(options, camera, width, height)),
-      depth_(options.depth, options.depth_edges),
+      depth_(options.depth, widenedToReach(options.depth_edges, kernels::gradientRadius(options.gradient) + 1)),
       distance_(static_cast<std::size_t>(layout_.count())),
       scratch_(distance_.size()) {
   table_.assign(static_cast<std::size_t>(layout_.count()) * options_.bins * kernels::kOrientationColumns, 0.0);

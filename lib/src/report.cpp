@@ -59,13 +59,39 @@ nlohmann::json toJson(const OrientationServoOptions& o) {
           {"implementation", toString(o.implementation)}};
 }
 
+nlohmann::json toJson(const MutualInformationServoOptions& o) {
+  const MutualInformationOptions& m = o.mi;
+  return {{"bins", m.bins},
+          {"spline_order", m.spline_order},
+          {"jacobian", toString(m.jacobian)},
+          {"hessian", toString(m.hessian)},
+          {"hessian_form", toString(m.hessian_form)},
+          {"grid", {m.grid_x, m.grid_y}},
+          {"window", toString(m.window)},
+          {"gradient", toString(m.gradient)},
+          {"border", m.effectiveBorder()},
+          {"implementation", toString(m.implementation)},
+          {"depth", toString(o.depth)}};
+}
+
 nlohmann::json toJson(const Stage& s) {
   nlohmann::json j;
   switch (s.kind) {
-    case StageKind::histogram: j = toJson(s.histogram); break;
-    case StageKind::photometric: j = toJson(s.photometric); break;
-    case StageKind::zncc: j = toJson(s.zncc); break;
-    case StageKind::orientation: j = toJson(s.orientation); break;
+    case StageKind::histogram:
+      j = toJson(s.histogram);
+      break;
+    case StageKind::photometric:
+      j = toJson(s.photometric);
+      break;
+    case StageKind::zncc:
+      j = toJson(s.zncc);
+      break;
+    case StageKind::orientation:
+      j = toJson(s.orientation);
+      break;
+    case StageKind::mutual_information:
+      j = toJson(s.mutual_information);
+      break;
   }
   j["kind"] = toString(s.kind);
   j["name"] = s.name();
@@ -130,10 +156,8 @@ nlohmann::json toJson(const Servo& s) {
   } else {
     nlohmann::json stages = nlohmann::json::array();
     for (int k = 0; k < s.stageCount(); ++k) stages.push_back(s.stageName(k));
-    j["method"] = {{"name", s.name()},
-                   {"stages", stages},
-                   {"control", toJson(s.control())},
-                   {"switch", toJson(s.switchRule())}};
+    j["method"] = {
+        {"name", s.name()}, {"stages", stages}, {"control", toJson(s.control())}, {"switch", toJson(s.switchRule())}};
   }
   j["stop"] = toJson(s.stopRules());
   j["stage"] = s.stage();

@@ -11,6 +11,7 @@
 #include <opencv2/core.hpp>
 
 #include "commands.hpp"
+#include "difference_image.hpp"
 #include "histvs/error.hpp"
 #include "histvs/report.hpp"
 #include "histvs_sim/atomic_file.hpp"
@@ -19,7 +20,6 @@
 #include "histvs_sim/scenario.hpp"
 #include "histvs_sim/scenario_run.hpp"
 #include "parse.hpp"
-#include "difference_image.hpp"
 
 namespace histvs::cli {
 
@@ -65,6 +65,10 @@ void forStages(sim::Scenario& s, StageKind kind, const char* option, const std::
 
 void forHistograms(sim::Scenario& s, const char* option, const std::function<void(HistogramServoOptions&)>& f) {
   forStages(s, StageKind::histogram, option, [&](Stage& st) { f(st.histogram); });
+}
+
+void forMi(sim::Scenario& s, const char* option, const std::function<void(MutualInformationOptions&)>& f) {
+  forStages(s, StageKind::mutual_information, option, [&](Stage& st) { f(st.mutual_information.mi); });
 }
 
 // --feature K: the method keeps only its stages of kind K (one default stage
@@ -120,15 +124,16 @@ void setCoarse(sim::Scenario& s, double sigma) {
 
 // Registers an option whose value edits the scenario.
 template <class T>
-CLI::Option* edit(CLI::App* c, const std::shared_ptr<ServoArgs>& a, const std::string& name,
-                  const std::string& help, std::function<void(sim::Scenario&, const T&)> f) {
+CLI::Option* edit(CLI::App* c, const std::shared_ptr<ServoArgs>& a, const std::string& name, const std::string& help,
+                  std::function<void(sim::Scenario&, const T&)> f) {
   return c->add_option_function<T>(
       name, [a, f](const T& v) { a->edits.push_back([f, v](sim::Scenario& s) { f(s, v); }); }, help);
 }
 
 CLI::Option* flag(CLI::App* c, const std::shared_ptr<ServoArgs>& a, const std::string& name, const std::string& help,
                   std::function<void(sim::Scenario&)> f) {
-  return c->add_flag_callback(name, [a, f] { a->edits.push_back(f); }, help);
+  return c->add_flag_callback(
+      name, [a, f] { a->edits.push_back(f); }, help);
 }
 
 sim::Scenario configure(const ServoArgs& a) {
@@ -210,9 +215,9 @@ int runServoCommand(const ServoArgs& a) {
   auto progress = [&](const IterationRecord& r) {
     if (a.quiet) return;
     if (tty ? r.iteration % 5 == 0 : r.iteration % 100 == 0) {
-      std::fprintf(stderr, "%siteration %5d  stage %d  error %.4g  pose %.3f mm %.4f deg  %.3f ms%s",
-                   tty ? "\r" : "", r.iteration, r.stage + 1, r.feature_error, r.translation_error_m * 1e3,
-                   r.rotation_error_deg, r.step_ms, tty ? "   " : "\n");
+      std::fprintf(stderr, "%siteration %5d  stage %d  error %.4g  pose %.3f mm %.4f deg  %.3f ms%s", tty ? "\r" : "",
+                   r.iteration, r.stage + 1, r.feature_error, r.translation_error_m * 1e3, r.rotation_error_deg,
+                   r.step_ms, tty ? "   " : "\n");
       std::fflush(stderr);
     }
   };
@@ -241,7 +246,7 @@ int runServoCommand(const ServoArgs& a) {
 
 void addMethodOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
   using S = sim::Scenario;
-  edit<std::string>(c, a, "--feature", "Keep only the stages of this kind: histogram | photometric",
+  edit<std::string>(c, a, "--feature", "Keep only the stages of this kind: " + choices<StageKind>(),
                     [](S& s, const std::string& v) { keepOnly(s, parse<StageKind>(v)); });
   edit<std::string>(c, a, "--finish", "Finishing stage after the histogram stages: none | photometric | zncc",
                     [](S& s, const std::string& v) { setFinish(s, v); });
@@ -258,9 +263,8 @@ void addMethodOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
     const auto n = parseIntSize("--grid", v.find('x') == std::string::npos ? v + "x" + v : v);
     forHistograms(s, "--grid", [&](HistogramServoOptions& h) { std::tie(h.grid.grid_x, h.grid.grid_y) = n; });
   });
-  edit<int>(c, a, "--bins", "Histogram bins Nc (2..256)", [](S& s, const int& v) {
-    forHistograms(s, "--bins", [&](HistogramServoOptions& h) { h.grid.bins = v; });
-  });
+  edit<int>(c, a, "--bins", "Histogram bins Nc (2..256)",
+            [](S& s, const int& v) { forHistograms(s, "--bins", [&](HistogramServoOptions& h) { h.grid.bins = v; }); });
   edit<std::string>(c, a, "--window", choices<WindowShape>(), [](S& s, const std::string& v) {
     const WindowShape w = parse<WindowShape>(v);
     forHistograms(s, "--window", [&](HistogramServoOptions& h) { h.grid.window = w; });
@@ -272,8 +276,8 @@ void addMethodOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
                [](S& s, const double& v) {
                  forHistograms(s, "--sqrt-epsilon", [&](HistogramServoOptions& h) { h.grid.sqrt_epsilon = v; });
                });
-  edit<std::string>(c, a, "--jacobian",
-                    "spline (the paper) | kernel (docs/derivation.md [kernel-form])", [](S& s, const std::string& v) {
+  edit<std::string>(c, a, "--jacobian", "spline (the paper) | kernel (docs/derivation.md [kernel-form])",
+                    [](S& s, const std::string& v) {
                       const JacobianForm f = parse<JacobianForm>(v);
                       forHistograms(s, "--jacobian", [&](HistogramServoOptions& h) { h.grid.jacobian = f; });
                     });
@@ -286,22 +290,54 @@ void addMethodOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
     const auto n = parseIntSize("--zncc-tiles", v.find('x') == std::string::npos ? v + "x" + v : v);
     forStages(s, StageKind::zncc, "--zncc-tiles", [&](Stage& st) { std::tie(st.zncc.tiles_x, st.zncc.tiles_y) = n; });
   });
+  edit<int>(c, a, "--mi-bins", "MI bins Nc (2..64; the histograms carry Nc + 2)",
+            [](S& s, const int& v) { forMi(s, "--mi-bins", [&](MutualInformationOptions& m) { m.bins = v; }); });
+  edit<int>(c, a, "--mi-spline-order", "MI B-spline order: 3 (quadratic) | 4 (cubic)", [](S& s, const int& v) {
+    forMi(s, "--mi-spline-order", [&](MutualInformationOptions& m) { m.spline_order = v; });
+  });
+  edit<std::string>(c, a, "--mi-hessian", "Where the MI Hessian is taken: " + choices<MiHessian>(),
+                    [](S& s, const std::string& v) {
+                      const MiHessian h = parse<MiHessian>(v);
+                      forMi(s, "--mi-hessian", [&](MutualInformationOptions& m) { m.hessian = h; });
+                    });
+  edit<std::string>(c, a, "--mi-hessian-form", "First-order part of the MI Hessian: " + choices<MiHessianForm>(),
+                    [](S& s, const std::string& v) {
+                      const MiHessianForm h = parse<MiHessianForm>(v);
+                      forMi(s, "--mi-hessian-form", [&](MutualInformationOptions& m) { m.hessian_form = h; });
+                    });
+  edit<std::string>(c, a, "--mi-jacobian",
+                    "MI gradient: spline (the paper) | kernel (docs/derivation.md [mi-kernel-form])",
+                    [](S& s, const std::string& v) {
+                      const JacobianForm f = parse<JacobianForm>(v);
+                      forMi(s, "--mi-jacobian", [&](MutualInformationOptions& m) { m.jacobian = f; });
+                    });
+  edit<std::string>(c, a, "--mi-grid", "MI windows: G or GXxGY (1..16 each; 1: one MI over the image)",
+                    [](S& s, const std::string& v) {
+                      const auto n = parseIntSize("--mi-grid", v.find('x') == std::string::npos ? v + "x" + v : v);
+                      forMi(s, "--mi-grid", [&](MutualInformationOptions& m) { std::tie(m.grid_x, m.grid_y) = n; });
+                    });
+  edit<std::string>(c, a, "--mi-window", "MI window shape: " + choices<WindowShape>(), [](S& s, const std::string& v) {
+    const WindowShape w = parse<WindowShape>(v);
+    forMi(s, "--mi-window", [&](MutualInformationOptions& m) { m.window = w; });
+  });
   // The options below set every stage that has them.
   edit<std::string>(c, a, "--gradient", choices<GradientFilter>(), [](S& s, const std::string& v) {
     const GradientFilter f = parse<GradientFilter>(v);
     for (Stage& st : s.method.stages)
-      st.histogram.grid.gradient = st.photometric.photometric.gradient = st.zncc.gradient = f;
+      st.histogram.grid.gradient = st.photometric.photometric.gradient = st.zncc.gradient = st.orientation.gradient =
+          st.mutual_information.mi.gradient = f;
   });
   edit<int>(c, a, "--border", "Pixels left out on each side", [](S& s, const int& v) {
     for (Stage& st : s.method.stages)
-      st.histogram.grid.border = st.photometric.photometric.border = st.zncc.border = v;
+      st.histogram.grid.border = st.photometric.photometric.border = st.zncc.border = st.orientation.border =
+          st.mutual_information.mi.border = v;
   });
   edit<std::string>(c, a, "--interaction", "current | desired", [](S& s, const std::string& v) {
     if (v != "current" && v != "desired")
       detail::fail("Option --interaction must be current or desired, got '", v, "'.");
     for (Stage& st : s.method.stages)
       st.histogram.interaction_at_desired = st.photometric.photometric.interaction_at_desired =
-          st.zncc.interaction_at_desired = v == "desired";
+          st.zncc.interaction_at_desired = st.orientation.interaction_at_desired = v == "desired";
   });
   edit<std::string>(c, a, "--depth",
                     "constant (the paper) | exact (the current view's depth map) | desired (the desired view's map)",
@@ -314,13 +350,13 @@ void addMethodOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
             [](S& s, const int& v) {
               for (Stage& st : s.method.stages) st.histogram.grid.threads = st.photometric.photometric.threads = v;
             });
-  edit<std::string>(c, a, "--impl", "Kernels: simd (vectorised) | scalar (the double reference)",
-                    [](S& s, const std::string& v) {
-                      const Implementation i = parse<Implementation>(v);
-                      for (Stage& st : s.method.stages)
-                        st.histogram.grid.implementation = st.photometric.photometric.implementation =
-                            st.zncc.implementation = i;
-                    });
+  edit<std::string>(
+      c, a, "--impl", "Kernels: simd (vectorised) | scalar (the double reference)", [](S& s, const std::string& v) {
+        const Implementation i = parse<Implementation>(v);
+        for (Stage& st : s.method.stages)
+          st.histogram.grid.implementation = st.photometric.photometric.implementation = st.zncc.implementation =
+              st.orientation.implementation = st.mutual_information.mi.implementation = i;
+      });
   flag(c, a, "--robust",
        "Robust weights: histogram windows (bins law) and photometric pixels spoilt by an occluder or a local "
        "lighting change lose their say",
@@ -412,11 +448,10 @@ void addPerturbationOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
                [](S& s, const double& v) { s.perturb.occluder.area_fraction = v; });
   edit<int>(c, a, "--occlusion-start", "Iteration at which the occluder appears",
             [](S& s, const int& v) { s.perturb.occluder.start_iteration = v; });
-  edit<std::string>(c, a, "--occlusion-centre", "Its centre x,y as fractions of the image size",
-                    [](S& s, const std::string& v) {
-                      std::tie(s.perturb.occluder.centre_x, s.perturb.occluder.centre_y) =
-                          parseRealPair("--occlusion-centre", v);
-                    });
+  edit<std::string>(
+      c, a, "--occlusion-centre", "Its centre x,y as fractions of the image size", [](S& s, const std::string& v) {
+        std::tie(s.perturb.occluder.centre_x, s.perturb.occluder.centre_y) = parseRealPair("--occlusion-centre", v);
+      });
   edit<std::string>(c, a, "--occlusion-velocity", "Its motion vx,vy in pixels per iteration",
                     [](S& s, const std::string& v) {
                       std::tie(s.perturb.occluder.velocity_x_px, s.perturb.occluder.velocity_y_px) =
@@ -447,9 +482,9 @@ void addServoCommand(CLI::App& root, Run& run) {
   CLI::App* c = root.add_subcommand("servo", "Run one closed-loop servo and write its report");
   c->add_option("--scenario", args->scenario, "Preset: " + join(sim::scenarioNames(), ", "))->capture_default_str();
   c->add_option("--out", args->out, "Output folder for the report")->capture_default_str();
-  c->add_option("--method", args->method,
-                "A whole method in place of the preset's: " + join(methodNames(), " | ") +
-                    "; the options below refine it");
+  c->add_option(
+      "--method", args->method,
+      "A whole method in place of the preset's: " + join(methodNames(), " | ") + "; the options below refine it");
   addMethodOptions(c, args);
   addRuleOptions(c, args);
   addSceneOptions(c, args);

@@ -13,6 +13,7 @@
 #include "histvs/camera.hpp"
 #include "histvs/control_law.hpp"
 #include "histvs/histogram_servo_feature.hpp"
+#include "histvs/mutual_information_servo_feature.hpp"
 #include "histvs/names.hpp"
 #include "histvs/orientation_servo_feature.hpp"
 #include "histvs/photometric_servo_feature.hpp"
@@ -22,10 +23,11 @@
 namespace histvs {
 
 enum class StageKind : int {
-  histogram,    // the multiple-histogram feature (histogram_servo_feature.hpp)
-  photometric,  // the photometric feature (photometric_servo_feature.hpp)
-  zncc,         // the zero-mean normalised photometric feature per tile (zncc_servo_feature.hpp)
-  orientation,  // gradient-orientation histograms per window (orientation_servo_feature.hpp)
+  histogram,           // the multiple-histogram feature (histogram_servo_feature.hpp)
+  photometric,         // the photometric feature (photometric_servo_feature.hpp)
+  zncc,                // the zero-mean normalised photometric feature per tile (zncc_servo_feature.hpp)
+  orientation,         // gradient-orientation histograms per window (orientation_servo_feature.hpp)
+  mutual_information,  // mutual-information servoing, a peer (mutual_information_servo_feature.hpp)
 };
 
 struct Stage {
@@ -33,10 +35,11 @@ struct Stage {
   explicit Stage(StageKind k) : kind(k) {}
 
   StageKind kind = StageKind::histogram;
-  HistogramServoOptions histogram;      // read when kind is histogram
-  PhotometricServoOptions photometric;  // read when kind is photometric
-  ZnccServoOptions zncc;                // read when kind is zncc
-  OrientationServoOptions orientation;  // read when kind is orientation
+  HistogramServoOptions histogram;                   // read when kind is histogram
+  PhotometricServoOptions photometric;               // read when kind is photometric
+  ZnccServoOptions zncc;                             // read when kind is zncc
+  OrientationServoOptions orientation;               // read when kind is orientation
+  MutualInformationServoOptions mutual_information;  // read when kind is mutual_information
   // What the stage's images, desired and current, go through first.
   Preprocessing preprocessing;
 
@@ -75,7 +78,8 @@ struct Method {
 
 // Every named method, in the order the documentation lists them:
 // photometric, paper, bins-spline, bins-kernel, kernel-photometric,
-// coarse-to-fine, robust, robust-normalized, kernel-photometric-adaptive.
+// coarse-to-fine, robust, robust-normalized, kernel-photometric-adaptive,
+// then the mutual-information peer and its variants (mi, ...).
 std::vector<std::string> methodNames();
 // The method of that name; throws InvalidArgument listing the known names.
 Method method(const std::string& name);
