@@ -98,7 +98,7 @@ void loopIteration(benchmark::State& state, int w, int h, int threads) {
   const ControlOptions control;
   for (auto _ : state) {
     sim::renderPlanar(im.scene, cMo, im.camera, w, h, ro, r);
-    const NormalEquations ne = feature.evaluate({greyView(r.image), {}, 0.8}, 0);
+    const NormalEquations ne = feature.evaluate({greyView(r.image), {}, 0.8});
     const Vector6d v = velocity(ne.H, ne.g, control);
     benchmark::DoNotOptimize(v.data());
   }

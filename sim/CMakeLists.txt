@@ -16,17 +16,20 @@ add_library(histvs_sim
   src/scenario.cpp
   src/scenario_run.cpp
   src/fidelity.cpp
+  src/occlusion_fidelity.cpp
   src/study_runner.cpp
   src/compare_study.cpp
   src/conditions.cpp
   src/servo_run_row.cpp
   src/depth_study.cpp
   src/atomic_file.cpp
+  src/depth_map_io.cpp
   src/perturbation.cpp
   src/raycast/embree_handles.cpp
   src/raycast/scene_description.cpp
   src/raycast/scene_loader.cpp
   src/raycast/scene_presets.cpp
+  src/raycast/occlusion_scenes.cpp
   src/raycast/obj_mesh.cpp
   src/raycast/exact_hit.cpp
   src/raycast/texture_mapping.cpp
@@ -45,9 +48,11 @@ add_library(histvs_cli_commands STATIC
   cli/parse.cpp
   cli/servo_command.cpp
   cli/study_command.cpp
+  cli/submit_command.cpp
   cli/fidelity_command.cpp
+  cli/occlusion_fidelity_command.cpp
   cli/render_command.cpp
-  cli/report.cpp)
+  cli/difference_image.cpp)
 target_link_libraries(histvs_cli_commands PUBLIC histvs_sim CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(histvs_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_compile_options(histvs_cli_commands PRIVATE ${HISTVS_WARNINGS})

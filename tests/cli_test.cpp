@@ -44,12 +44,15 @@ TEST(Cli, ServoWritesTheCompleteReport) {
     EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(out) / f)) << f;
   std::ifstream js(std::filesystem::path(out) / "summary.json");
   const nlohmann::json j = nlohmann::json::parse(js);
-  for (const char* k : {"scenario", "feature", "control", "converged", "iterations", "initial_translation_error_m",
-                        "initial_rotation_error_deg", "final_translation_error_m", "final_rotation_error_deg",
-                        "mean_feature_ms", "wall_time_s"})
+  for (const char* k : {"scenario", "method", "stop", "loop", "servo", "success", "termination", "message",
+                        "iterations", "switch_iterations", "initial_translation_error_m", "initial_rotation_error_deg",
+                        "final_translation_error_m", "final_rotation_error_deg", "mean_step_ms", "wall_time_s"})
     EXPECT_TRUE(j.contains(k)) << k;
   EXPECT_EQ(j["scenario"], "paper-4dof");
-  EXPECT_TRUE(j["converged"].get<bool>());
+  EXPECT_EQ(j["method"]["name"], "kernel-photometric");
+  EXPECT_EQ(j["method"]["stages"].size(), 2u);
+  EXPECT_TRUE(j["success"].get<bool>());
+  EXPECT_FALSE(j["message"].get<std::string>().empty());
   EXPECT_LT(j["final_translation_error_m"].get<double>(), 1e-3);
   std::ifstream csv(std::filesystem::path(out) / "trajectory.csv");
   std::string header;
@@ -73,6 +76,11 @@ TEST(Cli, BadInputExitsWithTwoAndAMessage) {
       {"--depth map", "map"},
       {"--scene /nonexistent.yaml", "/nonexistent.yaml"},
       {"--scenario paper-nonplanar --texture /tmp/t.png", "--texture"},
+      {"--control lm", "levenberg-marquardt"},
+      {"--method photometric --bins 8", "--bins"},
+      {"--method nope", "kernel-photometric"},
+      {"--feature photometric --coarse-sigma 2", "--coarse-sigma"},
+      {"--lost-untextured 2", "lost_untextured"},
   };
   for (const auto& [args, needle] : cases) {
     const Result r = run("servo --quiet --max-iterations 2 --out " + out + " " + args);
@@ -136,4 +144,22 @@ TEST(Cli, RenderWritesImageDepthAndMask) {
   EXPECT_EQ(run("render --scene " + scene + " --pose 0,0,0.7 --out " + out).code, 2);
   EXPECT_EQ(run("render --scene " + scene + " --supersampling 0 --out " + out).code, 2);
   EXPECT_EQ(run("render --scene /nonexistent.yaml --out " + out).code, 2);
+}
+
+TEST(Cli, ServoTakesAMeasuredDesiredDepthMapAndRefusesABadOne) {
+  // A scene before nothing, and the desired view's depth as a 16-bit
+  // millimetre PNG (0 where nothing is hit: a sensor's holes), rendered.
+  const std::string out = tempDir("desired-depth");
+  const std::string scene = std::string(HISTVS_SOURCE_DIR) + "/sim/scenes/box-before-nothing.yaml";
+  ASSERT_EQ(run("render --scene " + scene + " --pose 0,0,0.5,0,0,0 --out " + out + "/render").code, 0);
+  const std::string depth = out + "/render/depth_mm.png";
+  const Result r = run("servo --scene " + scene + " --distance 0.5 --depth desired --desired-depth " + depth +
+                       " --init 0.005,0,0,0,0,0.5 --max-iterations 5 --quiet --out " + out + "/servo");
+  // It runs its 5 iterations (exit 0 or 1 by where they end; 2 would be bad input).
+  EXPECT_TRUE(r.code == 0 || r.code == 1) << r.output;
+  EXPECT_NE(r.output.find("after 5 iterations"), std::string::npos) << r.output;
+  const Result bad = run("servo --scene " + scene + " --distance 0.5 --depth desired --desired-depth " + depth +
+                         " --image-size 160x120 --camera 193,193,80,60 --quiet --out " + out + "/bad");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.output.find("but the images are 160 x 120"), std::string::npos) << bad.output;
 }

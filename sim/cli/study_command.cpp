@@ -17,6 +17,7 @@
 #include "histvs_sim/conditions.hpp"
 #include "histvs_sim/depth_study.hpp"
 #include "histvs_sim/servo_run_row.hpp"
+#include "submit_command.hpp"
 
 extern char** environ;
 
@@ -31,6 +32,7 @@ struct CommonArgs {
   int threads = 2;
   bool quiet = false;
   bool no_plots = false;
+  bool dry_run = false;
 };
 
 struct CompareArgs {
@@ -45,39 +47,6 @@ struct DepthArgs {
   CommonArgs common{"out/depth"};
 };
 
-nlohmann::json compareOptionsJson(const sim::CompareOptions& o) {
-  return {{"study", "compare"},
-          {"scenario", o.scenario},
-          {"draws", o.draws},
-          {"seed", o.seed},
-          {"max_translation_m", o.max_translation_m},
-          {"max_rotation_deg", o.max_rotation_deg},
-          {"max_iterations", o.max_iterations},
-          {"methods", o.methods},
-          {"conditions", o.conditions},
-          {"scales", o.scales},
-          {"offset_frame", o.offset_frame}};
-}
-
-sim::CompareOptions compareOptionsFromJson(const nlohmann::json& j) {
-  sim::CompareOptions o;
-  try {
-    o.scenario = j.at("scenario");
-    o.draws = j.at("draws");
-    o.seed = j.at("seed");
-    o.max_translation_m = j.at("max_translation_m");
-    o.max_rotation_deg = j.at("max_rotation_deg");
-    o.max_iterations = j.at("max_iterations");
-    o.methods = j.at("methods").get<std::vector<std::string>>();
-    o.conditions = j.at("conditions").get<std::vector<std::string>>();
-    o.scales = j.at("scales").get<std::vector<double>>();
-    o.offset_frame = j.at("offset_frame");
-  } catch (const nlohmann::json::exception& e) {
-    detail::fail("The compare study's description is incomplete or malformed: ", e.what());
-  }
-  return o;
-}
-
 // A study as its study.json describes it: the summary of its rows and the
 // number of runs it has in all.
 struct StudyKind {
@@ -88,7 +57,7 @@ struct StudyKind {
 StudyKind kindOf(const nlohmann::json& opts) {
   const std::string study = opts.value("study", "");
   if (study == "compare") {
-    const sim::CompareOptions o = compareOptionsFromJson(opts);
+    const sim::CompareOptions o = sim::compareOptionsFromJson(opts);
     return {[o](const std::vector<sim::StudyRow>& rows) { return sim::compareSummary(rows, o); },
             static_cast<std::size_t>(o.draws) * o.methods.size() * o.conditions.size() * o.scales.size()};
   }
@@ -158,6 +127,12 @@ void plot(const std::filesystem::path& dir) {
 int runAny(const nlohmann::json& opts, const std::vector<sim::StudyJob>& jobs, const CommonArgs& c,
            const std::string& label) {
   const sim::Shard shard = sim::parseShard(c.shard);
+  // What study submit asks before it writes any job script: the options are
+  // valid, and how many runs there are to split.
+  if (c.dry_run) {
+    std::printf("%s\n", nlohmann::json{{"study", opts}, {"runs", kindOf(opts).runs}}.dump(2).c_str());
+    return 0;
+  }
   const std::filesystem::path dir(c.out);
   std::filesystem::create_directories(dir);
   // A rerun into the same folder resumes the same study, never a different one.
@@ -189,15 +164,15 @@ int runAny(const nlohmann::json& opts, const std::vector<sim::StudyJob>& jobs, c
 }
 
 int runCompare(CompareArgs a) {
-  a.study.methods = a.methods.empty() ? sim::compareMethods() : splitList(a.methods);
+  a.study.methods = a.methods.empty() ? methodNames() : splitList(a.methods);
   a.study.validate();
-  return runAny(compareOptionsJson(a.study), sim::compareJobs(a.study), a.common, "study compare");
+  return runAny(sim::toJson(a.study), sim::compareJobs(a.study), a.common, "study compare");
 }
 
 int runDepth(DepthArgs a) {
   if (!a.modes.empty()) {
     a.study.modes.clear();
-    for (const std::string& m : a.modes) a.study.modes.push_back(parseDepthMode(m));
+    for (const std::string& m : a.modes) a.study.modes.push_back(parse<DepthMode>(m));
   }
   a.study.validate();
   return runAny(sim::toJson(a.study), sim::depthStudyJobs(a.study), a.common, "study depth");
@@ -239,6 +214,8 @@ void addCommon(CLI::App* c, CommonArgs& a) {
   c->add_option("--out", a.out, "Output folder")->capture_default_str();
   c->add_flag("--quiet", a.quiet, "No progress line");
   c->add_flag("--no-plots", a.no_plots, "Do not draw the figures");
+  c->add_flag("--dry-run", a.dry_run,
+              "Validate the options, print the study's definition and run count as JSON, run nothing");
 }
 
 std::string joined(const std::vector<double>& v) {
@@ -258,7 +235,7 @@ void addStudyCommand(CLI::App& root, Run& run) {
 
   auto a = std::make_shared<CompareArgs>();
   CLI::App* c = study->add_subcommand("compare", "Servo methods side by side from the same random offsets");
-  c->footer("Methods:\n" + sim::describeMethods() + "Conditions:\n" + sim::describeConditions());
+  c->footer("Methods:\n" + describeMethods() + "Conditions:\n" + sim::describeConditions());
   c->add_option("--scenario", a->study.scenario, "Scene, camera and desired pose from this preset")->capture_default_str();
   c->add_option("--draws", a->study.draws, "Random initial offsets")->capture_default_str();
   c->add_option("--seed", a->study.seed, "Seed of the draws")->capture_default_str();
@@ -302,6 +279,18 @@ void addStudyCommand(CLI::App& root, Run& run) {
   dc->add_option("--modes", d->modes, "Depth modes: constant, exact, desired (default: all)")->delimiter(',');
   dc->add_option("--features", d->study.features, "histogram, photometric (default: both)")->delimiter(',');
   dc->add_option("--max-iterations", d->study.max_iterations, "Iteration limit per run")->capture_default_str();
+  dc->add_option("--families", d->study.families,
+                 "Scene families: relief, box; objects floating before a wall, slanted (wall), nothing")
+      ->delimiter(',')
+      ->default_str("relief,box");
+  dc->add_option("--wall-ratios", d->study.wall_ratios, "Wall depth over object depth")
+      ->delimiter(',')
+      ->default_str(joined(d->study.wall_ratios));
+  dc->add_option("--occlusion-distance", d->study.occlusion_distance_m, "Desired camera to the floating objects (m)")
+      ->capture_default_str();
+  dc->add_option("--depth-edge-radius", d->study.depth_edge_radius,
+                 "Occlusion-edge rule radius of both map modes (docs/derivation.md section 12; 0: off; -1: defaults 1 and 6)")
+      ->capture_default_str();
   addCommon(dc, d->common);
   dc->callback([&run, d] { run = [d] { return runDepth(*d); }; });
 
@@ -315,6 +304,8 @@ void addStudyCommand(CLI::App& root, Run& run) {
   m->callback([&run, out, inputs, no_plots] {
     run = [out, inputs, no_plots] { return runMerge(*out, *inputs, *no_plots); };
   });
+
+  addSubmitCommands(*study, run);
 }
 
 }  // namespace histvs::cli

@@ -17,90 +17,6 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-struct Method {
-  const char* name;
-  const char* description;
-  void (*apply)(Scenario&);
-};
-
-void histogramLaw(Scenario& s, WindowShape window, JacobianForm form, HistogramLaw law) {
-  s.feature = FeatureKind::histogram;
-  s.finish = FinishKind::none;
-  s.histogram = HistogramServoOptions{};
-  s.histogram.grid.window = window;
-  s.histogram.grid.jacobian = form;
-  s.histogram.law = law;
-  s.servo.control = ControlOptions{};
-  s.coarse_sigma = 0;
-  s.normalize_intensity = false;
-}
-
-// bins-kernel, then the photometric finishing stage: histvs's default.
-void kernelPhotometric(Scenario& s) {
-  histogramLaw(s, WindowShape::cos2, JacobianForm::kernel, HistogramLaw::bins);
-  s.finish = FinishKind::photometric;
-  s.photometric = PhotometricServoOptions{};
-}
-
-void robust(Scenario& s) {
-  kernelPhotometric(s);
-  s.histogram.robust = true;
-  s.photometric.robust = true;
-}
-
-const Method kMethods[] = {
-    {"photometric", "ViSP's photometric servo: LM, lambda 30, mu 0.01 then 1e-4 from iteration 90, L at I*",
-     [](Scenario& s) {
-       s.feature = FeatureKind::photometric;
-       s.finish = FinishKind::none;
-       s.coarse_sigma = 0;
-       s.normalize_intensity = false;
-       s.photometric = PhotometricServoOptions{};
-       s.servo.control = ControlOptions{};
-       s.servo.control.lambda = 30;
-       s.servo.control.mu = 0.01;
-       s.servo.control.mu_switch_iteration = 90;
-       s.servo.control.mu_final = 1e-4;
-     }},
-    {"paper", "The paper: Gaussian-weighted cells, spline-form Jacobian, rho law, LM lambda 25 mu 1e-3",
-     [](Scenario& s) { histogramLaw(s, WindowShape::gaussian, JacobianForm::spline, HistogramLaw::rho); }},
-    {"bins-spline", "Bin-residual law with the paper's spline-form Jacobian (Gaussian-weighted cells)",
-     [](Scenario& s) { histogramLaw(s, WindowShape::gaussian, JacobianForm::spline, HistogramLaw::bins); }},
-    {"bins-kernel", "Bin-residual law with the kernel-gradient Jacobian on cos^2 windows (MATH.md s.7)",
-     [](Scenario& s) { histogramLaw(s, WindowShape::cos2, JacobianForm::kernel, HistogramLaw::bins); }},
-    {"kernel-photometric", "bins-kernel, then the photometric finishing stage (the histvs default)",
-     kernelPhotometric},
-    {"coarse-to-fine",
-     "kernel-photometric after a first histogram stage on images Gaussian-filtered with sigma 3 px (the paper's "
-     "s. IV-5)",
-     [](Scenario& s) {
-       kernelPhotometric(s);
-       s.coarse_sigma = 3;
-     }},
-    {"robust", "kernel-photometric with robust weights: Tukey on histogram windows and on photometric pixels",
-     robust},
-    {"robust-normalized", "robust, on intensity-normalised images (5th/95th percentiles to 32/224) at every stage",
-     [](Scenario& s) {
-       robust(s);
-       s.normalize_intensity = true;
-     }},
-    {"kernel-photometric-adaptive",
-     "kernel-photometric with adaptive LM damping starting at mu 0.1 (--adaptive-mu)",
-     [](Scenario& s) {
-       kernelPhotometric(s);
-       s.servo.control.mu = 0.1;
-       s.servo.control.adaptive_mu = true;
-     }},
-};
-
-const Method& method(const std::string& name) {
-  for (const Method& m : kMethods)
-    if (name == m.name) return m;
-  std::string known;
-  for (const Method& m : kMethods) known += (known.empty() ? "" : ", ") + std::string(m.name);
-  detail::fail("Unknown method '", name, "'; known methods: ", known, ".");
-}
-
 // Uniform double in [0, 1) from 53 random bits: the same on every platform,
 // unlike std::uniform_real_distribution.
 double uniform(std::mt19937_64& g) { return static_cast<double>(g() >> 11) * 0x1.0p-53; }
@@ -120,7 +36,7 @@ void CompareOptions::validate() const {
   if (!(std::isfinite(max_rotation_deg) && max_rotation_deg >= 0 && max_rotation_deg < 90))
     detail::fail("--max-rotation must be in [0, 90) degrees, got ", max_rotation_deg, ".");
   if (max_iterations < 1) detail::fail("--max-iterations must be at least 1, got ", max_iterations, ".");
-  for (const std::string& m : methods) method(m);
+  for (const std::string& m : methods) histvs::method(m);
   if (conditions.empty()) detail::fail("--conditions must name at least one condition.");
   Scenario probe;
   for (const std::string& c : conditions) applyCondition(probe, c);
@@ -133,21 +49,37 @@ void CompareOptions::validate() const {
   (void)sim::scenario(scenario);
 }
 
-std::vector<std::string> compareMethods() {
-  std::vector<std::string> out;
-  for (const Method& m : kMethods) out.push_back(m.name);
-  return out;
+nlohmann::json toJson(const CompareOptions& o) {
+  return {{"study", "compare"},
+          {"scenario", o.scenario},
+          {"draws", o.draws},
+          {"seed", o.seed},
+          {"max_translation_m", o.max_translation_m},
+          {"max_rotation_deg", o.max_rotation_deg},
+          {"max_iterations", o.max_iterations},
+          {"methods", o.methods},
+          {"conditions", o.conditions},
+          {"scales", o.scales},
+          {"offset_frame", o.offset_frame}};
 }
 
-std::string describeMethods() {
-  std::string s;
-  for (const Method& m : kMethods) s += std::string("  ") + m.name + ": " + m.description + "\n";
-  return s;
-}
-
-Scenario applyMethod(Scenario s, const std::string& name) {
-  method(name).apply(s);
-  return s;
+CompareOptions compareOptionsFromJson(const nlohmann::json& j) {
+  CompareOptions o;
+  try {
+    o.scenario = j.at("scenario");
+    o.draws = j.at("draws");
+    o.seed = j.at("seed");
+    o.max_translation_m = j.at("max_translation_m");
+    o.max_rotation_deg = j.at("max_rotation_deg");
+    o.max_iterations = j.at("max_iterations");
+    o.methods = j.at("methods").get<std::vector<std::string>>();
+    o.conditions = j.at("conditions").get<std::vector<std::string>>();
+    o.scales = j.at("scales").get<std::vector<double>>();
+    o.offset_frame = j.at("offset_frame");
+  } catch (const nlohmann::json::exception& e) {
+    detail::fail("The compare study's description is incomplete or malformed: ", e.what());
+  }
+  return o;
 }
 
 Vector6d drawOffset(unsigned long long seed, int index, double max_t, double max_r_deg) {
@@ -172,7 +104,7 @@ Vector6d initialOffset(const Vector6d& draw, const std::string& offset_frame, do
 
 std::vector<StudyJob> compareJobs(const CompareOptions& o) {
   o.validate();
-  const std::vector<std::string> methods = o.methods.empty() ? compareMethods() : o.methods;
+  const std::vector<std::string> methods = o.methods.empty() ? methodNames() : o.methods;
   const Scenario base = scenario(o.scenario);
   const int m_count = static_cast<int>(methods.size()), c_count = static_cast<int>(o.conditions.size());
   std::vector<StudyJob> jobs;
@@ -187,13 +119,14 @@ std::vector<StudyJob> compareJobs(const CompareOptions& o) {
           const std::string condition = o.conditions[static_cast<std::size_t>(ci)];
           const double scale = o.scales[static_cast<std::size_t>(si)];
           jobs.push_back({id, [=] {
-                            Scenario s = applyMethod(base, name);
+                            Scenario s = base;
+                            s.method = histvs::method(name);
                             applyCondition(s, condition);
                             s.init = initialOffset(
                                 drawOffset(o.seed, d, scale * o.max_translation_m, scale * o.max_rotation_deg),
-                                o.offset_frame, s.distance_m);
-                            s.servo.max_iterations = o.max_iterations;
-                            s.raycast.threads = 1;  // the study's threads are the runs
+                                o.offset_frame, s.scene.distance_m);
+                            s.stop.max_iterations = o.max_iterations;
+                            s.scene.raycast.threads = 1;  // the study's threads are the runs
                             StudyRow row = servoRunRow(id, d, name, s, runScenario(s));
                             row.push_back({"condition", condition});
                             row.push_back({"scale", csvNumber(scale)});
@@ -210,20 +143,13 @@ nlohmann::json compareSummary(const std::vector<StudyRow>& rows, const CompareOp
   nlohmann::json by_condition = nlohmann::json::object();
   for (const auto& [condition, scales] : split)
     for (const auto& [scale, rs] : scales) by_condition[condition][scale] = successByGroup(rs, "method");
-  return {{"study", "compare"},
-          {"scenario", o.scenario},
-          {"draws", o.draws},
-          {"seed", o.seed},
-          {"max_translation_m", o.max_translation_m},
-          {"max_rotation_deg", o.max_rotation_deg},
-          {"max_iterations", o.max_iterations},
-          {"success", "final error below 1 mm and 0.1 deg"},
-          {"precise", "final error below 0.1 mm and 0.01 deg"},
-          {"offset_frame", o.offset_frame},
-          {"conditions", o.conditions},
-          {"scales", o.scales},
-          {"methods", methods},
-          {"by_condition", by_condition}};
+  // The study's definition, its method names replaced by their results.
+  nlohmann::json j = toJson(o);
+  j["success"] = "final error below 1 mm and 0.1 deg";
+  j["precise"] = "final error below 0.1 mm and 0.01 deg";
+  j["methods"] = methods;
+  j["by_condition"] = by_condition;
+  return j;
 }
 
 }  // namespace histvs::sim

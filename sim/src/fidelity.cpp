@@ -6,6 +6,7 @@
 #include "histvs/error.hpp"
 #include "histvs/matusita.hpp"
 #include "histvs/opencv_interop.hpp"
+#include "histvs_sim/simulated_plant.hpp"
 
 namespace histvs::sim {
 
@@ -15,38 +16,43 @@ struct Views {
   const FidelityCase& c;
   Pose cdMo;
   Rendering r;
-  cv::Mat desired_depth;
+  // The features' own depth selection, edge rule and all.
+  DepthSelector selector;
 
-  explicit Views(const FidelityCase& fc) : c(fc) {
+  Views(const FidelityCase& fc, const DepthEdgeOptions& edges) : c(fc), selector(fc.depth, edges) {
     if (!c.renderer) detail::fail("The fidelity case has no renderer.");
     Vector6d d;
     d << 0, 0, fc.distance_m, 0, 0, 0;
     cdMo = poseFromVector(d);
     if (c.depth == DepthMode::desired) {
-      cv::Mat image;
-      render(Pose::Identity(), image, desired_depth);
+      cv::Mat image, depth;
+      render(Pose::Identity(), image, depth);
+      selector.setDesired(Frame{greyView(image), depthView(depth), fc.distance_m});
     }
   }
   // Image and depth of the camera at cdMc; the image pre-filtered.
   void render(const Pose& cdMc, cv::Mat& image, cv::Mat& depth) {
     c.renderer->render(cdMc.inverse() * cdMo, c.camera, c.width, c.height, r);
+    markNothingSeen(r);
     if (c.prefilter_sigma > 0)
       cv::GaussianBlur(r.image, image, cv::Size(0, 0), c.prefilter_sigma, c.prefilter_sigma, cv::BORDER_REPLICATE);
     else
       image = r.image.clone();
     depth = r.depth.clone();
   }
-  // The depth the mode gives the feature at a view whose own depth is `depth`.
-  const cv::Mat& depthFor(const cv::Mat& depth) const {
-    return c.depth == DepthMode::desired ? desired_depth : depth;
+  // The depth the mode gives the feature at a view whose own depth is
+  // `depth`: empty for constant Z; valid until the next call.
+  DepthView depthFor(const cv::Mat& image, const cv::Mat& depth) {
+    return selector.select(Frame{greyView(image), depthView(depth), c.distance_m});
   }
   void compute(HistogramGrid& g, const Pose& cdMc) {
     cv::Mat image, depth;
     render(cdMc, image, depth);
-    if (c.depth == DepthMode::constant)
+    const DepthView z = depthFor(image, depth);
+    if (z.empty())
       g.compute(greyView(image), c.distance_m);
     else
-      g.compute(greyView(image), depthView(depthFor(depth)));
+      g.compute(greyView(image), z);
   }
 };
 
@@ -70,7 +76,7 @@ std::array<double, 6> steps(const FidelityCase& c) {
 }  // namespace
 
 FidelityReport measureFidelity(const FidelityCase& c, const HistogramGridOptions& options) {
-  Views views(c);
+  Views views(c, c.depth_edges);
   HistogramGrid at(options, c.camera, c.width, c.height), des(options, c.camera, c.width, c.height);
   HistogramGrid plus(options, c.camera, c.width, c.height), minus(options, c.camera, c.width, c.height);
   views.compute(at, c.cdMc);
@@ -104,20 +110,62 @@ FidelityReport measureFidelity(const FidelityCase& c, const HistogramGridOptions
   return rep;
 }
 
+FidelityReport measureHistogramFidelity(const FidelityCase& c, const HistogramFunction& compute, double eps,
+                                        const DepthEdgeOptions& edges) {
+  Views views(c, edges);
+  auto at = [&](const Pose& cdMc, Eigen::MatrixXd& h, RowsX6& dh) {
+    cv::Mat image, depth;
+    views.render(cdMc, image, depth);
+    compute(image, views.depthFor(image, depth), h, dh);
+  };
+  Eigen::MatrixXd h0, hd, hp, hm;
+  RowsX6 dh0, unused;
+  at(c.cdMc, h0, dh0);
+  at(Pose::Identity(), hd, unused);
+  Eigen::VectorXd e, ep, em;
+  RowsX6 J;
+  binResiduals(h0, hd, eps, e, &dh0, &h0, &J);
+  const std::array<double, 6> h = steps(c);
+  const Eigen::Index rows = dh0.rows();
+  Eigen::MatrixXd An(rows, 6), Fd(rows, 6), Bn(rows, 6), Bf(rows, 6);
+  FidelityReport rep;
+  for (int j = 0; j < 6; ++j) {
+    Vector6d xi = Vector6d::Zero();
+    xi(j) = h[j];
+    at(c.cdMc * expSE3(xi), hp, unused);
+    at(c.cdMc * expSE3(-xi), hm, unused);
+    const Eigen::MatrixXd dPt = ((hp - hm) / 2).transpose();
+    Fd.col(j) = Eigen::Map<const Eigen::VectorXd>(dPt.data(), dPt.size());
+    An.col(j) = dh0.col(j) * h[j];
+    binResiduals(hp, hd, eps, ep);
+    binResiduals(hm, hd, eps, em);
+    Bf.col(j) = (ep - em) / 2;
+    Bn.col(j) = J.col(j) * h[j];
+    rep.dp[j] = compare(An.col(j), Fd.col(j));
+    rep.bins[j] = compare(Bn.col(j), Bf.col(j));
+  }
+  auto flat = [](const Eigen::MatrixXd& m) { return Eigen::Map<const Eigen::VectorXd>(m.data(), m.size()); };
+  rep.overall_dp = compare(flat(An), flat(Fd));
+  rep.overall_bins = compare(flat(Bn), flat(Bf));
+  return rep;
+}
+
 PhotometricFidelity measurePhotometricFidelity(const FidelityCase& c, const PhotometricOptions& options) {
   PhotometricOptions o = options;
   o.interaction_at_desired = false;  // L at cdMc itself
-  Views views(c);
+  // As the photometric feature prepares its maps.
+  Views views(c, widenedToReach(c.depth_edges, kernels::gradientRadius(o.gradient)));
   Photometric feature(o, c.camera, c.width, c.height);
   cv::Mat image, depth, plus, minus, unused;
   views.render(c.cdMc, image, depth);
   feature.setDesired(greyView(image));
   Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor> L, scratch;
   Eigen::VectorXd e, ep, em;
-  if (c.depth == DepthMode::constant)
+  const DepthView z = views.depthFor(image, depth);
+  if (z.empty())
     feature.interaction(greyView(image), c.distance_m, L, e);
   else
-    feature.interaction(greyView(image), depthView(views.depthFor(depth)), L, e);
+    feature.interaction(greyView(image), z, L, e);
   const std::array<double, 6> h = steps(c);
   Eigen::MatrixXd An(L.rows(), 6), Fd(L.rows(), 6);
   PhotometricFidelity rep;

@@ -1,6 +1,6 @@
 #pragma once
 // The histogram-grid feature in the servo loop, with the paper's law on
-// rho or the bin-residual least-squares law (MATH.md s.5).
+// rho or the bin-residual least-squares law (docs/derivation.md [l-rho], [bin-residuals]).
 #include <optional>
 #include <vector>
 
@@ -11,12 +11,10 @@
 
 namespace histvs {
 
-enum class HistogramLaw {
+enum class HistogramLaw : int {
   rho,   // e = (rho_1 .. rho_n), L = L_rho: the paper's law
   bins,  // e = bin residuals sqrt(p) - sqrt(p*), J their Jacobian: Gauss-Newton on sum rho
 };
-
-std::string toString(HistogramLaw law);
 
 struct HistogramServoOptions {
   HistogramGridOptions grid;
@@ -26,6 +24,7 @@ struct HistogramServoOptions {
   bool interaction_at_desired = false;
   // The depth of the interaction matrices (depth_mode.hpp).
   DepthMode depth = DepthMode::constant;
+  DepthEdgeOptions depth_edges;  // how the map modes prepare each map
   // Robust window weights (bins law only): each window's rows are weighted
   // by Tukey's biweight of its Hellinger distance above the median, scaled
   // by the median absolute deviation, so that the windows an occluder or a
@@ -41,9 +40,9 @@ class HistogramServoFeature : public ServoFeature {
   HistogramServoFeature(const HistogramServoOptions& options, const CameraParameters& camera, int width, int height);
 
   void setDesired(const Frame& desired) override;
-  NormalEquations evaluate(const Frame& current, int iteration) override;
-  std::string name() const override;
-  nlohmann::json describe() const override;
+  NormalEquations evaluate(const Frame& current) override;
+  std::string name() const override { return "histogram"; }
+  const HistogramServoOptions& options() const { return options_; }
 
   const HistogramGrid& current() const { return current_; }
   const HistogramGrid& desired() const { return desired_; }
@@ -53,7 +52,6 @@ class HistogramServoFeature : public ServoFeature {
 
   HistogramServoOptions options_;
   HistogramGrid current_, desired_;
-  void reweight();
 
   DepthSelector depth_;
   bool has_desired_ = false;

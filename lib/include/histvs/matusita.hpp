@@ -1,6 +1,6 @@
 #pragma once
 // The Matusita distance between two histogram grids and its derivatives
-// (MATH.md s.4-5), with the square roots regularised as sqrt(p + eps),
+// (docs/derivation.md [matusita] to [l-rho]), with the square roots regularised as sqrt(p + eps),
 // eps = HistogramGridOptions::sqrt_epsilon:
 //
 //   e_k(i)   = sqrt(p_k(i) + eps) - sqrt(p*_k(i) + eps)     bin residuals
@@ -23,6 +23,12 @@ void checkComparable(const HistogramGrid& current, const HistogramGrid& desired)
 // rho (windowCount) and, when L is given, L_rho (windowCount x 6) at the
 // current image.
 void matusita(const HistogramGrid& current, const HistogramGrid& desired, Eigen::VectorXd& rho, RowsX6* L = nullptr);
+
+// The same from raw histograms, for every windowed histogram feature: p and
+// p* (windows x bins) and, when J is given, dp (row k * bins + i, six
+// columns) at the current image (or wherever the Jacobian is taken).
+void binResiduals(const Eigen::MatrixXd& p, const Eigen::MatrixXd& p_star, double eps, Eigen::VectorXd& e,
+                  const RowsX6* dp = nullptr, const Eigen::MatrixXd* p_jacobian = nullptr, RowsX6* J = nullptr);
 
 // Bin residuals (windowCount * bins) and, when J is given, their Jacobian,
 // taken from `jacobian_from`: the current grid (the true derivative) or the

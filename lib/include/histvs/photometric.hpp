@@ -1,7 +1,7 @@
 #pragma once
-// The photometric baseline (Collewet & Marchand, T-RO 2011; MATH.md s.5):
+// The photometric baseline (Collewet & Marchand, T-RO 2011; docs/derivation.md [photometric-error]):
 // the feature is the image itself, e = I - I* over the pixels inside the
-// border, with the luminance interaction L_I of MATH.md s.2.
+// border, with the luminance interaction L_I of docs/derivation.md [luminance-interaction].
 #include <Eigen/Core>
 #include <memory>
 #include <vector>
@@ -9,6 +9,7 @@
 #include "histvs/camera.hpp"
 #include "histvs/image_view.hpp"
 #include "histvs/implementation.hpp"
+#include "histvs/normal_equations.hpp"
 #include "histvs/pose.hpp"
 #include "histvs_kernels/photometric_pass.hpp"
 
@@ -28,16 +29,6 @@ struct PhotometricOptions {
   Implementation implementation = Implementation::simd;
 
   void validate() const;
-};
-
-struct NormalEquations {
-  Matrix6d H = Matrix6d::Zero();  // L^T L
-  Vector6d g = Vector6d::Zero();  // L^T e
-  double sum_squared_error = 0;  // |e|^2
-  long count = 0;                // rows of e
-  // The figure the servo loop records: sum of rho_k for histograms, the mean
-  // squared intensity error for the photometric feature.
-  double feature_error = 0;
 };
 
 class Photometric {

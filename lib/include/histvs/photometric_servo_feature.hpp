@@ -1,7 +1,8 @@
 #pragma once
 // The photometric baseline in the servo loop (Collewet & Marchand).
-#include "histvs/depth_mode.hpp"
 #include <vector>
+
+#include "histvs/depth_mode.hpp"
 
 #include "histvs/photometric.hpp"
 #include "histvs/servo_feature.hpp"
@@ -12,12 +13,16 @@ struct PhotometricServoOptions {
   PhotometricOptions photometric;
   // The depth of the interaction matrix (depth_mode.hpp).
   DepthMode depth = DepthMode::constant;
+  DepthEdgeOptions depth_edges;  // how the map modes prepare each map
   // Robust pixel weights: Tukey's biweight of each pixel's error, scaled by
   // the median absolute deviation (at least one grey level), so that
   // occluded or relit pixels lose their say (M-estimation, one reweighting
   // per frame). It takes the materialised path (L formed, scalar), about
   // ten times slower than the fused pass.
   bool robust = false;
+
+  // Throws InvalidArgument naming the first bad field.
+  void validate() const;
 };
 
 class PhotometricServoFeature : public ServoFeature {
@@ -26,9 +31,9 @@ class PhotometricServoFeature : public ServoFeature {
                           int height);
 
   void setDesired(const Frame& desired) override;
-  NormalEquations evaluate(const Frame& current, int iteration) override;
+  NormalEquations evaluate(const Frame& current) override;
   std::string name() const override { return "photometric"; }
-  nlohmann::json describe() const override;
+  const PhotometricServoOptions& options() const { return options_; }
 
  private:
   PhotometricServoOptions options_;
