@@ -11,6 +11,7 @@
 #include "histvs/matusita.hpp"
 #include "histvs/opencv_interop.hpp"
 #include "histvs/photometric.hpp"
+#include "histvs/photometric_servo_feature.hpp"
 #include "histvs_sim/planar_renderer.hpp"
 
 namespace histvs::bench {
@@ -59,6 +60,22 @@ void photometricFrame(benchmark::State& state, PhotometricOptions o, int w, int 
   ph.setDesired(greyView(im.desired));
   for (auto _ : state) {
     const NormalEquations ne = ph.normalEquations(greyView(im.current), 0.8);
+    benchmark::DoNotOptimize(ne.H.data());
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(w) * h);
+}
+
+// The robust photometric feature (Tukey weights on the pixels): the fused
+// passes (simd) or the materialised definition (scalar).
+void robustPhotometricFrame(benchmark::State& state, PhotometricOptions o, int w, int h) {
+  const BenchImages& im = benchImages(w, h);
+  PhotometricServoOptions options;
+  options.photometric = o;
+  options.robust = true;
+  PhotometricServoFeature feature(options, im.camera, w, h);
+  feature.setDesired({greyView(im.desired), {}, 0.8});
+  for (auto _ : state) {
+    const NormalEquations ne = feature.evaluate({greyView(im.current), {}, 0.8});
     benchmark::DoNotOptimize(ne.H.data());
   }
   state.SetItemsProcessed(state.iterations() * static_cast<long>(w) * h);
@@ -171,6 +188,11 @@ bool registerAll() {
         const std::string name = std::string("photometric/impl:") + toString(impl) + "/size:" + sizeName(w, h) +
                                  "/threads:" + std::to_string(threads);
         benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& s) { photometricFrame(s, o, w, h); })
+            ->Unit(benchmark::kMicrosecond)
+            ->UseRealTime();
+        const std::string robust = std::string("photometric_robust/impl:") + toString(impl) +
+                                   "/size:" + sizeName(w, h) + "/threads:" + std::to_string(threads);
+        benchmark::RegisterBenchmark(robust.c_str(), [=](benchmark::State& s) { robustPhotometricFrame(s, o, w, h); })
             ->Unit(benchmark::kMicrosecond)
             ->UseRealTime();
       }

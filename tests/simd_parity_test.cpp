@@ -1,11 +1,14 @@
 // The library's default (vectorised) path against its scalar reference, at
 // the level users see: histograms, dp/dr and the photometric normal
-// equations, with one and two threads. tests/kernels holds every compiled
-// target to the reference; this holds the wiring.
+// equations, plain and robust, with one and two threads. tests/kernels holds
+// every compiled target to the reference; this holds the wiring.
 #include <gtest/gtest.h>
+
+#include <string>
 
 #include "histvs/histogram_grid.hpp"
 #include "histvs/photometric.hpp"
+#include "histvs/photometric_servo_feature.hpp"
 #include "test_scenes.hpp"
 
 using namespace histvs;
@@ -66,6 +69,67 @@ TEST(SimdParity, PhotometricNormalEquationsMatchTheScalarReference) {
       EXPECT_EQ(a.count, b.count);
       EXPECT_NEAR(a.sum_squared_error, b.sum_squared_error, 1e-9 * a.sum_squared_error);
     }
+}
+
+// The robust photometric feature's fused passes (error histogram, Tukey
+// scale, weighted normal equations) against docs/derivation.md
+// [robust-pixels] as written: L and e materialised in double, median and MAD
+// by nth_element (Implementation::scalar). An occluder in the current image
+// puts pixels beyond the cut, so the weights decide the result.
+TEST(SimdParity, RobustPhotometricFusedPassesMatchTheMaterialisedDefinition) {
+  const test::View view = test::paperView(test::Texture::klimt);
+  Vector6d off;
+  off << 0.004, -0.003, 0.01, 0.01, -0.008, 0.02;
+  const cv::Mat des = view.image();
+  cv::Mat cur = view.image(poseFromVector(off));
+  cur(cv::Rect(200, 40, 70, 90)).setTo(255);
+  cv::Mat depth(240, 320, CV_32FC1);
+  for (int v = 0; v < 240; ++v)
+    for (int u = 0; u < 320; ++u) depth.at<float>(v, u) = 0.7f + 0.0005f * u + 0.0003f * v;
+  for (DepthMode mode : {DepthMode::constant, DepthMode::exact})
+    for (bool at_desired : {true, false})
+      for (int threads : {1, 2}) {
+        PhotometricServoOptions o;
+        o.robust = true;
+        o.depth = mode;
+        o.photometric.interaction_at_desired = at_desired;
+        o.photometric.threads = threads;
+        o.photometric.implementation = Implementation::scalar;
+        PhotometricServoFeature materialised(o, view.camera, 320, 240);
+        o.photometric.implementation = Implementation::simd;
+        PhotometricServoFeature fused(o, view.camera, 320, 240);
+        materialised.setDesired({greyView(des), depthView(depth), 0.8});
+        fused.setDesired({greyView(des), depthView(depth), 0.8});
+        const Frame frame{greyView(cur), depthView(depth), 0.8};
+        const NormalEquations a = materialised.evaluate(frame), b = fused.evaluate(frame);
+        const std::string what = std::string(toString(mode)) + (at_desired ? " at desired" : " at current") +
+                                 " threads " + std::to_string(threads);
+        EXPECT_LE((a.H - b.H).norm(), 1e-5 * a.H.norm()) << what;
+        EXPECT_LE((a.g - b.g).norm(), 1e-5 * a.g.norm()) << what;
+        EXPECT_EQ(a.count, b.count) << what;
+        EXPECT_NEAR(a.sum_squared_error, b.sum_squared_error, 1e-9 * a.sum_squared_error) << what;
+        EXPECT_DOUBLE_EQ(a.feature_error, b.feature_error) << what;
+      }
+  // The occluder's pixels carry no weight: robust and plain differ.
+  PhotometricOptions po;
+  Photometric ph(po, view.camera, 320, 240);
+  ph.setDesired(greyView(des));
+  const NormalEquations plain = ph.normalEquations(greyView(cur), 0.8),
+                        robust = ph.robustNormalEquations(greyView(cur), 0.8);
+  EXPECT_GT((plain.g - robust.g).norm(), 0.1 * plain.g.norm());
+  // The kernels' scalar reference of the fused passes is the definition too.
+  po.implementation = Implementation::scalar;
+  Photometric ref(po, view.camera, 320, 240);
+  ref.setDesired(greyView(des));
+  PhotometricServoOptions so;
+  so.robust = true;
+  so.photometric.implementation = Implementation::scalar;
+  PhotometricServoFeature materialised(so, view.camera, 320, 240);
+  materialised.setDesired({greyView(des), {}, 0.8});
+  const NormalEquations a = materialised.evaluate({greyView(cur), {}, 0.8}),
+                        c = ref.robustNormalEquations(greyView(cur), 0.8);
+  EXPECT_LE((a.H - c.H).norm(), 1e-12 * a.H.norm());
+  EXPECT_LE((a.g - c.g).norm(), 1e-12 * a.g.norm());
 }
 
 TEST(SimdParity, ThreadCountDoesNotChangeABitOnTheDefaultPath) {

@@ -86,19 +86,17 @@ kernels::PhotometricPassInput strip(const kernels::PhotometricPassInput& in, int
   return p;
 }
 
-NormalEquations run(const kernels::PhotometricPassInput& in, Implementation impl, tbb::task_arena* arena) {
-  std::array<kernels::PhotometricNormalEquations, kStrips> parts;
-  auto one = [&](int s) {
-    const kernels::PhotometricPassInput p = strip(in, s);
-    if (impl == Implementation::simd)
-      kernels::photometricPass(p, &parts[s], nullptr);
-    else
-      kernels::photometricPassScalar(p, &parts[s]);
-  };
+// Runs one(s) for every strip s, on the arena's threads if there is one.
+template <class One>
+void forEachStrip(tbb::task_arena* arena, const One& one) {
   if (arena)
     arena->execute([&] { tbb::parallel_for(0, kStrips, one); });
   else
     for (int s = 0; s < kStrips; ++s) one(s);
+}
+
+// The strips' sums, added in strip order whatever the thread count.
+NormalEquations total(const std::array<kernels::PhotometricNormalEquations, kStrips>& parts) {
   NormalEquations ne;
   for (const auto& out : parts) {
     ne.H += Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(out.H);
@@ -108,6 +106,44 @@ NormalEquations run(const kernels::PhotometricPassInput& in, Implementation impl
   }
   ne.feature_error = ne.count ? ne.sum_squared_error / static_cast<double>(ne.count) : 0.0;
   return ne;
+}
+
+NormalEquations run(const kernels::PhotometricPassInput& in, Implementation impl, tbb::task_arena* arena) {
+  std::array<kernels::PhotometricNormalEquations, kStrips> parts;
+  forEachStrip(arena, [&](int s) {
+    const kernels::PhotometricPassInput p = strip(in, s);
+    if (impl == Implementation::simd)
+      kernels::photometricPass(p, &parts[s], nullptr);
+    else
+      kernels::photometricPassScalar(p, &parts[s]);
+  });
+  return total(parts);
+}
+
+// The strips partition the rows inside the border, so their error
+// histograms add up to the image's, and its median and MAD weigh every
+// strip's pixels alike.
+NormalEquations runRobust(const kernels::PhotometricPassInput& in, Implementation impl, tbb::task_arena* arena) {
+  std::array<kernels::PhotometricErrorHistogram, kStrips> histograms;
+  forEachStrip(arena, [&](int s) {
+    const kernels::PhotometricPassInput p = strip(in, s);
+    if (impl == Implementation::simd)
+      kernels::photometricErrorHistogram(p, &histograms[s]);
+    else
+      kernels::photometricErrorHistogramScalar(p, &histograms[s]);
+  });
+  kernels::PhotometricErrorHistogram image;
+  for (const auto& h : histograms) kernels::addErrorHistogram(h, &image);
+  const kernels::TukeyScale scale = kernels::tukeyScale(image);
+  std::array<kernels::PhotometricNormalEquations, kStrips> parts;
+  forEachStrip(arena, [&](int s) {
+    const kernels::PhotometricPassInput p = strip(in, s);
+    if (impl == Implementation::simd)
+      kernels::robustPhotometricPass(p, scale, &parts[s], nullptr);
+    else
+      kernels::robustPhotometricPassScalar(p, scale, &parts[s]);
+  });
+  return total(parts);
 }
 
 }  // namespace
@@ -135,6 +171,17 @@ kernels::PhotometricPassInput Photometric::input(const GreyView& current, const 
 
 NormalEquations Photometric::normalEquations(const GreyView& current, const DepthView& depth) const {
   return run(input(current, depth), options_.implementation, threads_ ? &threads_->arena : nullptr);
+}
+
+NormalEquations Photometric::robustNormalEquations(const GreyView& current, double z) const {
+  if (!(std::isfinite(z) && z > 0)) detail::fail("Depth Z must be finite and positive, got ", z, ".");
+  kernels::PhotometricPassInput in = input(current);
+  in.depth.constant_z = z;
+  return runRobust(in, options_.implementation, threads_ ? &threads_->arena : nullptr);
+}
+
+NormalEquations Photometric::robustNormalEquations(const GreyView& current, const DepthView& depth) const {
+  return runRobust(input(current, depth), options_.implementation, threads_ ? &threads_->arena : nullptr);
 }
 
 void Photometric::interaction(const GreyView& current, double z,

@@ -31,6 +31,12 @@ NormalEquations PhotometricServoFeature::evaluate(const Frame& frame) {
 }
 
 NormalEquations PhotometricServoFeature::robustEquations(const Frame& frame, const DepthView& depth) {
+  if (options_.photometric.implementation == Implementation::simd) {
+    if (depth.empty()) return feature_.robustNormalEquations(frame.image, frame.constant_z);
+    return feature_.robustNormalEquations(frame.image, depth);
+  }
+  // The scalar reference: docs/derivation.md [robust-pixels] as written, in
+  // double, with L materialised and the median and MAD by nth_element.
   if (depth.empty())
     feature_.interaction(frame.image, frame.constant_z, L_, e_);
   else

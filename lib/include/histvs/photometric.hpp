@@ -43,6 +43,14 @@ class Photometric {
   NormalEquations normalEquations(const GreyView& current, double z) const;
   NormalEquations normalEquations(const GreyView& current, const DepthView& depth) const;
 
+  // The Tukey-weighted normal equations of docs/derivation.md
+  // [robust-pixels], never forming L either: the errors' histogram gives
+  // their median and MAD, then one pass accumulates H = sum w L_I^T L_I,
+  // g = sum w e L_I^T (histvs_kernels/photometric_pass.hpp).
+  // sum_squared_error stays unweighted.
+  NormalEquations robustNormalEquations(const GreyView& current, double z) const;
+  NormalEquations robustNormalEquations(const GreyView& current, const DepthView& depth) const;
+
   // L (N x 6) and e (N) materialised, in raster order inside the border.
   void interaction(const GreyView& current, double z, Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>& L,
                    Eigen::VectorXd& e) const;

@@ -17,8 +17,13 @@ struct PhotometricServoOptions {
   // Robust pixel weights: Tukey's biweight of each pixel's error, scaled by
   // the median absolute deviation (at least one grey level), so that
   // occluded or relit pixels lose their say (M-estimation, one reweighting
-  // per frame). It takes the materialised path (L formed, scalar), about
-  // ten times slower than the fused pass.
+  // per frame; docs/derivation.md [robust-pixels]). The vectorised
+  // implementation runs fused passes that never form L (the errors'
+  // histogram for the median and MAD, then the weighted normal equations):
+  // 1.5 times the plain pass, 135 us against 89 us at 320 x 240 on one
+  // thread (histvs_bench photometric_robust, measured on a loaded machine).
+  // Implementation::scalar forms L and e in double, the definition as
+  // written: 3.4 ms, 25 times the fused passes.
   bool robust = false;
 
   // Throws InvalidArgument naming the first bad field.
@@ -41,6 +46,7 @@ class PhotometricServoFeature : public ServoFeature {
   NormalEquations robustEquations(const Frame& frame, const DepthView& depth);
 
   DepthSelector depth_;
+  // The scalar robust path's L, e and median scratch.
   Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor> L_;
   Eigen::VectorXd e_;
   std::vector<double> scratch_;
