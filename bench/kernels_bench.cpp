@@ -3,8 +3,8 @@
 //   kernel/histogram/impl:{scalar,simd}/size:WxH/grid:5/bins:B/form:{spline,kernel}
 //   kernel/{photometric,photometric_robust,photometric_error_histogram}/impl:{scalar,simd}/size:WxH[/gradient:visp7]
 // The spline form runs on hard cells (the paper's setting), the kernel form
-// on the half-overlapping cos^2 windows it needs (MATH.md s.7); constant Z,
-// central-difference gradient.
+// on the half-overlapping cos^2 windows it needs (docs/derivation.md
+// [cos2-window], [boundary-term]); constant Z, central-difference gradient.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -43,8 +43,8 @@ struct Axis {
 };
 
 // `cells` window axes over [border, size - border): equal hard cells, or the
-// cos^2 windows of MATH.md s.7 (centres (k + 1) n / (G + 1), half-width
-// n / (G + 1)).
+// cos^2 windows of docs/derivation.md [cos2-window] (centres
+// border - 1/2 + (k + 1) s, half-width s = n / (G + 1)).
 std::vector<Axis> axes(int size, int border, int cells, bool cos2) {
   const int n = size - 2 * border;
   std::vector<Axis> out;

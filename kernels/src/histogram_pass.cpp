@@ -14,7 +14,7 @@ struct Base {
   double f;
 };
 
-// MATH.md s.3, floor convention. The fraction is not clamped, so a
+// docs/derivation.md [floor-convention]. The fraction is not clamped, so a
 // non-integer image outside [0, 255] extrapolates linearly: the derivative
 // stays the right derivative everywhere.
 inline Base baseBin(double intensity, double scale, int bins) {
@@ -54,7 +54,7 @@ void pass(const HistogramPassInput& in, const Pixel* pixels, double* table) {
         const double x = (u - cam.u0) / cam.px;
         const double iz = 1.0 / depthAt(in.depth, u, v);
         if (in.form == JacobianForm::spline) {
-          // MATH.md s.2: L_I = -(Ix Lx + Iy Ly), gradients in normalised units.
+          // docs/derivation.md [luminance-interaction]: L_I = -(Ix Lx + Iy Ly), gradients in normalised units.
           const PixelGradient g = gradientAt(pixels, in.image.stride, u, v, in.gradient);
           const double ix = g.du * cam.px, iy = g.dv * cam.py;
           const double li[6] = {ix * iz,
@@ -65,8 +65,8 @@ void pass(const HistogramPassInput& in, const Pixel* pixels, double* table) {
                                 -y * ix + x * iy};
           for (int j = 0; j < 6; ++j) row[2 + j] += w * li[j];
         } else {
-          // MATH.md s.7: c = dw/dx Lx + dw/dy Ly + w div(L), with the
-          // grad(1/Z) terms of the divergence when the depth varies.
+          // docs/derivation.md [kernel-weight]: c = dw/dx Lx + dw/dy Ly + w div(L),
+          // with the grad(1/Z) terms of [divergence] when the depth varies.
           const double gx = win.dwu[u - win.u_begin] * wv * cam.px;
           const double gy = wu * dwv * cam.py;
           double izx = 0, izy = 0;

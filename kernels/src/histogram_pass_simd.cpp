@@ -1,5 +1,6 @@
-// Vectorised histogram pass (MATH.md s.3, s.6, s.7), compiled once per
-// Highway target by foreach_target.h, plus the target control of simd.hpp.
+// Vectorised histogram pass (docs/derivation.md [one-pass-moments],
+// [spline-form], [kernel-moments]), compiled once per Highway target by
+// foreach_target.h, plus the target control of simd.hpp.
 //
 // Every pixel of a window adds one row of 8 floats (w and the six Jacobian
 // moments, then an unused lane) to the row of its 8-bit level in that
@@ -42,8 +43,9 @@ constexpr std::size_t kLevelFloats = static_cast<std::size_t>(kLevels) * kRowFlo
 // Interleaved copies of a window's level table, chosen by column: pixels
 // added one after the other, which in smooth images share a level, go to
 // different copies, so a row add need not wait for the previous one's store
-// (MATH.md s.6). Two: four measured slower, every copy costing its read when
-// the window is finished, and three windows' tables (48 KB) then fit in L1.
+// (docs/cost-model.md, "Default histogram pass"). Two: four measured slower,
+// every copy costing its read when the window is finished, and three
+// windows' tables (48 KB) then fit in L1.
 constexpr int kCopies = 2;
 // Windows a chained walk carries at once: the two a row can meet in a
 // half-overlapping grid, and a third that starts in the band where one ends.
@@ -104,8 +106,8 @@ inline Scratch carve(float* scratch, int width) {
 }
 
 // Base bin and fraction of every 8-bit level, computed exactly as
-// histogramPassScalar does (MATH.md s.3, floor convention), so that levels on
-// a knot land in the same bin as in the reference.
+// histogramPassScalar does (docs/derivation.md [floor-convention]), so that
+// levels on a knot land in the same bin as in the reference.
 struct Levels {
   int i0[kLevels];
   double f[kLevels];
@@ -244,8 +246,8 @@ using namespace histvs::kernels::histogram_simd;
 static_assert(hn::MaxLanes(RowTag()) <= kMaxLanes);
 
 // The 8 quantities of pixels u .. u + Lanes(d) of the row, one vector each:
-// w, then w L_I (spline, MATH.md s.2-3) or c(x) (kernel, MATH.md s.7), then
-// an unused zero.
+// w, then w L_I (spline, docs/derivation.md [spline-form]) or c(x) (kernel,
+// [kernel-weight]), then an unused zero.
 template <JacobianForm kForm, GradientFilter kFilter, bool kDepthMap, class D>
 HWY_INLINE void ComputeQuantities(D d, const RowParams& r, int u, hn::Vec<D> (&p)[8]) {
   using V = hn::Vec<D>;
@@ -528,10 +530,11 @@ HWY_INLINE void Block(const std::uint8_t* HWY_RESTRICT image, std::ptrdiff_t str
   }
 }
 
-// The kernel form with constant Z (MATH.md s.7) for windows sharing their
-// columns. A pixel's c(x) is a sum of products of u-only and v-only factors:
-// with a = wu, b = dwu px and x = (u - u0) / px per column, and wv, g = dwv py
-// and y = (v - v0) / py per row, its 8 lanes (w, c_1..c_6, unused) are
+// The kernel form with constant Z (docs/derivation.md [kernel-weight]) for
+// windows sharing their columns. A pixel's c(x) is a sum of products of
+// u-only and v-only factors: with a = wu, b = dwu px and x = (u - u0) / px
+// per column, and wv, g = dwv py and y = (v - v0) / py per row, its 8 lanes
+// (w, c_1..c_6, unused) are
 //   F1(u) W1(v) + F2(u) W2(v)
 //   F1 = [a, b, a, b x, b x, b (1 + x^2), b, 0]
 //   F2 = [0, 0, 0, a, a, a x, a x, 0]

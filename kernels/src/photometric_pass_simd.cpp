@@ -1,5 +1,6 @@
-// Vectorised photometric passes (MATH.md s.2, s.5), compiled once per
-// Highway target by foreach_target.h. Vectors of pixels compute L_I and
+// Vectorised photometric passes (docs/derivation.md [luminance-interaction],
+// [normal-equations], [robust-pixels]), compiled once per Highway target by
+// foreach_target.h. Vectors of pixels compute L_I and
 // e = I - I* and accumulate the 21 distinct entries of H, the 6 of g and
 // sum e^2 in float lanes, which are moved into double every kFlushBlocks
 // vectors; the robust pass weighs them by Tukey's biweight of e, from the
@@ -99,7 +100,7 @@ HWY_INLINE void AccumulateBlock(D d, const RowParams& r, int u, int skip, Accumu
   const V y = hn::Set(d, r.y);
   const V xy = hn::Mul(x, y);
 
-  // MATH.md s.2: L_I = -(Ix Lx + Iy Ly).
+  // docs/derivation.md [luminance-interaction]: L_I = -(Ix Lx + Iy Ly).
   const V li[6] = {hn::Mul(ix, iz),
                    hn::Mul(iy, iz),
                    hn::Neg(hn::Mul(hn::MulAdd(x, ix, hn::Mul(y, iy)), iz)),

@@ -73,7 +73,7 @@ HWY_INLINE void GradientSums(D d, const std::uint8_t* p, std::ptrdiff_t stride, 
 // The 8 x 8 transpose of one vector per quantity (lane j = pixel j) into
 // one vector per pixel (lane c = quantity c), for 8-lane vectors: each
 // pixel's 8 quantities become one row that the scatter adds with one vector
-// op (MATH.md s.6). Per 128-bit block: 4 x 4 transposes of quantities 0-3 and
+// op (docs/derivation.md [one-pass-moments]). Per 128-bit block: 4 x 4 transposes of quantities 0-3 and
 // 4-7, then the blocks are paired.
 #if HWY_TARGET != HWY_SCALAR
 template <class D>

@@ -10,10 +10,11 @@
 // unweighted terms of A and D, which bound them as 0 <= f <= 1). T matters
 // only where the terms cancel far below their own size (a bin holding the
 // whole window, where the gradients of a hard cell telescope; the kernel
-// form, whose columns integrate to nearly zero, MATH.md s.7): there no float
-// computation of the terms can meet 1e-5 of M. T is itself computed by
-// histogramPassScalar, on one single-pixel window per pixel. Images of one
-// grey level are held to another bound (OneLevelImagesStayAccurate).
+// form, whose columns sum to nearly zero over the bins, docs/derivation.md
+// [kernel-moments]): there no float computation of the terms can meet 1e-5
+// of M. T is itself computed by histogramPassScalar, on one single-pixel
+// window per pixel. Images of one grey level are held to another bound
+// (OneLevelImagesStayAccurate).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -183,7 +184,7 @@ TEST_P(HistogramSimd, LayoutsMatchScalar) {
 }
 
 // Every bin count, including those whose bin edges fall on 8-bit levels
-// (16, 256: the floor-convention knots of MATH.md s.3).
+// (16, 256: the knots of docs/derivation.md [floor-convention]).
 TEST_P(HistogramSimd, AllBinCountsMatchScalar) {
   for (int bins : kBins)
     for (JacobianForm form : {JacobianForm::spline, JacobianForm::kernel})

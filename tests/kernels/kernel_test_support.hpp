@@ -1,8 +1,8 @@
 #pragma once
 // Shared fixtures of the kernel tests: deterministic textures and depth maps,
 // the three window families (hard cells, Gaussian-weighted cells, the
-// half-overlapping cos^2 windows of MATH.md s.7), and a test base that runs
-// each test once per compiled SIMD target.
+// half-overlapping cos^2 windows of docs/derivation.md [cos2-window]), and a
+// test base that runs each test once per compiled SIMD target.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -108,13 +108,13 @@ inline std::vector<Axis> makeAxes(int size, int border, int cells, WindowKind ki
     Axis a;
     double centre = 0, reach = 0;
     if (kind == WindowKind::cos2) {
-      // MATH.md s.7: centres (k + 1) n / (G + 1), half-width n / (G + 1).
+      // docs/derivation.md [cos2-window]: centres lo - 1/2 + (k + 1) s, half-width s = n / (G + 1).
       reach = static_cast<double>(n) / (cells + 1);
       centre = lo - 0.5 + (k + 1) * reach;
       a.begin = std::max(lo, static_cast<int>(std::floor(centre - reach)) + 1);
       a.end = std::min(lo + n, static_cast<int>(std::ceil(centre + reach)));
     } else {
-      // Equal cells, the remainder spread evenly (MATH.md s.3).
+      // Equal cells, the remainder spread evenly (docs/derivation.md section 3, `cell` windows).
       a.begin = lo + k * n / cells;
       a.end = lo + (k + 1) * n / cells;
       centre = (a.begin + a.end - 1) / 2.0;

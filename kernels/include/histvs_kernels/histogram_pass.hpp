@@ -1,8 +1,9 @@
 #pragma once
-// The per-window histogram pass (MATH.md s.3, s.6, s.7): one walk over the
-// pixels of each window accumulating, per base bin i0 = floor(Ibar) (clamped
-// to bins - 2) and fraction f = Ibar - i0, the moments from which the
-// library rebuilds the histogram and its Jacobian:
+// The per-window histogram pass (docs/derivation.md [one-pass-moments],
+// [spline-form], [kernel-moments]): one walk over the pixels of each window
+// accumulating, per base bin i0 = floor(Ibar) (clamped to bins - 2) and
+// fraction f = Ibar - i0, the moments from which the library rebuilds the
+// histogram and its Jacobian:
 //
 //   column 0        A[i0] += w
 //   column 1        B[i0] += w f
@@ -12,7 +13,8 @@
 // so that p(i) = (A[i] - B[i] + B[i-1]) / W with W = sum_i A[i], and
 //   spline:  dp(i)/dr = s (G[i-1] - G[i]) / W,   s = (bins - 1) / 255
 //   kernel:  dp(i)/dr = (D[i] - E[i] + E[i-1]) / W
-// where c(x) = dw/dx Lx + dw/dy Ly + w (dLx/dx + dLy/dy) (MATH.md s.7).
+// where c(x) = dw/dx Lx + dw/dy Ly + w (dLx/dx + dLy/dy) (docs/derivation.md
+// [kernel-weight]).
 //
 // Every implementation (the scalar reference here, the vectorised ones) fills
 // the same table; the tests hold them to each other.
@@ -24,7 +26,7 @@ namespace histvs::kernels {
 
 enum class JacobianForm : int {
   spline = 0,  // differentiate the spline through the image gradient (the paper)
-  kernel = 1,  // move the derivative onto the window weights (MATH.md s.7)
+  kernel = 1,  // move the derivative onto the window weights (docs/derivation.md [kernel-form])
 };
 
 constexpr int tableColumns(JacobianForm form) { return form == JacobianForm::spline ? 8 : 14; }

@@ -1,7 +1,8 @@
 #pragma once
-// The photometric pass (Collewet & Marchand; MATH.md s.5): over the pixels
-// inside the border, the error e = I - I*, the luminance interaction L_I
-// (MATH.md s.2) taken from the gradient of the current or of the desired
+// The photometric pass (Collewet & Marchand; docs/derivation.md
+// [photometric-error], [normal-equations]): over the pixels inside the
+// border, the error e = I - I*, the luminance interaction L_I
+// (docs/derivation.md [luminance-interaction]) taken from the gradient of the current or of the desired
 // image, and the normal equations H = sum L_I^T L_I, g = sum L_I^T e,
 // accumulated without materialising the N x 6 matrix.
 #include <cstddef>

@@ -6,7 +6,7 @@
 
 namespace histvs::kernels {
 
-// Pinhole intrinsics in pixels (MATH.md s.1).
+// Pinhole intrinsics in pixels (docs/derivation.md [pinhole]).
 struct Intrinsics {
   double px = 0, py = 0, u0 = 0, v0 = 0;
 };
