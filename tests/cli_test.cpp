@@ -81,6 +81,10 @@ TEST(Cli, BadInputExitsWithTwoAndAMessage) {
       {"--method nope", "kernel-photometric"},
       {"--feature photometric --coarse-sigma 2", "--coarse-sigma"},
       {"--lost-untextured 2", "lost_untextured"},
+      {"--method orientation-zncc --orientation-bins 3", "3"},
+      {"--orientation-grid 4x3", "--orientation-grid"},
+      {"--method normalized-zncc --zncc-tiles 40", "40"},
+      {"--method mi --mi-bins 1", "1"},
   };
   for (const auto& [args, needle] : cases) {
     const Result r = run("servo --quiet --max-iterations 2 --out " + out + " " + args);

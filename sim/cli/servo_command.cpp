@@ -290,6 +290,15 @@ void addMethodOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
     const auto n = parseIntSize("--zncc-tiles", v.find('x') == std::string::npos ? v + "x" + v : v);
     forStages(s, StageKind::zncc, "--zncc-tiles", [&](Stage& st) { std::tie(st.zncc.tiles_x, st.zncc.tiles_y) = n; });
   });
+  edit<std::string>(
+      c, a, "--orientation-grid", "Orientation windows: G or GXxGY (1..16 each)", [](S& s, const std::string& v) {
+        const auto n = parseIntSize("--orientation-grid", v.find('x') == std::string::npos ? v + "x" + v : v);
+        forStages(s, StageKind::orientation, "--orientation-grid",
+                  [&](Stage& st) { std::tie(st.orientation.grid_x, st.orientation.grid_y) = n; });
+      });
+  edit<int>(c, a, "--orientation-bins", "Orientation bins over the circle (4..64)", [](S& s, const int& v) {
+    forStages(s, StageKind::orientation, "--orientation-bins", [&](Stage& st) { st.orientation.bins = v; });
+  });
   edit<int>(c, a, "--mi-bins", "MI bins Nc (2..64; the histograms carry Nc + 2)",
             [](S& s, const int& v) { forMi(s, "--mi-bins", [&](MutualInformationOptions& m) { m.bins = v; }); });
   edit<int>(c, a, "--mi-spline-order", "MI B-spline order: 3 (quadratic) | 4 (cubic)", [](S& s, const int& v) {
