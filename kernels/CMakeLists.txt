@@ -16,6 +16,8 @@ add_library(histvs_kernels
   src/orientation_pass.cpp
   src/orientation_pass_simd.cpp
   src/depth_edges.cpp
+  src/chromaticity.cpp
+  src/chromaticity_simd.cpp
 
   src/joint_histogram.cpp
   src/joint_histogram_simd.cpp)

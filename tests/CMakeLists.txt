@@ -23,6 +23,7 @@ add_executable(histvs_tests
   servo_test.cpp
   zncc_test.cpp
   orientation_test.cpp
+  colour_test.cpp
   mutual_information_test.cpp
   mi_fidelity_test.cpp
   mi_servo_test.cpp

@@ -23,6 +23,13 @@ void Stage::validate() const {
     case StageKind::mutual_information:
       mutual_information.validate();
       break;
+    case StageKind::colour:
+      colour.validate();
+      // Blurring and normalisation act on the grey image; the colour planes would pass through untouched.
+      if (preprocessing.any())
+        detail::fail("A colour stage takes no preprocessing (blur_sigma ", preprocessing.blur_sigma, ", normalize ",
+                     preprocessing.normalize ? "true" : "false", "): it acts on the grey image only.");
+      break;
   }
   preprocessing.validate();
 }
@@ -102,6 +109,16 @@ Method miCoarseToFine(const char* name) {
   Stage coarse = m.stages[0];
   coarse.preprocessing.blur_sigma = 3;
   m.stages.insert(m.stages.begin(), coarse);
+  return m;
+}
+
+// A colour stage in the space given, then `finish`.
+Method colourThen(const char* name, ColourSpace space, StageKind finish) {
+  Method m;
+  m.name = name;
+  Stage colour{StageKind::colour};
+  colour.colour.space = space;
+  m.stages = {colour, Stage{finish}};
   return m;
 }
 
@@ -218,6 +235,22 @@ const Entry kMethods[] = {
        }
        return m;
      }},
+    {"colour-photometric",
+     "per-channel colour histograms (R, G, B on the same windows, kernel form), then the photometric finish on the "
+     "grey image: kernel-photometric for a colour camera",
+     [] { return colourThen("colour-photometric", ColourSpace::rgb, StageKind::photometric); }},
+    {"chromaticity-photometric",
+     "rg-chromaticity histograms (kernel form), then the photometric finish: a coarse stage that a gain on the "
+     "light leaves alone",
+     [] { return colourThen("chromaticity-photometric", ColourSpace::rg_chromaticity, StageKind::photometric); }},
+    {"chromaticity-zncc",
+     "rg-chromaticity histograms (kernel form), then the zero-mean normalised photometric finish per tile: for a "
+     "colour camera under lighting that changes during the run",
+     [] { return colourThen("chromaticity-zncc", ColourSpace::rg_chromaticity, StageKind::zncc); }},
+    {"hue-zncc",
+     "hue-saturation histograms (kernel form), then the zero-mean normalised photometric finish per tile: the "
+     "chromaticity form that also ignores an offset of the light",
+     [] { return colourThen("hue-zncc", ColourSpace::hue_saturation, StageKind::zncc); }},
 };
 
 const Entry& entry(const std::string& name) {
@@ -251,13 +284,14 @@ std::string describeMethods() {
 
 void setDepthMode(Method& m, DepthMode mode) {
   for (Stage& s : m.stages)
-    s.histogram.depth = s.photometric.depth = s.zncc.depth = s.orientation.depth = s.mutual_information.depth = mode;
+    s.histogram.depth = s.photometric.depth = s.zncc.depth = s.orientation.depth = s.mutual_information.depth =
+        s.colour.depth = mode;
 }
 
 void setDepthEdgeRadius(Method& m, int radius) {
   for (Stage& s : m.stages)
     for (DepthEdgeOptions* e : {&s.histogram.depth_edges, &s.photometric.depth_edges, &s.zncc.depth_edges,
-                                &s.orientation.depth_edges, &s.mutual_information.depth_edges})
+                                &s.orientation.depth_edges, &s.mutual_information.depth_edges, &s.colour.depth_edges})
       e->edge_radius = e->desired_edge_radius = radius;
 }
 
@@ -279,6 +313,9 @@ std::unique_ptr<ServoFeature> makeFeature(const Stage& stage, const CameraParame
       break;
     case StageKind::mutual_information:
       f = std::make_unique<MutualInformationServoFeature>(stage.mutual_information, camera, width, height);
+      break;
+    case StageKind::colour:
+      f = std::make_unique<ColourServoFeature>(stage.colour, camera, width, height);
       break;
   }
   if (stage.preprocessing.any())

@@ -74,7 +74,15 @@ struct Table<StageKind> {
                                                  {StageKind::photometric, "photometric"},
                                                  {StageKind::zncc, "zncc"},
                                                  {StageKind::orientation, "orientation"},
-                                                 {StageKind::mutual_information, "mutual-information"}};
+                                                 {StageKind::mutual_information, "mutual-information"},
+                                                 {StageKind::colour, "colour"}};
+};
+template <>
+struct Table<ColourSpace> {
+  static constexpr const char* what = "colour space";
+  static constexpr Spelling<ColourSpace> rows[] = {{ColourSpace::rgb, "rgb"},
+                                                   {ColourSpace::rg_chromaticity, "rg-chromaticity"},
+                                                   {ColourSpace::hue_saturation, "hue-saturation"}};
 };
 template <>
 struct Table<MiHessian> {
@@ -137,6 +145,7 @@ HISTVS_ENUM_NAMES(ControlLaw)
 HISTVS_ENUM_NAMES(DepthMode)
 HISTVS_ENUM_NAMES(Implementation)
 HISTVS_ENUM_NAMES(StageKind)
+HISTVS_ENUM_NAMES(ColourSpace)
 HISTVS_ENUM_NAMES(MiHessian)
 HISTVS_ENUM_NAMES(MiHessianForm)
 HISTVS_ENUM_NAMES(ServoStatus)

@@ -74,6 +74,20 @@ nlohmann::json toJson(const MutualInformationServoOptions& o) {
           {"depth", toString(o.depth)}};
 }
 
+nlohmann::json toJson(const ColourServoOptions& o) {
+  // The grid's options, as the intensity stage reports them; the law is always bins.
+  HistogramServoOptions h;
+  h.grid = o.grid;
+  h.interaction_at_desired = o.interaction_at_desired;
+  h.depth = o.depth;
+  h.robust = o.robust;
+  nlohmann::json j = toJson(h);
+  j.erase("law");
+  j["space"] = toString(o.space);
+  j["planes"] = o.planes();
+  return j;
+}
+
 nlohmann::json toJson(const Stage& s) {
   nlohmann::json j;
   switch (s.kind) {
@@ -91,6 +105,9 @@ nlohmann::json toJson(const Stage& s) {
       break;
     case StageKind::mutual_information:
       j = toJson(s.mutual_information);
+      break;
+    case StageKind::colour:
+      j = toJson(s.colour);
       break;
   }
   j["kind"] = toString(s.kind);

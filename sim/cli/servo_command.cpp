@@ -67,6 +67,20 @@ void forHistograms(sim::Scenario& s, const char* option, const std::function<voi
   forStages(s, StageKind::histogram, option, [&](Stage& st) { f(st.histogram); });
 }
 
+// The histogram grids of the intensity and the colour stages: the options
+// that shape windows and bins set both.
+void forGrids(sim::Scenario& s, const char* option, const std::function<void(HistogramGridOptions&)>& f) {
+  bool any = false;
+  for (Stage& st : s.method.stages) {
+    if (st.kind == StageKind::histogram) f(st.histogram.grid);
+    if (st.kind == StageKind::colour) f(st.colour.grid);
+    any = any || st.kind == StageKind::histogram || st.kind == StageKind::colour;
+  }
+  if (!any)
+    detail::fail("Option ", option, " sets the histogram and colour stages; method ", s.method.name, " (",
+                 s.method.stageNames(), ") has none.");
+}
+
 void forMi(sim::Scenario& s, const char* option, const std::function<void(MutualInformationOptions&)>& f) {
   forStages(s, StageKind::mutual_information, option, [&](Stage& st) { f(st.mutual_information.mi); });
 }
@@ -187,13 +201,15 @@ nlohmann::json setupJson(const sim::Scenario& s, const std::string& texture) {
                   {"triangles", sc.raycast_scene->triangleCount()},
                   {"distance_m", sc.distance_m},
                   {"constant_z_m", sc.constant_z},
-                  {"supersampling", sc.raycast.supersampling}};
+                  {"supersampling", sc.raycast.supersampling},
+                  {"colour", sc.colour}};
   else
     j["scene"] = {{"plane_size_m", {sc.plane_width_m, sc.plane_height_m}},
                   {"texture", texture},
                   {"distance_m", sc.distance_m},
                   {"constant_z_m", sc.constant_z},
-                  {"supersampling", sc.render.supersampling}};
+                  {"supersampling", sc.render.supersampling},
+                  {"colour", sc.colour}};
   j["perturbations"] = perturbationsJson(s.perturb);
   j["init"] = {s.init(0), s.init(1), s.init(2), s.init(3) * 180 / M_PI, s.init(4) * 180 / M_PI, s.init(5) * 180 / M_PI};
   return j;
@@ -261,25 +277,30 @@ void addMethodOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
             [](S& s, const int& v) { s.method.switch_rule.patience = v; });
   edit<std::string>(c, a, "--grid", "Windows: G or GXxGY (1..16 each)", [](S& s, const std::string& v) {
     const auto n = parseIntSize("--grid", v.find('x') == std::string::npos ? v + "x" + v : v);
-    forHistograms(s, "--grid", [&](HistogramServoOptions& h) { std::tie(h.grid.grid_x, h.grid.grid_y) = n; });
+    forGrids(s, "--grid", [&](HistogramGridOptions& g) { std::tie(g.grid_x, g.grid_y) = n; });
   });
-  edit<int>(c, a, "--bins", "Histogram bins Nc (2..256)",
-            [](S& s, const int& v) { forHistograms(s, "--bins", [&](HistogramServoOptions& h) { h.grid.bins = v; }); });
+  edit<int>(c, a, "--bins", "Histogram bins Nc (2..256), of grey levels and of each colour plane",
+            [](S& s, const int& v) { forGrids(s, "--bins", [&](HistogramGridOptions& g) { g.bins = v; }); });
   edit<std::string>(c, a, "--window", choices<WindowShape>(), [](S& s, const std::string& v) {
     const WindowShape w = parse<WindowShape>(v);
-    forHistograms(s, "--window", [&](HistogramServoOptions& h) { h.grid.window = w; });
+    forGrids(s, "--window", [&](HistogramGridOptions& g) { g.window = w; });
   });
   edit<double>(c, a, "--gaussian-sigma", "Gaussian window sigma, fraction of the cell size", [](S& s, const double& v) {
-    forHistograms(s, "--gaussian-sigma", [&](HistogramServoOptions& h) { h.grid.gaussian_sigma = v; });
+    forGrids(s, "--gaussian-sigma", [&](HistogramGridOptions& g) { g.gaussian_sigma = v; });
   });
   edit<double>(c, a, "--sqrt-epsilon", "Regularisation of sqrt(p + eps) in the Matusita distance",
                [](S& s, const double& v) {
-                 forHistograms(s, "--sqrt-epsilon", [&](HistogramServoOptions& h) { h.grid.sqrt_epsilon = v; });
+                 forGrids(s, "--sqrt-epsilon", [&](HistogramGridOptions& g) { g.sqrt_epsilon = v; });
                });
   edit<std::string>(c, a, "--jacobian", "spline (the paper) | kernel (docs/derivation.md [kernel-form])",
                     [](S& s, const std::string& v) {
                       const JacobianForm f = parse<JacobianForm>(v);
-                      forHistograms(s, "--jacobian", [&](HistogramServoOptions& h) { h.grid.jacobian = f; });
+                      forGrids(s, "--jacobian", [&](HistogramGridOptions& g) { g.jacobian = f; });
+                    });
+  edit<std::string>(c, a, "--colour-space", "Planes of the colour stages: " + choices<ColourSpace>(),
+                    [](S& s, const std::string& v) {
+                      const ColourSpace space = parse<ColourSpace>(v);
+                      forStages(s, StageKind::colour, "--colour-space", [&](Stage& st) { st.colour.space = space; });
                     });
   edit<std::string>(c, a, "--law", "Histogram law: rho (the paper) | bins (bin residuals)",
                     [](S& s, const std::string& v) {
@@ -325,19 +346,20 @@ void addMethodOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
     const GradientFilter f = parse<GradientFilter>(v);
     for (Stage& st : s.method.stages)
       st.histogram.grid.gradient = st.photometric.photometric.gradient = st.zncc.gradient = st.orientation.gradient =
-          st.mutual_information.mi.gradient = f;
+          st.mutual_information.mi.gradient = st.colour.grid.gradient = f;
   });
   edit<int>(c, a, "--border", "Pixels left out on each side", [](S& s, const int& v) {
     for (Stage& st : s.method.stages)
       st.histogram.grid.border = st.photometric.photometric.border = st.zncc.border = st.orientation.border =
-          st.mutual_information.mi.border = v;
+          st.mutual_information.mi.border = st.colour.grid.border = v;
   });
   edit<std::string>(c, a, "--interaction", "current | desired", [](S& s, const std::string& v) {
     if (v != "current" && v != "desired")
       detail::fail("Option --interaction must be current or desired, got '", v, "'.");
     for (Stage& st : s.method.stages)
       st.histogram.interaction_at_desired = st.photometric.photometric.interaction_at_desired =
-          st.zncc.interaction_at_desired = st.orientation.interaction_at_desired = v == "desired";
+          st.zncc.interaction_at_desired = st.orientation.interaction_at_desired =
+              st.colour.interaction_at_desired = v == "desired";
   });
   edit<std::string>(c, a, "--depth",
                     "constant (the paper) | exact (the current view's depth map) | desired (the desired view's map)",
@@ -348,20 +370,22 @@ void addMethodOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
             [](S& s, const int& v) { setDepthEdgeRadius(s.method, v); });
   edit<int>(c, a, "--threads", "Threads for the feature passes (results identical for any count)",
             [](S& s, const int& v) {
-              for (Stage& st : s.method.stages) st.histogram.grid.threads = st.photometric.photometric.threads = v;
+              for (Stage& st : s.method.stages)
+                st.histogram.grid.threads = st.photometric.photometric.threads = st.colour.grid.threads = v;
             });
   edit<std::string>(
       c, a, "--impl", "Kernels: simd (vectorised) | scalar (the double reference)", [](S& s, const std::string& v) {
         const Implementation i = parse<Implementation>(v);
         for (Stage& st : s.method.stages)
           st.histogram.grid.implementation = st.photometric.photometric.implementation = st.zncc.implementation =
-              st.orientation.implementation = st.mutual_information.mi.implementation = i;
+              st.orientation.implementation = st.mutual_information.mi.implementation =
+                  st.colour.grid.implementation = i;
       });
   flag(c, a, "--robust",
        "Robust weights: histogram windows (bins law) and photometric pixels spoilt by an occluder or a local "
        "lighting change lose their say",
        [](S& s) {
-         for (Stage& st : s.method.stages) st.histogram.robust = st.photometric.robust = true;
+         for (Stage& st : s.method.stages) st.histogram.robust = st.photometric.robust = st.colour.robust = true;
        });
   flag(c, a, "--normalize",
        "Intensity normalisation of both images for every stage (5th/95th percentiles to 32/224): undoes a global "
@@ -410,7 +434,11 @@ void addSceneOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
       detail::fail("Option ", option, " shapes the planar scene; a ray-cast scene (", s.scene.scene_name,
                    ") names its own surfaces and textures.");
   };
-  edit<std::string>(c, a, "--texture", "Texture image file (default: Klimt from visp-images-data)",
+  flag(c, a, "--colour",
+       "A colour camera: the scene renders R, G and B (--texture read in colour; by default the colour Klimt, "
+       "Klimt.ppm), the grey image is their luma, and the colour stages read the planes",
+       [](S& s) { s.scene.colour = true; });
+  edit<std::string>(c, a, "--texture", "Texture image file, grey or colour (default: Klimt from visp-images-data)",
                     [planar](S& s, const std::string& v) {
                       planar(s, "--texture");
                       s.scene.texture_path = v;

@@ -255,6 +255,8 @@ void addStudyCommand(CLI::App& root, Run& run) {
   c->add_option("--scales", a->study.scales, "Offset scales: each draw is repeated at these multiples")
       ->delimiter(',')
       ->default_str("1");
+  c->add_flag("--colour", a->study.colour,
+              "A colour camera for every run: the scene in colour (the colour Klimt, Klimt.ppm, by default)");
   addCommon(c, a->common);
   c->callback([&run, a] { run = [a] { return runCompare(*a); }; });
 

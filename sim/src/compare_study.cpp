@@ -60,7 +60,8 @@ nlohmann::json toJson(const CompareOptions& o) {
           {"methods", o.methods},
           {"conditions", o.conditions},
           {"scales", o.scales},
-          {"offset_frame", o.offset_frame}};
+          {"offset_frame", o.offset_frame},
+          {"colour", o.colour}};
 }
 
 CompareOptions compareOptionsFromJson(const nlohmann::json& j) {
@@ -76,6 +77,8 @@ CompareOptions compareOptionsFromJson(const nlohmann::json& j) {
     o.conditions = j.at("conditions").get<std::vector<std::string>>();
     o.scales = j.at("scales").get<std::vector<double>>();
     o.offset_frame = j.at("offset_frame");
+    // Studies written before colour scenes existed are grey.
+    o.colour = j.value("colour", false);
   } catch (const nlohmann::json::exception& e) {
     detail::fail("The compare study's description is incomplete or malformed: ", e.what());
   }
@@ -120,6 +123,7 @@ std::vector<StudyJob> compareJobs(const CompareOptions& o) {
           const double scale = o.scales[static_cast<std::size_t>(si)];
           jobs.push_back({id, [=] {
                             Scenario s = base;
+                            s.scene.colour = s.scene.colour || o.colour;
                             s.method = histvs::method(name);
                             applyCondition(s, condition);
                             s.init = initialOffset(

@@ -34,11 +34,24 @@ struct Views {
   void render(const Pose& cdMc, cv::Mat& image, cv::Mat& depth) {
     c.renderer->render(cdMc.inverse() * cdMo, c.camera, c.width, c.height, r);
     markNothingSeen(r);
-    if (c.prefilter_sigma > 0)
-      cv::GaussianBlur(r.image, image, cv::Size(0, 0), c.prefilter_sigma, c.prefilter_sigma, cv::BORDER_REPLICATE);
-    else
-      image = r.image.clone();
+    prefilter(r.image, image);
     depth = r.depth.clone();
+  }
+  // The same with the colour planes of the last render (empty when grey).
+  void render(const Pose& cdMc, cv::Mat& image, cv::Mat& depth, std::array<cv::Mat, 3>& colour) {
+    render(cdMc, image, depth);
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (r.colour[k].empty())
+        colour[k].release();
+      else
+        prefilter(r.colour[k], colour[k]);
+    }
+  }
+  void prefilter(const cv::Mat& in, cv::Mat& out) const {
+    if (c.prefilter_sigma > 0)
+      cv::GaussianBlur(in, out, cv::Size(0, 0), c.prefilter_sigma, c.prefilter_sigma, cv::BORDER_REPLICATE);
+    else
+      out = in.clone();
   }
   // The depth the mode gives the feature at a view whose own depth is
   // `depth`: empty for constant Z; valid until the next call.
@@ -110,14 +123,12 @@ FidelityReport measureFidelity(const FidelityCase& c, const HistogramGridOptions
   return rep;
 }
 
-FidelityReport measureHistogramFidelity(const FidelityCase& c, const HistogramFunction& compute, double eps,
-                                        const DepthEdgeOptions& edges) {
-  Views views(c, edges);
-  auto at = [&](const Pose& cdMc, Eigen::MatrixXd& h, RowsX6& dh) {
-    cv::Mat image, depth;
-    views.render(cdMc, image, depth);
-    compute(image, views.depthFor(image, depth), h, dh);
-  };
+namespace {
+
+// Histograms h and Jacobian dh of the view at cdMc.
+using HistogramsAt = std::function<void(const Pose& cdMc, Eigen::MatrixXd& h, RowsX6& dh)>;
+
+FidelityReport histogramFidelity(const FidelityCase& c, const HistogramsAt& at, double eps) {
   Eigen::MatrixXd h0, hd, hp, hm;
   RowsX6 dh0, unused;
   at(c.cdMc, h0, dh0);
@@ -148,6 +159,38 @@ FidelityReport measureHistogramFidelity(const FidelityCase& c, const HistogramFu
   rep.overall_dp = compare(flat(An), flat(Fd));
   rep.overall_bins = compare(flat(Bn), flat(Bf));
   return rep;
+}
+
+}  // namespace
+
+FidelityReport measureHistogramFidelity(const FidelityCase& c, const HistogramFunction& compute, double eps,
+                                        const DepthEdgeOptions& edges) {
+  Views views(c, edges);
+  return histogramFidelity(
+      c,
+      [&](const Pose& cdMc, Eigen::MatrixXd& h, RowsX6& dh) {
+        cv::Mat image, depth;
+        views.render(cdMc, image, depth);
+        compute(image, views.depthFor(image, depth), h, dh);
+      },
+      eps);
+}
+
+FidelityReport measureFrameHistogramFidelity(const FidelityCase& c, const FrameHistogramFunction& compute, double eps,
+                                             const DepthEdgeOptions& edges) {
+  Views views(c, edges);
+  return histogramFidelity(
+      c,
+      [&](const Pose& cdMc, Eigen::MatrixXd& h, RowsX6& dh) {
+        cv::Mat image, depth;
+        std::array<cv::Mat, 3> colour;
+        views.render(cdMc, image, depth, colour);
+        Frame f{greyView(image), depthView(depth), c.distance_m};
+        if (!colour[0].empty())
+          for (std::size_t k = 0; k < 3; ++k) f.colour[k] = greyView(colour[k]);
+        compute(f, views.depthFor(image, depth), h, dh);
+      },
+      eps);
 }
 
 PhotometricFidelity measurePhotometricFidelity(const FidelityCase& c, const PhotometricOptions& options) {

@@ -86,7 +86,8 @@ cv::Rect occluderRect(const Occluder& o, int iteration, int width, int height) {
   return unclipped(o, iteration, width, height) & cv::Rect(0, 0, width, height);
 }
 
-void applyPerturbations(const Perturbations& p, int iteration, cv::Mat& image, cv::Mat& face) {
+void applyPerturbations(const Perturbations& p, int iteration, cv::Mat& image, cv::Mat& face, int channel) {
+  if (channel < 0 || channel > 3) detail::fail("The perturbed channel must be 0 (grey) or 1..3 (R, G, B), got ", channel, ".");
   if (image.type() != CV_8UC1) detail::fail("Perturbations apply to 8-bit grey images.");
   const int w = image.cols, h = image.rows;
   const cv::Rect r = occluderRect(p.occluder, iteration, w, h);
@@ -103,7 +104,9 @@ void applyPerturbations(const Perturbations& p, int iteration, cv::Mat& image, c
   }
   const bool light = p.lighting.active() && iteration >= p.lighting.start_iteration;
   if (!light && p.noise.sigma <= 0) return;
-  std::mt19937_64 g(p.noise.seed * 0x9E3779B97F4A7C15ull + static_cast<unsigned long long>(iteration) + 1);
+  // Channel 0 keeps the grey images' stream; each colour channel has its own.
+  std::mt19937_64 g(p.noise.seed * 0x9E3779B97F4A7C15ull + static_cast<unsigned long long>(iteration) + 1 +
+                    static_cast<unsigned long long>(channel) * 0xD1B54A32D192ED03ull);
   const double gain = light ? p.lighting.gain : 1, offset = light ? p.lighting.offset : 0,
                ramp = light ? p.lighting.ramp : 0;
   for (int v = 0; v < h; ++v) {

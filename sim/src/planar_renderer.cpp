@@ -10,12 +10,18 @@
 #endif
 
 #include "histvs/error.hpp"
+#include "histvs_sim/texture.hpp"
 
 namespace histvs::sim {
 
 void PlanarScene::validate() const {
   if (texture.empty()) detail::fail("The scene's texture is empty.");
   if (texture.type() != CV_8UC1) detail::fail("The scene's texture must be 8-bit grey (CV_8UC1), got type ", texture.type(), ".");
+  if (isColour())
+    for (const cv::Mat& c : colour)
+      if (c.type() != CV_8UC1 || c.size() != texture.size())
+        detail::fail("The scene's colour planes must be three 8-bit planes of the texture's size (", texture.cols,
+                     " x ", texture.rows, "), got one of ", c.cols, " x ", c.rows, " and type ", c.type(), ".");
   if (!(std::isfinite(width_m) && width_m > 0)) detail::fail("Plane width must be finite and positive, got ", width_m, " m.");
   if (!(std::isfinite(height_m) && height_m > 0)) detail::fail("Plane height must be finite and positive, got ", height_m, " m.");
 }
@@ -250,21 +256,14 @@ Run scanline(const Homography& h, const CameraParameters& cam, const Sampler& te
 
 inline std::uint8_t toGrey(double g) { return static_cast<std::uint8_t>(std::lround(std::clamp(g, 0.0, 255.0))); }
 
-}  // namespace
-
-void renderPlanar(const PlanarScene& scene, const Pose& cMo, const CameraParameters& cam, int width, int height,
-                  const RenderOptions& options, Rendering& out) {
-  scene.validate();
-  cam.validate();
-  options.validate();
-  if (width <= 0 || height <= 0) detail::fail("Image size must be positive, got ", width, " x ", height, ".");
-  if (!cMo.matrix().allFinite()) detail::fail("The camera pose is not finite.");
-  out.image.create(height, width, CV_8UC1);
-  out.depth.create(height, width, CV_32FC1);
-  out.uncovered = 0;
-
-  const Homography h = homography(scene, cMo);
-  const Sampler tex(scene.texture);
+// One 8-bit texture seen through the homography into `image`, with the
+// depth and the uncovered count of the pixel centres.
+void renderTexture(const cv::Mat& texture, const Homography& h, const CameraParameters& cam, int width, int height,
+                   const RenderOptions& options, cv::Mat& image, cv::Mat& depth, long& uncovered) {
+  image.create(height, width, CV_8UC1);
+  depth.create(height, width, CV_32FC1);
+  uncovered = 0;
+  const Sampler tex(texture);
   const int k = options.supersampling;
   const auto background = static_cast<std::uint8_t>(options.background);
   // The grey levels of a line of supersamples.
@@ -274,14 +273,14 @@ void renderPlanar(const PlanarScene& scene, const Pose& cMo, const CameraParamet
   std::vector<double> acc(k > 1 ? width : 0);
 
   for (int v = 0; v < height; ++v) {
-    std::uint8_t* irow = out.image.ptr<std::uint8_t>(v);
-    float* drow = out.depth.ptr<float>(v);
+    std::uint8_t* irow = image.ptr<std::uint8_t>(v);
+    float* drow = depth.ptr<float>(v);
     // The pixel centres: depth, coverage, and the grey level when k = 1
     // (with k > 1 it is overwritten below: 1 / k^2 more work for one code path).
     const Run run = scanline<true>(h, cam, tex, v, 0.0, 1.0, width, {drow, irow, nullptr});
     std::fill(drow, drow + run.first, 0.0f);
     std::fill(drow + run.last, drow + width, 0.0f);
-    out.uncovered += width - (run.last - run.first);
+    uncovered += width - (run.last - run.first);
     if (k == 1) {
       std::fill(irow, irow + run.first, background);
       std::fill(irow + run.last, irow + width, background);
@@ -297,6 +296,28 @@ void renderPlanar(const PlanarScene& scene, const Pose& cMo, const CameraParamet
     }
     for (int u = 0; u < width; ++u) irow[u] = toGrey(acc[u] / (k * k));
   }
+}
+
+}  // namespace
+
+void renderPlanar(const PlanarScene& scene, const Pose& cMo, const CameraParameters& cam, int width, int height,
+                  const RenderOptions& options, Rendering& out) {
+  scene.validate();
+  cam.validate();
+  options.validate();
+  if (width <= 0 || height <= 0) detail::fail("Image size must be positive, got ", width, " x ", height, ".");
+  if (!cMo.matrix().allFinite()) detail::fail("The camera pose is not finite.");
+  const Homography h = homography(scene, cMo);
+  if (!scene.isColour()) {
+    for (cv::Mat& c : out.colour) c.release();
+    renderTexture(scene.texture, h, cam, width, height, options, out.image, out.depth, out.uncovered);
+    return;
+  }
+  // Each plane is drawn as a grey texture is; the depth and coverage of
+  // the pixel centres are the same for all three.
+  for (std::size_t c = 0; c < 3; ++c)
+    renderTexture(scene.colour[c], h, cam, width, height, options, out.colour[c], out.depth, out.uncovered);
+  lumaOf(out.colour, out.image);
 }
 
 PlanarRenderer::PlanarRenderer(PlanarScene scene, RenderOptions options)

@@ -11,10 +11,17 @@ namespace histvs::sim {
 std::unique_ptr<SceneRenderer> makeRenderer(const Scene& s, std::string& label) {
   if (s.raycast_scene) {
     label = s.scene_name.empty() ? "raycast scene" : s.scene_name;
-    return std::make_unique<RaycastRenderer>(s.raycast_scene, s.raycast);
+    RaycastOptions o = s.raycast;
+    o.colour = o.colour || s.colour;
+    return std::make_unique<RaycastRenderer>(s.raycast_scene, o);
   }
   PlanarScene scene;
-  if (s.texture_path.empty()) {
+  if (s.colour) {
+    const std::string klimt = defaultColourTexturePath();
+    label = !s.texture_path.empty() ? s.texture_path : klimt.empty() ? "procedural colour" : klimt;
+    scene.colour = s.texture_path.empty() ? defaultColourTexture() : loadColourTexture(s.texture_path);
+    lumaOf(scene.colour, scene.texture);
+  } else if (s.texture_path.empty()) {
     label = defaultTexturePath().empty() ? "procedural" : defaultTexturePath();
     scene.texture = defaultTexture();
   } else {
@@ -48,11 +55,17 @@ ScenarioRun runScenario(const Scenario& s, const ProgressCallback& progress) {
     detail::fail("The desired view sees too little of the scene: ", rd.uncovered, " of ", pixels,
                  " pixels see no surface, more than three quarters; enlarge the scene or move the camera closer.");
   run.desired = rd.image.clone();
+  std::array<cv::Mat, 3> desired_colour;
+  for (std::size_t c = 0; c < 3; ++c)
+    if (!rd.colour[c].empty()) desired_colour[c] = rd.colour[c].clone();
   const cv::Mat desired_depth = sc.desired_depth ? *sc.desired_depth : rd.depth.clone();
   if (desired_depth.cols != sc.width || desired_depth.rows != sc.height || desired_depth.type() != CV_32FC1)
     detail::fail("The desired depth map is ", desired_depth.cols, " x ", desired_depth.rows,
                  " (float metres expected) but the images are ", sc.width, " x ", sc.height, ".");
-  servo.setDesired(Frame{greyView(run.desired), depthView(desired_depth), sc.constant_z});
+  Frame desired_frame{greyView(run.desired), depthView(desired_depth), sc.constant_z};
+  if (!desired_colour[0].empty())
+    for (std::size_t c = 0; c < 3; ++c) desired_frame.colour[c] = greyView(desired_colour[c]);
+  servo.setDesired(desired_frame);
   run.initial = plant.renderAt(plant.cMo()).image.clone();
   run.summary = runServo(plant, servo, s.loop, progress);
   run.servo = toJson(servo);

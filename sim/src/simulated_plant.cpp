@@ -4,6 +4,7 @@
 
 #include "histvs/error.hpp"
 #include "histvs/opencv_interop.hpp"
+#include "histvs_sim/texture.hpp"
 
 namespace histvs::sim {
 
@@ -34,12 +35,24 @@ const Rendering& SimulatedPlant::renderAt(const Pose& cMo) {
 
 Frame SimulatedPlant::observe() {
   renderAt(cMo());
-  if (perturbations_.any()) applyPerturbations(perturbations_, frames_, rendering_.image, occluder_face_);
+  const bool colour = !rendering_.colour[0].empty();
+  if (perturbations_.any()) {
+    if (colour) {
+      // The light falls on every channel; the grey image stays their luma.
+      for (std::size_t c = 0; c < 3; ++c)
+        applyPerturbations(perturbations_, frames_, rendering_.colour[c], occluder_face_, static_cast<int>(c) + 1);
+      lumaOf(rendering_.colour, rendering_.image);
+    } else {
+      applyPerturbations(perturbations_, frames_, rendering_.image, occluder_face_);
+    }
+  }
   ++frames_;
   Frame f;
   f.image = greyView(rendering_.image);
   f.depth_map = depthView(rendering_.depth);
   f.constant_z = constant_z_;
+  if (colour)
+    for (std::size_t c = 0; c < 3; ++c) f.colour[c] = greyView(rendering_.colour[c]);
   return f;
 }
 

@@ -112,4 +112,77 @@ cv::Mat defaultTexture() {
   return p.empty() ? proceduralTexture() : loadTexture(p);
 }
 
+std::string defaultColourTexturePath() {
+  const std::string grey = defaultTexturePath();
+  if (grey.empty()) return {};
+  std::string p = grey.substr(0, grey.size() - 4) + ".ppm";
+  return std::filesystem::exists(p) ? p : std::string();
+}
+
+ColourPlanes loadColourTexture(const std::string& path) {
+  if (path.empty()) detail::fail("The texture file name is empty.");
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) detail::fail("Texture file '", path, "' does not exist or is not a file.");
+  requireKnownImageFormat(path);
+  cv::Mat m;
+  try {
+    m = cv::imread(path, cv::IMREAD_COLOR | cv::IMREAD_ANYDEPTH);
+  } catch (const cv::Exception& e) {
+    detail::fail("Texture file '", path, "' could not be decoded: ", e.what());
+  }
+  if (m.empty()) detail::fail("Texture file '", path, "' is not a readable image.");
+  if (m.channels() == 1) cv::cvtColor(m, m, cv::COLOR_GRAY2BGR);
+  if (m.channels() == 4) cv::cvtColor(m, m, cv::COLOR_BGRA2BGR);
+  if (m.channels() != 3) detail::fail("Texture file '", path, "' has ", m.channels(), " channels; expected grey or colour.");
+  if (m.depth() != CV_8U) {
+    // As loadTexture: real images hold 0..1, 16-bit ones 0..65535.
+    const bool real = m.depth() == CV_32F || m.depth() == CV_64F;
+    const double scale = real ? 255.0 : m.depth() == CV_16U ? 255.0 / 65535.0 : 1.0;
+    cv::Mat f;
+    m.convertTo(f, CV_32FC3, scale);
+    cv::patchNaNs(f, 0.0);
+    f = cv::min(cv::max(f, 0.0), 255.0);
+    f.convertTo(m, CV_8UC3);
+  }
+  if (m.cols < 2 || m.rows < 2) detail::fail("Texture file '", path, "' is only ", m.cols, " x ", m.rows, " pixels.");
+  cv::Mat bgr[3];
+  cv::split(m, bgr);
+  return {bgr[2], bgr[1], bgr[0]};
+}
+
+ColourPlanes proceduralColourTexture(int width, int height, unsigned seed) {
+  const cv::Mat base = proceduralTexture(width, height, seed);
+  // Each tint field from 8..247 to -1..1.
+  auto tint = [&](unsigned s) {
+    cv::Mat t;
+    proceduralTexture(width, height, s).convertTo(t, CV_64F, 2.0 / 239.0, -255.0 / 239.0);
+    return t;
+  };
+  const cv::Mat red_green = tint(seed + 1), blue_yellow = tint(seed + 2);
+  cv::Mat y;
+  base.convertTo(y, CV_64F);
+  ColourPlanes out;
+  const cv::Mat r = y + 40 * red_green - 10 * blue_yellow, g = y - 40 * red_green - 10 * blue_yellow,
+                b = y + 40 * blue_yellow;
+  r.convertTo(out[0], CV_8U);
+  g.convertTo(out[1], CV_8U);
+  b.convertTo(out[2], CV_8U);
+  return out;
+}
+
+ColourPlanes defaultColourTexture() {
+  const std::string p = defaultColourTexturePath();
+  return p.empty() ? proceduralColourTexture() : loadColourTexture(p);
+}
+
+void lumaOf(const ColourPlanes& planes, cv::Mat& out) {
+  for (const cv::Mat& p : planes)
+    if (p.type() != CV_8UC1 || p.size() != planes[0].size())
+      detail::fail("Colour planes must be 8-bit and of one size; got a ", p.cols, " x ", p.rows, " plane of type ",
+                   p.type(), ".");
+  cv::Mat rgb;
+  cv::merge(planes.data(), 3, rgb);
+  cv::cvtColor(rgb, out, cv::COLOR_RGB2GRAY);
+}
+
 }  // namespace histvs::sim

@@ -10,6 +10,7 @@ add_executable(histvs_kernel_tests
   tile_range_simd_test.cpp
   zncc_pass_simd_test.cpp
   orientation_pass_simd_test.cpp
+  chromaticity_simd_test.cpp
 
   joint_histogram_simd_test.cpp)
 target_link_libraries(histvs_kernel_tests PRIVATE histvs::kernels GTest::gtest_main)

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "histvs/camera.hpp"
+#include "histvs/colour_servo_feature.hpp"
 #include "histvs/control_law.hpp"
 #include "histvs/histogram_servo_feature.hpp"
 #include "histvs/mutual_information_servo_feature.hpp"
@@ -28,6 +29,7 @@ enum class StageKind : int {
   zncc,                // the zero-mean normalised photometric feature per tile (zncc_servo_feature.hpp)
   orientation,         // gradient-orientation histograms per window (orientation_servo_feature.hpp)
   mutual_information,  // mutual-information servoing, a peer (mutual_information_servo_feature.hpp)
+  colour,              // colour or chromaticity histograms per window (colour_servo_feature.hpp)
 };
 
 struct Stage {
@@ -40,6 +42,7 @@ struct Stage {
   ZnccServoOptions zncc;                             // read when kind is zncc
   OrientationServoOptions orientation;               // read when kind is orientation
   MutualInformationServoOptions mutual_information;  // read when kind is mutual_information
+  ColourServoOptions colour;                         // read when kind is colour
   // What the stage's images, desired and current, go through first.
   Preprocessing preprocessing;
 
@@ -79,7 +82,8 @@ struct Method {
 // Every named method, in the order the documentation lists them:
 // photometric, paper, bins-spline, bins-kernel, kernel-photometric,
 // coarse-to-fine, robust, robust-normalized, kernel-photometric-adaptive,
-// then the mutual-information peer and its variants (mi, ...).
+// the mutual-information peer and its variants (mi, ...), then the colour
+// methods (colour-photometric, chromaticity-zncc, ...).
 std::vector<std::string> methodNames();
 // The method of that name; throws InvalidArgument listing the known names.
 Method method(const std::string& name);

@@ -17,6 +17,7 @@ nlohmann::json toJson(const PhotometricServoOptions& o);
 nlohmann::json toJson(const ZnccServoOptions& o);
 nlohmann::json toJson(const OrientationServoOptions& o);
 nlohmann::json toJson(const MutualInformationServoOptions& o);
+nlohmann::json toJson(const ColourServoOptions& o);
 nlohmann::json toJson(const Stage& s);
 nlohmann::json toJson(const ControlOptions& o);
 nlohmann::json toJson(const SwitchRule& r);

@@ -32,6 +32,9 @@ struct CompareOptions {
   // centre stays near the optical axis: a much easier offset for the same
   // numbers (docs/robustness.md).
   std::string offset_frame = "camera";
+  // Every run with a colour camera (Scene::colour): the scenario's scene in
+  // colour, the default texture the colour Klimt.
+  bool colour = false;
 
   void validate() const;
 };

@@ -56,6 +56,13 @@ using HistogramFunction =
     std::function<void(const cv::Mat& image, const DepthView& depth, Eigen::MatrixXd& h, RowsX6& dh)>;
 FidelityReport measureHistogramFidelity(const FidelityCase& c, const HistogramFunction& compute, double sqrt_epsilon,
                                         const DepthEdgeOptions& edges = {});
+// The same for features that read the whole frame: `compute` gets the
+// rendered frame, its colour planes included when the scene is colour (each
+// plane pre-filtered as the image is), and the depth the case's mode gives.
+using FrameHistogramFunction =
+    std::function<void(const Frame& frame, const DepthView& depth, Eigen::MatrixXd& h, RowsX6& dh)>;
+FidelityReport measureFrameHistogramFidelity(const FidelityCase& c, const FrameHistogramFunction& compute,
+                                             double sqrt_epsilon, const DepthEdgeOptions& edges = {});
 
 // The photometric interaction L_I (docs/derivation.md [luminance-interaction]) at cdMc against central
 // differences of the rendered images: per axis and over all six axes.

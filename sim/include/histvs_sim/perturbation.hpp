@@ -62,8 +62,10 @@ struct Perturbations {
 
 // Applies what is active at `iteration` to `image` (CV_8UC1) in place. The
 // occluder's face is built on the first call that needs it and kept in
-// `face`; later calls allocate nothing.
-void applyPerturbations(const Perturbations& p, int iteration, cv::Mat& image, cv::Mat& face);
+// `face`; later calls allocate nothing. `channel` 1, 2, 3 perturbs the R,
+// G or B plane of a colour image: the same occluder and light, and noise
+// drawn independently per channel (0: a grey image).
+void applyPerturbations(const Perturbations& p, int iteration, cv::Mat& image, cv::Mat& face, int channel = 0);
 
 // The occluder's rectangle in pixels at `iteration` (empty before it enters).
 cv::Rect occluderRect(const Occluder& o, int iteration, int width, int height);

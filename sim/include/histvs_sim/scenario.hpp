@@ -23,6 +23,11 @@ struct Scene {
   // texture), and the desired camera: fronto-parallel at `distance_m`.
   double plane_width_m = 0.36, plane_height_m = 0.258;
   std::string texture_path;
+  // A colour camera: the scene renders R, G and B (the planar texture read
+  // in colour, the default one the colour Klimt, Klimt.ppm, or the
+  // procedural colour texture; a ray-cast scene its textures' colour
+  // files), the frames carry the planes, and their grey image is the luma.
+  bool colour = false;
   double distance_m = 0.2;
   // A ray-cast scene (raycast/raycast_scene.hpp) in place of the plane: the
   // desired camera looks at its world origin along +z from distance_m, as

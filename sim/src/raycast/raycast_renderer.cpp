@@ -14,6 +14,7 @@
 #include "exact_hit.hpp"
 #include "histvs/error.hpp"
 #include "raycast_scene_impl.hpp"
+#include "histvs_sim/texture.hpp"
 #include "texture_mapping.hpp"
 
 namespace histvs::sim {
@@ -44,27 +45,29 @@ struct Tile {
   int u0, v0, width, height;
 };
 
-// What one ray saw: the surface (null for nothing), its exact hit, its grey level.
+// What one ray saw: the surface (null for nothing), its exact hit, its grey
+// level and, when colour is rendered, its R, G and B levels.
 struct Sample {
   const SurfaceData* surface = nullptr;
   double depth = 0;
   double grey = 0;
+  std::array<double, 3> rgb{};
 };
 
-double shade(const Frame& f, const SurfaceData& s, const ExactHit& h, const Eigen::Vector3d& dir) {
-  const double a = albedo(s, h);
-  if (!f.scene.light) return a;
+// What the light makes of an albedo at the hit: 1 without a light.
+double lighting(const Frame& f, const SurfaceData& s, const ExactHit& h, const Eigen::Vector3d& dir) {
+  if (!f.scene.light) return 1;
   // The side of the surface the camera sees is the lit or the shaded one.
   Eigen::Vector3d n = s.world_from_surface.linear() * h.n;
   if (n.dot(dir) > 0) n = -n;
   const DirectionalLight& l = *f.scene.light;
-  return a * (l.ambient + (1 - l.ambient) * std::max(0.0, n.dot(l.towards_light)));
+  return l.ambient + (1 - l.ambient) * std::max(0.0, n.dot(l.towards_light));
 }
 
 // Casts the rays through (u + du, v + dv) for every pixel of the tile and
 // hands each pixel's Sample, in row-major order, to `sink`.
 template <class Sink>
-void castTile(const Frame& f, const Tile& t, double du, double dv, Sink&& sink) {
+void castTile(const Frame& f, const Tile& t, double du, double dv, bool colour, Sink&& sink) {
   std::array<RTCRayHit, kTileRays> rays;
   std::array<Eigen::Vector3d, kTileRays> dirs;
   const CameraParameters& c = f.camera;
@@ -104,7 +107,14 @@ void castTile(const Frame& f, const Tile& t, double du, double dv, Sink&& sink) 
       const SurfaceData& s = f.scene.surfaces[rays[i].hit.geomID];
       ExactHit h;
       exactHit(s, rays[i].hit.primID, f.origin, dirs[i], rays[i].ray.tfar, h);
-      smp = {&s, h.t, shade(f, s, h, dirs[i])};
+      const double light = lighting(f, s, h, dirs[i]);
+      smp.surface = &s;
+      smp.depth = h.t;
+      if (colour) {
+        for (std::size_t c = 0; c < 3; ++c) smp.rgb[c] = albedo(s, (*s.colour)[c], h) * light;
+      } else {
+        smp.grey = albedo(s, h) * light;
+      }
     }
     sink(i, smp);
   }
@@ -119,23 +129,35 @@ long renderTile(const Frame& f, const Tile& t, const RaycastOptions& o, RaycastR
     out.object_id.at<std::int32_t>(v, u) = s.surface ? s.surface->id : -1;
     if (!s.surface) ++uncovered;
   };
-  std::array<double, kTileRays> acc{};
+  // The grey level, or the R, G and B levels, summed over the samples.
+  std::array<std::array<double, kTileRays>, 3> acc{};
   // An odd k has a sample at the pixel centre; an even one needs its own ray.
-  if (k % 2 == 0) castTile(f, t, 0.0, 0.0, centre);
+  if (k % 2 == 0) castTile(f, t, 0.0, 0.0, o.colour, centre);
   for (int j = 0; j < k; ++j)
     for (int i = 0; i < k; ++i) {
       const bool is_centre = k % 2 == 1 && i == k / 2 && j == k / 2;
-      castTile(f, t, (i + 0.5) / k - 0.5, (j + 0.5) / k - 0.5, [&](unsigned p, const Sample& s) {
-        acc[p] += s.surface ? s.grey : o.background;
+      castTile(f, t, (i + 0.5) / k - 0.5, (j + 0.5) / k - 0.5, o.colour, [&](unsigned p, const Sample& s) {
+        if (o.colour) {
+          for (std::size_t c = 0; c < 3; ++c) acc[c][p] += s.surface ? s.rgb[c] : o.background;
+        } else {
+          acc[0][p] += s.surface ? s.grey : o.background;
+        }
         if (is_centre) centre(p, s);
       });
     }
-  for (int v = 0; v < t.height; ++v) {
-    std::uint8_t* row = out.image.ptr<std::uint8_t>(t.v0 + v);
-    for (int u = 0; u < t.width; ++u) {
-      const double g = acc[v * t.width + u] / (k * k);
-      row[t.u0 + u] = static_cast<std::uint8_t>(std::lround(std::clamp(g, 0.0, 255.0)));
+  auto store = [&](const std::array<double, kTileRays>& sum, cv::Mat& image) {
+    for (int v = 0; v < t.height; ++v) {
+      std::uint8_t* row = image.ptr<std::uint8_t>(t.v0 + v);
+      for (int u = 0; u < t.width; ++u) {
+        const double g = sum[v * t.width + u] / (k * k);
+        row[t.u0 + u] = static_cast<std::uint8_t>(std::lround(std::clamp(g, 0.0, 255.0)));
+      }
     }
+  };
+  if (o.colour) {
+    for (std::size_t c = 0; c < 3; ++c) store(acc[c], out.colour[c]);
+  } else {
+    store(acc[0], out.image);
   }
   return uncovered;
 }
@@ -151,6 +173,12 @@ void renderRaycast(const RaycastScene& scene, const Pose& cMo, const CameraParam
   out.image.create(height, width, CV_8UC1);
   out.depth.create(height, width, CV_32FC1);
   out.object_id.create(height, width, CV_32SC1);
+  for (cv::Mat& c : out.colour) {
+    if (options.colour)
+      c.create(height, width, CV_8UC1);
+    else
+      c.release();
+  }
   const int k = options.supersampling;
   out.rays = static_cast<long>(width) * height * (k * k + (k % 2 == 0 ? 1 : 0));
 
@@ -170,6 +198,7 @@ void renderRaycast(const RaycastScene& scene, const Pose& cMo, const CameraParam
     });
   });
   out.uncovered = uncovered;
+  if (options.colour) lumaOf(out.colour, out.image);
 }
 
 RaycastRenderer::RaycastRenderer(std::shared_ptr<const RaycastScene> scene, RaycastOptions options)
@@ -181,6 +210,7 @@ RaycastRenderer::RaycastRenderer(std::shared_ptr<const RaycastScene> scene, Rayc
 void RaycastRenderer::render(const Pose& cMo, const CameraParameters& camera, int width, int height, Rendering& out) {
   renderRaycast(*scene_, cMo, camera, width, height, options_, last_);
   out.image = last_.image;
+  out.colour = last_.colour;
   out.depth = last_.depth;
   out.uncovered = last_.uncovered;
 }

@@ -33,9 +33,29 @@ class TextureCache {
                                                        : proceduralTexture(t.width, t.height, t.seed));
     return it->second;
   }
+  // The colour planes of the same texture, of the grey one's size.
+  std::shared_ptr<const ColourPlanes> colour(const TextureSpec& t) {
+    const std::string file = t.colour_path.empty() ? t.path : t.colour_path;
+    const std::string key = t.kind == TextureKind::image
+                                ? "image:" + file
+                                : "procedural:" + std::to_string(t.seed) + ":" + std::to_string(t.width) + "x" +
+                                      std::to_string(t.height);
+    auto [it, inserted] = colour_.try_emplace(key);
+    if (inserted) {
+      it->second = std::make_shared<const ColourPlanes>(t.kind == TextureKind::image
+                                                            ? loadColourTexture(file)
+                                                            : proceduralColourTexture(t.width, t.height, t.seed));
+      const cv::Mat& grey = *get(t);
+      if ((*it->second)[0].size() != grey.size())
+        detail::fail("The colour texture '", file, "' is ", (*it->second)[0].cols, " x ", (*it->second)[0].rows,
+                     " but the grey texture is ", grey.cols, " x ", grey.rows, ".");
+    }
+    return it->second;
+  }
 
  private:
   std::map<std::string, std::shared_ptr<const cv::Mat>> cache_;
+  std::map<std::string, std::shared_ptr<const ColourPlanes>> colour_;
 };
 
 struct Triangles {
@@ -171,6 +191,7 @@ RaycastScene::RaycastScene(const SceneDescription& description, int threads) : i
     s.mapping = d.texture.mapping;
     try {
       s.texture = textures.get(d.texture);
+      s.colour = textures.colour(d.texture);
     } catch (const InvalidArgument& e) {
       detail::fail(label(i, d), ": ", e.what());
     }

@@ -28,6 +28,8 @@ struct SurfaceData {
   std::vector<std::array<unsigned, 3>> triangles;
   std::vector<Eigen::Vector2d> corner_uv;  // mesh: three per triangle, OBJ convention (v up)
   std::shared_ptr<const cv::Mat> texture;
+  // The texture's R, G and B planes, for colour rendering (RaycastOptions::colour).
+  std::shared_ptr<const std::array<cv::Mat, 3>> colour;
   TextureMapping mapping = TextureMapping::uv;
   double texels_per_m = 0;  // planar and triplanar: texture width / scale
 };

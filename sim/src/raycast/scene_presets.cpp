@@ -10,6 +10,7 @@ TextureSpec defaultTextureSpec() {
   if (!klimt.empty()) {
     t.kind = TextureKind::image;
     t.path = klimt;
+    t.colour_path = defaultColourTexturePath();
   }
   return t;
 }

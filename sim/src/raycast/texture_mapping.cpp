@@ -40,8 +40,7 @@ double sampleRepeated(const cv::Mat& t, double tu, double tv) {
 }
 
 // The image centred on the origin of the (x, y) plane, square texels.
-double projected(const SurfaceData& s, double x, double y) {
-  const cv::Mat& t = *s.texture;
+double projected(const SurfaceData& s, const cv::Mat& t, double x, double y) {
   return sampleRepeated(t, x * s.texels_per_m + 0.5 * t.cols - 0.5, y * s.texels_per_m + 0.5 * t.rows - 0.5);
 }
 
@@ -50,8 +49,7 @@ double stretched(const cv::Mat& t, double x, double y, double hx, double hy) {
   return sampleClamped(t, (x + hx) * (t.cols / (2 * hx)) - 0.5, (y + hy) * (t.rows / (2 * hy)) - 0.5);
 }
 
-double uvMapped(const SurfaceData& s, const ExactHit& h) {
-  const cv::Mat& t = *s.texture;
+double uvMapped(const SurfaceData& s, const cv::Mat& t, const ExactHit& h) {
   switch (s.kind) {
     case SurfaceKind::plane:
     case SurfaceKind::heightfield:
@@ -79,18 +77,20 @@ double uvMapped(const SurfaceData& s, const ExactHit& h) {
 
 }  // namespace
 
-double albedo(const SurfaceData& s, const ExactHit& h) {
+double albedo(const SurfaceData& s, const ExactHit& h) { return albedo(s, *s.texture, h); }
+
+double albedo(const SurfaceData& s, const cv::Mat& t, const ExactHit& h) {
   switch (s.mapping) {
     case TextureMapping::uv:
-      return uvMapped(s, h);
+      return uvMapped(s, t, h);
     case TextureMapping::planar:
-      return projected(s, h.p.x(), h.p.y());
+      return projected(s, t, h.p.x(), h.p.y());
     case TextureMapping::triplanar: {
       // Each axis' projection weighted by the normal's component to the
       // fourth power: sharp transitions without visible seams.
       const Eigen::Array3d w = h.n.cwiseAbs().array().square().square();
-      return (w[0] * projected(s, h.p.y(), h.p.z()) + w[1] * projected(s, h.p.z(), h.p.x()) +
-              w[2] * projected(s, h.p.x(), h.p.y())) /
+      return (w[0] * projected(s, t, h.p.y(), h.p.z()) + w[1] * projected(s, t, h.p.z(), h.p.x()) +
+              w[2] * projected(s, t, h.p.x(), h.p.y())) /
              w.sum();
     }
   }

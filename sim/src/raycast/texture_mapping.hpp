@@ -6,5 +6,8 @@
 namespace histvs::sim {
 
 double albedo(const SurfaceData& s, const ExactHit& hit);
+// The same looked up in `texture` (one of the surface's colour planes), of
+// the surface texture's size.
+double albedo(const SurfaceData& s, const cv::Mat& texture, const ExactHit& hit);
 
 }  // namespace histvs::sim

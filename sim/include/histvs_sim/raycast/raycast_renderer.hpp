@@ -12,6 +12,7 @@
 // Shading is the surface's albedo; under the scene's light (if any) it is
 // Lambertian, albedo * (ambient + (1 - ambient) * max(0, n . l)), which
 // depends on the surface point and never on the camera.
+#include <array>
 #include <memory>
 
 #include <opencv2/core/mat.hpp>
@@ -27,11 +28,15 @@ struct RaycastOptions {
   int supersampling = 1;  // k: k x k samples per pixel, averaged; 1..16
   int background = 0;     // grey level of samples that see nothing; 0..255
   int threads = 0;        // threads rendering tiles; 0: all cores
+  // Render the textures' colour planes as well (TextureSpec::colour_path);
+  // the image is then their luma.
+  bool colour = false;
   void validate() const;
 };
 
 struct RaycastRendering {
   cv::Mat image;      // CV_8UC1
+  std::array<cv::Mat, 3> colour;  // CV_8UC1 R, G, B planes when colour is rendered, else empty
   cv::Mat depth;      // CV_32FC1, camera-frame Z in metres at the pixel centre; 0 where nothing is hit
   cv::Mat object_id;  // CV_32SC1, the hit surface's id at the pixel centre; -1 where nothing is hit
   long uncovered = 0;  // pixels whose centre ray hits nothing

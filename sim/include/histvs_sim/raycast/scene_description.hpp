@@ -46,6 +46,10 @@ struct TextureSpec {
   // planar and triplanar: metres covered by the image's width (texels are
   // square); the image repeats beyond that.
   double scale_m = 1.0;
+  // image: the file colour rendering reads (RaycastOptions::colour), of the
+  // size of `path`'s image; empty: `path` itself. The default texture
+  // pairs the grey Klimt with the colour one.
+  std::string colour_path = {};
 
   void validate() const;
 };

@@ -1,0 +1,89 @@
+#pragma once
+// Colour histograms on the intensity feature's windows (docs/derivation.md
+// [colour-histograms]): the frame's colour planes, as they are (rgb) or
+// turned into two chromaticity planes (rg-chromaticity, hue-saturation),
+// each give a histogram grid exactly as grey levels do (histogram_grid.hpp,
+// the same pass per plane); the bin residuals of every plane are stacked
+// into one error, and each plane's kernel-form Jacobian into one
+// interaction matrix. Brightness constancy per channel carries over to any
+// per-pixel function of the channels, so the chromaticity planes move with
+// the image as the channels do and take the same Jacobian
+// ([chromaticity-jacobian]). A gain on the light leaves the chromaticity
+// planes unchanged ([chromaticity-invariance]); the hue plane ignores an
+// offset too.
+#include <array>
+#include <vector>
+
+#include "histvs/depth_mode.hpp"
+#include "histvs/histogram_grid.hpp"
+#include "histvs/matusita.hpp"
+#include "histvs/servo_feature.hpp"
+#include "histvs_kernels/chromaticity.hpp"
+
+namespace histvs {
+
+enum class ColourSpace : int {
+  rgb,              // the R, G and B planes: three histogram grids
+  rg_chromaticity,  // r = R / (R + G + B) and g = G / (R + G + B), scaled to 0..255: two grids
+  hue_saturation,   // hue (a turn over 0..255) and saturation (max - min) / max: two grids
+};
+
+struct ColourServoOptions {
+  ColourSpace space = ColourSpace::rg_chromaticity;
+  // The windows and bins of every plane, as for grey levels; the
+  // chromaticity conversion runs with grid.implementation too.
+  HistogramGridOptions grid;
+  // Take the bin-residual Jacobian at the desired image (constant over the run).
+  bool interaction_at_desired = false;
+  DepthMode depth = DepthMode::constant;
+  DepthEdgeOptions depth_edges;  // how the map modes prepare each map
+  // Tukey weights on the windows of every plane, as the intensity feature's
+  // ([robust-windows]): a window is one plane's histogram in one cell.
+  bool robust = false;
+
+  // Throws InvalidArgument naming the first bad field.
+  void validate() const;
+  // Planes per frame: 3 for rgb, 2 for the chromaticity spaces.
+  int planes() const { return space == ColourSpace::rgb ? 3 : 2; }
+};
+
+class ColourServoFeature : public ServoFeature {
+ public:
+  ColourServoFeature(const ColourServoOptions& options, const CameraParameters& camera, int width, int height);
+
+  void setDesired(const Frame& desired) override;
+  NormalEquations evaluate(const Frame& current) override;
+  std::string name() const override { return "colour"; }
+  const ColourServoOptions& options() const { return options_; }
+
+  // The planes' histograms stacked: plane q's window k is row q * windows + k
+  // of h (each row sums to one) and rows (q * windows + k) * bins + i of dh.
+  struct Histograms {
+    Eigen::MatrixXd h;
+    RowsX6 dh;
+  };
+  // Histograms and Jacobian of a colour frame of the configured size, at
+  // the depth `depth` (empty: the frame's constant_z); for tests.
+  void compute(const Frame& frame, const DepthView& depth, Histograms& out);
+  // The planes the histograms are taken of (R, G, B or the two
+  // chromaticity planes) of the last frame computed; for tests and figures.
+  GreyView plane(int q) const;
+
+ private:
+  void computeGrids(const Frame& frame, const DepthView& depth, std::vector<HistogramGrid>& grids);
+  static void stack(const std::vector<HistogramGrid>& grids, Histograms& out);
+
+  ColourServoOptions options_;
+  int width_, height_;
+  std::vector<HistogramGrid> current_, desired_;
+  std::array<std::vector<std::uint8_t>, 2> chroma_;
+  std::array<GreyView, 3> planes_;
+  DepthSelector depth_;
+  bool has_desired_ = false;
+  Histograms cur_, des_;
+  std::vector<double> distance_, scratch_;
+  Eigen::VectorXd e_;
+  RowsX6 J_;
+};
+
+}  // namespace histvs
