@@ -10,7 +10,8 @@ add_executable(histvs_bench
   kernels_bench.cpp
   raycast_bench.cpp
   servo_bench.cpp
-  mi_bench.cpp)
+  mi_bench.cpp
+  colour_bench.cpp)
 target_link_libraries(histvs_bench PRIVATE histvs_sim benchmark::benchmark ${OpenCV_LIBS})
 target_compile_options(histvs_bench PRIVATE ${HISTVS_WARNINGS})
 if(VISP_FOUND)

@@ -17,6 +17,7 @@ add_library(histvs_lib
   src/zncc_servo_feature.cpp
   src/orientation_servo_feature.cpp
   src/colour_servo_feature.cpp
+  src/combined_servo_feature.cpp
   src/names.cpp
   src/method.cpp
   src/texture_coverage.cpp

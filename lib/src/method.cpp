@@ -23,6 +23,18 @@ void Stage::validate() const {
     case StageKind::mutual_information:
       mutual_information.validate();
       break;
+    case StageKind::combined:
+      combined.validate();
+      for (StageKind k : combined.features) {
+        Stage part = *this;
+        part.kind = k;
+        try {
+          part.validate();
+        } catch (const InvalidArgument& e) {
+          detail::fail("Its ", toString(k), " feature: ", e.what());
+        }
+      }
+      break;
     case StageKind::colour:
       colour.validate();
       // Blurring and normalisation act on the grey image; the colour planes would pass through untouched.
@@ -36,6 +48,12 @@ void Stage::validate() const {
 
 std::string Stage::name() const {
   std::string n = toString(kind);
+  if (kind == StageKind::combined) {
+    for (std::size_t i = 0; i < combined.features.size(); ++i) {
+      n += i == 0 ? ' ' : '&';
+      n += toString(combined.features[i]);
+    }
+  }
   if (preprocessing.normalize) n = "normalised " + n;
   if (preprocessing.blur_sigma > 0) n = "blurred " + n;
   return n;
@@ -119,6 +137,18 @@ Method colourThen(const char* name, ColourSpace space, StageKind finish) {
   Stage colour{StageKind::colour};
   colour.colour.space = space;
   m.stages = {colour, Stage{finish}};
+  return m;
+}
+
+// One combined stage of `parts` (each with its default options, colour
+// planes in `space`), then `finish`.
+Method combinedThen(const char* name, std::vector<StageKind> parts, ColourSpace space, StageKind finish) {
+  Method m;
+  m.name = name;
+  Stage combined{StageKind::combined};
+  combined.combined.features = std::move(parts);
+  combined.colour.space = space;
+  m.stages = {combined, Stage{finish}};
   return m;
 }
 
@@ -247,6 +277,20 @@ const Entry kMethods[] = {
      "rg-chromaticity histograms (kernel form), then the zero-mean normalised photometric finish per tile: for a "
      "colour camera under lighting that changes during the run",
      [] { return colourThen("chromaticity-zncc", ColourSpace::rg_chromaticity, StageKind::zncc); }},
+    {"histogram-orientation-photometric",
+     "intensity and gradient-orientation histograms stacked in one stage (each weighted by its curvature at the "
+     "goal), then the photometric finish",
+     [] {
+       return combinedThen("histogram-orientation-photometric", {StageKind::histogram, StageKind::orientation},
+                           ColourSpace::rg_chromaticity, StageKind::photometric);
+     }},
+    {"chromaticity-orientation-zncc",
+     "rg-chromaticity and gradient-orientation histograms stacked in one stage (each weighted by its curvature at "
+     "the goal), then the zero-mean normalised finish: nothing in it follows a gain of the light",
+     [] {
+       return combinedThen("chromaticity-orientation-zncc", {StageKind::colour, StageKind::orientation},
+                           ColourSpace::rg_chromaticity, StageKind::zncc);
+     }},
     {"hue-zncc",
      "hue-saturation histograms (kernel form), then the zero-mean normalised photometric finish per tile: the "
      "chromaticity form that also ignores an offset of the light",
@@ -317,6 +361,18 @@ std::unique_ptr<ServoFeature> makeFeature(const Stage& stage, const CameraParame
     case StageKind::colour:
       f = std::make_unique<ColourServoFeature>(stage.colour, camera, width, height);
       break;
+    case StageKind::combined: {
+      // The parts see the frame as the stage does: preprocessing wraps the whole.
+      std::vector<std::unique_ptr<ServoFeature>> parts;
+      for (StageKind k : stage.combined.features) {
+        Stage part = stage;
+        part.kind = k;
+        part.preprocessing = {};
+        parts.push_back(makeFeature(part, camera, width, height));
+      }
+      f = std::make_unique<CombinedServoFeature>(std::move(parts), stage.combined.weighting);
+      break;
+    }
   }
   if (stage.preprocessing.any())
     f = std::make_unique<PreprocessedServoFeature>(std::move(f), stage.preprocessing, width, height);

@@ -75,7 +75,15 @@ struct Table<StageKind> {
                                                  {StageKind::zncc, "zncc"},
                                                  {StageKind::orientation, "orientation"},
                                                  {StageKind::mutual_information, "mutual-information"},
-                                                 {StageKind::colour, "colour"}};
+                                                 {StageKind::colour, "colour"},
+                                                 {StageKind::combined, "combined"}};
+};
+template <>
+struct Table<FeatureWeighting> {
+  static constexpr const char* what = "feature weighting";
+  static constexpr Spelling<FeatureWeighting> rows[] = {{FeatureWeighting::none, "none"},
+                                                        {FeatureWeighting::residual_count, "residual-count"},
+                                                        {FeatureWeighting::desired_trace, "desired-trace"}};
 };
 template <>
 struct Table<ColourSpace> {
@@ -146,6 +154,7 @@ HISTVS_ENUM_NAMES(DepthMode)
 HISTVS_ENUM_NAMES(Implementation)
 HISTVS_ENUM_NAMES(StageKind)
 HISTVS_ENUM_NAMES(ColourSpace)
+HISTVS_ENUM_NAMES(FeatureWeighting)
 HISTVS_ENUM_NAMES(MiHessian)
 HISTVS_ENUM_NAMES(MiHessianForm)
 HISTVS_ENUM_NAMES(ServoStatus)

@@ -109,6 +109,17 @@ nlohmann::json toJson(const Stage& s) {
     case StageKind::colour:
       j = toJson(s.colour);
       break;
+    case StageKind::combined: {
+      nlohmann::json parts = nlohmann::json::array();
+      for (StageKind k : s.combined.features) {
+        Stage part = s;
+        part.kind = k;
+        part.preprocessing = {};
+        parts.push_back(toJson(part));
+      }
+      j = {{"weighting", toString(s.combined.weighting)}, {"features", parts}};
+      break;
+    }
   }
   j["kind"] = toString(s.kind);
   j["name"] = s.name();

@@ -8,6 +8,7 @@
 #include <functional>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <opencv2/core.hpp>
 
 #include "commands.hpp"
@@ -296,6 +297,25 @@ void addMethodOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
                     [](S& s, const std::string& v) {
                       const JacobianForm f = parse<JacobianForm>(v);
                       forGrids(s, "--jacobian", [&](HistogramGridOptions& g) { g.jacobian = f; });
+                    });
+  edit<std::string>(c, a, "--combine",
+                    "The first stage becomes one stage stacking these kinds (comma-separated, two or more, each "
+                    "with that stage's options): e.g. histogram,orientation",
+                    [](S& s, const std::string& v) {
+                      Stage& first = s.method.stages.front();
+                      first.combined.features.clear();
+                      std::stringstream list(v);
+                      for (std::string k; std::getline(list, k, ',');)
+                        first.combined.features.push_back(parse<StageKind>(k));
+                      first.kind = StageKind::combined;
+                      s.method.name = "custom";
+                    });
+  edit<std::string>(c, a, "--weighting",
+                    "How a combined stage weighs its features: " + choices<FeatureWeighting>() +
+                        " (docs/derivation.md [combined-stage])",
+                    [](S& s, const std::string& v) {
+                      const FeatureWeighting w = parse<FeatureWeighting>(v);
+                      forStages(s, StageKind::combined, "--weighting", [&](Stage& st) { st.combined.weighting = w; });
                     });
   edit<std::string>(c, a, "--colour-space", "Planes of the colour stages: " + choices<ColourSpace>(),
                     [](S& s, const std::string& v) {

@@ -67,6 +67,14 @@ template <>
 struct type_caster<histvs::StageKind> : spelling_caster<histvs::StageKind> {};
 template <>
 struct type_caster<histvs::ServoStatus> : spelling_caster<histvs::ServoStatus> {};
+template <>
+struct type_caster<histvs::ColourSpace> : spelling_caster<histvs::ColourSpace> {};
+template <>
+struct type_caster<histvs::FeatureWeighting> : spelling_caster<histvs::FeatureWeighting> {};
+template <>
+struct type_caster<histvs::MiHessian> : spelling_caster<histvs::MiHessian> {};
+template <>
+struct type_caster<histvs::MiHessianForm> : spelling_caster<histvs::MiHessianForm> {};
 
 // A pose (Eigen::Isometry3d) is a 4 x 4 homogeneous matrix of float64 in
 // Python, in either direction: copied, since it is 16 numbers.
@@ -92,8 +100,10 @@ namespace py = pybind11;
 GreyView greyView(py::handle array, const char* what, int width = -1, int height = -1);
 DepthView depthView(py::handle array, const char* what, int width, int height);
 ImageView<double> intensityView(py::handle array, const char* what, int width, int height);
-// The frame of (image, depth or None, z), checked against the size.
-Frame frameOf(py::handle image, py::handle depth, double z, int width, int height);
+// The frame of (image, depth or None, z), checked against the size; colour,
+// when not None, is a sequence of three uint8 arrays R, G, B (a (3, height,
+// width) array is one), each viewed as the image is.
+Frame frameOf(py::handle image, py::handle depth, double z, int width, int height, py::handle colour = py::none());
 
 // New arrays holding a copy of an image (CV_8UC1, CV_32FC1 or CV_32SC1).
 py::array matToArray(const cv::Mat& m);

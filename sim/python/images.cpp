@@ -66,11 +66,19 @@ ImageView<double> intensityView(py::handle array, const char* what, int width, i
   return view<double>(array, what, "float64", width, height);
 }
 
-Frame frameOf(py::handle image, py::handle depth, double z, int width, int height) {
+Frame frameOf(py::handle image, py::handle depth, double z, int width, int height, py::handle colour) {
   Frame f;
   f.image = greyView(image, "image", width, height);
   if (!depth.is_none()) f.depth_map = depthView(depth, "depth", width, height);
   f.constant_z = z;
+  if (!colour.is_none()) {
+    const py::sequence planes = py::reinterpret_borrow<py::sequence>(colour);
+    if (!py::isinstance<py::sequence>(colour) || py::len(planes) != 3)
+      detail::fail("colour must be three uint8 arrays (R, G, B) of the image's shape, got ",
+                   py::str(py::type::of(colour)).cast<std::string>(), ".");
+    const char* names[] = {"colour[0] (R)", "colour[1] (G)", "colour[2] (B)"};
+    for (std::size_t c = 0; c < 3; ++c) f.colour[c] = greyView(planes[c], names[c], width, height);
+  }
   return f;
 }
 

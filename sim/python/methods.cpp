@@ -37,6 +37,100 @@ void bindStageOptions(py::module_& m) {
       .def("to_json", [](const PhotometricServoOptions& o) { return toPython(toJson(o)); }, "Every option, as a dict.");
   copyable(p);
 
+  py::class_<ZnccServoOptions> z(m, "ZnccServoOptions",
+                                 "A zero-mean normalised photometric stage per tile (docs/derivation.md [zncc-error]).");
+  z.def(py::init<>(), "8 x 6 tiles, the 7-tap filter, a fitted plane removed per tile, constant depth.")
+      .def_readwrite("tiles_x", &ZnccServoOptions::tiles_x, "Tiles along u, 1..32.")
+      .def_readwrite("tiles_y", &ZnccServoOptions::tiles_y, "Tiles along v, 1..32.")
+      .def_readwrite("gradient", &ZnccServoOptions::gradient, "'central', 'sobel' or 'visp7'.")
+      .def_readwrite("border", &ZnccServoOptions::border, "Pixels left out on each side.")
+      .def_readwrite("interaction_at_desired", &ZnccServoOptions::interaction_at_desired,
+                     "L_I from the desired image instead of the current one.")
+      .def_readwrite("min_sigma", &ZnccServoOptions::min_sigma, "Tiles flatter than this (grey levels) are left out.")
+      .def_readwrite("valid_low", &ZnccServoOptions::valid_low, "Pixels darker than this are left out.")
+      .def_readwrite("valid_high", &ZnccServoOptions::valid_high, "Pixels brighter than this are left out.")
+      .def_readwrite("plane", &ZnccServoOptions::plane,
+                     "Remove a fitted plane per tile, not only the mean (docs/derivation.md [zncc-plane]).")
+      .def_readwrite("depth", &ZnccServoOptions::depth, "'constant', 'exact' or 'desired'.")
+      .def_readwrite("implementation", &ZnccServoOptions::implementation, "'simd' or 'scalar'.")
+      .def("validate", &ZnccServoOptions::validate, "Raises ValueError naming the first bad field.")
+      .def("to_json", [](const ZnccServoOptions& o) { return toPython(toJson(o)); }, "Every option, as a dict.");
+  copyable(z);
+
+  py::class_<OrientationServoOptions> o(m, "OrientationServoOptions",
+                                        "Gradient-orientation histograms per window (docs/derivation.md "
+                                        "[orientation-histogram]).");
+  o.def(py::init<>(), "5 x 5 cos2 windows, 12 angle bins, the kernel form, Sobel gradients, constant depth.")
+      .def_readwrite("grid_x", &OrientationServoOptions::grid_x, "Windows along u, 1..16.")
+      .def_readwrite("grid_y", &OrientationServoOptions::grid_y, "Windows along v, 1..16.")
+      .def_readwrite("bins", &OrientationServoOptions::bins, "Angle bins over the circle, 4..64.")
+      .def_readwrite("window", &OrientationServoOptions::window, "'cell', 'gaussian' or 'cos2'.")
+      .def_readwrite("jacobian", &OrientationServoOptions::jacobian,
+                     "'kernel' (docs/derivation.md [orientation-kernel-form]) or 'spline'.")
+      .def_readwrite("gradient", &OrientationServoOptions::gradient, "'central', 'sobel' or 'visp7'.")
+      .def_readwrite("border", &OrientationServoOptions::border, "Pixels left out on each side.")
+      .def_readwrite("sqrt_epsilon", &OrientationServoOptions::sqrt_epsilon, "sqrt(h + eps) in the residuals.")
+      .def_readwrite("interaction_at_desired", &OrientationServoOptions::interaction_at_desired,
+                     "The Jacobian at the desired image, constant over the run.")
+      .def_readwrite("depth", &OrientationServoOptions::depth, "'constant', 'exact' or 'desired'.")
+      .def_readwrite("robust", &OrientationServoOptions::robust, "Tukey weights on the windows.")
+      .def_readwrite("implementation", &OrientationServoOptions::implementation, "'simd' or 'scalar'.")
+      .def("validate", &OrientationServoOptions::validate, "Raises ValueError naming the first bad field.")
+      .def("to_json", [](const OrientationServoOptions& x) { return toPython(toJson(x)); }, "Every option, as a dict.");
+  copyable(o);
+
+  py::class_<MutualInformationOptions> mio(m, "MutualInformationOptions",
+                                           "Mutual information of the current and desired images (Dame & Marchand, "
+                                           "docs/peers.md).");
+  mio.def(py::init<>(), "8 bins, cubic B-splines, the Hessian at the desired image, one window.")
+      .def_readwrite("bins", &MutualInformationOptions::bins, "Bins over 0..255, 2..64.")
+      .def_readwrite("spline_order", &MutualInformationOptions::spline_order, "3 (quadratic) or 4 (cubic).")
+      .def_readwrite("jacobian", &MutualInformationOptions::jacobian, "'spline' (the paper) or 'kernel'.")
+      .def_readwrite("hessian", &MutualInformationOptions::hessian, "Where the Hessian is taken: 'desired' or 'current'.")
+      .def_readwrite("hessian_form", &MutualInformationOptions::hessian_form, "'paper' or 'exact'.")
+      .def_readwrite("grid_x", &MutualInformationOptions::grid_x, "Windows along u (1: one MI over the image).")
+      .def_readwrite("grid_y", &MutualInformationOptions::grid_y, "Windows along v.")
+      .def_readwrite("window", &MutualInformationOptions::window, "'cell', 'gaussian' or 'cos2'.")
+      .def_readwrite("gradient", &MutualInformationOptions::gradient, "'central', 'sobel' or 'visp7'.")
+      .def_readwrite("border", &MutualInformationOptions::border, "Pixels left out on each side.")
+      .def_readwrite("implementation", &MutualInformationOptions::implementation, "'simd' or 'scalar'.")
+      .def("validate", &MutualInformationOptions::validate, "Raises ValueError naming the first bad field.");
+  copyable(mio);
+
+  py::class_<MutualInformationServoOptions> mis(m, "MutualInformationServoOptions",
+                                                "A mutual-information stage: its MI options and its depth.");
+  mis.def(py::init<>(), "The default MutualInformationOptions at constant depth.")
+      .def_readwrite("mi", &MutualInformationServoOptions::mi, "The MutualInformationOptions.")
+      .def_readwrite("depth", &MutualInformationServoOptions::depth, "'constant', 'exact' or 'desired'.")
+      .def("validate", &MutualInformationServoOptions::validate, "Raises ValueError naming the first bad field.")
+      .def("to_json", [](const MutualInformationServoOptions& x) { return toPython(toJson(x)); },
+           "Every option, as a dict.");
+  copyable(mis);
+
+  py::class_<ColourServoOptions> c(m, "ColourServoOptions",
+                                   "Colour or chromaticity histograms on the intensity windows (docs/derivation.md "
+                                   "[colour-histograms]).");
+  c.def(py::init<>(), "rg-chromaticity planes, each on the default grid (5 x 5 cos2 windows, 16 bins, kernel form).")
+      .def_readwrite("space", &ColourServoOptions::space, "'rgb', 'rg-chromaticity' or 'hue-saturation'.")
+      .def_readwrite("grid", &ColourServoOptions::grid, "The HistogramGridOptions of every plane.")
+      .def_readwrite("interaction_at_desired", &ColourServoOptions::interaction_at_desired,
+                     "The Jacobian at the desired image, constant over the run.")
+      .def_readwrite("depth", &ColourServoOptions::depth, "'constant', 'exact' or 'desired'.")
+      .def_readwrite("robust", &ColourServoOptions::robust, "Tukey weights on every plane's windows.")
+      .def("planes", &ColourServoOptions::planes, "3 for rgb, 2 for the chromaticity spaces.")
+      .def("validate", &ColourServoOptions::validate, "Raises ValueError naming the first bad field.")
+      .def("to_json", [](const ColourServoOptions& x) { return toPython(toJson(x)); }, "Every option, as a dict.");
+  copyable(c);
+
+  py::class_<CombinedServoOptions> cb(m, "CombinedServoOptions",
+                                      "Several stage kinds stacked in one stage, each with the stage's options of "
+                                      "that kind (docs/derivation.md [combined-stage]).");
+  cb.def(py::init<>(), "No features yet (two or more are needed), weighted by their curvature at the goal.")
+      .def_readwrite("features", &CombinedServoOptions::features, "The stage kinds stacked, e.g. ['histogram', 'orientation'].")
+      .def_readwrite("weighting", &CombinedServoOptions::weighting, "'none', 'residual-count' or 'desired-trace'.")
+      .def("validate", &CombinedServoOptions::validate, "Raises ValueError naming the first bad field.");
+  copyable(cb);
+
   py::class_<Preprocessing> pre(m, "Preprocessing", "What a stage's images, desired and current, go through first.");
   pre.def(py::init<>(), "None.")
       .def_readwrite("blur_sigma", &Preprocessing::blur_sigma,
@@ -51,10 +145,17 @@ void bindStageOptions(py::module_& m) {
 void bindMethod(py::module_& m) {
   py::class_<Stage> s(m, "Stage", "One stage of a method: a feature kind with its options and preprocessing.");
   s.def(py::init([](StageKind kind) { return Stage{kind}; }), py::arg("kind") = StageKind::histogram,
-        "A stage of kind 'histogram' or 'photometric' with default options.")
-      .def_readwrite("kind", &Stage::kind, "'histogram' or 'photometric'.")
+        "A stage of a kind ('histogram', 'photometric', 'zncc', 'orientation', 'mutual-information', 'colour') with "
+        "default options.")
+      .def_readwrite("kind", &Stage::kind, "The feature kind: histvs.spellings()['stage_kind'].")
       .def_readwrite("histogram", &Stage::histogram, "HistogramServoOptions, read when kind is 'histogram'.")
       .def_readwrite("photometric", &Stage::photometric, "PhotometricServoOptions, read when kind is 'photometric'.")
+      .def_readwrite("zncc", &Stage::zncc, "ZnccServoOptions, read when kind is 'zncc'.")
+      .def_readwrite("orientation", &Stage::orientation, "OrientationServoOptions, read when kind is 'orientation'.")
+      .def_readwrite("mutual_information", &Stage::mutual_information,
+                     "MutualInformationServoOptions, read when kind is 'mutual-information'.")
+      .def_readwrite("colour", &Stage::colour, "ColourServoOptions, read when kind is 'colour'.")
+      .def_readwrite("combined", &Stage::combined, "CombinedServoOptions, read when kind is 'combined'.")
       .def_readwrite("preprocessing", &Stage::preprocessing, "The stage's Preprocessing.")
       .def("validate", &Stage::validate, "Raises ValueError naming the first bad field.")
       .def("name", &Stage::name, "'histogram', 'photometric', 'blurred histogram', 'normalised photometric', ...")
@@ -108,21 +209,22 @@ void bindFeature(py::module_& m) {
                         "normal equations of each current frame.")
       .def(
           "set_desired",
-          [](PyFeature& f, py::handle image, py::handle depth, double z) {
-            const Frame fr = frameOf(image, depth, z, f.width, f.height);
+          [](PyFeature& f, py::handle image, py::handle depth, double z, py::handle colour) {
+            const Frame fr = frameOf(image, depth, z, f.width, f.height, colour);
             py::gil_scoped_release nogil;
             f.feature->setDesired(fr);
           },
-          py::arg("image"), py::arg("depth") = py::none(), py::arg("z") = 1.0,
-          "Keeps what it needs of the desired frame (copies): the arrays may change afterwards.")
+          py::arg("image"), py::arg("depth") = py::none(), py::arg("z") = 1.0, py::arg("colour") = py::none(),
+          "Keeps what it needs of the desired frame (copies): the arrays may change afterwards. colour: the R, G, "
+          "B planes (three uint8 arrays, or one (3, height, width) array), which the colour stage reads.")
       .def(
           "evaluate",
-          [](PyFeature& f, py::handle image, py::handle depth, double z) {
-            const Frame fr = frameOf(image, depth, z, f.width, f.height);
+          [](PyFeature& f, py::handle image, py::handle depth, double z, py::handle colour) {
+            const Frame fr = frameOf(image, depth, z, f.width, f.height, colour);
             py::gil_scoped_release nogil;
             return f.feature->evaluate(fr);
           },
-          py::arg("image"), py::arg("depth") = py::none(), py::arg("z") = 1.0,
+          py::arg("image"), py::arg("depth") = py::none(), py::arg("z") = 1.0, py::arg("colour") = py::none(),
           "The NormalEquations at the current frame, with the feature error.")
       .def_property_readonly(
           "name", [](const PyFeature& f) { return f.feature->name(); }, "'histogram', 'photometric', ...")

@@ -52,6 +52,10 @@ PYBIND11_MODULE(_histvs, m) {
         hp::addSpellings<histvs::DepthMode>(d, "depth");
         hp::addSpellings<histvs::Implementation>(d, "implementation");
         hp::addSpellings<histvs::StageKind>(d, "stage_kind");
+        hp::addSpellings<histvs::ColourSpace>(d, "colour_space");
+        hp::addSpellings<histvs::FeatureWeighting>(d, "feature_weighting");
+        hp::addSpellings<histvs::MiHessian>(d, "mi_hessian");
+        hp::addSpellings<histvs::MiHessianForm>(d, "mi_hessian_form");
         hp::addSpellings<histvs::ServoStatus>(d, "status");
         return d;
       },

@@ -182,18 +182,19 @@ void bindRendererClasses(py::module_& m) {
            }),
            py::arg("texture") = py::none(), py::arg("plane_width_m") = 0.36, py::arg("plane_height_m") = 0.258,
            py::arg("camera") = CameraParameters{}, py::arg("width") = 320, py::arg("height") = 240,
-           py::arg("supersampling") = 1, py::arg("background") = 0,
+           py::arg("supersampling") = 1, py::arg("background") = 0, py::arg("colour") = false,
            "The plane with a texture (None: the default texture; a path; or a uint8 array, copied) stretched over "
            "plane_width_m x plane_height_m, seen at width x height with k x k supersampling; pixels that see "
-           "nothing take the grey level background.");
+           "nothing take the grey level background. colour=True: the texture (a path, or None: the colour Klimt) "
+           "in colour, for render_colour.");
 
   py::class_<PyRaycastRenderer, PyRenderer, std::shared_ptr<PyRaycastRenderer>>(
       m, "RaycastRenderer", "Primary-ray rendering of a ray-cast scene with exact depth and object ids.")
       .def(py::init([](py::handle scene, const CameraParameters& camera, int width, int height, int supersampling,
-                       int background, int threads) {
+                       int background, int threads, bool colour) {
              auto r = std::make_shared<PyRaycastRenderer>();
              setSize(*r, camera, width, height);
-             r->raycast_options = {supersampling, background, threads};
+             r->raycast_options = {supersampling, background, threads, colour};
              r->raycast_options.validate();
              r->raycast = sceneOf(scene, threads);
              r->make = [s = r->raycast, o = r->raycast_options] { return std::make_unique<sim::RaycastRenderer>(s, o); };
@@ -202,8 +203,8 @@ void bindRendererClasses(py::module_& m) {
              return r;
            }),
            py::arg("scene"), py::arg("camera") = CameraParameters{}, py::arg("width") = 320, py::arg("height") = 240,
-           py::arg("supersampling") = 1, py::arg("background") = 0, py::arg("threads") = 0,
-           "A scene (a YAML file's path, a SceneDescription or a RaycastScene) seen at width x height; threads "
+           py::arg("supersampling") = 1, py::arg("background") = 0, py::arg("threads") = 0, py::arg("colour") = false,
+           "(colour=True: its textures' colour files too, for render_colour.) A scene (a YAML file's path, a SceneDescription or a RaycastScene) seen at width x height; threads "
            "render tiles (0: all cores; the result does not depend on it).")
       .def(
           "render_with_ids", [](PyRenderer& r, const Pose& cMo) { return render(r, cMo, true); }, py::arg("pose"),

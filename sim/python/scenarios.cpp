@@ -76,7 +76,8 @@ void bindScene(py::module_& m) {
   rc.def(py::init<>(), "1 sample per pixel, background 0, all cores.")
       .def_readwrite("supersampling", &sim::RaycastOptions::supersampling, "k: k x k samples per pixel, 1..16.")
       .def_readwrite("background", &sim::RaycastOptions::background, "Grey level of samples that see nothing.")
-      .def_readwrite("threads", &sim::RaycastOptions::threads, "Threads rendering tiles; 0: all cores.");
+      .def_readwrite("threads", &sim::RaycastOptions::threads, "Threads rendering tiles; 0: all cores.")
+      .def_readwrite("colour", &sim::RaycastOptions::colour, "Render the textures' colour planes as well.");
   copyable(rc);
 
   py::class_<sim::Scene> s(m, "Scene", "What the camera looks at, and with which camera (scenario.hpp).");
@@ -87,6 +88,9 @@ void bindScene(py::module_& m) {
       .def_readwrite("plane_width_m", &sim::Scene::plane_width_m, "The plane's width, m.")
       .def_readwrite("plane_height_m", &sim::Scene::plane_height_m, "The plane's height, m.")
       .def_readwrite("texture_path", &sim::Scene::texture_path, "Texture file; '' for the default texture.")
+      .def_readwrite("colour", &sim::Scene::colour,
+                     "A colour camera: R, G, B rendered (the default texture the colour Klimt), frames carry the "
+                     "planes, the grey image is their luma.")
       .def_readwrite("distance_m", &sim::Scene::distance_m, "Desired camera to scene distance, m.")
       .def_property(
           "raycast_scene",

@@ -92,23 +92,23 @@ void bindServoClass(py::module_& m) {
            "by the camera. Raises ValueError on a bad method, camera, size or rule.")
       .def(
           "set_desired",
-          [](PyServo& s, py::handle image, py::handle depth, double z) {
-            const Frame f = frameOf(image, depth, z, s.width, s.height);
+          [](PyServo& s, py::handle image, py::handle depth, double z, py::handle colour) {
+            const Frame f = frameOf(image, depth, z, s.width, s.height, colour);
             py::gil_scoped_release nogil;
             s.servo.setDesired(f);
           },
-          py::arg("image"), py::arg("depth") = py::none(), py::arg("z") = 1.0,
+          py::arg("image"), py::arg("depth") = py::none(), py::arg("z") = 1.0, py::arg("colour") = py::none(),
           "Sets the goal and (re)starts the servo: a uint8 image (height, width), optionally its float32 depth "
           "map (metres), and the constant depth z. The library copies what it keeps: the arrays may change "
           "afterwards.")
       .def(
           "step",
-          [](PyServo& s, py::handle image, py::handle depth, double z) {
-            const Frame f = frameOf(image, depth, z, s.width, s.height);
+          [](PyServo& s, py::handle image, py::handle depth, double z, py::handle colour) {
+            const Frame f = frameOf(image, depth, z, s.width, s.height, colour);
             py::gil_scoped_release nogil;
             return s.servo.step(f);
           },
-          py::arg("image"), py::arg("depth") = py::none(), py::arg("z") = 1.0,
+          py::arg("image"), py::arg("depth") = py::none(), py::arg("z") = 1.0, py::arg("colour") = py::none(),
           "One iteration on the current frame (read in place during the call, never copied): the Step with the "
           "velocity to send. Raises ValueError before set_desired, after a final status, or on a bad frame.")
       .def_property_readonly(

@@ -12,6 +12,7 @@
 
 #include "histvs/camera.hpp"
 #include "histvs/colour_servo_feature.hpp"
+#include "histvs/combined_servo_feature.hpp"
 #include "histvs/control_law.hpp"
 #include "histvs/histogram_servo_feature.hpp"
 #include "histvs/mutual_information_servo_feature.hpp"
@@ -30,6 +31,7 @@ enum class StageKind : int {
   orientation,         // gradient-orientation histograms per window (orientation_servo_feature.hpp)
   mutual_information,  // mutual-information servoing, a peer (mutual_information_servo_feature.hpp)
   colour,              // colour or chromaticity histograms per window (colour_servo_feature.hpp)
+  combined,            // several of the above stacked in one stage (combined_servo_feature.hpp)
 };
 
 struct Stage {
@@ -43,6 +45,9 @@ struct Stage {
   OrientationServoOptions orientation;               // read when kind is orientation
   MutualInformationServoOptions mutual_information;  // read when kind is mutual_information
   ColourServoOptions colour;                         // read when kind is colour
+  // Read when kind is combined: which kinds it stacks (each with this
+  // stage's options of that kind) and how they are weighted.
+  CombinedServoOptions combined;
   // What the stage's images, desired and current, go through first.
   Preprocessing preprocessing;
 

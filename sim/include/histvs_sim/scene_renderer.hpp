@@ -16,10 +16,10 @@ namespace histvs::sim {
 struct Rendering {
   // CV_8UC1; for a colour scene, the luma of `colour` (lumaOf in texture.hpp).
   cv::Mat image;
-  // CV_8UC1 each: the R, G and B planes of a colour scene; empty for a grey one.
-  std::array<cv::Mat, 3> colour;
   cv::Mat depth;  // CV_32FC1, camera-frame Z in metres at the pixel centre; 0 where nothing is seen
   long uncovered = 0;  // pixels that see no surface
+  // CV_8UC1 each: the R, G and B planes of a colour scene; empty for a grey one.
+  std::array<cv::Mat, 3> colour = {};
 };
 
 class SceneRenderer {

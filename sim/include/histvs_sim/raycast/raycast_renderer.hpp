@@ -36,11 +36,11 @@ struct RaycastOptions {
 
 struct RaycastRendering {
   cv::Mat image;      // CV_8UC1
-  std::array<cv::Mat, 3> colour;  // CV_8UC1 R, G, B planes when colour is rendered, else empty
   cv::Mat depth;      // CV_32FC1, camera-frame Z in metres at the pixel centre; 0 where nothing is hit
   cv::Mat object_id;  // CV_32SC1, the hit surface's id at the pixel centre; -1 where nothing is hit
   long uncovered = 0;  // pixels whose centre ray hits nothing
   long rays = 0;       // rays cast: k^2 per pixel, plus the centre ray when k is even
+  std::array<cv::Mat, 3> colour = {};  // CV_8UC1 R, G, B planes when colour is rendered, else empty
 };
 
 // Renders `scene` from a camera at pose cMo. Reuses the buffers of `out` when
