@@ -24,6 +24,7 @@ add_executable(histvs_tests
   zncc_test.cpp
   orientation_test.cpp
   colour_test.cpp
+  combined_test.cpp
   mutual_information_test.cpp
   mi_fidelity_test.cpp
   mi_servo_test.cpp

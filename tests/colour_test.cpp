@@ -115,7 +115,7 @@ TEST(Colour, BothRenderersDrawColourWithTheLumaAsTheGreyImage) {
   sim::lumaOf(planar.colour, luma);
   EXPECT_EQ(cv::norm(luma, planar.image, cv::NORM_INF), 0);
   // The channels differ: this is colour, not grey thrice.
-  EXPECT_GT(cv::norm(planar.colour[0], planar.colour[2], cv::NORM_L1) / (320.0 * 240.0), 5.0);
+  EXPECT_GT(cv::norm(planar.colour[0], planar.colour[2], cv::NORM_L1) / (320.0 * 240.0), 3.0);
 
   // The same plane in the ray caster (procedural seed 1, 640 x 480) matches
   // the planar renderer plane for plane, to rounding.

@@ -9,11 +9,11 @@ namespace histvs::sim {
 
 struct PlanarScene {
   cv::Mat texture;        // CV_8UC1, stretched over the whole rectangle
-  // R, G and B planes (CV_8UC1, the size of `texture`) of a colour scene,
-  // which then renders colour and, as its grey image, their luma; empty: grey.
-  std::array<cv::Mat, 3> colour;
   double width_m = 0.36;  // along the object x axis
   double height_m = 0.258;
+  // R, G and B planes (CV_8UC1, the size of `texture`) of a colour scene,
+  // which then renders colour and, as its grey image, their luma; empty: grey.
+  std::array<cv::Mat, 3> colour = {};
 
   bool isColour() const { return !colour[0].empty(); }
   // Throws InvalidArgument on an empty texture, colour planes that are not
