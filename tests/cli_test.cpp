@@ -81,12 +81,34 @@ TEST(Cli, BadInputExitsWithTwoAndAMessage) {
       {"--method nope", "kernel-photometric"},
       {"--feature photometric --coarse-sigma 2", "--coarse-sigma"},
       {"--lost-untextured 2", "lost_untextured"},
+      {"--colour-space rgb", "--colour-space sets the colour stages"},
+      {"--colour --method chromaticity-zncc --colour-space lab", "rg-chromaticity"},
+      {"--method chromaticity-zncc", "Frame::colour"},
+      {"--combine histogram", "two or more features, got 1"},
+      {"--weighting desired-trace", "--weighting sets the combined stages"},
   };
   for (const auto& [args, needle] : cases) {
     const Result r = run("servo --quiet --max-iterations 2 --out " + out + " " + args);
     EXPECT_EQ(r.code, 2) << args << ": " << r.output;
     EXPECT_NE(r.output.find(needle), std::string::npos) << args << ": " << r.output;
   }
+}
+
+TEST(Cli, ColourScenesAndColourStagesFromTheCommandLine) {
+  const std::string out = tempDir("colour");
+  Result r = run("servo --colour --method chromaticity-zncc --colour-space hue-saturation --bins 8 "
+                 "--combine colour,orientation --weighting none --dry-run");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(r.output);
+  EXPECT_TRUE(j["scene"]["colour"].get<bool>());
+  const nlohmann::json& stage = j["method"]["stages"][0];
+  EXPECT_EQ(stage["kind"], "combined");
+  EXPECT_EQ(stage["weighting"], "none");
+  EXPECT_EQ(stage["features"][0]["space"], "hue-saturation");
+  EXPECT_EQ(stage["features"][0]["bins"], 8);
+  EXPECT_EQ(stage["features"][1]["kind"], "orientation");
+  r = run("servo --scenario paper-4dof --colour --method colour-photometric --quiet --out " + out);
+  EXPECT_EQ(r.code, 0) << r.output;
 }
 
 TEST(Cli, PaperNonplanarConvergesFromTheCommandLine) {

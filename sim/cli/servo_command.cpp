@@ -50,12 +50,22 @@ std::string choices() {
   return join(names<E>(), " | ");
 }
 
-// Applies `f` to every stage of kind `kind`; an option that sets a kind the
-// method does not have is an error, not a silent no-op.
+// Whether a stage runs a feature of `kind`: its own kind, or one of a
+// combined stage's features (which read the stage's options of that kind).
+bool runs(const Stage& st, StageKind kind) {
+  if (st.kind == kind) return true;
+  if (st.kind != StageKind::combined) return false;
+  for (StageKind k : st.combined.features)
+    if (k == kind) return true;
+  return false;
+}
+
+// Applies `f` to every stage that runs a feature of kind `kind`; an option
+// that sets a kind the method does not have is an error, not a silent no-op.
 void forStages(sim::Scenario& s, StageKind kind, const char* option, const std::function<void(Stage&)>& f) {
   bool any = false;
   for (Stage& st : s.method.stages)
-    if (st.kind == kind) {
+    if (runs(st, kind)) {
       f(st);
       any = true;
     }
@@ -73,9 +83,9 @@ void forHistograms(sim::Scenario& s, const char* option, const std::function<voi
 void forGrids(sim::Scenario& s, const char* option, const std::function<void(HistogramGridOptions&)>& f) {
   bool any = false;
   for (Stage& st : s.method.stages) {
-    if (st.kind == StageKind::histogram) f(st.histogram.grid);
-    if (st.kind == StageKind::colour) f(st.colour.grid);
-    any = any || st.kind == StageKind::histogram || st.kind == StageKind::colour;
+    if (runs(st, StageKind::histogram)) f(st.histogram.grid);
+    if (runs(st, StageKind::colour)) f(st.colour.grid);
+    any = any || runs(st, StageKind::histogram) || runs(st, StageKind::colour);
   }
   if (!any)
     detail::fail("Option ", option, " sets the histogram and colour stages; method ", s.method.name, " (",

@@ -44,6 +44,25 @@ py::tuple render(PyRenderer& r, const Pose& cMo, bool ids) {
   return py::make_tuple(image.array, depth.array);
 }
 
+// (rgb, depth): the R, G, B planes as one (height, width, 3) uint8 array.
+py::tuple renderColour(PyRenderer& r, const Pose& cMo) {
+  sim::Rendering out;
+  {
+    py::gil_scoped_release nogil;
+    r.renderer->render(cMo, r.camera, r.width, r.height, out);
+  }
+  r.uncovered = out.uncovered;
+  if (out.colour[0].empty())
+    detail::fail("This renderer's scene is grey: make it with colour=True (or a Scene with colour set).");
+  py::array_t<std::uint8_t> rgb({static_cast<py::ssize_t>(r.height), static_cast<py::ssize_t>(r.width),
+                                 static_cast<py::ssize_t>(3)});
+  auto a = rgb.mutable_unchecked<3>();
+  for (int v = 0; v < r.height; ++v)
+    for (int u = 0; u < r.width; ++u)
+      for (int c = 0; c < 3; ++c) a(v, u, c) = out.colour[static_cast<std::size_t>(c)].at<std::uint8_t>(v, u);
+  return py::make_tuple(rgb, matToArray(out.depth));
+}
+
 void setSize(PyRenderer& r, const CameraParameters& camera, int width, int height) {
   camera.validate();
   if (width < 1 || height < 1) detail::fail("Image size must be positive, got ", width, " x ", height, ".");
@@ -155,6 +174,9 @@ void bindRendererClasses(py::module_& m) {
           "render", [](PyRenderer& r, const Pose& cMo) { return render(r, cMo, false); }, py::arg("pose"),
           "(image, depth) seen from pose cMo (the scene's frame in the camera frame, 4 x 4): new arrays, uint8 and "
           "float32 (camera-frame Z in metres, 0 where nothing is seen), of shape (height, width).")
+      .def("render_colour", &renderColour, py::arg("pose"),
+           "(rgb, depth) of a colour scene: the R, G, B planes as a (height, width, 3) uint8 array, whose luma is "
+           "render()'s image, and the depth; raises ValueError on a grey scene.")
       .def("describe", [](const PyRenderer& r) { return r.renderer->describe(); }, "One line: the renderer and its scene.")
       .def_readonly("camera", &PyRenderer::camera, "The Camera.")
       .def_readonly("width", &PyRenderer::width, "Image width, pixels.")
@@ -165,11 +187,19 @@ void bindRendererClasses(py::module_& m) {
   py::class_<PyPlanarRenderer, PyRenderer, std::shared_ptr<PyPlanarRenderer>>(
       m, "PlanarRenderer", "A textured rectangle z = 0, exact ray-plane intersection with bilinear sampling.")
       .def(py::init([](py::handle texture, double plane_width_m, double plane_height_m, const CameraParameters& camera,
-                       int width, int height, int supersampling, int background) {
+                       int width, int height, int supersampling, int background, bool colour) {
              auto r = std::make_shared<PyPlanarRenderer>();
              setSize(*r, camera, width, height);
              sim::PlanarScene scene;
-             scene.texture = textureOf(texture);
+             if (colour) {
+               if (!texture.is_none() && !py::isinstance<py::str>(texture))
+                 detail::fail("A colour planar renderer takes its texture as a file path or None (the colour Klimt).");
+               scene.colour = texture.is_none() ? sim::defaultColourTexture()
+                                                : sim::loadColourTexture(texture.cast<std::string>());
+               sim::lumaOf(scene.colour, scene.texture);
+             } else {
+               scene.texture = textureOf(texture);
+             }
              scene.width_m = plane_width_m;
              scene.height_m = plane_height_m;
              const sim::RenderOptions options{supersampling, background};
@@ -204,7 +234,7 @@ void bindRendererClasses(py::module_& m) {
            }),
            py::arg("scene"), py::arg("camera") = CameraParameters{}, py::arg("width") = 320, py::arg("height") = 240,
            py::arg("supersampling") = 1, py::arg("background") = 0, py::arg("threads") = 0, py::arg("colour") = false,
-           "(colour=True: its textures' colour files too, for render_colour.) A scene (a YAML file's path, a SceneDescription or a RaycastScene) seen at width x height; threads "
+           "A scene (a YAML file's path, a SceneDescription or a RaycastScene) seen at width x height (colour=True: in colour, for render_colour); threads "
            "render tiles (0: all cores; the result does not depend on it).")
       .def(
           "render_with_ids", [](PyRenderer& r, const Pose& cMo) { return render(r, cMo, true); }, py::arg("pose"),
