@@ -23,12 +23,37 @@ void Stage::validate() const {
     case StageKind::mutual_information:
       mutual_information.validate();
       break;
+    case StageKind::combined:
+      combined.validate();
+      for (StageKind k : combined.features) {
+        Stage part = *this;
+        part.kind = k;
+        try {
+          part.validate();
+        } catch (const InvalidArgument& e) {
+          detail::fail("Its ", toString(k), " feature: ", e.what());
+        }
+      }
+      break;
+    case StageKind::colour:
+      colour.validate();
+      // Blurring and normalisation act on the grey image; the colour planes would pass through untouched.
+      if (preprocessing.any())
+        detail::fail("A colour stage takes no preprocessing (blur_sigma ", preprocessing.blur_sigma, ", normalize ",
+                     preprocessing.normalize ? "true" : "false", "): it acts on the grey image only.");
+      break;
   }
   preprocessing.validate();
 }
 
 std::string Stage::name() const {
   std::string n = toString(kind);
+  if (kind == StageKind::combined) {
+    for (std::size_t i = 0; i < combined.features.size(); ++i) {
+      n += i == 0 ? ' ' : '&';
+      n += toString(combined.features[i]);
+    }
+  }
   if (preprocessing.normalize) n = "normalised " + n;
   if (preprocessing.blur_sigma > 0) n = "blurred " + n;
   return n;
@@ -102,6 +127,28 @@ Method miCoarseToFine(const char* name) {
   Stage coarse = m.stages[0];
   coarse.preprocessing.blur_sigma = 3;
   m.stages.insert(m.stages.begin(), coarse);
+  return m;
+}
+
+// A colour stage in the space given, then `finish`.
+Method colourThen(const char* name, ColourSpace space, StageKind finish) {
+  Method m;
+  m.name = name;
+  Stage colour{StageKind::colour};
+  colour.colour.space = space;
+  m.stages = {colour, Stage{finish}};
+  return m;
+}
+
+// One combined stage of `parts` (each with its default options, colour
+// planes in `space`), then `finish`.
+Method combinedThen(const char* name, std::vector<StageKind> parts, ColourSpace space, StageKind finish) {
+  Method m;
+  m.name = name;
+  Stage combined{StageKind::combined};
+  combined.combined.features = std::move(parts);
+  combined.colour.space = space;
+  m.stages = {combined, Stage{finish}};
   return m;
 }
 
@@ -218,6 +265,36 @@ const Entry kMethods[] = {
        }
        return m;
      }},
+    {"colour-photometric",
+     "per-channel colour histograms (R, G, B on the same windows, kernel form), then the photometric finish on the "
+     "grey image: kernel-photometric for a colour camera",
+     [] { return colourThen("colour-photometric", ColourSpace::rgb, StageKind::photometric); }},
+    {"chromaticity-photometric",
+     "rg-chromaticity histograms (kernel form), then the photometric finish: a coarse stage that a gain on the "
+     "light leaves alone",
+     [] { return colourThen("chromaticity-photometric", ColourSpace::rg_chromaticity, StageKind::photometric); }},
+    {"chromaticity-zncc",
+     "rg-chromaticity histograms (kernel form), then the zero-mean normalised photometric finish per tile: for a "
+     "colour camera under lighting that changes during the run",
+     [] { return colourThen("chromaticity-zncc", ColourSpace::rg_chromaticity, StageKind::zncc); }},
+    {"histogram-orientation-photometric",
+     "intensity and gradient-orientation histograms stacked in one stage (each weighted by its curvature at the "
+     "goal), then the photometric finish",
+     [] {
+       return combinedThen("histogram-orientation-photometric", {StageKind::histogram, StageKind::orientation},
+                           ColourSpace::rg_chromaticity, StageKind::photometric);
+     }},
+    {"chromaticity-orientation-zncc",
+     "rg-chromaticity and gradient-orientation histograms stacked in one stage (each weighted by its curvature at "
+     "the goal), then the zero-mean normalised finish: nothing in it follows a gain of the light",
+     [] {
+       return combinedThen("chromaticity-orientation-zncc", {StageKind::colour, StageKind::orientation},
+                           ColourSpace::rg_chromaticity, StageKind::zncc);
+     }},
+    {"hue-zncc",
+     "hue-saturation histograms (kernel form), then the zero-mean normalised photometric finish per tile: the "
+     "chromaticity form that also ignores an offset of the light",
+     [] { return colourThen("hue-zncc", ColourSpace::hue_saturation, StageKind::zncc); }},
 };
 
 const Entry& entry(const std::string& name) {
@@ -251,13 +328,14 @@ std::string describeMethods() {
 
 void setDepthMode(Method& m, DepthMode mode) {
   for (Stage& s : m.stages)
-    s.histogram.depth = s.photometric.depth = s.zncc.depth = s.orientation.depth = s.mutual_information.depth = mode;
+    s.histogram.depth = s.photometric.depth = s.zncc.depth = s.orientation.depth = s.mutual_information.depth =
+        s.colour.depth = mode;
 }
 
 void setDepthEdgeRadius(Method& m, int radius) {
   for (Stage& s : m.stages)
     for (DepthEdgeOptions* e : {&s.histogram.depth_edges, &s.photometric.depth_edges, &s.zncc.depth_edges,
-                                &s.orientation.depth_edges, &s.mutual_information.depth_edges})
+                                &s.orientation.depth_edges, &s.mutual_information.depth_edges, &s.colour.depth_edges})
       e->edge_radius = e->desired_edge_radius = radius;
 }
 
@@ -280,6 +358,21 @@ std::unique_ptr<ServoFeature> makeFeature(const Stage& stage, const CameraParame
     case StageKind::mutual_information:
       f = std::make_unique<MutualInformationServoFeature>(stage.mutual_information, camera, width, height);
       break;
+    case StageKind::colour:
+      f = std::make_unique<ColourServoFeature>(stage.colour, camera, width, height);
+      break;
+    case StageKind::combined: {
+      // The parts see the frame as the stage does: preprocessing wraps the whole.
+      std::vector<std::unique_ptr<ServoFeature>> parts;
+      for (StageKind k : stage.combined.features) {
+        Stage part = stage;
+        part.kind = k;
+        part.preprocessing = {};
+        parts.push_back(makeFeature(part, camera, width, height));
+      }
+      f = std::make_unique<CombinedServoFeature>(std::move(parts), stage.combined.weighting);
+      break;
+    }
   }
   if (stage.preprocessing.any())
     f = std::make_unique<PreprocessedServoFeature>(std::move(f), stage.preprocessing, width, height);

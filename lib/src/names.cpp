@@ -74,7 +74,23 @@ struct Table<StageKind> {
                                                  {StageKind::photometric, "photometric"},
                                                  {StageKind::zncc, "zncc"},
                                                  {StageKind::orientation, "orientation"},
-                                                 {StageKind::mutual_information, "mutual-information"}};
+                                                 {StageKind::mutual_information, "mutual-information"},
+                                                 {StageKind::colour, "colour"},
+                                                 {StageKind::combined, "combined"}};
+};
+template <>
+struct Table<FeatureWeighting> {
+  static constexpr const char* what = "feature weighting";
+  static constexpr Spelling<FeatureWeighting> rows[] = {{FeatureWeighting::none, "none"},
+                                                        {FeatureWeighting::residual_count, "residual-count"},
+                                                        {FeatureWeighting::desired_trace, "desired-trace"}};
+};
+template <>
+struct Table<ColourSpace> {
+  static constexpr const char* what = "colour space";
+  static constexpr Spelling<ColourSpace> rows[] = {{ColourSpace::rgb, "rgb"},
+                                                   {ColourSpace::rg_chromaticity, "rg-chromaticity"},
+                                                   {ColourSpace::hue_saturation, "hue-saturation"}};
 };
 template <>
 struct Table<MiHessian> {
@@ -137,6 +153,8 @@ HISTVS_ENUM_NAMES(ControlLaw)
 HISTVS_ENUM_NAMES(DepthMode)
 HISTVS_ENUM_NAMES(Implementation)
 HISTVS_ENUM_NAMES(StageKind)
+HISTVS_ENUM_NAMES(ColourSpace)
+HISTVS_ENUM_NAMES(FeatureWeighting)
 HISTVS_ENUM_NAMES(MiHessian)
 HISTVS_ENUM_NAMES(MiHessianForm)
 HISTVS_ENUM_NAMES(ServoStatus)

@@ -74,6 +74,20 @@ nlohmann::json toJson(const MutualInformationServoOptions& o) {
           {"depth", toString(o.depth)}};
 }
 
+nlohmann::json toJson(const ColourServoOptions& o) {
+  // The grid's options, as the intensity stage reports them; the law is always bins.
+  HistogramServoOptions h;
+  h.grid = o.grid;
+  h.interaction_at_desired = o.interaction_at_desired;
+  h.depth = o.depth;
+  h.robust = o.robust;
+  nlohmann::json j = toJson(h);
+  j.erase("law");
+  j["space"] = toString(o.space);
+  j["planes"] = o.planes();
+  return j;
+}
+
 nlohmann::json toJson(const Stage& s) {
   nlohmann::json j;
   switch (s.kind) {
@@ -92,6 +106,20 @@ nlohmann::json toJson(const Stage& s) {
     case StageKind::mutual_information:
       j = toJson(s.mutual_information);
       break;
+    case StageKind::colour:
+      j = toJson(s.colour);
+      break;
+    case StageKind::combined: {
+      nlohmann::json parts = nlohmann::json::array();
+      for (StageKind k : s.combined.features) {
+        Stage part = s;
+        part.kind = k;
+        part.preprocessing = {};
+        parts.push_back(toJson(part));
+      }
+      j = {{"weighting", toString(s.combined.weighting)}, {"features", parts}};
+      break;
+    }
   }
   j["kind"] = toString(s.kind);
   j["name"] = s.name();

@@ -16,12 +16,18 @@
 #endif
 
 #include "histvs/error.hpp"
+#include "histvs_sim/texture.hpp"
 
 namespace histvs::sim {
 
 void PlanarScene::validate() const {
   if (texture.empty()) detail::fail("The scene's texture is empty.");
   if (texture.type() != CV_8UC1) detail::fail("The scene's texture must be 8-bit grey (CV_8UC1), got type ", texture.type(), ".");
+  if (isColour())
+    for (const cv::Mat& c : colour)
+      if (c.type() != CV_8UC1 || c.size() != texture.size())
+        detail::fail("The scene's colour planes must be three 8-bit planes of the texture's size (", texture.cols,
+                     " x ", texture.rows, "), got one of ", c.cols, " x ", c.rows, " and type ", c.type(), ".");
   if (!(std::isfinite(width_m) && width_m > 0)) detail::fail("Plane width must be finite and positive, got ", width_m, " m.");
   if (!(std::isfinite(height_m) && height_m > 0)) detail::fail("Plane height must be finite and positive, got ", height_m, " m.");
 }
@@ -350,10 +356,6 @@ Run scanline(const Homography& h, const CameraParameters& cam, const Sampler& te
 
 inline std::uint8_t toGrey(double g) { return static_cast<std::uint8_t>(std::lround(std::clamp(g, 0.0, 255.0))); }
 
-}  // namespace
-
-namespace {
-
 // One arena per thread count, made on first use and kept: a frame then
 // starts no thread.
 tbb::task_arena& arena(int threads) {
@@ -365,20 +367,13 @@ tbb::task_arena& arena(int threads) {
   return *a;
 }
 
-}  // namespace
-
-void renderPlanar(const PlanarScene& scene, const Pose& cMo, const CameraParameters& cam, int width, int height,
-                  const RenderOptions& options, Rendering& out) {
-  scene.validate();
-  cam.validate();
-  options.validate();
-  if (width <= 0 || height <= 0) detail::fail("Image size must be positive, got ", width, " x ", height, ".");
-  if (!cMo.matrix().allFinite()) detail::fail("The camera pose is not finite.");
-  out.image.create(height, width, CV_8UC1);
-  out.depth.create(height, width, CV_32FC1);
-
-  const Homography h = homography(scene, cMo);
-  const Sampler tex(scene.texture);
+// One 8-bit texture seen through the homography into `image`, with the
+// depth and the uncovered count of the pixel centres.
+void renderTexture(const cv::Mat& texture, const Homography& h, const CameraParameters& cam, int width, int height,
+                   const RenderOptions& options, cv::Mat& image, cv::Mat& depth, long& uncovered) {
+  image.create(height, width, CV_8UC1);
+  depth.create(height, width, CV_32FC1);
+  const Sampler tex(texture);
   const int k = options.supersampling;
   const auto background = static_cast<std::uint8_t>(options.background);
   // Rows [v0, v1); returns how many of their pixels see no texture. Every
@@ -390,16 +385,16 @@ void renderPlanar(const PlanarScene& scene, const Pose& cMo, const CameraParamet
     // k x k supersampling: per pixel, the background k^2 times plus, for each
     // sample that sees the texture, its grey minus the background.
     std::vector<double> acc(k > 1 ? width : 0);
-    long uncovered = 0;
+    long missed = 0;
     for (int v = v0; v < v1; ++v) {
-      std::uint8_t* irow = out.image.ptr<std::uint8_t>(v);
-      float* drow = out.depth.ptr<float>(v);
+      std::uint8_t* irow = image.ptr<std::uint8_t>(v);
+      float* drow = depth.ptr<float>(v);
       // The pixel centres: depth, coverage, and the grey level when k = 1
       // (with k > 1 it is overwritten below: 1 / k^2 more work for one code path).
       const Run run = scanline<true>(h, cam, tex, v, 0.0, 1.0, width, {drow, irow, nullptr});
       std::fill(drow, drow + run.first, 0.0f);
       std::fill(drow + run.last, drow + width, 0.0f);
-      uncovered += width - (run.last - run.first);
+      missed += width - (run.last - run.first);
       if (k == 1) {
         std::fill(irow, irow + run.first, background);
         std::fill(irow + run.last, irow + width, background);
@@ -415,22 +410,44 @@ void renderPlanar(const PlanarScene& scene, const Pose& cMo, const CameraParamet
       }
       for (int u = 0; u < width; ++u) irow[u] = toGrey(acc[u] / (k * k));
     }
-    return uncovered;
+    return missed;
   };
   if (options.threads == 1 || height < 2) {
-    out.uncovered = rows(0, height);
+    uncovered = rows(0, height);
     return;
   }
   // Two strips per thread balance rows that see more or less of the plane.
   const int strips = std::min(height, 2 * options.threads);
-  std::vector<long> uncovered(static_cast<std::size_t>(strips), 0);
+  std::vector<long> missed(static_cast<std::size_t>(strips), 0);
   arena(options.threads).execute([&] {
     tbb::parallel_for(0, strips, [&](int s) {
-      uncovered[static_cast<std::size_t>(s)] = rows(height * s / strips, height * (s + 1) / strips);
+      missed[static_cast<std::size_t>(s)] = rows(height * s / strips, height * (s + 1) / strips);
     });
   });
-  out.uncovered = 0;
-  for (long u : uncovered) out.uncovered += u;
+  uncovered = 0;
+  for (long m : missed) uncovered += m;
+}
+
+}  // namespace
+
+void renderPlanar(const PlanarScene& scene, const Pose& cMo, const CameraParameters& cam, int width, int height,
+                  const RenderOptions& options, Rendering& out) {
+  scene.validate();
+  cam.validate();
+  options.validate();
+  if (width <= 0 || height <= 0) detail::fail("Image size must be positive, got ", width, " x ", height, ".");
+  if (!cMo.matrix().allFinite()) detail::fail("The camera pose is not finite.");
+  const Homography h = homography(scene, cMo);
+  if (!scene.isColour()) {
+    for (cv::Mat& c : out.colour) c.release();
+    renderTexture(scene.texture, h, cam, width, height, options, out.image, out.depth, out.uncovered);
+    return;
+  }
+  // Each plane is drawn as a grey texture is; the depth and coverage of
+  // the pixel centres are the same for all three.
+  for (std::size_t c = 0; c < 3; ++c)
+    renderTexture(scene.colour[c], h, cam, width, height, options, out.colour[c], out.depth, out.uncovered);
+  lumaOf(out.colour, out.image);
 }
 
 PlanarRenderer::PlanarRenderer(PlanarScene scene, RenderOptions options)
