@@ -47,6 +47,20 @@ void requireKnownImageFormat(const std::string& path) {
                  "OpenEXR).");
 }
 
+// Any decoded depth to 8 bits, channels kept: floating-point images (.hdr,
+// .exr, .pfm) hold 0..1, 16-bit ones 0..65535; NaN becomes 0 and the rest is
+// clamped to 0..255.
+void toEightBit(cv::Mat& m) {
+  if (m.depth() == CV_8U) return;
+  const bool real = m.depth() == CV_32F || m.depth() == CV_64F;
+  const double scale = real ? 255.0 : m.depth() == CV_16U ? 255.0 / 65535.0 : 1.0;
+  cv::Mat f;
+  m.convertTo(f, CV_32F, scale);
+  cv::patchNaNs(f, 0.0);
+  f = cv::min(cv::max(f, 0.0), 255.0);
+  f.convertTo(m, CV_8U);
+}
+
 }  // namespace
 
 cv::Mat loadTexture(const std::string& path) {
@@ -69,17 +83,7 @@ cv::Mat loadTexture(const std::string& path) {
     m = grey;
   }
   if (m.channels() != 1) detail::fail("Texture file '", path, "' has ", m.channels(), " channels; expected grey or colour.");
-  if (m.depth() != CV_8U) {
-    // Floating-point images (.hdr, .exr, .pfm) hold 0..1, 16-bit ones
-    // 0..65535; NaN becomes 0 and the rest is clamped to 0..255.
-    const bool real = m.depth() == CV_32F || m.depth() == CV_64F;
-    const double scale = real ? 255.0 : m.depth() == CV_16U ? 255.0 / 65535.0 : 1.0;
-    cv::Mat f;
-    m.convertTo(f, CV_32F, scale);
-    cv::patchNaNs(f, 0.0);
-    f = cv::min(cv::max(f, 0.0), 255.0);
-    f.convertTo(m, CV_8U);
-  }
+  toEightBit(m);
   if (m.cols < 2 || m.rows < 2) detail::fail("Texture file '", path, "' is only ", m.cols, " x ", m.rows, " pixels.");
   return m;
 }
@@ -134,16 +138,7 @@ ColourPlanes loadColourTexture(const std::string& path) {
   if (m.channels() == 1) cv::cvtColor(m, m, cv::COLOR_GRAY2BGR);
   if (m.channels() == 4) cv::cvtColor(m, m, cv::COLOR_BGRA2BGR);
   if (m.channels() != 3) detail::fail("Texture file '", path, "' has ", m.channels(), " channels; expected grey or colour.");
-  if (m.depth() != CV_8U) {
-    // As loadTexture: real images hold 0..1, 16-bit ones 0..65535.
-    const bool real = m.depth() == CV_32F || m.depth() == CV_64F;
-    const double scale = real ? 255.0 : m.depth() == CV_16U ? 255.0 / 65535.0 : 1.0;
-    cv::Mat f;
-    m.convertTo(f, CV_32FC3, scale);
-    cv::patchNaNs(f, 0.0);
-    f = cv::min(cv::max(f, 0.0), 255.0);
-    f.convertTo(m, CV_8UC3);
-  }
+  toEightBit(m);
   if (m.cols < 2 || m.rows < 2) detail::fail("Texture file '", path, "' is only ", m.cols, " x ", m.rows, " pixels.");
   cv::Mat bgr[3];
   cv::split(m, bgr);
