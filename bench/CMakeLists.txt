@@ -20,7 +20,7 @@ if(VISP_FOUND)
   find_package(OpenMP REQUIRED COMPONENTS CXX)
   # ViSP 3.5's headers are not valid C++20 (template-id constructors), so
   # its peers compile as C++17 on their own; they see only plain histvs headers.
-  add_library(histvs_visp_peers OBJECT peer_visp_bench.cpp mi_peer_visp_bench.cpp)
+  add_library(histvs_visp_peers OBJECT peer_visp_bench.cpp)
   set_target_properties(histvs_visp_peers PROPERTIES CXX_STANDARD 17)
   target_include_directories(histvs_visp_peers SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
   # Headers only, not histvs_sim itself: its usage requirements demand C++20.

@@ -2,7 +2,7 @@
 // histogram and curvature passes (scalar reference and vectorised), the
 // whole MI feature per frame, and, on the same images and thread, histvs's
 // default histogram feature and its photometric feature. ViSP's
-// photometric servo is in mi_peer_visp_bench.cpp.
+// photometric servo is in peer_visp_bench.cpp.
 #include <benchmark/benchmark.h>
 
 #include <string>

@@ -1,6 +1,7 @@
 // ViSP peers, measured on the same images as histvs (built when libvisp-dev
 // is found): vpFeatureLuminance buildFrom + interaction, the LM step of ViSP's
-// photometricVisualServoing example, and vpImageSimulator::getImage. ViSP
+// photometricVisualServoing example and its whole frame (the MI comparison's
+// row), and vpImageSimulator::getImage. ViSP
 // parallelises with OpenMP: each benchmark sets its thread count
 // (omp_set_num_threads, 1 beside the one-thread histvs rows, 2 beside the
 // two-thread ones) before it starts.
@@ -47,33 +48,57 @@ void luminance(benchmark::State& state, int w, int h, int threads) {
   state.SetItemsProcessed(state.iterations() * static_cast<long>(w) * h);
 }
 
-// What the example does per frame after buildFrom: the error and the LM
-// step with the interaction and Hessian taken once at the desired image.
+// ViSP's photometricVisualServoing example per frame: the error of the
+// current feature against the desired one and the LM step, with the
+// interaction and Hessian taken once at the desired image.
+class VispPhotometricLoop {
+ public:
+  explicit VispPhotometricLoop(const BenchImages& im)
+      : I_(toVisp(im.current)), cam_(toVisp(im.camera)), diag_hsd_(6, 6) {
+    vpImage<unsigned char> Id = toVisp(im.desired);  // buildFrom takes a non-const image
+    for (vpFeatureLuminance* f : {&s_, &sd_}) {
+      f->init(I_.getHeight(), I_.getWidth(), 0.8);
+      f->setCameraParameters(cam_);
+    }
+    sd_.buildFrom(Id);
+    s_.buildFrom(I_);
+    sd_.interaction(lsd_);
+    hsd_ = lsd_.AtA();
+    diag_hsd_.eye(6);
+    for (unsigned i = 0; i < 6; ++i) diag_hsd_[i][i] = hsd_[i][i];
+  }
+  void buildCurrent() { s_.buildFrom(I_); }
+  const vpColVector& lmStep() {
+    s_.error(sd_, error_);
+    const vpMatrix H = ((kMu * diag_hsd_) + hsd_).inverseByLU();
+    v_ = -kLambda * (H * lsd_.t() * error_);
+    return v_;
+  }
+
+ private:
+  static constexpr double kMu = 0.01, kLambda = 30;
+  vpImage<unsigned char> I_;
+  vpCameraParameters cam_;
+  vpFeatureLuminance s_, sd_;
+  vpMatrix lsd_, hsd_, diag_hsd_;
+  vpColVector error_, v_;
+};
+
 void lmStep(benchmark::State& state, int w, int h, int threads) {
   omp_set_num_threads(threads);
-  const BenchImages& im = benchImages(w, h);
-  vpImage<unsigned char> I = toVisp(im.current), Id = toVisp(im.desired);
-  vpCameraParameters cam = toVisp(im.camera);
-  vpFeatureLuminance s, sd;
-  s.init(I.getHeight(), I.getWidth(), 0.8);
-  s.setCameraParameters(cam);
-  sd.init(I.getHeight(), I.getWidth(), 0.8);
-  sd.setCameraParameters(cam);
-  sd.buildFrom(Id);
-  s.buildFrom(I);
-  vpMatrix Lsd;
-  sd.interaction(Lsd);
-  const vpMatrix Hsd = Lsd.AtA();
-  vpMatrix diagHsd(6, 6);
-  diagHsd.eye(6);
-  for (unsigned i = 0; i < 6; ++i) diagHsd[i][i] = Hsd[i][i];
-  vpColVector error, v;
-  const double mu = 0.01, lambda = 30;
+  VispPhotometricLoop loop(benchImages(w, h));
+  for (auto _ : state) benchmark::DoNotOptimize(loop.lmStep().data);
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(w) * h);
+}
+
+// The whole frame (buildFrom, then the step), one thread, beside the MI
+// rows of mi_bench.cpp (docs/peers.md).
+void photometricFrame(benchmark::State& state, int w, int h) {
+  omp_set_num_threads(1);
+  VispPhotometricLoop loop(benchImages(w, h));
   for (auto _ : state) {
-    s.error(sd, error);
-    const vpMatrix H = ((mu * diagHsd) + Hsd).inverseByLU();
-    v = -lambda * (H * Lsd.t() * error);
-    benchmark::DoNotOptimize(v.data);
+    loop.buildCurrent();
+    benchmark::DoNotOptimize(loop.lmStep().data);
   }
   state.SetItemsProcessed(state.iterations() * static_cast<long>(w) * h);
 }
@@ -124,6 +149,12 @@ bool registerAll() {
           ->UseRealTime();
     }
   }
+  for (auto [w, h] : {std::pair{320, 240}, {640, 480}})
+    benchmark::RegisterBenchmark(
+        ("mi/peer_visp_photometric_frame/threads:1/size:" + std::to_string(w) + "x" + std::to_string(h)).c_str(),
+        [=](benchmark::State& s) { photometricFrame(s, w, h); })
+        ->Unit(benchmark::kMicrosecond)
+        ->UseRealTime();
   return true;
 }
 

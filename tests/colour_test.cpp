@@ -17,7 +17,7 @@
 #include "histvs_sim/raycast/raycast_renderer.hpp"
 #include "histvs_sim/raycast/scene_loader.hpp"
 #include "histvs_sim/scenario_run.hpp"
-#include "test_scenes.hpp"
+#include "fidelity_support.hpp"
 
 using namespace histvs;
 
@@ -154,12 +154,7 @@ namespace {
 
 sim::FidelityReport colourFidelity(ColourSpace space, const Pose& at) {
   const test::View view = colourView();
-  sim::FidelityCase c;
-  c.renderer = std::make_shared<sim::PlanarRenderer>(view.scene);
-  c.camera = view.camera;
-  c.distance_m = view.distance;
-  c.cdMc = at;
-  c.step_pixels = 4;
+  const sim::FidelityCase c = test::fidelityCase(view, at);
   ColourServoOptions o;
   o.space = space;
   o.grid.bins = 16;
@@ -173,10 +168,7 @@ sim::FidelityReport colourFidelity(ColourSpace space, const Pose& at) {
         dh = hs.dh;
       },
       o.grid.sqrt_epsilon);
-  std::printf("  colour %-15s: bin-residual J cos/ratio per axis:", toString(space).c_str());
-  for (const auto& a : r.bins) std::printf(" %.2f/%.2f", a.cosine, a.norm_ratio);
-  std::printf(" | overall %.3f/%.3f (dp/dr %.3f/%.3f)\n", r.overall_bins.cosine, r.overall_bins.norm_ratio,
-              r.overall_dp.cosine, r.overall_dp.norm_ratio);
+  test::printFidelity("colour " + toString(space), r);
   return r;
 }
 

@@ -6,8 +6,8 @@
 
 #include <cstdio>
 
+#include "fidelity_support.hpp"
 #include "histvs_sim/fidelity.hpp"
-#include "test_scenes.hpp"
 
 using namespace histvs;
 
@@ -15,24 +15,17 @@ namespace {
 
 sim::FidelityReport measure(test::Texture t, JacobianForm form, WindowShape window, const Pose& at,
                             double prefilter = 0, double step = 4) {
-  const test::View v = test::paperView(t);
-  sim::FidelityCase c;
-  c.renderer = std::make_shared<sim::PlanarRenderer>(v.scene);
-  c.camera = v.camera;
-  c.distance_m = v.distance;
-  c.cdMc = at;
+  sim::FidelityCase c = test::fidelityCase(test::paperView(t), at, step);
   c.prefilter_sigma = prefilter;
-  c.step_pixels = step;
   HistogramGridOptions o;
   o.jacobian = form;
   o.window = window;
   o.bins = 16;
   const sim::FidelityReport r = sim::measureFidelity(c, o);
-  std::printf("  %-10s %-6s %-8s blur %.1f | bin-residual J cos/ratio per axis:", test::name(t).c_str(),
-              toString(form).c_str(), toString(window).c_str(), prefilter);
-  for (const auto& a : r.bins) std::printf(" %.2f/%.2f", a.cosine, a.norm_ratio);
-  std::printf(" | overall %.3f/%.3f (dp/dr %.3f/%.3f)\n", r.overall_bins.cosine, r.overall_bins.norm_ratio,
-              r.overall_dp.cosine, r.overall_dp.norm_ratio);
+  char label[64];
+  std::snprintf(label, sizeof label, "%-10s %-6s %-8s blur %.1f", test::name(t).c_str(), toString(form).c_str(),
+                toString(window).c_str(), prefilter);
+  test::printFidelity(label, r);
   return r;
 }
 

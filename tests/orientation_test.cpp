@@ -6,8 +6,8 @@
 
 #include "histvs/error.hpp"
 #include "histvs/orientation_servo_feature.hpp"
+#include "fidelity_support.hpp"
 #include "histvs_sim/fidelity.hpp"
-#include "test_scenes.hpp"
 
 using namespace histvs;
 
@@ -15,14 +15,9 @@ namespace {
 
 sim::FidelityReport fidelity(test::Texture texture, JacobianForm form) {
   const test::View view = test::paperView(texture);
-  sim::FidelityCase c;
-  c.renderer = std::make_shared<sim::PlanarRenderer>(view.scene, sim::RenderOptions{});
-  c.camera = view.camera;
-  c.distance_m = 0.8;
-  c.step_pixels = 4;
   Vector6d off;
   off << 0.004, -0.003, 0.005, 0.003, 0.002, -0.004;
-  c.cdMc = poseFromVector(off);
+  const sim::FidelityCase c = test::fidelityCase(view, poseFromVector(off));
   OrientationServoOptions o;
   o.jacobian = form;
   OrientationServoFeature f(o, view.camera, 320, 240);
