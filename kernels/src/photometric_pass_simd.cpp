@@ -55,25 +55,7 @@ namespace hn = hwy::HWY_NAMESPACE;
 using namespace histvs::kernels::photometric_simd;
 
 template <class D>
-struct Accumulators {
-  hn::Vec<D> sum[kSums];
-  int blocks = 0;
-
-  explicit Accumulators(D d) {
-    for (auto& s : sum) s = hn::Zero(d);
-  }
-
-  void flushInto(D d, double* total) {
-    constexpr std::size_t kLanes = hn::MaxLanes(D());
-    HWY_ALIGN float lanes[kLanes];
-    for (int i = 0; i < kSums; ++i) {
-      hn::Store(sum[i], d, lanes);
-      for (std::size_t j = 0; j < kLanes; ++j) total[i] += lanes[j];
-      sum[i] = hn::Zero(d);
-    }
-    blocks = 0;
-  }
-};
+using Accumulators = LaneSums<kSums, D>;
 
 // Pixels u + skip .. u + Lanes(d) of the row; the first `skip` lanes were
 // counted by the previous block and are zeroed (their e and gradient, which

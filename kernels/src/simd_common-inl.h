@@ -27,6 +27,30 @@ namespace hn = hwy::HWY_NAMESPACE;
 // fixed 8 x 8 (AVX3 then runs its 256-bit instructions with AVX-512VL).
 using RowTag = hn::CappedTag<float, 8>;
 
+// kCount float sums per lane, moved into double (`total`, kCount entries) by
+// flushInto before float rounding grows: the passes count their blocks and
+// flush every few of them.
+template <int kCount, class D>
+struct LaneSums {
+  hn::Vec<D> sum[kCount];
+  int blocks = 0;
+
+  explicit LaneSums(D d) {
+    for (auto& s : sum) s = hn::Zero(d);
+  }
+
+  void flushInto(D d, double* total) {
+    constexpr std::size_t kLanes = hn::MaxLanes(D());
+    HWY_ALIGN float lanes[kLanes];
+    for (int i = 0; i < kCount; ++i) {
+      hn::Store(sum[i], d, lanes);
+      for (std::size_t j = 0; j < kLanes; ++j) total[i] += lanes[j];
+      sum[i] = hn::Zero(d);
+    }
+    blocks = 0;
+  }
+};
+
 template <class D>
 HWY_INLINE hn::Vec<D> LoadPixels(D d, const std::uint8_t* p) {
   const hn::Rebind<std::uint8_t, D> d8;

@@ -33,24 +33,7 @@ namespace hn = hwy::HWY_NAMESPACE;
 using namespace histvs::kernels::zncc_simd;
 
 template <class D>
-struct ZnccAccumulators {
-  hn::Vec<D> sum[kZnccSums];
-  int blocks = 0;
-
-  explicit ZnccAccumulators(D d) {
-    for (auto& s : sum) s = hn::Zero(d);
-  }
-  void flushInto(D d, double* total) {
-    constexpr std::size_t kLanes = hn::MaxLanes(D());
-    HWY_ALIGN float lanes[kLanes];
-    for (int i = 0; i < kZnccSums; ++i) {
-      hn::Store(sum[i], d, lanes);
-      for (std::size_t j = 0; j < kLanes; ++j) total[i] += lanes[j];
-      sum[i] = hn::Zero(d);
-    }
-    blocks = 0;
-  }
-};
+using ZnccAccumulators = LaneSums<kZnccSums, D>;
 
 struct ZnccRow {
   const std::uint8_t* current = nullptr;   // pixel (0, v)
