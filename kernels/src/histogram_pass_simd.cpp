@@ -122,10 +122,6 @@ inline void levelBins(int bins, Levels* lb) {
   }
 }
 
-inline bool sameColumns(const Window& a, const Window& b) {
-  return a.u_begin == b.u_begin && a.u_end == b.u_end && a.wu == b.wu && a.dwu == b.dwu;
-}
-
 inline long pixelCount(const Window& w) {
   return static_cast<long>(std::max(w.u_end - w.u_begin, 0)) * std::max(w.v_end - w.v_begin, 0);
 }

@@ -1,12 +1,17 @@
 // Vectorised gradient-orientation histogram pass, compiled once per Highway
-// target by foreach_target.h. Per window and window row, vectors of
-// Lanes(RowTag) pixels compute the gradient, its magnitude and angle, the
-// flow-Jacobian terms and the window's kernel weights
-// (docs/derivation.md [orientation-kernel-form], [orientation-spline-form]);
-// three transposes make the 20 quantities a pixel adds (padded to 24) into
-// three 8-float rows per pixel, and a scalar loop adds each pixel's rows to
-// its base bin's row of a float table, flushed into the double table every
-// few rows so that float sums stay short.
+// target by foreach_target.h. Two walks:
+// - Separable (the kernel form at constant depth, the default): rows go by
+//   once; each row's gradient orientations are computed once, and each group
+//   of windows sharing their columns adds the row's pixels once to a row
+//   table, which every window of the group holding the row adds, scaled by
+//   its v factors (docs/derivation.md [orientation-separable]).
+// - Window by window (the spline form, depth maps): per window and window
+//   row, vectors of pixels compute the gradient, its magnitude and angle,
+//   the flow-Jacobian terms and the window's kernel weights
+//   ([orientation-kernel-form], [orientation-spline-form]).
+// Either way three transposes make a pixel's quantities (padded to 24) one
+// row, added to its base bin's row of a float table, flushed into the double
+// table every few rows so that float sums stay short.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -21,6 +26,57 @@ constexpr int kPadded = 24;            // kOrientationColumns rounded up to thre
 constexpr int kMaxBins = 64;           // OrientationServoOptions allows 4..64
 constexpr int kFlushPixels = 2048;     // pixel visits between flushes into double
 constexpr int kMaxLanes = 8;
+// Windows the separable pass takes in one call (a 16 x 16 grid); more go
+// one by one.
+constexpr int kMaxSeparableWindows = 256;
+
+// A window's width rounded up to whole vectors of every target.
+inline int paddedWidth(const Window& w) {
+  return (std::max(w.u_end - w.u_begin, 0) + kMaxLanes - 1) / kMaxLanes * kMaxLanes;
+}
+
+inline std::size_t windowScratchFloats(const OrientationPassInput& in) {
+  return 2 * (static_cast<std::size_t>(std::max(in.image.width, 0)) + kMaxLanes);
+}
+
+// The separable pass's scratch: per image column the row's m, m ey^2,
+// m ex ey, fraction and base bin; per window (used for group leaders) its u
+// factors wu and px dwu, padded; per window its float table.
+struct SeparableScratch {
+  float *m, *meyy, *mexy, *f, *base, *wu, *dwu, *tables;
+  int offset[kMaxSeparableWindows];  // of a window's u factors in wu and dwu
+};
+
+inline std::size_t separableColumnFloats(const OrientationPassInput& in) {
+  return static_cast<std::size_t>(std::max(in.image.width, 0)) + kMaxLanes;
+}
+
+inline std::size_t separableScratchFloats(const OrientationPassInput& in) {
+  if (in.window_count > kMaxSeparableWindows) return 0;
+  std::size_t factors = 0;
+  for (int k = 0; k < in.window_count; ++k) factors += static_cast<std::size_t>(paddedWidth(in.windows[k]));
+  return 5 * separableColumnFloats(in) + 2 * factors +
+         static_cast<std::size_t>(in.window_count) * static_cast<std::size_t>(std::max(in.bins, 0)) * kPadded;
+}
+
+inline SeparableScratch carveSeparable(const OrientationPassInput& in, float* scratch) {
+  const std::size_t column = separableColumnFloats(in);
+  SeparableScratch s;
+  s.m = scratch;
+  s.meyy = s.m + column;
+  s.mexy = s.meyy + column;
+  s.f = s.mexy + column;
+  s.base = s.f + column;
+  int factors = 0;
+  for (int k = 0; k < in.window_count; ++k) {
+    s.offset[k] = factors;
+    factors += paddedWidth(in.windows[k]);
+  }
+  s.wu = s.base + column;
+  s.dwu = s.wu + factors;
+  s.tables = s.dwu + factors;
+  return s;
+}
 }  // namespace histvs::kernels::orientation_simd
 #endif  // HISTVS_KERNELS_ORIENTATION_PASS_SIMD_SHARED_
 
@@ -51,6 +107,38 @@ HWY_INLINE V Atan2(D d, V y, V x) {
   return hn::IfThenElse(hn::Lt(y, hn::Zero(d)), hn::Neg(t), t);
 }
 
+// A vector of pixels' gradient magnitude m, unit direction (ex, ey) and
+// angle, as base bin (a float) and fraction (docs/derivation.md
+// [orientation-histogram]); m, ex and ey are zero where the gradient vanishes.
+template <class D>
+struct Orientation {
+  hn::Vec<D> m, ex, ey, base, f;
+  hn::Mask<D> keep;
+};
+
+template <class D>
+HWY_INLINE Orientation<D> OrientationOf(D d, hn::Vec<D> gx, hn::Vec<D> gy, float a, int bins) {
+  using V = hn::Vec<D>;
+  const V zero = hn::Zero(d), one = hn::Set(d, 1.0f);
+  Orientation<D> o;
+  o.m = hn::Sqrt(hn::MulAdd(gx, gx, hn::Mul(gy, gy)));
+  o.keep = hn::Gt(o.m, zero);
+  const V inv_m = hn::IfThenElseZero(o.keep, hn::Div(one, hn::IfThenElse(o.keep, o.m, one)));
+  o.ex = hn::Mul(gx, inv_m);
+  o.ey = hn::Mul(gy, inv_m);
+  const V nbins = hn::Set(d, static_cast<float>(bins));
+  V tbar = hn::Mul(Atan2(d, gy, gx), hn::Set(d, a));
+  const V edge = hn::Round(tbar);
+  tbar = hn::IfThenElse(hn::Lt(hn::Abs(hn::Sub(tbar, edge)), hn::Set(d, static_cast<float>(kOrientationSnap))), edge,
+                        tbar);
+  tbar = hn::IfThenElse(hn::Lt(tbar, zero), hn::Add(tbar, nbins), tbar);
+  V fl = hn::Floor(tbar);
+  const auto wrap = hn::Ge(fl, nbins);
+  o.base = hn::IfThenElseZero(hn::Not(wrap), fl);
+  o.f = hn::Sub(hn::IfThenElseZero(hn::Not(wrap), tbar), o.base);
+  return o;
+}
+
 struct RowInput {
   const std::uint8_t* row = nullptr;  // pixel (0, v) of the image
   std::ptrdiff_t stride = 0;
@@ -63,6 +151,17 @@ struct RowInput {
   int bins = 0;
 };
 
+// The normalised gradient (px dI/du, py dI/dv) of pixels u .. u + Lanes(d)
+// of the row, offset by (du_off, dv_off).
+template <GradientFilter kFilter, class D>
+HWY_INLINE void NormalisedGradient(D d, const RowInput& r, int u, int du_off, int dv_off, hn::Vec<D>& gx,
+                                   hn::Vec<D>& gy) {
+  hn::Vec<D> du, dv;
+  GradientSums<kFilter>(d, r.row + static_cast<std::ptrdiff_t>(dv_off) * r.stride + u + du_off, r.stride, du, dv);
+  gx = hn::Mul(du, hn::Set(d, r.kx));
+  gy = hn::Mul(dv, hn::Set(d, r.ky));
+}
+
 // The 20 quantities of pixels u .. u + Lanes(d) (the table's columns, plus
 // four zero pads), and their base bins; lanes before `skip` or where the
 // gradient vanishes add nothing.
@@ -72,33 +171,14 @@ HWY_INLINE void PixelRows(D d, const RowInput& r, const float* wu, const float* 
   using V = hn::Vec<D>;
   const hn::RebindToSigned<D> di;
   const V zero = hn::Zero(d), one = hn::Set(d, 1.0f);
-  auto gradient = [&](int du_off, int dv_off, V& gx, V& gy) {
-    V du, dv;
-    GradientSums<kFilter>(d, r.row + static_cast<std::ptrdiff_t>(dv_off) * r.stride + u + du_off, r.stride, du, dv);
-    gx = hn::Mul(du, hn::Set(d, r.kx));
-    gy = hn::Mul(dv, hn::Set(d, r.ky));
-  };
+  auto gradient = [&](int du_off, int dv_off, V& gx, V& gy) { NormalisedGradient<kFilter>(d, r, u, du_off, dv_off, gx, gy); };
   V gx, gy;
   gradient(0, 0, gx, gy);
-  const V m = hn::Sqrt(hn::MulAdd(gx, gx, hn::Mul(gy, gy)));
-  auto keep = hn::Gt(m, zero);
+  const Orientation<D> o = OrientationOf(d, gx, gy, r.a, r.bins);
+  const V m = o.m, ex = o.ex, ey = o.ey, f = o.f;
+  auto keep = o.keep;
   if (skip > 0) keep = hn::AndNot(hn::FirstN(d, static_cast<std::size_t>(skip)), keep);
-  const V inv_m = hn::IfThenElseZero(keep, hn::Div(one, hn::IfThenElse(keep, m, one)));
-  const V ex = hn::Mul(gx, inv_m), ey = hn::Mul(gy, inv_m);
-
-  // docs/derivation.md [orientation-histogram]: the angle's base bin and fraction.
-  const V bins = hn::Set(d, static_cast<float>(r.bins));
-  V tbar = hn::Mul(Atan2(d, gy, gx), hn::Set(d, r.a));
-  const V edge = hn::Round(tbar);
-  tbar = hn::IfThenElse(hn::Lt(hn::Abs(hn::Sub(tbar, edge)), hn::Set(d, static_cast<float>(kOrientationSnap))), edge,
-                        tbar);
-  tbar = hn::IfThenElse(hn::Lt(tbar, zero), hn::Add(tbar, bins), tbar);
-  V fl = hn::Floor(tbar);
-  const auto wrap = hn::Ge(fl, bins);
-  fl = hn::IfThenElseZero(hn::Not(wrap), fl);
-  tbar = hn::IfThenElseZero(hn::Not(wrap), tbar);
-  const V f = hn::Sub(tbar, fl);
-  hn::StoreU(hn::ConvertTo(di, fl), di, base);
+  hn::StoreU(hn::ConvertTo(di, o.base), di, base);
 
   const V x = hn::Mul(hn::Iota(d, static_cast<float>(u) - r.u0), hn::Set(d, r.inv_px));
   const V y = hn::Set(d, r.y);
@@ -167,35 +247,55 @@ HWY_INLINE void PixelRows(D d, const RowInput& r, const float* wu, const float* 
   const hn::Vec<D> q1[8] = {hn::Mul(f, xs[0]), hn::Mul(f, xs[1]), hn::Mul(f, xs[2]), hn::Mul(f, xs[3]),
                             hn::Mul(f, xs[4]), hn::Mul(f, xs[5]), rs[0], rs[1]};
   const hn::Vec<D> q2[8] = {rs[2], rs[3], rs[4], rs[5], zero, zero, zero, zero};
-  StoreRows8(d, q0, rows);
-  StoreRows8(d, q1, rows + 8 * kMaxLanes);
-  StoreRows8(d, q2, rows + 16 * kMaxLanes);
+  StoreRows8<kPadded>(d, q0, rows);
+  StoreRows8<kPadded>(d, q1, rows + 8);
+  StoreRows8<kPadded>(d, q2, rows + 16);
 }
 
-template <GradientFilter kFilter, bool kDepthMap, JacobianForm kForm>
-void Pass(const OrientationPassInput& in, double* table, float* scratch) {
-  const RowTag d;
-  const hn::CappedTag<float, 1> d1;
-  const int lanes = static_cast<int>(hn::Lanes(d));
+// Adds each of n pixels' kPadded-float rows to the row of its base bin in a
+// float table of kPadded floats per bin; pixel j to copy j % kCopies of the
+// table, copies kMaxBins * kPadded floats apart.
+template <int kCopies = 1>
+HWY_INLINE void AddRows(float* HWY_RESTRICT ftable, const float* HWY_RESTRICT rows, const std::int32_t* base, int n) {
+  HWY_UNROLL(8)
+  for (int j = 0; j < n; ++j) {
+    float* row = ftable + (j % kCopies) * (kMaxBins * kPadded) + base[j] * kPadded;
+    for (int c = 0; c < kPadded; ++c) row[c] += rows[j * kPadded + c];
+  }
+}
+
+RowInput rowInputFor(const OrientationPassInput& in, GradientFilter filter) {
   const Intrinsics& cam = in.camera;
-  HWY_ALIGN float rows[3 * 8 * kMaxLanes];
-  HWY_ALIGN float ftable[kMaxBins * kPadded];
-  std::int32_t base[kMaxLanes];
-  // The current window's u factors in float, indexed by u (one vector of slack).
-  float* wu = scratch;
-  float* dwu_px = scratch + in.image.width + kMaxLanes;
   RowInput r;
   r.stride = in.image.stride;
   r.depth_stride = in.depth.stride;
   r.iz = static_cast<float>(1.0 / in.depth.constant_z);
-  r.kx = static_cast<float>(cam.px) * gradientScale(kFilter);
-  r.ky = static_cast<float>(cam.py) * gradientScale(kFilter);
+  r.kx = static_cast<float>(cam.px) * gradientScale(filter);
+  r.ky = static_cast<float>(cam.py) * gradientScale(filter);
   r.u0 = static_cast<float>(cam.u0);
   r.inv_px = static_cast<float>(1.0 / cam.px);
   r.px = static_cast<float>(cam.px);
   r.py = static_cast<float>(cam.py);
   r.a = static_cast<float>(in.bins / (2 * M_PI));
   r.bins = in.bins;
+  return r;
+}
+
+// Every window on its own: the spline form, depth maps, and layouts the
+// separable pass below does not take.
+template <GradientFilter kFilter, bool kDepthMap, JacobianForm kForm>
+void WindowPass(const OrientationPassInput& in, double* table, float* scratch) {
+  const RowTag d;
+  const hn::CappedTag<float, 1> d1;
+  const int lanes = static_cast<int>(hn::Lanes(d));
+  const Intrinsics& cam = in.camera;
+  HWY_ALIGN float rows[kPadded * kMaxLanes];
+  HWY_ALIGN float ftable[kMaxBins * kPadded];
+  std::int32_t base[kMaxLanes];
+  // The current window's u factors in float, indexed by u (one vector of slack).
+  float* wu = scratch;
+  float* dwu_px = scratch + in.image.width + kMaxLanes;
+  RowInput r = rowInputFor(in, kFilter);
   for (int k = 0; k < in.window_count; ++k) {
     const Window& win = in.windows[k];
     double* t = table + static_cast<std::size_t>(k) * in.bins * kOrientationColumns;
@@ -213,16 +313,6 @@ void Pass(const OrientationPassInput& in, double* table, float* scratch) {
       std::fill(ftable, ftable + in.bins * kPadded, 0.0f);
       visits = 0;
     };
-    auto add = [&](int n) {
-      for (int j = 0; j < n; ++j) {
-        float* row = ftable + base[j] * kPadded;
-        for (int c = 0; c < 8; ++c) {
-          row[c] += rows[j * 8 + c];
-          row[8 + c] += rows[8 * kMaxLanes + j * 8 + c];
-          row[16 + c] += rows[16 * kMaxLanes + j * 8 + c];
-        }
-      }
-    };
     const int width = win.u_end - win.u_begin;
     for (int v = win.v_begin; v < win.v_end; ++v) {
       r.row = in.image.data + static_cast<std::ptrdiff_t>(v) * in.image.stride;
@@ -235,12 +325,12 @@ void Pass(const OrientationPassInput& in, double* table, float* scratch) {
         for (int u = win.u_begin; u < win.u_end; u += lanes) {
           const int start = std::min(u, win.u_end - lanes);
           PixelRows<kFilter, kDepthMap, kForm>(d, r, wu, dwu_px, start, u - start, rows, base);
-          add(lanes);
+          AddRows(ftable, rows, base, lanes);
         }
       } else {
         for (int u = win.u_begin; u < win.u_end; ++u) {
           PixelRows<kFilter, kDepthMap, kForm>(d1, r, wu, dwu_px, u, 0, rows, base);
-          add(1);
+          AddRows(ftable, rows, base, 1);
         }
       }
       visits += width;
@@ -250,16 +340,227 @@ void Pass(const OrientationPassInput& in, double* table, float* scratch) {
   }
 }
 
+// The separable pass (docs/derivation.md [orientation-separable]): the
+// kernel form at constant depth. A pixel's quantities depend on the window
+// only through w = wu wv, cx = px dwu wv and cy = py wu dwv, so with the v
+// factors taken out they split into a part carried by wv and a part carried
+// by py dwv, each a product of the pixel's (m, m ey^2, m ex ey, f), its x and
+// the window's u factors. Rows go by once: each row's orientations are
+// computed once, each group of windows with the same columns adds the row's
+// pixels once to a row table (kPadded floats per bin, the layout below), and
+// every window of the group that holds the row adds that table, scaled lane
+// by lane by its (wv, py dwv), to its own float table.
+//
+// Row table and window table layout (p: carried by wv, q: by py dwv):
+//   0 A  1 B  2 X0  3 X2  4 X3  5 X4  6 X5  7 Y0
+//   8 Y2  9 Y3  10 Y4  11 Y5  12 R3  13 R4  14 qX1  15 qX2
+//   16 qX3  17 qX4  18 qX5  19 qY1  20 qY2  21 qY3  22 qY4  23 qY5
+// and at constant depth R0 = R1 = R2 = 0, R5 = A ([orientation-separable]).
+constexpr int kCarriedByWv = 14;
+// Copies of the row table, chosen by lane: neighbouring pixels, which in
+// smooth images share a bin, add to different copies, so an add does not
+// wait for the one before it to be stored.
+constexpr int kRowCopies = 2;
+
+// Row-table values of pixels u .. u + Lanes(d) of one window group.
+template <class D>
+HWY_INLINE void SeparableRows(D d, const float* m_row, const float* meyy_row, const float* mexy_row,
+                              const float* f_row, const float* wu, const float* dwu_px, float u_minus_u0,
+                              const RowInput& r, float* rows) {
+  using V = hn::Vec<D>;
+  const V m = hn::LoadU(d, m_row), meyy = hn::LoadU(d, meyy_row), mexy = hn::LoadU(d, mexy_row);
+  const V f = hn::LoadU(d, f_row);
+  const V wuv = hn::LoadU(d, wu), dwuv = hn::LoadU(d, dwu_px);
+  const V x = hn::Mul(hn::Iota(d, u_minus_u0), hn::Set(d, r.inv_px));
+  const V y = hn::Set(d, r.y), iz = hn::Set(d, r.iz), two = hn::Set(d, 2.0f);
+  const V mexx = hn::Sub(m, meyy);
+  const V wm = hn::Mul(wuv, m), dm = hn::Mul(dwuv, m), wxm = hn::Mul(wm, x);
+  const V pX0 = hn::Neg(hn::Mul(iz, dm));
+  const V pX2 = hn::Mul(iz, hn::MulAdd(dm, x, wm));
+  // wu (y (2 m - m ey^2) - x m ex ey) + y x dwu m
+  const V pX3 = hn::MulAdd(hn::Mul(y, dm), x, hn::Mul(wuv, hn::MulSub(y, hn::MulSub(two, m, meyy), hn::Mul(x, mexy))));
+  // wu (x (m ex^2 - 2 m) + y m ex ey) - dwu m (1 + x^2)
+  const V pX4 = hn::NegMulAdd(dm, hn::MulAdd(x, x, hn::Set(d, 1.0f)),
+                              hn::Mul(wuv, hn::MulAdd(x, hn::NegMulAdd(two, m, mexx), hn::Mul(y, mexy))));
+  const V pX5 = hn::Mul(y, dm);
+  const V pR3 = hn::Mul(wuv, hn::MulAdd(x, mexx, hn::Mul(y, mexy)));
+  const V pR4 = hn::Mul(wuv, hn::MulAdd(x, mexy, hn::Mul(y, meyy)));
+  const V qX1 = hn::Neg(hn::Mul(iz, wm));
+  const V qX2 = hn::Mul(hn::Mul(iz, y), wm);
+  const V qX3 = hn::Mul(hn::MulAdd(y, y, hn::Set(d, 1.0f)), wm);
+  const V qX4 = hn::Neg(hn::Mul(y, wxm));
+  const V qX5 = hn::Neg(wxm);
+  const V q0[8] = {wm, hn::Mul(f, wm), pX0, pX2, pX3, pX4, pX5, hn::Mul(f, pX0)};
+  const V q1[8] = {hn::Mul(f, pX2), hn::Mul(f, pX3), hn::Mul(f, pX4), hn::Mul(f, pX5), pR3, pR4, qX1, qX2};
+  const V q2[8] = {qX3, qX4, qX5, hn::Mul(f, qX1), hn::Mul(f, qX2), hn::Mul(f, qX3), hn::Mul(f, qX4), hn::Mul(f, qX5)};
+  StoreRows8<kPadded>(d, q0, rows);
+  StoreRows8<kPadded>(d, q1, rows + 8);
+  StoreRows8<kPadded>(d, q2, rows + 16);
+}
+
+// A window table's kPadded floats per bin into the table's 20 columns.
+inline void FlushSeparable(int bins, float* ftable, double* t) {
+  for (int b = 0; b < bins; ++b) {
+    const float* w = ftable + b * kPadded;
+    double* row = t + b * kOrientationColumns;
+    auto sum = [](float p, float q) { return static_cast<double>(p) + static_cast<double>(q); };
+    row[0] += w[0];
+    row[1] += w[1];
+    row[2] += w[2];
+    row[3] += w[14];
+    row[4] += sum(w[3], w[15]);
+    row[5] += sum(w[4], w[16]);
+    row[6] += sum(w[5], w[17]);
+    row[7] += sum(w[6], w[18]);
+    row[8] += w[7];
+    row[9] += w[19];
+    row[10] += sum(w[8], w[20]);
+    row[11] += sum(w[9], w[21]);
+    row[12] += sum(w[10], w[22]);
+    row[13] += sum(w[11], w[23]);
+    row[17] += w[12];
+    row[18] += w[13];
+    row[19] += w[0];
+  }
+  std::fill(ftable, ftable + bins * kPadded, 0.0f);
+}
+
+template <GradientFilter kFilter>
+void SeparablePass(const OrientationPassInput& in, double* table, float* scratch) {
+  const RowTag d;
+  const hn::CappedTag<float, 1> d1;
+  const hn::RebindToSigned<RowTag> di;
+  constexpr int kLanes = static_cast<int>(hn::MaxLanes(RowTag()));
+  const Intrinsics& cam = in.camera;
+  const int n = in.window_count, bins = in.bins;
+  const SeparableScratch s = carveSeparable(in, scratch);
+  RowInput r = rowInputFor(in, kFilter);
+
+  // Groups of windows with the same columns, led by their first window; the
+  // leader's u factors in float, zero up to a whole number of vectors.
+  int leader[kMaxSeparableWindows], leaders[kMaxSeparableWindows], group_count = 0;
+  int v_first = in.image.height, v_last = 0, u_first = in.image.width, u_last = 0;
+  int visits[kMaxSeparableWindows];
+  for (int k = 0; k < n; ++k) {
+    const Window& w = in.windows[k];
+    visits[k] = 0;
+    leader[k] = k;
+    for (int g = 0; g < group_count; ++g)
+      if (sameColumns(in.windows[leaders[g]], w)) {
+        leader[k] = leaders[g];
+        break;
+      }
+    if (w.u_end <= w.u_begin || w.v_end <= w.v_begin) continue;
+    v_first = std::min(v_first, w.v_begin);
+    v_last = std::max(v_last, w.v_end);
+    u_first = std::min(u_first, w.u_begin);
+    u_last = std::max(u_last, w.u_end);
+    if (leader[k] != k) continue;
+    leaders[group_count++] = k;
+    float* wu = s.wu + s.offset[k];
+    float* dwu = s.dwu + s.offset[k];
+    const int width = w.u_end - w.u_begin;
+    std::fill(wu, wu + paddedWidth(w), 0.0f);
+    std::fill(dwu, dwu + paddedWidth(w), 0.0f);
+    for (int i = 0; i < width; ++i) {
+      wu[i] = static_cast<float>(w.wu[i]);
+      dwu[i] = static_cast<float>(w.dwu[i] * cam.px);
+    }
+  }
+  std::fill(s.tables, s.tables + static_cast<std::size_t>(n) * bins * kPadded, 0.0f);
+  for (float* a : {s.m, s.meyy, s.mexy, s.f, s.base}) std::fill(a, a + in.image.width + kMaxLanes, 0.0f);
+
+  HWY_ALIGN float rows[kPadded * kMaxLanes];
+  HWY_ALIGN float row_tables[kRowCopies * kMaxBins * kPadded];
+  constexpr std::size_t kCopyFloats = kMaxBins * kPadded;
+  const std::size_t used = static_cast<std::size_t>(bins) * kPadded;
+  float* row_table = row_tables;
+  HWY_ALIGN float weights[kPadded];
+  std::int32_t base[kMaxLanes];
+  auto orientations = [&](auto tag, int u) {
+    hn::Vec<decltype(tag)> gx, gy;
+    NormalisedGradient<kFilter>(tag, r, u, 0, 0, gx, gy);
+    const Orientation<decltype(tag)> o = OrientationOf(tag, gx, gy, r.a, r.bins);
+    hn::StoreU(o.m, tag, s.m + u);
+    hn::StoreU(hn::Mul(o.m, hn::Mul(o.ey, o.ey)), tag, s.meyy + u);
+    hn::StoreU(hn::Mul(o.m, hn::Mul(o.ex, o.ey)), tag, s.mexy + u);
+    hn::StoreU(o.f, tag, s.f + u);
+    hn::StoreU(o.base, tag, s.base + u);
+  };
+  for (int v = v_first; v < v_last; ++v) {
+    r.row = in.image.data + static_cast<std::ptrdiff_t>(v) * in.image.stride;
+    r.y = static_cast<float>((v - cam.v0) / cam.py);
+    // This row's orientations, once; a last block shifted back rewrites
+    // what the one before it wrote.
+    if (u_last - u_first >= kLanes) {
+      for (int u = u_first; u < u_last; u += kLanes) orientations(d, std::min(u, u_last - kLanes));
+    } else {
+      for (int u = u_first; u < u_last; ++u) orientations(d1, u);
+    }
+    for (int g = 0; g < group_count; ++g) {
+      const int lead = leaders[g];
+      bool any = false;
+      for (int k = lead; k < n && !any; ++k)
+        any = leader[k] == lead && v >= in.windows[k].v_begin && v < in.windows[k].v_end;
+      if (!any) continue;
+      const Window& w = in.windows[lead];
+      const float* wu = s.wu + s.offset[lead];
+      const float* dwu = s.dwu + s.offset[lead];
+      for (int c = 0; c < kRowCopies; ++c) std::fill(row_tables + c * kCopyFloats, row_tables + c * kCopyFloats + used, 0.0f);
+      const int width = w.u_end - w.u_begin;
+      // Lanes past u_end have zero u factors and add nothing.
+      for (int i = 0; i < width; i += kLanes) {
+        const int u = w.u_begin + i;
+        SeparableRows(d, s.m + u, s.meyy + u, s.mexy + u, s.f + u, wu + i, dwu + i, static_cast<float>(u) - r.u0, r,
+                      rows);
+        hn::StoreU(hn::ConvertTo(di, hn::LoadU(d, s.base + u)), di, base);
+        AddRows<kRowCopies>(row_tables, rows, base, kLanes);
+      }
+      for (int c = 1; c < kRowCopies; ++c)
+        for (std::size_t i = 0; i < used; i += kLanes)
+          hn::StoreU(hn::Add(hn::LoadU(d, row_table + i), hn::LoadU(d, row_tables + c * kCopyFloats + i)), d,
+                     row_table + i);
+      for (int k = lead; k < n; ++k) {
+        const Window& win = in.windows[k];
+        if (leader[k] != lead || v < win.v_begin || v >= win.v_end) continue;
+        const float wv = static_cast<float>(win.wv[v - win.v_begin]);
+        const float dwv = static_cast<float>(win.dwv[v - win.v_begin] * cam.py);
+        std::fill(weights, weights + kCarriedByWv, wv);
+        std::fill(weights + kCarriedByWv, weights + kPadded, dwv);
+        float* ftable = s.tables + static_cast<std::size_t>(k) * bins * kPadded;
+        for (int b = 0; b < bins; ++b)
+          for (int c = 0; c < kPadded; c += kLanes) {
+            float* acc = ftable + b * kPadded + c;
+            hn::StoreU(hn::MulAdd(hn::LoadU(d, weights + c), hn::LoadU(d, row_table + b * kPadded + c),
+                                  hn::LoadU(d, acc)),
+                       d, acc);
+          }
+        visits[k] += width;
+        if (visits[k] >= kFlushPixels) {
+          FlushSeparable(bins, ftable, table + static_cast<std::size_t>(k) * bins * kOrientationColumns);
+          visits[k] = 0;
+        }
+      }
+    }
+  }
+  for (int k = 0; k < n; ++k)
+    FlushSeparable(bins, s.tables + static_cast<std::size_t>(k) * bins * kPadded,
+                   table + static_cast<std::size_t>(k) * bins * kOrientationColumns);
+}
+
 void OrientationPassTarget(const OrientationPassInput& in, double* table, float* scratch) {
   std::fill(table, table + orientationTableSize(in), 0.0);
   const bool depth_map = in.depth.data != nullptr;
+  const bool separable = !depth_map && in.form == JacobianForm::kernel && in.window_count <= kMaxSeparableWindows;
   auto run = [&](auto filter, auto form) {
     constexpr GradientFilter kFilter = decltype(filter)::value;
     constexpr JacobianForm kForm = decltype(form)::value;
-    if (depth_map)
-      Pass<kFilter, true, kForm>(in, table, scratch);
+    if (separable)
+      SeparablePass<kFilter>(in, table, scratch);
+    else if (depth_map)
+      WindowPass<kFilter, true, kForm>(in, table, scratch);
     else
-      Pass<kFilter, false, kForm>(in, table, scratch);
+      WindowPass<kFilter, false, kForm>(in, table, scratch);
   };
   auto withFilter = [&](auto form) {
     switch (in.gradient) {
@@ -289,7 +590,7 @@ namespace histvs::kernels {
 HWY_EXPORT(OrientationPassTarget);
 
 std::size_t orientationScratchFloats(const OrientationPassInput& in) {
-  return 2 * (static_cast<std::size_t>(std::max(in.image.width, 0)) + orientation_simd::kMaxLanes);
+  return std::max(orientation_simd::windowScratchFloats(in), orientation_simd::separableScratchFloats(in));
 }
 
 void orientationPass(const OrientationPassInput& in, double* table, float* scratch) {

@@ -125,15 +125,15 @@ HWY_INLINE void Transpose8(D d, const hn::Vec<D> (&q)[8], hn::Vec<D> (&row)[8]) 
 #endif
 
 // Writes q[c] (c = 0..7, one vector per quantity, lane j = pixel j) as
-// out[8 j + c], one 8-float row per pixel.
-template <class D>
+// out[kStride j + c], one 8-float row per pixel, rows kStride floats apart.
+template <int kStride = 8, class D>
 HWY_INLINE void StoreRows8(D d, const hn::Vec<D> (&q)[8], float* HWY_RESTRICT out) {
   constexpr std::size_t kLanes = hn::MaxLanes(D());
 #if HWY_TARGET != HWY_SCALAR
   if constexpr (kLanes == 8) {
     hn::Vec<D> row[8];
     Transpose8(d, q, row);
-    for (int j = 0; j < 8; ++j) hn::StoreU(row[j], d, out + 8 * j);
+    for (int j = 0; j < 8; ++j) hn::StoreU(row[j], d, out + kStride * j);
     return;
   } else if constexpr (kLanes == 4) {
     const hn::Repartition<double, D> dd;
@@ -143,9 +143,9 @@ HWY_INLINE void StoreRows8(D d, const hn::Vec<D> (&q)[8], float* HWY_RESTRICT ou
       const auto t2 = hn::BitCast(dd, hn::InterleaveLower(d, r[2], r[3]));
       const auto t3 = hn::BitCast(dd, hn::InterleaveUpper(d, r[2], r[3]));
       hn::StoreU(hn::BitCast(d, hn::InterleaveLower(dd, t0, t2)), d, o);
-      hn::StoreU(hn::BitCast(d, hn::InterleaveUpper(dd, t0, t2)), d, o + 8);
-      hn::StoreU(hn::BitCast(d, hn::InterleaveLower(dd, t1, t3)), d, o + 16);
-      hn::StoreU(hn::BitCast(d, hn::InterleaveUpper(dd, t1, t3)), d, o + 24);
+      hn::StoreU(hn::BitCast(d, hn::InterleaveUpper(dd, t0, t2)), d, o + kStride);
+      hn::StoreU(hn::BitCast(d, hn::InterleaveLower(dd, t1, t3)), d, o + 2 * kStride);
+      hn::StoreU(hn::BitCast(d, hn::InterleaveUpper(dd, t1, t3)), d, o + 3 * kStride);
     };
     transpose4(q, out);
     transpose4(q + 4, out + 4);
@@ -155,7 +155,7 @@ HWY_INLINE void StoreRows8(D d, const hn::Vec<D> (&q)[8], float* HWY_RESTRICT ou
   HWY_ALIGN float lanes[8 * kLanes];
   for (int c = 0; c < 8; ++c) hn::StoreU(q[c], d, lanes + c * kLanes);
   for (std::size_t j = 0; j < kLanes; ++j)
-    for (int c = 0; c < 8; ++c) out[8 * j + c] = lanes[c * kLanes + j];
+    for (int c = 0; c < 8; ++c) out[kStride * j + c] = lanes[c * kLanes + j];
 }
 
 }  // namespace histvs::kernels::HWY_NAMESPACE

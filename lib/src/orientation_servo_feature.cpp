@@ -52,6 +52,9 @@ OrientationServoFeature::OrientationServoFeature(const OrientationServoOptions& 
   table_.assign(static_cast<std::size_t>(layout_.count()) * options_.bins * kernels::kOrientationColumns, 0.0);
   kernels::OrientationPassInput probe;
   probe.image.width = width;
+  probe.windows = layout_.windows().data();
+  probe.window_count = layout_.count();
+  probe.bins = options_.bins;
   scratch_floats_.assign(kernels::orientationScratchFloats(probe), 0.0f);
   for (Histograms* h : {&current_, &desired_}) {
     h->h.setZero(layout_.count(), options_.bins);

@@ -27,17 +27,30 @@ struct Case {
   bool depth_map = false;
   int bins = 12;
   Texture texture = Texture::smooth;
+  // Beside the grid, the windows of a 2 x 2 grid and of a 41 x 41 grid's
+  // corner (narrower than a vector): groups of different columns, rows where
+  // only some of a group's windows lie, windows alone in their group.
+  bool mixed_layout = false;
 };
 
 void expectMatchesScalar(const Case& c) {
   std::ostringstream what;
   what << c.width << "x" << c.height << " filter " << static_cast<int>(c.gradient) << " form "
-       << static_cast<int>(c.form) << (c.depth_map ? " depth-map" : " constant-Z") << " bins " << c.bins;
+       << static_cast<int>(c.form) << (c.depth_map ? " depth-map" : " constant-Z") << " bins " << c.bins
+       << (c.mixed_layout ? " mixed layout" : "");
   SCOPED_TRACE(what.str());
   const TestImage img = makeImage(c.width, c.height, c.texture, 3);
   const TestDepth depth = makeDepth(c.width, c.height, 7);
   const int border = gradientRadius(c.gradient) + 2;
   const WindowGrid grid = makeGrid(c.width, c.height, border, c.cells, WindowKind::cos2);
+  const WindowGrid coarse = makeGrid(c.width, c.height, border, 2, WindowKind::cos2);
+  const WindowGrid fine = makeGrid(c.width, c.height, border, 41, WindowKind::cos2);
+  ASSERT_LT(fine.windows.front().u_end - fine.windows.front().u_begin, 8);
+  std::vector<Window> windows = grid.windows;
+  if (c.mixed_layout) {
+    windows.insert(windows.end(), coarse.windows.begin(), coarse.windows.end());
+    windows.push_back(fine.windows.front());
+  }
   OrientationPassInput in;
   in.image = img.view();
   in.depth = c.depth_map ? depth.view() : Depth{nullptr, 0, 0.9};
@@ -45,8 +58,8 @@ void expectMatchesScalar(const Case& c) {
   in.gradient = c.gradient;
   in.form = c.form;
   in.bins = c.bins;
-  in.windows = grid.windows.data();
-  in.window_count = static_cast<int>(grid.windows.size());
+  in.windows = windows.data();
+  in.window_count = static_cast<int>(windows.size());
   std::vector<double> expected(orientationTableSize(in)), actual(expected.size(), -1.0);
   std::vector<float> scratch(orientationScratchFloats(in));
   orientationPassScalar(in, expected.data());
@@ -98,6 +111,7 @@ TEST_P(OrientationSimd, MatchesScalar) {
           c.depth_map = depth_map;
           c.bins = n % 3 == 0 ? 8 : n % 3 == 1 ? 12 : 36;
           c.texture = n % 2 == 0 ? Texture::smooth : Texture::random;
+          c.mixed_layout = n % 4 < 2;
           ++n;
           expectMatchesScalar(c);
         }

@@ -42,6 +42,11 @@ struct Window {
   const double* dwv = nullptr;
 };
 
+// Windows with the same columns and u factors: the passes walk them together.
+inline bool sameColumns(const Window& a, const Window& b) {
+  return a.u_begin == b.u_begin && a.u_end == b.u_end && a.wu == b.wu && a.dwu == b.dwu;
+}
+
 struct HistogramPassInput {
   GreyImage image;
   // When set, intensities are read from here instead of image.data (same

@@ -54,7 +54,8 @@ constexpr std::size_t orientationTableSize(const OrientationPassInput& in) {
 // Scalar double reference; the table (window-major, then bin, then column)
 // is overwritten.
 void orientationPassScalar(const OrientationPassInput& in, double* table);
-// Floats of scratch orientationPass needs; depends only on the image width.
+// Floats of scratch orientationPass needs; depends on the image width, the
+// windows and the bin count (not on the image, depth or form).
 std::size_t orientationScratchFloats(const OrientationPassInput& in);
 // Vectorised (Highway, run-time dispatch); the same table to float rounding
 // (a pixel whose angle lies within float rounding of a bin's edge may fall
