@@ -1,6 +1,7 @@
 // histvs_bench: one Google Benchmark program for every speed claim, with
 // fixed names so that runs compare (docs/benchmarks.md, scripts/bench_report).
 #include <benchmark/benchmark.h>
+#include <malloc.h>
 
 #include <string>
 
@@ -218,4 +219,18 @@ const bool registered = registerAll();
 
 }  // namespace histvs::bench
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  // glibc serves a large allocation by mmap while it is not smaller than a
+  // threshold that rises with the largest such block freed so far. ViSP's LM
+  // step allocates 3.7 MB matrices per call, so it took 1.5 ms or 17 ms (page
+  // faults) depending on what this process had freed before; fixed thresholds
+  // give every benchmark the warm heap a long-running loop has. histvs
+  // allocates nothing per frame, so its rows do not move.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
