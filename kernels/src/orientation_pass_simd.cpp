@@ -39,11 +39,11 @@ inline std::size_t windowScratchFloats(const OrientationPassInput& in) {
   return 2 * (static_cast<std::size_t>(std::max(in.image.width, 0)) + kMaxLanes);
 }
 
-// The separable pass's scratch: per image column the row's m, m ey^2,
-// m ex ey, fraction and base bin; per window (used for group leaders) its u
+// The separable pass's scratch: per image column the row's gradient, m,
+// m ey^2, m ex ey, fraction and base bin; per window (used for group leaders) its u
 // factors wu and px dwu, padded; per window its float table.
 struct SeparableScratch {
-  float *m, *meyy, *mexy, *f, *base, *wu, *dwu, *tables;
+  float *gx, *gy, *m, *meyy, *mexy, *f, *base, *wu, *dwu, *tables;
   int offset[kMaxSeparableWindows];  // of a window's u factors in wu and dwu
 };
 
@@ -55,14 +55,16 @@ inline std::size_t separableScratchFloats(const OrientationPassInput& in) {
   if (in.window_count > kMaxSeparableWindows) return 0;
   std::size_t factors = 0;
   for (int k = 0; k < in.window_count; ++k) factors += static_cast<std::size_t>(paddedWidth(in.windows[k]));
-  return 5 * separableColumnFloats(in) + 2 * factors +
+  return 7 * separableColumnFloats(in) + 2 * factors +
          static_cast<std::size_t>(in.window_count) * static_cast<std::size_t>(std::max(in.bins, 0)) * kPadded;
 }
 
 inline SeparableScratch carveSeparable(const OrientationPassInput& in, float* scratch) {
   const std::size_t column = separableColumnFloats(in);
   SeparableScratch s;
-  s.m = scratch;
+  s.gx = scratch;
+  s.gy = s.gx + column;
+  s.m = s.gy + column;
   s.meyy = s.m + column;
   s.mexy = s.meyy + column;
   s.f = s.mexy + column;
@@ -425,7 +427,28 @@ inline void FlushSeparable(int bins, float* ftable, double* t) {
   std::fill(ftable, ftable + bins * kPadded, 0.0f);
 }
 
+// The normalised gradient of pixels [u_first, u_last) of the row into gx and
+// gy (indexed by u): the only part of the separable pass that depends on the
+// filter, so that the rest is compiled once.
 template <GradientFilter kFilter>
+void RowGradients(const RowInput& r, int u_first, int u_last, float* gx, float* gy) {
+  const RowTag d;
+  const hn::CappedTag<float, 1> d1;
+  constexpr int kLanes = static_cast<int>(hn::MaxLanes(RowTag()));
+  auto at = [&](auto tag, int u) {
+    hn::Vec<decltype(tag)> x, y;
+    NormalisedGradient<kFilter>(tag, r, u, 0, 0, x, y);
+    hn::StoreU(x, tag, gx + u);
+    hn::StoreU(y, tag, gy + u);
+  };
+  // A last block shifted back rewrites what the one before it wrote.
+  if (u_last - u_first >= kLanes) {
+    for (int u = u_first; u < u_last; u += kLanes) at(d, std::min(u, u_last - kLanes));
+  } else {
+    for (int u = u_first; u < u_last; ++u) at(d1, u);
+  }
+}
+
 void SeparablePass(const OrientationPassInput& in, double* table, float* scratch) {
   const RowTag d;
   const hn::CappedTag<float, 1> d1;
@@ -434,7 +457,11 @@ void SeparablePass(const OrientationPassInput& in, double* table, float* scratch
   const Intrinsics& cam = in.camera;
   const int n = in.window_count, bins = in.bins;
   const SeparableScratch s = carveSeparable(in, scratch);
-  RowInput r = rowInputFor(in, kFilter);
+  RowInput r = rowInputFor(in, in.gradient);
+  void (*row_gradients)(const RowInput&, int, int, float*, float*) =
+      in.gradient == GradientFilter::central ? RowGradients<GradientFilter::central>
+      : in.gradient == GradientFilter::sobel ? RowGradients<GradientFilter::sobel>
+                                             : RowGradients<GradientFilter::visp7>;
 
   // Groups of windows with the same columns, led by their first window; the
   // leader's u factors in float, zero up to a whole number of vectors.
@@ -468,7 +495,7 @@ void SeparablePass(const OrientationPassInput& in, double* table, float* scratch
     }
   }
   std::fill(s.tables, s.tables + static_cast<std::size_t>(n) * bins * kPadded, 0.0f);
-  for (float* a : {s.m, s.meyy, s.mexy, s.f, s.base}) std::fill(a, a + in.image.width + kMaxLanes, 0.0f);
+  for (float* a : {s.gx, s.gy, s.m, s.meyy, s.mexy, s.f, s.base}) std::fill(a, a + in.image.width + kMaxLanes, 0.0f);
 
   HWY_ALIGN float rows[kPadded * kMaxLanes];
   HWY_ALIGN float row_tables[kRowCopies * kMaxBins * kPadded];
@@ -478,9 +505,7 @@ void SeparablePass(const OrientationPassInput& in, double* table, float* scratch
   HWY_ALIGN float weights[kPadded];
   std::int32_t base[kMaxLanes];
   auto orientations = [&](auto tag, int u) {
-    hn::Vec<decltype(tag)> gx, gy;
-    NormalisedGradient<kFilter>(tag, r, u, 0, 0, gx, gy);
-    const Orientation<decltype(tag)> o = OrientationOf(tag, gx, gy, r.a, r.bins);
+    const Orientation<decltype(tag)> o = OrientationOf(tag, hn::LoadU(tag, s.gx + u), hn::LoadU(tag, s.gy + u), r.a, r.bins);
     hn::StoreU(o.m, tag, s.m + u);
     hn::StoreU(hn::Mul(o.m, hn::Mul(o.ey, o.ey)), tag, s.meyy + u);
     hn::StoreU(hn::Mul(o.m, hn::Mul(o.ex, o.ey)), tag, s.mexy + u);
@@ -492,6 +517,7 @@ void SeparablePass(const OrientationPassInput& in, double* table, float* scratch
     r.y = static_cast<float>((v - cam.v0) / cam.py);
     // This row's orientations, once; a last block shifted back rewrites
     // what the one before it wrote.
+    row_gradients(r, u_first, u_last, s.gx, s.gy);
     if (u_last - u_first >= kLanes) {
       for (int u = u_first; u < u_last; u += kLanes) orientations(d, std::min(u, u_last - kLanes));
     } else {
@@ -556,7 +582,7 @@ void OrientationPassTarget(const OrientationPassInput& in, double* table, float*
     constexpr GradientFilter kFilter = decltype(filter)::value;
     constexpr JacobianForm kForm = decltype(form)::value;
     if (separable)
-      SeparablePass<kFilter>(in, table, scratch);
+      SeparablePass(in, table, scratch);
     else if (depth_map)
       WindowPass<kFilter, true, kForm>(in, table, scratch);
     else
