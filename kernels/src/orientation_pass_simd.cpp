@@ -9,9 +9,10 @@
 //   row, vectors of pixels compute the gradient, its magnitude and angle,
 //   the flow-Jacobian terms and the window's kernel weights
 //   ([orientation-kernel-form], [orientation-spline-form]).
-// Either way three transposes make a pixel's quantities (padded to 24) one
-// row, added to its base bin's row of a float table, flushed into the double
-// table every few rows so that float sums stay short.
+// Either way transposes make a pixel's quantities one row (16 floats in the
+// separable walk, 20 padded to 24 in the other), added to its base bin's row
+// of a float table, flushed into the double table every few rows so that
+// float sums stay short.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -254,15 +255,22 @@ HWY_INLINE void PixelRows(D d, const RowInput& r, const float* wu, const float* 
   StoreRows8<kPadded>(d, q2, rows + 16);
 }
 
-// Adds each of n pixels' kPadded-float rows to the row of its base bin in a
-// float table of kPadded floats per bin; pixel j to copy j % kCopies of the
-// table, copies kMaxBins * kPadded floats apart.
-template <int kCopies = 1>
+// Adds each of n pixels' kWidth-float rows to the row of its base bin in a
+// float table of kWidth floats per bin; pixel j to copy j % kCopies of the
+// table, copies kMaxBins * kWidth floats apart.
+template <int kCopies = 1, int kWidth = kPadded>
 HWY_INLINE void AddRows(float* HWY_RESTRICT ftable, const float* HWY_RESTRICT rows, const std::int32_t* base, int n) {
+  // 8 lanes at most: a row's 8-float blocks were stored one by one
+  // (StoreRows8), and a wider load of two of them could not be forwarded
+  // from those stores, so it would wait for them to reach the cache.
+  const RowTag d;
+  constexpr int kStep = static_cast<int>(hn::MaxLanes(RowTag()));
+  static_assert(kWidth % kStep == 0);
   HWY_UNROLL(8)
   for (int j = 0; j < n; ++j) {
-    float* row = ftable + (j % kCopies) * (kMaxBins * kPadded) + base[j] * kPadded;
-    for (int c = 0; c < kPadded; ++c) row[c] += rows[j * kPadded + c];
+    float* row = ftable + (j % kCopies) * (kMaxBins * kWidth) + base[j] * kWidth;
+    for (int c = 0; c < kWidth; c += kStep)
+      hn::StoreU(hn::Add(hn::LoadU(d, row + c), hn::LoadU(d, rows + j * kWidth + c)), d, row + c);
   }
 }
 
@@ -349,16 +357,20 @@ void WindowPass(const OrientationPassInput& in, double* table, float* scratch) {
 // by py dwv, each a product of the pixel's (m, m ey^2, m ex ey, f), its x and
 // the window's u factors. Rows go by once: each row's orientations are
 // computed once, each group of windows with the same columns adds the row's
-// pixels once to a row table (kPadded floats per bin, the layout below), and
-// every window of the group that holds the row adds that table, scaled lane
-// by lane by its (wv, py dwv), to its own float table.
+// pixels once to a row table (kRowFloats per bin, the layout below), and
+// every window of the group that holds the row adds that table, scaled by its
+// (wv, py dwv), to its own float table (kPadded floats per bin).
 //
-// Row table and window table layout (p: carried by wv, q: by py dwv):
+// Row table: the part carried by wv, then the two sums of the part carried
+// by py dwv that are not A or B (q = wu m [0, -Zi, Zi y, 1 + y^2, -x y, -x]
+// is A or its sum with x times a constant of the row):
 //   0 A  1 B  2 X0  3 X2  4 X3  5 X4  6 X5  7 Y0
-//   8 Y2  9 Y3  10 Y4  11 Y5  12 R3  13 R4  14 qX1  15 qX2
-//   16 qX3  17 qX4  18 qX5  19 qY1  20 qY2  21 qY3  22 qY4  23 qY5
+//   8 Y2  9 Y3  10 Y4  11 Y5  12 R3  13 R4  14 wu x m  15 f wu x m
+// Window table: the first 14 the same (times wv), then the q part (times py dwv)
+//   14 qX1  15 qX2  16 qX3  17 qX4  18 qX5  19 qY1  20 qY2  21 qY3  22 qY4  23 qY5
 // and at constant depth R0 = R1 = R2 = 0, R5 = A ([orientation-separable]).
 constexpr int kCarriedByWv = 14;
+constexpr int kRowFloats = 16;
 // Copies of the row table, chosen by lane: neighbouring pixels, which in
 // smooth images share a bin, add to different copies, so an add does not
 // wait for the one before it to be stored.
@@ -387,17 +399,10 @@ HWY_INLINE void SeparableRows(D d, const float* m_row, const float* meyy_row, co
   const V pX5 = hn::Mul(y, dm);
   const V pR3 = hn::Mul(wuv, hn::MulAdd(x, mexx, hn::Mul(y, mexy)));
   const V pR4 = hn::Mul(wuv, hn::MulAdd(x, mexy, hn::Mul(y, meyy)));
-  const V qX1 = hn::Neg(hn::Mul(iz, wm));
-  const V qX2 = hn::Mul(hn::Mul(iz, y), wm);
-  const V qX3 = hn::Mul(hn::MulAdd(y, y, hn::Set(d, 1.0f)), wm);
-  const V qX4 = hn::Neg(hn::Mul(y, wxm));
-  const V qX5 = hn::Neg(wxm);
   const V q0[8] = {wm, hn::Mul(f, wm), pX0, pX2, pX3, pX4, pX5, hn::Mul(f, pX0)};
-  const V q1[8] = {hn::Mul(f, pX2), hn::Mul(f, pX3), hn::Mul(f, pX4), hn::Mul(f, pX5), pR3, pR4, qX1, qX2};
-  const V q2[8] = {qX3, qX4, qX5, hn::Mul(f, qX1), hn::Mul(f, qX2), hn::Mul(f, qX3), hn::Mul(f, qX4), hn::Mul(f, qX5)};
-  StoreRows8<kPadded>(d, q0, rows);
-  StoreRows8<kPadded>(d, q1, rows + 8);
-  StoreRows8<kPadded>(d, q2, rows + 16);
+  const V q1[8] = {hn::Mul(f, pX2), hn::Mul(f, pX3), hn::Mul(f, pX4), hn::Mul(f, pX5), pR3, pR4, wxm, hn::Mul(f, wxm)};
+  StoreRows8<kRowFloats>(d, q0, rows);
+  StoreRows8<kRowFloats>(d, q1, rows + 8);
 }
 
 // A window table's kPadded floats per bin into the table's 20 columns.
@@ -498,11 +503,13 @@ void SeparablePass(const OrientationPassInput& in, double* table, float* scratch
   for (float* a : {s.gx, s.gy, s.m, s.meyy, s.mexy, s.f, s.base}) std::fill(a, a + in.image.width + kMaxLanes, 0.0f);
 
   HWY_ALIGN float rows[kPadded * kMaxLanes];
-  HWY_ALIGN float row_tables[kRowCopies * kMaxBins * kPadded];
-  constexpr std::size_t kCopyFloats = kMaxBins * kPadded;
-  const std::size_t used = static_cast<std::size_t>(bins) * kPadded;
+  HWY_ALIGN float row_tables[kRowCopies * kMaxBins * kRowFloats];
+  constexpr std::size_t kCopyFloats = kMaxBins * kRowFloats;
+  const std::size_t used = static_cast<std::size_t>(bins) * kRowFloats;
   float* row_table = row_tables;
-  HWY_ALIGN float weights[kPadded];
+  // Lane weights of the row table's first kRowFloats: wv, then zero where
+  // the window table holds the q part.
+  HWY_ALIGN float weights[kRowFloats];
   std::int32_t base[kMaxLanes];
   auto orientations = [&](auto tag, int u) {
     const Orientation<decltype(tag)> o = OrientationOf(tag, hn::LoadU(tag, s.gx + u), hn::LoadU(tag, s.gy + u), r.a, r.bins);
@@ -540,7 +547,7 @@ void SeparablePass(const OrientationPassInput& in, double* table, float* scratch
         SeparableRows(d, s.m + u, s.meyy + u, s.mexy + u, s.f + u, wu + i, dwu + i, static_cast<float>(u) - r.u0, r,
                       rows);
         hn::StoreU(hn::ConvertTo(di, hn::LoadU(d, s.base + u)), di, base);
-        AddRows<kRowCopies>(row_tables, rows, base, kLanes);
+        AddRows<kRowCopies, kRowFloats>(row_tables, rows, base, kLanes);
       }
       for (int c = 1; c < kRowCopies; ++c)
         for (std::size_t i = 0; i < used; i += kLanes)
@@ -552,15 +559,27 @@ void SeparablePass(const OrientationPassInput& in, double* table, float* scratch
         const float wv = static_cast<float>(win.wv[v - win.v_begin]);
         const float dwv = static_cast<float>(win.dwv[v - win.v_begin] * cam.py);
         std::fill(weights, weights + kCarriedByWv, wv);
-        std::fill(weights + kCarriedByWv, weights + kPadded, dwv);
+        std::fill(weights + kCarriedByWv, weights + kRowFloats, 0.0f);
+        // py dwv times the row's constants of q ([orientation-separable]).
+        const float q1 = -dwv * r.iz, q2 = dwv * r.iz * r.y, q3 = dwv * (1 + r.y * r.y), q4 = -dwv * r.y, q5 = -dwv;
         float* ftable = s.tables + static_cast<std::size_t>(k) * bins * kPadded;
-        for (int b = 0; b < bins; ++b)
-          for (int c = 0; c < kPadded; c += kLanes) {
-            float* acc = ftable + b * kPadded + c;
-            hn::StoreU(hn::MulAdd(hn::LoadU(d, weights + c), hn::LoadU(d, row_table + b * kPadded + c),
-                                  hn::LoadU(d, acc)),
-                       d, acc);
-          }
+        for (int b = 0; b < bins; ++b) {
+          float* acc = ftable + b * kPadded;
+          const float* row = row_table + b * kRowFloats;
+          for (int c = 0; c < kRowFloats; c += kLanes)
+            hn::StoreU(hn::MulAdd(hn::LoadU(d, weights + c), hn::LoadU(d, row + c), hn::LoadU(d, acc + c)), d, acc + c);
+          const float a = row[0], fa = row[1], xm = row[14], fxm = row[15];
+          acc[14] += q1 * a;
+          acc[15] += q2 * a;
+          acc[16] += q3 * a;
+          acc[17] += q4 * xm;
+          acc[18] += q5 * xm;
+          acc[19] += q1 * fa;
+          acc[20] += q2 * fa;
+          acc[21] += q3 * fa;
+          acc[22] += q4 * fxm;
+          acc[23] += q5 * fxm;
+        }
         visits[k] += width;
         if (visits[k] >= kFlushPixels) {
           FlushSeparable(bins, ftable, table + static_cast<std::size_t>(k) * bins * kOrientationColumns);
