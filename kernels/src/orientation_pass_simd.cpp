@@ -432,21 +432,15 @@ inline void FlushSeparable(int bins, float* ftable, double* t) {
   std::fill(ftable, ftable + bins * kPadded, 0.0f);
 }
 
-// The normalised gradient of pixels [u_first, u_last) of the row into gx and
-// gy (indexed by u): the only part of the separable pass that depends on the
-// filter, so that the rest is compiled once.
-template <GradientFilter kFilter>
-void RowGradients(const RowInput& r, int u_first, int u_last, float* gx, float* gy) {
+// Calls at(tag, u) on blocks of pixels covering [u_first, u_last): whole
+// vectors, the last one shifted back to end at u_last (so it rewrites what
+// the one before it wrote; `at` must store only), or single lanes when the
+// range is narrower than a vector.
+template <class At>
+HWY_INLINE void EachRowBlock(int u_first, int u_last, At&& at) {
   const RowTag d;
   const hn::CappedTag<float, 1> d1;
   constexpr int kLanes = static_cast<int>(hn::MaxLanes(RowTag()));
-  auto at = [&](auto tag, int u) {
-    hn::Vec<decltype(tag)> x, y;
-    NormalisedGradient<kFilter>(tag, r, u, 0, 0, x, y);
-    hn::StoreU(x, tag, gx + u);
-    hn::StoreU(y, tag, gy + u);
-  };
-  // A last block shifted back rewrites what the one before it wrote.
   if (u_last - u_first >= kLanes) {
     for (int u = u_first; u < u_last; u += kLanes) at(d, std::min(u, u_last - kLanes));
   } else {
@@ -454,9 +448,21 @@ void RowGradients(const RowInput& r, int u_first, int u_last, float* gx, float* 
   }
 }
 
+// The normalised gradient of pixels [u_first, u_last) of the row into gx and
+// gy (indexed by u): the only part of the separable pass that depends on the
+// filter, so that the rest is compiled once.
+template <GradientFilter kFilter>
+void RowGradients(const RowInput& r, int u_first, int u_last, float* gx, float* gy) {
+  EachRowBlock(u_first, u_last, [&](auto tag, int u) {
+    hn::Vec<decltype(tag)> x, y;
+    NormalisedGradient<kFilter>(tag, r, u, 0, 0, x, y);
+    hn::StoreU(x, tag, gx + u);
+    hn::StoreU(y, tag, gy + u);
+  });
+}
+
 void SeparablePass(const OrientationPassInput& in, double* table, float* scratch) {
   const RowTag d;
-  const hn::CappedTag<float, 1> d1;
   const hn::RebindToSigned<RowTag> di;
   constexpr int kLanes = static_cast<int>(hn::MaxLanes(RowTag()));
   const Intrinsics& cam = in.camera;
@@ -502,14 +508,14 @@ void SeparablePass(const OrientationPassInput& in, double* table, float* scratch
   std::fill(s.tables, s.tables + static_cast<std::size_t>(n) * bins * kPadded, 0.0f);
   for (float* a : {s.gx, s.gy, s.m, s.meyy, s.mexy, s.f, s.base}) std::fill(a, a + in.image.width + kMaxLanes, 0.0f);
 
-  HWY_ALIGN float rows[kPadded * kMaxLanes];
+  HWY_ALIGN float rows[kRowFloats * kMaxLanes];
   HWY_ALIGN float row_tables[kRowCopies * kMaxBins * kRowFloats];
   constexpr std::size_t kCopyFloats = kMaxBins * kRowFloats;
   const std::size_t used = static_cast<std::size_t>(bins) * kRowFloats;
   float* row_table = row_tables;
-  // Lane weights of the row table's first kRowFloats: wv, then zero where
-  // the window table holds the q part.
-  HWY_ALIGN float weights[kRowFloats];
+  // Lane weights of the row table: wv, then zero where the window table
+  // holds the q part.
+  HWY_ALIGN float weights[kRowFloats] = {};
   std::int32_t base[kMaxLanes];
   auto orientations = [&](auto tag, int u) {
     const Orientation<decltype(tag)> o = OrientationOf(tag, hn::LoadU(tag, s.gx + u), hn::LoadU(tag, s.gy + u), r.a, r.bins);
@@ -522,14 +528,9 @@ void SeparablePass(const OrientationPassInput& in, double* table, float* scratch
   for (int v = v_first; v < v_last; ++v) {
     r.row = in.image.data + static_cast<std::ptrdiff_t>(v) * in.image.stride;
     r.y = static_cast<float>((v - cam.v0) / cam.py);
-    // This row's orientations, once; a last block shifted back rewrites
-    // what the one before it wrote.
+    // This row's orientations, once.
     row_gradients(r, u_first, u_last, s.gx, s.gy);
-    if (u_last - u_first >= kLanes) {
-      for (int u = u_first; u < u_last; u += kLanes) orientations(d, std::min(u, u_last - kLanes));
-    } else {
-      for (int u = u_first; u < u_last; ++u) orientations(d1, u);
-    }
+    EachRowBlock(u_first, u_last, orientations);
     for (int g = 0; g < group_count; ++g) {
       const int lead = leaders[g];
       bool any = false;
@@ -559,7 +560,6 @@ void SeparablePass(const OrientationPassInput& in, double* table, float* scratch
         const float wv = static_cast<float>(win.wv[v - win.v_begin]);
         const float dwv = static_cast<float>(win.dwv[v - win.v_begin] * cam.py);
         std::fill(weights, weights + kCarriedByWv, wv);
-        std::fill(weights + kCarriedByWv, weights + kRowFloats, 0.0f);
         // py dwv times the row's constants of q ([orientation-separable]).
         const float q1 = -dwv * r.iz, q2 = dwv * r.iz * r.y, q3 = dwv * (1 + r.y * r.y), q4 = -dwv * r.y, q5 = -dwv;
         float* ftable = s.tables + static_cast<std::size_t>(k) * bins * kPadded;
