@@ -19,6 +19,7 @@ add_library(histvs_lib
   src/colour_servo_feature.cpp
   src/combined_servo_feature.cpp
   src/names.cpp
+  src/parallel.cpp
   src/method.cpp
   src/texture_coverage.cpp
   src/servo.cpp

@@ -1,13 +1,10 @@
 #include "histvs/histogram_grid.hpp"
 
-#include <oneapi/tbb/blocked_range.h>
-#include <oneapi/tbb/parallel_for.h>
-#include <oneapi/tbb/task_arena.h>
-
 #include <algorithm>
 #include <cmath>
 
 #include "histvs/error.hpp"
+#include "histvs/parallel.hpp"
 #include "histvs_kernels/simd.hpp"
 
 namespace histvs {
@@ -28,14 +25,7 @@ void HistogramGridOptions::validate() const {
   if (threads < 1 || threads > 256) detail::fail("threads must be in 1..256, got ", threads, ".");
 }
 
-int HistogramGridOptions::effectiveBorder() const {
-  return std::max({border, kernels::gradientRadius(gradient), 1});
-}
-
-struct HistogramGrid::Threads {
-  explicit Threads(int n) : arena(n) {}
-  tbb::task_arena arena;
-};
+int HistogramGridOptions::effectiveBorder() const { return std::max({border, kernels::gradientRadius(gradient), 1}); }
 
 namespace {
 
@@ -59,14 +49,12 @@ WindowLayout makeLayout(const HistogramGridOptions& o, const CameraParameters& c
 
 }  // namespace
 
-HistogramGrid::HistogramGrid(const HistogramGridOptions& options, const CameraParameters& camera, int width,
-                             int height)
+HistogramGrid::HistogramGrid(const HistogramGridOptions& options, const CameraParameters& camera, int width, int height)
     : options_(options),
       camera_(camera),
       width_(width),
       height_(height),
-      layout_(makeLayout(options, camera, width, height)),
-      threads_(options.threads > 1 ? std::make_unique<Threads>(options.threads) : nullptr) {
+      layout_(makeLayout(options, camera, width, height)) {
   const int n = layout_.count();
   hist_.setZero(n, options_.bins);
   dhist_.setZero(static_cast<Eigen::Index>(n) * options_.bins, 6);
@@ -89,7 +77,8 @@ void HistogramGrid::checkImage(const GreyView& image) const {
   if (image.width != width_ || image.height != height_)
     detail::fail("The image is ", image.width, " x ", image.height, " but the histogram grid was built for ", width_,
                  " x ", height_, ".");
-  if (image.stride < image.width) detail::fail("Image stride ", image.stride, " is smaller than its width ", image.width, ".");
+  if (image.stride < image.width)
+    detail::fail("Image stride ", image.stride, " is smaller than its width ", image.width, ".");
 }
 
 namespace {
@@ -113,7 +102,8 @@ void HistogramGrid::compute(const GreyView& image, const DepthView& depth) {
   checkImage(image);
   if (depth.empty()) detail::fail("The depth map is empty.");
   if (depth.width != width_ || depth.height != height_)
-    detail::fail("The depth map is ", depth.width, " x ", depth.height, " but the image is ", width_, " x ", height_, ".");
+    detail::fail("The depth map is ", depth.width, " x ", depth.height, " but the image is ", width_, " x ", height_,
+                 ".");
   // The pass reads the depth one pixel beyond the active region.
   const int b = options_.effectiveBorder() - 1;
   for (int v = b; v < height_ - b; ++v)
@@ -171,15 +161,7 @@ void HistogramGrid::run(const kernels::HistogramPassInput& base) {
     part.window_count = k1 - k0;
     kernels::histogramPassScalar(part, table_.data() + static_cast<std::size_t>(k0) * per_window);
   };
-  if (threads_) {
-    threads_->arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<int>(0, chunks, 1), [&](const tbb::blocked_range<int>& r) {
-        for (int c = r.begin(); c < r.end(); ++c) chunk(c);
-      });
-    });
-  } else {
-    chunk(0);
-  }
+  parallelFor(options_.threads, chunks, chunk);
 
   const double s = (bins - 1) / 255.0;
   for (int k = 0; k < n; ++k) {

@@ -1,20 +1,13 @@
 #include "histvs/photometric.hpp"
 
-#include <oneapi/tbb/parallel_for.h>
-#include <oneapi/tbb/task_arena.h>
-
 #include <array>
 #include <cmath>
 
 #include "histvs/error.hpp"
+#include "histvs/parallel.hpp"
 #include "histvs_kernels/simd.hpp"
 
 namespace histvs {
-
-struct Photometric::Threads {
-  explicit Threads(int n) : arena(n) {}
-  tbb::task_arena arena;
-};
 
 void PhotometricOptions::validate() const {
   if (threads < 1 || threads > 256) detail::fail("threads must be in 1..256, got ", threads, ".");
@@ -24,11 +17,7 @@ void PhotometricOptions::validate() const {
 }
 
 Photometric::Photometric(const PhotometricOptions& options, const CameraParameters& camera, int width, int height)
-    : options_(options),
-      camera_(camera),
-      width_(width),
-      height_(height),
-      threads_(options.threads > 1 ? std::make_shared<Threads>(options.threads) : nullptr) {
+    : options_(options), camera_(camera), width_(width), height_(height) {
   options_.validate();
   camera_.validate();
   if (width <= 2 * options_.border || height <= 2 * options_.border)
@@ -86,15 +75,6 @@ kernels::PhotometricPassInput strip(const kernels::PhotometricPassInput& in, int
   return p;
 }
 
-// Runs one(s) for every strip s, on the arena's threads if there is one.
-template <class One>
-void forEachStrip(tbb::task_arena* arena, const One& one) {
-  if (arena)
-    arena->execute([&] { tbb::parallel_for(0, kStrips, one); });
-  else
-    for (int s = 0; s < kStrips; ++s) one(s);
-}
-
 // The strips' sums, added in strip order whatever the thread count.
 NormalEquations total(const std::array<kernels::PhotometricNormalEquations, kStrips>& parts) {
   NormalEquations ne;
@@ -108,9 +88,9 @@ NormalEquations total(const std::array<kernels::PhotometricNormalEquations, kStr
   return ne;
 }
 
-NormalEquations run(const kernels::PhotometricPassInput& in, Implementation impl, tbb::task_arena* arena) {
+NormalEquations run(const kernels::PhotometricPassInput& in, Implementation impl, int threads) {
   std::array<kernels::PhotometricNormalEquations, kStrips> parts;
-  forEachStrip(arena, [&](int s) {
+  parallelFor(threads, kStrips, [&](int s) {
     const kernels::PhotometricPassInput p = strip(in, s);
     if (impl == Implementation::simd)
       kernels::photometricPass(p, &parts[s], nullptr);
@@ -123,9 +103,9 @@ NormalEquations run(const kernels::PhotometricPassInput& in, Implementation impl
 // The strips partition the rows inside the border, so their error
 // histograms add up to the image's, and its median and MAD weigh every
 // strip's pixels alike.
-NormalEquations runRobust(const kernels::PhotometricPassInput& in, Implementation impl, tbb::task_arena* arena) {
+NormalEquations runRobust(const kernels::PhotometricPassInput& in, Implementation impl, int threads) {
   std::array<kernels::PhotometricErrorHistogram, kStrips> histograms;
-  forEachStrip(arena, [&](int s) {
+  parallelFor(threads, kStrips, [&](int s) {
     const kernels::PhotometricPassInput p = strip(in, s);
     if (impl == Implementation::simd)
       kernels::photometricErrorHistogram(p, &histograms[s]);
@@ -136,7 +116,7 @@ NormalEquations runRobust(const kernels::PhotometricPassInput& in, Implementatio
   for (const auto& h : histograms) kernels::addErrorHistogram(h, &image);
   const kernels::TukeyScale scale = kernels::tukeyScale(image);
   std::array<kernels::PhotometricNormalEquations, kStrips> parts;
-  forEachStrip(arena, [&](int s) {
+  parallelFor(threads, kStrips, [&](int s) {
     const kernels::PhotometricPassInput p = strip(in, s);
     if (impl == Implementation::simd)
       kernels::robustPhotometricPass(p, scale, &parts[s], nullptr);
@@ -152,7 +132,7 @@ NormalEquations Photometric::normalEquations(const GreyView& current, double z) 
   if (!(std::isfinite(z) && z > 0)) detail::fail("Depth Z must be finite and positive, got ", z, ".");
   kernels::PhotometricPassInput in = input(current);
   in.depth.constant_z = z;
-  return run(in, options_.implementation, threads_ ? &threads_->arena : nullptr);
+  return run(in, options_.implementation, options_.threads);
 }
 
 kernels::PhotometricPassInput Photometric::input(const GreyView& current, const DepthView& depth) const {
@@ -170,18 +150,18 @@ kernels::PhotometricPassInput Photometric::input(const GreyView& current, const 
 }
 
 NormalEquations Photometric::normalEquations(const GreyView& current, const DepthView& depth) const {
-  return run(input(current, depth), options_.implementation, threads_ ? &threads_->arena : nullptr);
+  return run(input(current, depth), options_.implementation, options_.threads);
 }
 
 NormalEquations Photometric::robustNormalEquations(const GreyView& current, double z) const {
   if (!(std::isfinite(z) && z > 0)) detail::fail("Depth Z must be finite and positive, got ", z, ".");
   kernels::PhotometricPassInput in = input(current);
   in.depth.constant_z = z;
-  return runRobust(in, options_.implementation, threads_ ? &threads_->arena : nullptr);
+  return runRobust(in, options_.implementation, options_.threads);
 }
 
 NormalEquations Photometric::robustNormalEquations(const GreyView& current, const DepthView& depth) const {
-  return runRobust(input(current, depth), options_.implementation, threads_ ? &threads_->arena : nullptr);
+  return runRobust(input(current, depth), options_.implementation, options_.threads);
 }
 
 void Photometric::interaction(const GreyView& current, double z,

@@ -1,14 +1,8 @@
 #include "histvs_sim/planar_renderer.hpp"
 
-#include <oneapi/tbb/parallel_for.h>
-#include <oneapi/tbb/task_arena.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <map>
-#include <memory>
-#include <mutex>
 #include <vector>
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -16,6 +10,7 @@
 #endif
 
 #include "histvs/error.hpp"
+#include "histvs/parallel.hpp"
 #include "histvs_sim/texture.hpp"
 
 namespace histvs::sim {
@@ -356,17 +351,6 @@ Run scanline(const Homography& h, const CameraParameters& cam, const Sampler& te
 
 inline std::uint8_t toGrey(double g) { return static_cast<std::uint8_t>(std::lround(std::clamp(g, 0.0, 255.0))); }
 
-// One arena per thread count, made on first use and kept: a frame then
-// starts no thread.
-tbb::task_arena& arena(int threads) {
-  static std::mutex lock;
-  static std::map<int, std::unique_ptr<tbb::task_arena>> arenas;
-  std::lock_guard guard(lock);
-  std::unique_ptr<tbb::task_arena>& a = arenas[threads];
-  if (!a) a = std::make_unique<tbb::task_arena>(threads);
-  return *a;
-}
-
 // One 8-bit texture seen through the homography into `image`, with the
 // depth and the uncovered count of the pixel centres.
 void renderTexture(const cv::Mat& texture, const Homography& h, const CameraParameters& cam, int width, int height,
@@ -419,10 +403,8 @@ void renderTexture(const cv::Mat& texture, const Homography& h, const CameraPara
   // Two strips per thread balance rows that see more or less of the plane.
   const int strips = std::min(height, 2 * options.threads);
   std::vector<long> missed(static_cast<std::size_t>(strips), 0);
-  arena(options.threads).execute([&] {
-    tbb::parallel_for(0, strips, [&](int s) {
-      missed[static_cast<std::size_t>(s)] = rows(height * s / strips, height * (s + 1) / strips);
-    });
+  parallelFor(options.threads, strips, [&](int s) {
+    missed[static_cast<std::size_t>(s)] = rows(height * s / strips, height * (s + 1) / strips);
   });
   uncovered = 0;
   for (long m : missed) uncovered += m;

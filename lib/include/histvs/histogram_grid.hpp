@@ -4,7 +4,6 @@
 // B-spline-smoothed, weighted intensity histogram p_k and its derivative
 // dp_k/dr with respect to the camera velocity.
 #include <Eigen/Core>
-#include <memory>
 #include <string>
 #include <vector>
 
@@ -105,8 +104,6 @@ class HistogramGrid {
   Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor> dhist_;
   Eigen::VectorXd weight_sum_;
   bool computed_ = false;
-  struct Threads;
-  std::unique_ptr<Threads> threads_;
 };
 
 }  // namespace histvs

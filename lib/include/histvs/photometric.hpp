@@ -3,7 +3,6 @@
 // the feature is the image itself, e = I - I* over the pixels inside the
 // border, with the luminance interaction L_I of docs/derivation.md [luminance-interaction].
 #include <Eigen/Core>
-#include <memory>
 #include <vector>
 
 #include "histvs/camera.hpp"
@@ -68,8 +67,6 @@ class Photometric {
   CameraParameters camera_;
   int width_, height_;
   std::vector<std::uint8_t> desired_;
-  struct Threads;
-  std::shared_ptr<Threads> threads_;
 };
 
 }  // namespace histvs

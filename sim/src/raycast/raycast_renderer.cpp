@@ -1,8 +1,6 @@
 #include "histvs_sim/raycast/raycast_renderer.hpp"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
+#include <tbb/info.h>
 
 #include <algorithm>
 #include <array>
@@ -13,6 +11,7 @@
 
 #include "exact_hit.hpp"
 #include "histvs/error.hpp"
+#include "histvs/parallel.hpp"
 #include "raycast_scene_impl.hpp"
 #include "histvs_sim/texture.hpp"
 #include "texture_mapping.hpp"
@@ -186,16 +185,10 @@ void renderRaycast(const RaycastScene& scene, const Pose& cMo, const CameraParam
   const Frame frame{scene.impl(), camera, wMc.linear(), wMc.translation()};
   const int tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
   std::atomic<long> uncovered = 0;
-  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const tbb::blocked_range<int>& r) {
-      long local = 0;
-      for (int i = r.begin(); i < r.end(); ++i) {
-        const int u0 = (i % tiles_x) * kTile, v0 = (i / tiles_x) * kTile;
-        local += renderTile(frame, {u0, v0, std::min(kTile, width - u0), std::min(kTile, height - v0)}, options, out);
-      }
-      uncovered += local;
-    });
+  const int threads = options.threads > 0 ? options.threads : std::clamp(tbb::info::default_concurrency(), 1, 256);
+  parallelFor(threads, tiles_x * tiles_y, [&](int i) {
+    const int u0 = (i % tiles_x) * kTile, v0 = (i / tiles_x) * kTile;
+    uncovered += renderTile(frame, {u0, v0, std::min(kTile, width - u0), std::min(kTile, height - v0)}, options, out);
   });
   out.uncovered = uncovered;
   if (options.colour) lumaOf(out.colour, out.image);
