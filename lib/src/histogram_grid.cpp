@@ -163,24 +163,26 @@ void HistogramGrid::run(const kernels::HistogramPassInput& base) {
   };
   parallelFor(options_.threads, chunks, chunk);
 
+  // One division per window: a division per value was a tenth of the paper
+  // pass at 320 x 240 (perf).
   const double s = (bins - 1) / 255.0;
+  const bool spline = in.form == JacobianForm::spline;
   for (int k = 0; k < n; ++k) {
     const double* t = table_.data() + k * per_window;
     double W = 0;
     for (int i = 0; i < bins; ++i) W += t[i * cols];
     weight_sum_(k) = W;
+    const double inv_w = 1.0 / W, ds = spline ? s * inv_w : inv_w;
     for (int i = 0; i < bins; ++i) {
       const double* row = t + i * cols;
       const double* prev = i > 0 ? row - cols : nullptr;
-      hist_(k, i) = (row[0] - row[1] + (prev ? prev[1] : 0.0)) / W;
-      auto d = dhist_.row(static_cast<Eigen::Index>(k) * bins + i);
+      hist_(k, i) = (row[0] - row[1] + (prev ? prev[1] : 0.0)) * inv_w;
+      double* d = dhist_.data() + (static_cast<Eigen::Index>(k) * bins + i) * 6;
       for (int j = 0; j < 6; ++j) {
-        if (in.form == JacobianForm::spline) {
-          // The last bin is never a base bin, so its G is zero.
-          d(j) = s * ((prev ? prev[2 + j] : 0.0) - row[2 + j]) / W;
-        } else {
-          d(j) = (row[2 + j] - row[8 + j] + (prev ? prev[8 + j] : 0.0)) / W;
-        }
+        // Spline form: the last bin is never a base bin, so its G is zero.
+        const double v = spline ? (prev ? prev[2 + j] : 0.0) - row[2 + j]
+                                : row[2 + j] - row[8 + j] + (prev ? prev[8 + j] : 0.0);
+        d[j] = v * ds;
       }
     }
   }
