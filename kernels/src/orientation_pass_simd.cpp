@@ -86,8 +86,6 @@ inline SeparableScratch carveSeparable(const OrientationPassInput& in, float* sc
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "orientation_pass_simd.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
-
-#include <hwy/contrib/math/math-inl.h>
 #include <hwy/highway.h>
 
 #include "simd_common-inl.h"
@@ -97,14 +95,55 @@ namespace histvs::kernels::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 using namespace histvs::kernels::orientation_simd;
 
-// atan2(y, x) in (-pi, pi] from Atan on [0, 1]: the octant of (x, y)
+// A division and a square root per vector were most of the orientations'
+// cost (docs/multicue.md "Cost"): the hardware estimates of 1/x and
+// 1/sqrt(x) (12 bits or better) and one Newton step replace them. Highway's
+// scalar and emulated targets estimate 1/sqrt(x) far more coarsely, so they
+// keep the exact operations.
+constexpr bool kExactDivision = HWY_TARGET == HWY_SCALAR || HWY_TARGET == HWY_EMU128;
+
+template <class D, class V = hn::Vec<D>>
+HWY_INLINE V Reciprocal(D d, V x) {
+  if constexpr (kExactDivision) return hn::Div(hn::Set(d, 1.0f), x);
+  const V r = hn::ApproximateReciprocal(x);
+  return hn::Mul(r, hn::NegMulAdd(x, r, hn::Set(d, 2.0f)));
+}
+
+template <class D, class V = hn::Vec<D>>
+HWY_INLINE V ReciprocalSqrt(D d, V x) {
+  if constexpr (kExactDivision) return hn::Div(hn::Set(d, 1.0f), hn::Sqrt(x));
+  const V r = hn::ApproximateReciprocalSqrt(x);
+  return hn::Mul(r, hn::NegMulAdd(hn::Mul(hn::Set(d, 0.5f), x), hn::Mul(r, r), hn::Set(d, 1.5f)));
+}
+
+// atan(t) for t in [0, 1]: t P(t^2), P of degree 7 fitted to near-minimax
+// (Lawson's iteration); at most 1.3e-7 from atan in float, against the
+// 1e-4 bin of the snap to bin edges.
+template <class D, class V = hn::Vec<D>>
+HWY_INLINE V AtanUnit(D d, V t) {
+  const V z = hn::Mul(t, t);
+  V p = hn::Set(d, -0.004054549150168896f);
+  p = hn::MulAdd(p, z, hn::Set(d, 0.021862896159291267f));
+  p = hn::MulAdd(p, z, hn::Set(d, -0.05591224133968353f));
+  p = hn::MulAdd(p, z, hn::Set(d, 0.09642191231250763f));
+  p = hn::MulAdd(p, z, hn::Set(d, -0.1390862762928009f));
+  p = hn::MulAdd(p, z, hn::Set(d, 0.19946564733982086f));
+  p = hn::MulAdd(p, z, hn::Set(d, -0.33329859375953674f));
+  p = hn::MulAdd(p, z, hn::Set(d, 0.9999993443489075f));
+  return hn::Mul(t, p);
+}
+
+// atan2(y, x) in (-pi, pi] from atan on [0, 1]: the octant of (x, y)
 // folded onto the first, then unfolded.
 template <class D, class V = hn::Vec<D>>
 HWY_INLINE V Atan2(D d, V y, V x) {
   const V ax = hn::Abs(x), ay = hn::Abs(y);
   const V hi = hn::Max(ax, ay), lo = hn::Min(ax, ay);
   const auto nonzero = hn::Gt(hi, hn::Zero(d));
-  V t = hn::Atan(d, hn::IfThenElseZero(nonzero, hn::Div(lo, hn::IfThenElse(nonzero, hi, hn::Set(d, 1.0f)))));
+  // lo <= hi, so the ratio stays at most 1 but for the estimate's rounding.
+  V t = AtanUnit(
+      d, hn::IfThenElseZero(nonzero, hn::Min(hn::Mul(lo, Reciprocal(d, hn::IfThenElse(nonzero, hi, hn::Set(d, 1.0f)))),
+                                             hn::Set(d, 1.0f))));
   t = hn::IfThenElse(hn::Gt(ay, ax), hn::Sub(hn::Set(d, static_cast<float>(M_PI / 2)), t), t);
   t = hn::IfThenElse(hn::Lt(x, hn::Zero(d)), hn::Sub(hn::Set(d, static_cast<float>(M_PI)), t), t);
   return hn::IfThenElse(hn::Lt(y, hn::Zero(d)), hn::Neg(t), t);
@@ -124,9 +163,11 @@ HWY_INLINE Orientation<D> OrientationOf(D d, hn::Vec<D> gx, hn::Vec<D> gy, float
   using V = hn::Vec<D>;
   const V zero = hn::Zero(d), one = hn::Set(d, 1.0f);
   Orientation<D> o;
-  o.m = hn::Sqrt(hn::MulAdd(gx, gx, hn::Mul(gy, gy)));
-  o.keep = hn::Gt(o.m, zero);
-  const V inv_m = hn::IfThenElseZero(o.keep, hn::Div(one, hn::IfThenElse(o.keep, o.m, one)));
+  // m = m^2 / m, from 1/m.
+  const V m2 = hn::MulAdd(gx, gx, hn::Mul(gy, gy));
+  o.keep = hn::Gt(m2, zero);
+  const V inv_m = hn::IfThenElseZero(o.keep, ReciprocalSqrt(d, hn::IfThenElse(o.keep, m2, one)));
+  o.m = hn::Mul(m2, inv_m);
   o.ex = hn::Mul(gx, inv_m);
   o.ey = hn::Mul(gy, inv_m);
   const V nbins = hn::Set(d, static_cast<float>(bins));
