@@ -1,5 +1,6 @@
 // The process-wide pool of histvs/parallel.hpp: every index once, on as many
-// threads as asked and no more, errors named, a body's exception passed on.
+// threads as asked and no more, for callers on several threads at once,
+// errors named, a body's exception passed on.
 #include "histvs/parallel.hpp"
 
 #include <gtest/gtest.h>
@@ -42,6 +43,23 @@ TEST(Parallel, UsesNoMoreThreadsThanAskedAndTheCallerIsOne) {
       EXPECT_EQ(seen.count(std::this_thread::get_id()), 1U);
     }
   }
+}
+
+TEST(Parallel, CallersOnSeveralThreadsShareThePool) {
+  // Objects used from different threads (docs/python.md, "The GIL") meet in
+  // the same pool: each caller still gets every one of its indices once.
+  constexpr int kCallers = 3, kRounds = 200, kCount = 64;
+  std::vector<std::vector<int>> sums(kCallers, std::vector<int>(kCount, 0));
+  std::vector<std::thread> callers;
+  for (int c = 0; c < kCallers; ++c)
+    callers.emplace_back([&, c] {
+      for (int round = 0; round < kRounds; ++round)
+        parallelFor(2, kCount, [&](int i) { ++sums[static_cast<std::size_t>(c)][static_cast<std::size_t>(i)]; });
+    });
+  for (std::thread& t : callers) t.join();
+  for (int c = 0; c < kCallers; ++c)
+    for (int i = 0; i < kCount; ++i)
+      EXPECT_EQ(sums[static_cast<std::size_t>(c)][static_cast<std::size_t>(i)], kRounds) << c << " " << i;
 }
 
 TEST(Parallel, NamesABadThreadCountOrCount) {
