@@ -1,10 +1,13 @@
 // Vectorised photometric passes (docs/derivation.md [luminance-interaction],
 // [normal-equations], [robust-pixels]), compiled once per Highway target by
-// foreach_target.h. Vectors of pixels compute L_I and
-// e = I - I* and accumulate the 21 distinct entries of H, the 6 of g and
-// sum e^2 in float lanes, which are moved into double every kFlushBlocks
-// vectors; the robust pass weighs them by Tukey's biweight of e, from the
-// median and MAD that the error histogram pass gives (photometric_pass.hpp).
+// foreach_target.h. At constant depth (MomentPass) columns of pixels sum
+// the products of their gradients and errors times powers of y and x, from
+// which H, g and sum e^2 follow ([photometric-moments]); with a depth map
+// (AccumulateBlock) vectors of pixels compute L_I and e = I - I* and
+// accumulate the 21 distinct entries of H, the 6 of g and sum e^2. Float
+// lanes are moved into double often enough to keep rounding near 1e-6. The
+// robust pass weighs each pixel by Tukey's biweight of e, from the median
+// and MAD that the error histogram pass gives (photometric_pass.hpp).
 #include "histvs_kernels/simd.hpp"
 
 #include <algorithm>
@@ -37,6 +40,65 @@ struct RowParams {
   float u0 = 0, inv_px = 0;
   float median = 0, inv_cut = 0;  // robust pass: r = (e - median) inv_cut
 };
+
+// The moment form at constant depth (docs/derivation.md [photometric-moments]).
+// Products p of a pixel: du du, du dv, dv dv, e du, e dv (each times Tukey's
+// weight in the robust pass) and e e, with du, dv the filter's integer sums.
+// A column of lanes sums p y^j over its rows for j <= kYDegree[p]; the pass
+// then weighs each lane's sums by its x^i, i <= kXDegree[p], into the
+// moments M_p[i][j] = sum p x^i y^j, from which H and g follow.
+constexpr int kProducts = 6;
+constexpr int kXDegree[kProducts] = {4, 3, 2, 2, 1, 0};
+constexpr int kYDegree[kProducts] = {2, 3, 4, 1, 2, 0};
+constexpr int kColumnSums = 3 + 4 + 5 + 2 + 3 + 1;
+constexpr int kColumnOffset[kProducts] = {0, 3, 7, 12, 14, 17};
+constexpr int kMoments = 5 * 3 + 4 * 4 + 3 * 5 + 3 * 2 + 2 * 3 + 1;
+constexpr int kMomentOffset[kProducts] = {0, 15, 31, 46, 52, 58};
+// Rows a column sums in float before the move into double: e^2 <= 255^2
+// over 128 rows stays an exact float integer, and rounding near 1e-6.
+constexpr int kBandRows = 128;
+// Bands whose moments a lane sums in float before the move into double.
+constexpr int kMomentBands = 16;
+
+constexpr int momentIndex(int p, int i, int j) { return kMomentOffset[p] + i * (kYDegree[p] + 1) + j; }
+
+// L_I's entries as A_a ix + B_a iy, A_a and B_a sums of c x^i y^j
+// (docs/derivation.md [luminance-interaction] at constant depth, 1/Z = iz).
+struct Monomial {
+  double c;
+  int i, j;
+};
+struct Polynomial {
+  Monomial term[2];
+  int terms;
+};
+
+// H (upper triangle), g and sum e^2 into total[kSums] from the moments of
+// the integer sums du, dv (ix = kx du, iy = ky dv).
+inline void addFromMoments(const double* M, double iz, double kx, double ky, double* total) {
+  const Polynomial A[6] = {{{{iz, 0, 0}}, 1},          {{}, 0},
+                           {{{-iz, 1, 0}}, 1},         {{{-1, 1, 1}}, 1},
+                           {{{1, 0, 0}, {1, 2, 0}}, 2}, {{{-1, 0, 1}}, 1}};
+  const Polynomial B[6] = {{{}, 0},          {{{iz, 0, 0}}, 1},
+                           {{{-iz, 0, 1}}, 1}, {{{-1, 0, 0}, {-1, 0, 2}}, 2},
+                           {{{1, 1, 1}}, 1},   {{{1, 1, 0}}, 1}};
+  const double scale[kProducts] = {kx * kx, kx * ky, ky * ky, kx, ky, 1.0};
+  // sum over pixels of P Q p for the product p of their two gradients.
+  auto pair = [&](const Polynomial& P, const Polynomial& Q, int p) {
+    double s = 0;
+    for (int a = 0; a < P.terms; ++a)
+      for (int b = 0; b < Q.terms; ++b)
+        s += P.term[a].c * Q.term[b].c * M[momentIndex(p, P.term[a].i + Q.term[b].i, P.term[a].j + Q.term[b].j)];
+    return s * scale[p];
+  };
+  const Polynomial one = {{{1, 0, 0}}, 1};
+  int k = 0;
+  for (int a = 0; a < 6; ++a)
+    for (int b = a; b < 6; ++b, ++k)
+      total[k] += pair(A[a], A[b], 0) + pair(A[a], B[b], 1) + pair(B[a], A[b], 1) + pair(B[a], B[b], 2);
+  for (int a = 0; a < 6; ++a, ++k) total[k] += pair(A[a], one, 3) + pair(B[a], one, 4);
+  total[k] += M[momentIndex(5, 0, 0)];
+}
 
 }  // namespace histvs::kernels::photometric_simd
 #endif  // HISTVS_KERNELS_PHOTOMETRIC_PASS_SIMD_SHARED_
@@ -112,6 +174,108 @@ HWY_INLINE void AccumulateBlock(D d, const RowParams& r, int u, int skip, Accumu
 // lanes (fewer instructions per pixel: the pass is bound by their issue).
 using PixelTag = hn::CappedTag<float, 16>;
 
+// The constant-depth pass in its moment form (docs/derivation.md
+// [photometric-moments]): a column of Lanes(d) pixels walks down a band of
+// rows, summing its products times powers of y in kColumnSums registers (no
+// L_I, and no sums spilled to memory: AccumulateBlock's 28 sums were, on
+// AVX-512); at the band's end the sums, times the lanes' powers of x, go
+// into lane-wise moments. The last column is shifted back to end at the
+// border, its first lanes zeroed, as in AccumulateBlock. Measured at
+// 320 x 240 (histvs_bench kernel/photometric, ViSP's filter): 28.4 us
+// against 66.9 us for AccumulateBlock's per-pixel form.
+template <GradientFilter kFilter, bool kRobust>
+void MomentPass(const PhotometricPassInput& in, const TukeyScale& scale, double* total) {
+  using V = hn::Vec<PixelTag>;
+  const PixelTag d;
+  const int lanes = static_cast<int>(hn::Lanes(d));
+  const Intrinsics& cam = in.camera;
+  const GreyImage& gimg = in.gradient_from_desired ? in.desired : in.current;
+  const int u_begin = in.border, u_end = in.current.width - in.border;
+  const int v_begin = in.border, v_end = in.current.height - in.border;
+  const V median = hn::Set(d, static_cast<float>(scale.median));
+  const V inv_cut = hn::Set(d, static_cast<float>(1.0 / scale.cut));
+  const V one = hn::Set(d, 1.0f);
+  const V inv_px = hn::Set(d, static_cast<float>(1.0 / cam.px));
+
+  // Lane-wise float moments (but sum e^2), moved into M every kMomentBands
+  // bands.
+  HWY_ALIGN float moments[kMoments - 1][hn::MaxLanes(d)] = {};
+  double M[kMoments] = {};
+  int bands = 0;
+  auto moveMoments = [&] {
+    for (int k = 0; k < kMoments - 1; ++k) {
+      M[k] += hn::GetLane(hn::SumOfLanes(d, hn::Load(d, moments[k])));
+      hn::Store(hn::Zero(d), d, moments[k]);
+    }
+    bands = 0;
+  };
+  // Powers y, y^2, y^3, y^4 of a band's rows, read by every column (from
+  // memory, a broadcast costs a load, not a shuffle).
+  float powers[kBandRows][4];
+  const double inv_py = 1.0 / cam.py;
+  for (int v0 = v_begin; v0 < v_end; v0 += kBandRows) {
+    const int v1 = std::min(v0 + kBandRows, v_end);
+    for (int v = v0; v < v1; ++v) {
+      const double y = (v - cam.v0) * inv_py;
+      double yk = 1;
+      for (float& power : powers[v - v0]) power = static_cast<float>(yk *= y);
+    }
+    for (int u = u_begin; u < u_end; u += lanes) {
+      const int start = std::min(u, u_end - lanes);
+      const auto keep = hn::Not(hn::FirstN(d, static_cast<std::size_t>(u - start)));
+      const bool masked = start != u;
+      V s[kColumnSums];
+      for (V& x : s) x = hn::Zero(d);
+      for (int v = v0; v < v1; ++v) {
+        V du, dv;
+        GradientSums<kFilter>(d, gimg.data + static_cast<std::ptrdiff_t>(v) * gimg.stride + start, gimg.stride, du,
+                              dv);
+        V e = ToFloat(d, Difference16(d, in.current.data + static_cast<std::ptrdiff_t>(v) * in.current.stride + start,
+                                      in.desired.data + static_cast<std::ptrdiff_t>(v) * in.desired.stride + start));
+        if (masked) {
+          du = hn::IfThenElseZero(keep, du);
+          dv = hn::IfThenElseZero(keep, dv);
+          e = hn::IfThenElseZero(keep, e);
+        }
+        V wdu = du, wdv = dv;
+        if constexpr (kRobust) {
+          const V rr = hn::Mul(hn::Sub(e, median), inv_cut);
+          const V t = hn::NegMulAdd(rr, rr, one);  // 1 - r^2, positive exactly when |r| < 1
+          const V w = hn::IfThenElseZero(hn::Gt(t, hn::Zero(d)), hn::Mul(t, t));
+          wdu = hn::Mul(w, du);
+          wdv = hn::Mul(w, dv);
+        }
+        const V products[kProducts] = {hn::Mul(du, wdu), hn::Mul(du, wdv), hn::Mul(dv, wdv),
+                                       hn::Mul(e, wdu),  hn::Mul(e, wdv),  hn::Mul(e, e)};
+        const float* yp = powers[v - v0];
+        const V y[4] = {hn::Set(d, yp[0]), hn::Set(d, yp[1]), hn::Set(d, yp[2]), hn::Set(d, yp[3])};
+        for (int p = 0; p < kProducts; ++p) {
+          V* sp = s + kColumnOffset[p];
+          sp[0] = hn::Add(products[p], sp[0]);
+          for (int j = 1; j <= kYDegree[p]; ++j) sp[j] = hn::MulAdd(products[p], y[j - 1], sp[j]);
+        }
+      }
+      const V x = hn::Mul(hn::Iota(d, static_cast<float>(start - cam.u0)), inv_px);
+      const V x2 = hn::Mul(x, x);
+      const V xp[5] = {one, x, x2, hn::Mul(x2, x), hn::Mul(x2, x2)};
+      for (int p = 0; p < kProducts - 1; ++p)
+        for (int j = 0; j <= kYDegree[p]; ++j)
+          for (int i = 0; i <= kXDegree[p]; ++i) {
+            float* m = moments[momentIndex(p, i, j)];
+            hn::Store(hn::MulAdd(xp[i], s[kColumnOffset[p] + j], hn::Load(d, m)), d, m);
+          }
+      // sum e^2, an exact float integer per band, straight into double.
+      HWY_ALIGN float ee[hn::MaxLanes(d)];
+      hn::Store(s[kColumnSums - 1], d, ee);
+      for (int l = 0; l < lanes; ++l) M[kMoments - 1] += ee[l];
+      if (++bands >= kMomentBands) moveMoments();
+    }
+  }
+  moveMoments();
+  addFromMoments(M, 1.0 / in.depth.constant_z, cam.px * gradientScale(kFilter), cam.py * gradientScale(kFilter),
+                 total);
+}
+
 template <GradientFilter kFilter, bool kDepthMap, bool kRobust>
 void Pass(const PhotometricPassInput& in, const TukeyScale& scale, double* total) {
   const PixelTag d;
@@ -164,6 +328,8 @@ void NormalEquationsTarget(const PhotometricPassInput& in, const TukeyScale& sca
     constexpr GradientFilter kFilter = decltype(filter)::value;
     if (depth_map)
       Pass<kFilter, true, kRobust>(in, scale, total);
+    else if (in.current.width - 2 * in.border >= static_cast<int>(hn::Lanes(PixelTag())))
+      MomentPass<kFilter, kRobust>(in, scale, total);
     else
       Pass<kFilter, false, kRobust>(in, scale, total);
   };
@@ -203,20 +369,31 @@ void ErrorHistogramTarget(const PhotometricPassInput& in, PhotometricErrorHistog
   if (u_end <= u_begin || in.current.height - 2 * in.border <= 0) return;
   const hn::CappedTag<std::int16_t, 16> d16;
   const hn::Rebind<std::uint8_t, decltype(d16)> d8;
+  const hn::RebindToUnsigned<decltype(d16)> du16;
   const int lanes = static_cast<int>(hn::Lanes(d16));
   std::uint32_t copies[kHistogramCopies][kErrorLevels] = {};
-  HWY_ALIGN std::int16_t index[hn::MaxLanes(d16)];
+  // A row's indices are stored in chunks and counted by a loop of their
+  // own: counted straight from the vector, each index took an extraction
+  // into an integer register (vpextrw), 22.6 us at 320 x 240 against 19.0.
+  constexpr int kChunk = 256;
+  HWY_ALIGN std::uint16_t index[kChunk];
   const auto offset = hn::Set(d16, 255);
   for (int v = in.border; v < in.current.height - in.border; ++v) {
     const std::uint8_t* cur = in.current.data + static_cast<std::ptrdiff_t>(v) * in.current.stride;
     const std::uint8_t* des = in.desired.data + static_cast<std::ptrdiff_t>(v) * in.desired.stride;
-    int u = u_begin;
-    for (; u + lanes <= u_end; u += lanes) {
-      const auto e = hn::Sub(hn::PromoteTo(d16, hn::LoadU(d8, cur + u)), hn::PromoteTo(d16, hn::LoadU(d8, des + u)));
-      hn::Store(hn::Add(e, offset), d16, index);
-      for (int j = 0; j < lanes; ++j) ++copies[j & (kHistogramCopies - 1)][index[j]];
+    for (int c0 = u_begin; c0 < u_end; c0 += kChunk) {
+      const int c1 = std::min(c0 + kChunk, u_end);
+      int u = c0;
+      for (; u + lanes <= c1; u += lanes) {
+        const auto e = hn::Sub(hn::PromoteTo(d16, hn::LoadU(d8, cur + u)), hn::PromoteTo(d16, hn::LoadU(d8, des + u)));
+        hn::Store(hn::BitCast(du16, hn::Add(e, offset)), du16, index + (u - c0));
+      }
+      for (; u < c1; ++u) index[u - c0] = static_cast<std::uint16_t>(cur[u] - des[u] + 255);
+      int j = 0;
+      for (; j + kHistogramCopies <= c1 - c0; j += kHistogramCopies)
+        for (int k = 0; k < kHistogramCopies; ++k) ++copies[k][index[j + k]];
+      for (; j < c1 - c0; ++j) ++copies[j & (kHistogramCopies - 1)][index[j]];
     }
-    for (; u < u_end; ++u) ++copies[u & (kHistogramCopies - 1)][cur[u] - des[u] + 255];
   }
   for (int c = 0; c < kHistogramCopies; ++c)
     for (int i = 0; i < kErrorLevels; ++i) out->count[i] += copies[c][i];
