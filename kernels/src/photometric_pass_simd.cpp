@@ -62,41 +62,43 @@ constexpr int kMomentBands = 16;
 
 constexpr int momentIndex(int p, int i, int j) { return kMomentOffset[p] + i * (kYDegree[p] + 1) + j; }
 
-// L_I's entries as A_a ix + B_a iy, A_a and B_a sums of c x^i y^j
-// (docs/derivation.md [luminance-interaction] at constant depth, 1/Z = iz).
+// L_I's entries as A_a ix + B_a iy, A_a and B_a sums of c iz^k x^i y^j
+// (docs/derivation.md [photometric-moments], 1/Z = iz). Constants, so that
+// the compiler unrolls addFromMoments into straight-line code (as loops over
+// run-time tables it took 5% of the library's photometric frame).
 struct Monomial {
-  double c;
-  int i, j;
+  int c, k, i, j;
 };
 struct Polynomial {
   Monomial term[2];
   int terms;
 };
+constexpr Polynomial kA[6] = {{{{1, 1, 0, 0}}, 1},  {{}, 0}, {{{-1, 1, 1, 0}}, 1}, {{{-1, 0, 1, 1}}, 1},
+                              {{{1, 0, 0, 0}, {1, 0, 2, 0}}, 2}, {{{-1, 0, 0, 1}}, 1}};
+constexpr Polynomial kB[6] = {{{}, 0}, {{{1, 1, 0, 0}}, 1}, {{{-1, 1, 0, 1}}, 1}, {{{-1, 0, 0, 0}, {-1, 0, 0, 2}}, 2},
+                              {{{1, 0, 1, 1}}, 1}, {{{1, 0, 1, 0}}, 1}};
+constexpr Polynomial kOne = {{{1, 0, 0, 0}}, 1};
 
 // H (upper triangle), g and sum e^2 into total[kSums] from the moments of
 // the integer sums du, dv (ix = kx du, iy = ky dv).
 inline void addFromMoments(const double* M, double iz, double kx, double ky, double* total) {
-  const Polynomial A[6] = {{{{iz, 0, 0}}, 1},          {{}, 0},
-                           {{{-iz, 1, 0}}, 1},         {{{-1, 1, 1}}, 1},
-                           {{{1, 0, 0}, {1, 2, 0}}, 2}, {{{-1, 0, 1}}, 1}};
-  const Polynomial B[6] = {{{}, 0},          {{{iz, 0, 0}}, 1},
-                           {{{-iz, 0, 1}}, 1}, {{{-1, 0, 0}, {-1, 0, 2}}, 2},
-                           {{{1, 1, 1}}, 1},   {{{1, 1, 0}}, 1}};
+  const double iz_power[3] = {1.0, iz, iz * iz};
   const double scale[kProducts] = {kx * kx, kx * ky, ky * ky, kx, ky, 1.0};
-  // sum over pixels of P Q p for the product p of their two gradients.
+  // sum over the pixels of P Q p, p the product of their gradients numbered p.
   auto pair = [&](const Polynomial& P, const Polynomial& Q, int p) {
     double s = 0;
     for (int a = 0; a < P.terms; ++a)
-      for (int b = 0; b < Q.terms; ++b)
-        s += P.term[a].c * Q.term[b].c * M[momentIndex(p, P.term[a].i + Q.term[b].i, P.term[a].j + Q.term[b].j)];
+      for (int b = 0; b < Q.terms; ++b) {
+        const Monomial &m = P.term[a], &n = Q.term[b];
+        s += m.c * n.c * iz_power[m.k + n.k] * M[momentIndex(p, m.i + n.i, m.j + n.j)];
+      }
     return s * scale[p];
   };
-  const Polynomial one = {{{1, 0, 0}}, 1};
   int k = 0;
   for (int a = 0; a < 6; ++a)
     for (int b = a; b < 6; ++b, ++k)
-      total[k] += pair(A[a], A[b], 0) + pair(A[a], B[b], 1) + pair(B[a], A[b], 1) + pair(B[a], B[b], 2);
-  for (int a = 0; a < 6; ++a, ++k) total[k] += pair(A[a], one, 3) + pair(B[a], one, 4);
+      total[k] += pair(kA[a], kA[b], 0) + pair(kA[a], kB[b], 1) + pair(kB[a], kA[b], 1) + pair(kB[a], kB[b], 2);
+  for (int a = 0; a < 6; ++a, ++k) total[k] += pair(kA[a], kOne, 3) + pair(kB[a], kOne, 4);
   total[k] += M[momentIndex(5, 0, 0)];
 }
 
@@ -210,15 +212,20 @@ void MomentPass(const PhotometricPassInput& in, const TukeyScale& scale, double*
     bands = 0;
   };
   // Powers y, y^2, y^3, y^4 of a band's rows, read by every column (from
-  // memory, a broadcast costs a load, not a shuffle).
-  float powers[kBandRows][4];
-  const double inv_py = 1.0 / cam.py;
+  // memory, a broadcast costs a load, not a shuffle); computed in double
+  // vectors, as each strip of the library's (lib/src/photometric.cpp) makes
+  // its own table.
+  const hn::ScalableTag<double> dw;
+  const hn::Rebind<float, decltype(dw)> dfw;
+  static_assert(kBandRows % hn::MaxLanes(dw) == 0);
+  HWY_ALIGN float powers[4][kBandRows];
+  const auto inv_py = hn::Set(dw, 1.0 / cam.py);
   for (int v0 = v_begin; v0 < v_end; v0 += kBandRows) {
     const int v1 = std::min(v0 + kBandRows, v_end);
-    for (int v = v0; v < v1; ++v) {
-      const double y = (v - cam.v0) * inv_py;
-      double yk = 1;
-      for (float& power : powers[v - v0]) power = static_cast<float>(yk *= y);
+    for (int r = 0; r < v1 - v0; r += static_cast<int>(hn::Lanes(dw))) {
+      const auto y = hn::Mul(hn::Iota(dw, v0 + r - cam.v0), inv_py);
+      auto yk = y;
+      for (int k = 0; k < 4; ++k, yk = hn::Mul(yk, y)) hn::Store(hn::DemoteTo(dfw, yk), dfw, powers[k] + r);
     }
     for (int u = u_begin; u < u_end; u += lanes) {
       const int start = std::min(u, u_end - lanes);
@@ -247,8 +254,9 @@ void MomentPass(const PhotometricPassInput& in, const TukeyScale& scale, double*
         }
         const V products[kProducts] = {hn::Mul(du, wdu), hn::Mul(du, wdv), hn::Mul(dv, wdv),
                                        hn::Mul(e, wdu),  hn::Mul(e, wdv),  hn::Mul(e, e)};
-        const float* yp = powers[v - v0];
-        const V y[4] = {hn::Set(d, yp[0]), hn::Set(d, yp[1]), hn::Set(d, yp[2]), hn::Set(d, yp[3])};
+        const int r = v - v0;
+        const V y[4] = {hn::Set(d, powers[0][r]), hn::Set(d, powers[1][r]), hn::Set(d, powers[2][r]),
+                        hn::Set(d, powers[3][r])};
         for (int p = 0; p < kProducts; ++p) {
           V* sp = s + kColumnOffset[p];
           sp[0] = hn::Add(products[p], sp[0]);
