@@ -64,48 +64,29 @@ constexpr float gradientScale(GradientFilter f) {
   return f == GradientFilter::central ? 0.5f : f == GradientFilter::sobel ? 0.125f : 1.0f / 8418.0f;
 }
 
-// I(p) - I(q) for Lanes(d) pixels, in 16-bit lanes (exact: |I(p) - I(q)| <=
-// 255), and into float: one conversion per difference instead of one per
-// pixel load (the photometric pass is bound by its vector instructions).
-template <class D>
-HWY_INLINE hn::Vec<hn::Rebind<std::int16_t, D>> Difference16(D, const std::uint8_t* p, const std::uint8_t* q) {
-  const hn::Rebind<std::uint8_t, D> d8;
-  const hn::Rebind<std::int16_t, D> d16;
-  return hn::Sub(hn::PromoteTo(d16, hn::LoadU(d8, p)), hn::PromoteTo(d16, hn::LoadU(d8, q)));
-}
-
-template <class D>
-HWY_INLINE hn::Vec<D> ToFloat(D d, hn::Vec<hn::Rebind<std::int16_t, D>> v) {
-  return hn::ConvertTo(d, hn::PromoteTo(hn::Rebind<std::int32_t, D>(), v));
-}
-
 // Unnormalised dI/du and dI/dv at the pixels p[0 .. Lanes(d)), p pointing at
-// the first pixel of row v; multiply by gradientScale(kFilter). Every filter
-// is a sum of differences of opposite taps, each exact in 16 bits (Sobel's
-// whole sums too, |sum| <= 1020), so the values are those of the taps
-// converted one by one.
+// the first pixel of row v; multiply by gradientScale(kFilter).
 template <GradientFilter kFilter, class D>
 HWY_INLINE void GradientSums(D d, const std::uint8_t* p, std::ptrdiff_t stride, hn::Vec<D>& du, hn::Vec<D>& dv) {
-  auto at = [&](int su, int sv) { return p + static_cast<std::ptrdiff_t>(sv) * stride + su; };
-  // I(su, sv) - I(-su, -sv) about the pixel.
-  auto opposite = [&](int su, int sv) { return Difference16(d, at(su, sv), at(-su, -sv)); };
+  auto at = [&](int su, int sv) { return LoadPixels(d, p + static_cast<std::ptrdiff_t>(sv) * stride + su); };
   if constexpr (kFilter == GradientFilter::central) {
-    du = ToFloat(d, opposite(1, 0));
-    dv = ToFloat(d, opposite(0, 1));
+    du = hn::Sub(at(1, 0), at(-1, 0));
+    dv = hn::Sub(at(0, 1), at(0, -1));
   } else if constexpr (kFilter == GradientFilter::sobel) {
-    // 2 (I(1, 0) - I(-1, 0)) + (I(1, -1) - I(-1, -1)) + (I(1, 1) - I(-1, 1)), and its transpose.
-    const auto across = [&](int su, int sv) { return Difference16(d, at(su, sv), at(-su, sv)); };
-    const auto down = [&](int su, int sv) { return Difference16(d, at(su, sv), at(su, -sv)); };
-    const auto h = opposite(1, 0), v = opposite(0, 1);
-    du = ToFloat(d, hn::Add(hn::Add(h, h), hn::Add(across(1, -1), across(1, 1))));
-    dv = ToFloat(d, hn::Add(hn::Add(v, v), hn::Add(down(-1, 1), down(1, 1))));
+    const auto two = hn::Set(d, 2.0f);
+    const auto right = hn::Add(hn::MulAdd(two, at(1, 0), at(1, -1)), at(1, 1));
+    const auto left = hn::Add(hn::MulAdd(two, at(-1, 0), at(-1, -1)), at(-1, 1));
+    const auto down = hn::Add(hn::MulAdd(two, at(0, 1), at(-1, 1)), at(1, 1));
+    const auto up = hn::Add(hn::MulAdd(two, at(0, -1), at(-1, -1)), at(1, -1));
+    du = hn::Sub(right, left);
+    dv = hn::Sub(down, up);
   } else {
     // ViSP's 7-tap filter, taps 2047, 913, 112 (see gradient.hpp).
     const auto t1 = hn::Set(d, 2047.0f), t2 = hn::Set(d, 913.0f), t3 = hn::Set(d, 112.0f);
     auto taps = [&](int su, int sv) {
-      const auto d1 = ToFloat(d, opposite(su, sv));
-      const auto d2 = ToFloat(d, opposite(2 * su, 2 * sv));
-      const auto d3 = ToFloat(d, opposite(3 * su, 3 * sv));
+      const auto d1 = hn::Sub(at(su, sv), at(-su, -sv));
+      const auto d2 = hn::Sub(at(2 * su, 2 * sv), at(-2 * su, -2 * sv));
+      const auto d3 = hn::Sub(at(3 * su, 3 * sv), at(-3 * su, -3 * sv));
       return hn::MulAdd(t1, d1, hn::MulAdd(t2, d2, hn::Mul(t3, d3)));
     };
     du = taps(1, 0);

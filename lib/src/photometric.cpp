@@ -64,7 +64,7 @@ namespace {
 // origin. Columns rather than rows: the vectorised pass walks each column of
 // 16 pixels down the rows (docs/derivation.md [photometric-moments]), and a
 // short walk pays its start-up again and again (eight row strips took
-// 37.9 us a frame, eight column strips 31.4 and one strip 28.8, at
+// 36.5 us a frame, eight column strips 28.6 and one strip 26.3, at
 // 320 x 240 on one thread). Strips start at multiples of kStripAlignment
 // columns, so that the kernel's columns fill up inside each strip.
 constexpr int kStrips = 8;
