@@ -213,8 +213,8 @@ void MomentPass(const PhotometricPassInput& in, const TukeyScale& scale, double*
   };
   // Powers y, y^2, y^3, y^4 of a band's rows, read by every column (from
   // memory, a broadcast costs a load, not a shuffle); computed in double
-  // vectors, as each strip of the library's (lib/src/photometric.cpp) makes
-  // its own table.
+  // vectors, since every call makes its own table and a caller may cut an
+  // image into several calls.
   const hn::ScalableTag<double> dw;
   const hn::Rebind<float, decltype(dw)> dfw;
   static_assert(kBandRows % hn::MaxLanes(dw) == 0);
