@@ -121,6 +121,15 @@ using namespace histvs::kernels::photometric_simd;
 template <class D>
 using Accumulators = LaneSums<kSums, D>;
 
+// Tukey's biweight of the errors e (photometric_pass.hpp): with
+// r = (e - median) inv_cut, (1 - r^2)^2 where |r| < 1, else 0.
+template <class D>
+HWY_INLINE hn::Vec<D> TukeyWeight(D d, hn::Vec<D> e, hn::Vec<D> median, hn::Vec<D> inv_cut) {
+  const auto r = hn::Mul(hn::Sub(e, median), inv_cut);
+  const auto t = hn::NegMulAdd(r, r, hn::Set(d, 1.0f));  // 1 - r^2, positive exactly when |r| < 1
+  return hn::IfThenElseZero(hn::Gt(t, hn::Zero(d)), hn::Mul(t, t));
+}
+
 // Pixels u + skip .. u + Lanes(d) of the row; the first `skip` lanes were
 // counted by the previous block and are zeroed (their e and gradient, which
 // makes L_I zero too). kRobust weighs each pixel's L_I^T L_I and L_I^T e by
@@ -156,9 +165,7 @@ HWY_INLINE void AccumulateBlock(D d, const RowParams& r, int u, int skip, Accumu
   // wl = w L_I (the robust pass) or L_I.
   V wl[6];
   if constexpr (kRobust) {
-    const V rr = hn::Mul(hn::Sub(e, hn::Set(d, r.median)), hn::Set(d, r.inv_cut));
-    const V t = hn::NegMulAdd(rr, rr, one);  // 1 - r^2, positive exactly when |r| < 1
-    const V w = hn::IfThenElseZero(hn::Gt(t, hn::Zero(d)), hn::Mul(t, t));
+    const V w = TukeyWeight(d, e, hn::Set(d, r.median), hn::Set(d, r.inv_cut));
     for (int a = 0; a < 6; ++a) wl[a] = hn::Mul(w, li[a]);
   } else {
     for (int a = 0; a < 6; ++a) wl[a] = li[a];
@@ -246,9 +253,7 @@ void MomentPass(const PhotometricPassInput& in, const TukeyScale& scale, double*
         }
         V wdu = du, wdv = dv;
         if constexpr (kRobust) {
-          const V rr = hn::Mul(hn::Sub(e, median), inv_cut);
-          const V t = hn::NegMulAdd(rr, rr, one);  // 1 - r^2, positive exactly when |r| < 1
-          const V w = hn::IfThenElseZero(hn::Gt(t, hn::Zero(d)), hn::Mul(t, t));
+          const V w = TukeyWeight(d, e, median, inv_cut);
           wdu = hn::Mul(w, du);
           wdv = hn::Mul(w, dv);
         }
