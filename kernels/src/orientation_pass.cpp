@@ -27,7 +27,11 @@ void pass(const OrientationPassInput& in, const Pixel* pixels, double* table) {
   constexpr int cols = kOrientationColumns;
   std::fill(table, table + orientationTableSize(in), 0.0);
   const Intrinsics& cam = in.camera;
-  const double a = in.bins / (2 * M_PI);
+  double level_cos[kOrientationLevels], level_sin[kOrientationLevels];
+  for (int l = 0; l < kOrientationLevels; ++l) {
+    level_cos[l] = std::cos(2 * M_PI * l / kOrientationLevels);
+    level_sin[l] = std::sin(2 * M_PI * l / kOrientationLevels);
+  }
   for (int k = 0; k < in.window_count; ++k) {
     const Window& win = in.windows[k];
     double* t = table + static_cast<std::size_t>(k) * in.bins * cols;
@@ -40,19 +44,13 @@ void pass(const OrientationPassInput& in, const Pixel* pixels, double* table) {
         normalisedGradient(in, pixels, u, v, gx, gy);
         const double m = std::hypot(gx, gy);
         if (m == 0) continue;  // no orientation, and no weight
-        // docs/derivation.md [orientation-histogram]: the angle over the
-        // circle, the floor convention of [floor-convention] wrapped.
-        double tbar = std::atan2(gy, gx) * a;
-        // An angle within kSnap of a bin edge is taken on it: 8-bit images
-        // put many gradients exactly on an edge (0, 45, 90 deg...), and the
-        // vectorised pass, computing in float, must see them there too.
-        const double edge = std::round(tbar);
-        if (std::abs(tbar - edge) < kOrientationSnap) tbar = edge;
-        if (tbar < 0) tbar += in.bins;
-        int i0 = static_cast<int>(std::floor(tbar));
-        if (i0 >= in.bins) i0 = 0, tbar = 0;
+        // docs/derivation.md [orientation-levels]: the angle's level, binned
+        // at the level's angle, whose direction replaces the pixel's own.
+        const int level = orientationLevel(gx, gy);
+        const double tbar = static_cast<double>(level) * in.bins / kOrientationLevels;
+        const int i0 = static_cast<int>(std::floor(tbar));
         const double f = tbar - i0;
-        const double ex = gx / m, ey = gy / m;  // unit gradient; its perpendicular is (-ey, ex)
+        const double ex = level_cos[level], ey = level_sin[level];  // its perpendicular is (-ey, ex)
 
         // The flow's Jacobian d[Lx; Ly]/d(x, y) at the pixel
         // (docs/derivation.md [flow-jacobian]).
@@ -118,6 +116,11 @@ void pass(const OrientationPassInput& in, const Pixel* pixels, double* table) {
 }
 
 }  // namespace
+
+int orientationLevel(double gx, double gy) {
+  const int level = static_cast<int>(std::floor(std::atan2(gy, gx) * (kOrientationLevels / (2 * M_PI)) + 0.5));
+  return level < 0 ? level + kOrientationLevels : level % kOrientationLevels;
+}
 
 void orientationPassScalar(const OrientationPassInput& in, double* table) {
   if (in.float_image)

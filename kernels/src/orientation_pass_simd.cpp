@@ -1,18 +1,18 @@
 // Vectorised gradient-orientation histogram pass, compiled once per Highway
 // target by foreach_target.h. Two walks:
-// - Separable (the kernel form at constant depth, the default): rows go by
-//   once; each row's gradient orientations are computed once, and each group
-//   of windows sharing their columns adds the row's pixels once to a row
-//   table, which every window of the group holding the row adds, scaled by
-//   its v factors (docs/derivation.md [orientation-separable]).
+// - By level (the kernel form at constant depth, the default): bands of rows
+//   go by once; each pixel's gradient level, magnitude and q are computed
+//   once, and each pixel adds a row of 8 floats to its level's row in the
+//   table of every window holding it, the intensity pass's walk with the
+//   gradient's magnitude as a weight (docs/derivation.md
+//   [orientation-level-moments]); the levels' bins apply once per window.
 // - Window by window (the spline form, depth maps): per window and window
-//   row, vectors of pixels compute the gradient, its magnitude and angle,
+//   row, vectors of pixels compute the gradient, its magnitude and level,
 //   the flow-Jacobian terms and the window's kernel weights
-//   ([orientation-kernel-form], [orientation-spline-form]).
-// Either way transposes make a pixel's quantities one row (16 floats in the
-// separable walk, 20 padded to 24 in the other), added to its base bin's row
-// of a float table, flushed into the double table every few rows so that
-// float sums stay short.
+//   ([orientation-kernel-form], [orientation-spline-form]); transposes make
+//   a pixel's 20 quantities one row (padded to 24), added to its base bin's
+//   row of a float table, flushed into the double table every few rows so
+//   that float sums stay short.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -25,11 +25,11 @@
 namespace histvs::kernels::orientation_simd {
 constexpr int kPadded = 24;            // kOrientationColumns rounded up to three 8-float rows
 constexpr int kMaxBins = 64;           // OrientationServoOptions allows 4..64
-constexpr int kFlushPixels = 2048;     // pixel visits between flushes into double
-constexpr int kMaxLanes = 8;
-// Windows the separable pass takes in one call (a 16 x 16 grid); more go
-// one by one.
-constexpr int kMaxSeparableWindows = 256;
+constexpr int kFlushPixels = 2048;     // pixel visits between flushes into double (window by window)
+constexpr int kMaxLanes = 16;          // of the widest vector any walk uses
+// Windows the level pass takes in one call (a 16 x 16 grid); more go one
+// by one.
+constexpr int kMaxLevelWindows = 256;
 
 // A window's width rounded up to whole vectors of every target.
 inline int paddedWidth(const Window& w) {
@@ -40,45 +40,87 @@ inline std::size_t windowScratchFloats(const OrientationPassInput& in) {
   return 2 * (static_cast<std::size_t>(std::max(in.image.width, 0)) + kMaxLanes);
 }
 
-// The separable pass's scratch: per image column the row's gradient, m,
-// m ey^2, m ex ey, fraction and base bin; per window (used for group leaders) its u
-// factors wu and px dwu, padded; per window its float table.
-struct SeparableScratch {
-  float *gx, *gy, *m, *meyy, *mexy, *f, *base, *wu, *dwu, *tables;
-  int offset[kMaxSeparableWindows];  // of a window's u factors in wu and dwu
+// The level pass's scratch, 64-byte aligned: per image column the row's
+// gradient, and a band's m, q and table offsets; per window its F1, F2 per
+// column (used for group leaders), padded, its float level tables and its
+// double level sums.
+constexpr int kLevelRow = 8;  // floats of a level's row: the 8 sums of [orientation-level-moments]
+constexpr std::size_t kLevelFloats = static_cast<std::size_t>(kOrientationLevels) * kLevelRow;
+// Copies of a window's float level table, chosen by column parity: pixels
+// next to each other, which often share a level, add to different copies,
+// so an add need not wait for the previous one's store.
+constexpr int kLevelCopies = 2;
+static_assert((kLevelCopies & (kLevelCopies - 1)) == 0, "copies are chosen by the low bits of the column");
+// Pixel visits of a window between flushes of its float tables into double
+// (each accumulator then takes at most half of them); a window of a 5 x 5
+// grid on 320 x 240 images is never flushed before it ends.
+constexpr int kLevelFlushVisits = 8192;
+constexpr std::size_t kAlignFloats = 16;
+// Image rows per band of the level pass, on a fixed grid of image rows, so
+// that every window meets the same bands whichever windows it is walked with.
+constexpr int kLevelBand = 16;
+constexpr int kMaxActive = 3;  // windows of a group one walk of a band adds to
+
+struct LevelScratch {
+  float *gx, *gy, *m, *q;
+  std::int32_t* at;  // per pixel of the band: its row in a window's tables (copy and level)
+  float* factors;  // per window: 2 kLevelRow floats per column (F1, then F2)
+  float* tables;   // per window: kLevelCopies x kLevelFloats
+  double* sums;    // per window: kLevelFloats
+  int offset[kMaxLevelWindows];  // of a window's factors, in columns
 };
 
-inline std::size_t separableColumnFloats(const OrientationPassInput& in) {
-  return static_cast<std::size_t>(std::max(in.image.width, 0)) + kMaxLanes;
+inline std::size_t levelColumnFloats(const OrientationPassInput& in) {
+  return (static_cast<std::size_t>(std::max(in.image.width, 0)) + kMaxLanes + kAlignFloats - 1) / kAlignFloats *
+         kAlignFloats;
 }
 
-inline std::size_t separableScratchFloats(const OrientationPassInput& in) {
-  if (in.window_count > kMaxSeparableWindows) return 0;
-  std::size_t factors = 0;
-  for (int k = 0; k < in.window_count; ++k) factors += static_cast<std::size_t>(paddedWidth(in.windows[k]));
-  return 7 * separableColumnFloats(in) + 2 * factors +
-         static_cast<std::size_t>(in.window_count) * static_cast<std::size_t>(std::max(in.bins, 0)) * kPadded;
+inline std::size_t levelScratchFloats(const OrientationPassInput& in) {
+  if (in.window_count > kMaxLevelWindows) return 0;
+  std::size_t columns = 0;
+  for (int k = 0; k < in.window_count; ++k) columns += static_cast<std::size_t>(paddedWidth(in.windows[k]));
+  const auto n = static_cast<std::size_t>(std::max(in.window_count, 0));
+  return kAlignFloats + (2 + 3 * kLevelBand) * levelColumnFloats(in) + 2 * kLevelRow * columns +
+         n * (kLevelCopies + 2) * kLevelFloats;
 }
 
-inline SeparableScratch carveSeparable(const OrientationPassInput& in, float* scratch) {
-  const std::size_t column = separableColumnFloats(in);
-  SeparableScratch s;
-  s.gx = scratch;
+inline LevelScratch carveLevels(const OrientationPassInput& in, float* scratch) {
+  constexpr std::uintptr_t bytes = kAlignFloats * sizeof(float);
+  const auto addr = reinterpret_cast<std::uintptr_t>(scratch);
+  float* p = scratch + (((addr + bytes - 1) & ~(bytes - 1)) - addr) / sizeof(float);
+  const std::size_t column = levelColumnFloats(in);
+  LevelScratch s;
+  s.gx = p;
   s.gy = s.gx + column;
   s.m = s.gy + column;
-  s.meyy = s.m + column;
-  s.mexy = s.meyy + column;
-  s.f = s.mexy + column;
-  s.base = s.f + column;
-  int factors = 0;
+  s.q = s.m + kLevelBand * column;
+  s.at = reinterpret_cast<std::int32_t*>(s.q + kLevelBand * column);
+  int columns = 0;
   for (int k = 0; k < in.window_count; ++k) {
-    s.offset[k] = factors;
-    factors += paddedWidth(in.windows[k]);
+    s.offset[k] = columns;
+    columns += paddedWidth(in.windows[k]);
   }
-  s.wu = s.base + column;
-  s.dwu = s.wu + factors;
-  s.tables = s.dwu + factors;
+  s.factors = s.q + 2 * kLevelBand * column;
+  s.tables = s.factors + 2 * kLevelRow * static_cast<std::size_t>(columns);
+  s.sums = reinterpret_cast<double*>(s.tables + static_cast<std::size_t>(in.window_count) * kLevelCopies * kLevelFloats);
   return s;
+}
+
+// The direction of each level, in double, as orientationPassScalar takes it.
+struct LevelDirections {
+  double ex[kOrientationLevels], ey[kOrientationLevels];
+};
+
+inline const LevelDirections& levelDirections() {
+  static const LevelDirections dirs = [] {
+    LevelDirections d;
+    for (int l = 0; l < kOrientationLevels; ++l) {
+      d.ex[l] = std::cos(2 * M_PI * l / kOrientationLevels);
+      d.ey[l] = std::sin(2 * M_PI * l / kOrientationLevels);
+    }
+    return d;
+  }();
+  return dirs;
 }
 }  // namespace histvs::kernels::orientation_simd
 #endif  // HISTVS_KERNELS_ORIENTATION_PASS_SIMD_SHARED_
@@ -116,9 +158,9 @@ HWY_INLINE V ReciprocalSqrt(D d, V x) {
   return hn::Mul(r, hn::NegMulAdd(hn::Mul(hn::Set(d, 0.5f), x), hn::Mul(r, r), hn::Set(d, 1.5f)));
 }
 
-// atan(t) for t in [0, 1]: t P(t^2), P of degree 7 fitted to near-minimax
-// (Lawson's iteration); at most 1.3e-7 from atan in float, against the
-// 1e-4 bin of the snap to bin edges.
+// atan(t) for t in [-1, 1]: t P(t^2), P of degree 7 fitted to near-minimax
+// (Lawson's iteration); at most 1.3e-7 from atan in float, 5e-6 of a level
+// once doubled into the angle.
 template <class D, class V = hn::Vec<D>>
 HWY_INLINE V AtanUnit(D d, V t) {
   const V z = hn::Mul(t, t);
@@ -133,33 +175,18 @@ HWY_INLINE V AtanUnit(D d, V t) {
   return hn::Mul(t, p);
 }
 
-// atan2(y, x) in (-pi, pi] from atan on [0, 1]: the octant of (x, y)
-// folded onto the first, then unfolded.
-template <class D, class V = hn::Vec<D>>
-HWY_INLINE V Atan2(D d, V y, V x) {
-  const V ax = hn::Abs(x), ay = hn::Abs(y);
-  const V hi = hn::Max(ax, ay), lo = hn::Min(ax, ay);
-  const auto nonzero = hn::Gt(hi, hn::Zero(d));
-  // lo <= hi, so the ratio stays at most 1 but for the estimate's rounding.
-  V t = AtanUnit(
-      d, hn::IfThenElseZero(nonzero, hn::Min(hn::Mul(lo, Reciprocal(d, hn::IfThenElse(nonzero, hi, hn::Set(d, 1.0f)))),
-                                             hn::Set(d, 1.0f))));
-  t = hn::IfThenElse(hn::Gt(ay, ax), hn::Sub(hn::Set(d, static_cast<float>(M_PI / 2)), t), t);
-  t = hn::IfThenElse(hn::Lt(x, hn::Zero(d)), hn::Sub(hn::Set(d, static_cast<float>(M_PI)), t), t);
-  return hn::IfThenElse(hn::Lt(y, hn::Zero(d)), hn::Neg(t), t);
-}
-
-// A vector of pixels' gradient magnitude m, unit direction (ex, ey) and
-// angle, as base bin (a float) and fraction (docs/derivation.md
-// [orientation-histogram]); m, ex and ey are zero where the gradient vanishes.
+// A vector of pixels' gradient magnitude m, angle level (as a float), the
+// level's direction (ex, ey) and its base bin (a float) and fraction
+// (docs/derivation.md [orientation-levels]); m, ex and ey are zero where the
+// gradient vanishes.
 template <class D>
 struct Orientation {
-  hn::Vec<D> m, ex, ey, base, f;
+  hn::Vec<D> m, ex, ey, level, base, f;
   hn::Mask<D> keep;
 };
 
 template <class D>
-HWY_INLINE Orientation<D> OrientationOf(D d, hn::Vec<D> gx, hn::Vec<D> gy, float a, int bins) {
+HWY_INLINE Orientation<D> OrientationOf(D d, hn::Vec<D> gx, hn::Vec<D> gy, int bins) {
   using V = hn::Vec<D>;
   const V zero = hn::Zero(d), one = hn::Set(d, 1.0f);
   Orientation<D> o;
@@ -168,18 +195,30 @@ HWY_INLINE Orientation<D> OrientationOf(D d, hn::Vec<D> gx, hn::Vec<D> gy, float
   o.keep = hn::Gt(m2, zero);
   const V inv_m = hn::IfThenElseZero(o.keep, ReciprocalSqrt(d, hn::IfThenElse(o.keep, m2, one)));
   o.m = hn::Mul(m2, inv_m);
-  o.ex = hn::Mul(gx, inv_m);
-  o.ey = hn::Mul(gy, inv_m);
-  const V nbins = hn::Set(d, static_cast<float>(bins));
-  V tbar = hn::Mul(Atan2(d, gy, gx), hn::Set(d, a));
-  const V edge = hn::Round(tbar);
-  tbar = hn::IfThenElse(hn::Lt(hn::Abs(hn::Sub(tbar, edge)), hn::Set(d, static_cast<float>(kOrientationSnap))), edge,
-                        tbar);
-  tbar = hn::IfThenElse(hn::Lt(tbar, zero), hn::Add(tbar, nbins), tbar);
-  V fl = hn::Floor(tbar);
-  const auto wrap = hn::Ge(fl, nbins);
-  o.base = hn::IfThenElseZero(hn::Not(wrap), fl);
-  o.f = hn::Sub(hn::IfThenElseZero(hn::Not(wrap), tbar), o.base);
+  const V ex = hn::Mul(gx, inv_m), ey = hn::Mul(gy, inv_m);
+  // The angle in levels from its half, atan(gy / (m + |gx|)) on [-pi/4,
+  // pi/4]: theta = 2 half where gx >= 0, pi - 2 half (mod 2 pi) where gx < 0.
+  const V den = hn::IfThenElse(o.keep, hn::Add(o.m, hn::Abs(gx)), one);
+  const V half = hn::Mul(AtanUnit(d, hn::Mul(gy, Reciprocal(d, den))),
+                         hn::Set(d, static_cast<float>(kOrientationLevels / M_PI)));
+  const V s = hn::IfThenElse(hn::Lt(gx, zero), hn::Sub(hn::Set(d, kOrientationLevels / 2.0f), half), half);
+  // The nearest level centre, and the level's direction: the gradient's
+  // turned back by the angle from the centre, at most half a level
+  // (0.0123 rad), whose sine and cosine two terms give to float rounding.
+  const V nearest = hn::Floor(hn::Add(s, hn::Set(d, 0.5f)));
+  const V dt = hn::Mul(hn::Sub(s, nearest), hn::Set(d, static_cast<float>(2 * M_PI / kOrientationLevels)));
+  const V dt2 = hn::Mul(dt, dt);
+  const V c = hn::NegMulAdd(dt2, hn::Set(d, 0.5f), one);
+  const V sn = hn::Mul(dt, hn::NegMulAdd(dt2, hn::Set(d, 1.0f / 6), one));
+  o.ex = hn::MulAdd(ex, c, hn::Mul(ey, sn));
+  o.ey = hn::MulSub(ey, c, hn::Mul(ex, sn));
+  o.level = hn::IfThenElse(hn::Lt(nearest, zero), hn::Add(nearest, hn::Set(d, static_cast<float>(kOrientationLevels))),
+                           nearest);
+  // level bins / levels is exact in float: the same base and fraction as in double.
+  const V tbar = hn::Mul(hn::Mul(o.level, hn::Set(d, static_cast<float>(bins))),
+                         hn::Set(d, 1.0f / kOrientationLevels));
+  o.base = hn::Floor(tbar);
+  o.f = hn::Sub(tbar, o.base);
   return o;
 }
 
@@ -191,7 +230,7 @@ struct RowInput {
   float y = 0, wv = 0, dwv_py = 0;  // the row's y and the window's v factors
   float iz = 0;                     // 1 / Z at constant depth
   float kx = 0, ky = 0;             // px and py times the filter's normalisation
-  float u0 = 0, inv_px = 0, px = 0, py = 0, a = 0;
+  float u0 = 0, inv_px = 0, px = 0, py = 0;
   int bins = 0;
 };
 
@@ -218,7 +257,7 @@ HWY_INLINE void PixelRows(D d, const RowInput& r, const float* wu, const float* 
   auto gradient = [&](int du_off, int dv_off, V& gx, V& gy) { NormalisedGradient<kFilter>(d, r, u, du_off, dv_off, gx, gy); };
   V gx, gy;
   gradient(0, 0, gx, gy);
-  const Orientation<D> o = OrientationOf(d, gx, gy, r.a, r.bins);
+  const Orientation<D> o = OrientationOf(d, gx, gy, r.bins);
   const V m = o.m, ex = o.ex, ey = o.ey, f = o.f;
   auto keep = o.keep;
   if (skip > 0) keep = hn::AndNot(hn::FirstN(d, static_cast<std::size_t>(skip)), keep);
@@ -296,22 +335,20 @@ HWY_INLINE void PixelRows(D d, const RowInput& r, const float* wu, const float* 
   StoreRows8<kPadded>(d, q2, rows + 16);
 }
 
-// Adds each of n pixels' kWidth-float rows to the row of its base bin in a
-// float table of kWidth floats per bin; pixel j to copy j % kCopies of the
-// table, copies kMaxBins * kWidth floats apart.
-template <int kCopies = 1, int kWidth = kPadded>
+// Adds each of n pixels' kPadded-float rows to the row of its base bin in a
+// float table of kPadded floats per bin.
 HWY_INLINE void AddRows(float* HWY_RESTRICT ftable, const float* HWY_RESTRICT rows, const std::int32_t* base, int n) {
   // 8 lanes at most: a row's 8-float blocks were stored one by one
   // (StoreRows8), and a wider load of two of them could not be forwarded
   // from those stores, so it would wait for them to reach the cache.
   const RowTag d;
   constexpr int kStep = static_cast<int>(hn::MaxLanes(RowTag()));
-  static_assert(kWidth % kStep == 0);
+  static_assert(kPadded % kStep == 0);
   HWY_UNROLL(8)
   for (int j = 0; j < n; ++j) {
-    float* row = ftable + (j % kCopies) * (kMaxBins * kWidth) + base[j] * kWidth;
-    for (int c = 0; c < kWidth; c += kStep)
-      hn::StoreU(hn::Add(hn::LoadU(d, row + c), hn::LoadU(d, rows + j * kWidth + c)), d, row + c);
+    float* row = ftable + base[j] * kPadded;
+    for (int c = 0; c < kPadded; c += kStep)
+      hn::StoreU(hn::Add(hn::LoadU(d, row + c), hn::LoadU(d, rows + j * kPadded + c)), d, row + c);
   }
 }
 
@@ -327,13 +364,12 @@ RowInput rowInputFor(const OrientationPassInput& in, GradientFilter filter) {
   r.inv_px = static_cast<float>(1.0 / cam.px);
   r.px = static_cast<float>(cam.px);
   r.py = static_cast<float>(cam.py);
-  r.a = static_cast<float>(in.bins / (2 * M_PI));
   r.bins = in.bins;
   return r;
 }
 
 // Every window on its own: the spline form, depth maps, and layouts the
-// separable pass below does not take.
+// level pass below does not take.
 template <GradientFilter kFilter, bool kDepthMap, JacobianForm kForm>
 void WindowPass(const OrientationPassInput& in, double* table, float* scratch) {
   const RowTag d;
@@ -391,97 +427,16 @@ void WindowPass(const OrientationPassInput& in, double* table, float* scratch) {
   }
 }
 
-// The separable pass (docs/derivation.md [orientation-separable]): the
-// kernel form at constant depth. A pixel's quantities depend on the window
-// only through w = wu wv, cx = px dwu wv and cy = py wu dwv, so with the v
-// factors taken out they split into a part carried by wv and a part carried
-// by py dwv, each a product of the pixel's (m, m ey^2, m ex ey, f), its x and
-// the window's u factors. Rows go by once: each row's orientations are
-// computed once, each group of windows with the same columns adds the row's
-// pixels once to a row table (kRowFloats per bin, the layout below), and
-// every window of the group that holds the row adds that table, scaled by its
-// (wv, py dwv), to its own float table (kPadded floats per bin).
-//
-// Row table: the part carried by wv, then the two sums of the part carried
-// by py dwv that are not A or B (q = wu m [0, -Zi, Zi y, 1 + y^2, -x y, -x]
-// is A or its sum with x times a constant of the row):
-//   0 A  1 B  2 X0  3 X2  4 X3  5 X4  6 X5  7 Y0
-//   8 Y2  9 Y3  10 Y4  11 Y5  12 R3  13 R4  14 wu x m  15 f wu x m
-// Window table: the first 14 the same (times wv), then the q part (times py dwv)
-//   14 qX1  15 qX2  16 qX3  17 qX4  18 qX5  19 qY1  20 qY2  21 qY3  22 qY4  23 qY5
-// and at constant depth R0 = R1 = R2 = 0, R5 = A ([orientation-separable]).
-constexpr int kCarriedByWv = 14;
-constexpr int kRowFloats = 16;
-// Copies of the row table, chosen by lane: neighbouring pixels, which in
-// smooth images share a bin, add to different copies, so an add does not
-// wait for the one before it to be stored.
-constexpr int kRowCopies = 2;
-
-// Row-table values of pixels u .. u + Lanes(d) of one window group.
-template <class D>
-HWY_INLINE void SeparableRows(D d, const float* m_row, const float* meyy_row, const float* mexy_row,
-                              const float* f_row, const float* wu, const float* dwu_px, float u_minus_u0,
-                              const RowInput& r, float* rows) {
-  using V = hn::Vec<D>;
-  const V m = hn::LoadU(d, m_row), meyy = hn::LoadU(d, meyy_row), mexy = hn::LoadU(d, mexy_row);
-  const V f = hn::LoadU(d, f_row);
-  const V wuv = hn::LoadU(d, wu), dwuv = hn::LoadU(d, dwu_px);
-  const V x = hn::Mul(hn::Iota(d, u_minus_u0), hn::Set(d, r.inv_px));
-  const V y = hn::Set(d, r.y), iz = hn::Set(d, r.iz), two = hn::Set(d, 2.0f);
-  const V mexx = hn::Sub(m, meyy);
-  const V wm = hn::Mul(wuv, m), dm = hn::Mul(dwuv, m), wxm = hn::Mul(wm, x);
-  const V pX0 = hn::Neg(hn::Mul(iz, dm));
-  const V pX2 = hn::Mul(iz, hn::MulAdd(dm, x, wm));
-  // wu (y (2 m - m ey^2) - x m ex ey) + y x dwu m
-  const V pX3 = hn::MulAdd(hn::Mul(y, dm), x, hn::Mul(wuv, hn::MulSub(y, hn::MulSub(two, m, meyy), hn::Mul(x, mexy))));
-  // wu (x (m ex^2 - 2 m) + y m ex ey) - dwu m (1 + x^2)
-  const V pX4 = hn::NegMulAdd(dm, hn::MulAdd(x, x, hn::Set(d, 1.0f)),
-                              hn::Mul(wuv, hn::MulAdd(x, hn::NegMulAdd(two, m, mexx), hn::Mul(y, mexy))));
-  const V pX5 = hn::Mul(y, dm);
-  const V pR3 = hn::Mul(wuv, hn::MulAdd(x, mexx, hn::Mul(y, mexy)));
-  const V pR4 = hn::Mul(wuv, hn::MulAdd(x, mexy, hn::Mul(y, meyy)));
-  const V q0[8] = {wm, hn::Mul(f, wm), pX0, pX2, pX3, pX4, pX5, hn::Mul(f, pX0)};
-  const V q1[8] = {hn::Mul(f, pX2), hn::Mul(f, pX3), hn::Mul(f, pX4), hn::Mul(f, pX5), pR3, pR4, wxm, hn::Mul(f, wxm)};
-  StoreRows8<kRowFloats>(d, q0, rows);
-  StoreRows8<kRowFloats>(d, q1, rows + 8);
-}
-
-// A window table's kPadded floats per bin into the table's 20 columns.
-inline void FlushSeparable(int bins, float* ftable, double* t) {
-  for (int b = 0; b < bins; ++b) {
-    const float* w = ftable + b * kPadded;
-    double* row = t + b * kOrientationColumns;
-    auto sum = [](float p, float q) { return static_cast<double>(p) + static_cast<double>(q); };
-    row[0] += w[0];
-    row[1] += w[1];
-    row[2] += w[2];
-    row[3] += w[14];
-    row[4] += sum(w[3], w[15]);
-    row[5] += sum(w[4], w[16]);
-    row[6] += sum(w[5], w[17]);
-    row[7] += sum(w[6], w[18]);
-    row[8] += w[7];
-    row[9] += w[19];
-    row[10] += sum(w[8], w[20]);
-    row[11] += sum(w[9], w[21]);
-    row[12] += sum(w[10], w[22]);
-    row[13] += sum(w[11], w[23]);
-    row[17] += w[12];
-    row[18] += w[13];
-    row[19] += w[0];
-  }
-  std::fill(ftable, ftable + bins * kPadded, 0.0f);
-}
-
 // Calls at(tag, u) on blocks of pixels covering [u_first, u_last): whole
-// vectors, the last one shifted back to end at u_last (so it rewrites what
-// the one before it wrote; `at` must store only), or single lanes when the
-// range is narrower than a vector.
+// vectors of up to 16 lanes, the last one shifted back to end at u_last (so
+// it rewrites what the one before it wrote; `at` must store only), or single
+// lanes when the range is narrower than a vector.
+using WideTag = hn::CappedTag<float, 16>;
 template <class At>
 HWY_INLINE void EachRowBlock(int u_first, int u_last, At&& at) {
-  const RowTag d;
+  const WideTag d;
   const hn::CappedTag<float, 1> d1;
-  constexpr int kLanes = static_cast<int>(hn::MaxLanes(RowTag()));
+  constexpr int kLanes = static_cast<int>(hn::MaxLanes(WideTag()));
   if (u_last - u_first >= kLanes) {
     for (int u = u_first; u < u_last; u += kLanes) at(d, std::min(u, u_last - kLanes));
   } else {
@@ -490,7 +445,7 @@ HWY_INLINE void EachRowBlock(int u_first, int u_last, At&& at) {
 }
 
 // The normalised gradient of pixels [u_first, u_last) of the row into gx and
-// gy (indexed by u): the only part of the separable pass that depends on the
+// gy (indexed by u): the only part of the level pass that depends on the
 // filter, so that the rest is compiled once.
 template <GradientFilter kFilter>
 void RowGradients(const RowInput& r, int u_first, int u_last, float* gx, float* gy) {
@@ -502,147 +457,348 @@ void RowGradients(const RowInput& r, int u_first, int u_last, float* gx, float* 
   });
 }
 
-void SeparablePass(const OrientationPassInput& in, double* table, float* scratch) {
+// The level pass (docs/derivation.md [orientation-level-moments]): the
+// kernel form at constant depth. With the angle taken by its level, every
+// factor of [orientation-kernel-form] that depends on the direction is a
+// constant of the level, so a pixel adds to its level's row of the window's
+// table 8 sums that do not: M (F1(u) W1(v) + F2(u) W2(v)), lane-wise, with
+// a = wu, b = px dwu, x per column, wv, g = py dwv, y per row, and M = m in
+// lanes 0-6, q = m (ex x + ey y) in lane 7:
+//   F1 = [a, b, a, b x, b x, b (1 + x^2), b, a]
+//   F2 = [0, 0, 0, a, a, a x, a x, 0]
+//   W1 = [wv, -wv/Z, -g/Z, wv/Z, wv y, -wv, wv y, wv]
+//   W2 = [0, 0, 0, (g y + wv)/Z, g (1 + y^2) + 2 wv y, -(g y + 2 wv), -g, 0].
+// The level's bin, fraction and direction apply once per level when the
+// window ends (FinishLevels). Rows go by once: each row's levels, m and q
+// are computed once, and each window of a group sharing its columns that
+// holds the row adds the row's pixels, F1 and F2 read once per pixel for
+// the group's windows. A window's sums depend on nothing but the window:
+// its rows in order, its columns' parity and its own flush schedule.
+using RowVec = hn::Vec<RowTag>;
+constexpr int kRowParts = static_cast<int>(kLevelRow / hn::MaxLanes(RowTag()));
+// Columns per block: as many as keep F1 and F2 of every column in registers
+// with room for the weights (32 vector registers on AVX-512, 16 elsewhere).
+constexpr int kBlockColumns = HWY_MAX(1, (HWY_TARGET <= HWY_AVX3 && HWY_ARCH_X86 ? 8 : 4) / kRowParts);
+
+// One image row of a block of kCB columns: each pixel adds M (F1 W1 + F2 W2)
+// to its level's row in the table of every slot in kMask. `w` is the row's
+// W1, W2 of each slot, t0, t1, t2 the slots' first table copies; at, m and q
+// point at the block's first column (`at`: the pixel's row in a window's
+// tables, its copy and level).
+template <int kMask, int kCB>
+HWY_INLINE void LevelBlockRow(const std::int32_t* HWY_RESTRICT at, const float* HWY_RESTRICT m,
+                              const float* HWY_RESTRICT q, const RowVec (&F1)[kCB][kRowParts],
+                              const RowVec (&F2)[kCB][kRowParts], const float* HWY_RESTRICT w, float* t0, float* t1,
+                              float* t2, const hn::Mask<RowTag> (&lane7)[kRowParts]) {
   const RowTag d;
-  const hn::RebindToSigned<RowTag> di;
-  constexpr int kLanes = static_cast<int>(hn::MaxLanes(RowTag()));
+  constexpr int kL = static_cast<int>(hn::MaxLanes(d));
+  RowVec W1[kMaxActive][kRowParts], W2[kMaxActive][kRowParts];
+  for (int s = 0; s < kMaxActive; ++s)
+    for (int p = 0; p < kRowParts; ++p) {
+      const bool on = (kMask >> s) & 1;
+      W1[s][p] = on ? hn::Load(d, w + s * 2 * kLevelRow + p * kL) : hn::Zero(d);
+      W2[s][p] = on ? hn::Load(d, w + s * 2 * kLevelRow + kLevelRow + p * kL) : hn::Zero(d);
+    }
+  float* const tables[kMaxActive] = {t0, t1, t2};
+  for (int c = 0; c < kCB; ++c) {
+    const RowVec mm = hn::Set(d, m[c]), qq = hn::Set(d, q[c]);
+    RowVec M[kRowParts];
+    for (int p = 0; p < kRowParts; ++p) M[p] = hn::IfThenElse(lane7[p], qq, mm);
+    for (int s = 0; s < kMaxActive; ++s) {
+      if (!((kMask >> s) & 1)) continue;
+      float* HWY_RESTRICT t = tables[s] + at[c];
+      for (int p = 0; p < kRowParts; ++p) {
+        const RowVec r = hn::Mul(M[p], hn::MulAdd(F2[c][p], W2[s][p], hn::Mul(F1[c][p], W1[s][p])));
+        hn::StoreU(hn::Add(hn::LoadU(d, t + p * kL), r), d, t + p * kL);
+      }
+    }
+  }
+}
+
+// What one band of rows holds for the blocks: per row the level, m and q
+// of every column (rows `stride` apart), and of one chunk of a group's
+// windows the slots holding the row (masks) and their weights.
+struct Band {
+  const std::int32_t* at;
+  const float *m, *q;
+  std::size_t stride;
+  int rows;
+  const std::uint8_t* masks;
+  const float* weights;  // kMaxActive * 2 * kLevelRow per row
+};
+
+// kCB columns from column u over the band's rows; F1, F2 loaded once.
+template <int kCB>
+HWY_NOINLINE void LevelBlock(const Band& b, const float* HWY_RESTRICT factors, int u,
+                             float* const (&tables)[kMaxActive]) {
+  const RowTag d;
+  constexpr int kL = static_cast<int>(hn::MaxLanes(d));
+  RowVec F1[kCB][kRowParts], F2[kCB][kRowParts];
+  for (int c = 0; c < kCB; ++c)
+    for (int p = 0; p < kRowParts; ++p) {
+      F1[c][p] = hn::LoadU(d, factors + c * 2 * kLevelRow + p * kL);
+      F2[c][p] = hn::LoadU(d, factors + c * 2 * kLevelRow + kLevelRow + p * kL);
+    }
+  hn::Mask<RowTag> lane7[kRowParts];
+  for (int p = 0; p < kRowParts; ++p)
+    lane7[p] = hn::Eq(hn::Iota(d, static_cast<float>(p * kL)), hn::Set(d, static_cast<float>(kLevelRow - 1)));
+  for (int r = 0; r < b.rows; ++r) {
+    const std::size_t o = r * b.stride + u;
+    const std::int32_t* at = b.at + o;
+    const float* m = b.m + o;
+    const float* q = b.q + o;
+    const float* w = b.weights + r * kMaxActive * 2 * kLevelRow;
+    float* const t0 = tables[0];
+    float* const t1 = tables[1];
+    float* const t2 = tables[2];
+    switch (b.masks[r]) {
+      case 1: LevelBlockRow<1, kCB>(at, m, q, F1, F2, w, t0, t1, t2, lane7); break;
+      case 2: LevelBlockRow<2, kCB>(at, m, q, F1, F2, w, t0, t1, t2, lane7); break;
+      case 3: LevelBlockRow<3, kCB>(at, m, q, F1, F2, w, t0, t1, t2, lane7); break;
+      case 4: LevelBlockRow<4, kCB>(at, m, q, F1, F2, w, t0, t1, t2, lane7); break;
+      case 5: LevelBlockRow<5, kCB>(at, m, q, F1, F2, w, t0, t1, t2, lane7); break;
+      case 6: LevelBlockRow<6, kCB>(at, m, q, F1, F2, w, t0, t1, t2, lane7); break;
+      case 7: LevelBlockRow<7, kCB>(at, m, q, F1, F2, w, t0, t1, t2, lane7); break;
+      default: break;
+    }
+  }
+}
+
+// A window's float tables into its double sums (overwritten on the first
+// flush), and cleared.
+void FlushLevels(float* HWY_RESTRICT copies, double* HWY_RESTRICT sums, bool first) {
+  for (std::size_t i = 0; i < kLevelFloats; ++i) {
+    float c = copies[i];
+    for (int k = 1; k < kLevelCopies; ++k) c += copies[k * kLevelFloats + i];
+    const double v = static_cast<double>(c);
+    sums[i] = first ? v : sums[i] + v;
+  }
+  std::fill(copies, copies + kLevelCopies * kLevelFloats, 0.0f);
+}
+
+// Ends a window: its level rows onto its bins (docs/derivation.md
+// [orientation-level-moments]). Levels map to bins in increasing runs; per
+// bin, the sums of its run's rows and f-weighted rows, and of lane 7 times
+// the levels' (ex, ey, f ex, f ey), then the 20 columns of
+// orientation_pass.hpp's layout.
+void FinishLevels(int bins, const float* HWY_RESTRICT copies, const double* HWY_RESTRICT sums, bool flushed,
+                  double* HWY_RESTRICT table) {
+  static_assert(kLevelCopies == 2);
+  const hn::CappedTag<double, 4> dd;
+  const hn::Rebind<float, decltype(dd)> df;
+  using VD = hn::Vec<decltype(dd)>;
+  constexpr int kN = static_cast<int>(hn::MaxLanes(dd));
+  constexpr int kParts = kLevelRow / kN;
+  const LevelDirections& dirs = levelDirections();
+  HWY_ALIGN double a[kLevelRow], fa[kLevelRow];
+  int l = 0;
+  for (int b = 0; b < bins; ++b) {
+    VD A[kParts], FA[kParts];
+    for (int p = 0; p < kParts; ++p) A[p] = FA[p] = hn::Zero(dd);
+    double e[4] = {};
+    for (; l < kOrientationLevels && l * bins < (b + 1) * kOrientationLevels; ++l) {
+      const double f = static_cast<double>(l * bins - b * kOrientationLevels) / kOrientationLevels;
+      const VD fv = hn::Set(dd, f);
+      const float* c = copies + static_cast<std::size_t>(l) * kLevelRow;
+      const double* sum = sums + static_cast<std::size_t>(l) * kLevelRow;
+      for (int p = 0; p < kParts; ++p) {
+        VD row = hn::PromoteTo(dd, hn::Add(hn::LoadU(df, c + p * kN), hn::LoadU(df, c + kLevelFloats + p * kN)));
+        if (flushed) row = hn::Add(row, hn::LoadU(dd, sum + p * kN));
+        A[p] = hn::Add(A[p], row);
+        FA[p] = hn::MulAdd(fv, row, FA[p]);
+      }
+      // Lane 7 alone, in the same operations as its vector lane.
+      double s = static_cast<double>(c[kLevelRow - 1] + c[kLevelFloats + kLevelRow - 1]);
+      if (flushed) s += sum[kLevelRow - 1];
+      const double es = dirs.ex[l] * s, fs = dirs.ey[l] * s;
+      e[0] += es;
+      e[1] += fs;
+      e[2] += f * es;
+      e[3] += f * fs;
+    }
+    for (int p = 0; p < kParts; ++p) {
+      hn::Store(A[p], dd, a + p * kN);
+      hn::Store(FA[p], dd, fa + p * kN);
+    }
+    double* t = table + static_cast<std::size_t>(b) * kOrientationColumns;
+    t[0] += a[0];
+    t[1] += fa[0];
+    const double x[6] = {a[1], a[2], a[3], a[4] - e[1], a[5] + e[0], a[6]};
+    const double y[6] = {fa[1], fa[2], fa[3], fa[4] - e[3], fa[5] + e[2], fa[6]};
+    for (int j = 0; j < 6; ++j) {
+      t[2 + j] += x[j];
+      t[8 + j] += y[j];
+    }
+    t[17] += e[0];
+    t[18] += e[1];
+    t[19] += a[0];
+  }
+}
+
+void LevelPass(const OrientationPassInput& in, double* table, float* scratch) {
   const Intrinsics& cam = in.camera;
   const int n = in.window_count, bins = in.bins;
-  const SeparableScratch s = carveSeparable(in, scratch);
+  const LevelScratch s = carveLevels(in, scratch);
+  const std::size_t stride = levelColumnFloats(in);
   RowInput r = rowInputFor(in, in.gradient);
   void (*row_gradients)(const RowInput&, int, int, float*, float*) =
       in.gradient == GradientFilter::central ? RowGradients<GradientFilter::central>
       : in.gradient == GradientFilter::sobel ? RowGradients<GradientFilter::sobel>
                                              : RowGradients<GradientFilter::visp7>;
+  const double iz = 1.0 / in.depth.constant_z;
 
-  // Groups of windows with the same columns, led by their first window; the
-  // leader's u factors in float, zero up to a whole number of vectors.
-  int leader[kMaxSeparableWindows], leaders[kMaxSeparableWindows], group_count = 0;
-  int v_first = in.image.height, v_last = 0, u_first = in.image.width, u_last = 0;
-  int visits[kMaxSeparableWindows];
-  for (int k = 0; k < n; ++k) {
-    const Window& w = in.windows[k];
-    visits[k] = 0;
-    leader[k] = k;
-    for (int g = 0; g < group_count; ++g)
-      if (sameColumns(in.windows[leaders[g]], w)) {
-        leader[k] = leaders[g];
-        break;
+  // Groups of windows with the same columns, their members in order; the
+  // leader's F1, F2 per column.
+  int members[kMaxLevelWindows], first[kMaxLevelWindows + 1], group_count = 0;
+  {
+    int leader[kMaxLevelWindows], leaders[kMaxLevelWindows];
+    for (int k = 0; k < n; ++k) {
+      leader[k] = -1;
+      const Window& w = in.windows[k];
+      if (w.u_end <= w.u_begin || w.v_end <= w.v_begin) continue;
+      for (int g = 0; g < group_count && leader[k] < 0; ++g)
+        if (sameColumns(in.windows[leaders[g]], w)) leader[k] = g;
+      if (leader[k] >= 0) continue;
+      leader[k] = group_count;
+      leaders[group_count++] = k;
+      float* out = s.factors + static_cast<std::size_t>(s.offset[k]) * 2 * kLevelRow;
+      for (int i = 0; i < w.u_end - w.u_begin; ++i) {
+        const double a = w.wu[i], b = w.dwu[i] * cam.px, x = (w.u_begin + i - cam.u0) / cam.px;
+        const double f1[kLevelRow] = {a, b, a, b * x, b * x, b * (1 + x * x), b, a};
+        const double f2[kLevelRow] = {0, 0, 0, a, a, a * x, a * x, 0};
+        for (int j = 0; j < kLevelRow; ++j) {
+          out[i * 2 * kLevelRow + j] = static_cast<float>(f1[j]);
+          out[i * 2 * kLevelRow + kLevelRow + j] = static_cast<float>(f2[j]);
+        }
       }
-    if (w.u_end <= w.u_begin || w.v_end <= w.v_begin) continue;
+    }
+    int at = 0;
+    for (int g = 0; g < group_count; ++g) {
+      first[g] = at;
+      for (int k = 0; k < n; ++k)
+        if (leader[k] == g) members[at++] = k;
+    }
+    first[group_count] = at;
+  }
+  if (group_count == 0) return;
+  int v_first = in.image.height, v_last = 0, u_first = in.image.width, u_last = 0;
+  for (int i = 0; i < first[group_count]; ++i) {
+    const Window& w = in.windows[members[i]];
     v_first = std::min(v_first, w.v_begin);
     v_last = std::max(v_last, w.v_end);
     u_first = std::min(u_first, w.u_begin);
     u_last = std::max(u_last, w.u_end);
-    if (leader[k] != k) continue;
-    leaders[group_count++] = k;
-    float* wu = s.wu + s.offset[k];
-    float* dwu = s.dwu + s.offset[k];
-    const int width = w.u_end - w.u_begin;
-    std::fill(wu, wu + paddedWidth(w), 0.0f);
-    std::fill(dwu, dwu + paddedWidth(w), 0.0f);
-    for (int i = 0; i < width; ++i) {
-      wu[i] = static_cast<float>(w.wu[i]);
-      dwu[i] = static_cast<float>(w.dwu[i] * cam.px);
-    }
   }
-  std::fill(s.tables, s.tables + static_cast<std::size_t>(n) * bins * kPadded, 0.0f);
-  for (float* a : {s.gx, s.gy, s.m, s.meyy, s.mexy, s.f, s.base}) std::fill(a, a + in.image.width + kMaxLanes, 0.0f);
+  int visits[kMaxLevelWindows] = {};
+  bool flushed[kMaxLevelWindows] = {};
+  for (float* a : {s.gx, s.gy}) std::fill(a, a + stride, 0.0f);
 
-  HWY_ALIGN float rows[kRowFloats * kMaxLanes];
-  HWY_ALIGN float row_tables[kRowCopies * kMaxBins * kRowFloats];
-  constexpr std::size_t kCopyFloats = kMaxBins * kRowFloats;
-  const std::size_t used = static_cast<std::size_t>(bins) * kRowFloats;
-  float* row_table = row_tables;
-  // Lane weights of the row table: wv, then zero where the window table
-  // holds the q part.
-  HWY_ALIGN float weights[kRowFloats] = {};
-  std::int32_t base[kMaxLanes];
-  auto orientations = [&](auto tag, int u) {
-    const Orientation<decltype(tag)> o = OrientationOf(tag, hn::LoadU(tag, s.gx + u), hn::LoadU(tag, s.gy + u), r.a, r.bins);
-    hn::StoreU(o.m, tag, s.m + u);
-    hn::StoreU(hn::Mul(o.m, hn::Mul(o.ey, o.ey)), tag, s.meyy + u);
-    hn::StoreU(hn::Mul(o.m, hn::Mul(o.ex, o.ey)), tag, s.mexy + u);
-    hn::StoreU(o.f, tag, s.f + u);
-    hn::StoreU(o.base, tag, s.base + u);
-  };
-  for (int v = v_first; v < v_last; ++v) {
-    r.row = in.image.data + static_cast<std::ptrdiff_t>(v) * in.image.stride;
-    r.y = static_cast<float>((v - cam.v0) / cam.py);
-    // This row's orientations, once.
-    row_gradients(r, u_first, u_last, s.gx, s.gy);
-    EachRowBlock(u_first, u_last, orientations);
+  HWY_ALIGN float weights[kLevelBand * kMaxActive * 2 * kLevelRow];
+  std::uint8_t masks[kLevelBand];
+  for (int band = v_first / kLevelBand; band * kLevelBand < v_last; ++band) {
+    const int r0 = std::max(band * kLevelBand, v_first), r1 = std::min((band + 1) * kLevelBand, v_last);
+    // The band's levels, m and q, once.
+    for (int v = r0; v < r1; ++v) {
+      r.row = in.image.data + static_cast<std::ptrdiff_t>(v) * in.image.stride;
+      r.y = static_cast<float>((v - cam.v0) / cam.py);
+      row_gradients(r, u_first, u_last, s.gx, s.gy);
+      const std::size_t o = (v - r0) * stride;
+      EachRowBlock(u_first, u_last, [&](auto tag, int u) {
+        using V = hn::Vec<decltype(tag)>;
+        const hn::RebindToSigned<decltype(tag)> ti;
+        const Orientation<decltype(tag)> ori =
+            OrientationOf(tag, hn::LoadU(tag, s.gx + u), hn::LoadU(tag, s.gy + u), bins);
+        const V x = hn::Mul(hn::Iota(tag, static_cast<float>(u) - r.u0), hn::Set(tag, r.inv_px));
+        hn::StoreU(ori.m, tag, s.m + o + u);
+        hn::StoreU(hn::Mul(ori.m, hn::MulAdd(ori.ex, x, hn::Mul(ori.ey, hn::Set(tag, r.y)))), tag, s.q + o + u);
+        // The pixel's row in a window's tables: its column's copy, its level.
+        const auto copy = hn::And(hn::Iota(ti, u), hn::Set(ti, kLevelCopies - 1));
+        hn::StoreU(hn::Add(hn::Mul(copy, hn::Set(ti, static_cast<std::int32_t>(kLevelFloats))),
+                           hn::Mul(hn::ConvertTo(ti, ori.level), hn::Set(ti, kLevelRow))),
+                   ti, s.at + o + u);
+      });
+    }
+    const Band bd{s.at, s.m, s.q, stride, r1 - r0, masks, weights};
     for (int g = 0; g < group_count; ++g) {
-      const int lead = leaders[g];
-      bool any = false;
-      for (int k = lead; k < n && !any; ++k)
-        any = leader[k] == lead && v >= in.windows[k].v_begin && v < in.windows[k].v_end;
-      if (!any) continue;
-      const Window& w = in.windows[lead];
-      const float* wu = s.wu + s.offset[lead];
-      const float* dwu = s.dwu + s.offset[lead];
-      for (int c = 0; c < kRowCopies; ++c) std::fill(row_tables + c * kCopyFloats, row_tables + c * kCopyFloats + used, 0.0f);
-      const int width = w.u_end - w.u_begin;
-      // Lanes past u_end have zero u factors and add nothing.
-      for (int i = 0; i < width; i += kLanes) {
-        const int u = w.u_begin + i;
-        SeparableRows(d, s.m + u, s.meyy + u, s.mexy + u, s.f + u, wu + i, dwu + i, static_cast<float>(u) - r.u0, r,
-                      rows);
-        hn::StoreU(hn::ConvertTo(di, hn::LoadU(d, s.base + u)), di, base);
-        AddRows<kRowCopies, kRowFloats>(row_tables, rows, base, kLanes);
-      }
-      for (int c = 1; c < kRowCopies; ++c)
-        for (std::size_t i = 0; i < used; i += kLanes)
-          hn::StoreU(hn::Add(hn::LoadU(d, row_table + i), hn::LoadU(d, row_tables + c * kCopyFloats + i)), d,
-                     row_table + i);
-      for (int k = lead; k < n; ++k) {
+      const Window& lw = in.windows[members[first[g]]];
+      const float* factors = s.factors + static_cast<std::size_t>(s.offset[members[first[g]]]) * 2 * kLevelRow;
+      // The group's windows meeting the band, kMaxActive at a time.
+      int chunk[kMaxActive], count = 0;
+      auto walk = [&] {
+        float* tables[kMaxActive] = {};
+        for (int i = 0; i < count; ++i) tables[i] = s.tables + static_cast<std::size_t>(chunk[i]) * kLevelCopies * kLevelFloats;
+        bool any = false;
+        for (int v = r0; v < r1; ++v) {
+          std::uint8_t mask = 0;
+          float* wr = weights + (v - r0) * kMaxActive * 2 * kLevelRow;
+          for (int i = 0; i < count; ++i) {
+            const Window& win = in.windows[chunk[i]];
+            if (v < win.v_begin || v >= win.v_end) continue;
+            mask |= static_cast<std::uint8_t>(1 << i);
+            const double wv = win.wv[v - win.v_begin], gv = win.dwv[v - win.v_begin] * cam.py;
+            const double y = (v - cam.v0) / cam.py;
+            const double w1[kLevelRow] = {wv, -wv * iz, -gv * iz, wv * iz, wv * y, -wv, wv * y, wv};
+            const double w2[kLevelRow] = {
+                0, 0, 0, (gv * y + wv) * iz, gv * (1 + y * y) + 2 * wv * y, -(gv * y + 2 * wv), -gv, 0};
+            for (int j = 0; j < kLevelRow; ++j) {
+              wr[i * 2 * kLevelRow + j] = static_cast<float>(w1[j]);
+              wr[i * 2 * kLevelRow + kLevelRow + j] = static_cast<float>(w2[j]);
+            }
+          }
+          masks[v - r0] = mask;
+          any = any || mask != 0;
+        }
+        if (any) {
+          int u = lw.u_begin;
+          for (; u + kBlockColumns <= lw.u_end; u += kBlockColumns)
+            LevelBlock<kBlockColumns>(bd, factors + static_cast<std::size_t>(u - lw.u_begin) * 2 * kLevelRow, u, tables);
+          for (; u < lw.u_end; ++u)
+            LevelBlock<1>(bd, factors + static_cast<std::size_t>(u - lw.u_begin) * 2 * kLevelRow, u, tables);
+        }
+        count = 0;
+      };
+      for (int i = first[g]; i < first[g + 1]; ++i) {
+        const int k = members[i];
         const Window& win = in.windows[k];
-        if (leader[k] != lead || v < win.v_begin || v >= win.v_end) continue;
-        const float wv = static_cast<float>(win.wv[v - win.v_begin]);
-        const float dwv = static_cast<float>(win.dwv[v - win.v_begin] * cam.py);
-        std::fill(weights, weights + kCarriedByWv, wv);
-        // py dwv times the row's constants of q ([orientation-separable]).
-        const float q1 = -dwv * r.iz, q2 = dwv * r.iz * r.y, q3 = dwv * (1 + r.y * r.y), q4 = -dwv * r.y, q5 = -dwv;
-        float* ftable = s.tables + static_cast<std::size_t>(k) * bins * kPadded;
-        for (int b = 0; b < bins; ++b) {
-          float* acc = ftable + b * kPadded;
-          const float* row = row_table + b * kRowFloats;
-          for (int c = 0; c < kRowFloats; c += kLanes)
-            hn::StoreU(hn::MulAdd(hn::LoadU(d, weights + c), hn::LoadU(d, row + c), hn::LoadU(d, acc + c)), d, acc + c);
-          const float a = row[0], fa = row[1], xm = row[14], fxm = row[15];
-          acc[14] += q1 * a;
-          acc[15] += q2 * a;
-          acc[16] += q3 * a;
-          acc[17] += q4 * xm;
-          acc[18] += q5 * xm;
-          acc[19] += q1 * fa;
-          acc[20] += q2 * fa;
-          acc[21] += q3 * fa;
-          acc[22] += q4 * fxm;
-          acc[23] += q5 * fxm;
-        }
-        visits[k] += width;
-        if (visits[k] >= kFlushPixels) {
-          FlushSeparable(bins, ftable, table + static_cast<std::size_t>(k) * bins * kOrientationColumns);
-          visits[k] = 0;
-        }
+        if (win.v_end <= r0 || win.v_begin >= r1) continue;
+        // A window's tables are cleared in the band where it starts.
+        if (win.v_begin >= r0)
+          std::fill(s.tables + static_cast<std::size_t>(k) * kLevelCopies * kLevelFloats,
+                    s.tables + static_cast<std::size_t>(k + 1) * kLevelCopies * kLevelFloats, 0.0f);
+        chunk[count++] = k;
+        if (count == kMaxActive) walk();
+      }
+      if (count > 0) walk();
+    }
+    // Flushes and ends, on each window's own schedule.
+    for (int i = 0; i < first[group_count]; ++i) {
+      const int k = members[i];
+      const Window& win = in.windows[k];
+      if (win.v_end <= r0 || win.v_begin >= r1) continue;
+      float* copies = s.tables + static_cast<std::size_t>(k) * kLevelCopies * kLevelFloats;
+      double* sums = s.sums + static_cast<std::size_t>(k) * kLevelFloats;
+      const int width = win.u_end - win.u_begin;
+      visits[k] += (std::min(r1, win.v_end) - std::max(r0, win.v_begin)) * width;
+      if (win.v_end <= r1) {
+        FinishLevels(bins, copies, sums, flushed[k], table + static_cast<std::size_t>(k) * bins * kOrientationColumns);
+      } else if (visits[k] + (std::min(r1 + kLevelBand, win.v_end) - r1) * width > kLevelFlushVisits) {
+        FlushLevels(copies, sums, !flushed[k]);
+        flushed[k] = true;
+        visits[k] = 0;
       }
     }
   }
-  for (int k = 0; k < n; ++k)
-    FlushSeparable(bins, s.tables + static_cast<std::size_t>(k) * bins * kPadded,
-                   table + static_cast<std::size_t>(k) * bins * kOrientationColumns);
 }
 
 void OrientationPassTarget(const OrientationPassInput& in, double* table, float* scratch) {
   std::fill(table, table + orientationTableSize(in), 0.0);
   const bool depth_map = in.depth.data != nullptr;
-  const bool separable = !depth_map && in.form == JacobianForm::kernel && in.window_count <= kMaxSeparableWindows;
+  const bool separable = !depth_map && in.form == JacobianForm::kernel && in.window_count <= kMaxLevelWindows;
   auto run = [&](auto filter, auto form) {
     constexpr GradientFilter kFilter = decltype(filter)::value;
     constexpr JacobianForm kForm = decltype(form)::value;
     if (separable)
-      SeparablePass(in, table, scratch);
+      LevelPass(in, table, scratch);
     else if (depth_map)
       WindowPass<kFilter, true, kForm>(in, table, scratch);
     else
@@ -676,7 +832,7 @@ namespace histvs::kernels {
 HWY_EXPORT(OrientationPassTarget);
 
 std::size_t orientationScratchFloats(const OrientationPassInput& in) {
-  return std::max(orientation_simd::windowScratchFloats(in), orientation_simd::separableScratchFloats(in));
+  return std::max(orientation_simd::windowScratchFloats(in), orientation_simd::levelScratchFloats(in));
 }
 
 void orientationPass(const OrientationPassInput& in, double* table, float* scratch) {

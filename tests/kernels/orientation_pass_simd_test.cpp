@@ -1,12 +1,13 @@
 // orientationPass (vectorised) against orientationPassScalar, on every
 // compiled target the CPU runs. The angle is computed in float there and in
-// double here, so a pixel within rounding of a bin's edge may count in the
-// neighbouring base bin. What the library rebuilds from the table is
-// continuous across that edge for the histogram, F(j) = A[j] - B[j] + B[j-1],
-// and for the spline-value part of its derivative, X[j] - Y[j] + Y[j-1]:
-// both are held to 1e-5 of their window's total. The slope part, R, jumps
-// with the base bin: its total over the bins is held to 1e-5, each bin to
-// 1e-2 (a few pixels' worth).
+// double here, so a pixel within rounding of the edge between two levels may
+// take the neighbouring level, and with it, at a bin's edge, the neighbouring
+// base bin. What the library rebuilds from the table is continuous across a
+// bin's edge for the histogram, F(j) = A[j] - B[j] + B[j-1], and for the
+// spline-value part of its derivative, X[j] - Y[j] + Y[j-1]: both are held
+// to 1e-5 of their window's total. The slope part, R, jumps with the base
+// bin: its total over the bins is held to 1e-5, each bin to 1e-2 (a few
+// pixels' worth).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -131,6 +132,26 @@ TEST_P(OrientationSimd, AFlatImageAddsNothing) {
   std::vector<float> scratch(orientationScratchFloats(in));
   orientationPass(in, table.data(), scratch.data());
   for (double t : table) EXPECT_EQ(t, 0.0);
+}
+
+// docs/derivation.md [orientation-levels]: level centres at multiples of
+// 2 pi / kOrientationLevels, so the axes and diagonals, where 8-bit images
+// put many gradients, sit in the middle of a level, never on an edge.
+TEST(OrientationLevels, AxesAndDiagonalsAreLevelCentres) {
+  constexpr int q = kOrientationLevels / 4;
+  EXPECT_EQ(orientationLevel(1, 0), 0);
+  EXPECT_EQ(orientationLevel(3, 3), q / 2);
+  EXPECT_EQ(orientationLevel(0, 2), q);
+  EXPECT_EQ(orientationLevel(-1, 0), 2 * q);
+  EXPECT_EQ(orientationLevel(-1, -0.0), 2 * q);
+  EXPECT_EQ(orientationLevel(0, -5), 3 * q);
+  EXPECT_EQ(orientationLevel(1, -1), 7 * q / 2);
+  // Half a level either side of a centre.
+  const double half = M_PI / kOrientationLevels;
+  EXPECT_EQ(orientationLevel(std::cos(0.99 * half), std::sin(0.99 * half)), 0);
+  EXPECT_EQ(orientationLevel(std::cos(1.01 * half), std::sin(1.01 * half)), 1);
+  EXPECT_EQ(orientationLevel(std::cos(-0.99 * half), std::sin(-0.99 * half)), 0);
+  EXPECT_EQ(orientationLevel(std::cos(-1.01 * half), std::sin(-1.01 * half)), kOrientationLevels - 1);
 }
 
 INSTANTIATE_TEST_SUITE_P(Targets, OrientationSimd, ::testing::ValuesIn(compiledTargets()), targetName);

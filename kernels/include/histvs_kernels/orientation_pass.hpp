@@ -1,11 +1,13 @@
 #pragma once
 // The per-window gradient-orientation histogram pass (docs/derivation.md
-// [orientation-histogram], [orientation-kernel-form],
+// [orientation-histogram], [orientation-levels], [orientation-kernel-form],
 // [orientation-spline-form]): per pixel, the gradient G in normalised
-// units, its magnitude m and its angle, binned over the circle with the hat
-// spline (bins centred at 2 pi j / bins, the last bin's upper neighbour is
-// bin 0), weighted by the window and by m. One walk over each window's
-// pixels accumulates, per base bin i0 and fraction f,
+// units, its magnitude m and its angle's level (one of kOrientationLevels
+// around the circle), binned at the level's angle with the hat spline (bins
+// centred at 2 pi j / bins, the last bin's upper neighbour is bin 0),
+// weighted by the window and by m; the level's direction e stands for the
+// gradient's in the Jacobian. The moments are, per base bin i0 and
+// fraction f,
 //
 //   column 0         A[i0] += w m
 //   column 1         B[i0] += w m f
@@ -27,9 +29,13 @@
 namespace histvs::kernels {
 
 constexpr int kOrientationColumns = 20;
-// Angles closer than this (in bins) to a bin edge are taken on the edge
-// (docs/derivation.md [orientation-histogram]).
-constexpr double kOrientationSnap = 1e-4;
+// Levels of the gradient's angle, 1.4 degrees apart (docs/derivation.md
+// [orientation-levels]); level l is centred at 2 pi l / kOrientationLevels.
+constexpr int kOrientationLevels = 256;
+
+// The level of the angle of (gx, gy), not both zero: the nearest centre,
+// in double (the reference's and the tests' rounding).
+int orientationLevel(double gx, double gy);
 
 struct OrientationPassInput {
   GreyImage image;
@@ -58,8 +64,8 @@ void orientationPassScalar(const OrientationPassInput& in, double* table);
 // windows and the bin count (not on the image, depth or form).
 std::size_t orientationScratchFloats(const OrientationPassInput& in);
 // Vectorised (Highway, run-time dispatch); the same table to float rounding
-// (a pixel whose angle lies within float rounding of a bin's edge may fall
-// on the other side of it). With in.float_image set, or more than 64 bins,
+// (a pixel whose angle lies within float rounding of the edge between two
+// levels may take the other one). With in.float_image set, or more than 64 bins,
 // this is the scalar reference. Never allocates: the caller gives
 // orientationScratchFloats(in) floats of scratch.
 void orientationPass(const OrientationPassInput& in, double* table, float* scratch);
