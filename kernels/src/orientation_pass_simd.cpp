@@ -40,8 +40,8 @@ inline std::size_t windowScratchFloats(const OrientationPassInput& in) {
   return 2 * (static_cast<std::size_t>(std::max(in.image.width, 0)) + kMaxLanes);
 }
 
-// The level pass's scratch, 64-byte aligned: per image column the row's
-// gradient, and a band's m, q and table offsets; per window its F1, F2 per
+// The level pass's scratch, 64-byte aligned: per image column a band's m, q
+// and table offsets; per window its F1, F2 per
 // column (used for group leaders), padded, its float level tables and its
 // double level sums.
 constexpr int kLevelRow = 8;  // floats of a level's row: the 8 sums of [orientation-level-moments]
@@ -62,7 +62,7 @@ constexpr int kLevelBand = 16;
 constexpr int kMaxActive = 3;  // windows of a group one walk of a band adds to
 
 struct LevelScratch {
-  float *gx, *gy, *m, *q;
+  float *m, *q;
   std::int32_t* at;  // per pixel of the band: its row in a window's tables (copy and level)
   float* factors;  // per window: 2 kLevelRow floats per column (F1, then F2)
   float* tables;   // per window: kLevelCopies x kLevelFloats
@@ -80,7 +80,7 @@ inline std::size_t levelScratchFloats(const OrientationPassInput& in) {
   std::size_t columns = 0;
   for (int k = 0; k < in.window_count; ++k) columns += static_cast<std::size_t>(paddedWidth(in.windows[k]));
   const auto n = static_cast<std::size_t>(std::max(in.window_count, 0));
-  return kAlignFloats + (2 + 3 * kLevelBand) * levelColumnFloats(in) + 2 * kLevelRow * columns +
+  return kAlignFloats + 3 * kLevelBand * levelColumnFloats(in) + 2 * kLevelRow * columns +
          n * (kLevelCopies + 2) * kLevelFloats;
 }
 
@@ -90,9 +90,7 @@ inline LevelScratch carveLevels(const OrientationPassInput& in, float* scratch) 
   float* p = scratch + (((addr + bytes - 1) & ~(bytes - 1)) - addr) / sizeof(float);
   const std::size_t column = levelColumnFloats(in);
   LevelScratch s;
-  s.gx = p;
-  s.gy = s.gx + column;
-  s.m = s.gy + column;
+  s.m = p;
   s.q = s.m + kLevelBand * column;
   s.at = reinterpret_cast<std::int32_t*>(s.q + kLevelBand * column);
   int columns = 0;
@@ -444,16 +442,24 @@ HWY_INLINE void EachRowBlock(int u_first, int u_last, At&& at) {
   }
 }
 
-// The normalised gradient of pixels [u_first, u_last) of the row into gx and
-// gy (indexed by u): the only part of the level pass that depends on the
-// filter, so that the rest is compiled once.
+// One row's pixels [u_first, u_last), indexed by u: m, q = m (ex x + ey y)
+// and the pixel's row in a window's level tables (its column's copy, its
+// level), from the gradient in registers.
 template <GradientFilter kFilter>
-void RowGradients(const RowInput& r, int u_first, int u_last, float* gx, float* gy) {
+void LevelRow(const RowInput& r, int u_first, int u_last, int bins, float* m, float* q, std::int32_t* at) {
   EachRowBlock(u_first, u_last, [&](auto tag, int u) {
-    hn::Vec<decltype(tag)> x, y;
-    NormalisedGradient<kFilter>(tag, r, u, 0, 0, x, y);
-    hn::StoreU(x, tag, gx + u);
-    hn::StoreU(y, tag, gy + u);
+    using V = hn::Vec<decltype(tag)>;
+    const hn::RebindToSigned<decltype(tag)> ti;
+    V gx, gy;
+    NormalisedGradient<kFilter>(tag, r, u, 0, 0, gx, gy);
+    const Orientation<decltype(tag)> o = OrientationOf(tag, gx, gy, bins);
+    const V x = hn::Mul(hn::Iota(tag, static_cast<float>(u) - r.u0), hn::Set(tag, r.inv_px));
+    hn::StoreU(o.m, tag, m + u);
+    hn::StoreU(hn::Mul(o.m, hn::MulAdd(o.ex, x, hn::Mul(o.ey, hn::Set(tag, r.y)))), tag, q + u);
+    const auto copy = hn::And(hn::Iota(ti, u), hn::Set(ti, kLevelCopies - 1));
+    hn::StoreU(hn::Add(hn::Mul(copy, hn::Set(ti, static_cast<std::int32_t>(kLevelFloats))),
+                       hn::Mul(hn::ConvertTo(ti, o.level), hn::Set(ti, kLevelRow))),
+               ti, at + u);
   });
 }
 
@@ -641,10 +647,10 @@ void LevelPass(const OrientationPassInput& in, double* table, float* scratch) {
   const LevelScratch s = carveLevels(in, scratch);
   const std::size_t stride = levelColumnFloats(in);
   RowInput r = rowInputFor(in, in.gradient);
-  void (*row_gradients)(const RowInput&, int, int, float*, float*) =
-      in.gradient == GradientFilter::central ? RowGradients<GradientFilter::central>
-      : in.gradient == GradientFilter::sobel ? RowGradients<GradientFilter::sobel>
-                                             : RowGradients<GradientFilter::visp7>;
+  void (*level_row)(const RowInput&, int, int, int, float*, float*, std::int32_t*) =
+      in.gradient == GradientFilter::central ? LevelRow<GradientFilter::central>
+      : in.gradient == GradientFilter::sobel ? LevelRow<GradientFilter::sobel>
+                                             : LevelRow<GradientFilter::visp7>;
   const double iz = 1.0 / in.depth.constant_z;
 
   // Groups of windows with the same columns, their members in order; the
@@ -691,7 +697,6 @@ void LevelPass(const OrientationPassInput& in, double* table, float* scratch) {
   }
   int visits[kMaxLevelWindows] = {};
   bool flushed[kMaxLevelWindows] = {};
-  for (float* a : {s.gx, s.gy}) std::fill(a, a + stride, 0.0f);
 
   HWY_ALIGN float weights[kLevelBand * kMaxActive * 2 * kLevelRow];
   std::uint8_t masks[kLevelBand];
@@ -701,22 +706,8 @@ void LevelPass(const OrientationPassInput& in, double* table, float* scratch) {
     for (int v = r0; v < r1; ++v) {
       r.row = in.image.data + static_cast<std::ptrdiff_t>(v) * in.image.stride;
       r.y = static_cast<float>((v - cam.v0) / cam.py);
-      row_gradients(r, u_first, u_last, s.gx, s.gy);
       const std::size_t o = (v - r0) * stride;
-      EachRowBlock(u_first, u_last, [&](auto tag, int u) {
-        using V = hn::Vec<decltype(tag)>;
-        const hn::RebindToSigned<decltype(tag)> ti;
-        const Orientation<decltype(tag)> ori =
-            OrientationOf(tag, hn::LoadU(tag, s.gx + u), hn::LoadU(tag, s.gy + u), bins);
-        const V x = hn::Mul(hn::Iota(tag, static_cast<float>(u) - r.u0), hn::Set(tag, r.inv_px));
-        hn::StoreU(ori.m, tag, s.m + o + u);
-        hn::StoreU(hn::Mul(ori.m, hn::MulAdd(ori.ex, x, hn::Mul(ori.ey, hn::Set(tag, r.y)))), tag, s.q + o + u);
-        // The pixel's row in a window's tables: its column's copy, its level.
-        const auto copy = hn::And(hn::Iota(ti, u), hn::Set(ti, kLevelCopies - 1));
-        hn::StoreU(hn::Add(hn::Mul(copy, hn::Set(ti, static_cast<std::int32_t>(kLevelFloats))),
-                           hn::Mul(hn::ConvertTo(ti, ori.level), hn::Set(ti, kLevelRow))),
-                   ti, s.at + o + u);
-      });
+      level_row(r, u_first, u_last, bins, s.m + o, s.q + o, s.at + o);
     }
     const Band bd{s.at, s.m, s.q, stride, r1 - r0, masks, weights};
     for (int g = 0; g < group_count; ++g) {
