@@ -40,8 +40,8 @@ inline std::size_t windowScratchFloats(const OrientationPassInput& in) {
   return 2 * (static_cast<std::size_t>(std::max(in.image.width, 0)) + kMaxLanes);
 }
 
-// The level pass's scratch, 64-byte aligned: per image column a band's m, q
-// and table offsets; per window its F1, F2 per
+// The level pass's scratch, 64-byte aligned: per image column the row's
+// gradient, and a band's m, q and table offsets; per window its F1, F2 per
 // column (used for group leaders), padded, its float level tables and its
 // double level sums.
 constexpr int kLevelRow = 8;  // floats of a level's row: the 8 sums of [orientation-level-moments]
@@ -62,7 +62,7 @@ constexpr int kLevelBand = 16;
 constexpr int kMaxActive = 3;  // windows of a group one walk of a band adds to
 
 struct LevelScratch {
-  float *m, *q;
+  float *gx, *gy, *m, *q;
   std::int32_t* at;  // per pixel of the band: its row in a window's tables (copy and level)
   float* factors;  // per window: 2 kLevelRow floats per column (F1, then F2)
   float* tables;   // per window: kLevelCopies x kLevelFloats
@@ -80,7 +80,7 @@ inline std::size_t levelScratchFloats(const OrientationPassInput& in) {
   std::size_t columns = 0;
   for (int k = 0; k < in.window_count; ++k) columns += static_cast<std::size_t>(paddedWidth(in.windows[k]));
   const auto n = static_cast<std::size_t>(std::max(in.window_count, 0));
-  return kAlignFloats + 3 * kLevelBand * levelColumnFloats(in) + 2 * kLevelRow * columns +
+  return kAlignFloats + (2 + 3 * kLevelBand) * levelColumnFloats(in) + 2 * kLevelRow * columns +
          n * (kLevelCopies + 2) * kLevelFloats;
 }
 
@@ -90,7 +90,9 @@ inline LevelScratch carveLevels(const OrientationPassInput& in, float* scratch) 
   float* p = scratch + (((addr + bytes - 1) & ~(bytes - 1)) - addr) / sizeof(float);
   const std::size_t column = levelColumnFloats(in);
   LevelScratch s;
-  s.m = p;
+  s.gx = p;
+  s.gy = s.gx + column;
+  s.m = s.gy + column;
   s.q = s.m + kLevelBand * column;
   s.at = reinterpret_cast<std::int32_t*>(s.q + kLevelBand * column);
   int columns = 0;
@@ -156,9 +158,8 @@ HWY_INLINE V ReciprocalSqrt(D d, V x) {
   return hn::Mul(r, hn::NegMulAdd(hn::Mul(hn::Set(d, 0.5f), x), hn::Mul(r, r), hn::Set(d, 1.5f)));
 }
 
-// atan(t) for t in [-1, 1]: t P(t^2), P of degree 7 fitted to near-minimax
-// (Lawson's iteration); at most 1.3e-7 from atan in float, 5e-6 of a level
-// once doubled into the angle.
+// atan(t) for t in [0, 1]: t P(t^2), P of degree 7 fitted to near-minimax
+// (Lawson's iteration); at most 1.3e-7 from atan in float, 5e-6 of a level.
 template <class D, class V = hn::Vec<D>>
 HWY_INLINE V AtanUnit(D d, V t) {
   const V z = hn::Mul(t, t);
@@ -171,6 +172,22 @@ HWY_INLINE V AtanUnit(D d, V t) {
   p = hn::MulAdd(p, z, hn::Set(d, -0.33329859375953674f));
   p = hn::MulAdd(p, z, hn::Set(d, 0.9999993443489075f));
   return hn::Mul(t, p);
+}
+
+// atan2(y, x) in (-pi, pi] from atan on [0, 1]: the octant of (x, y)
+// folded onto the first, then unfolded.
+template <class D, class V = hn::Vec<D>>
+HWY_INLINE V Atan2(D d, V y, V x) {
+  const V ax = hn::Abs(x), ay = hn::Abs(y);
+  const V hi = hn::Max(ax, ay), lo = hn::Min(ax, ay);
+  const auto nonzero = hn::Gt(hi, hn::Zero(d));
+  // lo <= hi, so the ratio stays at most 1 but for the estimate's rounding.
+  V t = AtanUnit(
+      d, hn::IfThenElseZero(nonzero, hn::Min(hn::Mul(lo, Reciprocal(d, hn::IfThenElse(nonzero, hi, hn::Set(d, 1.0f)))),
+                                             hn::Set(d, 1.0f))));
+  t = hn::IfThenElse(hn::Gt(ay, ax), hn::Sub(hn::Set(d, static_cast<float>(M_PI / 2)), t), t);
+  t = hn::IfThenElse(hn::Lt(x, hn::Zero(d)), hn::Sub(hn::Set(d, static_cast<float>(M_PI)), t), t);
+  return hn::IfThenElse(hn::Lt(y, hn::Zero(d)), hn::Neg(t), t);
 }
 
 // A vector of pixels' gradient magnitude m, angle level (as a float), the
@@ -194,12 +211,7 @@ HWY_INLINE Orientation<D> OrientationOf(D d, hn::Vec<D> gx, hn::Vec<D> gy, int b
   const V inv_m = hn::IfThenElseZero(o.keep, ReciprocalSqrt(d, hn::IfThenElse(o.keep, m2, one)));
   o.m = hn::Mul(m2, inv_m);
   const V ex = hn::Mul(gx, inv_m), ey = hn::Mul(gy, inv_m);
-  // The angle in levels from its half, atan(gy / (m + |gx|)) on [-pi/4,
-  // pi/4]: theta = 2 half where gx >= 0, pi - 2 half (mod 2 pi) where gx < 0.
-  const V den = hn::IfThenElse(o.keep, hn::Add(o.m, hn::Abs(gx)), one);
-  const V half = hn::Mul(AtanUnit(d, hn::Mul(gy, Reciprocal(d, den))),
-                         hn::Set(d, static_cast<float>(kOrientationLevels / M_PI)));
-  const V s = hn::IfThenElse(hn::Lt(gx, zero), hn::Sub(hn::Set(d, kOrientationLevels / 2.0f), half), half);
+  const V s = hn::Mul(Atan2(d, gy, gx), hn::Set(d, static_cast<float>(kOrientationLevels / (2 * M_PI))));
   // The nearest level centre, and the level's direction: the gradient's
   // turned back by the angle from the centre, at most half a level
   // (0.0123 rad), whose sine and cosine two terms give to float rounding.
@@ -442,24 +454,16 @@ HWY_INLINE void EachRowBlock(int u_first, int u_last, At&& at) {
   }
 }
 
-// One row's pixels [u_first, u_last), indexed by u: m, q = m (ex x + ey y)
-// and the pixel's row in a window's level tables (its column's copy, its
-// level), from the gradient in registers.
+// The normalised gradient of pixels [u_first, u_last) of the row into gx and
+// gy (indexed by u): the only part of the level pass that depends on the
+// filter, so that the rest is compiled once.
 template <GradientFilter kFilter>
-void LevelRow(const RowInput& r, int u_first, int u_last, int bins, float* m, float* q, std::int32_t* at) {
+void RowGradients(const RowInput& r, int u_first, int u_last, float* gx, float* gy) {
   EachRowBlock(u_first, u_last, [&](auto tag, int u) {
-    using V = hn::Vec<decltype(tag)>;
-    const hn::RebindToSigned<decltype(tag)> ti;
-    V gx, gy;
-    NormalisedGradient<kFilter>(tag, r, u, 0, 0, gx, gy);
-    const Orientation<decltype(tag)> o = OrientationOf(tag, gx, gy, bins);
-    const V x = hn::Mul(hn::Iota(tag, static_cast<float>(u) - r.u0), hn::Set(tag, r.inv_px));
-    hn::StoreU(o.m, tag, m + u);
-    hn::StoreU(hn::Mul(o.m, hn::MulAdd(o.ex, x, hn::Mul(o.ey, hn::Set(tag, r.y)))), tag, q + u);
-    const auto copy = hn::And(hn::Iota(ti, u), hn::Set(ti, kLevelCopies - 1));
-    hn::StoreU(hn::Add(hn::Mul(copy, hn::Set(ti, static_cast<std::int32_t>(kLevelFloats))),
-                       hn::Mul(hn::ConvertTo(ti, o.level), hn::Set(ti, kLevelRow))),
-               ti, at + u);
+    hn::Vec<decltype(tag)> x, y;
+    NormalisedGradient<kFilter>(tag, r, u, 0, 0, x, y);
+    hn::StoreU(x, tag, gx + u);
+    hn::StoreU(y, tag, gy + u);
   });
 }
 
@@ -589,7 +593,6 @@ void FlushLevels(float* HWY_RESTRICT copies, double* HWY_RESTRICT sums, bool fir
 // orientation_pass.hpp's layout.
 void FinishLevels(int bins, const float* HWY_RESTRICT copies, const double* HWY_RESTRICT sums, bool flushed,
                   double* HWY_RESTRICT table) {
-  static_assert(kLevelCopies == 2);
   const hn::CappedTag<double, 4> dd;
   const hn::Rebind<float, decltype(dd)> df;
   using VD = hn::Vec<decltype(dd)>;
@@ -608,13 +611,17 @@ void FinishLevels(int bins, const float* HWY_RESTRICT copies, const double* HWY_
       const float* c = copies + static_cast<std::size_t>(l) * kLevelRow;
       const double* sum = sums + static_cast<std::size_t>(l) * kLevelRow;
       for (int p = 0; p < kParts; ++p) {
-        VD row = hn::PromoteTo(dd, hn::Add(hn::LoadU(df, c + p * kN), hn::LoadU(df, c + kLevelFloats + p * kN)));
+        auto copy = hn::LoadU(df, c + p * kN);
+        for (int k = 1; k < kLevelCopies; ++k) copy = hn::Add(copy, hn::LoadU(df, c + k * kLevelFloats + p * kN));
+        VD row = hn::PromoteTo(dd, copy);
         if (flushed) row = hn::Add(row, hn::LoadU(dd, sum + p * kN));
         A[p] = hn::Add(A[p], row);
         FA[p] = hn::MulAdd(fv, row, FA[p]);
       }
       // Lane 7 alone, in the same operations as its vector lane.
-      double s = static_cast<double>(c[kLevelRow - 1] + c[kLevelFloats + kLevelRow - 1]);
+      float copy7 = c[kLevelRow - 1];
+      for (int k = 1; k < kLevelCopies; ++k) copy7 += c[k * kLevelFloats + kLevelRow - 1];
+      double s = static_cast<double>(copy7);
       if (flushed) s += sum[kLevelRow - 1];
       const double es = dirs.ex[l] * s, fs = dirs.ey[l] * s;
       e[0] += es;
@@ -647,10 +654,10 @@ void LevelPass(const OrientationPassInput& in, double* table, float* scratch) {
   const LevelScratch s = carveLevels(in, scratch);
   const std::size_t stride = levelColumnFloats(in);
   RowInput r = rowInputFor(in, in.gradient);
-  void (*level_row)(const RowInput&, int, int, int, float*, float*, std::int32_t*) =
-      in.gradient == GradientFilter::central ? LevelRow<GradientFilter::central>
-      : in.gradient == GradientFilter::sobel ? LevelRow<GradientFilter::sobel>
-                                             : LevelRow<GradientFilter::visp7>;
+  void (*row_gradients)(const RowInput&, int, int, float*, float*) =
+      in.gradient == GradientFilter::central ? RowGradients<GradientFilter::central>
+      : in.gradient == GradientFilter::sobel ? RowGradients<GradientFilter::sobel>
+                                             : RowGradients<GradientFilter::visp7>;
   const double iz = 1.0 / in.depth.constant_z;
 
   // Groups of windows with the same columns, their members in order; the
@@ -697,6 +704,7 @@ void LevelPass(const OrientationPassInput& in, double* table, float* scratch) {
   }
   int visits[kMaxLevelWindows] = {};
   bool flushed[kMaxLevelWindows] = {};
+  for (float* a : {s.gx, s.gy}) std::fill(a, a + stride, 0.0f);
 
   HWY_ALIGN float weights[kLevelBand * kMaxActive * 2 * kLevelRow];
   std::uint8_t masks[kLevelBand];
@@ -706,8 +714,22 @@ void LevelPass(const OrientationPassInput& in, double* table, float* scratch) {
     for (int v = r0; v < r1; ++v) {
       r.row = in.image.data + static_cast<std::ptrdiff_t>(v) * in.image.stride;
       r.y = static_cast<float>((v - cam.v0) / cam.py);
+      row_gradients(r, u_first, u_last, s.gx, s.gy);
       const std::size_t o = (v - r0) * stride;
-      level_row(r, u_first, u_last, bins, s.m + o, s.q + o, s.at + o);
+      EachRowBlock(u_first, u_last, [&](auto tag, int u) {
+        using V = hn::Vec<decltype(tag)>;
+        const hn::RebindToSigned<decltype(tag)> ti;
+        const Orientation<decltype(tag)> ori =
+            OrientationOf(tag, hn::LoadU(tag, s.gx + u), hn::LoadU(tag, s.gy + u), bins);
+        const V x = hn::Mul(hn::Iota(tag, static_cast<float>(u) - r.u0), hn::Set(tag, r.inv_px));
+        hn::StoreU(ori.m, tag, s.m + o + u);
+        hn::StoreU(hn::Mul(ori.m, hn::MulAdd(ori.ex, x, hn::Mul(ori.ey, hn::Set(tag, r.y)))), tag, s.q + o + u);
+        // The pixel's row in a window's tables: its column's copy, its level.
+        const auto copy = hn::And(hn::Iota(ti, u), hn::Set(ti, kLevelCopies - 1));
+        hn::StoreU(hn::Add(hn::Mul(copy, hn::Set(ti, static_cast<std::int32_t>(kLevelFloats))),
+                           hn::Mul(hn::ConvertTo(ti, ori.level), hn::Set(ti, kLevelRow))),
+                   ti, s.at + o + u);
+      });
     }
     const Band bd{s.at, s.m, s.q, stride, r1 - r0, masks, weights};
     for (int g = 0; g < group_count; ++g) {
