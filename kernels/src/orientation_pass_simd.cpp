@@ -46,6 +46,8 @@ inline std::size_t windowScratchFloats(const OrientationPassInput& in) {
 // double level sums.
 constexpr int kLevelRow = 8;  // floats of a level's row: the 8 sums of [orientation-level-moments]
 constexpr std::size_t kLevelFloats = static_cast<std::size_t>(kOrientationLevels) * kLevelRow;
+constexpr int kLevelRowLog2 = 3, kLevelFloatsLog2 = 11;  // the pass computes offsets by shifts
+static_assert(kLevelRow == 1 << kLevelRowLog2 && kLevelFloats == std::size_t{1} << kLevelFloatsLog2);
 // Copies of a window's float level table, chosen by column parity: pixels
 // next to each other, which often share a level, add to different copies,
 // so an add need not wait for the previous one's store.
@@ -725,10 +727,12 @@ void LevelPass(const OrientationPassInput& in, double* table, float* scratch) {
         hn::StoreU(ori.m, tag, s.m + o + u);
         hn::StoreU(hn::Mul(ori.m, hn::MulAdd(ori.ex, x, hn::Mul(ori.ey, hn::Set(tag, r.y)))), tag, s.q + o + u);
         // The pixel's row in a window's tables: its column's copy, its level.
-        const auto copy = hn::And(hn::Iota(ti, u), hn::Set(ti, kLevelCopies - 1));
-        hn::StoreU(hn::Add(hn::Mul(copy, hn::Set(ti, static_cast<std::int32_t>(kLevelFloats))),
-                           hn::Mul(hn::ConvertTo(ti, ori.level), hn::Set(ti, kLevelRow))),
-                   ti, s.at + o + u);
+        // The level (an integer below 2^8) from the low bits of level + 2^23.
+        const auto copy = hn::And(hn::Add(hn::Iota(ti, 0), hn::Set(ti, u)), hn::Set(ti, kLevelCopies - 1));
+        const auto level =
+            hn::And(hn::BitCast(ti, hn::Add(ori.level, hn::Set(tag, 8388608.0f))), hn::Set(ti, 0xFFFF));
+        hn::StoreU(hn::Add(hn::ShiftLeft<kLevelFloatsLog2>(copy), hn::ShiftLeft<kLevelRowLog2>(level)), ti,
+                   s.at + o + u);
       });
     }
     const Band bd{s.at, s.m, s.q, stride, r1 - r0, masks, weights};
