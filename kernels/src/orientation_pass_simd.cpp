@@ -41,7 +41,7 @@ inline std::size_t windowScratchFloats(const OrientationPassInput& in) {
 }
 
 // The level pass's scratch, 64-byte aligned: per image column the row's
-// gradient, and a band's m, q and table offsets; per window its F1, F2 per
+// gradient, the column's x, and a band's m, q and table offsets; per window its F1, F2 per
 // column (used for group leaders), padded, its float level tables and its
 // double level sums.
 constexpr int kLevelRow = 8;  // floats of a level's row: the 8 sums of [orientation-level-moments]
@@ -64,7 +64,7 @@ constexpr int kLevelBand = 16;
 constexpr int kMaxActive = 3;  // windows of a group one walk of a band adds to
 
 struct LevelScratch {
-  float *gx, *gy, *m, *q;
+  float *gx, *gy, *x, *m, *q;
   std::int32_t* at;  // per pixel of the band: its row in a window's tables (copy and level)
   float* factors;  // per window: 2 kLevelRow floats per column (F1, then F2)
   float* tables;   // per window: kLevelCopies x kLevelFloats
@@ -82,7 +82,7 @@ inline std::size_t levelScratchFloats(const OrientationPassInput& in) {
   std::size_t columns = 0;
   for (int k = 0; k < in.window_count; ++k) columns += static_cast<std::size_t>(paddedWidth(in.windows[k]));
   const auto n = static_cast<std::size_t>(std::max(in.window_count, 0));
-  return kAlignFloats + (2 + 3 * kLevelBand) * levelColumnFloats(in) + 2 * kLevelRow * columns +
+  return kAlignFloats + (3 + 3 * kLevelBand) * levelColumnFloats(in) + 2 * kLevelRow * columns +
          n * (kLevelCopies + 2) * kLevelFloats;
 }
 
@@ -94,7 +94,8 @@ inline LevelScratch carveLevels(const OrientationPassInput& in, float* scratch) 
   LevelScratch s;
   s.gx = p;
   s.gy = s.gx + column;
-  s.m = s.gy + column;
+  s.x = s.gy + column;
+  s.m = s.x + column;
   s.q = s.m + kLevelBand * column;
   s.at = reinterpret_cast<std::int32_t*>(s.q + kLevelBand * column);
   int columns = 0;
@@ -199,6 +200,7 @@ HWY_INLINE V Atan2(D d, V y, V x) {
 template <class D>
 struct Orientation {
   hn::Vec<D> m, ex, ey, level, base, f;
+  hn::Vec<D> cos_dt, sin_dt;  // of the angle from the level's centre to the gradient's
   hn::Mask<D> keep;
 };
 
@@ -220,10 +222,10 @@ HWY_INLINE Orientation<D> OrientationOf(D d, hn::Vec<D> gx, hn::Vec<D> gy, int b
   const V nearest = hn::Floor(hn::Add(s, hn::Set(d, 0.5f)));
   const V dt = hn::Mul(hn::Sub(s, nearest), hn::Set(d, static_cast<float>(2 * M_PI / kOrientationLevels)));
   const V dt2 = hn::Mul(dt, dt);
-  const V c = hn::NegMulAdd(dt2, hn::Set(d, 0.5f), one);
-  const V sn = hn::Mul(dt, hn::NegMulAdd(dt2, hn::Set(d, 1.0f / 6), one));
-  o.ex = hn::MulAdd(ex, c, hn::Mul(ey, sn));
-  o.ey = hn::MulSub(ey, c, hn::Mul(ex, sn));
+  o.cos_dt = hn::NegMulAdd(dt2, hn::Set(d, 0.5f), one);
+  o.sin_dt = hn::Mul(dt, hn::NegMulAdd(dt2, hn::Set(d, 1.0f / 6), one));
+  o.ex = hn::MulAdd(ex, o.cos_dt, hn::Mul(ey, o.sin_dt));
+  o.ey = hn::MulSub(ey, o.cos_dt, hn::Mul(ex, o.sin_dt));
   o.level = hn::IfThenElse(hn::Lt(nearest, zero), hn::Add(nearest, hn::Set(d, static_cast<float>(kOrientationLevels))),
                            nearest);
   // level bins / levels is exact in float: the same base and fraction as in double.
@@ -707,6 +709,7 @@ void LevelPass(const OrientationPassInput& in, double* table, float* scratch) {
   int visits[kMaxLevelWindows] = {};
   bool flushed[kMaxLevelWindows] = {};
   for (float* a : {s.gx, s.gy}) std::fill(a, a + stride, 0.0f);
+  for (int u = 0; u < in.image.width; ++u) s.x[u] = static_cast<float>((u - cam.u0) / cam.px);
 
   HWY_ALIGN float weights[kLevelBand * kMaxActive * 2 * kLevelRow];
   std::uint8_t masks[kLevelBand];
@@ -721,11 +724,13 @@ void LevelPass(const OrientationPassInput& in, double* table, float* scratch) {
       EachRowBlock(u_first, u_last, [&](auto tag, int u) {
         using V = hn::Vec<decltype(tag)>;
         const hn::RebindToSigned<decltype(tag)> ti;
-        const Orientation<decltype(tag)> ori =
-            OrientationOf(tag, hn::LoadU(tag, s.gx + u), hn::LoadU(tag, s.gy + u), bins);
-        const V x = hn::Mul(hn::Iota(tag, static_cast<float>(u) - r.u0), hn::Set(tag, r.inv_px));
+        // q = m (e_l . p) = cos dt (g . p) + sin dt (g_perp . p), g = m e.
+        const V gx = hn::LoadU(tag, s.gx + u), gy = hn::LoadU(tag, s.gy + u);
+        const V x = hn::LoadU(tag, s.x + u), y = hn::Set(tag, r.y);
+        const V along = hn::MulAdd(gx, x, hn::Mul(gy, y)), across = hn::MulSub(gy, x, hn::Mul(gx, y));
+        const Orientation<decltype(tag)> ori = OrientationOf(tag, gx, gy, bins);
         hn::StoreU(ori.m, tag, s.m + o + u);
-        hn::StoreU(hn::Mul(ori.m, hn::MulAdd(ori.ex, x, hn::Mul(ori.ey, hn::Set(tag, r.y)))), tag, s.q + o + u);
+        hn::StoreU(hn::MulAdd(ori.cos_dt, along, hn::Mul(ori.sin_dt, across)), tag, s.q + o + u);
         // The pixel's row in a window's tables: its column's copy, its level.
         // The level (an integer below 2^8) from the low bits of level + 2^23.
         const auto copy = hn::And(hn::Add(hn::Iota(ti, 0), hn::Set(ti, u)), hn::Set(ti, kLevelCopies - 1));
