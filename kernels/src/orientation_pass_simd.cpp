@@ -111,15 +111,15 @@ inline LevelScratch carveLevels(const OrientationPassInput& in, float* scratch) 
 
 // The direction of each level, in double, as orientationPassScalar takes it.
 struct LevelDirections {
-  double ex[kOrientationLevels], ey[kOrientationLevels];
+  alignas(16) double exy[2 * kOrientationLevels];  // (ex, ey) of each level, in pairs
 };
 
 inline const LevelDirections& levelDirections() {
   static const LevelDirections dirs = [] {
     LevelDirections d;
     for (int l = 0; l < kOrientationLevels; ++l) {
-      d.ex[l] = std::cos(2 * M_PI * l / kOrientationLevels);
-      d.ey[l] = std::sin(2 * M_PI * l / kOrientationLevels);
+      d.exy[2 * l] = std::cos(2 * M_PI * l / kOrientationLevels);
+      d.exy[2 * l + 1] = std::sin(2 * M_PI * l / kOrientationLevels);
     }
     return d;
   }();
@@ -599,16 +599,22 @@ void FinishLevels(int bins, const float* HWY_RESTRICT copies, const double* HWY_
                   double* HWY_RESTRICT table) {
   const hn::CappedTag<double, 4> dd;
   const hn::Rebind<float, decltype(dd)> df;
+  const hn::CappedTag<double, 2> d2;
   using VD = hn::Vec<decltype(dd)>;
+  using V2 = hn::Vec<decltype(d2)>;
   constexpr int kN = static_cast<int>(hn::MaxLanes(dd));
   constexpr int kParts = kLevelRow / kN;
+  constexpr int kN2 = static_cast<int>(hn::MaxLanes(d2));
+  constexpr int kParts2 = 2 / kN2;
   const LevelDirections& dirs = levelDirections();
-  HWY_ALIGN double a[kLevelRow], fa[kLevelRow];
+  HWY_ALIGN double a[kLevelRow], fa[kLevelRow], e[4];
   int l = 0;
   for (int b = 0; b < bins; ++b) {
     VD A[kParts], FA[kParts];
     for (int p = 0; p < kParts; ++p) A[p] = FA[p] = hn::Zero(dd);
-    double e[4] = {};
+    // Lane 7 times the levels' (ex, ey), then times f as well.
+    V2 E[kParts2], FE[kParts2];
+    for (int p = 0; p < kParts2; ++p) E[p] = FE[p] = hn::Zero(d2);
     for (; l < kOrientationLevels && l * bins < (b + 1) * kOrientationLevels; ++l) {
       const double f = static_cast<double>(l * bins - b * kOrientationLevels) / kOrientationLevels;
       const VD fv = hn::Set(dd, f);
@@ -625,17 +631,22 @@ void FinishLevels(int bins, const float* HWY_RESTRICT copies, const double* HWY_
       // Lane 7 alone, in the same operations as its vector lane.
       float copy7 = c[kLevelRow - 1];
       for (int k = 1; k < kLevelCopies; ++k) copy7 += c[k * kLevelFloats + kLevelRow - 1];
-      double s = static_cast<double>(copy7);
-      if (flushed) s += sum[kLevelRow - 1];
-      const double es = dirs.ex[l] * s, fs = dirs.ey[l] * s;
-      e[0] += es;
-      e[1] += fs;
-      e[2] += f * es;
-      e[3] += f * fs;
+      double s7 = static_cast<double>(copy7);
+      if (flushed) s7 += sum[kLevelRow - 1];
+      const V2 sv = hn::Set(d2, s7), fsv = hn::Set(d2, f * s7);
+      for (int p = 0; p < kParts2; ++p) {
+        const V2 dir = hn::Load(d2, dirs.exy + 2 * l + p * kN2);
+        E[p] = hn::MulAdd(sv, dir, E[p]);
+        FE[p] = hn::MulAdd(fsv, dir, FE[p]);
+      }
     }
     for (int p = 0; p < kParts; ++p) {
       hn::Store(A[p], dd, a + p * kN);
       hn::Store(FA[p], dd, fa + p * kN);
+    }
+    for (int p = 0; p < kParts2; ++p) {
+      hn::Store(E[p], d2, e + p * kN2);
+      hn::Store(FE[p], d2, e + 2 + p * kN2);
     }
     double* t = table + static_cast<std::size_t>(b) * kOrientationColumns;
     t[0] += a[0];
