@@ -723,9 +723,24 @@ void LevelPass(const OrientationPassInput& in, double* table, float* scratch) {
   for (int u = 0; u < in.image.width; ++u) s.x[u] = static_cast<float>((u - cam.u0) / cam.px);
 
   HWY_ALIGN float weights[kLevelBand * kMaxActive * 2 * kLevelRow];
+  // Per row of a band, W1 = wv K0 + g K1 and W2 = wv K2 + g K3 with the
+  // row's constants K (ChainPass's W1, W2 split by wv and g = py dwv).
+  HWY_ALIGN float row_constants[kLevelBand * 4 * kLevelRow];
   std::uint8_t masks[kLevelBand];
+  const RowTag dr;
+  constexpr int kRL = static_cast<int>(hn::MaxLanes(dr));
   for (int band = v_first / kLevelBand; band * kLevelBand < v_last; ++band) {
     const int r0 = std::max(band * kLevelBand, v_first), r1 = std::min((band + 1) * kLevelBand, v_last);
+    for (int v = r0; v < r1; ++v) {
+      const double y = (v - cam.v0) / cam.py;
+      const double k[4][kLevelRow] = {{1, -iz, 0, iz, y, -1, y, 1},
+                                      {0, 0, -iz, 0, 0, 0, 0, 0},
+                                      {0, 0, 0, iz, 2 * y, -2, 0, 0},
+                                      {0, 0, 0, y * iz, 1 + y * y, -y, -1, 0}};
+      float* out = row_constants + (v - r0) * 4 * kLevelRow;
+      for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < kLevelRow; ++j) out[i * kLevelRow + j] = static_cast<float>(k[i][j]);
+    }
     // The band's levels, m and q, once.
     for (int v = r0; v < r1; ++v) {
       r.row = in.image.data + static_cast<std::ptrdiff_t>(v) * in.image.stride;
@@ -768,14 +783,15 @@ void LevelPass(const OrientationPassInput& in, double* table, float* scratch) {
             const Window& win = in.windows[chunk[i]];
             if (v < win.v_begin || v >= win.v_end) continue;
             mask |= static_cast<std::uint8_t>(1 << i);
-            const double wv = win.wv[v - win.v_begin], gv = win.dwv[v - win.v_begin] * cam.py;
-            const double y = (v - cam.v0) / cam.py;
-            const double w1[kLevelRow] = {wv, -wv * iz, -gv * iz, wv * iz, wv * y, -wv, wv * y, wv};
-            const double w2[kLevelRow] = {
-                0, 0, 0, (gv * y + wv) * iz, gv * (1 + y * y) + 2 * wv * y, -(gv * y + 2 * wv), -gv, 0};
-            for (int j = 0; j < kLevelRow; ++j) {
-              wr[i * 2 * kLevelRow + j] = static_cast<float>(w1[j]);
-              wr[i * 2 * kLevelRow + kLevelRow + j] = static_cast<float>(w2[j]);
+            const auto wv = hn::Set(dr, static_cast<float>(win.wv[v - win.v_begin]));
+            const auto gv = hn::Set(dr, static_cast<float>(win.dwv[v - win.v_begin] * cam.py));
+            const float* k = row_constants + (v - r0) * 4 * kLevelRow;
+            for (int p = 0; p < kLevelRow; p += kRL) {
+              hn::Store(hn::MulAdd(wv, hn::Load(dr, k + p), hn::Mul(gv, hn::Load(dr, k + kLevelRow + p))), dr,
+                        wr + i * 2 * kLevelRow + p);
+              hn::Store(
+                  hn::MulAdd(wv, hn::Load(dr, k + 2 * kLevelRow + p), hn::Mul(gv, hn::Load(dr, k + 3 * kLevelRow + p))),
+                  dr, wr + i * 2 * kLevelRow + kLevelRow + p);
             }
           }
           masks[v - r0] = mask;
