@@ -41,9 +41,9 @@ inline std::size_t windowScratchFloats(const OrientationPassInput& in) {
 }
 
 // The level pass's scratch, 64-byte aligned: per image column the row's
-// gradient, the column's x, and a band's m, q and table offsets; per window its F1, F2 per
-// column (used for group leaders), padded, its float level tables and its
-// double level sums.
+// gradient, the column's x, and a band's m, q and table offsets; per window
+// its F1, F2 per column (used for group leaders), padded, its float level
+// tables and its double level sums.
 constexpr int kLevelRow = 8;  // floats of a level's row: the 8 sums of [orientation-level-moments]
 constexpr std::size_t kLevelFloats = static_cast<std::size_t>(kOrientationLevels) * kLevelRow;
 constexpr int kLevelRowLog2 = 3, kLevelFloatsLog2 = 11;  // the pass computes offsets by shifts
@@ -483,11 +483,12 @@ void RowGradients(const RowInput& r, int u_first, int u_last, float* gx, float* 
 //   W1 = [wv, -wv/Z, -g/Z, wv/Z, wv y, -wv, wv y, wv]
 //   W2 = [0, 0, 0, (g y + wv)/Z, g (1 + y^2) + 2 wv y, -(g y + 2 wv), -g, 0].
 // The level's bin, fraction and direction apply once per level when the
-// window ends (FinishLevels). Rows go by once: each row's levels, m and q
-// are computed once, and each window of a group sharing its columns that
-// holds the row adds the row's pixels, F1 and F2 read once per pixel for
-// the group's windows. A window's sums depend on nothing but the window:
-// its rows in order, its columns' parity and its own flush schedule.
+// window ends (FinishLevels). Bands of kLevelBand rows go by once: each
+// row's levels, m and q are computed once, and each group of windows sharing
+// their columns walks the band in blocks of columns whose F1, F2 stay in
+// registers, each pixel adding to every window of the group that holds its
+// row. A window's sums depend on nothing but the window: its rows in order,
+// its columns' parity and its own flush schedule.
 using RowVec = hn::Vec<RowTag>;
 constexpr int kRowParts = static_cast<int>(kLevelRow / hn::MaxLanes(RowTag()));
 // Columns per block: as many as keep F1 and F2 of every column in registers
@@ -529,8 +530,8 @@ HWY_INLINE void LevelBlockRow(const std::int32_t* HWY_RESTRICT at, const float* 
   }
 }
 
-// What one band of rows holds for the blocks: per row the level, m and q
-// of every column (rows `stride` apart), and of one chunk of a group's
+// What one band of rows holds for the blocks: per row the table offset, m
+// and q of every column (rows `stride` apart), and of one chunk of a group's
 // windows the slots holding the row (masks) and their weights.
 struct Band {
   const std::int32_t* at;

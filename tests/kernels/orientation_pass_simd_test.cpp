@@ -28,9 +28,11 @@ struct Case {
   bool depth_map = false;
   int bins = 12;
   Texture texture = Texture::smooth;
-  // Beside the grid, the windows of a 2 x 2 grid and of a 41 x 41 grid's
-  // corner (narrower than a vector): groups of different columns, rows where
-  // only some of a group's windows lie, windows alone in their group.
+  // Beside the grid, the windows of a 2 x 2 grid, one window over the whole
+  // image (more pixels than the level pass adds in float between flushes
+  // into double) and a 41 x 41 grid's corner (narrower than a vector):
+  // groups of different columns, rows where only some of a group's windows
+  // lie, windows alone in their group.
   bool mixed_layout = false;
 };
 
@@ -46,10 +48,12 @@ void expectMatchesScalar(const Case& c) {
   const WindowGrid grid = makeGrid(c.width, c.height, border, c.cells, WindowKind::cos2);
   const WindowGrid coarse = makeGrid(c.width, c.height, border, 2, WindowKind::cos2);
   const WindowGrid fine = makeGrid(c.width, c.height, border, 41, WindowKind::cos2);
+  const WindowGrid whole = makeGrid(c.width, c.height, border, 1, WindowKind::cos2);
   ASSERT_LT(fine.windows.front().u_end - fine.windows.front().u_begin, 8);
   std::vector<Window> windows = grid.windows;
   if (c.mixed_layout) {
     windows.insert(windows.end(), coarse.windows.begin(), coarse.windows.end());
+    windows.push_back(whole.windows.front());
     windows.push_back(fine.windows.front());
   }
   OrientationPassInput in;
