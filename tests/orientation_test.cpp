@@ -74,6 +74,40 @@ TEST(Orientation, HistogramsSumToOneAndIgnoreGainAndOffset) {
   EXPECT_LT((a.dh - b.dh).cwiseAbs().maxCoeff(), 1e-9 * a.dh.cwiseAbs().maxCoeff());
 }
 
+// docs/derivation.md [orientation-empty-window]: windows that see no
+// gradient (here the left 40% of the view painted uniform) have the empty
+// histogram and no Jacobian, the others their histograms, and the servo's
+// normal equations stay finite; only an image uniform in every window is
+// refused.
+TEST(Orientation, AWindowWithoutGradientIsEmptyAndTheOthersSteer) {
+  const test::View view = test::paperView(test::Texture::klimt);
+  const cv::Mat image = view.image();
+  cv::Mat half = image.clone();
+  half(cv::Rect(0, 0, 128, 240)).setTo(cv::Scalar(90));
+  OrientationServoFeature f({}, view.camera, 320, 240);
+  OrientationServoFeature::Histograms h;
+  f.compute(greyView(half), {}, 0.8, h);
+  const int bins = static_cast<int>(h.h.cols());
+  int empty = 0;
+  for (int k = 0; k < h.h.rows(); ++k) {
+    const double sum = h.h.row(k).sum();
+    const double jacobian = h.dh.middleRows(static_cast<Eigen::Index>(k) * bins, bins).cwiseAbs().sum();
+    if (sum == 0) {
+      ++empty;
+      EXPECT_EQ(jacobian, 0.0) << "window " << k;
+    } else {
+      EXPECT_NEAR(sum, 1.0, 1e-12) << "window " << k;
+      EXPECT_GT(jacobian, 0.0) << "window " << k;
+    }
+  }
+  EXPECT_EQ(empty, 5);  // the first column of the 5 x 5 windows
+  f.setDesired({greyView(image), {}, 0.8});
+  const NormalEquations ne = f.evaluate({greyView(half), {}, 0.8});
+  EXPECT_TRUE(ne.H.allFinite() && ne.g.allFinite());
+  EXPECT_GT(ne.H.trace(), 0.0);
+  EXPECT_GT(ne.feature_error, 0.0);
+}
+
 TEST(Orientation, BadInputGetsASentence) {
   const CameraParameters camera{386, 386, 160, 120};
   OrientationServoOptions o;
@@ -90,6 +124,11 @@ TEST(Orientation, BadInputGetsASentence) {
   OrientationServoFeature f({}, camera, 320, 240);
   const cv::Mat flat(240, 320, CV_8UC1, cv::Scalar(90));
   OrientationServoFeature::Histograms h;
-  EXPECT_THROW(f.compute(greyView(flat), {}, 0.8, h), InvalidArgument);  // no gradient anywhere
+  try {
+    f.compute(greyView(flat), {}, 0.8, h);  // no gradient anywhere
+    ADD_FAILURE() << "no exception";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("no gradient in any orientation window"), std::string::npos) << e.what();
+  }
   EXPECT_THROW(f.evaluate({greyView(flat), {}, 0.8}), InvalidArgument);   // no desired image yet
 }

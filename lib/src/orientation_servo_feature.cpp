@@ -63,7 +63,9 @@ OrientationServoFeature::OrientationServoFeature(const OrientationServoOptions& 
 }
 
 // docs/derivation.md [orientation-histogram], [orientation-jacobian]: the
-// table's moments into h and dh, bins taken around the circle.
+// table's moments into h and dh, bins taken around the circle. A window
+// without any gradient (a uniform patch, or the view off the scene) has
+// the empty histogram and no Jacobian ([orientation-empty-window]).
 void OrientationServoFeature::run(const kernels::OrientationPassInput& in, Histograms& out) {
   if (options_.implementation == Implementation::simd)
     kernels::orientationPass(in, table_.data(), scratch_floats_.data());
@@ -73,6 +75,7 @@ void OrientationServoFeature::run(const kernels::OrientationPassInput& in, Histo
   const double a = bins / (2 * M_PI);
   out.h.resize(layout_.count(), bins);
   out.dh.resize(static_cast<Eigen::Index>(layout_.count()) * bins, 6);
+  int windows_seen = 0;
   for (int k = 0; k < layout_.count(); ++k) {
     const double* t = table_.data() + static_cast<std::size_t>(k) * bins * cols;
     double mass = 0;
@@ -88,14 +91,21 @@ void OrientationServoFeature::run(const kernels::OrientationPassInput& in, Histo
         dmass(c) += d;
       }
     }
-    if (!(mass > 0))
-      detail::fail("Orientation window ", k, " has no gradient at all (a uniform patch): its histogram is undefined.");
+    if (!(mass > 0)) {
+      out.h.row(k).setZero();
+      out.dh.middleRows(static_cast<Eigen::Index>(k) * bins, bins).setZero();
+      continue;
+    }
+    ++windows_seen;
     for (int j = 0; j < bins; ++j) {
       const Eigen::Index r = static_cast<Eigen::Index>(k) * bins + j;
       out.h(k, j) /= mass;
       out.dh.row(r) = (out.dh.row(r) - out.h(k, j) * dmass.transpose()) / mass;
     }
   }
+  if (windows_seen == 0)
+    detail::fail("The image has no gradient in any orientation window (uniform in all ", layout_.count(),
+                 "): its orientation histograms are undefined.");
 }
 
 void OrientationServoFeature::compute(const GreyView& image, const DepthView& depth, double z, Histograms& out) {

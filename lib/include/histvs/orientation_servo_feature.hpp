@@ -55,8 +55,10 @@ class OrientationServoFeature : public ServoFeature {
   std::string name() const override { return "orientation"; }
   const OrientationServoOptions& options() const { return options_; }
 
-  // Histograms h_k(j) (windows x bins, each row sums to one) and their
-  // Jacobian (row k * bins + j) of the last frame computed, current or desired.
+  // Histograms h_k(j) (windows x bins, each row sums to one, or is zero for
+  // a window without any gradient) and their Jacobian (row k * bins + j) of
+  // the last frame computed, current or desired. An image with no gradient
+  // in any window throws InvalidArgument.
   struct Histograms {
     Eigen::MatrixXd h;
     RowsX6 dh;
