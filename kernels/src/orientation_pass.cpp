@@ -1,6 +1,7 @@
 #include "histvs_kernels/orientation_pass.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "histvs_kernels/gradient.hpp"
@@ -27,11 +28,7 @@ void pass(const OrientationPassInput& in, const Pixel* pixels, double* table) {
   constexpr int cols = kOrientationColumns;
   std::fill(table, table + orientationTableSize(in), 0.0);
   const Intrinsics& cam = in.camera;
-  double level_cos[kOrientationLevels], level_sin[kOrientationLevels];
-  for (int l = 0; l < kOrientationLevels; ++l) {
-    level_cos[l] = std::cos(2 * M_PI * l / kOrientationLevels);
-    level_sin[l] = std::sin(2 * M_PI * l / kOrientationLevels);
-  }
+  const double* directions = orientationLevelDirections();
   for (int k = 0; k < in.window_count; ++k) {
     const Window& win = in.windows[k];
     double* t = table + static_cast<std::size_t>(k) * in.bins * cols;
@@ -50,7 +47,7 @@ void pass(const OrientationPassInput& in, const Pixel* pixels, double* table) {
         const double tbar = static_cast<double>(level) * in.bins / kOrientationLevels;
         const int i0 = static_cast<int>(std::floor(tbar));
         const double f = tbar - i0;
-        const double ex = level_cos[level], ey = level_sin[level];  // its perpendicular is (-ey, ex)
+        const double ex = directions[2 * level], ey = directions[2 * level + 1];  // perpendicular (-ey, ex)
 
         // The flow's Jacobian d[Lx; Ly]/d(x, y) at the pixel
         // (docs/derivation.md [flow-jacobian]).
@@ -120,6 +117,18 @@ void pass(const OrientationPassInput& in, const Pixel* pixels, double* table) {
 int orientationLevel(double gx, double gy) {
   const int level = static_cast<int>(std::floor(std::atan2(gy, gx) * (kOrientationLevels / (2 * M_PI)) + 0.5));
   return level < 0 ? level + kOrientationLevels : level % kOrientationLevels;
+}
+
+const double* orientationLevelDirections() {
+  static const auto table = [] {
+    std::array<double, 2 * kOrientationLevels> t;
+    for (int l = 0; l < kOrientationLevels; ++l) {
+      t[2 * l] = std::cos(2 * M_PI * l / kOrientationLevels);
+      t[2 * l + 1] = std::sin(2 * M_PI * l / kOrientationLevels);
+    }
+    return t;
+  }();
+  return table.data();
 }
 
 void orientationPassScalar(const OrientationPassInput& in, double* table) {

@@ -109,22 +109,6 @@ inline LevelScratch carveLevels(const OrientationPassInput& in, float* scratch) 
   return s;
 }
 
-// The direction of each level, in double, as orientationPassScalar takes it.
-struct LevelDirections {
-  alignas(16) double exy[2 * kOrientationLevels];  // (ex, ey) of each level, in pairs
-};
-
-inline const LevelDirections& levelDirections() {
-  static const LevelDirections dirs = [] {
-    LevelDirections d;
-    for (int l = 0; l < kOrientationLevels; ++l) {
-      d.exy[2 * l] = std::cos(2 * M_PI * l / kOrientationLevels);
-      d.exy[2 * l + 1] = std::sin(2 * M_PI * l / kOrientationLevels);
-    }
-    return d;
-  }();
-  return dirs;
-}
 }  // namespace histvs::kernels::orientation_simd
 #endif  // HISTVS_KERNELS_ORIENTATION_PASS_SIMD_SHARED_
 
@@ -607,7 +591,7 @@ void FinishLevels(int bins, const float* HWY_RESTRICT copies, const double* HWY_
   constexpr int kParts = kLevelRow / kN;
   constexpr int kN2 = static_cast<int>(hn::MaxLanes(d2));
   constexpr int kParts2 = 2 / kN2;
-  const LevelDirections& dirs = levelDirections();
+  const double* directions = orientationLevelDirections();
   HWY_ALIGN double a[kLevelRow], fa[kLevelRow], e[4];
   int l = 0;
   for (int b = 0; b < bins; ++b) {
@@ -636,7 +620,7 @@ void FinishLevels(int bins, const float* HWY_RESTRICT copies, const double* HWY_
       if (flushed) s7 += sum[kLevelRow - 1];
       const V2 sv = hn::Set(d2, s7), fsv = hn::Set(d2, f * s7);
       for (int p = 0; p < kParts2; ++p) {
-        const V2 dir = hn::Load(d2, dirs.exy + 2 * l + p * kN2);
+        const V2 dir = hn::LoadU(d2, directions + 2 * l + p * kN2);
         E[p] = hn::MulAdd(sv, dir, E[p]);
         FE[p] = hn::MulAdd(fsv, dir, FE[p]);
       }
@@ -725,7 +709,8 @@ void LevelPass(const OrientationPassInput& in, double* table, float* scratch) {
 
   HWY_ALIGN float weights[kLevelBand * kMaxActive * 2 * kLevelRow];
   // Per row of a band, W1 = wv K0 + g K1 and W2 = wv K2 + g K3 with the
-  // row's constants K (ChainPass's W1, W2 split by wv and g = py dwv).
+  // row's constants K (the W1, W2 above LevelBlockRow split by wv and
+  // g = py dwv).
   HWY_ALIGN float row_constants[kLevelBand * 4 * kLevelRow];
   std::uint8_t masks[kLevelBand];
   const RowTag dr;

@@ -36,6 +36,10 @@ constexpr int kOrientationLevels = 256;
 // The level of the angle of (gx, gy), not both zero: the nearest centre,
 // in double (the reference's and the tests' rounding).
 int orientationLevel(double gx, double gy);
+// The direction (cos, sin) of every level's centre, in pairs: ex of level l
+// at [2 l], ey at [2 l + 1]. One table for the reference and the vectorised
+// pass, so that both take the same doubles.
+const double* orientationLevelDirections();
 
 struct OrientationPassInput {
   GreyImage image;
