@@ -232,6 +232,7 @@ struct RowParams {
 
 #include <hwy/highway.h>
 
+#include "chained_walk-inl.h"
 #include "simd_common-inl.h"
 
 HWY_BEFORE_NAMESPACE();
@@ -450,81 +451,21 @@ struct Context {
   double* windowTable(int k) const { return table + static_cast<std::size_t>(k) * window_floats; }
 };
 
-// Columns per block of the chained walk: as many as keep F1 and F2 of every
-// column in registers with room for the weights (32 vector registers on
-// AVX-512, 16 elsewhere).
-constexpr int kBlockColumns = HWY_MAX(1, (HWY_TARGET <= HWY_AVX3 && HWY_ARCH_X86 ? 8 : 4) /
-                                             static_cast<int>(kRowFloats / hn::MaxLanes(RowTag())));
+static_assert(kRowFloats == kWalkRowFloats && kChainSlots == kWalkSlots && kFactorFloats == kWalkFactorFloats &&
+              kWeightFloats == kWalkWeightFloats && kLevels == kWalkLevels && kCopies == kWalkCopies);
 
-using RowVec = hn::Vec<RowTag>;
-constexpr int kRowParts = static_cast<int>(kRowFloats / hn::MaxLanes(RowTag()));
-
-// One image row of a block of kCB columns: each pixel adds F1 W1 + F2 W2 to
-// the table of every slot in kMask. `w` is the row's W1, W2 of each slot;
-// tables[s][c & 1] is slot s's table copy for the block's column c.
-template <int kMask, int kCB>
-HWY_INLINE void BlockRow(const std::uint8_t* HWY_RESTRICT levels, const RowVec (&F1)[kCB][kRowParts],
-                         const RowVec (&F2)[kCB][kRowParts], const float* HWY_RESTRICT w,
-                         float* const (&tables)[kChainSlots][2]) {
-  const RowTag d;
-  constexpr int kL = static_cast<int>(hn::MaxLanes(d));
-  RowVec W1[kChainSlots][kRowParts], W2[kChainSlots][kRowParts];
-  for (int s = 0; s < kChainSlots; ++s)
-    for (int p = 0; p < kRowParts; ++p) {
-      const bool on = (kMask >> s) & 1;
-      W1[s][p] = on ? hn::Load(d, w + s * 2 * kRowFloats + p * kL) : hn::Zero(d);
-      W2[s][p] = on ? hn::Load(d, w + s * 2 * kRowFloats + kRowFloats + p * kL) : hn::Zero(d);
-    }
-  for (int c = 0; c < kCB; ++c) {
-    const std::size_t at = static_cast<std::size_t>(levels[c]) * kRowFloats;
-    for (int s = 0; s < kChainSlots; ++s) {
-      if (!((kMask >> s) & 1)) continue;
-      float* HWY_RESTRICT t = tables[s][c & 1] + at;
-      for (int p = 0; p < kRowParts; ++p) {
-        const RowVec r = hn::MulAdd(F2[c][p], W2[s][p], hn::Mul(F1[c][p], W1[s][p]));
-        hn::Store(hn::Add(hn::Load(d, t + p * kL), r), d, t + p * kL);
-      }
-    }
-  }
-}
-
-// kCB columns from column u over the band's rows: their F1, F2 are loaded
-// once; row r has the slots of masks[r] and the weights at
-// weights + r * kWeightFloats. `copies[s]` is slot s's first table copy.
-template <int kCB>
-HWY_INLINE void Block(const std::uint8_t* HWY_RESTRICT image, std::ptrdiff_t stride, int rows,
-                      const std::uint8_t* masks, const float* HWY_RESTRICT weights, const float* HWY_RESTRICT factors,
-                      int u, float* const (&copies)[kChainSlots]) {
-  const RowTag d;
-  constexpr int kL = static_cast<int>(hn::MaxLanes(d));
-  RowVec F1[kCB][kRowParts], F2[kCB][kRowParts];
-  for (int c = 0; c < kCB; ++c)
-    for (int p = 0; p < kRowParts; ++p) {
-      F1[c][p] = hn::Load(d, factors + c * kFactorFloats + p * kL);
-      F2[c][p] = hn::Load(d, factors + c * kFactorFloats + kRowFloats + p * kL);
-    }
-  // Column u + c adds to copy (u + c) mod 2.
-  static_assert(kCopies == 2);
-  float* tables[kChainSlots][2];
-  for (int s = 0; s < kChainSlots; ++s) {
-    tables[s][0] = copies[s] + (u & 1) * kLevelFloats;
-    tables[s][1] = copies[s] + ((u + 1) & 1) * kLevelFloats;
-  }
-  for (int r = 0; r < rows; ++r) {
-    const std::uint8_t* levels = image + r * stride + u;
-    const float* w = weights + r * kWeightFloats;
-    switch (masks[r]) {
-      case 1: BlockRow<1, kCB>(levels, F1, F2, w, tables); break;
-      case 2: BlockRow<2, kCB>(levels, F1, F2, w, tables); break;
-      case 3: BlockRow<3, kCB>(levels, F1, F2, w, tables); break;
-      case 4: BlockRow<4, kCB>(levels, F1, F2, w, tables); break;
-      case 5: BlockRow<5, kCB>(levels, F1, F2, w, tables); break;
-      case 6: BlockRow<6, kCB>(levels, F1, F2, w, tables); break;
-      case 7: BlockRow<7, kCB>(levels, F1, F2, w, tables); break;
-      default: break;
-    }
-  }
-}
+// The chained walk's pixels (chained_walk-inl.h) for a band of the image
+// from a column: a pixel's row is its 8-bit level's; no weight.
+struct IntensityPixels {
+  struct Row {
+    static constexpr bool kWeighted = false;
+    const std::uint8_t* HWY_RESTRICT levels;
+    std::size_t offset(int c) const { return static_cast<std::size_t>(levels[c]) * kRowFloats; }
+  };
+  const std::uint8_t* band;  // the band's first row, at the column
+  std::ptrdiff_t stride;
+  Row row(int r) const { return {band + r * stride}; }
+};
 
 // The kernel form with constant Z (docs/derivation.md [kernel-weight]) for
 // windows sharing their columns. A pixel's c(x) is a sum of products of
@@ -608,12 +549,13 @@ void ChainPass(Context& cx, const int* chain, const int* slot, int n) {
     }
     const std::uint8_t* image = in.image.data + static_cast<std::ptrdiff_t>(r0) * in.image.stride;
     int u = u_begin;
-    for (; u + kBlockColumns <= u_end; u += kBlockColumns)
-      Block<kBlockColumns>(image, in.image.stride, r1 - r0, masks, cx.s.weights,
-                           cx.s.factors + static_cast<std::size_t>(u - u_begin) * kFactorFloats, u, copies);
-    for (; u < u_end; ++u)
-      Block<1>(image, in.image.stride, r1 - r0, masks, cx.s.weights,
-               cx.s.factors + static_cast<std::size_t>(u - u_begin) * kFactorFloats, u, copies);
+    auto block = [&](auto columns) {
+      WalkBlock<decltype(columns)::value>(IntensityPixels{image + u, in.image.stride}, r1 - r0, masks, cx.s.weights,
+                                          cx.s.factors + static_cast<std::size_t>(u - u_begin) * kFactorFloats, u,
+                                          copies);
+    };
+    for (; u + kWalkColumns <= u_end; u += kWalkColumns) block(std::integral_constant<int, kWalkColumns>());
+    for (; u < u_end; ++u) block(std::integral_constant<int, 1>());
     for (int s = 0; s < kChainSlots; ++s) {
       if (active[s] < 0) continue;
       const Window& win = in.windows[active[s]];

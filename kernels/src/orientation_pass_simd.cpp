@@ -46,13 +46,12 @@ inline std::size_t windowScratchFloats(const OrientationPassInput& in) {
 // tables and its double level sums.
 constexpr int kLevelRow = 8;  // floats of a level's row: the 8 sums of [orientation-level-moments]
 constexpr std::size_t kLevelFloats = static_cast<std::size_t>(kOrientationLevels) * kLevelRow;
-constexpr int kLevelRowLog2 = 3, kLevelFloatsLog2 = 11;  // the pass computes offsets by shifts
-static_assert(kLevelRow == 1 << kLevelRowLog2 && kLevelFloats == std::size_t{1} << kLevelFloatsLog2);
+constexpr int kLevelRowLog2 = 3;  // the pass computes offsets by shifts
+static_assert(kLevelRow == 1 << kLevelRowLog2);
 // Copies of a window's float level table, chosen by column parity: pixels
 // next to each other, which often share a level, add to different copies,
 // so an add need not wait for the previous one's store.
 constexpr int kLevelCopies = 2;
-static_assert((kLevelCopies & (kLevelCopies - 1)) == 0, "copies are chosen by the low bits of the column");
 // Pixel visits of a window between flushes of its float tables into double
 // (each accumulator then takes at most half of them); a window of a 5 x 5
 // grid on 320 x 240 images is never flushed before it ends.
@@ -65,7 +64,7 @@ constexpr int kMaxActive = 3;  // windows of a group one walk of a band adds to
 
 struct LevelScratch {
   float *gx, *gy, *x, *m, *q;
-  std::int32_t* at;  // per pixel of the band: its row in a window's tables (copy and level)
+  std::int32_t* at;  // per pixel of the band: its row's offset in a table copy (its level's)
   float* factors;  // per window: 2 kLevelRow floats per column (F1, then F2)
   float* tables;   // per window: kLevelCopies x kLevelFloats
   double* sums;    // per window: kLevelFloats
@@ -117,6 +116,7 @@ inline LevelScratch carveLevels(const OrientationPassInput& in, float* scratch) 
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
+#include "chained_walk-inl.h"
 #include "simd_common-inl.h"
 
 HWY_BEFORE_NAMESPACE();
@@ -470,49 +470,12 @@ void RowGradients(const RowInput& r, int u_first, int u_last, float* gx, float* 
 // window ends (FinishLevels). Bands of kLevelBand rows go by once: each
 // row's levels, m and q are computed once, and each group of windows sharing
 // their columns walks the band in blocks of columns whose F1, F2 stay in
-// registers, each pixel adding to every window of the group that holds its
-// row. A window's sums depend on nothing but the window: its rows in order,
+// registers (the intensity pass's chained walk, chained_walk-inl.h, with a
+// weight per pixel), each pixel adding to every window of the group that
+// holds its row. A window's sums depend on nothing but the window: its rows in order,
 // its columns' parity and its own flush schedule.
-using RowVec = hn::Vec<RowTag>;
-constexpr int kRowParts = static_cast<int>(kLevelRow / hn::MaxLanes(RowTag()));
-// Columns per block: as many as keep F1 and F2 of every column in registers
-// with room for the weights (32 vector registers on AVX-512, 16 elsewhere).
-constexpr int kBlockColumns = HWY_MAX(1, (HWY_TARGET <= HWY_AVX3 && HWY_ARCH_X86 ? 8 : 4) / kRowParts);
-
-// One image row of a block of kCB columns: each pixel adds M (F1 W1 + F2 W2)
-// to its level's row in the table of every slot in kMask. `w` is the row's
-// W1, W2 of each slot, t0, t1, t2 the slots' first table copies; at, m and q
-// point at the block's first column (`at`: the pixel's row in a window's
-// tables, its copy and level).
-template <int kMask, int kCB>
-HWY_INLINE void LevelBlockRow(const std::int32_t* HWY_RESTRICT at, const float* HWY_RESTRICT m,
-                              const float* HWY_RESTRICT q, const RowVec (&F1)[kCB][kRowParts],
-                              const RowVec (&F2)[kCB][kRowParts], const float* HWY_RESTRICT w, float* t0, float* t1,
-                              float* t2, const hn::Mask<RowTag> (&lane7)[kRowParts]) {
-  const RowTag d;
-  constexpr int kL = static_cast<int>(hn::MaxLanes(d));
-  RowVec W1[kMaxActive][kRowParts], W2[kMaxActive][kRowParts];
-  for (int s = 0; s < kMaxActive; ++s)
-    for (int p = 0; p < kRowParts; ++p) {
-      const bool on = (kMask >> s) & 1;
-      W1[s][p] = on ? hn::Load(d, w + s * 2 * kLevelRow + p * kL) : hn::Zero(d);
-      W2[s][p] = on ? hn::Load(d, w + s * 2 * kLevelRow + kLevelRow + p * kL) : hn::Zero(d);
-    }
-  float* const tables[kMaxActive] = {t0, t1, t2};
-  for (int c = 0; c < kCB; ++c) {
-    const RowVec mm = hn::Set(d, m[c]), qq = hn::Set(d, q[c]);
-    RowVec M[kRowParts];
-    for (int p = 0; p < kRowParts; ++p) M[p] = hn::IfThenElse(lane7[p], qq, mm);
-    for (int s = 0; s < kMaxActive; ++s) {
-      if (!((kMask >> s) & 1)) continue;
-      float* HWY_RESTRICT t = tables[s] + at[c];
-      for (int p = 0; p < kRowParts; ++p) {
-        const RowVec r = hn::Mul(M[p], hn::MulAdd(F2[c][p], W2[s][p], hn::Mul(F1[c][p], W1[s][p])));
-        hn::StoreU(hn::Add(hn::LoadU(d, t + p * kL), r), d, t + p * kL);
-      }
-    }
-  }
-}
+static_assert(kLevelRow == kWalkRowFloats && kMaxActive == kWalkSlots && kOrientationLevels == kWalkLevels &&
+              kLevelCopies == kWalkCopies);
 
 // What one band of rows holds for the blocks: per row the table offset, m
 // and q of every column (rows `stride` apart), and of one chunk of a group's
@@ -526,41 +489,42 @@ struct Band {
   const float* weights;  // kMaxActive * 2 * kLevelRow per row
 };
 
-// kCB columns from column u over the band's rows; F1, F2 loaded once.
+// The chained walk's pixels (chained_walk-inl.h) of a band from column u: a
+// pixel's row is at its offset `at` in a table copy (its level's row),
+// weighted by M = m in lanes 0-6 and q in lane 7.
+struct OrientationPixels {
+  struct Row {
+    static constexpr bool kWeighted = true;
+    const std::int32_t* HWY_RESTRICT at;
+    const float* HWY_RESTRICT m;
+    const float* HWY_RESTRICT q;
+    const hn::Mask<RowTag> (&lane7)[kWalkParts];
+    std::size_t offset(int c) const { return static_cast<std::size_t>(at[c]); }
+    void weight(int c, WalkVec (&M)[kWalkParts]) const {
+      const RowTag d;
+      const WalkVec mm = hn::Set(d, m[c]), qq = hn::Set(d, q[c]);
+      for (int p = 0; p < kWalkParts; ++p) M[p] = hn::IfThenElse(lane7[p], qq, mm);
+    }
+  };
+  const Band& b;
+  int u;
+  const hn::Mask<RowTag> (&lane7)[kWalkParts];
+  Row row(int r) const {
+    const std::size_t o = r * b.stride + u;
+    return {b.at + o, b.m + o, b.q + o, lane7};
+  }
+};
+
+// kCB columns from column u over the band's rows.
 template <int kCB>
 HWY_NOINLINE void LevelBlock(const Band& b, const float* HWY_RESTRICT factors, int u,
                              float* const (&tables)[kMaxActive]) {
   const RowTag d;
   constexpr int kL = static_cast<int>(hn::MaxLanes(d));
-  RowVec F1[kCB][kRowParts], F2[kCB][kRowParts];
-  for (int c = 0; c < kCB; ++c)
-    for (int p = 0; p < kRowParts; ++p) {
-      F1[c][p] = hn::LoadU(d, factors + c * 2 * kLevelRow + p * kL);
-      F2[c][p] = hn::LoadU(d, factors + c * 2 * kLevelRow + kLevelRow + p * kL);
-    }
-  hn::Mask<RowTag> lane7[kRowParts];
-  for (int p = 0; p < kRowParts; ++p)
+  hn::Mask<RowTag> lane7[kWalkParts];
+  for (int p = 0; p < kWalkParts; ++p)
     lane7[p] = hn::Eq(hn::Iota(d, static_cast<float>(p * kL)), hn::Set(d, static_cast<float>(kLevelRow - 1)));
-  for (int r = 0; r < b.rows; ++r) {
-    const std::size_t o = r * b.stride + u;
-    const std::int32_t* at = b.at + o;
-    const float* m = b.m + o;
-    const float* q = b.q + o;
-    const float* w = b.weights + r * kMaxActive * 2 * kLevelRow;
-    float* const t0 = tables[0];
-    float* const t1 = tables[1];
-    float* const t2 = tables[2];
-    switch (b.masks[r]) {
-      case 1: LevelBlockRow<1, kCB>(at, m, q, F1, F2, w, t0, t1, t2, lane7); break;
-      case 2: LevelBlockRow<2, kCB>(at, m, q, F1, F2, w, t0, t1, t2, lane7); break;
-      case 3: LevelBlockRow<3, kCB>(at, m, q, F1, F2, w, t0, t1, t2, lane7); break;
-      case 4: LevelBlockRow<4, kCB>(at, m, q, F1, F2, w, t0, t1, t2, lane7); break;
-      case 5: LevelBlockRow<5, kCB>(at, m, q, F1, F2, w, t0, t1, t2, lane7); break;
-      case 6: LevelBlockRow<6, kCB>(at, m, q, F1, F2, w, t0, t1, t2, lane7); break;
-      case 7: LevelBlockRow<7, kCB>(at, m, q, F1, F2, w, t0, t1, t2, lane7); break;
-      default: break;
-    }
-  }
+  WalkBlock<kCB>(OrientationPixels{b, u, lane7}, b.rows, b.masks, b.weights, factors, u, tables);
 }
 
 // A window's float tables into its double sums (overwritten on the first
@@ -709,7 +673,7 @@ void LevelPass(const OrientationPassInput& in, double* table, float* scratch) {
 
   HWY_ALIGN float weights[kLevelBand * kMaxActive * 2 * kLevelRow];
   // Per row of a band, W1 = wv K0 + g K1 and W2 = wv K2 + g K3 with the
-  // row's constants K (the W1, W2 above LevelBlockRow split by wv and
+  // row's constants K (the W1, W2 above split by wv and
   // g = py dwv).
   HWY_ALIGN float row_constants[kLevelBand * 4 * kLevelRow];
   std::uint8_t masks[kLevelBand];
@@ -743,13 +707,11 @@ void LevelPass(const OrientationPassInput& in, double* table, float* scratch) {
         const Orientation<decltype(tag)> ori = OrientationOf(tag, gx, gy, bins);
         hn::StoreU(ori.m, tag, s.m + o + u);
         hn::StoreU(hn::MulAdd(ori.cos_dt, along, hn::Mul(ori.sin_dt, across)), tag, s.q + o + u);
-        // The pixel's row in a window's tables: its column's copy, its level.
-        // The level (an integer below 2^8) from the low bits of level + 2^23.
-        const auto copy = hn::And(hn::Add(hn::Iota(ti, 0), hn::Set(ti, u)), hn::Set(ti, kLevelCopies - 1));
+        // The pixel's row in a table copy, its level's (an integer below 2^8,
+        // from the low bits of level + 2^23).
         const auto level =
             hn::And(hn::BitCast(ti, hn::Add(ori.level, hn::Set(tag, 8388608.0f))), hn::Set(ti, 0xFFFF));
-        hn::StoreU(hn::Add(hn::ShiftLeft<kLevelFloatsLog2>(copy), hn::ShiftLeft<kLevelRowLog2>(level)), ti,
-                   s.at + o + u);
+        hn::StoreU(hn::ShiftLeft<kLevelRowLog2>(level), ti, s.at + o + u);
       });
     }
     const Band bd{s.at, s.m, s.q, stride, r1 - r0, masks, weights};
@@ -785,8 +747,8 @@ void LevelPass(const OrientationPassInput& in, double* table, float* scratch) {
         }
         if (any) {
           int u = lw.u_begin;
-          for (; u + kBlockColumns <= lw.u_end; u += kBlockColumns)
-            LevelBlock<kBlockColumns>(bd, factors + static_cast<std::size_t>(u - lw.u_begin) * 2 * kLevelRow, u, tables);
+          for (; u + kWalkColumns <= lw.u_end; u += kWalkColumns)
+            LevelBlock<kWalkColumns>(bd, factors + static_cast<std::size_t>(u - lw.u_begin) * 2 * kLevelRow, u, tables);
           for (; u < lw.u_end; ++u)
             LevelBlock<1>(bd, factors + static_cast<std::size_t>(u - lw.u_begin) * 2 * kLevelRow, u, tables);
         }
