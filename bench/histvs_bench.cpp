@@ -55,6 +55,20 @@ void histogramPass(benchmark::State& state, HistogramGridOptions o, int w, int h
   state.SetItemsProcessed(state.iterations() * static_cast<long>(w) * h);
 }
 
+// The same pass on a frame of one grey level (a textureless wall, a
+// saturated view), its worst case: every pixel adds to the same table row,
+// each add waiting for the one before (docs/cost-model.md).
+void histogramPassUniform(benchmark::State& state, HistogramGridOptions o, int w, int h) {
+  const BenchImages& im = benchImages(w, h);
+  HistogramGrid grid(o, im.camera, w, h);
+  const cv::Mat uniform(h, w, CV_8UC1, cv::Scalar(128));
+  for (auto _ : state) {
+    grid.compute(greyView(uniform), 0.8);
+    benchmark::DoNotOptimize(grid.histogramJacobian().data());
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(w) * h);
+}
+
 void photometricFrame(benchmark::State& state, PhotometricOptions o, int w, int h) {
   const BenchImages& im = benchImages(w, h);
   Photometric ph(o, im.camera, w, h);
@@ -143,6 +157,11 @@ bool registerAll() {
           benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& s) { histogramPass(s, o, w, h); })
               ->Unit(benchmark::kMicrosecond)
               ->UseRealTime();
+          if (!paper && impl == Implementation::simd && threads == 1)
+            benchmark::RegisterBenchmark((name + "/content:uniform").c_str(),
+                                         [=](benchmark::State& s) { histogramPassUniform(s, o, w, h); })
+                ->Unit(benchmark::kMicrosecond)
+                ->UseRealTime();
         }
       // The paper's configuration: Gaussian-weighted cells, spline form, rho and L_rho.
       for (int grid : {1, 3, 5, 7})
