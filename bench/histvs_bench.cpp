@@ -56,8 +56,8 @@ void histogramPass(benchmark::State& state, HistogramGridOptions o, int w, int h
 }
 
 // The same pass on a frame of one grey level (a textureless wall, a
-// saturated view), its worst case: every pixel adds to the same table row,
-// each add waiting for the one before (docs/cost-model.md).
+// saturated view): every pixel at the same table row, which the walk sums
+// in registers instead of adding pixel by pixel (docs/cost-model.md).
 void histogramPassUniform(benchmark::State& state, HistogramGridOptions o, int w, int h) {
   const BenchImages& im = benchImages(w, h);
   HistogramGrid grid(o, im.camera, w, h);

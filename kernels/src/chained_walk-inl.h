@@ -80,42 +80,123 @@ HWY_INLINE void WalkRow(const Row& row, const WalkVec (&F1)[kCB][kWalkParts], co
   }
 }
 
-// kCB columns from column u over a band of `rows` rows: F1, F2 of column
-// u + c at factors + c kWalkFactorFloats, loaded once; band row r carries
-// the slots of masks[r] with their W1, W2 at weights + r kWalkWeightFloats,
-// and its pixels from pixels.row(r); copies[s] is slot s's first copy.
-template <int kCB, class Pixels>
-HWY_INLINE void WalkBlock(const Pixels& pixels, int rows, const std::uint8_t* HWY_RESTRICT masks,
-                          const float* HWY_RESTRICT weights, const float* HWY_RESTRICT factors, int u,
-                          float* const (&copies)[kWalkSlots]) {
+// WalkRow for the slots of `mask`.
+template <int kCB, class Row>
+HWY_INLINE void WalkRowOf(const Row& row, unsigned mask, const WalkVec (&F1)[kCB][kWalkParts],
+                          const WalkVec (&F2)[kCB][kWalkParts], const float* HWY_RESTRICT w,
+                          float* const (&tables)[kWalkSlots][kWalkCopies]) {
+  switch (mask) {
+    case 1: WalkRow<1, kCB>(row, F1, F2, w, tables); break;
+    case 2: WalkRow<2, kCB>(row, F1, F2, w, tables); break;
+    case 3: WalkRow<3, kCB>(row, F1, F2, w, tables); break;
+    case 4: WalkRow<4, kCB>(row, F1, F2, w, tables); break;
+    case 5: WalkRow<5, kCB>(row, F1, F2, w, tables); break;
+    case 6: WalkRow<6, kCB>(row, F1, F2, w, tables); break;
+    case 7: WalkRow<7, kCB>(row, F1, F2, w, tables); break;
+    default: break;
+  }
+}
+
+// Rows of one level (a flat patch: a textureless wall, a saturated view).
+// Added pixel by pixel, each add to the same table row would wait for the
+// one before it (the default pass took 2.2 times as long on a uniform frame
+// as on the Klimt view). Such a block row's pixels are summed in registers
+// instead,
+//   sum_c (F1_c W1 + F2_c W2) = (sum_c F1_c) W1 + (sum_c F2_c) W2,
+// and so are the block's next such rows while they keep the level; the
+// sums go to copy 0 of the block when the level changes and at the block's
+// end. Unweighted walks only.
+struct UniformRun {
+  WalkVec G1, G2;           // the block's sums of F1 and F2
+  WalkVec acc[kWalkSlots];  // the run's sums per slot
+  std::size_t at = 0;       // the run's level row
+  unsigned slots = 0;       // slots the run added to
+};
+
+HWY_INLINE void FlushRun(UniformRun& run, float* const (&tables)[kWalkSlots][kWalkCopies]) {
+  const RowTag d;
+  for (int s = 0; s < kWalkSlots; ++s) {
+    if (!((run.slots >> s) & 1)) continue;
+    float* HWY_RESTRICT t = tables[s][0] + run.at;
+    hn::StoreU(hn::Add(hn::LoadU(d, t), run.acc[s]), d, t);
+    run.acc[s] = hn::Zero(d);
+  }
+  run.slots = 0;
+}
+
+HWY_INLINE void AddUniformRow(std::size_t at, unsigned mask, const float* HWY_RESTRICT w, UniformRun& run,
+                              float* const (&tables)[kWalkSlots][kWalkCopies]) {
+  const RowTag d;
+  if (run.slots != 0 && at != run.at) FlushRun(run, tables);
+  run.at = at;
+  for (int s = 0; s < kWalkSlots; ++s) {
+    if (!((mask >> s) & 1)) continue;
+    const WalkVec W1 = hn::Load(d, w + s * 2 * kWalkRowFloats);
+    const WalkVec W2 = hn::Load(d, w + s * 2 * kWalkRowFloats + kWalkRowFloats);
+    run.acc[s] = hn::MulAdd(run.G2, W2, hn::MulAdd(run.G1, W1, run.acc[s]));
+  }
+  run.slots |= mask;
+}
+
+// Loads a block's F1, F2 (column u + c at factors + c kWalkFactorFloats)
+// and points tables[s][c & 1] at slot s's copy for block column c.
+template <int kCB>
+HWY_INLINE void BlockSetup(const float* HWY_RESTRICT factors, int u, float* const (&copies)[kWalkSlots],
+                           WalkVec (&F1)[kCB][kWalkParts], WalkVec (&F2)[kCB][kWalkParts],
+                           float* (&tables)[kWalkSlots][kWalkCopies]) {
   const RowTag d;
   constexpr int kL = static_cast<int>(hn::MaxLanes(d));
-  WalkVec F1[kCB][kWalkParts], F2[kCB][kWalkParts];
   for (int c = 0; c < kCB; ++c)
     for (int p = 0; p < kWalkParts; ++p) {
       F1[c][p] = hn::LoadU(d, factors + c * kWalkFactorFloats + p * kL);
       F2[c][p] = hn::LoadU(d, factors + c * kWalkFactorFloats + kWalkRowFloats + p * kL);
     }
   static_assert(kWalkCopies == 2);
-  float* tables[kWalkSlots][kWalkCopies];
   for (int s = 0; s < kWalkSlots; ++s) {
     tables[s][0] = copies[s] + (u & 1) * kWalkCopyFloats;
     tables[s][1] = copies[s] + ((u + 1) & 1) * kWalkCopyFloats;
   }
-  for (int r = 0; r < rows; ++r) {
-    const auto row = pixels.row(r);
-    const float* w = weights + r * kWalkWeightFloats;
-    switch (masks[r]) {
-      case 1: WalkRow<1, kCB>(row, F1, F2, w, tables); break;
-      case 2: WalkRow<2, kCB>(row, F1, F2, w, tables); break;
-      case 3: WalkRow<3, kCB>(row, F1, F2, w, tables); break;
-      case 4: WalkRow<4, kCB>(row, F1, F2, w, tables); break;
-      case 5: WalkRow<5, kCB>(row, F1, F2, w, tables); break;
-      case 6: WalkRow<6, kCB>(row, F1, F2, w, tables); break;
-      case 7: WalkRow<7, kCB>(row, F1, F2, w, tables); break;
-      default: break;
+}
+
+// kCB columns from column u over a band of `rows` rows: F1, F2 of column
+// u + c at factors + c kWalkFactorFloats, loaded once; band row r carries
+// the slots of masks[r] with their W1, W2 at weights + r kWalkWeightFloats,
+// and its pixels from pixels.row(r); copies[s] is slot s's first copy.
+// Bit r of `flat` says band row r may hold block rows of one level (which
+// the pixel source's uniform<kCB>() tells, Pixels::kFlatRuns; blocks of 8
+// columns); a band without any is walked without asking.
+template <int kCB, class Pixels>
+HWY_INLINE void WalkBlock(const Pixels& pixels, int rows, const std::uint8_t* HWY_RESTRICT masks,
+                          const float* HWY_RESTRICT weights, const float* HWY_RESTRICT factors, int u,
+                          float* const (&copies)[kWalkSlots], std::uint32_t flat = 0) {
+  WalkVec F1[kCB][kWalkParts], F2[kCB][kWalkParts];
+  float* tables[kWalkSlots][kWalkCopies];
+  BlockSetup<kCB>(factors, u, copies, F1, F2, tables);
+  if constexpr (Pixels::kFlatRuns && kCB == 8 && kWalkParts == 1) {
+    if (flat != 0) {
+      const RowTag d;
+      UniformRun run;
+      run.G1 = F1[0][0];
+      run.G2 = F2[0][0];
+      for (int c = 1; c < kCB; ++c) {
+        run.G1 = hn::Add(run.G1, F1[c][0]);
+        run.G2 = hn::Add(run.G2, F2[c][0]);
+      }
+      for (auto& a : run.acc) a = hn::Zero(d);
+      for (int r = 0; r < rows; ++r) {
+        const auto row = pixels.row(r);
+        const float* w = weights + r * kWalkWeightFloats;
+        if (((flat >> r) & 1) && masks[r] != 0 && row.template uniform<kCB>())
+          AddUniformRow(row.offset(0), masks[r], w, run, tables);
+        else
+          WalkRowOf<kCB>(row, masks[r], F1, F2, w, tables);
+      }
+      FlushRun(run, tables);
+      return;
     }
   }
+  for (int r = 0; r < rows; ++r)
+    WalkRowOf<kCB>(pixels.row(r), masks[r], F1, F2, weights + r * kWalkWeightFloats, tables);
 }
 
 }  // namespace histvs::kernels::HWY_NAMESPACE

@@ -30,6 +30,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <type_traits>
 
 #ifndef HISTVS_KERNELS_HISTOGRAM_PASS_SIMD_SHARED_
@@ -55,6 +56,7 @@ constexpr std::size_t kTableFloats = static_cast<std::size_t>(kChainSlots) * kCo
 // image rows (not of window rows), so that every window meets the same bands
 // whichever windows it is walked with.
 constexpr int kBandRows = 16;
+static_assert(kBandRows <= 32, "a band's rows are bits of a 32-bit word (WalkBlock's flat)");
 // Pixel visits of a window between flushes of its float rows into double:
 // one float accumulator (two copies at least) then takes at most
 // kFlushVisits / 2 additions, which keeps its rounding near 1e-6 relative.
@@ -454,13 +456,51 @@ struct Context {
 static_assert(kRowFloats == kWalkRowFloats && kChainSlots == kWalkSlots && kFactorFloats == kWalkFactorFloats &&
               kWeightFloats == kWalkWeightFloats && kLevels == kWalkLevels && kCopies == kWalkCopies);
 
+// Whether row[0 .. n) holds kRun equal pixels in a row, as every block row
+// of one level the walk could merge does (WalkBlock's `flat`): each pixel
+// compared with the next, 64 at a time on AVX-512, and a run of kRun - 1
+// equal neighbours looked for in the mask's bits. Targets with shorter
+// vectors answer yes, which only makes the walk ask every block row.
+template <int kRun>
+bool HasRun(const std::uint8_t* HWY_RESTRICT row, int n) {
+  const hn::CappedTag<std::uint8_t, 64> d8;
+  constexpr int kLanes = static_cast<int>(hn::MaxLanes(d8));
+  static_assert(kRun == 8);
+  if constexpr (kLanes < 32) {
+    return true;
+  } else {
+    if (n - 1 < kLanes) return true;
+    // Vectors overlap by kRun - 2 pairs so that no run falls between two;
+    // the last one is shifted back to end at the row's last pair.
+    for (int i = 0; i < n - 1; i += kLanes - (kRun - 2)) {
+      const int at = std::min(i, n - 1 - kLanes);
+      std::uint64_t bits = 0;
+      hn::StoreMaskBits(d8, hn::Eq(hn::LoadU(d8, row + at), hn::LoadU(d8, row + at + 1)),
+                        reinterpret_cast<std::uint8_t*>(&bits));
+      bits &= bits >> 1;  // 2 equal pairs from bit j
+      bits &= bits >> 2;  // 4
+      bits &= bits >> 3;  // 7: 8 equal pixels
+      if (bits != 0) return true;
+    }
+    return false;
+  }
+}
+
 // The chained walk's pixels (chained_walk-inl.h) for a band of the image
 // from a column: a pixel's row is its 8-bit level's; no weight.
 struct IntensityPixels {
+  static constexpr bool kFlatRuns = true;
   struct Row {
     static constexpr bool kWeighted = false;
     const std::uint8_t* HWY_RESTRICT levels;
     std::size_t offset(int c) const { return static_cast<std::size_t>(levels[c]) * kRowFloats; }
+    template <int kN>
+    bool uniform() const {
+      static_assert(kN == 8);
+      std::uint64_t word;
+      std::memcpy(&word, levels, sizeof word);
+      return word == levels[0] * 0x0101010101010101ull;
+    }
   };
   const std::uint8_t* band;  // the band's first row, at the column
   std::ptrdiff_t stride;
@@ -548,11 +588,17 @@ void ChainPass(Context& cx, const int* chain, const int* slot, int n) {
       masks[v - r0] = mask;
     }
     const std::uint8_t* image = in.image.data + static_cast<std::ptrdiff_t>(r0) * in.image.stride;
+    // Rows that may hold block rows of one level (WalkBlock).
+    std::uint32_t flat = 0;
+    if constexpr (kWalkColumns == 8)
+      for (int v = r0; v < r1; ++v)
+        if (masks[v - r0] != 0 && HasRun<8>(image + (v - r0) * in.image.stride + u_begin, width))
+          flat |= std::uint32_t{1} << (v - r0);
     int u = u_begin;
     auto block = [&](auto columns) {
       WalkBlock<decltype(columns)::value>(IntensityPixels{image + u, in.image.stride}, r1 - r0, masks, cx.s.weights,
                                           cx.s.factors + static_cast<std::size_t>(u - u_begin) * kFactorFloats, u,
-                                          copies);
+                                          copies, flat);
     };
     for (; u + kWalkColumns <= u_end; u += kWalkColumns) block(std::integral_constant<int, kWalkColumns>());
     for (; u < u_end; ++u) block(std::integral_constant<int, 1>());

@@ -381,43 +381,47 @@ TEST_P(HistogramSimd, OneLevelImagesStayAccurate) {
 TEST_P(HistogramSimd, PartsFillTheSameTableBitForBit) {
   for (JacobianForm form : {JacobianForm::kernel, JacobianForm::spline})
     for (WindowKind kind : {WindowKind::cos2, WindowKind::gaussian})
-      for (bool depth_map : {false, true}) {
-        SCOPED_TRACE(std::string(form == JacobianForm::spline ? "spline " : "kernel ") + name(kind) +
-                     (depth_map ? " depth-map" : " constant-Z"));
-        const TestImage img = makeImage(323, 239, Texture::random, 9);
-        const TestDepth depth = makeDepth(323, 239, 4);
-        const WindowGrid grid = makeGrid(323, 239, 3, 5, kind);
-        const HistogramPassInput in = passInput(img, depth_map ? &depth : nullptr, 0.8, form, 16, grid.windows);
-        std::vector<float> scratch(histogramScratchFloats(in));
-        std::vector<double> whole(tableSize(in));
-        histogramPass(in, whole.data(), scratch.data());
-        const std::size_t per_window = tableSize(in) / grid.windows.size();
-        for (int parts : {2, 3, 4, 7, 25, 40}) {
-          std::vector<double> table(tableSize(in), std::nan(""));
-          std::vector<int> owner(grid.windows.size(), -1);
-          for (int p = parts - 1; p >= 0; --p) {
-            const std::vector<double> before = table;
-            histogramPass(in, table.data(), scratch.data(), p, parts);
-            for (std::size_t k = 0; k < grid.windows.size(); ++k) {
-              const auto row = [&](const std::vector<double>& t) {
-                return std::vector<double>(t.begin() + static_cast<std::ptrdiff_t>(k * per_window),
-                                           t.begin() + static_cast<std::ptrdiff_t>((k + 1) * per_window));
-              };
-              const std::vector<double> was = row(before), now = row(table);
-              if (std::isnan(was[0]) && !std::isnan(now[0])) {
-                owner[k] = p;
-              } else {
-                // Untouched rows stay as they were (NaN rows compare unequal to themselves).
-                for (std::size_t i = 0; i < per_window; ++i)
-                  EXPECT_TRUE(was[i] == now[i] || (std::isnan(was[i]) && std::isnan(now[i])))
-                      << "part " << p << " of " << parts << " wrote window " << k;
+      for (bool depth_map : {false, true})
+        for (Texture texture : {Texture::random, Texture::smooth, Texture::flat}) {
+          SCOPED_TRACE(std::string(form == JacobianForm::spline ? "spline " : "kernel ") + name(kind) +
+                       (depth_map ? " depth-map" : " constant-Z") +
+                       (texture == Texture::random   ? " random"
+                        : texture == Texture::smooth ? " smooth"
+                                                     : " flat"));
+          const TestImage img = makeImage(323, 239, texture, 9);
+          const TestDepth depth = makeDepth(323, 239, 4);
+          const WindowGrid grid = makeGrid(323, 239, 3, 5, kind);
+          const HistogramPassInput in = passInput(img, depth_map ? &depth : nullptr, 0.8, form, 16, grid.windows);
+          std::vector<float> scratch(histogramScratchFloats(in));
+          std::vector<double> whole(tableSize(in));
+          histogramPass(in, whole.data(), scratch.data());
+          const std::size_t per_window = tableSize(in) / grid.windows.size();
+          for (int parts : {2, 3, 4, 7, 25, 40}) {
+            std::vector<double> table(tableSize(in), std::nan(""));
+            std::vector<int> owner(grid.windows.size(), -1);
+            for (int p = parts - 1; p >= 0; --p) {
+              const std::vector<double> before = table;
+              histogramPass(in, table.data(), scratch.data(), p, parts);
+              for (std::size_t k = 0; k < grid.windows.size(); ++k) {
+                const auto row = [&](const std::vector<double>& t) {
+                  return std::vector<double>(t.begin() + static_cast<std::ptrdiff_t>(k * per_window),
+                                             t.begin() + static_cast<std::ptrdiff_t>((k + 1) * per_window));
+                };
+                const std::vector<double> was = row(before), now = row(table);
+                if (std::isnan(was[0]) && !std::isnan(now[0])) {
+                  owner[k] = p;
+                } else {
+                  // Untouched rows stay as they were (NaN rows compare unequal to themselves).
+                  for (std::size_t i = 0; i < per_window; ++i)
+                    EXPECT_TRUE(was[i] == now[i] || (std::isnan(was[i]) && std::isnan(now[i])))
+                        << "part " << p << " of " << parts << " wrote window " << k;
+                }
               }
             }
+            EXPECT_EQ(std::count(owner.begin(), owner.end(), -1), 0) << parts << " parts";
+            EXPECT_EQ(table, whole) << parts << " parts";
           }
-          EXPECT_EQ(std::count(owner.begin(), owner.end(), -1), 0) << parts << " parts";
-          EXPECT_EQ(table, whole) << parts << " parts";
         }
-      }
 }
 
 TEST_P(HistogramSimd, FloatImageFallsBackToScalar) {
