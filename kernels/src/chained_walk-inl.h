@@ -10,7 +10,8 @@
 // to the copy of its column's parity (so that neighbours do not wait on each
 // other's adds). A pixel source says which row of a copy is a pixel's (its
 // level) and, when the walk is weighted, its lanes' weight M; the intensity
-// pass's M is 1 and costs nothing.
+// pass's M is 1 and costs nothing. Block rows whose pixels share one level
+// (flat patches) are summed in registers first (UniformRun below).
 //
 // Re-included once per Highway target by foreach_target.h, hence the toggled
 // include guard instead of #pragma once.
