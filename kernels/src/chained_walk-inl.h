@@ -175,6 +175,7 @@ HWY_INLINE void WalkBlock(const Pixels& pixels, int rows, const std::uint8_t* HW
   BlockSetup<kCB>(factors, u, copies, F1, F2, tables);
   if constexpr (Pixels::kFlatRuns && kCB == 8 && kWalkParts == 1) {
     if (flat != 0) {
+      static_assert(!decltype(pixels.row(0))::kWeighted, "the merged sums leave out a per-pixel weight");
       const RowTag d;
       UniformRun run;
       run.G1 = F1[0][0];

@@ -456,16 +456,15 @@ struct Context {
 static_assert(kRowFloats == kWalkRowFloats && kChainSlots == kWalkSlots && kFactorFloats == kWalkFactorFloats &&
               kWeightFloats == kWalkWeightFloats && kLevels == kWalkLevels && kCopies == kWalkCopies);
 
-// Whether row[0 .. n) holds kRun equal pixels in a row, as every block row
-// of one level the walk could merge does (WalkBlock's `flat`): each pixel
-// compared with the next, 64 at a time on AVX-512, and a run of kRun - 1
-// equal neighbours looked for in the mask's bits. Targets with shorter
-// vectors answer yes, which only makes the walk ask every block row.
-template <int kRun>
-bool HasRun(const std::uint8_t* HWY_RESTRICT row, int n) {
+// Whether row[0 .. n) holds 8 equal pixels in a row, as every block row of
+// one level the walk could merge does (WalkBlock's `flat`): each pixel
+// compared with the next, 64 at a time on AVX-512, and 7 equal neighbours
+// in a row looked for in the mask's bits. Targets with shorter vectors
+// answer yes, which only makes the walk ask every block row.
+bool HasEightEqual(const std::uint8_t* HWY_RESTRICT row, int n) {
   const hn::CappedTag<std::uint8_t, 64> d8;
   constexpr int kLanes = static_cast<int>(hn::MaxLanes(d8));
-  static_assert(kRun == 8);
+  constexpr int kRun = 8;
   if constexpr (kLanes < 32) {
     return true;
   } else {
@@ -592,7 +591,7 @@ void ChainPass(Context& cx, const int* chain, const int* slot, int n) {
     std::uint32_t flat = 0;
     if constexpr (kWalkColumns == 8)
       for (int v = r0; v < r1; ++v)
-        if (masks[v - r0] != 0 && HasRun<8>(image + (v - r0) * in.image.stride + u_begin, width))
+        if (masks[v - r0] != 0 && HasEightEqual(image + (v - r0) * in.image.stride + u_begin, width))
           flat |= std::uint32_t{1} << (v - r0);
     int u = u_begin;
     auto block = [&](auto columns) {

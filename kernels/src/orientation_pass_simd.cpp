@@ -493,7 +493,7 @@ struct Band {
 // pixel's row is at its offset `at` in a table copy (its level's row),
 // weighted by M = m in lanes 0-6 and q in lane 7.
 struct OrientationPixels {
-  static constexpr bool kFlatRuns = false;  // a flat patch has no gradient, so no level of its own
+  static constexpr bool kFlatRuns = false;  // the walk merges flat rows of unweighted pixels only
   struct Row {
     static constexpr bool kWeighted = true;
     const std::int32_t* HWY_RESTRICT at;
