@@ -6,6 +6,7 @@ set(CMAKE_CXX_STANDARD 20)
 add_executable(histvs_bench
   histvs_bench.cpp
   bench_images.cpp
+  servo_frames.cpp
   peer_opencv_bench.cpp
   kernels_bench.cpp
   raycast_bench.cpp

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "bench_images.hpp"
+#include "servo_frames.hpp"
 #include "histvs/control_law.hpp"
 #include "histvs/histogram_grid.hpp"
 #include "histvs/histogram_servo_feature.hpp"
@@ -94,6 +95,38 @@ void robustPhotometricFrame(benchmark::State& state, PhotometricOptions o, int w
     benchmark::DoNotOptimize(ne.H.data());
   }
   state.SetItemsProcessed(state.iterations() * static_cast<long>(w) * h);
+}
+
+// The photometric passes over the frames of a servo run, in order, as the
+// run's photometric stage would see them: the plain pass, the robust pass
+// with the error histogram on every frame (fresh), and the robust pass with
+// the scale carried from frame to frame (carried; docs/derivation.md
+// [robust-scale-check]). One iteration is the whole run; `held` is the
+// fraction of frames whose carried scale held.
+enum class SequencePass { plain, robust_fresh, robust_carried };
+
+void photometricSequence(benchmark::State& state, const std::string& scenario, SequencePass pass, int threads) {
+  const ServoFrames& run = servoFrames(scenario);
+  PhotometricOptions o;
+  o.threads = threads;
+  Photometric ph(o, run.camera, run.desired.cols, run.desired.rows);
+  ph.setDesired(greyView(run.desired));
+  RobustScaleCarry carry;
+  for (auto _ : state) {
+    carry = RobustScaleCarry{};
+    for (const cv::Mat& frame : run.frames) {
+      const NormalEquations ne =
+          pass == SequencePass::plain          ? ph.normalEquations(greyView(frame), run.constant_z)
+          : pass == SequencePass::robust_fresh ? ph.robustNormalEquations(greyView(frame), run.constant_z)
+                                               : ph.robustNormalEquations(greyView(frame), run.constant_z, &carry);
+      benchmark::DoNotOptimize(ne.H.data());
+    }
+  }
+  const auto frames = static_cast<double>(run.frames.size());
+  state.counters["frames"] = frames;
+  state.counters["per_frame"] =
+      benchmark::Counter(frames, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  if (pass == SequencePass::robust_carried) state.counters["held"] = static_cast<double>(carry.held) / frames;
 }
 
 void renderFrame(benchmark::State& state, int w, int h, int threads) {
@@ -216,6 +249,16 @@ bool registerAll() {
             ->Unit(benchmark::kMicrosecond)
             ->UseRealTime();
       }
+    }
+  for (int threads : {1, 2})
+    for (const auto& [pass, pass_name] : {std::pair{SequencePass::plain, "plain"},
+                                          std::pair{SequencePass::robust_fresh, "robust_fresh"},
+                                          std::pair{SequencePass::robust_carried, "robust_carried"}}) {
+      const std::string name = std::string("photometric_sequence/scenario:paper-occlusion/pass:") + pass_name +
+                               "/impl:simd/threads:" + std::to_string(threads);
+      benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& s) {
+        photometricSequence(s, "paper-occlusion", pass, threads);
+      })->Unit(benchmark::kMillisecond)->UseRealTime();
     }
   for (auto [w, h] : kSizes)
     for (int threads : {1, 2}) {

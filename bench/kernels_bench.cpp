@@ -1,7 +1,8 @@
 // Scalar reference against vectorised kernel passes, one thread, on a
 // deterministic textured image. Registers
 //   kernel/histogram/impl:{scalar,simd}/size:WxH/grid:5/bins:B/form:{spline,kernel}
-//   kernel/{photometric,photometric_robust,photometric_error_histogram}/impl:{scalar,simd}/size:WxH[/gradient:visp7]
+//   kernel/{photometric,photometric_robust,photometric_robust_checked,photometric_error_histogram,
+//           photometric_scale_counts}/impl:{scalar,simd}/size:WxH[/gradient:visp7]
 // The spline form runs on hard cells (the paper's setting), the kernel form
 // on the half-overlapping cos^2 windows it needs (docs/derivation.md
 // [cos2-window], [boundary-term]); constant Z, central-difference gradient.
@@ -118,7 +119,10 @@ void histogramBench(benchmark::State& state, bool simd, int width, int height, i
 // equations. Robust: the error histogram, its Tukey scale and the weighted
 // normal equations, what a robust frame costs. The current image covers a
 // fifth of the view with a flat occluder, as paper-occlusion does.
-enum class PhotometricKind { plain, robust, error_histogram };
+// robust: the error histogram, its scale, the weighted pass. checked: the
+// counts that check last frame's scale, which held (photometric_pass.hpp),
+// then the weighted pass. scale_counts: those counts alone.
+enum class PhotometricKind { plain, robust, checked, error_histogram, scale_counts };
 
 void photometricBench(benchmark::State& state, bool simd, int width, int height, PhotometricKind kind,
                       GradientFilter filter) {
@@ -138,8 +142,24 @@ void photometricBench(benchmark::State& state, bool simd, int width, int height,
   std::vector<float> scratch(photometricScratchFloats(in));
   PhotometricNormalEquations out;
   PhotometricErrorHistogram histogram;
+  photometricErrorHistogramScalar(in, &histogram);
+  const TukeyScale guess = tukeyScale(histogram);
+  TukeyScaleCounts counts;
   for (auto _ : state) {
-    if (kind != PhotometricKind::plain) {
+    if (kind == PhotometricKind::checked || kind == PhotometricKind::scale_counts) {
+      const int median = static_cast<int>(guess.median), mad = static_cast<int>(guess.mad);
+      if (simd)
+        photometricScaleCounts(in, median, mad, &counts);
+      else
+        photometricScaleCountsScalar(in, median, mad, &counts);
+      if (!scaleHolds(counts)) state.SkipWithError("the image's own scale did not hold");
+      if (kind == PhotometricKind::checked) {
+        if (simd)
+          robustPhotometricPass(in, tukeyScale(median, mad), &out, scratch.data());
+        else
+          robustPhotometricPassScalar(in, tukeyScale(median, mad), &out);
+      }
+    } else if (kind != PhotometricKind::plain) {
       if (simd)
         photometricErrorHistogram(in, &histogram);
       else
@@ -159,6 +179,7 @@ void photometricBench(benchmark::State& state, bool simd, int width, int height,
     }
     benchmark::DoNotOptimize(&out);
     benchmark::DoNotOptimize(&histogram);
+    benchmark::DoNotOptimize(&counts);
     benchmark::ClobberMemory();
   }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(width) * height);
@@ -183,7 +204,9 @@ const bool registered = [] {
     for (const auto& size : sizes)
       for (const auto& [kind, kind_name] : {std::pair{PhotometricKind::plain, "photometric"},
                                             std::pair{PhotometricKind::robust, "photometric_robust"},
-                                            std::pair{PhotometricKind::error_histogram, "photometric_error_histogram"}})
+                                            std::pair{PhotometricKind::checked, "photometric_robust_checked"},
+                                            std::pair{PhotometricKind::error_histogram, "photometric_error_histogram"},
+                                            std::pair{PhotometricKind::scale_counts, "photometric_scale_counts"}})
         for (GradientFilter filter : {GradientFilter::central, GradientFilter::visp7}) {
           // Central differences keep the names of earlier runs; ViSP's
           // filter (the library's default) is named.

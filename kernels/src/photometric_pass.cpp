@@ -97,10 +97,46 @@ TukeyScale tukeyScale(const PhotometricErrorHistogram& h) {
     const int lo = med - d + 255, hi = med + d + 255;
     count[d] = (lo >= 0 && lo < kErrorLevels ? h.count[lo] : 0) + (d > 0 && hi < kErrorLevels ? h.count[hi] : 0);
   }
-  s.median = med;
-  s.mad = orderStatistic(count, kErrorLevels, n / 2);
+  return tukeyScale(med, orderStatistic(count, kErrorLevels, n / 2));
+}
+
+TukeyScale tukeyScale(int median, int mad) {
+  TukeyScale s;
+  s.median = median;
+  s.mad = mad;
   s.cut = 4.685 * std::max(1.4826 * s.mad, 1.0);
   return s;
+}
+
+void photometricScaleCountsScalar(const PhotometricPassInput& in, int median, int mad, TukeyScaleCounts* out) {
+  *out = TukeyScaleCounts{};
+  out->median = median;
+  out->mad = mad;
+  for (int v = in.border; v < in.current.height - in.border; ++v) {
+    const std::uint8_t* cur = in.current.data + static_cast<std::ptrdiff_t>(v) * in.current.stride;
+    const std::uint8_t* des = in.desired.data + static_cast<std::ptrdiff_t>(v) * in.desired.stride;
+    for (int u = in.border; u < in.current.width - in.border; ++u) {
+      const int e = cur[u] - des[u], d = std::abs(e - median);
+      out->below_median += e < median;
+      out->up_to_median += e <= median;
+      out->below_mad += d < mad;
+      out->up_to_mad += d <= mad;
+      ++out->pixel_count;
+    }
+  }
+}
+
+void addScaleCounts(const TukeyScaleCounts& part, TukeyScaleCounts* total) {
+  total->below_median += part.below_median;
+  total->up_to_median += part.up_to_median;
+  total->below_mad += part.below_mad;
+  total->up_to_mad += part.up_to_mad;
+  total->pixel_count += part.pixel_count;
+}
+
+bool scaleHolds(const TukeyScaleCounts& c) {
+  const long k = c.pixel_count / 2;
+  return c.pixel_count > 0 && c.below_median <= k && k < c.up_to_median && c.below_mad <= k && k < c.up_to_mad;
 }
 
 void robustPhotometricPassScalar(const PhotometricPassInput& in, const TukeyScale& scale,

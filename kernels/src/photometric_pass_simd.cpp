@@ -413,6 +413,78 @@ void ErrorHistogramTarget(const PhotometricPassInput& in, PhotometricErrorHistog
   out->pixel_count = static_cast<long>(photometricPixelCount(in));
 }
 
+// The counts that check a guessed median m and MAD a (photometric_pass.hpp)
+// in 8-bit lanes. Each count is #(e <= t) for one of six thresholds t
+// (e < m is e <= m - 1, and |e - m| <= a is m - a <= e <= m + a), taken from
+// z = 128 + e clamped to [0, 255], which keeps e <= t for every t in
+// [-128, 126]. A guess whose thresholds leave that range (a median or MAD of
+// more than a hundred grey levels) takes the scalar reference. Lanes count
+// in 8 bits (a true lane of a mask vector is -1), widened every kFlushBlocks vectors.
+void ScaleCountsTarget(const PhotometricPassInput& in, int median, int mad, TukeyScaleCounts* out) {
+  *out = TukeyScaleCounts{};
+  out->median = median;
+  out->mad = mad;
+  const int u_begin = in.border, u_end = in.current.width - in.border;
+  if (u_end <= u_begin || in.current.height - 2 * in.border <= 0) return;
+  const hn::ScalableTag<std::uint8_t> d8;
+  const hn::Repartition<std::uint64_t, decltype(d8)> d64;
+  const int lanes = static_cast<int>(hn::Lanes(d8));
+  constexpr int kThresholds = 6;
+  const int t[kThresholds] = {median - 1, median, median + mad, median - mad - 1, median + mad - 1, median - mad};
+  if (u_end - u_begin < lanes || mad < 0 || *std::min_element(t, t + kThresholds) < -128 ||
+      *std::max_element(t, t + kThresholds) > 126) {
+    photometricScaleCountsScalar(in, median, mad, out);
+    return;
+  }
+  using V = hn::Vec<decltype(d8)>;
+  V bound[kThresholds];
+  for (int k = 0; k < kThresholds; ++k) bound[k] = hn::Set(d8, static_cast<std::uint8_t>(t[k] + 129));
+  const V mid = hn::Set(d8, 128);
+  V count[kThresholds];
+  hn::Vec<decltype(d64)> total[kThresholds];
+  for (int k = 0; k < kThresholds; ++k) {
+    count[k] = hn::Zero(d8);
+    total[k] = hn::Zero(d64);
+  }
+  constexpr int kFlushBlocks = 255;  // an 8-bit lane's most
+  int blocks = 0;
+  auto visit = [&](const std::uint8_t* cur, const std::uint8_t* des, auto keep) {
+    const V c = hn::LoadU(d8, cur), d = hn::LoadU(d8, des);
+    // One of p = max(e, 0), q = max(-e, 0) is zero: z = (128 - q) or (128 + p), saturated.
+    const V z = hn::SaturatedAdd(hn::SaturatedSub(mid, hn::SaturatedSub(d, c)), hn::SaturatedSub(c, d));
+    for (int k = 0; k < kThresholds; ++k) {
+      const auto le = keep(hn::Lt(z, bound[k]));  // z <= t + 128
+      count[k] = hn::Sub(count[k], hn::VecFromMask(d8, le));
+    }
+    if (++blocks == kFlushBlocks) {
+      for (int k = 0; k < kThresholds; ++k) {
+        total[k] = hn::Add(total[k], hn::SumsOf8(count[k]));
+        count[k] = hn::Zero(d8);
+      }
+      blocks = 0;
+    }
+  };
+  for (int v = in.border; v < in.current.height - in.border; ++v) {
+    const std::uint8_t* cur = in.current.data + static_cast<std::ptrdiff_t>(v) * in.current.stride;
+    const std::uint8_t* des = in.desired.data + static_cast<std::ptrdiff_t>(v) * in.desired.stride;
+    int u = u_begin;
+    for (; u + lanes <= u_end; u += lanes) visit(cur + u, des + u, [](auto m) { return m; });
+    // The last block shifted back to end at u_end, its first lanes counted.
+    if (u < u_end) {
+      const auto keep = hn::Not(hn::FirstN(d8, static_cast<std::size_t>(u - (u_end - lanes))));
+      visit(cur + u_end - lanes, des + u_end - lanes, [&](auto m) { return hn::And(keep, m); });
+    }
+  }
+  long at_most[kThresholds];  // #(e <= t)
+  for (int k = 0; k < kThresholds; ++k)
+    at_most[k] = static_cast<long>(hn::GetLane(hn::SumOfLanes(d64, hn::Add(total[k], hn::SumsOf8(count[k])))));
+  out->below_median = at_most[0];
+  out->up_to_median = at_most[1];
+  out->up_to_mad = at_most[2] - at_most[3];
+  out->below_mad = mad == 0 ? 0 : at_most[4] - at_most[5];
+  out->pixel_count = static_cast<long>(photometricPixelCount(in));
+}
+
 }  // namespace histvs::kernels::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -422,6 +494,7 @@ namespace histvs::kernels {
 HWY_EXPORT(PhotometricPassTarget);
 HWY_EXPORT(RobustPhotometricPassTarget);
 HWY_EXPORT(ErrorHistogramTarget);
+HWY_EXPORT(ScaleCountsTarget);
 
 std::size_t photometricScratchFloats(const PhotometricPassInput&) { return 0; }
 
@@ -431,6 +504,10 @@ void photometricPass(const PhotometricPassInput& in, PhotometricNormalEquations*
 
 void photometricErrorHistogram(const PhotometricPassInput& in, PhotometricErrorHistogram* out) {
   HWY_DYNAMIC_DISPATCH(ErrorHistogramTarget)(in, out);
+}
+
+void photometricScaleCounts(const PhotometricPassInput& in, int median, int mad, TukeyScaleCounts* out) {
+  HWY_DYNAMIC_DISPATCH(ScaleCountsTarget)(in, median, mad, out);
 }
 
 void robustPhotometricPass(const PhotometricPassInput& in, const TukeyScale& scale, PhotometricNormalEquations* out,

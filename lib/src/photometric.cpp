@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 
 #include "histvs/error.hpp"
 #include "histvs/parallel.hpp"
@@ -110,10 +111,35 @@ NormalEquations run(const kernels::PhotometricPassInput& in, Implementation impl
   return total(parts);
 }
 
+// Whether the image's errors have exactly the guessed median and MAD
+// (histvs_kernels/photometric_pass.hpp). A guess no image could have is not
+// counted.
+bool scaleHolds(const kernels::PhotometricPassInput& in, const kernels::TukeyScale& guess, Implementation impl,
+                int threads) {
+  const double m = guess.median, a = guess.mad;
+  if (!(std::isfinite(m) && std::isfinite(a) && m == std::floor(m) && a == std::floor(a) && std::abs(m) <= 255 &&
+        a >= 0 && a <= 510))
+    return false;
+  const int median = static_cast<int>(m), mad = static_cast<int>(a);
+  std::array<kernels::TukeyScaleCounts, kStrips> counts;
+  const int strips = std::min(threads, kStrips);
+  parallelFor(threads, strips, [&](int s) {
+    const kernels::PhotometricPassInput p = strip(in, s, strips);
+    if (impl == Implementation::simd)
+      kernels::photometricScaleCounts(p, median, mad, &counts[s]);
+    else
+      kernels::photometricScaleCountsScalar(p, median, mad, &counts[s]);
+  });
+  kernels::TukeyScaleCounts image;
+  for (int s = 0; s < strips; ++s) kernels::addScaleCounts(counts[s], &image);
+  return kernels::scaleHolds(image);
+}
+
 // The error histogram's counts add exactly, so it takes one strip per
 // thread (each call pays for clearing and adding its interleaved copies);
-// its median and MAD weigh every strip's pixels alike.
-NormalEquations runRobust(const kernels::PhotometricPassInput& in, Implementation impl, int threads) {
+// its median and MAD weigh every strip's pixels alike. The scale checks
+// likewise.
+kernels::TukeyScale histogramScale(const kernels::PhotometricPassInput& in, Implementation impl, int threads) {
   std::array<kernels::PhotometricErrorHistogram, kStrips> histograms;
   const int histogram_strips = std::min(threads, kStrips);
   parallelFor(threads, histogram_strips, [&](int s) {
@@ -125,7 +151,20 @@ NormalEquations runRobust(const kernels::PhotometricPassInput& in, Implementatio
   });
   kernels::PhotometricErrorHistogram image;
   for (int s = 0; s < histogram_strips; ++s) kernels::addErrorHistogram(histograms[s], &image);
-  const kernels::TukeyScale scale = kernels::tukeyScale(image);
+  return kernels::tukeyScale(image);
+}
+
+NormalEquations runRobust(const kernels::PhotometricPassInput& in, Implementation impl, int threads,
+                          RobustScaleCarry* carry) {
+  std::optional<kernels::TukeyScale> held;
+  if (carry && carry->scale && scaleHolds(in, *carry->scale, impl, threads))
+    held = kernels::tukeyScale(static_cast<int>(carry->scale->median), static_cast<int>(carry->scale->mad));
+  const kernels::TukeyScale scale = held ? *held : histogramScale(in, impl, threads);
+  if (carry) {
+    carry->scale = scale;
+    ++carry->frames;
+    carry->held += held.has_value();
+  }
   std::array<kernels::PhotometricNormalEquations, kStrips> parts;
   parallelFor(threads, kStrips, [&](int s) {
     const kernels::PhotometricPassInput p = strip(in, s);
@@ -164,15 +203,16 @@ NormalEquations Photometric::normalEquations(const GreyView& current, const Dept
   return run(input(current, depth), options_.implementation, options_.threads);
 }
 
-NormalEquations Photometric::robustNormalEquations(const GreyView& current, double z) const {
+NormalEquations Photometric::robustNormalEquations(const GreyView& current, double z, RobustScaleCarry* carry) const {
   if (!(std::isfinite(z) && z > 0)) detail::fail("Depth Z must be finite and positive, got ", z, ".");
   kernels::PhotometricPassInput in = input(current);
   in.depth.constant_z = z;
-  return runRobust(in, options_.implementation, options_.threads);
+  return runRobust(in, options_.implementation, options_.threads, carry);
 }
 
-NormalEquations Photometric::robustNormalEquations(const GreyView& current, const DepthView& depth) const {
-  return runRobust(input(current, depth), options_.implementation, options_.threads);
+NormalEquations Photometric::robustNormalEquations(const GreyView& current, const DepthView& depth,
+                                                   RobustScaleCarry* carry) const {
+  return runRobust(input(current, depth), options_.implementation, options_.threads, carry);
 }
 
 void Photometric::interaction(const GreyView& current, double z,

@@ -32,8 +32,8 @@ NormalEquations PhotometricServoFeature::evaluate(const Frame& frame) {
 
 NormalEquations PhotometricServoFeature::robustEquations(const Frame& frame, const DepthView& depth) {
   if (options_.photometric.implementation == Implementation::simd) {
-    if (depth.empty()) return feature_.robustNormalEquations(frame.image, frame.constant_z);
-    return feature_.robustNormalEquations(frame.image, depth);
+    if (depth.empty()) return feature_.robustNormalEquations(frame.image, frame.constant_z, &carry_);
+    return feature_.robustNormalEquations(frame.image, depth, &carry_);
   }
   // The scalar reference: docs/derivation.md [robust-pixels] as written, in
   // double, with L materialised and the median and MAD by nth_element.

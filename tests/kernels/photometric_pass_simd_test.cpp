@@ -212,6 +212,35 @@ TEST_P(PhotometricSimd, RobustPassMatchesScalar) {
   }
 }
 
+// Guesses around the image's own scale, and ones outside the errors' range
+// (which the vectorised counts hand to the scalar reference).
+TEST_P(PhotometricSimd, ScaleCountsMatchScalarExactly) {
+  for (const auto& [c, occluded] : robustCases()) {
+    SCOPED_TRACE(describe(c) + (occluded ? " occluded" : ""));
+    const Scene scene(c, occluded);
+    PhotometricErrorHistogram h;
+    photometricErrorHistogramScalar(scene.in, &h);
+    const TukeyScale scale = tukeyScale(h);
+    const int m = static_cast<int>(scale.median), a = static_cast<int>(scale.mad);
+    for (const auto& [median, mad] : {std::pair{m, a}, std::pair{m + 1, a}, std::pair{m - 1, a + 1},
+                                      std::pair{m, a - 1}, std::pair{-255, 510}, std::pair{255, 0},
+                                      std::pair{300, 2}, std::pair{m, 600}, std::pair{m, -1}}) {
+      SCOPED_TRACE("guess " + std::to_string(median) + ", " + std::to_string(mad));
+      TukeyScaleCounts expected, actual;
+      photometricScaleCountsScalar(scene.in, median, mad, &expected);
+      actual.below_mad = 99;
+      photometricScaleCounts(scene.in, median, mad, &actual);
+      EXPECT_EQ(actual.median, median);
+      EXPECT_EQ(actual.mad, mad);
+      EXPECT_EQ(actual.below_median, expected.below_median);
+      EXPECT_EQ(actual.up_to_median, expected.up_to_median);
+      EXPECT_EQ(actual.below_mad, expected.below_mad);
+      EXPECT_EQ(actual.up_to_mad, expected.up_to_mad);
+      EXPECT_EQ(actual.pixel_count, expected.pixel_count);
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Targets, PhotometricSimd, ::testing::ValuesIn(compiledTargets()), targetName);
 
 // The histogram's median and MAD are nth_element's, and the scalar robust
@@ -267,6 +296,66 @@ TEST(RobustPhotometric, TukeyScaleIsNthElementsMedianAndMad) {
     EXPECT_EQ(got.median, want.median) << errors.size() << " errors";
     EXPECT_EQ(got.mad, want.mad) << errors.size() << " errors";
     EXPECT_EQ(got.cut, want.cut) << errors.size() << " errors";
+  }
+}
+
+// The counts' check accepts the histogram's median and MAD and nothing
+// else: every guess within 3 of them, on hand-made error lists (ties, the
+// range's ends, one error, none) and on images.
+TEST(RobustPhotometric, ScaleHoldsForTheHistogramsScaleAlone) {
+  const std::vector<std::vector<int>> lists = {{},
+                                               {0},
+                                               {-255},
+                                               {255, -255},
+                                               {3, 3, 3, 3},
+                                               {1, 2},
+                                               {-5, 7, 7, 100, -255, 255, 0},
+                                               {0, 0, 0, 1, 1, 200, 200, 200},
+                                               {-1, -1, 4, 4, 4, 9, -30, -30, 250, 251}};
+  // No pixels have no median: then nothing holds.
+  auto check = [](const PhotometricPassInput& in, const TukeyScale& scale) {
+    const bool any = photometricPixelCount(in) > 0;
+    const int m = static_cast<int>(scale.median), a = static_cast<int>(scale.mad);
+    int held = 0;
+    for (int median = m - 3; median <= m + 3; ++median)
+      for (int mad = std::max(0, a - 3); mad <= a + 3; ++mad) {
+        TukeyScaleCounts counts;
+        photometricScaleCountsScalar(in, median, mad, &counts);
+        const bool holds = scaleHolds(counts);
+        EXPECT_EQ(holds, any && median == m && mad == a) << "guess " << median << ", " << mad;
+        held += holds;
+        if (holds) {
+          const TukeyScale s = tukeyScale(median, mad);
+          EXPECT_EQ(s.cut, scale.cut);
+        }
+      }
+    return held;
+  };
+  for (const std::vector<int>& errors : lists) {
+    SCOPED_TRACE(std::to_string(errors.size()) + " errors");
+    // One row of pixels whose errors are the list: desired 255, current 255 + e
+    // where e <= 0, desired 0 and current e otherwise.
+    const int n = static_cast<int>(errors.size());
+    std::vector<std::uint8_t> current(static_cast<std::size_t>(std::max(n, 1))), desired(current.size());
+    for (int i = 0; i < n; ++i) {
+      desired[i] = static_cast<std::uint8_t>(errors[i] <= 0 ? 255 : 0);
+      current[i] = static_cast<std::uint8_t>(errors[i] <= 0 ? 255 + errors[i] : errors[i]);
+    }
+    PhotometricPassInput in;
+    in.current = {current.data(), n, 1, std::max(n, 1)};
+    in.desired = {desired.data(), n, 1, std::max(n, 1)};
+    in.border = 0;
+    PhotometricErrorHistogram h;
+    photometricErrorHistogramScalar(in, &h);
+    const int held = check(in, tukeyScale(h));
+    EXPECT_EQ(held, n > 0 ? 1 : 0);
+  }
+  for (const auto& [c, occluded] : robustCases()) {
+    SCOPED_TRACE(describe(c) + (occluded ? " occluded" : ""));
+    const Scene scene(c, occluded);
+    PhotometricErrorHistogram h;
+    photometricErrorHistogramScalar(scene.in, &h);
+    EXPECT_EQ(check(scene.in, tukeyScale(h)), h.pixel_count > 0 ? 1 : 0);
   }
 }
 

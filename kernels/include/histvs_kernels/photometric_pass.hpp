@@ -45,6 +45,15 @@ void photometricPassScalar(const PhotometricPassInput& in, PhotometricNormalEqua
 //      Tukey's biweight w = (1 - r^2)^2 for |r| < 1, else 0,
 //        H = sum w L_I^T L_I,  g = sum w e L_I^T,
 //      sum_squared_error = sum e^2 (unweighted), pixel_count = n.
+//
+// In a servo the median and MAD seldom change from one frame to the next, so
+// a caller may check a guess (the previous frame's) in place of steps 1-2
+// (docs/derivation.md [robust-scale-check]): photometricScaleCounts[Scalar]
+// counts, for integers m and a, the pixels with e < m, e <= m, |e - m| < a
+// and |e - m| <= a. Element k = n / 2 of the sorted errors is m exactly when
+// #(e < m) <= k < #(e <= m), and element k of the sorted |e - m| is a exactly
+// when #(|e - m| < a) <= k < #(|e - m| <= a) (scaleHolds). When both hold,
+// tukeyScale(m, a) is the scale step 2 would give, to the bit.
 constexpr int kErrorLevels = 511;
 
 struct PhotometricErrorHistogram {
@@ -66,6 +75,24 @@ struct TukeyScale {
 // From the histogram of all the pixels the weights apply to. An empty
 // histogram gives median 0, MAD 0.
 TukeyScale tukeyScale(const PhotometricErrorHistogram& histogram);
+// The scale of a median and a MAD: cut = 4.685 max(1.4826 mad, 1).
+TukeyScale tukeyScale(int median, int mad);
+
+struct TukeyScaleCounts {
+  int median = 0, mad = 0;  // the guess counted against
+  long below_median = 0;    // #(e < median)
+  long up_to_median = 0;    // #(e <= median)
+  long below_mad = 0;       // #(|e - median| < mad)
+  long up_to_mad = 0;       // #(|e - median| <= mad)
+  long pixel_count = 0;
+};
+
+void photometricScaleCountsScalar(const PhotometricPassInput& in, int median, int mad, TukeyScaleCounts* out);
+// Adds `part` (counted against the same guess) into `total`.
+void addScaleCounts(const TukeyScaleCounts& part, TukeyScaleCounts* total);
+// Whether the counted guess is the median and MAD of the counted pixels. Never
+// for no pixels (their scale is tukeyScale's default).
+bool scaleHolds(const TukeyScaleCounts& counts);
 
 void robustPhotometricPassScalar(const PhotometricPassInput& in, const TukeyScale& scale,
                                  PhotometricNormalEquations* out);

@@ -52,6 +52,8 @@ void photometricPass(const PhotometricPassInput& in, PhotometricNormalEquations*
 // photometricErrorHistogramScalar (exactly), and the same normal equations
 // as robustPhotometricPassScalar. `scratch` as for photometricPass.
 void photometricErrorHistogram(const PhotometricPassInput& in, PhotometricErrorHistogram* out);
+// The same counts as photometricScaleCountsScalar (exactly).
+void photometricScaleCounts(const PhotometricPassInput& in, int median, int mad, TukeyScaleCounts* out);
 void robustPhotometricPass(const PhotometricPassInput& in, const TukeyScale& scale, PhotometricNormalEquations* out,
                            float* scratch);
 

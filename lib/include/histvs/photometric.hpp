@@ -3,6 +3,7 @@
 // the feature is the image itself, e = I - I* over the pixels inside the
 // border, with the luminance interaction L_I of docs/derivation.md [luminance-interaction].
 #include <Eigen/Core>
+#include <optional>
 #include <vector>
 
 #include "histvs/camera.hpp"
@@ -30,6 +31,20 @@ struct PhotometricOptions {
   void validate() const;
 };
 
+// The median and MAD of the errors (kernels::TukeyScale), carried from one
+// frame to the next by a caller that evaluates a sequence. The robust pass
+// first checks whether this frame's errors have exactly the carried median
+// and MAD (docs/derivation.md [robust-scale-check]: one pass of counts
+// instead of the errors' histogram), and builds the histogram only when they
+// do not. The normal equations are the same to the bit either way; a carried
+// scale that no image could have (not integers, out of range) is only never
+// confirmed.
+struct RobustScaleCarry {
+  std::optional<kernels::TukeyScale> scale;  // the last frame's; none before the first
+  long frames = 0;                           // frames evaluated with this carry
+  long held = 0;                             // of which the carried scale held
+};
+
 class Photometric {
  public:
   Photometric(const PhotometricOptions& options, const CameraParameters& camera, int width, int height);
@@ -46,9 +61,11 @@ class Photometric {
   // [robust-pixels], never forming L either: the errors' histogram gives
   // their median and MAD, then one pass accumulates H = sum w L_I^T L_I,
   // g = sum w e L_I^T (histvs_kernels/photometric_pass.hpp).
-  // sum_squared_error stays unweighted.
-  NormalEquations robustNormalEquations(const GreyView& current, double z) const;
-  NormalEquations robustNormalEquations(const GreyView& current, const DepthView& depth) const;
+  // sum_squared_error stays unweighted. With a carry (not null), the scale is
+  // checked first and the carry then holds this frame's.
+  NormalEquations robustNormalEquations(const GreyView& current, double z, RobustScaleCarry* carry = nullptr) const;
+  NormalEquations robustNormalEquations(const GreyView& current, const DepthView& depth,
+                                        RobustScaleCarry* carry = nullptr) const;
 
   // L (N x 6) and e (N) materialised, in raster order inside the border.
   void interaction(const GreyView& current, double z, Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>& L,

@@ -18,12 +18,12 @@ struct PhotometricServoOptions {
   // the median absolute deviation (at least one grey level), so that
   // occluded or relit pixels lose their say (M-estimation, one reweighting
   // per frame; docs/derivation.md [robust-pixels]). The vectorised
-  // implementation runs fused passes that never form L (the errors'
-  // histogram for the median and MAD, then the weighted normal equations):
-  // 1.5 times the plain pass, 135 us against 89 us at 320 x 240 on one
-  // thread (histvs_bench photometric_robust, measured on a loaded machine).
+  // implementation runs fused passes that never form L: a check that the
+  // last frame's median and MAD still hold (docs/derivation.md
+  // [robust-scale-check]), the errors' histogram only when they do not, then
+  // the weighted normal equations (docs/benchmarks.md has their cost).
   // Implementation::scalar forms L and e in double, the definition as
-  // written: 3.4 ms, 25 times the fused passes.
+  // written.
   bool robust = false;
 
   // Throws InvalidArgument naming the first bad field.
@@ -39,6 +39,8 @@ class PhotometricServoFeature : public ServoFeature {
   NormalEquations evaluate(const Frame& current) override;
   std::string name() const override { return "photometric"; }
   const PhotometricServoOptions& options() const { return options_; }
+  // The robust pass's scale carried between frames, and how often it held.
+  const RobustScaleCarry& robustScale() const { return carry_; }
 
  private:
   PhotometricServoOptions options_;
@@ -46,6 +48,7 @@ class PhotometricServoFeature : public ServoFeature {
   NormalEquations robustEquations(const Frame& frame, const DepthView& depth);
 
   DepthSelector depth_;
+  RobustScaleCarry carry_;
   // The scalar robust path's L, e and median scratch.
   Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor> L_;
   Eigen::VectorXd e_;
