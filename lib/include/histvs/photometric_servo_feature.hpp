@@ -39,8 +39,6 @@ class PhotometricServoFeature : public ServoFeature {
   NormalEquations evaluate(const Frame& current) override;
   std::string name() const override { return "photometric"; }
   const PhotometricServoOptions& options() const { return options_; }
-  // The robust pass's scale carried between frames, and how often it held.
-  const RobustScaleCarry& robustScale() const { return carry_; }
 
  private:
   PhotometricServoOptions options_;
@@ -48,7 +46,7 @@ class PhotometricServoFeature : public ServoFeature {
   NormalEquations robustEquations(const Frame& frame, const DepthView& depth);
 
   DepthSelector depth_;
-  RobustScaleCarry carry_;
+  RobustScaleCarry carry_;  // the robust pass's scale, from one frame to the next
   // The scalar robust path's L, e and median scratch.
   Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor> L_;
   Eigen::VectorXd e_;
