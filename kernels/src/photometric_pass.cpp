@@ -126,14 +126,6 @@ void photometricScaleCountsScalar(const PhotometricPassInput& in, int median, in
   }
 }
 
-void addScaleCounts(const TukeyScaleCounts& part, TukeyScaleCounts* total) {
-  total->below_median += part.below_median;
-  total->up_to_median += part.up_to_median;
-  total->below_mad += part.below_mad;
-  total->up_to_mad += part.up_to_mad;
-  total->pixel_count += part.pixel_count;
-}
-
 bool scaleHolds(const TukeyScaleCounts& c) {
   const long k = c.pixel_count / 2;
   return c.pixel_count > 0 && c.below_median <= k && k < c.up_to_median && c.below_mad <= k && k < c.up_to_mad;

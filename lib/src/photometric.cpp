@@ -114,31 +114,23 @@ NormalEquations run(const kernels::PhotometricPassInput& in, Implementation impl
 // Whether the image's errors have exactly the guessed median and MAD
 // (histvs_kernels/photometric_pass.hpp). A guess no image could have is not
 // counted.
-bool scaleHolds(const kernels::PhotometricPassInput& in, const kernels::TukeyScale& guess, Implementation impl,
-                int threads) {
+bool scaleHolds(const kernels::PhotometricPassInput& in, const kernels::TukeyScale& guess, Implementation impl) {
   const double m = guess.median, a = guess.mad;
   if (!(std::isfinite(m) && std::isfinite(a) && m == std::floor(m) && a == std::floor(a) && std::abs(m) <= 255 &&
         a >= 0 && a <= 510))
     return false;
   const int median = static_cast<int>(m), mad = static_cast<int>(a);
-  std::array<kernels::TukeyScaleCounts, kStrips> counts;
-  const int strips = std::min(threads, kStrips);
-  parallelFor(threads, strips, [&](int s) {
-    const kernels::PhotometricPassInput p = strip(in, s, strips);
-    if (impl == Implementation::simd)
-      kernels::photometricScaleCounts(p, median, mad, &counts[s]);
-    else
-      kernels::photometricScaleCountsScalar(p, median, mad, &counts[s]);
-  });
-  kernels::TukeyScaleCounts image;
-  for (int s = 0; s < strips; ++s) kernels::addScaleCounts(counts[s], &image);
-  return kernels::scaleHolds(image);
+  kernels::TukeyScaleCounts counts;
+  if (impl == Implementation::simd)
+    kernels::photometricScaleCounts(in, median, mad, &counts);
+  else
+    kernels::photometricScaleCountsScalar(in, median, mad, &counts);
+  return kernels::scaleHolds(counts);
 }
 
 // The error histogram's counts add exactly, so it takes one strip per
 // thread (each call pays for clearing and adding its interleaved copies);
-// its median and MAD weigh every strip's pixels alike. The scale checks
-// likewise.
+// its median and MAD weigh every strip's pixels alike.
 kernels::TukeyScale histogramScale(const kernels::PhotometricPassInput& in, Implementation impl, int threads) {
   std::array<kernels::PhotometricErrorHistogram, kStrips> histograms;
   const int histogram_strips = std::min(threads, kStrips);
@@ -157,7 +149,10 @@ kernels::TukeyScale histogramScale(const kernels::PhotometricPassInput& in, Impl
 NormalEquations runRobust(const kernels::PhotometricPassInput& in, Implementation impl, int threads,
                           RobustScaleCarry* carry) {
   std::optional<kernels::TukeyScale> held;
-  if (carry && carry->scale && scaleHolds(in, *carry->scale, impl, threads))
+  // The check runs on the calling thread: it takes a few microseconds, and
+  // handing half of it to a second thread cost more than it saved (the
+  // paper-occlusion frames on two threads: 57.8 against 47.0 us a frame).
+  if (carry && carry->scale && scaleHolds(in, *carry->scale, impl))
     held = kernels::tukeyScale(static_cast<int>(carry->scale->median), static_cast<int>(carry->scale->mad));
   const kernels::TukeyScale scale = held ? *held : histogramScale(in, impl, threads);
   if (carry) {

@@ -88,8 +88,6 @@ struct TukeyScaleCounts {
 };
 
 void photometricScaleCountsScalar(const PhotometricPassInput& in, int median, int mad, TukeyScaleCounts* out);
-// Adds `part` (counted against the same guess) into `total`.
-void addScaleCounts(const TukeyScaleCounts& part, TukeyScaleCounts* total);
 // Whether the counted guess is the median and MAD of the counted pixels. Never
 // for no pixels (their scale is tukeyScale's default).
 bool scaleHolds(const TukeyScaleCounts& counts);
