@@ -419,7 +419,8 @@ void ErrorHistogramTarget(const PhotometricPassInput& in, PhotometricErrorHistog
 // z = 128 + e clamped to [0, 255], which keeps e <= t for every t in
 // [-128, 126]. A guess whose thresholds leave that range (a median or MAD of
 // more than a hundred grey levels) takes the scalar reference. Lanes count
-// in 8 bits (a true lane of a mask vector is -1), widened every kFlushBlocks vectors.
+// in 8 bits (a true lane of a mask vector is -1), widened every kCountBlocks
+// vectors.
 void ScaleCountsTarget(const PhotometricPassInput& in, int median, int mad, TukeyScaleCounts* out) {
   *out = TukeyScaleCounts{};
   out->median = median;
@@ -446,7 +447,7 @@ void ScaleCountsTarget(const PhotometricPassInput& in, int median, int mad, Tuke
     count[k] = hn::Zero(d8);
     total[k] = hn::Zero(d64);
   }
-  constexpr int kFlushBlocks = 255;  // an 8-bit lane's most
+  constexpr int kCountBlocks = 255;  // an 8-bit lane's most
   int blocks = 0;
   auto visit = [&](const std::uint8_t* cur, const std::uint8_t* des, auto keep) {
     const V c = hn::LoadU(d8, cur), d = hn::LoadU(d8, des);
@@ -456,7 +457,7 @@ void ScaleCountsTarget(const PhotometricPassInput& in, int median, int mad, Tuke
       const auto le = keep(hn::Lt(z, bound[k]));  // z <= t + 128
       count[k] = hn::Sub(count[k], hn::VecFromMask(d8, le));
     }
-    if (++blocks == kFlushBlocks) {
+    if (++blocks == kCountBlocks) {
       for (int k = 0; k < kThresholds; ++k) {
         total[k] = hn::Add(total[k], hn::SumsOf8(count[k]));
         count[k] = hn::Zero(d8);
