@@ -275,19 +275,21 @@ TEST(RobustPhotometric, ScalarReferenceIsTheMaterialisedDefinition) {
   }
 }
 
-// Hand-made histograms: odd and even counts, ties, the extremes of the
-// range, one pixel, none; each against nth_element on the listed errors.
+// Hand-made error lists: odd and even counts, ties, the extremes of the
+// range, one error, none.
+const std::vector<std::vector<int>> kErrorLists = {{},
+                                                   {0},
+                                                   {-255},
+                                                   {255, -255},
+                                                   {3, 3, 3, 3},
+                                                   {1, 2},
+                                                   {-5, 7, 7, 100, -255, 255, 0},
+                                                   {0, 0, 0, 1, 1, 200, 200, 200},
+                                                   {-1, -1, 4, 4, 4, 9, -30, -30, 250, 251}};
+
+// Their histograms, each against nth_element on the listed errors.
 TEST(RobustPhotometric, TukeyScaleIsNthElementsMedianAndMad) {
-  const std::vector<std::vector<int>> lists = {{},
-                                               {0},
-                                               {-255},
-                                               {255, -255},
-                                               {3, 3, 3, 3},
-                                               {1, 2},
-                                               {-5, 7, 7, 100, -255, 255, 0},
-                                               {0, 0, 0, 1, 1, 200, 200, 200},
-                                               {-1, -1, 4, 4, 4, 9, -30, -30, 250, 251}};
-  for (const std::vector<int>& errors : lists) {
+  for (const std::vector<int>& errors : kErrorLists) {
     PhotometricErrorHistogram h;
     for (int e : errors) ++h.count[e + 255];
     h.pixel_count = static_cast<long>(errors.size());
@@ -300,18 +302,9 @@ TEST(RobustPhotometric, TukeyScaleIsNthElementsMedianAndMad) {
 }
 
 // The counts' check accepts the histogram's median and MAD and nothing
-// else: every guess within 3 of them, on hand-made error lists (ties, the
-// range's ends, one error, none) and on images.
+// else: every guess within 3 of them, on the hand-made error lists and on
+// images.
 TEST(RobustPhotometric, ScaleHoldsForTheHistogramsScaleAlone) {
-  const std::vector<std::vector<int>> lists = {{},
-                                               {0},
-                                               {-255},
-                                               {255, -255},
-                                               {3, 3, 3, 3},
-                                               {1, 2},
-                                               {-5, 7, 7, 100, -255, 255, 0},
-                                               {0, 0, 0, 1, 1, 200, 200, 200},
-                                               {-1, -1, 4, 4, 4, 9, -30, -30, 250, 251}};
   // No pixels have no median: then nothing holds.
   auto check = [](const PhotometricPassInput& in, const TukeyScale& scale) {
     const bool any = photometricPixelCount(in) > 0;
@@ -331,7 +324,7 @@ TEST(RobustPhotometric, ScaleHoldsForTheHistogramsScaleAlone) {
       }
     return held;
   };
-  for (const std::vector<int>& errors : lists) {
+  for (const std::vector<int>& errors : kErrorLists) {
     SCOPED_TRACE(std::to_string(errors.size()) + " errors");
     // One row of pixels whose errors are the list: desired 255, current 255 + e
     // where e <= 0, desired 0 and current e otherwise.
