@@ -111,21 +111,23 @@ NormalEquations run(const kernels::PhotometricPassInput& in, Implementation impl
   return total(parts);
 }
 
-// Whether the image's errors have exactly the guessed median and MAD
+// The guessed scale, when the image's errors have exactly its median and MAD
 // (histvs_kernels/photometric_pass.hpp). A guess no image could have is not
 // counted.
-bool scaleHolds(const kernels::PhotometricPassInput& in, const kernels::TukeyScale& guess, Implementation impl) {
+std::optional<kernels::TukeyScale> heldScale(const kernels::PhotometricPassInput& in, const kernels::TukeyScale& guess,
+                                             Implementation impl) {
   const double m = guess.median, a = guess.mad;
   if (!(std::isfinite(m) && std::isfinite(a) && m == std::floor(m) && a == std::floor(a) && std::abs(m) <= 255 &&
         a >= 0 && a <= 510))
-    return false;
+    return std::nullopt;
   const int median = static_cast<int>(m), mad = static_cast<int>(a);
   kernels::TukeyScaleCounts counts;
   if (impl == Implementation::simd)
     kernels::photometricScaleCounts(in, median, mad, &counts);
   else
     kernels::photometricScaleCountsScalar(in, median, mad, &counts);
-  return kernels::scaleHolds(counts);
+  if (!kernels::scaleHolds(counts)) return std::nullopt;
+  return kernels::tukeyScale(median, mad);
 }
 
 // The error histogram's counts add exactly, so it takes one strip per
@@ -152,8 +154,7 @@ NormalEquations runRobust(const kernels::PhotometricPassInput& in, Implementatio
   // The check runs on the calling thread: it takes a few microseconds, and
   // handing half of it to a second thread cost more than it saved (the
   // paper-occlusion frames on two threads: 57.8 against 47.0 us a frame).
-  if (carry && carry->scale && scaleHolds(in, *carry->scale, impl))
-    held = kernels::tukeyScale(static_cast<int>(carry->scale->median), static_cast<int>(carry->scale->mad));
+  if (carry && carry->scale) held = heldScale(in, *carry->scale, impl);
   const kernels::TukeyScale scale = held ? *held : histogramScale(in, impl, threads);
   if (carry) {
     carry->scale = scale;

@@ -33,7 +33,28 @@ std::unique_ptr<SceneRenderer> makeRenderer(const Scene& s, std::string& label) 
   return std::make_unique<PlanarRenderer>(std::move(scene), s.render);
 }
 
-ScenarioRun runScenario(const Scenario& s, const ProgressCallback& progress) {
+namespace {
+
+// A plant that shows each frame it hands the loop to an observer.
+class ObservedPlant : public Plant {
+ public:
+  ObservedPlant(Plant& plant, const FrameObserver& observe) : plant_(plant), observe_(observe) {}
+  Frame observe() override {
+    const Frame f = plant_.observe();
+    observe_(f);
+    return f;
+  }
+  void actuate(const Vector6d& v, double dt) override { plant_.actuate(v, dt); }
+  std::optional<PoseError> poseError() const override { return plant_.poseError(); }
+
+ private:
+  Plant& plant_;
+  const FrameObserver& observe_;
+};
+
+}  // namespace
+
+ScenarioRun runScenario(const Scenario& s, const ProgressCallback& progress, const FrameObserver& observe) {
   ScenarioRun run;
   const Scene& sc = s.scene;
   sc.validate();
@@ -67,7 +88,12 @@ ScenarioRun runScenario(const Scenario& s, const ProgressCallback& progress) {
     for (std::size_t c = 0; c < 3; ++c) desired_frame.colour[c] = greyView(desired_colour[c]);
   servo.setDesired(desired_frame);
   run.initial = plant.renderAt(plant.cMo()).image.clone();
-  run.summary = runServo(plant, servo, s.loop, progress);
+  if (observe) {
+    ObservedPlant observed(plant, observe);
+    run.summary = runServo(observed, servo, s.loop, progress);
+  } else {
+    run.summary = runServo(plant, servo, s.loop, progress);
+  }
   run.servo = toJson(servo);
   // The last frame the servo saw, perturbations included, at the final pose.
   run.final_image = plant.last().image.clone();

@@ -1,6 +1,7 @@
 #pragma once
 // One closed-loop run of a scenario in the simulator: build the scene and
 // the servo, take the desired frame, servo, keep the images.
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <opencv2/core/mat.hpp>
@@ -19,8 +20,12 @@ struct ScenarioRun {
 // The renderer of a scene; `label` receives the texture path, the word
 // "procedural", or the ray-cast scene's name.
 std::unique_ptr<SceneRenderer> makeRenderer(const Scene& s, std::string& label);
+// Called with every frame the servo observes, in order (its views valid
+// until the call returns).
+using FrameObserver = std::function<void(const Frame&)>;
+
 // Throws InvalidArgument on a bad scenario, or when the desired view is not
 // fully covered by the scene.
-ScenarioRun runScenario(const Scenario& s, const ProgressCallback& progress = {});
+ScenarioRun runScenario(const Scenario& s, const ProgressCallback& progress = {}, const FrameObserver& observe = {});
 
 }  // namespace histvs::sim
