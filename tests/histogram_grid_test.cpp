@@ -122,17 +122,29 @@ TEST(HistogramGrid, SplineFormConservesMassExactly) {
   }
 }
 
+// At 640 x 480 the cos2 windows are large enough to be split, and two or
+// three threads cut some of them between parts (kernels::histogramPass).
 TEST(HistogramGrid, ThreadCountDoesNotChangeABit) {
-  const cv::Mat im = test::paperView(test::Texture::klimt).image();
-  for (JacobianForm form : {JacobianForm::spline, JacobianForm::kernel}) {
-    HistogramGridOptions o;
-    o.jacobian = form;
-    HistogramGrid one(o, kCam, 320, 240);
-    o.threads = 2;
-    HistogramGrid two(o, kCam, 320, 240);
-    one.compute(greyView(im), 0.8);
-    two.compute(greyView(im), 0.8);
-    EXPECT_TRUE((one.histograms().array() == two.histograms().array()).all());
-    EXPECT_TRUE((one.histogramJacobian().array() == two.histogramJacobian().array()).all());
+  for (const int scale : {1, 2}) {
+    test::View view = test::paperView(test::Texture::klimt);
+    view.width *= scale;
+    view.height *= scale;
+    view.camera = {386.0 * scale, 386.0 * scale, 160.0 * scale, 120.0 * scale};
+    const cv::Mat im = view.image();
+    for (JacobianForm form : {JacobianForm::spline, JacobianForm::kernel}) {
+      SCOPED_TRACE(std::to_string(view.width) + (form == JacobianForm::kernel ? " kernel" : " spline"));
+      HistogramGridOptions o;
+      o.jacobian = form;
+      HistogramGrid one(o, view.camera, view.width, view.height);
+      one.compute(greyView(im), 0.8);
+      for (int threads : {2, 3}) {
+        o.threads = threads;
+        HistogramGrid many(o, view.camera, view.width, view.height);
+        many.compute(greyView(im), 0.8);
+        EXPECT_TRUE((one.histograms().array() == many.histograms().array()).all()) << threads << " threads";
+        EXPECT_TRUE((one.histogramJacobian().array() == many.histogramJacobian().array()).all())
+            << threads << " threads";
+      }
+    }
   }
 }

@@ -20,11 +20,13 @@
 // quantities, a transpose makes them rows.
 //
 // A window's result depends on nothing but that window: its pixels are added
-// in an order set by its own rectangle and the fixed band grid, to the table
-// copy of their column's parity, in the same float operations whichever
-// other windows share the walk, and its float rows are flushed on a schedule
-// set by its own size. Hence calls may group windows in any way, and the
-// thread count (which sets the parts, histogramPass) cannot change a bit.
+// in an order set by its own rectangle (and split row) and the fixed band
+// grid, to the table copy of their column's parity, in the same float
+// operations whichever other windows share the walk, and its float rows are
+// flushed on a schedule set by its own size. Hence calls may group windows in
+// any way, and the thread count (which sets the parts, histogramPass) cannot
+// change a bit. A large window split in two halves (ChainPass) lets two parts
+// share a column of windows without walking any row twice.
 #include "histvs_kernels/simd.hpp"
 
 #include <algorithm>
@@ -48,8 +50,10 @@ constexpr std::size_t kLevelFloats = static_cast<std::size_t>(kLevels) * kRowFlo
 // every copy costing its read when the window is finished, and three
 // windows' tables (48 KB) then fit in L1.
 constexpr int kCopies = 2;
-// Windows a chained walk carries at once: the two a row can meet in a
+// Tables a chained walk carries at once: the two a row can meet in a
 // half-overlapping grid, and a third that starts in the band where one ends.
+// (A split window's halves meet at a row where the walk's band is cut, so
+// they need no more.)
 constexpr int kChainSlots = 3;
 constexpr std::size_t kTableFloats = static_cast<std::size_t>(kChainSlots) * kCopies * kLevelFloats;
 // Image rows per band of the chained walk. Bands sit on a fixed grid of
@@ -128,28 +132,21 @@ inline long pixelCount(const Window& w) {
   return static_cast<long>(std::max(w.u_end - w.u_begin, 0)) * std::max(w.v_end - w.v_begin, 0);
 }
 
-// The windows of one batch that one part computes, in processing order:
-// windows with the same columns together (in order of first appearance), by
-// first row within them. Parts are consecutive runs of that order of about
-// equal cost, so a part keeps most of its column chains whole.
-struct Plan {
-  int count = 0;
-  int index[kMaxBatch];  // into the call's windows
-  int group[kMaxBatch];  // equal for windows with the same columns
-};
-
-inline void plan(const Window* windows, int first, int n, int part, int parts, bool chained, Plan* out) {
-  int order[kMaxBatch], group[kMaxBatch];
+// Windows [first, first + n) of a call in processing order: windows with the
+// same columns together (in order of first appearance), by first row within
+// them. group[i] is equal for windows with the same columns.
+inline void orderByColumns(const Window* windows, int first, int n, int* order, int* group) {
+  int first_of[kMaxBatch];
   for (int i = 0; i < n; ++i) {
-    group[i] = i;
+    first_of[i] = i;
     for (int j = 0; j < i; ++j)
       if (sameColumns(windows[first + i], windows[first + j])) {
-        group[i] = group[j];
+        first_of[i] = first_of[j];
         break;
       }
   }
   auto before = [&](int a, int b) {
-    if (group[a] != group[b]) return group[a] < group[b];
+    if (first_of[a] != first_of[b]) return first_of[a] < first_of[b];
     const int va = windows[first + a].v_begin, vb = windows[first + b].v_begin;
     return va != vb ? va < vb : a < b;
   };
@@ -161,24 +158,15 @@ inline void plan(const Window* windows, int first, int n, int part, int parts, b
     }
     order[j] = i;
   }
-  // What each window costs, in fifths of a pixel visit. Walked in a chain,
-  // a row a window shares with the previous one of its column costs 3/5 of
-  // one of its own (measured: a row adding to two windows costs 1.6 rows
-  // adding to one), and the previous window paid the rest.
-  long cost[kMaxBatch], total = 0;
-  for (int i = 0; i < n; ++i) {
-    const Window& w = windows[first + order[i]];
-    const long rows = std::max(w.v_end - w.v_begin, 0);
-    long shared = 0;
-    if (chained && i > 0 && group[order[i - 1]] == group[order[i]])
-      shared = std::clamp<long>(windows[first + order[i - 1]].v_end - w.v_begin, 0, rows);
-    cost[i] = std::max(w.u_end - w.u_begin, 0) * (5 * rows - 2 * shared);
-    total += cost[i];
-  }
-  // Parts are filled in order up to the least cost `most` that lets `parts`
-  // of them take every window (found by bisection): the costliest part, the
-  // one the others wait for, is as cheap as consecutive runs allow.
-  auto filled = [&](long most, auto&& take) {
+  for (int i = 0; i < n; ++i) group[i] = first_of[order[i]];
+}
+
+// Splits `n` items of costs cost[0 .. n) into `parts` consecutive runs: they
+// are filled in order up to the least cost that lets `parts` runs take every
+// item (found by bisection), so that the costliest run, the one the others
+// wait for, is as cheap as consecutive runs allow. part[i] is item i's run.
+inline void fillParts(const long* cost, int n, int parts, int* part) {
+  auto filled = [&](long most, bool keep) {
     int p = 0;
     long sum = 0;
     for (int i = 0; i < n; ++i) {
@@ -187,26 +175,191 @@ inline void plan(const Window* windows, int first, int n, int part, int parts, b
         sum = 0;
       }
       sum += cost[i];
-      take(i, p);
+      if (keep) part[i] = p;
     }
     return p + 1;
   };
-  long lo = 0, hi = total;
-  for (int i = 0; i < n; ++i) lo = std::max(lo, cost[i]);
+  long lo = 0, hi = 0;
+  for (int i = 0; i < n; ++i) {
+    lo = std::max(lo, cost[i]);
+    hi += cost[i];
+  }
   while (lo < hi) {
     const long mid = lo + (hi - lo) / 2;
-    if (filled(mid, [](int, int) {}) <= parts)
+    if (filled(mid, false) <= parts)
       hi = mid;
     else
       lo = mid + 1;
   }
+  filled(lo, true);
+}
+
+// The windows of one batch that one part computes on their own (the spline
+// form, depth maps, the reference): consecutive runs of the processing order
+// of about equal pixel counts.
+struct Plan {
+  int count = 0;
+  int index[kMaxBatch];  // into the call's windows
+};
+
+inline void plan(const Window* windows, int first, int n, int part, int parts, Plan* out) {
+  int order[kMaxBatch], group[kMaxBatch], owner[kMaxBatch];
+  long cost[kMaxBatch];
+  orderByColumns(windows, first, n, order, group);
+  for (int i = 0; i < n; ++i) cost[i] = pixelCount(windows[first + order[i]]);
+  fillParts(cost, n, parts, owner);
   out->count = 0;
-  filled(lo, [&](int i, int p) {
-    if (p != part) return;
-    out->index[out->count] = first + order[i];
-    out->group[out->count] = group[order[i]];
-    ++out->count;
-  });
+  for (int i = 0; i < n; ++i)
+    if (owner[i] == part) out->index[out->count++] = first + order[i];
+}
+
+// Windows of at most this many pixels are walked whole, whatever their split
+// row: ending a half costs as much as ending a window (0.35 us; 10% of the
+// default pass at 320 x 240, measured), which larger windows pay anyway in
+// the flushes they need (kFlushVisits).
+constexpr long kSplitPixels = 2 * kFlushVisits;
+
+// Whether the kernel form's chained walk sums window w's rows above and below
+// its split row separately (histogram_pass.hpp, Window::v_split).
+inline bool hasSplit(const Window& w) {
+  return w.v_begin < w.v_split && w.v_split < w.v_end && pixelCount(w) > kSplitPixels;
+}
+
+// Whether the vectorised pass walks the windows in chains (ChainPass): the
+// kernel form at constant depth, on an 8-bit image.
+inline bool chainedWalk(const HistogramPassInput& in) {
+  return in.form == JacobianForm::kernel && in.depth.data == nullptr && in.float_image == nullptr;
+}
+
+// A part's share of one column group: rows [v_from, v_to) of the windows
+// index[first .. end) of a ChainPlan.
+struct Segment {
+  int first = 0, end = 0, v_from = 0, v_to = 0;
+};
+
+// The chained walk's share of one part in one batch. The work is cut into
+// pieces, shared out as consecutive runs of about equal cost (fillParts). In
+// a column group whose windows have their split (with `halves`, when the
+// parts may hand halves over), a piece is the group's rows between two rows
+// where parts may meet: rows no window spans, and rows every window spanning
+// has its split at. A window split between two parts is a cut window: each
+// part ends its half into the window's record (two tables of the window's
+// size, record[i], upper half first), and histogramPassJoin adds them. In
+// other groups a piece is a window: a part walks its windows whole, and two
+// parts sharing a group both walk the rows their windows share.
+struct ChainPlan {
+  int count = 0;             // non-empty windows of the batch
+  int index[kMaxBatch];      // into the call's windows, in processing order
+  int group_end[kMaxBatch];  // for each window, the end of its group in index
+  int record[kMaxBatch];     // per window, its record when cut, else -1
+  int cut_count = 0;         // cut windows (records) of the batch, all parts
+  int cut[kMaxBatch];        // the cut windows, into the call's windows, by record
+  int segment_count = 0;     // this part's
+  Segment segments[kMaxBatch];
+};
+
+constexpr int kMaxAtoms = 3 * kMaxBatch;
+
+inline void planChains(const Window* windows, int first, int n, int part, int parts, bool halves, ChainPlan* out) {
+  int order[kMaxBatch], group[kMaxBatch];
+  orderByColumns(windows, first, n, order, group);
+  out->count = 0;
+  int kept_group[kMaxBatch];
+  for (int i = 0; i < n; ++i) {
+    if (pixelCount(windows[first + order[i]]) == 0) continue;
+    kept_group[out->count] = group[i];
+    out->index[out->count++] = first + order[i];
+  }
+  const int m = out->count;
+  const int* idx = out->index;
+  for (int i = m; i-- > 0;)
+    out->group_end[i] = (i + 1 < m && kept_group[i + 1] == kept_group[i]) ? out->group_end[i + 1] : i + 1;
+  // The pieces, with their cost in fifths of a pixel visit: a row adding to
+  // two windows costs 1.6 rows adding to one (measured), so 5 for the first
+  // window holding a row and 3 for each other.
+  struct Atom {
+    int group, first, end, from, to;
+    bool rows;  // a piece of rows (else one window)
+  } atom[kMaxAtoms];
+  long cost[kMaxAtoms];
+  int atoms = 0;
+  for (int g = 0; g < m; g = out->group_end[g]) {
+    const int end = out->group_end[g];
+    const long width = windows[idx[g]].u_end - windows[idx[g]].u_begin;
+    bool split = false;
+    for (int i = g; i < end; ++i) split = split || (halves && hasSplit(windows[idx[i]]));
+    if (!split) {
+      for (int i = g; i < end; ++i) {
+        const Window& x = windows[idx[i]];
+        const long rows = x.v_end - x.v_begin;
+        const long shared = i > g ? std::clamp<long>(windows[idx[i - 1]].v_end - x.v_begin, 0, rows) : 0;
+        atom[atoms] = {g, i, i + 1, x.v_begin, x.v_end, false};
+        cost[atoms++] = width * (5 * rows - 2 * shared);
+      }
+      continue;
+    }
+    static_assert(3 * kMaxBatch <= kMaxAtoms);
+    int rows[3 * kMaxBatch], nr = 0;
+    int g_to = windows[idx[g]].v_end;
+    for (int i = g; i < end; ++i) {
+      const Window& x = windows[idx[i]];
+      g_to = std::max(g_to, x.v_end);
+      rows[nr++] = x.v_begin;
+      rows[nr++] = x.v_end;
+      if (hasSplit(x)) rows[nr++] = x.v_split;
+    }
+    std::sort(rows, rows + nr);
+    nr = static_cast<int>(std::unique(rows, rows + nr) - rows);
+    int from = windows[idx[g]].v_begin;
+    for (int c = 0; c < nr; ++c) {
+      const int r = rows[c];
+      if (r <= from) continue;
+      bool open = true;
+      for (int i = g; i < end && open && r < g_to; ++i) {
+        const Window& x = windows[idx[i]];
+        if (x.v_begin < r && r < x.v_end) open = hasSplit(x) && x.v_split == r;
+      }
+      if (!open) continue;
+      long held = 0, covered = 0;
+      int reach = from;  // rows before it are counted as covered
+      for (int i = g; i < end; ++i) {
+        const Window& x = windows[idx[i]];
+        const int lo = std::max(x.v_begin, from), hi = std::min(x.v_end, r);
+        if (lo >= hi) continue;
+        held += hi - lo;
+        covered += std::max(0, hi - std::max(lo, reach));
+        reach = std::max(reach, hi);
+      }
+      atom[atoms] = {g, g, end, from, r, true};
+      cost[atoms++] = width * (3 * held + 2 * covered);
+      from = r;
+    }
+  }
+  int owner[kMaxAtoms];
+  fillParts(cost, atoms, parts, owner);
+  std::fill(out->record, out->record + m, -1);
+  out->cut_count = 0;
+  out->segment_count = 0;
+  for (int a = 0; a < atoms; ++a) {
+    const Atom& at = atom[a];
+    if (at.rows && a > 0 && atom[a - 1].group == at.group && owner[a - 1] != owner[a])
+      for (int i = at.first; i < at.end; ++i) {
+        const Window& x = windows[idx[i]];
+        if (x.v_begin < at.from && at.from < x.v_end) {
+          out->record[i] = out->cut_count;
+          out->cut[out->cut_count++] = idx[i];
+        }
+      }
+    if (owner[a] != part) continue;
+    Segment* last = out->segment_count > 0 ? &out->segments[out->segment_count - 1] : nullptr;
+    if (last && a > 0 && owner[a - 1] == part && atom[a - 1].group == at.group) {
+      last->end = std::max(last->end, at.end);
+      last->v_from = std::min(last->v_from, at.from);
+      last->v_to = std::max(last->v_to, at.to);
+    } else {
+      out->segments[out->segment_count++] = {at.first, at.end, at.from, at.to};
+    }
+  }
 }
 
 // What ComputeQuantities needs for one window row; float copies of the doubles.
@@ -520,13 +673,32 @@ struct IntensityPixels {
 // double, rounded to float; a pixel costs one multiply, one multiply-add and
 // the table add per window that holds it, already in row layout.
 //
-// `chain` lists windows (indices into the call's windows) sharing their
-// columns, by first row, with `slot` 0 .. kChainSlots - 1 each: a slot's
-// windows meet disjoint sets of bands, so a band carries one window per slot.
-void ChainPass(Context& cx, const int* chain, const int* slot, int n) {
+// A window with a split row (hasSplit) is walked as two halves, the rows
+// above the split and those below, each in its own table, on its own flush
+// schedule, and ended on its own: the upper half's bins are added to the
+// window's table, then the lower half's (docs/derivation.md
+// [kernel-moments], "Threads"). A part that walks one half only ends it into
+// its record (a zeroed table of the window's size), and histogramPassJoin
+// adds the two records in the same order, so every window's table is the
+// same whether one part walks it or two.
+struct Piece {
+  enum Kind : std::uint8_t { whole, upper, lower };
+  int window;          // into the call's windows
+  int v_begin, v_end;  // its rows
+  int slot;
+  Kind kind;
+  double* record;  // where a cut window's half ends (upper or lower record), else null
+};
+
+// `pieces` (whole windows and halves sharing their columns, by first row)
+// with their slots 0 .. kChainSlots - 1; bands are also cut at the rows
+// `cuts` (sorted, where halves meet and no piece is cut), and a slot's pieces
+// meet disjoint sets of those cut bands, so a band carries one piece per slot.
+// Cutting a band where no piece spans changes no piece's order of adds.
+void ChainPass(Context& cx, const Piece* pieces, int n, const int* cuts, int cut_count) {
   const HistogramPassInput& in = *cx.in;
   const Intrinsics& cam = in.camera;
-  const Window& lead = in.windows[chain[0]];
+  const Window& lead = in.windows[pieces[0].window];
   const int u_begin = lead.u_begin, u_end = lead.u_end, width = u_end - u_begin;
   const double iz = 1.0 / in.depth.constant_z;
   for (int i = 0; i < width; ++i) {
@@ -545,35 +717,38 @@ void ChainPass(Context& cx, const int* chain, const int* slot, int n) {
     copies[s] = cx.s.tables + static_cast<std::size_t>(s) * kCopies * kLevelFloats;
     sums[s] = cx.s.sums + static_cast<std::size_t>(s) * kLevelFloats;
   }
-  int v_last = lead.v_end;
-  for (int i = 1; i < n; ++i) v_last = std::max(v_last, in.windows[chain[i]].v_end);
-  // Per slot: position in `chain` of its next window; its window in the
-  // current band (-1: none), visits since its last flush, whether it has one.
+  int v_first = pieces[0].v_begin, v_last = pieces[0].v_end;
+  for (int i = 1; i < n; ++i) v_last = std::max(v_last, pieces[i].v_end);
+  // Per slot: position in `pieces` of its next piece; its piece in the current
+  // band (-1: none), visits since its last flush, whether it has one.
   int next[kChainSlots], active[kChainSlots], visits[kChainSlots];
   bool flushed[kChainSlots];
   for (int s = 0; s < kChainSlots; ++s) {
     next[s] = 0;
-    while (next[s] < n && slot[next[s]] != s) ++next[s];
+    while (next[s] < n && pieces[next[s]].slot != s) ++next[s];
     active[s] = -1;
   }
   std::uint8_t masks[kBandRows];
-  for (int band = lead.v_begin / kBandRows; band * kBandRows < v_last; ++band) {
-    const int r0 = std::max(band * kBandRows, lead.v_begin), r1 = std::min((band + 1) * kBandRows, v_last);
+  for (int r0 = v_first, c = 0, r1; r0 < v_last; r0 = r1) {
+    while (c < cut_count && cuts[c] <= r0) ++c;
+    r1 = std::min((r0 / kBandRows + 1) * kBandRows, v_last);
+    if (c < cut_count) r1 = std::min(r1, cuts[c]);
     for (int s = 0; s < kChainSlots; ++s)
-      if (active[s] < 0 && next[s] < n && in.windows[chain[next[s]]].v_begin < (band + 1) * kBandRows) {
-        active[s] = chain[next[s]];
+      if (active[s] < 0 && next[s] < n && pieces[next[s]].v_begin < r1) {
+        active[s] = next[s];
         visits[s] = 0;
         flushed[s] = false;
         do ++next[s];
-        while (next[s] < n && slot[next[s]] != s);
+        while (next[s] < n && pieces[next[s]].slot != s);
       }
     for (int v = r0; v < r1; ++v) {
       std::uint8_t mask = 0;
       float* w = cx.s.weights + (v - r0) * kWeightFloats;
       for (int s = 0; s < kChainSlots; ++s) {
         if (active[s] < 0) continue;
-        const Window& win = in.windows[active[s]];
-        if (v < win.v_begin || v >= win.v_end) continue;
+        const Piece& pc = pieces[active[s]];
+        if (v < pc.v_begin || v >= pc.v_end) continue;
+        const Window& win = in.windows[pc.window];
         mask |= static_cast<std::uint8_t>(1 << s);
         const double wv = win.wv[v - win.v_begin], g = win.dwv[v - win.v_begin] * cam.py, y = (v - cam.v0) / cam.py;
         const double w1[kRowFloats] = {wv, -wv * iz, -g * iz, wv * iz, wv * y, -wv, wv * y, 0};
@@ -603,12 +778,15 @@ void ChainPass(Context& cx, const int* chain, const int* slot, int n) {
     for (; u < u_end; ++u) block(std::integral_constant<int, 1>());
     for (int s = 0; s < kChainSlots; ++s) {
       if (active[s] < 0) continue;
-      const Window& win = in.windows[active[s]];
-      visits[s] += (std::min(r1, win.v_end) - std::max(r0, win.v_begin)) * width;
-      if (win.v_end <= r1) {
-        Finish<JacobianForm::kernel, kCopies>(cx.lb, copies[s], sums[s], flushed[s], cx.windowTable(active[s]));
+      const Piece& pc = pieces[active[s]];
+      visits[s] += (std::min(r1, pc.v_end) - std::max(r0, pc.v_begin)) * width;
+      if (pc.v_end <= r1) {
+        double* out = pc.record ? pc.record : cx.windowTable(pc.window);
+        if (pc.record) std::fill(out, out + cx.window_floats, 0.0);
+        Finish<JacobianForm::kernel, kCopies>(cx.lb, copies[s], sums[s], flushed[s], out);
         active[s] = -1;
-      } else if (visits[s] + (std::min(r1 + kBandRows, win.v_end) - r1) * width > kFlushVisits) {
+      } else if (visits[s] + (std::min(r1 + kBandRows, pc.v_end) - r1) * width > kFlushVisits) {
+        // A piece goes on past a band's end only where the band grid ends the band.
         Flush<kCopies>(copies[s], sums[s], flushed[s]);
         visits[s] = 0;
         flushed[s] = true;
@@ -746,40 +924,82 @@ void WindowsOnTheirOwn(Context& cx, const Plan& p) {
   }
 }
 
-// Cuts each run of windows with the same columns into chains (ChainPass):
-// in order of first row, each window takes the first slot whose previous
-// window has left the bands it meets, or waits for a later chain.
-void Chains(Context& cx, const Plan& p) {
+// Walks one segment of a ChainPlan: the segment's windows, or their halves in
+// it, cut into chains (ChainPass). In order of first row, each window's
+// pieces take the first slots whose previous pieces have left the bands they
+// meet, or the window waits for a later chain. `records`: the batch's records.
+void Chains(Context& cx, const ChainPlan& cp, const Segment& sg, double* records) {
   const Window* windows = cx.in->windows;
   bool taken[kMaxBatch] = {};
-  int chain[kMaxBatch], slot[kMaxBatch];
-  auto band = [](int row) { return row / kBandRows; };
-  for (int first = 0; first < p.count;) {
-    int end = first + 1;
-    while (end < p.count && p.group[end] == p.group[first]) ++end;
-    for (int left = end - first; left > 0;) {
-      int n = 0, last_band[kChainSlots];
-      std::fill(last_band, last_band + kChainSlots, -1);
-      for (int i = first; i < end; ++i) {
-        if (taken[i]) continue;
-        const Window& w = windows[p.index[i]];
-        for (int s = 0; s < kChainSlots; ++s) {
-          if (last_band[s] >= band(w.v_begin)) continue;
-          last_band[s] = band(w.v_end - 1);
-          taken[i] = true;
-          chain[n] = p.index[i];
-          slot[n++] = s;
-          break;
-        }
-      }
-      ChainPass(cx, chain, slot, n);
-      left -= n;
+  Piece pieces[2 * kMaxBatch];
+  // Rows where halves meet and no window of the group spans without its split there.
+  int cuts[kMaxBatch], cut_count = 0;
+  for (int i = sg.first; i < sg.end; ++i) {
+    const Window& w = windows[cp.index[i]];
+    if (!hasSplit(w)) continue;
+    bool open = true;
+    for (int j = sg.first; j < sg.end && open; ++j) {
+      const Window& x = windows[cp.index[j]];
+      if (x.v_begin < w.v_split && w.v_split < x.v_end) open = x.v_split == w.v_split;
     }
-    first = end;
+    if (open) cuts[cut_count++] = w.v_split;
+  }
+  std::sort(cuts, cuts + cut_count);
+  cut_count = static_cast<int>(std::unique(cuts, cuts + cut_count) - cuts);
+  // Bands of the walk, cut at those rows, numbered in order.
+  auto band = [&](int row) {
+    return row / kBandRows +
+           static_cast<int>(std::count_if(cuts, cuts + cut_count, [&](int c) { return c <= row && c % kBandRows != 0; }));
+  };
+  auto inside = [&](int a, int b) { return a >= sg.v_from && b <= sg.v_to; };
+  int left = 0;
+  for (int i = sg.first; i < sg.end; ++i) {
+    const Window& w = windows[cp.index[i]];
+    taken[i - sg.first] = !inside(w.v_begin, w.v_end) && !(hasSplit(w) && (inside(w.v_begin, w.v_split) ||
+                                                                            inside(w.v_split, w.v_end)));
+    left += !taken[i - sg.first];
+  }
+  while (left > 0) {
+    int n = 0, last_band[kChainSlots];
+    std::fill(last_band, last_band + kChainSlots, -1);
+    for (int i = sg.first; i < sg.end; ++i) {
+      if (taken[i - sg.first]) continue;
+      const int k = cp.index[i];
+      const Window& w = windows[k];
+      double* record = cp.record[i] >= 0 ? records + 2 * static_cast<std::size_t>(cp.record[i]) * cx.window_floats : nullptr;
+      Piece mine[2];
+      int count = 0;
+      if (!hasSplit(w)) {
+        mine[count++] = {k, w.v_begin, w.v_end, -1, Piece::whole, nullptr};
+      } else {
+        if (inside(w.v_begin, w.v_split)) mine[count++] = {k, w.v_begin, w.v_split, -1, Piece::upper, record};
+        if (inside(w.v_split, w.v_end))
+          mine[count++] = {k, w.v_split, w.v_end, -1, Piece::lower, record ? record + cx.window_floats : nullptr};
+      }
+      int bands[kChainSlots];
+      std::copy(last_band, last_band + kChainSlots, bands);
+      bool fits = true;
+      for (int j = 0; j < count && fits; ++j) {
+        fits = false;
+        for (int s = 0; s < kChainSlots && !fits; ++s)
+          if (bands[s] < band(mine[j].v_begin)) {
+            bands[s] = band(mine[j].v_end - 1);
+            mine[j].slot = s;
+            fits = true;
+          }
+      }
+      if (!fits) continue;
+      std::copy(bands, bands + kChainSlots, last_band);
+      for (int j = 0; j < count; ++j) pieces[n++] = mine[j];
+      taken[i - sg.first] = true;
+      --left;
+    }
+    ChainPass(cx, pieces, n, cuts, cut_count);
   }
 }
 
-void HistogramPassTarget(const HistogramPassInput& in, double* table, float* scratch, int part, int parts) {
+void HistogramPassTarget(const HistogramPassInput& in, double* table, float* scratch, int part, int parts,
+                         double* join) {
   Context cx;
   cx.in = &in;
   cx.table = table;
@@ -788,23 +1008,39 @@ void HistogramPassTarget(const HistogramPassInput& in, double* table, float* scr
   std::fill(cx.s.tables, cx.s.tables + kTableFloats, 0.0f);
   levelBins(in.bins, &cx.lb);
   const bool depth_map = in.depth.data != nullptr;
+  auto zero = [&](int k) { std::fill(cx.windowTable(k), cx.windowTable(k) + cx.window_floats, 0.0); };
+  double* records = join;
   for (int first = 0; first < in.window_count; first += kMaxBatch) {
-    Plan all;
-    plan(in.windows, first, std::min(kMaxBatch, in.window_count - first), part, parts,
-         in.form == JacobianForm::kernel && !depth_map, &all);
-    // Empty windows keep zero tables; the others are started from zero.
-    Plan p;
-    p.count = 0;
-    for (int i = 0; i < all.count; ++i) {
-      const int k = all.index[i];
-      std::fill(cx.windowTable(k), cx.windowTable(k) + cx.window_floats, 0.0);
-      if (pixelCount(in.windows[k]) == 0) continue;
-      p.index[p.count] = k;
-      p.group[p.count++] = all.group[i];
+    const int n = std::min(kMaxBatch, in.window_count - first);
+    if (chainedWalk(in)) {
+      ChainPlan cp;
+      planChains(in.windows, first, n, part, parts, join != nullptr, &cp);
+      // Empty windows keep zero tables (part 0's); the others are started
+      // from zero by the part that ends them, cut ones by histogramPassJoin.
+      if (part == 0)
+        for (int k = first; k < first + n; ++k)
+          if (pixelCount(in.windows[k]) == 0) zero(k);
+      for (int g = 0; g < cp.segment_count; ++g) {
+        const Segment& sg = cp.segments[g];
+        for (int i = sg.first; i < sg.end; ++i) {
+          const Window& w = in.windows[cp.index[i]];
+          if (cp.record[i] < 0 && w.v_begin >= sg.v_from && w.v_end <= sg.v_to) zero(cp.index[i]);
+        }
+        Chains(cx, cp, sg, records);
+      }
+      if (records) records += 2 * static_cast<std::size_t>(cp.cut_count) * cx.window_floats;
+      continue;
     }
-    if (in.form == JacobianForm::kernel && !depth_map)
-      Chains(cx, p);
-    else if (in.form == JacobianForm::kernel)
+    Plan p;
+    plan(in.windows, first, n, part, parts, &p);
+    // Empty windows keep zero tables; the others are started from zero.
+    int kept = 0;
+    for (int i = 0; i < p.count; ++i) {
+      zero(p.index[i]);
+      if (pixelCount(in.windows[p.index[i]]) > 0) p.index[kept++] = p.index[i];
+    }
+    p.count = kept;
+    if (in.form == JacobianForm::kernel)
       WindowsOnTheirOwn<JacobianForm::kernel, true>(cx, p);
     else if (depth_map)
       WindowsOnTheirOwn<JacobianForm::spline, true>(cx, p);
@@ -828,10 +1064,22 @@ std::size_t histogramScratchFloats(const HistogramPassInput& in) {
   return histogram_simd::scratchFloats(in.image.width);
 }
 
-void histogramPass(const HistogramPassInput& in, double* table, float* scratch, int part, int parts) {
+std::size_t histogramJoinDoubles(const HistogramPassInput& in, int parts) {
+  if (parts <= 1 || !histogram_simd::chainedWalk(in)) return 0;
+  std::size_t records = 0;
+  for (int first = 0; first < in.window_count; first += histogram_simd::kMaxBatch) {
+    histogram_simd::ChainPlan cp;
+    histogram_simd::planChains(in.windows, first, std::min(histogram_simd::kMaxBatch, in.window_count - first), 0,
+                               parts, true, &cp);
+    records += 2 * static_cast<std::size_t>(cp.cut_count);
+  }
+  return records * static_cast<std::size_t>(in.bins) * tableColumns(in.form);
+}
+
+void histogramPass(const HistogramPassInput& in, double* table, float* scratch, int part, int parts, double* join) {
   if (parts < 1 || part < 0 || part >= parts) return;
   if (!in.float_image) {
-    HWY_DYNAMIC_DISPATCH(HistogramPassTarget)(in, table, scratch, part, parts);
+    HWY_DYNAMIC_DISPATCH(HistogramPassTarget)(in, table, scratch, part, parts, join);
     return;
   }
   // The reference, one window at a time, for the windows of this part.
@@ -839,12 +1087,33 @@ void histogramPass(const HistogramPassInput& in, double* table, float* scratch, 
   for (int first = 0; first < in.window_count; first += histogram_simd::kMaxBatch) {
     histogram_simd::Plan p;
     histogram_simd::plan(in.windows, first, std::min(histogram_simd::kMaxBatch, in.window_count - first), part,
-                         parts, false, &p);
+                         parts, &p);
     for (int i = 0; i < p.count; ++i) {
       HistogramPassInput one = in;
       one.windows = in.windows + p.index[i];
       one.window_count = 1;
       histogramPassScalar(one, table + static_cast<std::size_t>(p.index[i]) * per_window);
+    }
+  }
+}
+
+void histogramPassJoin(const HistogramPassInput& in, double* table, const double* join, int parts) {
+  if (!join || parts <= 1 || !histogram_simd::chainedWalk(in)) return;
+  const std::size_t per_window = static_cast<std::size_t>(in.bins) * tableColumns(in.form);
+  const double* records = join;
+  for (int first = 0; first < in.window_count; first += histogram_simd::kMaxBatch) {
+    histogram_simd::ChainPlan cp;
+    histogram_simd::planChains(in.windows, first, std::min(histogram_simd::kMaxBatch, in.window_count - first), 0,
+                               parts, true, &cp);
+    // The upper half's bins, then the lower half's, added to zero as ChainPass
+    // adds them to a window it walks whole.
+    for (int j = 0; j < cp.cut_count; ++j, records += 2 * per_window) {
+      double* t = table + static_cast<std::size_t>(cp.cut[j]) * per_window;
+      for (std::size_t i = 0; i < per_window; ++i) {
+        t[i] = 0.0;
+        t[i] += records[i];
+        t[i] += records[per_window + i];
+      }
     }
   }
 }

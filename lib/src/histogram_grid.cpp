@@ -64,8 +64,11 @@ HistogramGrid::HistogramGrid(const HistogramGridOptions& options, const CameraPa
   probe.image = {nullptr, width, height, width};
   probe.form = options_.jacobian;
   probe.bins = options_.bins;
-  const int chunks = options_.threads == 1 ? 1 : std::min(n, 2 * options_.threads);
+  const int chunks = std::min(n, options_.threads);
   scratch_.assign(chunks, std::vector<float>(kernels::histogramScratchFloats(probe)));
+  probe.windows = layout_.windows().data();
+  probe.window_count = n;
+  join_.assign(kernels::histogramJoinDoubles(probe, chunks), 0.0);
 }
 
 HistogramGrid::~HistogramGrid() = default;
@@ -142,10 +145,11 @@ void HistogramGrid::run(const kernels::HistogramPassInput& base) {
 
   // A window's moments do not depend on which other windows share its call
   // or its part (the kernels guarantee it and tests/kernels checks it bit
-  // for bit), so the thread count cannot change the result. One thread makes
-  // one call; more threads run 2 parts per thread, to balance the load: the
-  // vectorised pass splits the windows itself (keeping windows that share
-  // their columns together, which it walks as one), the reference takes
+  // for bit), so the thread count cannot change the result. One part per
+  // thread: the vectorised pass shares the work out itself, in runs of equal
+  // cost (keeping windows that share their columns together, which it walks
+  // as one, and cutting a cos2 window at its split when that balances the
+  // runs; histogramPassJoin ends the windows cut). The reference takes
   // consecutive runs of windows.
   const int chunks = static_cast<int>(scratch_.size());
   auto chunk = [&](int c) {
@@ -153,7 +157,7 @@ void HistogramGrid::run(const kernels::HistogramPassInput& base) {
     part.windows = layout_.windows().data();
     part.window_count = n;
     if (options_.implementation == Implementation::simd) {
-      kernels::histogramPass(part, table_.data(), scratch_[c].data(), c, chunks);
+      kernels::histogramPass(part, table_.data(), scratch_[c].data(), c, chunks, join_.empty() ? nullptr : join_.data());
       return;
     }
     const int k0 = n * c / chunks, k1 = n * (c + 1) / chunks;
@@ -162,6 +166,12 @@ void HistogramGrid::run(const kernels::HistogramPassInput& base) {
     kernels::histogramPassScalar(part, table_.data() + static_cast<std::size_t>(k0) * per_window);
   };
   parallelFor(options_.threads, chunks, chunk);
+  if (options_.implementation == Implementation::simd && !join_.empty()) {
+    kernels::HistogramPassInput whole = in;
+    whole.windows = layout_.windows().data();
+    whole.window_count = n;
+    kernels::histogramPassJoin(whole, table_.data(), join_.data(), chunks);
+  }
 
   // One division per window: a division per value was a tenth of the paper
   // pass at 320 x 240 (perf).

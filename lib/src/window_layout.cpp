@@ -43,6 +43,11 @@ std::vector<WindowLayout::Axis> WindowLayout::makeAxis(int border, int extent, i
       }
     }
   }
+  // A cos2 window is summed in two halves, split where the next window of
+  // its column starts (the last one: where the previous one ends), so that
+  // threads may share a column of windows (kernels::Window::v_split).
+  if (shape == WindowShape::cos2 && cells > 1)
+    for (int j = 0; j < cells; ++j) axes[j].split = j + 1 < cells ? axes[j + 1].begin : axes[j - 1].end;
   return axes;
 }
 
@@ -52,7 +57,8 @@ WindowLayout::WindowLayout(int width, int height, int border, int grid_x, int gr
       v_axes_(makeAxis(border, height, grid_y, shape, gaussian_sigma)) {
   for (const Axis& av : v_axes_)
     for (const Axis& au : u_axes_)
-      windows_.push_back({au.begin, au.end, av.begin, av.end, au.w.data(), av.w.data(), au.dw.data(), av.dw.data()});
+      windows_.push_back(
+          {au.begin, au.end, av.begin, av.end, au.w.data(), av.w.data(), au.dw.data(), av.dw.data(), av.split});
 }
 
 double WindowLayout::weight(int k, int u, int v) const {

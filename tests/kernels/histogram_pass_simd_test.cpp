@@ -378,50 +378,73 @@ TEST_P(HistogramSimd, OneLevelImagesStayAccurate) {
 
 // The threads of HistogramGrid run parts of one call: every part count
 // fills the same table bit for bit, and a part writes only its windows' rows.
+// With a join buffer, the kernel form at constant depth may also cut a
+// window at its split row between two parts, which write no row of it;
+// histogramPassJoin then writes exactly those. On 3 x 3 cos2 windows
+// (about 160 x 120 pixels, split) 2 or 4 parts must cut some; on 5 x 5
+// (about 107 x 79, walked whole) none is cut.
 TEST_P(HistogramSimd, PartsFillTheSameTableBitForBit) {
   for (JacobianForm form : {JacobianForm::kernel, JacobianForm::spline})
     for (WindowKind kind : {WindowKind::cos2, WindowKind::gaussian})
-      for (bool depth_map : {false, true})
-        for (Texture texture : {Texture::random, Texture::smooth, Texture::flat}) {
-          SCOPED_TRACE(std::string(form == JacobianForm::spline ? "spline " : "kernel ") + name(kind) +
-                       (depth_map ? " depth-map" : " constant-Z") +
-                       (texture == Texture::random   ? " random"
-                        : texture == Texture::smooth ? " smooth"
-                                                     : " flat"));
-          const TestImage img = makeImage(323, 239, texture, 9);
-          const TestDepth depth = makeDepth(323, 239, 4);
-          const WindowGrid grid = makeGrid(323, 239, 3, 5, kind);
-          const HistogramPassInput in = passInput(img, depth_map ? &depth : nullptr, 0.8, form, 16, grid.windows);
-          std::vector<float> scratch(histogramScratchFloats(in));
-          std::vector<double> whole(tableSize(in));
-          histogramPass(in, whole.data(), scratch.data());
-          const std::size_t per_window = tableSize(in) / grid.windows.size();
-          for (int parts : {2, 3, 4, 7, 25, 40}) {
-            std::vector<double> table(tableSize(in), std::nan(""));
-            std::vector<int> owner(grid.windows.size(), -1);
-            for (int p = parts - 1; p >= 0; --p) {
-              const std::vector<double> before = table;
-              histogramPass(in, table.data(), scratch.data(), p, parts);
-              for (std::size_t k = 0; k < grid.windows.size(); ++k) {
-                const auto row = [&](const std::vector<double>& t) {
+      for (int cells : {3, 5})
+        for (bool depth_map : {false, true})
+          for (Texture texture : {Texture::random, Texture::smooth, Texture::flat}) {
+            SCOPED_TRACE(std::string(form == JacobianForm::spline ? "spline " : "kernel ") + name(kind) + " " +
+                         std::to_string(cells) + (depth_map ? " depth-map" : " constant-Z") +
+                         (texture == Texture::random   ? " random"
+                          : texture == Texture::smooth ? " smooth"
+                                                       : " flat"));
+            const TestImage img = makeImage(323, 239, texture, 9);
+            const TestDepth depth = makeDepth(323, 239, 4);
+            const WindowGrid grid = makeGrid(323, 239, 3, cells, kind);
+            const HistogramPassInput in = passInput(img, depth_map ? &depth : nullptr, 0.8, form, 16, grid.windows);
+            std::vector<float> scratch(histogramScratchFloats(in));
+            std::vector<double> whole(tableSize(in));
+            histogramPass(in, whole.data(), scratch.data());
+            const std::size_t per_window = tableSize(in) / grid.windows.size();
+            const bool splits = form == JacobianForm::kernel && kind == WindowKind::cos2 && !depth_map && cells == 3;
+            for (bool with_join : {false, true})
+              for (int parts : {2, 3, 4, 7, 25, 40}) {
+                SCOPED_TRACE(std::to_string(parts) + " parts" + (with_join ? " with join" : ""));
+                std::vector<double> join(with_join ? histogramJoinDoubles(in, parts) : 0);
+                // Three columns of windows, in 2 or 4 parts of equal cost: no
+                // part may end where a column does.
+                if (with_join && (parts == 2 || parts == 4)) {
+                  EXPECT_EQ(join.empty(), !splits);
+                }
+                std::vector<double> table(tableSize(in), std::nan(""));
+                std::vector<int> owner(grid.windows.size(), -1);
+                auto row = [&](const std::vector<double>& t, std::size_t k) {
                   return std::vector<double>(t.begin() + static_cast<std::ptrdiff_t>(k * per_window),
                                              t.begin() + static_cast<std::ptrdiff_t>((k + 1) * per_window));
                 };
-                const std::vector<double> was = row(before), now = row(table);
-                if (std::isnan(was[0]) && !std::isnan(now[0])) {
-                  owner[k] = p;
-                } else {
-                  // Untouched rows stay as they were (NaN rows compare unequal to themselves).
-                  for (std::size_t i = 0; i < per_window; ++i)
-                    EXPECT_TRUE(was[i] == now[i] || (std::isnan(was[i]) && std::isnan(now[i])))
-                        << "part " << p << " of " << parts << " wrote window " << k;
+                auto same = [](const std::vector<double>& x, const std::vector<double>& y) {
+                  for (std::size_t i = 0; i < x.size(); ++i)
+                    if (!(x[i] == y[i] || (std::isnan(x[i]) && std::isnan(y[i])))) return false;
+                  return true;
+                };
+                for (int p = parts - 1; p >= 0; --p) {
+                  const std::vector<double> before = table;
+                  histogramPass(in, table.data(), scratch.data(), p, parts, join.empty() ? nullptr : join.data());
+                  for (std::size_t k = 0; k < grid.windows.size(); ++k) {
+                    const std::vector<double> was = row(before, k), now = row(table, k);
+                    if (std::isnan(was[0]) && !std::isnan(now[0]))
+                      owner[k] = p;
+                    else
+                      EXPECT_TRUE(same(was, now)) << "part " << p << " wrote window " << k;
+                  }
                 }
+                const std::size_t cut = static_cast<std::size_t>(std::count(owner.begin(), owner.end(), -1));
+                EXPECT_EQ(cut * 2 * per_window, join.size()) << "the windows no part wrote are the cut ones";
+                const std::vector<double> parted = table;
+                histogramPassJoin(in, table.data(), join.empty() ? nullptr : join.data(), parts);
+                for (std::size_t k = 0; k < grid.windows.size(); ++k) {
+                  if (owner[k] < 0) continue;
+                  EXPECT_TRUE(same(row(parted, k), row(table, k))) << "the join wrote window " << k;
+                }
+                EXPECT_EQ(table, whole);
               }
-            }
-            EXPECT_EQ(std::count(owner.begin(), owner.end(), -1), 0) << parts << " parts";
-            EXPECT_EQ(table, whole) << parts << " parts";
           }
-        }
 }
 
 TEST_P(HistogramSimd, FloatImageFallsBackToScalar) {

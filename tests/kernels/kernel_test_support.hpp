@@ -97,6 +97,7 @@ inline const char* name(WindowKind k) {
 // One axis of a separable window: pixel range and weight tables.
 struct Axis {
   int begin = 0, end = 0;
+  int split = 0;  // Window::v_split of the windows on this axis
   std::vector<double> w, dw;
 };
 
@@ -137,6 +138,9 @@ inline std::vector<Axis> makeAxes(int size, int border, int cells, WindowKind ki
     }
     axes.push_back(std::move(a));
   }
+  // As the library's cos2 layout: split where the next window starts.
+  if (kind == WindowKind::cos2 && cells > 1)
+    for (int k = 0; k < cells; ++k) axes[k].split = k + 1 < cells ? axes[k + 1].begin : axes[k - 1].end;
   return axes;
 }
 
@@ -151,7 +155,8 @@ inline WindowGrid makeGrid(int width, int height, int border, int cells, WindowK
   WindowGrid g{makeAxes(width, border, cells, kind), makeAxes(height, border, cells, kind), {}};
   for (const Axis& av : g.v_axes)
     for (const Axis& au : g.u_axes)
-      g.windows.push_back({au.begin, au.end, av.begin, av.end, au.w.data(), av.w.data(), au.dw.data(), av.dw.data()});
+      g.windows.push_back(
+          {au.begin, au.end, av.begin, av.end, au.w.data(), av.w.data(), au.dw.data(), av.dw.data(), av.split});
   return g;
 }
 

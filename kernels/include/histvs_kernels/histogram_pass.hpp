@@ -40,6 +40,12 @@ struct Window {
   const double* wv = nullptr;
   const double* dwu = nullptr;
   const double* dwv = nullptr;
+  // A row with v_begin < v_split < v_end, or 0 for none. The vectorised
+  // kernel-form pass sums the window's rows above it and below it
+  // separately and adds the two, so that two threads may each take one half
+  // (histogramPass, docs/derivation.md [kernel-moments], "Threads"). A cos2
+  // grid puts it where the next window of the column starts.
+  int v_split = 0;
 };
 
 // Windows with the same columns and u factors: the passes walk them together.

@@ -31,15 +31,29 @@ std::size_t histogramScratchFloats(const HistogramPassInput& in);
 // same way). Window weights are read as doubles and rounded to float. With
 // in.float_image set, this is the scalar reference.
 //
-// Parts, for running one pass on several threads: the pass splits the
-// windows into `parts` disjoint sets of about equal pixel counts (keeping
-// windows that share their columns together, which the pass walks as one),
-// and computes set `part` only: it overwrites the table rows of those
-// windows and leaves every other row untouched, so calls on parts
-// 0 .. parts - 1 (each with its own scratch) may run concurrently on one
-// table and fill it whole. A window's rows do not depend, bit for bit, on
-// `parts`, nor on which other windows are in the call.
-void histogramPass(const HistogramPassInput& in, double* table, float* scratch, int part = 0, int parts = 1);
+// Parts, for running one pass on several threads: the pass shares the work
+// out into `parts` runs of about equal cost (keeping windows that share their
+// columns together, which the pass walks as one) and computes run `part`
+// only. Calls on parts 0 .. parts - 1 (each with its own scratch) may run
+// concurrently on one table; each overwrites the table rows of the windows
+// it ends and leaves every other row untouched. With `join` (at least
+// histogramJoinDoubles(in, parts) doubles, shared by the parts), the kernel
+// form at constant depth may also cut a window at its split row
+// (Window::v_split) between two parts, each handing its half over in `join`;
+// histogramPassJoin then ends those windows, after every part has run.
+// Without `join`, parts are cut only between windows. Either way a window's
+// rows do not depend, bit for bit, on `parts`, nor on which other windows
+// are in the call.
+void histogramPass(const HistogramPassInput& in, double* table, float* scratch, int part = 0, int parts = 1,
+                   double* join = nullptr);
+
+// Doubles of `join` that `parts` parts of histogramPass may hand over: two
+// level tables (16 KB each) per window they cut; 0 when they cut none.
+std::size_t histogramJoinDoubles(const HistogramPassInput& in, int parts);
+
+// Ends the windows the parts of histogramPass cut, from `join`; a no-op when
+// they cut none or `join` is null.
+void histogramPassJoin(const HistogramPassInput& in, double* table, const double* join, int parts);
 
 // Floats of scratch photometricPass needs; currently 0 (scratch may then be
 // null), kept so that callers need not change if that ever changes.

@@ -100,6 +100,7 @@ class HistogramGrid {
   WindowLayout layout_;
   std::vector<double> table_;
   std::vector<std::vector<float>> scratch_;  // one per chunk of windows run concurrently
+  std::vector<double> join_;                 // the windows' halves the chunks hand over (kernels::histogramPass)
   Eigen::MatrixXd hist_;
   Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor> dhist_;
   Eigen::VectorXd weight_sum_;

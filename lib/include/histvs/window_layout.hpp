@@ -35,6 +35,7 @@ class WindowLayout {
  private:
   struct Axis {
     int begin = 0, end = 0;
+    int split = 0;  // the window's split along this axis (kernels::Window::v_split), 0 for none
     std::vector<double> w, dw;
   };
   static std::vector<Axis> makeAxis(int border, int extent, int cells, WindowShape shape, double sigma);
