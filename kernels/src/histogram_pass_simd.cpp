@@ -948,15 +948,15 @@ void Chains(Context& cx, const ChainPlan& cp, const Segment& sg, double* records
   cut_count = static_cast<int>(std::unique(cuts, cuts + cut_count) - cuts);
   // Bands of the walk, cut at those rows, numbered in order.
   auto band = [&](int row) {
-    return row / kBandRows +
-           static_cast<int>(std::count_if(cuts, cuts + cut_count, [&](int c) { return c <= row && c % kBandRows != 0; }));
+    return row / kBandRows + static_cast<int>(std::count_if(cuts, cuts + cut_count,
+                                                            [&](int c) { return c <= row && c % kBandRows != 0; }));
   };
   auto inside = [&](int a, int b) { return a >= sg.v_from && b <= sg.v_to; };
   int left = 0;
   for (int i = sg.first; i < sg.end; ++i) {
     const Window& w = windows[cp.index[i]];
-    taken[i - sg.first] = !inside(w.v_begin, w.v_end) && !(hasSplit(w) && (inside(w.v_begin, w.v_split) ||
-                                                                            inside(w.v_split, w.v_end)));
+    taken[i - sg.first] =
+        !inside(w.v_begin, w.v_end) && !(hasSplit(w) && (inside(w.v_begin, w.v_split) || inside(w.v_split, w.v_end)));
     left += !taken[i - sg.first];
   }
   while (left > 0) {
@@ -966,7 +966,8 @@ void Chains(Context& cx, const ChainPlan& cp, const Segment& sg, double* records
       if (taken[i - sg.first]) continue;
       const int k = cp.index[i];
       const Window& w = windows[k];
-      double* record = cp.record[i] >= 0 ? records + 2 * static_cast<std::size_t>(cp.record[i]) * cx.window_floats : nullptr;
+      double* record =
+          cp.record[i] >= 0 ? records + 2 * static_cast<std::size_t>(cp.record[i]) * cx.window_floats : nullptr;
       Piece mine[2];
       int count = 0;
       if (!hasSplit(w)) {
@@ -1086,8 +1087,8 @@ void histogramPass(const HistogramPassInput& in, double* table, float* scratch, 
   const std::size_t per_window = static_cast<std::size_t>(in.bins) * tableColumns(in.form);
   for (int first = 0; first < in.window_count; first += histogram_simd::kMaxBatch) {
     histogram_simd::Plan p;
-    histogram_simd::plan(in.windows, first, std::min(histogram_simd::kMaxBatch, in.window_count - first), part,
-                         parts, &p);
+    histogram_simd::plan(in.windows, first, std::min(histogram_simd::kMaxBatch, in.window_count - first), part, parts,
+                         &p);
     for (int i = 0; i < p.count; ++i) {
       HistogramPassInput one = in;
       one.windows = in.windows + p.index[i];

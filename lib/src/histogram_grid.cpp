@@ -157,7 +157,8 @@ void HistogramGrid::run(const kernels::HistogramPassInput& base) {
     part.windows = layout_.windows().data();
     part.window_count = n;
     if (options_.implementation == Implementation::simd) {
-      kernels::histogramPass(part, table_.data(), scratch_[c].data(), c, chunks, join_.empty() ? nullptr : join_.data());
+      kernels::histogramPass(part, table_.data(), scratch_[c].data(), c, chunks,
+                             join_.empty() ? nullptr : join_.data());
       return;
     }
     const int k0 = n * c / chunks, k1 = n * (c + 1) / chunks;
