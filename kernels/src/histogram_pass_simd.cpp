@@ -231,6 +231,17 @@ inline bool chainedWalk(const HistogramPassInput& in) {
   return in.form == JacobianForm::kernel && in.depth.data == nullptr && in.float_image == nullptr;
 }
 
+// Whether a part may end at row r of the windows index[first .. end): every
+// one of them that spans r is split there (hasSplit), so no piece the walk
+// makes of them (ChainPass) spans r.
+inline bool halvesMeetAt(const Window* windows, const int* index, int first, int end, int r) {
+  for (int i = first; i < end; ++i) {
+    const Window& x = windows[index[i]];
+    if (x.v_begin < r && r < x.v_end && !(hasSplit(x) && x.v_split == r)) return false;
+  }
+  return true;
+}
+
 // A part's share of one column group: rows [v_from, v_to) of the windows
 // index[first .. end) of a ChainPlan.
 struct Segment {
@@ -314,12 +325,7 @@ inline void planChains(const Window* windows, int first, int n, int part, int pa
     for (int c = 0; c < nr; ++c) {
       const int r = rows[c];
       if (r <= from) continue;
-      bool open = true;
-      for (int i = g; i < end && open && r < g_to; ++i) {
-        const Window& x = windows[idx[i]];
-        if (x.v_begin < r && r < x.v_end) open = hasSplit(x) && x.v_split == r;
-      }
-      if (!open) continue;
+      if (r < g_to && !halvesMeetAt(windows, idx, g, end, r)) continue;
       long held = 0, covered = 0;
       int reach = from;  // rows before it are counted as covered
       for (int i = g; i < end; ++i) {
@@ -932,17 +938,11 @@ void Chains(Context& cx, const ChainPlan& cp, const Segment& sg, double* records
   const Window* windows = cx.in->windows;
   bool taken[kMaxBatch] = {};
   Piece pieces[2 * kMaxBatch];
-  // Rows where halves meet and no window of the group spans without its split there.
+  // Split rows where the segment's halves meet (halvesMeetAt).
   int cuts[kMaxBatch], cut_count = 0;
   for (int i = sg.first; i < sg.end; ++i) {
     const Window& w = windows[cp.index[i]];
-    if (!hasSplit(w)) continue;
-    bool open = true;
-    for (int j = sg.first; j < sg.end && open; ++j) {
-      const Window& x = windows[cp.index[j]];
-      if (x.v_begin < w.v_split && w.v_split < x.v_end) open = x.v_split == w.v_split;
-    }
-    if (open) cuts[cut_count++] = w.v_split;
+    if (hasSplit(w) && halvesMeetAt(windows, cp.index, sg.first, sg.end, w.v_split)) cuts[cut_count++] = w.v_split;
   }
   std::sort(cuts, cuts + cut_count);
   cut_count = static_cast<int>(std::unique(cuts, cuts + cut_count) - cuts);

@@ -139,6 +139,8 @@ void HistogramGrid::run(const kernels::HistogramPassInput& base) {
   in.form = options_.jacobian;
   in.bins = options_.bins;
   const int n = layout_.count();
+  in.windows = layout_.windows().data();
+  in.window_count = n;
   const int bins = options_.bins;
   const int cols = kernels::tableColumns(in.form);
   const std::size_t per_window = static_cast<std::size_t>(bins) * cols;
@@ -153,26 +155,19 @@ void HistogramGrid::run(const kernels::HistogramPassInput& base) {
   // consecutive runs of windows.
   const int chunks = static_cast<int>(scratch_.size());
   auto chunk = [&](int c) {
-    kernels::HistogramPassInput part = in;
-    part.windows = layout_.windows().data();
-    part.window_count = n;
     if (options_.implementation == Implementation::simd) {
-      kernels::histogramPass(part, table_.data(), scratch_[c].data(), c, chunks,
-                             join_.empty() ? nullptr : join_.data());
+      kernels::histogramPass(in, table_.data(), scratch_[c].data(), c, chunks, join_.empty() ? nullptr : join_.data());
       return;
     }
     const int k0 = n * c / chunks, k1 = n * (c + 1) / chunks;
+    kernels::HistogramPassInput part = in;
     part.windows += k0;
     part.window_count = k1 - k0;
     kernels::histogramPassScalar(part, table_.data() + static_cast<std::size_t>(k0) * per_window);
   };
   parallelFor(options_.threads, chunks, chunk);
-  if (options_.implementation == Implementation::simd && !join_.empty()) {
-    kernels::HistogramPassInput whole = in;
-    whole.windows = layout_.windows().data();
-    whole.window_count = n;
-    kernels::histogramPassJoin(whole, table_.data(), join_.data(), chunks);
-  }
+  if (options_.implementation == Implementation::simd && !join_.empty())
+    kernels::histogramPassJoin(in, table_.data(), join_.data(), chunks);
 
   // One division per window: a division per value was a tenth of the paper
   // pass at 320 x 240 (perf).
