@@ -108,6 +108,31 @@ inline LevelScratch carveLevels(const OrientationPassInput& in, float* scratch) 
   return s;
 }
 
+// The first octant's levels (docs/derivation.md [orientation-levels]): a
+// gradient folded onto it, t = lo / hi in [0, 1] (lo, hi its smaller and
+// larger component's magnitude), is at the level k of 0..32 with
+// tan((k - 1/2) d) < t < tan((k + 1/2) d), d = 2 pi / 256. Per k below 32
+// the upper edge tan((k + 1/2) d) and the direction (cos k d, sin k d);
+// level 32 is the diagonal.
+constexpr int kOctantLevels = kOrientationLevels / 8;
+struct OctantLevels {
+  float upper[kOctantLevels], c[kOctantLevels], s[kOctantLevels];
+};
+
+inline const OctantLevels& octantLevels() {
+  static const OctantLevels table = [] {
+    OctantLevels t;
+    const double* directions = orientationLevelDirections();
+    for (int k = 0; k < kOctantLevels; ++k) {
+      t.upper[k] = static_cast<float>(std::tan((k + 0.5) * 2 * M_PI / kOrientationLevels));
+      t.c[k] = static_cast<float>(directions[2 * k]);
+      t.s[k] = static_cast<float>(directions[2 * k + 1]);
+    }
+    return t;
+  }();
+  return table;
+}
+
 }  // namespace histvs::kernels::orientation_simd
 #endif  // HISTVS_KERNELS_ORIENTATION_PASS_SIMD_SHARED_
 
@@ -124,19 +149,12 @@ namespace histvs::kernels::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 using namespace histvs::kernels::orientation_simd;
 
-// A division and a square root per vector were most of the orientations'
-// cost (docs/multicue.md "Cost"): the hardware estimates of 1/x and
-// 1/sqrt(x) (12 bits or better) and one Newton step replace them. Highway's
-// scalar and emulated targets estimate 1/sqrt(x) far more coarsely, so they
-// keep the exact operations.
+// A square root and a division per vector were much of the orientations'
+// cost (docs/multicue.md "Cost"): the hardware estimate of 1/sqrt(x) (12
+// bits or better) and one Newton step replace them. Highway's scalar and
+// emulated targets estimate it far more coarsely, so they keep the exact
+// operations.
 constexpr bool kExactDivision = HWY_TARGET == HWY_SCALAR || HWY_TARGET == HWY_EMU128;
-
-template <class D, class V = hn::Vec<D>>
-HWY_INLINE V Reciprocal(D d, V x) {
-  if constexpr (kExactDivision) return hn::Div(hn::Set(d, 1.0f), x);
-  const V r = hn::ApproximateReciprocal(x);
-  return hn::Mul(r, hn::NegMulAdd(x, r, hn::Set(d, 2.0f)));
-}
 
 template <class D, class V = hn::Vec<D>>
 HWY_INLINE V ReciprocalSqrt(D d, V x) {
@@ -145,78 +163,94 @@ HWY_INLINE V ReciprocalSqrt(D d, V x) {
   return hn::Mul(r, hn::NegMulAdd(hn::Mul(hn::Set(d, 0.5f), x), hn::Mul(r, r), hn::Set(d, 1.5f)));
 }
 
-// atan(t) for t in [0, 1]: t P(t^2), P of degree 7 fitted to near-minimax
-// (Lawson's iteration); at most 1.3e-7 from atan in float, 5e-6 of a level.
-template <class D, class V = hn::Vec<D>>
-HWY_INLINE V AtanUnit(D d, V t) {
-  const V z = hn::Mul(t, t);
-  V p = hn::Set(d, -0.004054549150168896f);
-  p = hn::MulAdd(p, z, hn::Set(d, 0.021862896159291267f));
-  p = hn::MulAdd(p, z, hn::Set(d, -0.05591224133968353f));
-  p = hn::MulAdd(p, z, hn::Set(d, 0.09642191231250763f));
-  p = hn::MulAdd(p, z, hn::Set(d, -0.1390862762928009f));
-  p = hn::MulAdd(p, z, hn::Set(d, 0.19946564733982086f));
-  p = hn::MulAdd(p, z, hn::Set(d, -0.33329859375953674f));
-  p = hn::MulAdd(p, z, hn::Set(d, 0.9999993443489075f));
-  return hn::Mul(t, p);
+// table[i] for each lane's i in 0..31: two registers' lanes on AVX-512,
+// four on AVX2 (whose gathers cost more than the permutes and blends).
+template <class D, class VI>
+HWY_INLINE hn::Vec<D> Lookup32(D d, const float* HWY_RESTRICT table, VI i) {
+#if HWY_TARGET <= HWY_AVX3 && HWY_ARCH_X86
+  if constexpr (hn::MaxLanes(D()) == 16) {
+    return hn::Vec<D>{_mm512_permutex2var_ps(hn::LoadU(d, table).raw, i.raw, hn::LoadU(d, table + 16).raw)};
+  }
+#endif
+#if HWY_TARGET <= HWY_AVX2 && HWY_ARCH_X86
+  if constexpr (hn::MaxLanes(D()) == 8) {
+    const __m256i idx = i.raw;
+    auto part = [&](int p) { return _mm256_permutevar8x32_ps(hn::LoadU(d, table + 8 * p).raw, idx); };
+    // Bits 3 and 4 of the index, moved to the sign bit that blendv reads.
+    const __m256 bit3 = _mm256_castsi256_ps(_mm256_slli_epi32(idx, 28));
+    const __m256 bit4 = _mm256_castsi256_ps(_mm256_slli_epi32(idx, 27));
+    return hn::Vec<D>{
+        _mm256_blendv_ps(_mm256_blendv_ps(part(0), part(1), bit3), _mm256_blendv_ps(part(2), part(3), bit3), bit4)};
+  }
+#endif
+  return hn::GatherIndex(d, table, i);
 }
 
-// atan2(y, x) in (-pi, pi] from atan on [0, 1]: the octant of (x, y)
-// folded onto the first, then unfolded.
-template <class D, class V = hn::Vec<D>>
-HWY_INLINE V Atan2(D d, V y, V x) {
-  const V ax = hn::Abs(x), ay = hn::Abs(y);
-  const V hi = hn::Max(ax, ay), lo = hn::Min(ax, ay);
-  const auto nonzero = hn::Gt(hi, hn::Zero(d));
-  // lo <= hi, so the ratio stays at most 1 but for the estimate's rounding.
-  V t = AtanUnit(
-      d, hn::IfThenElseZero(nonzero, hn::Min(hn::Mul(lo, Reciprocal(d, hn::IfThenElse(nonzero, hi, hn::Set(d, 1.0f)))),
-                                             hn::Set(d, 1.0f))));
-  t = hn::IfThenElse(hn::Gt(ay, ax), hn::Sub(hn::Set(d, static_cast<float>(M_PI / 2)), t), t);
-  t = hn::IfThenElse(hn::Lt(x, hn::Zero(d)), hn::Sub(hn::Set(d, static_cast<float>(M_PI)), t), t);
-  return hn::IfThenElse(hn::Lt(y, hn::Zero(d)), hn::Neg(t), t);
+// floor(v) for v in [0, 2^31): Highway's ConvertTo also saturates what
+// overflows, four more operations on x86.
+template <class DI, class V>
+HWY_INLINE hn::Vec<DI> FloorNonNegative(DI di, V v) {
+#if HWY_TARGET <= HWY_AVX3 && HWY_ARCH_X86
+  if constexpr (hn::MaxLanes(DI()) == 16) return hn::Vec<DI>{_mm512_cvttps_epi32(v.raw)};
+#endif
+#if HWY_TARGET <= HWY_AVX2 && HWY_ARCH_X86
+  if constexpr (hn::MaxLanes(DI()) == 8) return hn::Vec<DI>{_mm256_cvttps_epi32(v.raw)};
+#endif
+  return hn::ConvertTo(di, v);
 }
 
-// A vector of pixels' gradient magnitude m, angle level (as a float), the
-// level's direction (ex, ey) and its base bin (a float) and fraction
-// (docs/derivation.md [orientation-levels]); m, ex and ey are zero where the
-// gradient vanishes.
+// A vector of pixels' gradient magnitude m, angle level (0..255), and the
+// level's direction (ex, ey) (docs/derivation.md [orientation-levels]),
+// without an arctangent ([orientation-level-search]). The gradient folds
+// onto the first octant; there a
+// rough arctangent of t = lo / hi (within 0.16 of a level) gives the level k
+// or k - 1, and the level's upper edge decides between them; the level and
+// its direction unfold with the octant. Axes and diagonals (t = 0, 1) are
+// level centres, so no edge is near them. m is zero where the gradient
+// vanishes (keep false).
 template <class D>
-struct Orientation {
-  hn::Vec<D> m, ex, ey, level, base, f;
-  hn::Vec<D> cos_dt, sin_dt;  // of the angle from the level's centre to the gradient's
+struct PixelLevels {
+  hn::Vec<D> m, ex, ey;
+  hn::Vec<hn::RebindToSigned<D>> level;
   hn::Mask<D> keep;
 };
 
-template <class D>
-HWY_INLINE Orientation<D> OrientationOf(D d, hn::Vec<D> gx, hn::Vec<D> gy, int bins) {
-  using V = hn::Vec<D>;
+template <class D, class V = hn::Vec<D>>
+HWY_INLINE PixelLevels<D> LevelsOf(D d, const OctantLevels& oct, V gx, V gy) {
+  const hn::RebindToSigned<D> di;
+  using VI = hn::Vec<decltype(di)>;
   const V zero = hn::Zero(d), one = hn::Set(d, 1.0f);
-  Orientation<D> o;
+  PixelLevels<D> o;
   // m = m^2 / m, from 1/m.
   const V m2 = hn::MulAdd(gx, gx, hn::Mul(gy, gy));
   o.keep = hn::Gt(m2, zero);
-  const V inv_m = hn::IfThenElseZero(o.keep, ReciprocalSqrt(d, hn::IfThenElse(o.keep, m2, one)));
-  o.m = hn::Mul(m2, inv_m);
-  const V ex = hn::Mul(gx, inv_m), ey = hn::Mul(gy, inv_m);
-  const V s = hn::Mul(Atan2(d, gy, gx), hn::Set(d, static_cast<float>(kOrientationLevels / (2 * M_PI))));
-  // The nearest level centre, and the level's direction: the gradient's
-  // turned back by the angle from the centre, at most half a level
-  // (0.0123 rad), whose sine and cosine two terms give to float rounding.
-  const V nearest = hn::Floor(hn::Add(s, hn::Set(d, 0.5f)));
-  const V dt = hn::Mul(hn::Sub(s, nearest), hn::Set(d, static_cast<float>(2 * M_PI / kOrientationLevels)));
-  const V dt2 = hn::Mul(dt, dt);
-  o.cos_dt = hn::NegMulAdd(dt2, hn::Set(d, 0.5f), one);
-  o.sin_dt = hn::Mul(dt, hn::NegMulAdd(dt2, hn::Set(d, 1.0f / 6), one));
-  o.ex = hn::MulAdd(ex, o.cos_dt, hn::Mul(ey, o.sin_dt));
-  o.ey = hn::MulSub(ey, o.cos_dt, hn::Mul(ex, o.sin_dt));
-  o.level = hn::IfThenElse(hn::Lt(nearest, zero), hn::Add(nearest, hn::Set(d, static_cast<float>(kOrientationLevels))),
-                           nearest);
-  // level bins / levels is exact in float: the same base and fraction as in double.
-  const V tbar = hn::Mul(hn::Mul(o.level, hn::Set(d, static_cast<float>(bins))),
-                         hn::Set(d, 1.0f / kOrientationLevels));
-  o.base = hn::Floor(tbar);
-  o.f = hn::Sub(tbar, o.base);
+  o.m = hn::Mul(m2, hn::IfThenElseZero(o.keep, ReciprocalSqrt(d, hn::IfThenElse(o.keep, m2, one))));
+  const V ax = hn::Abs(gx), ay = hn::Abs(gy);
+  const V hi = hn::Max(ax, ay), lo = hn::Min(ax, ay);
+  const auto swap = hn::Gt(ay, ax);
+  // s ~ atan(t) / d by atan t ~ t (pi/4 + 0.273 (1 - t)), at most 0.16 of a
+  // level off, so that floor(s) is k or k - 1 (and 32 only if k is).
+  constexpr double kPerRad = kOrientationLevels / (2 * M_PI);
+  const V t = hn::Mul(lo, hn::ApproximateReciprocal(hn::Max(hi, hn::Set(d, 1e-30f))));
+  const V s = hn::Mul(t, hn::NegMulAdd(t, hn::Set(d, static_cast<float>(0.273 * kPerRad)),
+                                       hn::Set(d, static_cast<float>((M_PI / 4 + 0.273) * kPerRad))));
+  const VI g = hn::Min(FloorNonNegative(di, s), hn::Set(di, kOctantLevels - 1));
+  const auto above = hn::RebindMask(di, hn::Gt(lo, hn::Mul(hi, Lookup32(d, oct.upper, g))));
+  const VI k = hn::IfThenElse(above, hn::Add(g, hn::Set(di, 1)), g);
+  // The direction (cos k d, sin k d), (1, 1) / sqrt 2 on the diagonal.
+  const auto diagonal = hn::RebindMask(d, hn::Eq(k, hn::Set(di, kOctantLevels)));
+  const VI i = hn::And(k, hn::Set(di, kOctantLevels - 1));
+  const V half = hn::Set(d, static_cast<float>(M_SQRT1_2));
+  const V c = hn::IfThenElse(diagonal, half, Lookup32(d, oct.c, i));
+  const V sn = hn::IfThenElse(diagonal, half, Lookup32(d, oct.s, i));
+  o.ex = hn::CopySignToAbs(hn::IfThenElse(swap, sn, c), gx);
+  o.ey = hn::CopySignToAbs(hn::IfThenElse(swap, c, sn), gy);
+  // The octant unfolded: 64 - k past the diagonal, 128 - that for gx < 0,
+  // 256 - that for gy < 0 (level 256 is level 0).
+  VI level = hn::IfThenElse(hn::RebindMask(di, swap), hn::Sub(hn::Set(di, 64), k), k);
+  level = hn::IfThenElse(hn::RebindMask(di, hn::Lt(gx, zero)), hn::Sub(hn::Set(di, 128), level), level);
+  level = hn::IfThenElse(hn::RebindMask(di, hn::Lt(gy, zero)), hn::Sub(hn::Set(di, 256), level), level);
+  o.level = hn::And(level, hn::Set(di, kOrientationLevels - 1));
   return o;
 }
 
@@ -230,6 +264,7 @@ struct RowInput {
   float kx = 0, ky = 0;             // px and py times the filter's normalisation
   float u0 = 0, inv_px = 0, px = 0, py = 0;
   int bins = 0;
+  const OctantLevels* octant = nullptr;  // the level search's table, octantLevels()
 };
 
 // The normalised gradient (px dI/du, py dI/dv) of pixels u .. u + Lanes(d)
@@ -255,11 +290,15 @@ HWY_INLINE void PixelRows(D d, const RowInput& r, const float* wu, const float* 
   auto gradient = [&](int du_off, int dv_off, V& gx, V& gy) { NormalisedGradient<kFilter>(d, r, u, du_off, dv_off, gx, gy); };
   V gx, gy;
   gradient(0, 0, gx, gy);
-  const Orientation<D> o = OrientationOf(d, gx, gy, r.bins);
-  const V m = o.m, ex = o.ex, ey = o.ey, f = o.f;
+  const PixelLevels<D> o = LevelsOf(d, *r.octant, gx, gy);
+  const V m = o.m, ex = o.ex, ey = o.ey;
   auto keep = o.keep;
   if (skip > 0) keep = hn::AndNot(hn::FirstN(d, static_cast<std::size_t>(skip)), keep);
-  hn::StoreU(hn::ConvertTo(di, o.base), di, base);
+  // level bins / levels is exact in float: the same base and fraction as in double.
+  const V tbar = hn::Mul(hn::Mul(hn::ConvertTo(d, o.level), hn::Set(d, static_cast<float>(r.bins))),
+                         hn::Set(d, 1.0f / kOrientationLevels));
+  const V base_bin = hn::Floor(tbar), f = hn::Sub(tbar, base_bin);
+  hn::StoreU(hn::ConvertTo(di, base_bin), di, base);
 
   const V x = hn::Mul(hn::Iota(d, static_cast<float>(u) - r.u0), hn::Set(d, r.inv_px));
   const V y = hn::Set(d, r.y);
@@ -363,6 +402,7 @@ RowInput rowInputFor(const OrientationPassInput& in, GradientFilter filter) {
   r.px = static_cast<float>(cam.px);
   r.py = static_cast<float>(cam.py);
   r.bins = in.bins;
+  r.octant = &octantLevels();
   return r;
 }
 
@@ -699,20 +739,14 @@ void LevelPass(const OrientationPassInput& in, double* table, float* scratch) {
       row_gradients(r, u_first, u_last, s.gx, s.gy);
       const std::size_t o = (v - r0) * stride;
       EachRowBlock(u_first, u_last, [&](auto tag, int u) {
-        using V = hn::Vec<decltype(tag)>;
         const hn::RebindToSigned<decltype(tag)> ti;
-        // q = m (e_l . p) = cos dt (g . p) + sin dt (g_perp . p), g = m e.
-        const V gx = hn::LoadU(tag, s.gx + u), gy = hn::LoadU(tag, s.gy + u);
-        const V x = hn::LoadU(tag, s.x + u), y = hn::Set(tag, r.y);
-        const V along = hn::MulAdd(gx, x, hn::Mul(gy, y)), across = hn::MulSub(gy, x, hn::Mul(gx, y));
-        const Orientation<decltype(tag)> ori = OrientationOf(tag, gx, gy, bins);
-        hn::StoreU(ori.m, tag, s.m + o + u);
-        hn::StoreU(hn::MulAdd(ori.cos_dt, along, hn::Mul(ori.sin_dt, across)), tag, s.q + o + u);
-        // The pixel's row in a table copy, its level's (an integer below 2^8,
-        // from the low bits of level + 2^23).
-        const auto level =
-            hn::And(hn::BitCast(ti, hn::Add(ori.level, hn::Set(tag, 8388608.0f))), hn::Set(ti, 0xFFFF));
-        hn::StoreU(hn::ShiftLeft<kLevelRowLog2>(level), ti, s.at + o + u);
+        const PixelLevels<decltype(tag)> px =
+            LevelsOf(tag, *r.octant, hn::LoadU(tag, s.gx + u), hn::LoadU(tag, s.gy + u));
+        hn::StoreU(px.m, tag, s.m + o + u);
+        // q = m (e_l . p); the pixel's row in a table copy, its level's.
+        hn::StoreU(hn::Mul(px.m, hn::MulAdd(px.ex, hn::LoadU(tag, s.x + u), hn::Mul(px.ey, hn::Set(tag, r.y)))), tag,
+                   s.q + o + u);
+        hn::StoreU(hn::ShiftLeft<kLevelRowLog2>(px.level), ti, s.at + o + u);
       });
     }
     const Band bd{s.at, s.m, s.q, stride, r1 - r0, masks, weights};

@@ -1,6 +1,7 @@
 // orientationPass (vectorised) against orientationPassScalar, on every
-// compiled target the CPU runs. The angle is computed in float there and in
-// double here, so a pixel within rounding of the edge between two levels may
+// compiled target the CPU runs. The level is found in float there
+// (docs/derivation.md [orientation-level-search]) and from atan2 in double
+// here, so a pixel within rounding of the edge between two levels may
 // take the neighbouring level, and with it, at a bin's edge, the neighbouring
 // base bin. What the library rebuilds from the table is continuous across a
 // bin's edge for the histogram, F(j) = A[j] - B[j] + B[j-1], and for the
