@@ -149,11 +149,12 @@ namespace histvs::kernels::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 using namespace histvs::kernels::orientation_simd;
 
-// A square root and a division per vector were much of the orientations'
-// cost (docs/multicue.md "Cost"): the hardware estimate of 1/sqrt(x) (12
-// bits or better) and one Newton step replace them. Highway's scalar and
-// emulated targets estimate it far more coarsely, so they keep the exact
-// operations.
+// A square root per vector was much of the orientations' cost
+// (docs/multicue.md "Cost"): the hardware estimate of 1/sqrt(x) (12 bits or
+// better) and one Newton step replace it. Highway's scalar and emulated
+// targets estimate it far more coarsely, so they keep the exact operations.
+// (The level search needs lo / hi only to a fraction of a level: the bare
+// estimate of 1 / hi.)
 constexpr bool kExactDivision = HWY_TARGET == HWY_SCALAR || HWY_TARGET == HWY_EMU128;
 
 template <class D, class V = hn::Vec<D>>
@@ -202,12 +203,11 @@ HWY_INLINE hn::Vec<DI> FloorNonNegative(DI di, V v) {
 // A vector of pixels' gradient magnitude m, angle level (0..255), and the
 // level's direction (ex, ey) (docs/derivation.md [orientation-levels]),
 // without an arctangent ([orientation-level-search]). The gradient folds
-// onto the first octant; there a
-// rough arctangent of t = lo / hi (within 0.16 of a level) gives the level k
-// or k - 1, and the level's upper edge decides between them; the level and
-// its direction unfold with the octant. Axes and diagonals (t = 0, 1) are
-// level centres, so no edge is near them. m is zero where the gradient
-// vanishes (keep false).
+// onto the first octant; there a rough arctangent of t = lo / hi (within
+// 0.16 of a level) gives the level k or k - 1, and the level's upper edge
+// decides between them; the level and its direction unfold with the octant.
+// Axes and diagonals (t = 0, 1) are level centres, so no edge is near them.
+// m is zero where the gradient vanishes (keep false).
 template <class D>
 struct PixelLevels {
   hn::Vec<D> m, ex, ey;
