@@ -1,8 +1,11 @@
+#include "histvs/histogram_grid.hpp"
+
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <random>
+#include <vector>
 
-#include "histvs/histogram_grid.hpp"
 #include "test_scenes.hpp"
 
 using namespace histvs;
@@ -141,9 +144,22 @@ TEST(HistogramGrid, ThreadCountDoesNotChangeABit) {
         o.threads = threads;
         HistogramGrid many(o, view.camera, view.width, view.height);
         many.compute(greyView(im), 0.8);
-        EXPECT_TRUE((one.histograms().array() == many.histograms().array()).all()) << threads << " threads";
-        EXPECT_TRUE((one.histogramJacobian().array() == many.histogramJacobian().array()).all())
-            << threads << " threads";
+        auto expectSame = [&](const char* when) {
+          EXPECT_TRUE((one.histograms().array() == many.histograms().array()).all()) << threads << " threads" << when;
+          EXPECT_TRUE((one.histogramJacobian().array() == many.histogramJacobian().array()).all())
+              << threads << " threads" << when;
+          EXPECT_TRUE((one.weightSums().array() == many.weightSums().array()).all()) << threads << " threads" << when;
+        };
+        expectSame("");
+        // A call that no part cuts (the reference's float image) and the
+        // same image again: the windows the threads cut are ended again.
+        std::vector<double> shifted(static_cast<std::size_t>(view.width) * view.height);
+        for (int v = 0; v < view.height; ++v)
+          for (int u = 0; u < view.width; ++u)
+            shifted[static_cast<std::size_t>(v) * view.width + u] = im.at<std::uint8_t>(v, u) + 0.5;
+        many.compute(shifted.data(), view.width, 0.8);
+        many.compute(greyView(im), 0.8);
+        expectSame(", after a float image");
       }
     }
   }

@@ -999,8 +999,8 @@ void Chains(Context& cx, const ChainPlan& cp, const Segment& sg, double* records
   }
 }
 
-void HistogramPassTarget(const HistogramPassInput& in, double* table, float* scratch, int part, int parts,
-                         double* join) {
+int HistogramPassTarget(const HistogramPassInput& in, double* table, float* scratch, int part, int parts, double* join,
+                        int* ended) {
   Context cx;
   cx.in = &in;
   cx.table = table;
@@ -1009,7 +1009,13 @@ void HistogramPassTarget(const HistogramPassInput& in, double* table, float* scr
   std::fill(cx.s.tables, cx.s.tables + kTableFloats, 0.0f);
   levelBins(in.bins, &cx.lb);
   const bool depth_map = in.depth.data != nullptr;
-  auto zero = [&](int k) { std::fill(cx.windowTable(k), cx.windowTable(k) + cx.window_floats, 0.0); };
+  // A window this part ends is started from zero, and listed.
+  int count = 0;
+  auto zero = [&](int k) {
+    std::fill(cx.windowTable(k), cx.windowTable(k) + cx.window_floats, 0.0);
+    if (ended) ended[count] = k;
+    ++count;
+  };
   double* records = join;
   for (int first = 0; first < in.window_count; first += kMaxBatch) {
     const int n = std::min(kMaxBatch, in.window_count - first);
@@ -1048,6 +1054,7 @@ void HistogramPassTarget(const HistogramPassInput& in, double* table, float* scr
     else
       WindowsOnTheirOwn<JacobianForm::spline, false>(cx, p);
   }
+  return count;
 }
 
 std::int64_t DispatchedTarget() { return HWY_TARGET; }
@@ -1077,13 +1084,12 @@ std::size_t histogramJoinDoubles(const HistogramPassInput& in, int parts) {
   return records * static_cast<std::size_t>(in.bins) * tableColumns(in.form);
 }
 
-void histogramPass(const HistogramPassInput& in, double* table, float* scratch, int part, int parts, double* join) {
-  if (parts < 1 || part < 0 || part >= parts) return;
-  if (!in.float_image) {
-    HWY_DYNAMIC_DISPATCH(HistogramPassTarget)(in, table, scratch, part, parts, join);
-    return;
-  }
+int histogramPass(const HistogramPassInput& in, double* table, float* scratch, int part, int parts, double* join,
+                  int* ended) {
+  if (parts < 1 || part < 0 || part >= parts) return 0;
+  if (!in.float_image) return HWY_DYNAMIC_DISPATCH(HistogramPassTarget)(in, table, scratch, part, parts, join, ended);
   // The reference, one window at a time, for the windows of this part.
+  int count = 0;
   const std::size_t per_window = static_cast<std::size_t>(in.bins) * tableColumns(in.form);
   for (int first = 0; first < in.window_count; first += histogram_simd::kMaxBatch) {
     histogram_simd::Plan p;
@@ -1094,8 +1100,11 @@ void histogramPass(const HistogramPassInput& in, double* table, float* scratch, 
       one.windows = in.windows + p.index[i];
       one.window_count = 1;
       histogramPassScalar(one, table + static_cast<std::size_t>(p.index[i]) * per_window);
+      if (ended) ended[count] = p.index[i];
+      ++count;
     }
   }
+  return count;
 }
 
 void histogramPassJoin(const HistogramPassInput& in, double* table, const double* join, int parts) {

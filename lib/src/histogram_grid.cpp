@@ -69,6 +69,8 @@ HistogramGrid::HistogramGrid(const HistogramGridOptions& options, const CameraPa
   probe.windows = layout_.windows().data();
   probe.window_count = n;
   join_.assign(kernels::histogramJoinDoubles(probe, chunks), 0.0);
+  ended_.assign(chunks, std::vector<int>(n));
+  done_.assign(n, 0);
 }
 
 HistogramGrid::~HistogramGrid() = default;
@@ -152,47 +154,62 @@ void HistogramGrid::run(const kernels::HistogramPassInput& base) {
   // cost (keeping windows that share their columns together, which it walks
   // as one, and cutting a cos2 window at its split when that balances the
   // runs; histogramPassJoin ends the windows cut). The reference takes
-  // consecutive runs of windows.
+  // consecutive runs of windows. Each chunk turns the windows it ended into
+  // bins on its own thread, while their tables are in its caches; the cut
+  // ones follow the join.
   const int chunks = static_cast<int>(scratch_.size());
   auto chunk = [&](int c) {
+    int* ended = ended_[c].data();
+    int count = 0;
     if (options_.implementation == Implementation::simd) {
-      kernels::histogramPass(in, table_.data(), scratch_[c].data(), c, chunks, join_.empty() ? nullptr : join_.data());
-      return;
+      count = kernels::histogramPass(in, table_.data(), scratch_[c].data(), c, chunks,
+                                     join_.empty() ? nullptr : join_.data(), ended);
+    } else {
+      const int k0 = n * c / chunks, k1 = n * (c + 1) / chunks;
+      kernels::HistogramPassInput part = in;
+      part.windows += k0;
+      part.window_count = k1 - k0;
+      kernels::histogramPassScalar(part, table_.data() + static_cast<std::size_t>(k0) * per_window);
+      for (int k = k0; k < k1; ++k) ended[count++] = k;
     }
-    const int k0 = n * c / chunks, k1 = n * (c + 1) / chunks;
-    kernels::HistogramPassInput part = in;
-    part.windows += k0;
-    part.window_count = k1 - k0;
-    kernels::histogramPassScalar(part, table_.data() + static_cast<std::size_t>(k0) * per_window);
+    for (int i = 0; i < count; ++i) finishWindow(ended[i], in.form);
+    for (int i = 0; i < count; ++i) done_[ended[i]] = 1;
   };
   parallelFor(options_.threads, chunks, chunk);
   if (options_.implementation == Implementation::simd && !join_.empty())
     kernels::histogramPassJoin(in, table_.data(), join_.data(), chunks);
-
-  // One division per window: a division per value was a tenth of the paper
-  // pass at 320 x 240 (perf).
-  const double s = (bins - 1) / 255.0;
-  const bool spline = in.form == JacobianForm::spline;
   for (int k = 0; k < n; ++k) {
-    const double* t = table_.data() + k * per_window;
-    double W = 0;
-    for (int i = 0; i < bins; ++i) W += t[i * cols];
-    weight_sum_(k) = W;
-    const double inv_w = 1.0 / W, ds = spline ? s * inv_w : inv_w;
-    for (int i = 0; i < bins; ++i) {
-      const double* row = t + i * cols;
-      const double* prev = i > 0 ? row - cols : nullptr;
-      hist_(k, i) = (row[0] - row[1] + (prev ? prev[1] : 0.0)) * inv_w;
-      double* d = dhist_.data() + (static_cast<Eigen::Index>(k) * bins + i) * 6;
-      for (int j = 0; j < 6; ++j) {
-        // Spline form: the last bin is never a base bin, so its G is zero.
-        const double v = spline ? (prev ? prev[2 + j] : 0.0) - row[2 + j]
-                                : row[2 + j] - row[8 + j] + (prev ? prev[8 + j] : 0.0);
-        d[j] = v * ds;
-      }
-    }
+    if (!done_[k]) finishWindow(k, in.form);
+    done_[k] = 0;
   }
   computed_ = true;
+}
+
+// Window k's bins and their Jacobian from its table rows. One division per
+// window: a division per value was a tenth of the paper pass at 320 x 240
+// (perf).
+void HistogramGrid::finishWindow(int k, JacobianForm form) {
+  const int bins = options_.bins;
+  const int cols = kernels::tableColumns(form);
+  const double s = (bins - 1) / 255.0;
+  const bool spline = form == JacobianForm::spline;
+  const double* t = table_.data() + static_cast<std::size_t>(k) * bins * cols;
+  double W = 0;
+  for (int i = 0; i < bins; ++i) W += t[i * cols];
+  weight_sum_(k) = W;
+  const double inv_w = 1.0 / W, ds = spline ? s * inv_w : inv_w;
+  for (int i = 0; i < bins; ++i) {
+    const double* row = t + i * cols;
+    const double* prev = i > 0 ? row - cols : nullptr;
+    hist_(k, i) = (row[0] - row[1] + (prev ? prev[1] : 0.0)) * inv_w;
+    double* d = dhist_.data() + (static_cast<Eigen::Index>(k) * bins + i) * 6;
+    for (int j = 0; j < 6; ++j) {
+      // Spline form: the last bin is never a base bin, so its G is zero.
+      const double v =
+          spline ? (prev ? prev[2 + j] : 0.0) - row[2 + j] : row[2 + j] - row[8 + j] + (prev ? prev[8 + j] : 0.0);
+      d[j] = v * ds;
+    }
+  }
 }
 
 }  // namespace histvs

@@ -400,7 +400,8 @@ TEST_P(HistogramSimd, PartsFillTheSameTableBitForBit) {
             const HistogramPassInput in = passInput(img, depth_map ? &depth : nullptr, 0.8, form, 16, grid.windows);
             std::vector<float> scratch(histogramScratchFloats(in));
             std::vector<double> whole(tableSize(in));
-            histogramPass(in, whole.data(), scratch.data());
+            EXPECT_EQ(histogramPass(in, whole.data(), scratch.data()), static_cast<int>(grid.windows.size()))
+                << "one part ends every window";
             const std::size_t per_window = tableSize(in) / grid.windows.size();
             const bool splits = form == JacobianForm::kernel && kind == WindowKind::cos2 && !depth_map && cells == 3;
             for (bool with_join : {false, true})
@@ -425,14 +426,23 @@ TEST_P(HistogramSimd, PartsFillTheSameTableBitForBit) {
                 };
                 for (int p = parts - 1; p >= 0; --p) {
                   const std::vector<double> before = table;
-                  histogramPass(in, table.data(), scratch.data(), p, parts, join.empty() ? nullptr : join.data());
+                  std::vector<int> ended(grid.windows.size(), -1);
+                  const int count = histogramPass(in, table.data(), scratch.data(), p, parts,
+                                                  join.empty() ? nullptr : join.data(), ended.data());
+                  std::vector<int> wrote;
                   for (std::size_t k = 0; k < grid.windows.size(); ++k) {
                     const std::vector<double> was = row(before, k), now = row(table, k);
-                    if (std::isnan(was[0]) && !std::isnan(now[0]))
+                    if (std::isnan(was[0]) && !std::isnan(now[0])) {
                       owner[k] = p;
-                    else
+                      wrote.push_back(static_cast<int>(k));
+                    } else {
                       EXPECT_TRUE(same(was, now)) << "part " << p << " wrote window " << k;
+                    }
                   }
+                  // The windows a part says it ended are the ones it wrote.
+                  ended.resize(static_cast<std::size_t>(std::max(count, 0)));
+                  std::sort(ended.begin(), ended.end());
+                  EXPECT_EQ(ended, wrote) << "part " << p;
                 }
                 const std::size_t cut = static_cast<std::size_t>(std::count(owner.begin(), owner.end(), -1));
                 EXPECT_EQ(cut * 2 * per_window, join.size()) << "the windows no part wrote are the cut ones";

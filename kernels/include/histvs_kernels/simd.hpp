@@ -44,8 +44,14 @@ std::size_t histogramScratchFloats(const HistogramPassInput& in);
 // Without `join`, parts are cut only between windows. Either way a window's
 // rows do not depend, bit for bit, on `parts`, nor on which other windows
 // are in the call.
-void histogramPass(const HistogramPassInput& in, double* table, float* scratch, int part = 0, int parts = 1,
-                   double* join = nullptr);
+//
+// Returns how many windows the part ended (wrote its table rows whole; with
+// one part, every window), and lists them in `ended` (room for
+// in.window_count) unless it is null, so that a caller may read them on the
+// part's thread, while the table is in its caches; the windows no part
+// ended are the cut ones.
+int histogramPass(const HistogramPassInput& in, double* table, float* scratch, int part = 0, int parts = 1,
+                  double* join = nullptr, int* ended = nullptr);
 
 // Doubles of `join` that `parts` parts of histogramPass may hand over: two
 // level tables (16 KB each) per window they cut; 0 when they cut none.

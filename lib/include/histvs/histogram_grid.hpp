@@ -92,6 +92,7 @@ class HistogramGrid {
 
  private:
   void run(const kernels::HistogramPassInput& in);
+  void finishWindow(int k, JacobianForm form);
   void checkImage(const GreyView& image) const;
 
   HistogramGridOptions options_;
@@ -101,6 +102,8 @@ class HistogramGrid {
   std::vector<double> table_;
   std::vector<std::vector<float>> scratch_;  // one per chunk of windows run concurrently
   std::vector<double> join_;                 // the windows' halves the chunks hand over (kernels::histogramPass)
+  std::vector<std::vector<int>> ended_;      // per chunk, the windows it ended
+  std::vector<char> done_;                   // per window, whether a chunk finished it
   Eigen::MatrixXd hist_;
   Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor> dhist_;
   Eigen::VectorXd weight_sum_;
