@@ -172,8 +172,10 @@ void HistogramGrid::run(const kernels::HistogramPassInput& base) {
       kernels::histogramPassScalar(part, table_.data() + static_cast<std::size_t>(k0) * per_window);
       for (int k = k0; k < k1; ++k) ended[count++] = k;
     }
-    for (int i = 0; i < count; ++i) finishWindow(ended[i], in.form);
-    for (int i = 0; i < count; ++i) done_[ended[i]] = 1;
+    for (int i = 0; i < count; ++i) {
+      finishWindow(ended[i], in.form);
+      done_[ended[i]] = 1;
+    }
   };
   parallelFor(options_.threads, chunks, chunk);
   if (options_.implementation == Implementation::simd && !join_.empty())
