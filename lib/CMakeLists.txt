@@ -9,6 +9,8 @@ add_library(histvs_lib
   src/robust_windows.cpp
   src/photometric.cpp
   src/control_law.cpp
+  src/velocity_limits.cpp
+  src/robot_model.cpp
   src/histogram_servo_feature.cpp
   src/photometric_servo_feature.cpp
   src/mutual_information.cpp

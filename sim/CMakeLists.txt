@@ -13,6 +13,9 @@ add_library(histvs_sim
   src/texture.cpp
   src/planar_renderer.cpp
   src/simulated_plant.cpp
+  src/simulated_robot.cpp
+  src/calibration_error.cpp
+  src/robot_setup.cpp
   src/scenario.cpp
   src/scenario_run.cpp
   src/fidelity.cpp
@@ -46,6 +49,7 @@ target_compile_options(histvs_sim PRIVATE ${HISTVS_WARNINGS})
 add_library(histvs_cli_commands STATIC
   cli/commands.cpp
   cli/parse.cpp
+  cli/robot_options.cpp
   cli/servo_command.cpp
   cli/study_command.cpp
   cli/submit_command.cpp

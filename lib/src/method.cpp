@@ -44,6 +44,7 @@ void Stage::validate() const {
       break;
   }
   preprocessing.validate();
+  if (control) control->validate();
 }
 
 std::string Stage::name() const {
@@ -89,7 +90,17 @@ std::string Method::stageNames() const {
   return n;
 }
 
+Stage finishingStage(StageKind kind) {
+  Stage s{kind};
+  s.control = ControlOptions{};
+  s.control->mu = 1e-5;
+  return s;
+}
+
 namespace {
+
+// The paper's law: LM with lambda 25 (lambda dt = 1 at 25 Hz) and mu 1e-3.
+constexpr double kPaperLambda = 25.0;
 
 Stage histogramStage(WindowShape window, JacobianForm form, HistogramLaw law) {
   Stage s{StageKind::histogram};
@@ -106,6 +117,13 @@ Method histogramOnly(const char* name, WindowShape window, JacobianForm form, Hi
   return m;
 }
 
+// The paper's own choices, with its gain.
+Method paperLaw(const char* name, WindowShape window, JacobianForm form, HistogramLaw law) {
+  Method m = histogramOnly(name, window, form, law);
+  m.control.lambda = kPaperLambda;
+  return m;
+}
+
 Method kernelPhotometric() { return Method{}; }
 
 // Mutual-information servoing (Dame & Marchand, T-RO 2011): one MI stage and
@@ -115,6 +133,7 @@ Method mutualInformation(const char* name) {
   m.name = name;
   m.stages = {Stage{StageKind::mutual_information}};
   m.control.law = ControlLaw::gauss_newton;
+  m.control.lambda = kPaperLambda;
   return m;
 }
 
@@ -136,7 +155,7 @@ Method colourThen(const char* name, ColourSpace space, StageKind finish) {
   m.name = name;
   Stage colour{StageKind::colour};
   colour.colour.space = space;
-  m.stages = {colour, Stage{finish}};
+  m.stages = {colour, finishingStage(finish)};
   return m;
 }
 
@@ -148,7 +167,7 @@ Method combinedThen(const char* name, std::vector<StageKind> parts, ColourSpace 
   Stage combined{StageKind::combined};
   combined.combined.features = std::move(parts);
   combined.colour.space = space;
-  m.stages = {combined, Stage{finish}};
+  m.stages = {combined, finishingStage(finish)};
   return m;
 }
 
@@ -185,11 +204,11 @@ const Entry kMethods[] = {
     {"paper",
      "The paper: Gaussian-weighted cells, spline-form Jacobian, the rho law, LM lambda 25 mu 1e-3; for "
      "reproducing the paper",
-     [] { return histogramOnly("paper", WindowShape::gaussian, JacobianForm::spline, HistogramLaw::rho); }},
+     [] { return paperLaw("paper", WindowShape::gaussian, JacobianForm::spline, HistogramLaw::rho); }},
     {"bins-spline",
      "Bin-residual law with the paper's spline-form Jacobian (Gaussian-weighted cells): isolates the law from the "
      "Jacobian",
-     [] { return histogramOnly("bins-spline", WindowShape::gaussian, JacobianForm::spline, HistogramLaw::bins); }},
+     [] { return paperLaw("bins-spline", WindowShape::gaussian, JacobianForm::spline, HistogramLaw::bins); }},
     {"bins-kernel",
      "Bin-residual law with the kernel-gradient Jacobian on cos^2 windows, no finish: the widest basin, "
      "sub-millimetre precision",
@@ -228,7 +247,7 @@ const Entry kMethods[] = {
        Method m = robust();
        m.name = "normalized-zncc";
        m.stages[0].preprocessing.normalize = true;
-       m.stages[1] = Stage{StageKind::zncc};
+       m.stages[1] = finishingStage(StageKind::zncc);
        return m;
      }},
     {"orientation-zncc",
@@ -237,7 +256,7 @@ const Entry kMethods[] = {
      [] {
        Method m;
        m.name = "orientation-zncc";
-       m.stages = {Stage{StageKind::orientation}, Stage{StageKind::zncc}};
+       m.stages = {Stage{StageKind::orientation}, finishingStage(StageKind::zncc)};
        return m;
      }},
     {"kernel-photometric-adaptive", "kernel-photometric with adaptive LM damping starting at mu 0.1",
@@ -246,6 +265,7 @@ const Entry kMethods[] = {
        m.name = "kernel-photometric-adaptive";
        m.control.mu = 0.1;
        m.control.adaptive_mu = true;
+       m.stages[1].control.reset();  // the finish adapts its damping too
        return m;
      }},
     {"mi",
@@ -324,6 +344,12 @@ std::string describeMethods() {
   std::string s;
   for (const Entry& e : kMethods) s += std::string("  ") + e.name + ": " + e.description + "\n";
   return s;
+}
+
+void editLaws(Method& m, const std::function<void(ControlOptions&)>& edit) {
+  edit(m.control);
+  for (Stage& s : m.stages)
+    if (s.control) edit(*s.control);
 }
 
 void setDepthMode(Method& m, DepthMode mode) {

@@ -1,5 +1,6 @@
 #include "histvs/report.hpp"
 
+#include <cmath>
 #include <cstdio>
 
 namespace histvs {
@@ -125,6 +126,7 @@ nlohmann::json toJson(const Stage& s) {
   j["name"] = s.name();
   j["blur_sigma_px"] = s.preprocessing.blur_sigma;
   j["normalize"] = s.preprocessing.normalize;
+  if (s.control) j["control"] = toJson(*s.control);
   return j;
 }
 
@@ -177,6 +179,25 @@ nlohmann::json toJson(const LoopOptions& o) {
           {"success_rotation_deg", o.success.rotation_deg}};
 }
 
+namespace {
+
+// A bound per component; null where there is none (+inf).
+nlohmann::json bounds(const Vector6d& b) {
+  nlohmann::json j = nlohmann::json::array();
+  for (int i = 0; i < 6; ++i) j.push_back(std::isfinite(b(i)) ? nlohmann::json(b(i)) : nlohmann::json(nullptr));
+  return j;
+}
+
+}  // namespace
+
+nlohmann::json toJson(const VelocityLimits& l) {
+  return {{"velocity", bounds(l.velocity)}, {"acceleration", bounds(l.acceleration)}};
+}
+
+nlohmann::json toJson(const RobotModel& r) {
+  return {{"period_s", r.period_s}, {"delay_frames", r.delay_frames}, {"limits", toJson(r.limits)}};
+}
+
 nlohmann::json toJson(const Servo& s) {
   nlohmann::json j;
   if (s.method()) {
@@ -185,9 +206,10 @@ nlohmann::json toJson(const Servo& s) {
     nlohmann::json stages = nlohmann::json::array();
     for (int k = 0; k < s.stageCount(); ++k) stages.push_back(s.stageName(k));
     j["method"] = {
-        {"name", s.name()}, {"stages", stages}, {"control", toJson(s.control())}, {"switch", toJson(s.switchRule())}};
+        {"name", s.name()}, {"stages", stages}, {"control", toJson(s.control(0))}, {"switch", toJson(s.switchRule())}};
   }
   j["stop"] = toJson(s.stopRules());
+  j["robot"] = toJson(s.robot());
   j["stage"] = s.stage();
   j["iteration"] = s.iteration();
   j["status"] = toString(s.status());

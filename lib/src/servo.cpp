@@ -45,21 +45,37 @@ std::string format(const char* fmt, double a, double b = 0, double c = 0) {
   return buf;
 }
 
+std::vector<ControlOptions> lawsOf(const Method& m) {
+  std::vector<ControlOptions> out;
+  for (const Stage& s : m.stages) out.push_back(s.control.value_or(m.control));
+  return out;
+}
+
 }  // namespace
 
-Servo::Servo(const Method& method, const CameraParameters& camera, int width, int height, const StopRules& stop)
-    : Servo(featuresOf(method, camera, width, height), method.control, method.switch_rule, stop, method.name) {
+Servo::Servo(const Method& method, const CameraParameters& camera, int width, int height, const StopRules& stop,
+             const RobotModel& robot)
+    : Servo(featuresOf(method, camera, width, height), lawsOf(method), method.switch_rule, stop, method.name, robot) {
   method_ = method;
 }
 
 Servo::Servo(std::vector<std::unique_ptr<ServoFeature>> stages, const ControlOptions& control,
-             const SwitchRule& rule, const StopRules& stop, const std::string& name)
-    : name_(name), stages_(std::move(stages)), law_(control), rule_(rule), stop_(stop) {
+             const SwitchRule& rule, const StopRules& stop, const std::string& name, const RobotModel& robot)
+    : Servo(std::move(stages), std::vector<ControlOptions>{control}, rule, stop, name, robot) {}
+
+Servo::Servo(std::vector<std::unique_ptr<ServoFeature>> stages, const std::vector<ControlOptions>& laws,
+             const SwitchRule& rule, const StopRules& stop, const std::string& name, const RobotModel& robot)
+    : name_(name), stages_(std::move(stages)), rule_(rule), stop_(stop), robot_(robot) {
   if (stages_.empty()) detail::fail("A servo needs at least one stage, got none.");
+  // One law for every stage, or one each.
+  for (std::size_t k = 0; k < stages_.size(); ++k) laws_.emplace_back(laws[laws.size() == 1 ? 0 : k]);
   for (const auto& s : stages_)
     if (!s) detail::fail("A servo's stages must not be null.");
   rule_.validate();
   stop_.validate();
+  robot_.validate();
+  // One more than the delay's whole periods: the one partly applied.
+  sent_.assign(static_cast<std::size_t>(std::ceil(robot_.delay_frames)) + 1, Vector6d::Zero());
   switch_iterations_.assign(stages_.size() - 1, -1);
   recent_.assign(static_cast<std::size_t>(stop_.stall_iterations), 0.0);
 }
@@ -69,6 +85,12 @@ std::string Servo::stageName(int stage) const {
     detail::fail("Stage ", stage, " does not exist; the servo has stages 0..", stageCount() - 1, ".");
   if (method_) return method_->stages[static_cast<std::size_t>(stage)].name();
   return stages_[static_cast<std::size_t>(stage)]->name();
+}
+
+const ControlOptions& Servo::control(int stage) const {
+  if (stage < 0) stage = stage_;
+  stageName(stage);  // checks the index
+  return laws_[static_cast<std::size_t>(stage)].options();
 }
 
 ServoFeature& Servo::feature(int stage) {
@@ -90,8 +112,20 @@ void Servo::setDesired(const Frame& desired) {
   message_.clear();
   switch_iterations_.assign(stages_.size() - 1, -1);
   slow_switch_ = slow_stop_ = 0;
-  law_.reset();
+  for (VelocityLaw& l : laws_) l.reset();
+  std::fill(sent_.begin(), sent_.end(), Vector6d::Zero());
   resetStageHistory();
+}
+
+// docs/derivation.md [delay-predictor]: the motion the velocities already
+// sent will still make before the next one starts to apply. With a delay of
+// d periods, the one sent j steps ago applies from d - j to d - j + 1
+// periods from now, so min(1, max(0, d + 1 - j)) of it is still to come.
+Vector6d Servo::pendingMotion() const {
+  Vector6d s = Vector6d::Zero();
+  for (std::size_t j = 1; j <= sent_.size(); ++j)
+    s += std::clamp(robot_.delay_frames + 1.0 - static_cast<double>(j), 0.0, 1.0) * sent_[j - 1];
+  return s * robot_.period_s;
 }
 
 void Servo::resetStageHistory() {
@@ -113,6 +147,7 @@ bool Servo::stalled() const {
 
 void Servo::finish(ServoStep& out, ServoStatus status, std::string message) {
   out.velocity.setZero();
+  out.requested.setZero();
   out.status = status;
   out.message = std::move(message);
 }
@@ -158,8 +193,17 @@ ServoStep Servo::step(const Frame& frame) {
     return out;
   }
 
-  const Vector6d v = law_.step(ne, it, stage_);
-  out.mu = law_.mu();
+  // Told a delay, the law works on the error the camera will have when this
+  // velocity starts to apply: g + H s, s the motion still pending.
+  NormalEquations predicted = ne;
+  if (robot_.delay_frames > 0) predicted.g += ne.H * pendingMotion();
+  VelocityLaw& law = laws_[static_cast<std::size_t>(stage_)];
+  const Vector6d requested = law.step(predicted, it, stage_);
+  out.mu = law.mu();
+  out.requested = requested;
+  // What the robot will apply: within its limits, keeping the direction.
+  const Vector6d v = robot_.limits.any() ? limitVelocity(requested, sent_.front(), robot_.period_s, robot_.limits)
+                                         : requested;
   out.velocity = v;
   if (!v.allFinite()) {
     finish(out, ServoStatus::failed, "The velocity law gave a non-finite velocity.");
@@ -223,6 +267,8 @@ ServoStep Servo::step(const Frame& frame) {
   if (!out.finished() && iteration_ >= stop_.max_iterations)
     finish(out, ServoStatus::iteration_limit,
            format("The iteration limit (%.0f) was reached.", stop_.max_iterations));
+  std::rotate(sent_.rbegin(), sent_.rbegin() + 1, sent_.rend());
+  sent_.front() = out.velocity;
   status_ = out.status;
   message_ = out.message;
   return out;

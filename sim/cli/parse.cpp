@@ -1,5 +1,6 @@
 #include "parse.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <vector>
@@ -69,6 +70,25 @@ CameraParameters parseCamera(const std::string& option, const std::string& text)
   CameraParameters c{n[0], n[1], n[2], n[3]};
   c.validate();
   return c;
+}
+
+Vector6d parseBounds(const std::string& option, const std::string& text, const char* units) {
+  if (text == "visp") {
+    Vector6d b;
+    b << 0.2, 0.2, 0.2, 0.7, 0.7, 0.7;
+    return b;
+  }
+  const std::string shape = std::string("T,R or six values (") + units + ")";
+  const std::size_t commas = static_cast<std::size_t>(std::count(text.begin(), text.end(), ','));
+  const auto n = numbers(option, text, ',', commas == 5 ? 6 : 2, shape.c_str());
+  Vector6d b;
+  if (n.size() == 6)
+    for (int i = 0; i < 6; ++i) b(i) = n[static_cast<std::size_t>(i)];
+  else
+    b << n[0], n[0], n[0], n[1], n[1], n[1];
+  for (int i = 0; i < 6; ++i)
+    if (!(b(i) > 0)) detail::fail("Option ", option, " expects positive bounds, got '", text, "'.");
+  return b;
 }
 
 std::string join(const std::vector<std::string>& items, const char* separator) {

@@ -16,6 +16,10 @@ std::pair<int, int> parseIntSize(const std::string& option, const std::string& t
 std::pair<double, double> parseRealSize(const std::string& option, const std::string& text);
 // "x,y": two finite reals of any sign.
 std::pair<double, double> parseRealPair(const std::string& option, const std::string& text);
+// Per-component bounds of a twist: "T,R" (the three translations, the
+// three rotations), six values, or "visp" (vpRobot's 0.2 m/s, 0.7 rad/s);
+// each positive. `units` names them in messages.
+Vector6d parseBounds(const std::string& option, const std::string& text, const char* units);
 // The items with `separator` between them, for help texts and messages.
 std::string join(const std::vector<std::string>& items, const char* separator);
 // "px,py,u0,v0".

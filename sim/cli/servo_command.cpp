@@ -21,6 +21,7 @@
 #include "histvs_sim/scenario.hpp"
 #include "histvs_sim/scenario_run.hpp"
 #include "parse.hpp"
+#include "robot_options.hpp"
 
 namespace histvs::cli {
 
@@ -38,6 +39,7 @@ struct ServoArgs {
   double depth_scale = 0;
   bool quiet = false;
   bool dry_run = false;
+  std::shared_ptr<RobotArgs> robot = std::make_shared<RobotArgs>();
   // One per option given, in the order the options are defined below (the
   // order CLI11 runs their callbacks in), applied after the preset and
   // --method.
@@ -120,7 +122,7 @@ void setFinish(sim::Scenario& s, const std::string& finish) {
     if (st.size() > 1 && finishing(st.back()))
       st.back().kind = kind;
     else
-      st.emplace_back(kind);
+      st.push_back(finishingStage(kind));
   } else {
     detail::fail("Option --finish must be none, photometric or zncc, got '", finish, "'.");
   }
@@ -165,6 +167,7 @@ sim::Scenario configure(const ServoArgs& a) {
   sim::Scenario s = sim::scenario(a.scenario);
   if (!a.method.empty()) s.method = method(a.method);
   for (const Edit& e : a.edits) e(s);
+  s.robot = a.robot->resolved();
   if (!a.desired_depth.empty()) {
     sim::DepthMapFormat f{a.depth_scale, 0, 0};
     if (!a.depth_size.empty()) std::tie(f.width, f.height) = parseIntSize("--depth-size", a.depth_size);
@@ -222,6 +225,7 @@ nlohmann::json setupJson(const sim::Scenario& s, const std::string& texture) {
                   {"supersampling", sc.render.supersampling},
                   {"colour", sc.colour}};
   j["perturbations"] = perturbationsJson(s.perturb);
+  j["robot"] = toJson(s.robot);
   j["init"] = {s.init(0), s.init(1), s.init(2), s.init(3) * 180 / M_PI, s.init(4) * 180 / M_PI, s.init(5) * 180 / M_PI};
   return j;
 }
@@ -232,7 +236,8 @@ int runServoCommand(const ServoArgs& a) {
     // Builds what the run would (scene, renderer, servo) without running it.
     std::string texture;
     (void)sim::makeRenderer(s.scene, texture);
-    (void)Servo(s.method, s.scene.camera, s.scene.width, s.scene.height, s.stop);
+    (void)Servo(s.method, s.robot.calibration.believedCamera(s.scene.camera), s.scene.width, s.scene.height, s.stop,
+                s.robot.servoModel(s.loop.dt));
     std::printf("%s\n", setupJson(s, texture).dump(2).c_str());
     return 0;
   }
@@ -259,6 +264,7 @@ int runServoCommand(const ServoArgs& a) {
   nlohmann::json j = toJson(summary);
   j.update(setupJson(s, run.texture));
   j["servo"] = run.servo;
+  j["travel_m"] = run.travel_m;
   sim::writeFileAtomic(path("summary.json"), j.dump(2) + "\n");
   sim::writeFileAtomic(path("trajectory.csv"), trajectoryCsv(summary));
   sim::writeImageAtomic(path("desired.png"), run.desired);
@@ -432,16 +438,22 @@ void addMethodOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
        [](S& s) {
          for (Stage& st : s.method.stages) st.preprocessing.normalize = true;
        });
-  edit<std::string>(c, a, "--control", choices<ControlLaw>(),
-                    [](S& s, const std::string& v) { s.method.control.law = parse<ControlLaw>(v); });
-  edit<double>(c, a, "--lambda", "Gain lambda (1/s)", [](S& s, const double& v) { s.method.control.lambda = v; });
-  edit<double>(c, a, "--mu", "LM damping mu (replaces the method's mu schedule)", [](S& s, const double& v) {
-    s.method.control.mu = v;
-    s.method.control.mu_switch_iteration = -1;
+  edit<std::string>(c, a, "--control", choices<ControlLaw>() + " (every stage)", [](S& s, const std::string& v) {
+    const ControlLaw law = parse<ControlLaw>(v);
+    editLaws(s.method, [&](ControlOptions& c) { c.law = law; });
   });
+  edit<double>(c, a, "--lambda", "Gain lambda of every stage (1/s; docs/derivation.md [delay-stability])",
+               [](S& s, const double& v) { editLaws(s.method, [&](ControlOptions& c) { c.lambda = v; }); });
+  edit<double>(c, a, "--mu", "LM damping mu of every stage (replaces the method's mu schedule)",
+               [](S& s, const double& v) {
+                 editLaws(s.method, [&](ControlOptions& c) {
+                   c.mu = v;
+                   c.mu_switch_iteration = -1;
+                 });
+               });
   flag(c, a, "--adaptive-mu",
        "LM damping that falls while the feature error falls and rises when it rises (--mu is the start)",
-       [](S& s) { s.method.control.adaptive_mu = true; });
+       [](S& s) { editLaws(s.method, [](ControlOptions& c) { c.adaptive_mu = true; }); });
 }
 
 void addRuleOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
@@ -556,6 +568,7 @@ void addServoCommand(CLI::App& root, Run& run) {
   addRuleOptions(c, args);
   addSceneOptions(c, args);
   addPerturbationOptions(c, args);
+  addRobotOptions(c, args->robot);
   c->add_flag("--quiet", args->quiet, "No progress line");
   c->add_flag("--dry-run", args->dry_run, "Validate the options, print the resolved set-up as JSON, do not run");
   c->footer("Methods:\n" + describeMethods());

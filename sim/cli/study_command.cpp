@@ -17,6 +17,7 @@
 #include "histvs_sim/conditions.hpp"
 #include "histvs_sim/depth_study.hpp"
 #include "histvs_sim/servo_run_row.hpp"
+#include "robot_options.hpp"
 #include "submit_command.hpp"
 
 extern char** environ;
@@ -38,6 +39,7 @@ struct CommonArgs {
 struct CompareArgs {
   sim::CompareOptions study;
   std::string methods;
+  std::shared_ptr<RobotArgs> robot = std::make_shared<RobotArgs>();
   CommonArgs common{"out/compare"};
 };
 
@@ -165,6 +167,7 @@ int runAny(const nlohmann::json& opts, const std::vector<sim::StudyJob>& jobs, c
 
 int runCompare(CompareArgs a) {
   a.study.methods = a.methods.empty() ? methodNames() : splitList(a.methods);
+  a.study.robot = a.robot->resolved();
   a.study.validate();
   return runAny(sim::toJson(a.study), sim::compareJobs(a.study), a.common, "study compare");
 }
@@ -257,6 +260,7 @@ void addStudyCommand(CLI::App& root, Run& run) {
       ->default_str("1");
   c->add_flag("--colour", a->study.colour,
               "A colour camera for every run: the scene in colour (the colour Klimt, Klimt.ppm, by default)");
+  addRobotOptions(c, a->robot);
   addCommon(c, a->common);
   c->callback([&run, a] { run = [a] { return runCompare(*a); }; });
 

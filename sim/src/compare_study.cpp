@@ -47,6 +47,7 @@ void CompareOptions::validate() const {
     if (!(std::isfinite(k) && k > 0 && k * max_rotation_deg < 90))
       detail::fail("--scales must be positive and keep the rotation below 90 deg, got ", k, ".");
   (void)sim::scenario(scenario);
+  robot.validate();
 }
 
 nlohmann::json toJson(const CompareOptions& o) {
@@ -61,7 +62,8 @@ nlohmann::json toJson(const CompareOptions& o) {
           {"conditions", o.conditions},
           {"scales", o.scales},
           {"offset_frame", o.offset_frame},
-          {"colour", o.colour}};
+          {"colour", o.colour},
+          {"robot", toJson(o.robot)}};
 }
 
 CompareOptions compareOptionsFromJson(const nlohmann::json& j) {
@@ -79,6 +81,8 @@ CompareOptions compareOptionsFromJson(const nlohmann::json& j) {
     o.offset_frame = j.at("offset_frame");
     // Studies written before colour scenes existed are grey.
     o.colour = j.value("colour", false);
+    // Studies written before the robot model ran an ideal robot.
+    if (j.contains("robot")) o.robot = robotSetupFromJson(j.at("robot"));
   } catch (const nlohmann::json::exception& e) {
     detail::fail("The compare study's description is incomplete or malformed: ", e.what());
   }
@@ -130,6 +134,7 @@ std::vector<StudyJob> compareJobs(const CompareOptions& o) {
                                 drawOffset(o.seed, d, scale * o.max_translation_m, scale * o.max_rotation_deg),
                                 o.offset_frame, s.scene.distance_m);
                             s.stop.max_iterations = o.max_iterations;
+                            s.robot = o.robot;
                             s.scene.raycast.threads = 1;  // the study's threads are the runs
                             StudyRow row = servoRunRow(id, d, name, s, runScenario(s));
                             row.push_back({"condition", condition});

@@ -61,10 +61,15 @@ ScenarioRun runScenario(const Scenario& s, const ProgressCallback& progress, con
   Vector6d desired;
   desired << 0, 0, sc.distance_m, 0, 0, 0;
   const Pose cdMo = poseFromVector(desired);
-  SimulatedPlant plant(makeRenderer(sc, run.texture), sc.camera, sc.width, sc.height, cdMo, poseFromVector(s.init),
-                       sc.constant_z);
+  s.robot.validate();
+  // The renderer sees with the true camera; the servo and the frames' constant
+  // depth carry what the servo believes.
+  const double z = s.robot.calibration.believedDepth(sc.constant_z);
+  SimulatedPlant plant(makeRenderer(sc, run.texture), sc.camera, sc.width, sc.height, cdMo, poseFromVector(s.init), z);
   plant.setPerturbations(s.perturb);
-  Servo servo(s.method, sc.camera, sc.width, sc.height, s.stop);
+  plant.setRobot(s.robot.robot);
+  Servo servo(s.method, s.robot.calibration.believedCamera(sc.camera), sc.width, sc.height, s.stop,
+              s.robot.servoModel(s.loop.dt));
 
   // The plant reuses its render buffer: the desired frame is copied out.
   const Rendering& rd = plant.renderAt(cdMo);
@@ -83,7 +88,7 @@ ScenarioRun runScenario(const Scenario& s, const ProgressCallback& progress, con
   if (desired_depth.cols != sc.width || desired_depth.rows != sc.height || desired_depth.type() != CV_32FC1)
     detail::fail("The desired depth map is ", desired_depth.cols, " x ", desired_depth.rows,
                  " (float metres expected) but the images are ", sc.width, " x ", sc.height, ".");
-  Frame desired_frame{greyView(run.desired), depthView(desired_depth), sc.constant_z};
+  Frame desired_frame{greyView(run.desired), depthView(desired_depth), z};
   if (!desired_colour[0].empty())
     for (std::size_t c = 0; c < 3; ++c) desired_frame.colour[c] = greyView(desired_colour[c]);
   servo.setDesired(desired_frame);
@@ -95,6 +100,7 @@ ScenarioRun runScenario(const Scenario& s, const ProgressCallback& progress, con
     run.summary = runServo(plant, servo, s.loop, progress);
   }
   run.servo = toJson(servo);
+  run.travel_m = plant.travel();
   // The last frame the servo saw, perturbations included, at the final pose.
   run.final_image = plant.last().image.clone();
   return run;

@@ -38,7 +38,8 @@ StudyRow servoRunRow(int id, int draw, const std::string& method, const Scenario
                   {"switch_iteration", std::to_string(sw)},
                   {"final_translation_m", csvNumber(r.final_error.translation_m)},
                   {"final_rotation_deg", csvNumber(r.final_error.rotation_deg)},
-                  {"stop_reason", toString(r.termination)}};
+                  {"stop_reason", toString(r.termination)},
+                  {"travel_m", csvNumber(run.travel_m)}};
 }
 
 nlohmann::json successByGroup(const std::vector<StudyRow>& rows, const std::string& key) {

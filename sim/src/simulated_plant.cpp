@@ -61,9 +61,13 @@ void SimulatedPlant::setPerturbations(const Perturbations& p) {
   perturbations_ = p;
 }
 
+void SimulatedPlant::setRobot(const RobotOptions& r) { robot_ = SimulatedRobot(r); }
+
 void SimulatedPlant::actuate(const Vector6d& v, double dt) {
   if (!v.allFinite()) detail::fail("The velocity is not finite.");
-  wMc_ = wMc_ * expSE3(v * dt);
+  const Pose motion = robot_.advance(v, dt);
+  travel_m_ += motion.translation().norm();
+  wMc_ = wMc_ * motion;
 }
 
 std::optional<PoseError> SimulatedPlant::poseError() const { return histvs::poseError(cdMc()); }

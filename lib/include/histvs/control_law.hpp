@@ -15,7 +15,11 @@ enum class ControlLaw : int {
 
 struct ControlOptions {
   ControlLaw law = ControlLaw::levenberg_marquardt;
-  double lambda = 25.0;  // gain, 1/s; lambda dt = 1 at the paper's 25 Hz
+  // Gain, 1/s. lambda dt = 0.3 at 25 Hz: the loop converges with 0, 1 or 2
+  // periods of delay the servo is not told of, with room for an
+  // interaction matrix 1.5 times off (docs/derivation.md [delay-stability]);
+  // the paper's 25 (lambda dt = 1, deadbeat) oscillates a frame late.
+  double lambda = 7.5;
   double mu = 1e-3;      // LM damping; larger is closer to steepest descent
   // ViSP's photometric example lowers mu once, after a number of iterations:
   // mu becomes mu_final from iteration mu_switch_iteration on (-1: never).

@@ -6,7 +6,9 @@
 // photometric law. The named methods (methodNames()) are what the CLI, the
 // studies and the bindings call by name; a Method is also an ordinary
 // struct to build or edit by hand.
+#include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -50,6 +52,9 @@ struct Stage {
   CombinedServoOptions combined;
   // What the stage's images, desired and current, go through first.
   Preprocessing preprocessing;
+  // This stage's velocity law in place of the method's (Method::control):
+  // histvs's finishing stages damp less than its histogram stages.
+  std::optional<ControlOptions> control;
 
   void validate() const;
   // "histogram", "photometric", "blurred histogram", "normalised photometric", ...
@@ -69,12 +74,18 @@ struct SwitchRule {
   void validate() const;
 };
 
+// A finishing stage of histvs's methods (photometric or zncc): its own law
+// with the method's gain and less damping (mu 1e-5) than the histogram
+// stages', for the weakly observed motions a photometric error resolves
+// near the goal (docs/real-robot.md).
+Stage finishingStage(StageKind kind);
+
 struct Method {
   // The registry name it was built from, or "custom".
   std::string name = "kernel-photometric";
   // Default: histvs's own method, the kernel-form histogram law (cos^2
   // windows, bin residuals) then the photometric finish.
-  std::vector<Stage> stages{Stage{StageKind::histogram}, Stage{StageKind::photometric}};
+  std::vector<Stage> stages{Stage{StageKind::histogram}, finishingStage(StageKind::photometric)};
   ControlOptions control;
   SwitchRule switch_rule;
 
@@ -97,6 +108,8 @@ std::string methodDescription(const std::string& name);
 // "  name: description" lines for every method, for help texts.
 std::string describeMethods();
 
+// Applies `edit` to every law of the method: its own and each stage's (Stage::control).
+void editLaws(Method& m, const std::function<void(ControlOptions&)>& edit);
 // Sets the depth mode of every stage.
 void setDepthMode(Method& m, DepthMode mode);
 // Sets every stage's occlusion-edge radii (DepthEdgeOptions::edge_radius and

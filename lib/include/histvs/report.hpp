@@ -24,6 +24,8 @@ nlohmann::json toJson(const SwitchRule& r);
 nlohmann::json toJson(const Method& m);
 nlohmann::json toJson(const StopRules& r);
 nlohmann::json toJson(const LoopOptions& o);
+nlohmann::json toJson(const VelocityLimits& l);  // a bound per component, null where none
+nlohmann::json toJson(const RobotModel& r);
 // The servo's set-up and state: method (or stage names), law, rules,
 // current stage, status and the iterations at which stages switched.
 nlohmann::json toJson(const Servo& s);

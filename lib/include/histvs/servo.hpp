@@ -25,6 +25,7 @@
 #include "histvs/control_law.hpp"
 #include "histvs/method.hpp"
 #include "histvs/names.hpp"
+#include "histvs/robot_model.hpp"
 #include "histvs/servo_feature.hpp"
 #include "histvs/texture_coverage.hpp"
 
@@ -77,8 +78,11 @@ struct StopRules {
 
 struct ServoStep {
   // The camera velocity (v, w) in the camera frame to send to the robot;
-  // zero once the servo has stopped.
+  // zero once the servo has stopped. Within the robot's limits when the
+  // servo knows them (RobotModel::limits).
   Vector6d velocity = Vector6d::Zero();
+  // What the velocity law asked for, before the limits.
+  Vector6d requested = Vector6d::Zero();
   ServoStatus status = ServoStatus::running;
   // A sentence on what happened, for every status but running (empty then).
   std::string message;
@@ -92,10 +96,14 @@ struct ServoStep {
 class Servo {
  public:
   // The stages, law and switch rule of a method, at an image size and camera.
-  Servo(const Method& method, const CameraParameters& camera, int width, int height, const StopRules& stop = {});
+  // `robot` is what the servo knows of the robot that applies its velocities:
+  // told a delay, it compensates it; told limits, it keeps its output within
+  // them (robot_model.hpp).
+  Servo(const Method& method, const CameraParameters& camera, int width, int height, const StopRules& stop = {},
+        const RobotModel& robot = {});
   // Stages of your own (at least one, none null), in the order they run.
   Servo(std::vector<std::unique_ptr<ServoFeature>> stages, const ControlOptions& control, const SwitchRule& rule,
-        const StopRules& stop = {}, const std::string& name = "custom");
+        const StopRules& stop = {}, const std::string& name = "custom", const RobotModel& robot = {});
 
   // Sets the goal and (re)starts the servo: stage 0, iteration 0, the law's
   // state cleared. The caller's buffers may change afterwards.
@@ -119,22 +127,33 @@ class Servo {
   const std::string& name() const { return name_; }
   // The method the servo was built from (none for stages of your own).
   const std::optional<Method>& method() const { return method_; }
-  const ControlOptions& control() const { return law_.options(); }
+  // The velocity law of a stage (its own, Stage::control, or the method's);
+  // by default the current stage's.
+  const ControlOptions& control(int stage = -1) const;
   const SwitchRule& switchRule() const { return rule_; }
   const StopRules& stopRules() const { return stop_; }
+  const RobotModel& robot() const { return robot_; }
 
  private:
   void finish(ServoStep& out, ServoStatus status, std::string message);
   void advance(int iteration, ServoStep& out, const char* why);
+  // laws: one for every stage, or one per stage.
+  Servo(std::vector<std::unique_ptr<ServoFeature>> stages, const std::vector<ControlOptions>& laws,
+        const SwitchRule& rule, const StopRules& stop, const std::string& name, const RobotModel& robot);
   void resetStageHistory();
   bool stalled() const;
+  Vector6d pendingMotion() const;
 
   std::optional<Method> method_;
   std::string name_;
   std::vector<std::unique_ptr<ServoFeature>> stages_;
-  VelocityLaw law_;
+  std::vector<VelocityLaw> laws_;  // one per stage
   SwitchRule rule_;
   StopRules stop_;
+  RobotModel robot_;
+  // The velocities sent, the latest first, as many as the delay keeps
+  // pending (docs/derivation.md [delay-predictor]).
+  std::vector<Vector6d> sent_;
   bool has_desired_ = false;
   double z_ = 1.0;
   double desired_untextured_ = 0;

@@ -35,6 +35,9 @@ struct CompareOptions {
   // Every run with a colour camera (Scene::colour): the scenario's scene in
   // colour, the default texture the colour Klimt.
   bool colour = false;
+  // The robot of every run, what its servo is told of it, and its
+  // calibration errors (docs/real-robot.md); ideal by default.
+  RobotSetup robot;
 
   void validate() const;
 };

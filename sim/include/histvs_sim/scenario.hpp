@@ -13,6 +13,7 @@
 #include "histvs_sim/perturbation.hpp"
 #include "histvs_sim/planar_renderer.hpp"
 #include "histvs_sim/raycast/raycast_renderer.hpp"
+#include "histvs_sim/robot_setup.hpp"
 
 namespace histvs::sim {
 
@@ -60,6 +61,9 @@ struct Scenario {
   LoopOptions loop;
   // Occluder, lighting change and sensor noise on the current images.
   Perturbations perturb;
+  // The robot that carries the camera (ideal by default), what the servo is
+  // told of it, and what it is given of the camera and the depth.
+  RobotSetup robot;
 };
 
 std::vector<std::string> scenarioNames();

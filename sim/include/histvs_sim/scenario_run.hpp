@@ -15,6 +15,7 @@ struct ScenarioRun {
   cv::Mat desired, initial, final_image;  // final_image: the last observed frame, as the servo saw it
   nlohmann::json servo;  // histvs::toJson(Servo) at the end of the run
   std::string texture;   // the texture actually used (a path or "procedural")
+  double travel_m = 0;   // the camera centre's path length (SimulatedPlant::travel)
 };
 
 // The renderer of a scene; `label` receives the texture path, the word

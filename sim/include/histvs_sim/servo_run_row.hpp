@@ -13,7 +13,8 @@
 namespace histvs::sim {
 
 // run, draw, method, the initial offset (tx..rz and its size), success,
-// precise, iterations, switch_iteration, final errors, stop_reason.
+// precise, iterations, switch_iteration, final errors, stop_reason, and the
+// camera centre's path length (travel_m).
 StudyRow servoRunRow(int id, int draw, const std::string& method, const Scenario& s, const ScenarioRun& run);
 
 // A number as the CSV files write it (9 significant digits).

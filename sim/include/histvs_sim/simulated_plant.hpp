@@ -8,6 +8,7 @@
 
 #include "histvs_sim/perturbation.hpp"
 #include "histvs_sim/scene_renderer.hpp"
+#include "histvs_sim/simulated_robot.hpp"
 
 namespace histvs::sim {
 
@@ -29,11 +30,17 @@ class SimulatedPlant : public Plant {
   Frame observe() override;
   // Occluder, lighting and noise for the frames observe() returns from now on.
   void setPerturbations(const Perturbations& p);
+  // The robot that applies the velocities from now on (ideal by default).
+  void setRobot(const RobotOptions& r);
+  // The robot moves the camera for dt (its period, jittered if it jitters).
   void actuate(const Vector6d& v, double dt) override;
   std::optional<PoseError> poseError() const override;
 
   Pose cMo() const { return wMc_.inverse(); }
   Pose cdMc() const { return cdMo_ * wMc_; }
+  // The length of the camera centre's path so far, period by period (m).
+  double travel() const { return travel_m_; }
+  const SimulatedRobot& robot() const { return robot_; }
   // The image and depth at an arbitrary pose, with this plant's scene and
   // camera. A pixel that sees nothing shows the renderer's uniform
   // background and has depth +inf: nothing there, as far as motion goes
@@ -51,6 +58,8 @@ class SimulatedPlant : public Plant {
   double constant_z_;
   Rendering rendering_;
   Perturbations perturbations_;
+  SimulatedRobot robot_;
+  double travel_m_ = 0;
   cv::Mat occluder_face_;
   int frames_ = 0;
 };

@@ -1,0 +1,22 @@
+#pragma once
+// The options that set the robot's side of a run (sim/robot_setup.hpp),
+// shared by histvs servo and histvs study compare.
+#include <CLI/CLI.hpp>
+#include <memory>
+
+#include "histvs_sim/robot_setup.hpp"
+
+namespace histvs::cli {
+
+struct RobotArgs {
+  sim::RobotSetup setup;
+  // --compensate-delay: the servo is told the robot's own delay.
+  bool compensate = false;
+  // The set-up with --compensate-delay resolved; throws InvalidArgument
+  // naming the bad option.
+  sim::RobotSetup resolved() const;
+};
+
+void addRobotOptions(CLI::App* c, const std::shared_ptr<RobotArgs>& a);
+
+}  // namespace histvs::cli
