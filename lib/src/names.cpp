@@ -107,9 +107,10 @@ struct Table<ServoStatus> {
   static constexpr const char* what = "servo status";
   static constexpr Spelling<ServoStatus> rows[] = {
       {ServoStatus::running, "running"},       {ServoStatus::stage_switched, "stage-switched"},
-      {ServoStatus::converged, "converged"},   {ServoStatus::stalled, "stalled"},
-      {ServoStatus::scene_lost, "scene-lost"}, {ServoStatus::iteration_limit, "iteration-limit"},
-      {ServoStatus::failed, "failed"}};
+      {ServoStatus::gain_lowered, "gain-lowered"}, {ServoStatus::converged, "converged"},
+      {ServoStatus::stalled, "stalled"},       {ServoStatus::scene_lost, "scene-lost"},
+      {ServoStatus::iteration_limit, "iteration-limit"}, {ServoStatus::failed, "failed"},
+      {ServoStatus::oscillating, "oscillating"}};
 };
 
 template <class E>

@@ -170,7 +170,12 @@ nlohmann::json toJson(const StopRules& r) {
           {"texture_tile", r.texture.tile},
           {"texture_max_range", r.texture.max_range},
           {"lost_rising_iterations", r.lost_rising_iterations},
-          {"lost_rising_ratio", r.lost_rising_ratio}};
+          {"lost_rising_ratio", r.lost_rising_ratio},
+          {"oscillation",
+           {{"window", r.oscillation.window},
+            {"correlation", r.oscillation.correlation},
+            {"amplitude", r.oscillation.amplitude},
+            {"max_reductions", r.oscillation.max_reductions}}}};
 }
 
 nlohmann::json toJson(const LoopOptions& o) {

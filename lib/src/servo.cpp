@@ -8,7 +8,20 @@
 
 namespace histvs {
 
-bool isFinal(ServoStatus s) { return s != ServoStatus::running && s != ServoStatus::stage_switched; }
+bool isFinal(ServoStatus s) {
+  return s != ServoStatus::running && s != ServoStatus::stage_switched && s != ServoStatus::gain_lowered;
+}
+
+void OscillationRule::validate() const {
+  if (window != 0 && (window < 8 || window > 512))
+    detail::fail("The oscillation rule's window must be 0 (off) or 8..512 steps, got ", window, ".");
+  if (!(std::isfinite(correlation) && correlation >= -1 && correlation < 0))
+    detail::fail("The oscillation rule's correlation must be in [-1, 0), got ", correlation, ".");
+  if (!(std::isfinite(amplitude) && amplitude >= 0))
+    detail::fail("The oscillation rule's amplitude must be finite and non-negative, got ", amplitude, ".");
+  if (max_reductions < 0 || max_reductions > 16)
+    detail::fail("The oscillation rule's max_reductions must be in 0..16, got ", max_reductions, ".");
+}
 
 void StopRules::validate() const {
   if (max_iterations < 1) detail::fail("max_iterations must be at least 1, got ", max_iterations, ".");
@@ -27,6 +40,7 @@ void StopRules::validate() const {
     detail::fail("lost_rising_iterations must be non-negative, got ", lost_rising_iterations, ".");
   if (!(std::isfinite(lost_rising_ratio) && lost_rising_ratio >= 1))
     detail::fail("lost_rising_ratio must be finite and at least 1, got ", lost_rising_ratio, ".");
+  oscillation.validate();
 }
 
 namespace {
@@ -78,6 +92,7 @@ Servo::Servo(std::vector<std::unique_ptr<ServoFeature>> stages, const std::vecto
   sent_.assign(static_cast<std::size_t>(std::ceil(robot_.delay_frames)) + 1, Vector6d::Zero());
   switch_iterations_.assign(stages_.size() - 1, -1);
   recent_.assign(static_cast<std::size_t>(stop_.stall_iterations), 0.0);
+  motion_.assign(static_cast<std::size_t>(stop_.oscillation.window), Vector6d::Zero());
 }
 
 std::string Servo::stageName(int stage) const {
@@ -114,6 +129,10 @@ void Servo::setDesired(const Frame& desired) {
   slow_switch_ = slow_stop_ = 0;
   for (VelocityLaw& l : laws_) l.reset();
   std::fill(sent_.begin(), sent_.end(), Vector6d::Zero());
+  motion_next_ = 0;
+  motion_count_ = 0;
+  gain_scale_ = 1;
+  reductions_ = 0;
   resetStageHistory();
 }
 
@@ -143,6 +162,45 @@ bool Servo::stalled() const {
   if (w == 0 || stage_count_ < 2 * w) return false;
   const double recent = *std::min_element(recent_.begin(), recent_.end());
   return recent > (1.0 - stop_.stall_ratio) * older_min_;
+}
+
+// docs/derivation.md [oscillation-rule].
+int Servo::oscillationLag() const {
+  const std::size_t w = motion_.size();
+  if (w == 0 || motion_count_ < static_cast<int>(w)) return 0;
+  const auto at = [&](std::size_t k) -> const Vector6d& { return motion_[(motion_next_ + k) % w]; };  // k-th oldest
+  double den = 0;
+  for (const Vector6d& x : motion_) den += x.squaredNorm();
+  if (!(std::sqrt(den / static_cast<double>(w)) * robot_.period_s > stop_.oscillation.amplitude)) return 0;
+  double lowest = 0;
+  int lag = 0;
+  for (std::size_t L = 1; L <= w / 2; ++L) {
+    double num = 0;
+    for (std::size_t k = L; k < w; ++k) num += at(k).dot(at(k - L));
+    if (num / den < lowest) {
+      lowest = num / den;
+      lag = static_cast<int>(L);
+    }
+  }
+  return lowest < stop_.oscillation.correlation ? lag : 0;
+}
+
+// Reversals every `lag` steps: a period of 2 lag frames, which a loop with d
+// periods of delay at its stability bound has for lag = 2 d + 1
+// (docs/derivation.md [delay-stability]).
+std::string Servo::oscillationAdvice(int lag) const {
+  const int delay = std::max(0, (lag - 1) / 2);
+  const double g = laws_[static_cast<std::size_t>(stage_)].options().lambda * gain_scale_ * robot_.period_s;
+  const double bound = 2 * std::sin(M_PI / (2 * (2 * std::max(delay, 1) + 1)));
+  char buf[640];
+  std::snprintf(buf, sizeof buf,
+                "the velocity reversed every %d steps or so (a period of about %d frames), which points to about %d "
+                "period(s) of delay the servo is not told of, or a gain too high for the delay: lambda dt is %.3g, "
+                "and with %d period(s) of delay the loop needs lambda dt below %.2f divided by how far the "
+                "interaction matrix is off. Tell the servo the robot's delay (RobotModel::delay_frames, "
+                "--compensate-delay) or lower lambda",
+                lag, 2 * lag, delay, g, std::max(delay, 1), bound);
+  return buf;
 }
 
 void Servo::finish(ServoStep& out, ServoStatus status, std::string message) {
@@ -198,8 +256,9 @@ ServoStep Servo::step(const Frame& frame) {
   NormalEquations predicted = ne;
   if (robot_.delay_frames > 0) predicted.g += ne.H * pendingMotion();
   VelocityLaw& law = laws_[static_cast<std::size_t>(stage_)];
-  const Vector6d requested = law.step(predicted, it, stage_);
+  const Vector6d requested = gain_scale_ * law.step(predicted, it, stage_);
   out.mu = law.mu();
+  out.gain_scale = gain_scale_;
   out.requested = requested;
   // What the robot will apply: within its limits, keeping the direction.
   const Vector6d v = robot_.limits.any() ? limitVelocity(requested, sent_.front(), robot_.period_s, robot_.limits)
@@ -220,6 +279,13 @@ ServoStep Servo::step(const Frame& frame) {
       older_min_ = stage_count_ == static_cast<long>(recent_.size()) ? leaving : std::min(older_min_, leaving);
     recent_[recent_next_] = e;
     recent_next_ = (recent_next_ + 1) % recent_.size();
+  }
+  if (!motion_.empty()) {
+    Vector6d x = v;
+    x.head<3>() /= z_;
+    motion_[motion_next_] = x;
+    motion_next_ = (motion_next_ + 1) % motion_.size();
+    ++motion_count_;
   }
   rising_ = stage_count_ > 0 && e > previous_error_ ? rising_ + 1 : 0;
   stage_best_ = stage_count_ == 0 ? e : std::min(stage_best_, e);
@@ -257,6 +323,12 @@ ServoStep Servo::step(const Frame& frame) {
       } else if (settled) {
         finish(out, ServoStatus::converged,
                format("|v| stayed below %.3g for %.0f iterations.", stop_.velocity, stop_.velocity_patience));
+      } else if (const int lag = oscillationLag()) {
+        finish(out, ServoStatus::oscillating,
+               format("The feature error improved by less than %.3g%% over the last %.0f iterations while the "
+                      "velocity oscillated: ",
+                      100 * stop_.stall_ratio, stop_.stall_iterations) +
+                   oscillationAdvice(lag) + ".");
       } else {
         finish(out, ServoStatus::stalled,
                format("The feature error improved by less than %.3g%% over the last %.0f iterations.",
@@ -264,9 +336,25 @@ ServoStep Servo::step(const Frame& frame) {
       }
     }
   }
-  if (!out.finished() && iteration_ >= stop_.max_iterations)
+  if (!out.finished() && iteration_ >= stop_.max_iterations) {
+    const int lag = oscillationLag();
     finish(out, ServoStatus::iteration_limit,
-           format("The iteration limit (%.0f) was reached.", stop_.max_iterations));
+           format("The iteration limit (%.0f) was reached", stop_.max_iterations) +
+               (lag ? " while the velocity oscillated: " + oscillationAdvice(lag) : std::string()) + ".");
+  }
+  // An oscillation that the gain can still be lowered for: halve it, and
+  // watch a whole new window before judging again.
+  if (out.status == ServoStatus::running && reductions_ < stop_.oscillation.max_reductions) {
+    if (const int lag = oscillationLag()) {
+      gain_scale_ *= 0.5;
+      ++reductions_;
+      motion_count_ = 0;
+      out.status = ServoStatus::gain_lowered;
+      out.message = "The velocity oscillated, reversing every " + std::to_string(lag) +
+                    " steps or so: the gain is halved (to " + format("%.3g", gain_scale_) +
+                    " times the law's) from the next step on.";
+    }
+  }
   std::rotate(sent_.rbegin(), sent_.rbegin() + 1, sent_.rend());
   sent_.front() = out.velocity;
   status_ = out.status;

@@ -468,6 +468,12 @@ void addRuleOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
                [](S& s, const double& v) { s.stop.lost_untextured = v; });
   edit<int>(c, a, "--lost-rising", "Scene lost when the feature error rises this many iterations in a row (0: never)",
             [](S& s, const int& v) { s.stop.lost_rising_iterations = v; });
+  edit<int>(c, a, "--oscillation-window",
+            "Steps over which an oscillating velocity is recognised (0: never; docs/derivation.md [oscillation-rule])",
+            [](S& s, const int& v) { s.stop.oscillation.window = v; });
+  edit<int>(c, a, "--max-gain-reductions",
+            "Times the servo may halve its gain when the velocity oscillates (0: it only reports the oscillation)",
+            [](S& s, const int& v) { s.stop.oscillation.max_reductions = v; });
   edit<double>(c, a, "--dt", "Sampling time (s)", [](S& s, const double& v) { s.loop.dt = v; });
 }
 

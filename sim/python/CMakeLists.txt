@@ -12,6 +12,7 @@ pybind11_add_module(_histvs MODULE NO_EXTRAS
   geometry.cpp
   features.cpp
   laws.cpp
+  robot.cpp
   methods.cpp
   servo.cpp
   loop.cpp

@@ -137,8 +137,8 @@ void copyable(py::class_<T, Extra...>& c) {
 // The servo as Python sees it: histvs::Servo with the camera and image size
 // it was built for, so that frames are checked against them.
 struct PyServo {
-  PyServo(const Method& method, const CameraParameters& c, int w, int h, const StopRules& stop)
-      : servo(method, c, w, h, stop), camera(c), width(w), height(h) {}
+  PyServo(const Method& method, const CameraParameters& c, int w, int h, const StopRules& stop, const RobotModel& robot)
+      : servo(method, c, w, h, stop, robot), camera(c), width(w), height(h) {}
   Servo servo;
   CameraParameters camera;
   int width, height;
@@ -165,6 +165,7 @@ std::shared_ptr<PyRenderer> rendererOf(const sim::Scene& scene);
 void bindGeometry(py::module_& m);   // camera, poses
 void bindFeatures(py::module_& m);   // HistogramGrid, Matusita, Photometric, features
 void bindLaws(py::module_& m);       // ControlOptions, velocity, VelocityLaw
+void bindRobot(py::module_& m);      // VelocityLimits, RobotModel, the simulated robot and calibration errors
 void bindMethods(py::module_& m);    // Stage, Method, the registry
 void bindServo(py::module_& m);      // StopRules, Servo, Step
 void bindLoop(py::module_& m);       // LoopOptions, run_servo, Python plants

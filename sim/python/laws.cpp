@@ -7,9 +7,11 @@ namespace histvs::python {
 
 void bindLaws(py::module_& m) {
   py::class_<ControlOptions> c(m, "ControlOptions", "A velocity law, its gain and its damping schedule.");
-  c.def(py::init<>(), "Levenberg-Marquardt, lambda = 25, mu = 1e-3 (the paper's).")
+  c.def(py::init<>(), "Levenberg-Marquardt, lambda = 7.5 (lambda dt = 0.3 at 25 Hz), mu = 1e-3.")
       .def_readwrite("law", &ControlOptions::law, "'gauss-newton' or 'levenberg-marquardt'.")
-      .def_readwrite("lambda_", &ControlOptions::lambda, "Gain, 1/s (lambda dt = 1 at 25 Hz). C++: lambda.")
+      .def_readwrite("lambda_", &ControlOptions::lambda,
+                     "Gain, 1/s (docs/derivation.md [delay-stability]: lambda dt = 0.3 holds with 0 to 2 periods of "
+                     "delay). C++: lambda.")
       .def_readwrite("mu", &ControlOptions::mu, "LM damping; larger is closer to steepest descent.")
       .def_readwrite("mu_switch_iteration", &ControlOptions::mu_switch_iteration,
                      "mu becomes mu_final from this iteration on (-1: never), as ViSP's photometric example does.")
@@ -30,7 +32,8 @@ void bindLaws(py::module_& m) {
         py::gil_scoped_release nogil;
         return velocity(H, g, law, lambda, mu);
       },
-      py::arg("H"), py::arg("g"), py::arg("law") = ControlLaw::levenberg_marquardt, py::arg("lambda_") = 25.0,
+      py::arg("H"), py::arg("g"), py::arg("law") = ControlLaw::levenberg_marquardt,
+      py::arg("lambda_") = ControlOptions{}.lambda,
       py::arg("mu") = 1e-3,
       "The camera velocity (vx, vy, vz, wx, wy, wz) for normal equations H (6 x 6) and g (6): "
       "-lambda H^+ g (gauss-newton) or -lambda (H + mu diag(H))^-1 g (levenberg-marquardt). Raises ValueError if "

@@ -157,6 +157,9 @@ void bindMethod(py::module_& m) {
       .def_readwrite("colour", &Stage::colour, "ColourServoOptions, read when kind is 'colour'.")
       .def_readwrite("combined", &Stage::combined, "CombinedServoOptions, read when kind is 'combined'.")
       .def_readwrite("preprocessing", &Stage::preprocessing, "The stage's Preprocessing.")
+      .def_readwrite("control", &Stage::control,
+                     "This stage's ControlOptions in place of the method's, or None (histvs's finishing stages damp "
+                     "with mu 1e-5).")
       .def("validate", &Stage::validate, "Raises ValueError naming the first bad field.")
       .def("name", &Stage::name, "'histogram', 'photometric', 'blurred histogram', 'normalised photometric', ...")
       .def("to_json", [](const Stage& st) { return toPython(toJson(st)); }, "Every option, as a dict.")
@@ -166,6 +169,17 @@ void bindMethod(py::module_& m) {
   py::bind_vector<std::vector<Stage>>(m, "StageList",
                                       "A method's stages, in the order they run; items are the stages themselves "
                                       "(editing one edits the method).");
+
+  m.def("finishing_stage", &finishingStage, py::arg("kind"),
+        "A finishing stage of histvs's methods ('photometric' or 'zncc'): its own law, with mu 1e-5.");
+  m.def(
+      "edit_laws",
+      [](Method& method, const py::function& edit) {
+        editLaws(method, [&](ControlOptions& c) { edit(py::cast(&c, py::return_value_policy::reference)); });
+      },
+      py::arg("method"), py::arg("edit"),
+      "Calls edit(options) on every law of the method, its own and each stage's, to change them in place "
+      "(e.g. the gain of every stage).");
 
   py::class_<SwitchRule> r(m, "SwitchRule",
                            "When the servo moves to the next stage: |v|/Z and |w| below these for `patience` "

@@ -32,6 +32,7 @@ PYBIND11_MODULE(_histvs, m) {
   hp::bindGeometry(m);
   hp::bindFeatures(m);
   hp::bindLaws(m);
+  hp::bindRobot(m);
   hp::bindMethods(m);
   hp::bindServo(m);
   hp::bindLoop(m);

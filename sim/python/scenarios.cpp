@@ -126,6 +126,9 @@ void bindScene(py::module_& m) {
       .def_readwrite("stop", &sim::Scenario::stop, "The StopRules.")
       .def_readwrite("loop", &sim::Scenario::loop, "The LoopOptions.")
       .def_readwrite("perturb", &sim::Scenario::perturb, "The Perturbations of the current images.")
+      .def_readwrite("robot", &sim::Scenario::robot,
+                     "The RobotSetup: the robot that carries the camera, what the servo is told of it, its "
+                     "calibration errors.")
       .def("__repr__", [](const sim::Scenario& x) { return "Scenario('" + x.name + "': " + x.description + ")"; });
   copyable(sc);
 
@@ -143,7 +146,8 @@ void bindScene(py::module_& m) {
           "The last frame the servo saw, uint8.")
       .def_property_readonly(
           "servo", [](const sim::ScenarioRun& r) { return toPython(r.servo); }, "The servo's set-up and state, a dict.")
-      .def_readonly("texture", &sim::ScenarioRun::texture, "The texture used: a path, 'procedural' or the scene's name.");
+      .def_readonly("texture", &sim::ScenarioRun::texture, "The texture used: a path, 'procedural' or the scene's name.")
+      .def_readonly("travel_m", &sim::ScenarioRun::travel_m, "The camera centre's path length, m.");
 
   m.def(
       "run_scenario",
@@ -187,9 +191,10 @@ void bindPlant(py::module_& m) {
             auto p = std::make_unique<sim::SimulatedPlant>(r->make(), r->camera, r->width, r->height, poseFromVector(d),
                                                            poseFromVector(s.init), s.scene.constant_z);
             p->setPerturbations(s.perturb);
+            p->setRobot(s.robot.robot);
             return p;
           },
-          py::arg("scenario"), "The plant runScenario builds for a scenario, with its perturbations.")
+          py::arg("scenario"), "The plant runScenario builds for a scenario, with its perturbations and its robot.")
       .def(
           "observe",
           [](py::object self) {
@@ -228,6 +233,9 @@ void bindPlant(py::module_& m) {
           py::arg("pose"), "(image, depth) at an arbitrary pose cMo, new arrays.")
       .def("set_perturbations", &sim::SimulatedPlant::setPerturbations, py::arg("perturbations"),
            "Occluder, lighting and noise for the frames observe() returns from now on.")
+      .def("set_robot", &sim::SimulatedPlant::setRobot, py::arg("robot"),
+           "The RobotOptions of the robot that applies the velocities from now on (delay, limits, noise, jitter).")
+      .def_property_readonly("travel", &sim::SimulatedPlant::travel, "The camera centre's path length so far, m.")
       .def("describe", [](const sim::SimulatedPlant& p) { return p.renderer().describe(); }, "The renderer and scene.");
 }
 

@@ -33,6 +33,20 @@ void bindStopRules(py::module_& m) {
       "The fraction in [0, 1] of an image's whole tiles without texture (the scene-lost rule's measure, "
       "docs/derivation.md [scene-lost]).");
 
+  py::class_<OscillationRule> o(m, "OscillationRule",
+                                "When the velocity oscillates, and how many times the servo halves its gain then "
+                                "(docs/derivation.md [oscillation-rule]).");
+  o.def(py::init<>(), "A window of 36 steps, correlation -0.6, amplitude 1e-4, at most 3 halvings.")
+      .def_readwrite("window", &OscillationRule::window, "Steps the rule looks at (0: never).")
+      .def_readwrite("correlation", &OscillationRule::correlation,
+                     "The velocity oscillates when its autocorrelation at some lag falls below this ...")
+      .def_readwrite("amplitude", &OscillationRule::amplitude,
+                     "... and its motion per period exceeds this (a fraction of Z, or radians).")
+      .def_readwrite("max_reductions", &OscillationRule::max_reductions,
+                     "Times the gain may be halved; after that, a stall is reported as 'oscillating'.")
+      .def("validate", &OscillationRule::validate, "Raises ValueError naming the bad field.");
+  copyable(o);
+
   py::class_<StopRules> s(m, "StopRules",
                           "When the servo stops: converged, stalled, scene lost, iteration limit "
                           "(docs/derivation.md [stop-rules], [scene-lost]).");
@@ -51,6 +65,7 @@ void bindStopRules(py::module_& m) {
       .def_readwrite("lost_rising_iterations", &StopRules::lost_rising_iterations,
                      "Scene lost when the error rose at each of this many iterations (0: never) ...")
       .def_readwrite("lost_rising_ratio", &StopRules::lost_rising_ratio, "... and stands above this times its best.")
+      .def_readwrite("oscillation", &StopRules::oscillation, "The OscillationRule.")
       .def("validate", &StopRules::validate, "Raises ValueError naming the first bad field.")
       .def("to_json", [](const StopRules& r) { return toPython(toJson(r)); }, "Every rule, as a dict.");
   copyable(s);
@@ -62,14 +77,19 @@ void bindStep(py::module_& m) {
           "velocity", [](const ServoStep& s) { return Vector6d(s.velocity); },
           "The camera velocity (vx, vy, vz, wx, wy, wz) to send, m/s and rad/s, camera frame (a new float64 "
           "array of 6); zero once the servo has stopped.")
+      .def_property_readonly(
+          "requested", [](const ServoStep& s) { return Vector6d(s.requested); },
+          "What the velocity law asked for, before the robot's limits (a new float64 array of 6).")
       .def_readonly("status", &ServoStep::status,
-                    "'running', 'stage-switched', or a final one: 'converged', 'stalled', 'scene-lost', "
-                    "'iteration-limit', 'failed'.")
+                    "'running', 'stage-switched', 'gain-lowered', or a final one: 'converged', 'stalled', "
+                    "'oscillating', 'scene-lost', 'iteration-limit', 'failed'.")
       .def_readonly("message", &ServoStep::message, "A sentence on what happened; empty while running.")
       .def_readonly("feature_error", &ServoStep::feature_error, "The stage's feature error at this frame.")
       .def_readonly("stage", &ServoStep::stage, "The stage that evaluated this frame (0-based).")
       .def_readonly("iteration", &ServoStep::iteration, "Steps before this one since set_desired.")
       .def_readonly("mu", &ServoStep::mu, "The LM damping this step used.")
+      .def_readonly("gain_scale", &ServoStep::gain_scale,
+                    "The factor on the law's gain this step used (halved when the velocity oscillates).")
       .def_property_readonly("finished", &ServoStep::finished, "Whether the status is final.")
       .def("__repr__", [](const ServoStep& s) {
         char buf[200];
@@ -83,13 +103,16 @@ void bindServoClass(py::module_& m) {
   py::class_<PyServo>(m, "Servo",
                       "A whole visual-servoing method behind two calls: set_desired(image), then step(image) per "
                       "frame, returning the velocity to send with a status (servo.hpp).")
-      .def(py::init([](py::handle method, const CameraParameters& camera, int width, int height, const StopRules& stop) {
-             return std::make_unique<PyServo>(methodOf(method), camera, width, height, stop);
+      .def(py::init([](py::handle method, const CameraParameters& camera, int width, int height, const StopRules& stop,
+                       const RobotModel& robot) {
+             return std::make_unique<PyServo>(methodOf(method), camera, width, height, stop, robot);
            }),
            py::arg("method") = "kernel-photometric", py::arg("camera") = CameraParameters{}, py::arg("width") = 320,
-           py::arg("height") = 240, py::arg("stop") = StopRules{},
+           py::arg("height") = 240, py::arg("stop") = StopRules{}, py::arg("robot") = RobotModel{},
            "The stages, law and switch rule of a method (a name or a Method), for images of width x height seen "
-           "by the camera. Raises ValueError on a bad method, camera, size or rule.")
+           "by the camera; `robot` is what it knows of the robot (RobotModel: told a delay, it compensates it; "
+           "told limits, it keeps its output within them). Raises ValueError on a bad method, camera, size, rule "
+           "or robot.")
       .def(
           "set_desired",
           [](PyServo& s, py::handle image, py::handle depth, double z, py::handle colour) {
@@ -136,11 +159,14 @@ void bindServoClass(py::module_& m) {
       .def_property_readonly(
           "method", [](const PyServo& s) { return *s.servo.method(); }, "The Method the servo was built from (a copy).")
       .def_property_readonly(
-          "control", [](const PyServo& s) { return s.servo.control(); }, "The law's ControlOptions (a copy).")
+          "control", [](const PyServo& s) { return s.servo.control(); },
+          "The current stage's ControlOptions (its own or the method's; a copy).")
       .def_property_readonly(
           "switch_rule", [](const PyServo& s) { return s.servo.switchRule(); }, "The SwitchRule (a copy).")
       .def_property_readonly(
           "stop_rules", [](const PyServo& s) { return s.servo.stopRules(); }, "The StopRules (a copy).")
+      .def_property_readonly(
+          "robot", [](const PyServo& s) { return s.servo.robot(); }, "The RobotModel (a copy).")
       .def_readonly("camera", &PyServo::camera, "The Camera.")
       .def_readonly("width", &PyServo::width, "Image width, pixels.")
       .def_readonly("height", &PyServo::height, "Image height, pixels.")

@@ -81,6 +81,8 @@ void bindOptions(py::module_& m) {
       .def_readwrite("scenario", &sim::CompareOptions::scenario, "The preset whose scene, camera and desired pose are used.")
       .def_readwrite("draws", &sim::CompareOptions::draws, "Random initial offsets.")
       .def_readwrite("colour", &sim::CompareOptions::colour, "Every run with a colour camera (Scene.colour).")
+      .def_readwrite("robot", &sim::CompareOptions::robot,
+                     "The RobotSetup of every run (delay, limits, what the servo is told, calibration errors).")
       .def_readwrite("seed", &sim::CompareOptions::seed, "Seed of the draws.")
       .def_readwrite("max_translation_m", &sim::CompareOptions::max_translation_m, "Translation uniform in a ball, m.")
       .def_readwrite("max_rotation_deg", &sim::CompareOptions::max_rotation_deg, "Rotation angle uniform up to this, deg.")

@@ -38,8 +38,8 @@ def test_methods_by_name_are_editable_values():
 
 def test_enums_are_the_library_spellings():
     sp = histvs.spellings()
-    assert sp["status"] == ["running", "stage-switched", "converged", "stalled", "scene-lost", "iteration-limit",
-                            "failed"]
+    assert sp["status"] == ["running", "stage-switched", "gain-lowered", "converged", "stalled", "scene-lost",
+                            "iteration-limit", "failed", "oscillating"]
     assert sp["control_law"] == ["gauss-newton", "levenberg-marquardt"]
     o = histvs.HistogramGridOptions()
     for w in sp["window"]:

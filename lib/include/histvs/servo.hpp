@@ -34,15 +34,36 @@ namespace histvs {
 enum class ServoStatus : int {
   running,          // the step ran; send its velocity
   stage_switched,   // the step ran and the next frame goes to the next stage
+  gain_lowered,     // the step ran; the velocity oscillated, so the gain is halved from the next step on
   converged,        // final: the velocity (or the feature error) fell below its tolerance
   stalled,          // final: the last stage's error stopped improving (how 8-bit runs end at the goal)
   scene_lost,       // final: the view has left the scene, or the error keeps growing
   iteration_limit,  // final: max_iterations steps taken
   failed,           // final: the normal equations or the velocity are not finite
+  oscillating,      // final: the error stopped improving while the velocity oscillated (docs/derivation.md [oscillation-rule])
 };
 
 // Whether a status ends the servo.
 bool isFinal(ServoStatus status);
+
+// When the velocity oscillates (docs/derivation.md [oscillation-rule]): a
+// loop with more delay than its gain allows (docs/derivation.md
+// [delay-stability]) sends velocities that keep reversing, with a period of
+// about 2 (2d + 1) frames for d periods of delay. Over the last `window`
+// steps, with x = (v / Z, w) and rho(L) = sum x_k . x_{k-L} / sum |x_k|^2,
+// the velocity oscillates when some lag L <= window / 2 has
+// rho(L) < correlation and the motion per period, rms |x| times the
+// robot's period, exceeds `amplitude` (a fraction of Z, or radians): a
+// noise floor reverses too, but by far less. The servo then halves its gain,
+// at most max_reductions times; after that, a stall is reported as
+// oscillating.
+struct OscillationRule {
+  int window = 36;  // 0: never
+  double correlation = -0.6;
+  double amplitude = 1e-4;
+  int max_reductions = 3;
+  void validate() const;
+};
 
 // When the servo stops (docs/derivation.md [stop-rules], [scene-lost]).
 struct StopRules {
@@ -71,6 +92,7 @@ struct StopRules {
   // lost_rising_ratio times its best in the stage.
   int lost_rising_iterations = 25;
   double lost_rising_ratio = 2.0;
+  OscillationRule oscillation;
 
   // Throws InvalidArgument naming the first bad field.
   void validate() const;
@@ -90,6 +112,7 @@ struct ServoStep {
   int stage = 0;      // the stage that evaluated this frame (0-based)
   int iteration = 0;  // steps before this one since setDesired
   double mu = 0;      // the LM damping this step used
+  double gain_scale = 1;  // the factor on the law's gain this step used (OscillationRule)
   bool finished() const { return isFinal(status); }
 };
 
@@ -143,6 +166,10 @@ class Servo {
   void resetStageHistory();
   bool stalled() const;
   Vector6d pendingMotion() const;
+  // The oscillation rule's test on the last window's velocities: the lag of
+  // the most negative correlation, or 0 when they do not oscillate.
+  int oscillationLag() const;
+  std::string oscillationAdvice(int lag) const;
 
   std::optional<Method> method_;
   std::string name_;
@@ -173,6 +200,13 @@ class Servo {
   // The scene-lost rule on the error.
   double stage_best_ = 0, previous_error_ = 0;
   int rising_ = 0;
+  // The oscillation rule: the last window's x = (v / Z, w) in a ring, how
+  // many since it was last cleared, and the gain's factor.
+  std::vector<Vector6d> motion_;
+  std::size_t motion_next_ = 0;
+  int motion_count_ = 0;
+  double gain_scale_ = 1;
+  int reductions_ = 0;
 };
 
 }  // namespace histvs
