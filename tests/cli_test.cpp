@@ -90,12 +90,50 @@ TEST(Cli, BadInputExitsWithTwoAndAMessage) {
       {"--method chromaticity-zncc", "Frame::colour"},
       {"--combine histogram", "two or more features, got 1"},
       {"--weighting desired-trace", "--weighting sets the combined stages"},
+      {"--delay -1", "delay"},
+      {"--delay 40", "delay"},
+      {"--max-velocity 0.2", "--max-velocity"},
+      {"--max-velocity 0.2,0", "positive"},
+      {"--max-acceleration 1,2,3", "--max-acceleration"},
+      {"--actuation-noise 2", "actuation noise"},
+      {"--period-jitter 1", "period jitter"},
+      {"--servo-delay 1 --compensate-delay", "give one"},
+      {"--focal-error 0.7", "focal"},
+      {"--principal-point-error 5", "--principal-point-error"},
+      {"--depth-error -1", "depth error"},
+      {"--oscillation-window 3", "window"},
+      {"--max-gain-reductions 99", "max_reductions"},
   };
   for (const auto& [args, needle] : cases) {
     const Result r = run("servo --quiet --max-iterations 2 --out " + out + " " + args);
     EXPECT_EQ(r.code, 2) << args << ": " << r.output;
     EXPECT_NE(r.output.find(needle), std::string::npos) << args << ": " << r.output;
   }
+}
+
+TEST(Cli, TheRobotsLoopFromTheCommandLine) {
+  // A frame late with ViSP's limits, told its delay, the servo converges and
+  // the report records the robot and what the servo was told.
+  const std::string out = tempDir("robot");
+  const Result r = run("servo --scenario paper-4dof --quiet --delay 1 --max-velocity visp --compensate-delay "
+                       "--max-acceleration 2,5 --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream js(std::filesystem::path(out) / "summary.json");
+  const nlohmann::json j = nlohmann::json::parse(js);
+  EXPECT_EQ(j["robot"]["delay_frames"], 1.0);
+  EXPECT_EQ(j["robot"]["servo_delay_frames"], 1.0);
+  EXPECT_EQ(j["robot"]["limits"]["velocity"][0], 0.2);
+  EXPECT_EQ(j["robot"]["limits"]["acceleration"][5], 5.0);
+  EXPECT_EQ(j["servo"]["robot"]["delay_frames"], 1.0);
+  EXPECT_EQ(j["servo"]["robot"]["limits"]["velocity"][3], 0.7);
+  EXPECT_GT(j["travel_m"].get<double>(), 0.0);
+  // The dry run resolves the same set-up.
+  const Result d = run("servo --scenario paper-4dof --dry-run --delay 2 --max-velocity 0.1,0.5");
+  ASSERT_EQ(d.code, 0) << d.output;
+  const nlohmann::json dj = nlohmann::json::parse(d.output);
+  EXPECT_EQ(dj["robot"]["delay_frames"], 2.0);
+  EXPECT_EQ(dj["robot"]["servo_delay_frames"], 0.0);
+  EXPECT_EQ(dj["robot"]["limits"]["velocity"][2], 0.1);
 }
 
 TEST(Cli, ColourScenesAndColourStagesFromTheCommandLine) {

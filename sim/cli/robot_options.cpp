@@ -7,6 +7,11 @@ namespace histvs::cli {
 
 sim::RobotSetup RobotArgs::resolved() const {
   sim::RobotSetup s = setup;
+  if (!max_velocity.empty()) s.robot.limits.velocity = parseBounds("--max-velocity", max_velocity, "m/s,rad/s");
+  if (!max_acceleration.empty())
+    s.robot.limits.acceleration = parseBounds("--max-acceleration", max_acceleration, "m/s^2,rad/s^2");
+  if (!principal_point.empty())
+    std::tie(s.calibration.u0_px, s.calibration.v0_px) = parseRealPair("--principal-point-error", principal_point);
   if (compensate) {
     if (s.servo_delay_frames != 0)
       detail::fail("Options --compensate-delay and --servo-delay both set the delay the servo is told; give one.");
@@ -21,18 +26,12 @@ void addRobotOptions(CLI::App* c, const std::shared_ptr<RobotArgs>& a) {
   c->add_option("--delay", a->setup.robot.delay_frames,
                 "Periods from a frame to the start of the velocity computed from it (fractions allowed; 0: at once)")
       ->group(group);
-  c->add_option_function<std::string>(
-       "--max-velocity",
-       [a](const std::string& v) { a->setup.robot.limits.velocity = parseBounds("--max-velocity", v, "m/s,rad/s"); },
-       "Velocity limits, the twist scaled as a whole as vpRobot does: T,R (each translation, each rotation; m/s, "
+  c->add_option("--max-velocity", a->max_velocity,
+                "Velocity limits, the twist scaled as a whole as vpRobot does: T,R (each translation, each rotation; m/s, "
        "rad/s), six values, or visp (0.2,0.7)")
       ->group(group);
-  c->add_option_function<std::string>(
-       "--max-acceleration",
-       [a](const std::string& v) {
-         a->setup.robot.limits.acceleration = parseBounds("--max-acceleration", v, "m/s^2,rad/s^2");
-       },
-       "Acceleration limits, the change scaled as a whole: T,R (m/s^2, rad/s^2) or six values")
+  c->add_option("--max-acceleration", a->max_acceleration,
+                "Acceleration limits, the change scaled as a whole: T,R (m/s^2, rad/s^2) or six values")
       ->group(group);
   c->add_option("--actuation-noise", a->setup.robot.actuation_noise,
                 "Relative error (sigma) of the robot on each velocity component it applies")
@@ -53,12 +52,8 @@ void addRobotOptions(CLI::App* c, const std::shared_ptr<RobotArgs>& a) {
   c->add_option("--focal-error", a->setup.calibration.focal,
                 "The servo's focal lengths are the renderer's times (1 + this)")
       ->group(group);
-  c->add_option_function<std::string>(
-       "--principal-point-error",
-       [a](const std::string& v) {
-         std::tie(a->setup.calibration.u0_px, a->setup.calibration.v0_px) = parseRealPair("--principal-point-error", v);
-       },
-       "The servo's principal point is the renderer's plus du,dv (px)")
+  c->add_option("--principal-point-error", a->principal_point,
+                "The servo's principal point is the renderer's plus du,dv (px)")
       ->group(group);
   c->add_option("--depth-error", a->setup.calibration.depth,
                 "The servo's constant depth is the true one times (1 + this)")

@@ -12,8 +12,11 @@ struct RobotArgs {
   sim::RobotSetup setup;
   // --compensate-delay: the servo is told the robot's own delay.
   bool compensate = false;
-  // The set-up with --compensate-delay resolved; throws InvalidArgument
-  // naming the bad option.
+  // The compound values as given, parsed by resolved() (after parsing, where
+  // a bad value is the command's error, not the parser's).
+  std::string max_velocity, max_acceleration, principal_point;
+  // The set-up with the compound values parsed and --compensate-delay
+  // resolved; throws InvalidArgument naming the bad option.
   sim::RobotSetup resolved() const;
 };
 
