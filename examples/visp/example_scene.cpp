@@ -15,7 +15,8 @@
 namespace {
 
 [[noreturn]] void usage(const std::string& why) {
-  std::fprintf(stderr, "%s\nusage: <example> [--init tx,ty,tz,rx,ry,rz] [--max-iterations N] [--out DIR]\n",
+  std::fprintf(stderr,
+               "%s\nusage: <example> [--init tx,ty,tz,rx,ry,rz] [--max-iterations N] [--delay D] [--out DIR]\n",
                why.c_str());
   std::exit(2);
 }
@@ -58,9 +59,11 @@ ExampleScene::ExampleScene(int argc, char** argv) {
     if (a == "--init") init = argv[++i];
     else if (a == "--out") out_ = argv[++i];
     else if (a == "--max-iterations") max_iterations_ = static_cast<int>(numbers(argv[++i], 1, a)[0]);
+    else if (a == "--delay") delay_ = static_cast<int>(numbers(argv[++i], 1, a)[0]);
     else usage("Unknown option " + a + ".");
   }
   if (max_iterations_ < 1) usage("Option --max-iterations must be at least 1.");
+  if (delay_ < 0 || delay_ > 16) usage("Option --delay must be 0..16 periods.");
 
   std::string images = vpIoTools::getViSPImagesDataPath();
   if (images.empty()) images = "/usr/share/visp-images-data/ViSP-images";
@@ -105,7 +108,13 @@ std::pair<double, double> ExampleScene::poseError() const {
 void ExampleScene::send(const vpColVector& v, double feature_error, int stage, const std::string& status) {
   const auto [t, r] = poseError();
   rows_.push_back({v, feature_error, t, r, stage, status});
-  robot_.setVelocity(vpRobot::CAMERA_FRAME, v);
+  pending_.push_back(v);
+  vpColVector applied(6, 0.0);
+  if (static_cast<int>(pending_.size()) > delay_) {
+    applied = pending_.front();
+    pending_.pop_front();
+  }
+  robot_.setVelocity(vpRobot::CAMERA_FRAME, applied);
   cMo_ = robot_.getPosition().inverse();
   for (const vpColVector& X : corners_)
     if ((cMo_ * X)[2] < 0.05) left_ = true;
@@ -135,7 +144,7 @@ int ExampleScene::finish(const std::string& method, const std::vector<std::strin
   json << "{\n  \"scenario\": \"ViSP photometric example\",\n  \"method\": {\"name\": \"" << method << "\", \"stages\": [";
   for (std::size_t i = 0; i < stages.size(); ++i) json << (i ? ", " : "") << "{\"kind\": \"" << stages[i] << "\"}";
   json << "]},\n  \"success\": " << (success ? "true" : "false") << ",\n  \"termination\": \"" << ended
-       << "\",\n  \"iterations\": " << rows_.size() << ",\n  \"initial_translation_error_m\": " << t0
+       << "\",\n  \"delay_frames\": " << delay_ << ",\n  \"iterations\": " << rows_.size() << ",\n  \"initial_translation_error_m\": " << t0
        << ",\n  \"initial_rotation_error_deg\": " << r0 << ",\n  \"final_translation_error_m\": " << t
        << ",\n  \"final_rotation_error_deg\": " << r << "\n}\n";
   writeAtomic(path("summary.json"), json.str());

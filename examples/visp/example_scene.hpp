@@ -7,7 +7,13 @@
 // histvs's format (so that scripts/plot_run.py draws its figure) and the
 // images.
 //
-//   <example> [--init tx,ty,tz,rx,ry,rz] [--max-iterations N] [--out DIR]
+//   <example> [--init tx,ty,tz,rx,ry,rz] [--max-iterations N] [--delay D] [--out DIR]
+//
+// The robot is ViSP's vpSimulatorCamera, which saturates every velocity with
+// vpRobot's limits (0.2 m/s, 0.7 rad/s); --delay D applies each velocity D
+// periods after the frame it was computed from, as a real robot's camera
+// and controller do (docs/real-robot.md), the robot holding still until the
+// first one arrives.
 //
 // A run whose camera has left the workspace (the plane no longer wholly in
 // front of it) ends there, reported as "left-workspace".
@@ -22,6 +28,7 @@
 #include <visp3/robot/vpImageSimulator.h>
 #include <visp3/robot/vpSimulatorCamera.h>
 
+#include <deque>
 #include <string>
 #include <vector>
 
@@ -63,6 +70,8 @@ class ExampleScene {
   vpSimulatorCamera robot_;
   vpImage<unsigned char> Id_, I_, initial_;
   int max_iterations_ = 1500;
+  int delay_ = 0;
+  std::deque<vpColVector> pending_;  // sent, not yet applied
   bool left_ = false;
   vpColVector corners_[4];
   std::string out_;

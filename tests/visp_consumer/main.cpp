@@ -4,7 +4,10 @@
 // from random offsets of up to 5 cm and 5 deg. Every run must end below
 // 0.1 mm and 0.01 deg, judged on the true pose, which the loop knows and
 // the servo does not.
-//   visp_servo [runs] [seed] [method]   (defaults: 12 runs, seed 1, kernel-photometric)
+// With a delay, the loop applies each velocity that many periods after the
+// frame it was computed from, as a real robot does (docs/real-robot.md); the
+// servo is not told.
+//   visp_servo [runs] [seed] [method] [delay]   (defaults: 12 runs, seed 1, kernel-photometric, 0)
 #include <visp3/core/vpCameraParameters.h>
 #include <visp3/core/vpExponentialMap.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
@@ -20,6 +23,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <deque>
 #include <random>
 #include <string>
 
@@ -48,8 +52,13 @@ int main(int argc, char** argv) try {
   const int runs = argc > 1 ? std::atoi(argv[1]) : 12;
   const unsigned long long seed = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1;
   const std::string method = argc > 3 ? argv[3] : "kernel-photometric";
+  const int delay = argc > 4 ? std::atoi(argv[4]) : 0;
   if (runs < 1) {
     std::fprintf(stderr, "visp_servo: the run count must be at least 1, got '%s'\n", argv[1]);
+    return 2;
+  }
+  if (delay < 0 || delay > 16) {
+    std::fprintf(stderr, "visp_servo: the delay must be 0..16 periods, got '%s'\n", argv[4]);
     return 2;
   }
   std::string images = vpIoTools::getViSPImagesDataPath();
@@ -85,13 +94,20 @@ int main(int argc, char** argv) try {
     robot.setPosition(cMo.inverse());  // wMo is the identity
     servo.setDesired({view(Id), {}, 1.0});
     histvs::ServoStep step;
+    std::deque<vpColVector> pending;  // sent, not yet applied
     do {
       sim.setCameraPosition(cMo);
       sim.getImage(I, cam);
       step = servo.step({view(I), {}, 1.0});
       vpColVector v(6);
       for (unsigned i = 0; i < 6; ++i) v[i] = step.velocity[static_cast<int>(i)];
-      robot.setVelocity(vpRobot::CAMERA_FRAME, v);
+      pending.push_back(v);
+      vpColVector applied(6, 0.0);
+      if (static_cast<int>(pending.size()) > delay) {
+        applied = pending.front();
+        pending.pop_front();
+      }
+      robot.setVelocity(vpRobot::CAMERA_FRAME, applied);
       cMo = robot.getPosition().inverse();
     } while (!step.finished());
     const vpHomogeneousMatrix e0 = cdMc, e = cdMo * cMo.inverse();
@@ -105,7 +121,8 @@ int main(int argc, char** argv) try {
                 t0, r0, t, r, step.iteration + 1, histvs::toString(step.status).c_str(),
                 servo.switchIterations().empty() ? -1 : servo.switchIterations()[0], ok ? "ok" : "NOT PRECISE");
   }
-  std::printf("%s: %d of %d runs below 0.1 mm and 0.01 deg\n", method.c_str(), precise, runs);
+  std::printf("%s, %d period(s) of delay: %d of %d runs below 0.1 mm and 0.01 deg\n", method.c_str(), delay, precise,
+              runs);
   return precise == runs ? 0 : 1;
 } catch (const std::exception& e) {
   std::fprintf(stderr, "visp_servo: %s\n", e.what());

@@ -6,13 +6,13 @@
 namespace histvs::visp {
 
 Servo::Servo(const std::string& name, const vpCameraParameters& cam, const vpImage<unsigned char>& desired, double Z,
-             const StopRules& stop)
-    : Servo(method(name), cam, desired, Z, stop) {}
+             const StopRules& stop, const RobotModel& robot)
+    : Servo(method(name), cam, desired, Z, stop, robot) {}
 
 Servo::Servo(const Method& m, const vpCameraParameters& cam, const vpImage<unsigned char>& desired, double Z,
-             const StopRules& stop)
+             const StopRules& stop, const RobotModel& robot)
     : servo_(m, cameraParameters(cam), static_cast<int>(desired.getWidth()), static_cast<int>(desired.getHeight()),
-             stop),
+             stop, robot),
       height_(desired.getHeight()),
       width_(desired.getWidth()),
       Z_(Z) {

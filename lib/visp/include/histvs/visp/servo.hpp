@@ -22,11 +22,14 @@ namespace histvs::visp {
 class Servo {
  public:
   // A named method (histvs::methodNames()) or a Method value, the camera,
-  // and the desired image with its constant depth Z.
+  // and the desired image with its constant depth Z; `robot` is what the
+  // servo knows of the robot (histvs/robot_model.hpp: its period, the delay
+  // to compensate, the limits to keep within, e.g. VelocityLimits::visp()
+  // for a vpRobot's defaults).
   Servo(const std::string& method, const vpCameraParameters& cam, const vpImage<unsigned char>& desired, double Z,
-        const StopRules& stop = {});
+        const StopRules& stop = {}, const RobotModel& robot = {});
   Servo(const Method& method, const vpCameraParameters& cam, const vpImage<unsigned char>& desired, double Z,
-        const StopRules& stop = {});
+        const StopRules& stop = {}, const RobotModel& robot = {});
 
   // A new goal; the servo starts again from its first stage.
   void setDesired(const vpImage<unsigned char>& desired, double Z);
