@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+
+#include "histvs/method.hpp"
 #include <opencv2/imgcodecs.hpp>
 #include <vector>
 
@@ -49,7 +51,7 @@ TEST(Cli, ServoWritesTheCompleteReport) {
                         "final_translation_error_m", "final_rotation_error_deg", "mean_step_ms", "wall_time_s"})
     EXPECT_TRUE(j.contains(k)) << k;
   EXPECT_EQ(j["scenario"], "paper-4dof");
-  EXPECT_EQ(j["method"]["name"], "kernel-photometric");
+  EXPECT_EQ(j["method"]["name"], histvs::kDefaultMethod);
   EXPECT_EQ(j["method"]["stages"].size(), 2u);
   EXPECT_TRUE(j["success"].get<bool>());
   EXPECT_FALSE(j["message"].get<std::string>().empty());
@@ -82,14 +84,14 @@ TEST(Cli, BadInputExitsWithTwoAndAMessage) {
       {"--feature photometric --coarse-sigma 2", "--coarse-sigma"},
       {"--lost-untextured 2", "lost_untextured"},
       {"--method orientation-zncc --orientation-bins 3", "3"},
-      {"--orientation-grid 4x3", "--orientation-grid"},
+      {"--method kernel-photometric --orientation-grid 4x3", "--orientation-grid"},
       {"--method normalized-zncc --zncc-tiles 40", "40"},
       {"--method mi --mi-bins 1", "1"},
       {"--colour-space rgb", "--colour-space sets the colour stages"},
       {"--colour --method chromaticity-zncc --colour-space lab", "rg-chromaticity"},
       {"--method chromaticity-zncc", "Frame::colour"},
       {"--combine histogram", "two or more features, got 1"},
-      {"--weighting desired-trace", "--weighting sets the combined stages"},
+      {"--method kernel-photometric --weighting desired-trace", "--weighting sets the combined stages"},
       {"--delay -1", "delay"},
       {"--delay 40", "delay"},
       {"--max-velocity 0.2", "--max-velocity"},

@@ -339,7 +339,6 @@ TEST(ServoLimits, TheServoKeepsItsOutputWithinTheRobotsLimitsAndReportsWhatItAsk
 // judged on the true pose.
 sim::ScenarioRun robotRun(const sim::RobotSetup& robot, const std::string& name = "paper-6dof") {
   sim::Scenario s = sim::scenario(name);
-  s.method = method("kernel-photometric");
   s.robot = robot;
   return sim::runScenario(s);
 }

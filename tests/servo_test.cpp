@@ -293,8 +293,8 @@ TEST(Methods, EveryNamedMethodIsAValidValueWithADescription) {
   }
   EXPECT_EQ(method("coarse-to-fine").stageNames(), "blurred histogram+histogram+photometric");
   EXPECT_EQ(method("robust-normalized").stageNames(), "normalised histogram+normalised photometric");
-  EXPECT_EQ(Method{}.name, "kernel-photometric");
-  EXPECT_EQ(toJson(Method{}), toJson(method("kernel-photometric")));
+  EXPECT_EQ(Method{}.name, kDefaultMethod);
+  EXPECT_EQ(toJson(Method{}), toJson(method(kDefaultMethod)));
 }
 
 TEST(Names, EveryEnumHasOneSpellingThatParsesBack) {

@@ -8,12 +8,12 @@ int main(int argc, char** argv) {
   ExampleScene scene(argc, argv);
   vpCameraParameters cam = scene.camera();
   vpImage<unsigned char> Id = scene.desired();
-  histvs::visp::Servo servo("kernel-photometric", cam, Id, scene.depth());
+  histvs::visp::Servo servo(histvs::kDefaultMethod, cam, Id, scene.depth());
   while (scene.iterationsLeft() && !servo.finished()) {
     vpImage<unsigned char> I = scene.acquire();
     const vpColVector v = servo.computeControlLaw(I);
     const histvs::ServoStep& s = servo.lastStep();
     scene.send(v, s.feature_error, s.stage, histvs::toString(s.status));
   }
-  return scene.finish("kernel-photometric", {"histogram", "photometric"}, histvs::toString(servo.lastStep().status));
+  return scene.finish(histvs::kDefaultMethod, {"combined", "photometric"}, histvs::toString(servo.lastStep().status));
 }

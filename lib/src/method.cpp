@@ -90,6 +90,17 @@ std::string Method::stageNames() const {
   return n;
 }
 
+Stage stackedHistogramStage() {
+  Stage s{StageKind::combined};
+  s.combined.features = {StageKind::histogram, StageKind::orientation};
+  s.control = ControlOptions{};
+  s.control->mu = 1;
+  s.control->adaptive_mu = true;
+  s.control->mu_min = 1e-3;
+  s.control->mu_max = 10;
+  return s;
+}
+
 Stage finishingStage(StageKind kind) {
   Stage s{kind};
   s.control = ControlOptions{};
@@ -124,7 +135,12 @@ Method paperLaw(const char* name, WindowShape window, JacobianForm form, Histogr
   return m;
 }
 
-Method kernelPhotometric() { return Method{}; }
+Method kernelPhotometric() {
+  Method m;
+  m.name = "kernel-photometric";
+  m.stages = {Stage{StageKind::histogram}, finishingStage(StageKind::photometric)};
+  return m;
+}
 
 // Mutual-information servoing (Dame & Marchand, T-RO 2011): one MI stage and
 // the Newton step v = -lambda H^-1 G (docs/derivation.md [mi-newton]).
@@ -210,11 +226,12 @@ const Entry kMethods[] = {
      "Jacobian",
      [] { return paperLaw("bins-spline", WindowShape::gaussian, JacobianForm::spline, HistogramLaw::bins); }},
     {"bins-kernel",
-     "Bin-residual law with the kernel-gradient Jacobian on cos^2 windows, no finish: the widest basin, "
-     "sub-millimetre precision",
+     "Bin-residual law with the kernel-gradient Jacobian on cos^2 windows, no finish: sub-millimetre precision "
+     "from the intensity histograms alone",
      [] { return histogramOnly("bins-kernel", WindowShape::cos2, JacobianForm::kernel, HistogramLaw::bins); }},
     {"kernel-photometric",
-     "bins-kernel, then the photometric finishing stage: histvs's default, for a static, evenly lit scene",
+     "bins-kernel, then the photometric finishing stage: the intensity histograms alone, for a static, evenly lit "
+     "scene",
      kernelPhotometric},
     {"coarse-to-fine",
      "kernel-photometric after a first histogram stage on images Gaussian-filtered with sigma 3 px (the paper's "
@@ -299,11 +316,9 @@ const Entry kMethods[] = {
      [] { return colourThen("chromaticity-zncc", ColourSpace::rg_chromaticity, StageKind::zncc); }},
     {"histogram-orientation-photometric",
      "intensity and gradient-orientation histograms stacked in one stage (each weighted by its curvature at the "
-     "goal), then the photometric finish",
-     [] {
-       return combinedThen("histogram-orientation-photometric", {StageKind::histogram, StageKind::orientation},
-                           ColourSpace::rg_chromaticity, StageKind::photometric);
-     }},
+     "goal, adaptive damping from mu 1), then the photometric finish: histvs's default, the widest basin, for a "
+     "static, evenly lit scene",
+     [] { return Method{}; }},
     {"chromaticity-orientation-zncc",
      "rg-chromaticity and gradient-orientation histograms stacked in one stage (each weighted by its curvature at "
      "the goal), then the zero-mean normalised finish: nothing in it follows a gain of the light",

@@ -107,7 +107,7 @@ void bindServoClass(py::module_& m) {
                        const RobotModel& robot) {
              return std::make_unique<PyServo>(methodOf(method), camera, width, height, stop, robot);
            }),
-           py::arg("method") = "kernel-photometric", py::arg("camera") = CameraParameters{}, py::arg("width") = 320,
+           py::arg("method") = kDefaultMethod, py::arg("camera") = CameraParameters{}, py::arg("width") = 320,
            py::arg("height") = 240, py::arg("stop") = StopRules{}, py::arg("robot") = RobotModel{},
            "The stages, law and switch rule of a method (a name or a Method), for images of width x height seen "
            "by the camera; `robot` is what it knows of the robot (RobotModel: told a delay, it compensates it; "

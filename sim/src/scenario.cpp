@@ -20,14 +20,15 @@ Vector6d offset(double tx, double ty, double tz, double rx_deg, double ry_deg, d
 // The paper's set-up: 320 x 240, about 45 deg horizontal field of view
 // (2 atan(160 / 386) = 45.1 deg), 5 x 5 windows, 16 bins, LM with
 // lambda = 25 (lambda dt = 1), mu = 1e-3. The method is histvs's default
-// (kernel-photometric: cos^2 windows, kernel-gradient Jacobian, bin
-// residuals, photometric finish): the paper's own choices (Gaussian cells,
-// spline form, rho law) converge from about 5 in 8 offsets near these
-// (docs/presets.md) and stay one option away: --method paper.
+// (kDefaultMethod: intensity and orientation histograms on cos^2 windows,
+// kernel-gradient Jacobian, bin residuals, then the photometric finish):
+// the paper's own choices (Gaussian cells, spline form, rho law, its gain)
+// converge from about 5 in 8 offsets near these (docs/presets.md) and stay
+// one option away: --method paper.
 Scenario paperBase() {
   Scenario s;
   s.scene.camera = {386.0, 386.0, 160.0, 120.0};
-  s.method = method("kernel-photometric");
+  s.method = method(kDefaultMethod);
   return s;
 }
 

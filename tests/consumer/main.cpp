@@ -18,7 +18,7 @@ int main() {
       desired[static_cast<std::size_t>(v) * w + u] = g(u);
       current[static_cast<std::size_t>(v) * w + u] = g(u + 1);
     }
-  histvs::Servo servo(histvs::method("kernel-photometric"), {386, 386, 160, 120}, w, h);
+  histvs::Servo servo(histvs::method(histvs::kDefaultMethod), {386, 386, 160, 120}, w, h);
   servo.setDesired({histvs::GreyView(desired.data(), w, h), {}, 0.8});
   const histvs::ServoStep step = servo.step({histvs::GreyView(current.data(), w, h), {}, 0.8});
   std::cout << "status " << histvs::toString(step.status) << ", stage " << step.stage << ", velocity "

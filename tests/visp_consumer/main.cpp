@@ -7,7 +7,7 @@
 // With a delay, the loop applies each velocity that many periods after the
 // frame it was computed from, as a real robot does (docs/real-robot.md); the
 // servo is not told.
-//   visp_servo [runs] [seed] [method] [delay]   (defaults: 12 runs, seed 1, kernel-photometric, 0)
+//   visp_servo [runs] [seed] [method] [delay]   (defaults: 12 runs, seed 1, the default method, 0)
 #include <visp3/core/vpCameraParameters.h>
 #include <visp3/core/vpExponentialMap.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
@@ -51,7 +51,7 @@ vpHomogeneousMatrix drawOffset(std::mt19937_64& g, double max_t, double max_r) {
 int main(int argc, char** argv) try {
   const int runs = argc > 1 ? std::atoi(argv[1]) : 12;
   const unsigned long long seed = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1;
-  const std::string method = argc > 3 ? argv[3] : "kernel-photometric";
+  const std::string method = argc > 3 ? argv[3] : histvs::kDefaultMethod;
   const int delay = argc > 4 ? std::atoi(argv[4]) : 0;
   if (runs < 1) {
     std::fprintf(stderr, "visp_servo: the run count must be at least 1, got '%s'\n", argv[1]);

@@ -74,18 +74,31 @@ struct SwitchRule {
   void validate() const;
 };
 
+// The first stage of histvs's default method: intensity and
+// gradient-orientation histograms stacked in one stage (each weighted by its
+// curvature at the goal; the orientation histograms break the intensity
+// histograms' false minima), with its own law damped as steepest descent at
+// first (adaptive LM damping from mu 1) so that the first steps follow the
+// error's slope rather than a Gauss-Newton step from far away
+// (docs/basin.md).
+Stage stackedHistogramStage();
 // A finishing stage of histvs's methods (photometric or zncc): its own law
 // with the method's gain and less damping (mu 1e-5) than the histogram
 // stages', for the weakly observed motions a photometric error resolves
 // near the goal (docs/real-robot.md).
 Stage finishingStage(StageKind kind);
 
+// The method Method{} is, and what the presets, the CLI and the bindings
+// run unless told otherwise.
+inline constexpr const char* kDefaultMethod = "histogram-orientation-photometric";
+
 struct Method {
   // The registry name it was built from, or "custom".
-  std::string name = "kernel-photometric";
-  // Default: histvs's own method, the kernel-form histogram law (cos^2
-  // windows, bin residuals) then the photometric finish.
-  std::vector<Stage> stages{Stage{StageKind::histogram}, finishingStage(StageKind::photometric)};
+  std::string name = kDefaultMethod;
+  // Default: histvs's own method, intensity and orientation histograms
+  // stacked (kernel form, cos^2 windows, bin residuals), then the
+  // photometric finish.
+  std::vector<Stage> stages{stackedHistogramStage(), finishingStage(StageKind::photometric)};
   ControlOptions control;
   SwitchRule switch_rule;
 

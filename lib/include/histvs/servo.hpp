@@ -6,7 +6,7 @@
 // step takes the current frame and returns the camera velocity to send,
 // with a status that says, in a sentence, what happened:
 //
-//   histvs::Servo servo(histvs::method("kernel-photometric"), camera, 320, 240);
+//   histvs::Servo servo(histvs::method(histvs::kDefaultMethod), camera, 320, 240);
 //   servo.setDesired(desired_frame);
 //   for (;;) {
 //     const histvs::ServoStep s = servo.step(grab());

@@ -508,7 +508,8 @@ class Step:
     def finished(self) -> bool: ...
 
 class Servo:
-    def __init__(self, method: Union[str, Method] = "kernel-photometric", camera: Camera = ..., width: int = 320,
+    def __init__(self, method: Union[str, Method] = "histogram-orientation-photometric", camera: Camera = ...,
+                 width: int = 320,
                  height: int = 240, stop: StopRules = ..., robot: RobotModel = ...) -> None: ...
     def set_desired(self, image: _Image, depth: Optional[_Depth] = None, z: float = 1.0,
                     colour: Optional[Sequence[_Image]] = None) -> None: ...

@@ -4,7 +4,7 @@
 // vpFeatureLuminance, its interaction and its LM law, a program keeps one
 // of these and asks it for the velocity:
 //
-//   histvs::visp::Servo servo("kernel-photometric", cam, Id, Z);
+//   histvs::visp::Servo servo(histvs::kDefaultMethod, cam, Id, Z);
 //   do {
 //     sim.getImage(I, cam);
 //     robot.setVelocity(vpRobot::CAMERA_FRAME, servo.computeControlLaw(I));
