@@ -357,8 +357,7 @@ TEST(RobotLoop, TheDefaultConvergesAFrameOrTwoLateWithVispsLimits) {
     r.robot.delay_frames = d;
     const sim::ScenarioRun run = robotRun(r);
     expectPrecise(run.summary, "delay " + std::to_string(d));
-    for (const IterationRecord& rec : run.summary.records)
-      ASSERT_LE(rec.velocity.cwiseAbs().maxCoeff(), 0.7 + 1e-12);
+    for (const IterationRecord& rec : run.summary.records) ASSERT_LE(rec.velocity.cwiseAbs().maxCoeff(), 0.7 + 1e-12);
   }
   // Told its delay, it needs at most 1.5 times the iterations it needs without one.
   r.robot.delay_frames = 1;

@@ -26,8 +26,9 @@ void addRobotOptions(CLI::App* c, const std::shared_ptr<RobotArgs>& a) {
   c->add_option("--delay", a->setup.robot.delay_frames,
                 "Periods from a frame to the start of the velocity computed from it (fractions allowed; 0: at once)")
       ->group(group);
-  c->add_option("--max-velocity", a->max_velocity,
-                "Velocity limits, the twist scaled as a whole as vpRobot does: T,R (each translation, each rotation; m/s, "
+  c->add_option(
+       "--max-velocity", a->max_velocity,
+       "Velocity limits, the twist scaled as a whole as vpRobot does: T,R (each translation, each rotation; m/s, "
        "rad/s), six values, or visp (0.2,0.7)")
       ->group(group);
   c->add_option("--max-acceleration", a->max_acceleration,

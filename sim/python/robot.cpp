@@ -22,7 +22,8 @@ void bindRobot(py::module_& m) {
                   "The same bound on the three translations and on the three rotations.")
       .def("any", &VelocityLimits::any, "Whether any bound is finite.")
       .def("validate", &VelocityLimits::validate, "Raises ValueError naming the first bound that is not positive.")
-      .def("to_json", [](const VelocityLimits& x) { return toPython(toJson(x)); }, "The bounds (None where none).");
+      .def(
+          "to_json", [](const VelocityLimits& x) { return toPython(toJson(x)); }, "The bounds (None where none).");
   copyable(l);
   m.def("saturate_velocity", &saturateVelocity, py::arg("velocity"), py::arg("max"),
         "The velocity scaled by the largest factor in (0, 1] that brings every component within its bound "
@@ -40,7 +41,8 @@ void bindRobot(py::module_& m) {
                      "Periods between a frame and the start of the velocity computed from it (fractions allowed).")
       .def_readwrite("limits", &RobotModel::limits, "The VelocityLimits.")
       .def("validate", &RobotModel::validate, "Raises ValueError naming the first bad field.")
-      .def("to_json", [](const RobotModel& x) { return toPython(toJson(x)); }, "As a dict.");
+      .def(
+          "to_json", [](const RobotModel& x) { return toPython(toJson(x)); }, "As a dict.");
   copyable(r);
 
   py::class_<sim::RobotOptions> ro(m, "RobotOptions",
@@ -52,7 +54,8 @@ void bindRobot(py::module_& m) {
       .def_readwrite("limits", &sim::RobotOptions::limits, "The VelocityLimits it saturates with.")
       .def_readwrite("actuation_noise", &sim::RobotOptions::actuation_noise,
                      "Relative error (sigma) on each component it applies.")
-      .def_readwrite("period_jitter", &sim::RobotOptions::period_jitter, "Each period lasts dt (1 + j u), u in [-1, 1].")
+      .def_readwrite("period_jitter", &sim::RobotOptions::period_jitter,
+                     "Each period lasts dt (1 + j u), u in [-1, 1].")
       .def_readwrite("seed", &sim::RobotOptions::seed, "Seed of the noise and the jitter.")
       .def("ideal", &sim::RobotOptions::ideal, "Whether it applies each velocity at once and exactly.")
       .def("validate", &sim::RobotOptions::validate, "Raises ValueError naming the first bad field.");
@@ -87,7 +90,8 @@ void bindRobot(py::module_& m) {
       .def("servo_model", &sim::RobotSetup::servoModel, py::arg("dt"),
            "The RobotModel the servo is given, for a loop of period dt.")
       .def("validate", &sim::RobotSetup::validate, "Raises ValueError naming the first bad field.")
-      .def("to_json", [](const sim::RobotSetup& x) { return toPython(sim::toJson(x)); }, "As reports record it.");
+      .def(
+          "to_json", [](const sim::RobotSetup& x) { return toPython(sim::toJson(x)); }, "As reports record it.");
   copyable(s);
 }
 
