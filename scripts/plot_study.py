@@ -68,9 +68,12 @@ def read_results(path, group_by):
         fail(f"{path}: no data rows")
     cols = {name: [r[i].strip() for r in rows] for i, name in enumerate(header)}
     num = {}
+    # A run that raised (stop_reason error) has empty cells for what it never
+    # reached: NaN, which the figures leave out.
+    failed = [r == "error" for r in cols["stop_reason"]]
     for name in NUMERIC + [c for c in ("nonplanarity",) if c in cols]:
         try:
-            num[name] = np.array([float(v) for v in cols[name]])
+            num[name] = np.array([math.nan if f and v == "" else float(v) for v, f in zip(cols[name], failed)])
         except ValueError as e:
             if name in NUMERIC:  # a non-numeric nonplanarity just skips its figure
                 fail(f"{path}: column {name}: {e}")
@@ -127,7 +130,7 @@ def strip_box(ax, data, groups, ok, floor, log=True):
     """Box plot per group with jittered points (green success, red failure)."""
     rng = np.random.default_rng(0)
     clipped = [np.maximum(d, floor) for d in data]
-    ax.boxplot(clipped, positions=range(len(groups)), widths=0.5, showfliers=False,
+    ax.boxplot([d[np.isfinite(d)] for d in clipped], positions=range(len(groups)), widths=0.5, showfliers=False,
                medianprops={"color": "black"})
     for i, (d, s) in enumerate(zip(clipped, ok)):
         x = i + rng.uniform(-0.15, 0.15, len(d))

@@ -18,6 +18,9 @@ add_library(histvs_sim
   src/fidelity.cpp
   src/occlusion_fidelity.cpp
   src/study_runner.cpp
+  src/study_folder.cpp
+  src/run_log.cpp
+  src/output_folder.cpp
   src/compare_study.cpp
   src/conditions.cpp
   src/servo_run_row.cpp

@@ -19,6 +19,9 @@ add_executable(histvs_tests
   robustness_test.cpp
   simd_parity_test.cpp
   study_test.cpp
+  study_folder_test.cpp
+  hostile_input_test.cpp
+  study_crash_test.cpp
   kernel_form_test.cpp
   servo_test.cpp
   zncc_test.cpp
@@ -37,6 +40,13 @@ target_compile_definitions(histvs_tests PRIVATE HISTVS_CLI="$<TARGET_FILE:histvs
                                                HISTVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(histvs_tests histvs_cli)
 gtest_discover_tests(histvs_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# SIGKILLs at random moments and two writers on one folder, a few of each
+# (the script's defaults, 100 and 100, are the measurement of
+# docs/reliability.md).
+add_test(NAME StudyCrash.RandomKillsAndTwoWriters COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-study-crashes 10 10)
+set_tests_properties(StudyCrash.RandomKillsAndTwoWriters PROPERTIES
+  ENVIRONMENT "HISTVS_CLI=$<TARGET_FILE:histvs_cli>" TIMEOUT 600)
 
 # Its own executable: it replaces the global operator new to count allocations.
 add_executable(histvs_alloc_tests alloc_test.cpp)

@@ -105,3 +105,29 @@ TEST(DepthMapIo, UnreadableFilesAreRefusedWithTheirName) {
             std::string::npos);
   std::filesystem::remove_all(dir);
 }
+
+TEST(DepthMapIo, AMapWithNoUsableDepthOrAScaleBeyondReasonIsRefused) {
+  const auto dir = tempDir();
+  // All zeros (never measured), all +inf (nothing there): no depth to build
+  // an interaction matrix on.
+  ASSERT_TRUE(cv::imwrite((dir / "zeros.png").string(), cv::Mat(6, 8, CV_16UC1, cv::Scalar(0))));
+  EXPECT_NE(messageOf([&] { sim::loadDepthMap((dir / "zeros.png").string(), {}, 8, 6); }).find("no usable depth"),
+            std::string::npos);
+  writeRaw(dir / "inf.f32", std::vector<float>(12, std::numeric_limits<float>::infinity()));
+  EXPECT_NE(messageOf([&] { sim::loadDepthMap((dir / "inf.f32").string(), {}, 4, 3); }).find("all its 12 pixels"),
+            std::string::npos);
+  // One measured pixel is enough to be a map.
+  std::vector<float> one(12, 0.0f);
+  one[7] = 0.5f;
+  writeRaw(dir / "one.f32", one);
+  EXPECT_FLOAT_EQ(sim::loadDepthMap((dir / "one.f32").string(), {}, 4, 3).at<float>(1, 3), 0.5f);
+  // A scale that makes every unit infinite, or a raw depth beyond float.
+  ASSERT_TRUE(cv::imwrite((dir / "mm.png").string(), cv::Mat(6, 8, CV_16UC1, cv::Scalar(800))));
+  EXPECT_NE(messageOf([&] { sim::loadDepthMap((dir / "mm.png").string(), {1e300, 0, 0}, 8, 6); }).find("at most 1000"),
+            std::string::npos);
+  writeRaw(dir / "big.f32", std::vector<float>(12, 1e38f));
+  EXPECT_NE(messageOf([&] { sim::loadDepthMap((dir / "big.f32").string(), {1000, 0, 0}, 4, 3); })
+                .find("beyond float's range"),
+            std::string::npos);
+  std::filesystem::remove_all(dir);
+}

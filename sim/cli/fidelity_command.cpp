@@ -10,6 +10,7 @@
 #include "histvs_sim/atomic_file.hpp"
 #include "histvs_sim/fidelity.hpp"
 #include "histvs_sim/scenario.hpp"
+#include "histvs_sim/study_folder.hpp"
 #include "histvs_sim/study_runner.hpp"
 #include "histvs_sim/texture.hpp"
 
@@ -111,12 +112,14 @@ int runFidelity(const FidelityArgs& a) {
                       return row;
                     }});
   }
-  std::filesystem::remove(std::filesystem::path(a.out) / "runs.log");
+  // Measured afresh each time (no study.json to resume against), by one
+  // writer at a time.
+  const sim::StudyFolder folder(a.out, nullptr);
+  std::filesystem::remove(folder.path("runs.log"));
   sim::StudyOptions so;
-  so.out_dir = a.out;
   so.quiet = a.quiet;
   so.label = "fidelity";
-  const sim::StudyOutcome out = sim::runStudy(jobs, so);
+  const sim::StudyOutcome out = sim::runStudy(folder, jobs, so);
   std::printf("%-10s %-8s %-6s %-8s %-7s ss blur | bin-residual J: cos  ratio\n", "texture", "pose", "form", "window",
               "filter");
   for (const sim::StudyRow& r : out.rows)

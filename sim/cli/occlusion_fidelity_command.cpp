@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "histvs_sim/atomic_file.hpp"
 #include "histvs_sim/occlusion_fidelity.hpp"
+#include "histvs_sim/study_folder.hpp"
 #include "histvs_sim/study_runner.hpp"
 
 namespace histvs::cli {
@@ -68,21 +69,22 @@ int runOcclusionFidelity(const Args& a) {
                           return row;
                         }});
       }
+  // Measured afresh each time (no study.json to resume against), by one
+  // writer at a time.
+  const sim::StudyFolder folder(a.out, nullptr);
   // The desired view of each scene, to see what was measured.
-  std::filesystem::create_directories(a.out);
   for (const sim::OcclusionSceneSpec& scene : sim::occlusionFamilies(backdrops, a.ratios)) {
     sim::FidelityCase fc = sim::fidelityCaseFor({scene, a.distance, false, {}});
     sim::Rendering r;
     fc.renderer->render(poseFromVector((Vector6d() << 0, 0, a.distance, 0, 0, 0).finished()), fc.camera, fc.width,
                         fc.height, r);
-    sim::writeImageAtomic((std::filesystem::path(a.out) / ("view-" + scene.name() + ".png")).string(), r.image);
+    sim::writeImageAtomic(folder.path("view-" + scene.name() + ".png"), r.image);
   }
-  std::filesystem::remove(std::filesystem::path(a.out) / "runs.log");
+  std::filesystem::remove(folder.path("runs.log"));
   sim::StudyOptions so;
-  so.out_dir = a.out;
   so.quiet = a.quiet;
   so.label = "fidelity-depth";
-  const sim::StudyOutcome out = sim::runStudy(jobs, so);
+  const sim::StudyOutcome out = sim::runStudy(folder, jobs, so);
   std::printf("%-22s %-8s %-12s | histogram J: cos  ratio | photometric L: cos  ratio\n", "scene", "pose", "depth");
   for (const sim::StudyRow& r : out.rows)
     std::printf("%-22s %-8s %-12s | %s %s | %s %s\n", sim::field(r, "scene").c_str(), sim::field(r, "pose").c_str(),

@@ -43,6 +43,14 @@ std::pair<double, double> parseRealPair(const std::string& option, const std::st
 
 Vector6d parsePose(const std::string& option, const std::string& text) {
   const auto n = numbers(option, text, ',', 6, "tx,ty,tz,rx,ry,rz (metres, degrees)");
+  // Bounds that keep every pose, distance and angle computed from it finite
+  // (a 1e300 m offset makes its error's norm infinite): no camera looks at a
+  // scene from a kilometre, and a rotation beyond a full turn is a smaller one.
+  const double t = std::hypot(n[0], n[1], n[2]), angle = std::hypot(n[3], n[4], n[5]);
+  if (!(t <= kMaxPoseTranslation_m && angle <= kMaxPoseRotation_deg))
+    detail::fail("Option ", option, " expects tx,ty,tz,rx,ry,rz (metres, degrees) with a translation of at most ",
+                 kMaxPoseTranslation_m, " m and a rotation of at most ", kMaxPoseRotation_deg, " deg, got '", text,
+                 "' (", t, " m, ", angle, " deg).");
   Vector6d r;
   for (int i = 0; i < 3; ++i) r(i) = n[i];
   for (int i = 3; i < 6; ++i) r(i) = n[i] * M_PI / 180.0;
@@ -55,6 +63,15 @@ std::pair<int, int> parseIntSize(const std::string& option, const std::string& t
     if (v != std::floor(v) || v < 1 || v > 100000)
       detail::fail("Option ", option, " expects two positive integers WxH, got '", text, "'.");
   return {static_cast<int>(n[0]), static_cast<int>(n[1])};
+}
+
+std::pair<int, int> parseImageSize(const std::string& option, const std::string& text) {
+  const auto [w, h] = parseIntSize(option, text);
+  const long long pixels = static_cast<long long>(w) * h;
+  if (pixels > kMaxImagePixels)
+    detail::fail("Option ", option, " asks for ", w, " x ", h, " = ", pixels, " pixels; at most ", kMaxImagePixels,
+                 " (8192 x 4096) are allowed, each needing tens of bytes in the renderer and the features.");
+  return {w, h};
 }
 
 std::pair<double, double> parseRealSize(const std::string& option, const std::string& text) {

@@ -9,10 +9,19 @@
 
 namespace histvs::cli {
 
-// "tx,ty,tz,rx,ry,rz": metres and degrees; returns metres and radians.
+// The largest pose and image the options accept.
+constexpr double kMaxPoseTranslation_m = 1000;
+constexpr double kMaxPoseRotation_deg = 360;
+constexpr long long kMaxImagePixels = 8192LL * 4096;
+
+// "tx,ty,tz,rx,ry,rz": metres and degrees, the translation at most
+// kMaxPoseTranslation_m and the rotation angle kMaxPoseRotation_deg; returns
+// metres and radians.
 Vector6d parsePose(const std::string& option, const std::string& text);
 // "WxH" as integers or reals.
 std::pair<int, int> parseIntSize(const std::string& option, const std::string& text);
+// "WxH" of an image: parseIntSize, at most kMaxImagePixels pixels.
+std::pair<int, int> parseImageSize(const std::string& option, const std::string& text);
 std::pair<double, double> parseRealSize(const std::string& option, const std::string& text);
 // "x,y": two finite reals of any sign.
 std::pair<double, double> parseRealPair(const std::string& option, const std::string& text);

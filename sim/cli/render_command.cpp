@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "histvs/error.hpp"
 #include "histvs_sim/atomic_file.hpp"
+#include "histvs_sim/output_folder.hpp"
 #include "histvs_sim/raycast/raycast_renderer.hpp"
 #include "histvs_sim/raycast/scene_loader.hpp"
 #include "parse.hpp"
@@ -80,13 +81,14 @@ int runRender(const RenderArgs& a) {
   if (a.scene.empty()) detail::fail("Option --scene is required: a YAML scene file (docs/scene-format.md).");
   const Vector6d p = parsePose("--pose", a.pose);
   const CameraParameters camera = parseCamera("--camera", a.camera);
-  const auto [width, height] = parseIntSize("--image-size", a.image_size);
+  const auto [width, height] = parseImageSize("--image-size", a.image_size);
   sim::RaycastOptions options;
   options.supersampling = a.supersampling;
   options.background = a.background;
   options.threads = a.threads;
   options.validate();
   camera.validate();
+  sim::createOutputFolder("--out", a.out);
 
   const auto t0 = std::chrono::steady_clock::now();
   const sim::RaycastScene scene(sim::loadSceneFile(a.scene), a.threads);
@@ -95,7 +97,6 @@ int runRender(const RenderArgs& a) {
   sim::renderRaycast(scene, poseFromVector(p), camera, width, height, options, r);
   const auto t2 = std::chrono::steady_clock::now();
 
-  std::filesystem::create_directories(a.out);
   const auto path = [&](const char* f) { return (std::filesystem::path(a.out) / f).string(); };
   long saturated = 0;
   double near = 0, far = 0;

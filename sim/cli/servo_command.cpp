@@ -17,6 +17,8 @@
 #include "histvs/report.hpp"
 #include "histvs_sim/atomic_file.hpp"
 #include "histvs_sim/depth_map_io.hpp"
+#include "histvs_sim/output_folder.hpp"
+#include "histvs_sim/resource_error.hpp"
 #include "histvs_sim/raycast/scene_loader.hpp"
 #include "histvs_sim/scenario.hpp"
 #include "histvs_sim/scenario_run.hpp"
@@ -36,6 +38,7 @@ struct ServoArgs {
   // (depth_map_io.hpp).
   std::string desired_depth, depth_size;
   double depth_scale = 0;
+  bool depth_scale_given = false;
   bool quiet = false;
   bool dry_run = false;
   // One per option given, in the order the options are defined below (the
@@ -161,11 +164,33 @@ CLI::Option* flag(CLI::App* c, const std::shared_ptr<ServoArgs>& a, const std::s
       name, [a, f] { a->edits.push_back(f); }, help);
 }
 
+// Whether a stage builds its interaction matrix from a depth map (any depth
+// mode but constant), which is what --desired-depth gives.
+bool readsDepthMaps(const Method& m) {
+  for (const Stage& st : m.stages)
+    for (const auto& [kind, mode] : {std::pair{StageKind::histogram, st.histogram.depth},
+                                     {StageKind::photometric, st.photometric.depth}, {StageKind::zncc, st.zncc.depth},
+                                     {StageKind::orientation, st.orientation.depth},
+                                     {StageKind::mutual_information, st.mutual_information.depth},
+                                     {StageKind::colour, st.colour.depth}})
+      if (runs(st, kind) && mode != DepthMode::constant) return true;
+  return false;
+}
+
 sim::Scenario configure(const ServoArgs& a) {
   sim::Scenario s = sim::scenario(a.scenario);
   if (!a.method.empty()) s.method = method(a.method);
   for (const Edit& e : a.edits) e(s);
+  if (a.desired_depth.empty() && (a.depth_scale_given || !a.depth_size.empty()))
+    detail::fail("Options --depth-scale and --depth-size describe the --desired-depth file, and none is given.");
   if (!a.desired_depth.empty()) {
+    if (!readsDepthMaps(s.method))
+      detail::fail("Option --desired-depth gives the desired view's depth map, and every stage of method ",
+                   s.method.name, " (", s.method.stageNames(),
+                   ") uses the constant depth Z; add --depth desired (or exact) for the map to be used.");
+    if (a.depth_scale_given && !(a.depth_scale > 0))
+      detail::fail("Option --depth-scale must be positive (metres per stored unit), got ", a.depth_scale,
+                   "; leave it out for the default (0.001 for 16-bit files, 1 for float32).");
     sim::DepthMapFormat f{a.depth_scale, 0, 0};
     if (!a.depth_size.empty()) std::tie(f.width, f.height) = parseIntSize("--depth-size", a.depth_size);
     s.scene.desired_depth =
@@ -233,10 +258,11 @@ int runServoCommand(const ServoArgs& a) {
     std::string texture;
     (void)sim::makeRenderer(s.scene, texture);
     (void)Servo(s.method, s.scene.camera, s.scene.width, s.scene.height, s.stop);
+    sim::checkOutputFolder("--out", a.out);
     std::printf("%s\n", setupJson(s, texture).dump(2).c_str());
     return 0;
   }
-  std::filesystem::create_directories(a.out);
+  sim::createOutputFolder("--out", a.out);
   const auto path = [&](const char* f) { return (std::filesystem::path(a.out) / f).string(); };
   const bool tty = ::isatty(STDERR_FILENO);
   auto progress = [&](const IterationRecord& r) {
@@ -259,13 +285,17 @@ int runServoCommand(const ServoArgs& a) {
   nlohmann::json j = toJson(summary);
   j.update(setupJson(s, run.texture));
   j["servo"] = run.servo;
-  sim::writeFileAtomic(path("summary.json"), j.dump(2) + "\n");
+  // summary.json last, and an earlier run's removed first: a folder with a
+  // summary.json holds that run's whole report, even after a full disk.
+  if (std::error_code ec; !std::filesystem::remove(path("summary.json"), ec) && ec)
+    throw sim::ResourceError("Cannot remove the earlier run's '" + path("summary.json") + "': " + ec.message() + ".");
   sim::writeFileAtomic(path("trajectory.csv"), trajectoryCsv(summary));
   sim::writeImageAtomic(path("desired.png"), run.desired);
   sim::writeImageAtomic(path("initial.png"), run.initial);
   sim::writeImageAtomic(path("final.png"), run.final_image);
   sim::writeImageAtomic(path("diff_initial.png"), differenceImage(run.initial, run.desired));
   sim::writeImageAtomic(path("diff_final.png"), differenceImage(run.final_image, run.desired));
+  sim::writeFileAtomic(path("summary.json"), j.dump(2) + "\n");
   std::printf("%s: %s (report in %s)\n", s.name.c_str(), summary.briefReport().c_str(), a.out.c_str());
   if (!a.quiet) std::fprintf(stderr, "%s\n", summary.message.c_str());
   return summary.success ? 0 : 1;
@@ -456,7 +486,12 @@ void addRuleOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
                [](S& s, const double& v) { s.stop.lost_untextured = v; });
   edit<int>(c, a, "--lost-rising", "Scene lost when the feature error rises this many iterations in a row (0: never)",
             [](S& s, const int& v) { s.stop.lost_rising_iterations = v; });
-  edit<double>(c, a, "--dt", "Sampling time (s)", [](S& s, const double& v) { s.loop.dt = v; });
+  edit<double>(c, a, "--dt", "Sampling time (s), at most 10", [](S& s, const double& v) {
+    // Beyond a loop's period, where one step's motion v dt can leave every
+    // bound (1e300 s makes the first pose infinite).
+    if (!(v > 0 && v <= 10)) detail::fail("Option --dt must be in (0, 10] seconds, got ", v, ".");
+    s.loop.dt = v;
+  });
 }
 
 void addSceneOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
@@ -497,11 +532,17 @@ void addSceneOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
   edit<std::string>(c, a, "--camera", "Intrinsics px,py,u0,v0",
                     [](S& s, const std::string& v) { s.scene.camera = parseCamera("--camera", v); });
   edit<std::string>(c, a, "--image-size", "Image size WxH in pixels", [](S& s, const std::string& v) {
-    std::tie(s.scene.width, s.scene.height) = parseIntSize("--image-size", v);
+    std::tie(s.scene.width, s.scene.height) = parseImageSize("--image-size", v);
   });
   c->add_option("--desired-depth", a->desired_depth,
                 "Measured depth map of the desired view: 16-bit PNG/TIFF or raw float32 (.raw, .f32, .bin)");
-  c->add_option("--depth-scale", a->depth_scale, "Metres per depth unit (default 0.001 for 16-bit, 1 for float32)");
+  c->add_option_function<double>(
+      "--depth-scale",
+      [a](const double& v) {
+        a->depth_scale = v;
+        a->depth_scale_given = true;
+      },
+      "Metres per depth unit (default 0.001 for 16-bit, 1 for float32)");
   c->add_option("--depth-size", a->depth_size, "Size WxH of a raw float32 depth map (default: the image size)");
   edit<int>(c, a, "--supersampling", "k x k samples per pixel in the renderer",
             [](S& s, const int& v) { s.scene.render.supersampling = s.scene.raycast.supersampling = v; });

@@ -17,6 +17,7 @@
 #include "histvs_sim/conditions.hpp"
 #include "histvs_sim/depth_study.hpp"
 #include "histvs_sim/servo_run_row.hpp"
+#include "histvs_sim/study_folder.hpp"
 #include "submit_command.hpp"
 
 extern char** environ;
@@ -133,32 +134,26 @@ int runAny(const nlohmann::json& opts, const std::vector<sim::StudyJob>& jobs, c
     std::printf("%s\n", nlohmann::json{{"study", opts}, {"runs", kindOf(opts).runs}}.dump(2).c_str());
     return 0;
   }
-  const std::filesystem::path dir(c.out);
-  std::filesystem::create_directories(dir);
-  // A rerun into the same folder resumes the same study, never a different one.
-  if (std::filesystem::exists(dir / "study.json")) {
-    if (readJson(dir / "study.json") != opts)
-      detail::fail("'", (dir / "study.json").string(),
-                   "' describes a different study; use another --out or remove that folder.");
-  } else {
-    sim::writeFileAtomic((dir / "study.json").string(), opts.dump(2) + "\n");
-  }
   const StudyKind kind = kindOf(opts);
+  // Held until the study is written, its figures drawn: one writer at a time.
+  const sim::StudyFolder folder(c.out, opts);
   sim::StudyOptions so;
-  so.out_dir = c.out;
   so.threads = c.threads;
   so.shard = shard;
   so.quiet = c.quiet;
   so.label = label;
-  const sim::StudyOutcome out = sim::runStudy(jobs, so);
+  const sim::StudyOutcome out = sim::runStudy(folder, jobs, so);
   const nlohmann::json summary = kind.summary(out.rows);
-  sim::writeFileAtomic((dir / "summary.json").string(), summary.dump(2) + "\n");
+  sim::writeFileAtomic(folder.path("summary.json"), summary.dump(2) + "\n");
+  if (out.failed > 0)
+    std::fprintf(stderr, "histvs %s: %d of %zu runs failed (stop_reason error, their sentences in results.csv's "
+                         "message column).\n", label.c_str(), out.failed, out.rows.size());
   if (out.interrupted) {
     std::fprintf(stderr, "histvs study: interrupted after %d runs; rerun the same command to resume.\n", out.ran);
     return 130;
   }
   printTable(summary);
-  if (!c.no_plots) plot(dir);
+  if (!c.no_plots) plot(c.out);
   std::printf("results in %s (results.csv, summary.json, figures)\n", c.out.c_str());
   return 0;
 }
@@ -193,18 +188,17 @@ int runMerge(const std::string& out, const std::vector<std::string>& inputs, boo
   }
   std::vector<sim::StudyRow> all;
   for (auto& [id, r] : rows) all.push_back(std::move(r));
+  sim::settleMessages(all);
   const StudyKind kind = kindOf(opts);
-  const std::filesystem::path dir(out);
-  std::filesystem::create_directories(dir);
-  sim::writeFileAtomic((dir / "study.json").string(), opts.dump(2) + "\n");
-  sim::writeFileAtomic((dir / "results.csv").string(), sim::rowsToCsv(all));
+  const sim::StudyFolder folder(out, opts);
+  sim::writeFileAtomic(folder.path("results.csv"), sim::rowsToCsv(all));
   const nlohmann::json summary = kind.summary(all);
-  sim::writeFileAtomic((dir / "summary.json").string(), summary.dump(2) + "\n");
+  sim::writeFileAtomic(folder.path("summary.json"), summary.dump(2) + "\n");
   if (all.size() != kind.runs)
     std::fprintf(stderr, "histvs study merge: %zu of %zu runs present (missing shards or unfinished runs).\n",
                  all.size(), kind.runs);
   printTable(summary);
-  if (!no_plots) plot(dir);
+  if (!no_plots) plot(out);
   return all.size() == kind.runs ? 0 : 1;
 }
 

@@ -27,6 +27,7 @@
 
 #include "histvs/error.hpp"
 #include "histvs_sim/atomic_file.hpp"
+#include "histvs_sim/output_folder.hpp"
 #include "histvs_sim/study_runner.hpp"
 
 extern char** environ;
@@ -466,8 +467,8 @@ int runSubmit(const SubmitArgs& a) {
                 commandLine(mergeCommand(dir, mergeDependency("ARRAY_JOB", ""))).c_str());
     return 0;
   }
-  fs::create_directories(dir / "slurm");
-  fs::create_directories(dir / "shards");
+  sim::createOutputFolder("--out", (dir / "slurm").string());
+  sim::createOutputFolder("--out", (dir / "shards").string());
   writeScript(shardScript(dir), shardScriptText(dir, m));
   writeScript(mergeScript(dir), mergeScriptText(dir, m));
 

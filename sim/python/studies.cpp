@@ -4,13 +4,11 @@
 // folder gets what `histvs study compare|depth` writes (study.json,
 // runs.log, results.csv, summary.json; no figures: scripts/plot_study.py
 // draws them), so the CLI can resume or merge what Python started.
-#include <filesystem>
-#include <fstream>
-
 #include "bindings.hpp"
 #include "histvs_sim/atomic_file.hpp"
 #include "histvs_sim/compare_study.hpp"
 #include "histvs_sim/depth_study.hpp"
+#include "histvs_sim/study_folder.hpp"
 
 namespace histvs::python {
 
@@ -19,7 +17,7 @@ namespace {
 struct StudyResult {
   std::vector<sim::StudyRow> rows;
   nlohmann::json summary;
-  int ran = 0, skipped = 0;
+  int ran = 0, skipped = 0, failed = 0;
   bool interrupted = false;
   std::string out_dir;
 };
@@ -40,36 +38,21 @@ sim::Shard shardOf(py::handle shard) {
   return sim::parseShard(std::to_string(kn.first) + "/" + std::to_string(kn.second));
 }
 
-// What the CLI's study commands do with a folder: a study.json that a rerun
-// must match (so it resumes the same study), the runs, the summary.
+// What the CLI's study commands do with a folder: held by one writer, its
+// study.json a rerun must match (so it resumes the same study), the runs,
+// the summary.
 StudyResult runIn(const nlohmann::json& definition, const std::vector<sim::StudyJob>& jobs,
                   const std::function<nlohmann::json(const std::vector<sim::StudyRow>&)>& summary,
                   const std::string& out_dir, int threads, const sim::Shard& shard, bool quiet, const std::string& label) {
-  const std::filesystem::path dir(out_dir);
-  std::filesystem::create_directories(dir);
-  const std::filesystem::path def = dir / "study.json";
-  if (std::filesystem::exists(def)) {
-    std::ifstream in(def);
-    nlohmann::json old;
-    try {
-      old = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::exception& e) {
-      detail::fail("'", def.string(), "' is not valid JSON: ", e.what());
-    }
-    if (old != definition)
-      detail::fail("'", def.string(), "' describes a different study; use another out_dir or remove that folder.");
-  } else {
-    sim::writeFileAtomic(def.string(), definition.dump(2) + "\n");
-  }
+  const sim::StudyFolder folder(out_dir, definition, "out_dir");
   sim::StudyOptions so;
-  so.out_dir = out_dir;
   so.threads = threads;
   so.shard = shard;
   so.quiet = quiet;
   so.label = label;
-  const sim::StudyOutcome out = sim::runStudy(jobs, so);
-  StudyResult r{out.rows, summary(out.rows), out.ran, out.skipped, out.interrupted, out_dir};
-  sim::writeFileAtomic((dir / "summary.json").string(), r.summary.dump(2) + "\n");
+  const sim::StudyOutcome out = sim::runStudy(folder, jobs, so);
+  StudyResult r{out.rows, summary(out.rows), out.ran, out.skipped, out.failed, out.interrupted, out_dir};
+  sim::writeFileAtomic(folder.path("summary.json"), r.summary.dump(2) + "\n");
   return r;
 }
 
@@ -122,6 +105,8 @@ void bindOptions(py::module_& m) {
           "summary", [](const StudyResult& r) { return toPython(r.summary); }, "summary.json, as a dict.")
       .def_readonly("ran", &StudyResult::ran, "Runs computed by this call.")
       .def_readonly("skipped", &StudyResult::skipped, "Runs already in runs.log (resumed).")
+      .def_readonly("failed", &StudyResult::failed,
+                    "Rows of runs that raised (stop_reason 'error', the sentence in their 'message').")
       .def_readonly("interrupted", &StudyResult::interrupted,
                     "Whether SIGINT or SIGTERM stopped it; the same call resumes.")
       .def_readonly("out_dir", &StudyResult::out_dir, "The study's folder.");
@@ -131,7 +116,8 @@ void bindOptions(py::module_& m) {
 const std::string kStudyDoc =
     " into out_dir, the rows the CLI writes for the same options. threads runs in parallel (the rows do not "
     "depend on it); shard 'k/N' or (k, N) runs every N-th run; a rerun into the same folder skips the runs "
-    "runs.log holds (and refuses a folder of a different study); SIGINT/SIGTERM let running runs finish and "
+    "runs.log holds (and refuses a folder of a different study, or one another study is writing); a run that "
+    "raises is recorded as failed and the study goes on; SIGINT/SIGTERM let running runs finish and "
     "return with interrupted set. quiet=False prints the progress line on stderr. The GIL is released.";
 
 }  // namespace

@@ -26,6 +26,12 @@ Eigen::Vector3d unitVector(std::mt19937_64& g) {
   return {r * std::cos(phi), r * std::sin(phi), z};
 }
 
+// A name listed twice would run each of its draws twice and count them twice
+// in the summary, which groups rows by name.
+void listedOnce(const char* option, const std::vector<std::string>& items) {
+  for (auto it = items.begin(); it != items.end(); ++it)
+    if (std::find(items.begin(), it, *it) != it) detail::fail(option, " lists '", *it, "' twice; give each once.");
+}
 
 }  // namespace
 
@@ -37,7 +43,9 @@ void CompareOptions::validate() const {
     detail::fail("--max-rotation must be in [0, 90) degrees, got ", max_rotation_deg, ".");
   if (max_iterations < 1) detail::fail("--max-iterations must be at least 1, got ", max_iterations, ".");
   for (const std::string& m : methods) histvs::method(m);
+  listedOnce("--methods", methods);
   if (conditions.empty()) detail::fail("--conditions must name at least one condition.");
+  listedOnce("--conditions", conditions);
   Scenario probe;
   for (const std::string& c : conditions) applyCondition(probe, c);
   if (offset_frame != "camera" && offset_frame != "object")
@@ -46,6 +54,9 @@ void CompareOptions::validate() const {
   for (double k : scales)
     if (!(std::isfinite(k) && k > 0 && k * max_rotation_deg < 90))
       detail::fail("--scales must be positive and keep the rotation below 90 deg, got ", k, ".");
+  std::vector<std::string> scale_names;  // as the rows and the summary spell them
+  for (double k : scales) scale_names.push_back(csvNumber(k));
+  listedOnce("--scales", scale_names);
   (void)sim::scenario(scenario);
 }
 
@@ -121,21 +132,30 @@ std::vector<StudyJob> compareJobs(const CompareOptions& o) {
           const std::string name = methods[static_cast<std::size_t>(mi)];
           const std::string condition = o.conditions[static_cast<std::size_t>(ci)];
           const double scale = o.scales[static_cast<std::size_t>(si)];
-          jobs.push_back({id, [=] {
-                            Scenario s = base;
-                            s.scene.colour = s.scene.colour || o.colour;
-                            s.method = histvs::method(name);
-                            applyCondition(s, condition);
-                            s.init = initialOffset(
-                                drawOffset(o.seed, d, scale * o.max_translation_m, scale * o.max_rotation_deg),
-                                o.offset_frame, s.scene.distance_m);
-                            s.stop.max_iterations = o.max_iterations;
-                            s.scene.raycast.threads = 1;  // the study's threads are the runs
-                            StudyRow row = servoRunRow(id, d, name, s, runScenario(s));
-                            row.push_back({"condition", condition});
-                            row.push_back({"scale", csvNumber(scale)});
-                            return row;
-                          }});
+          // The run's scenario, and the columns its row adds to the servo's.
+          const auto setUp = [=] {
+            Scenario s = base;
+            s.scene.colour = s.scene.colour || o.colour;
+            s.method = histvs::method(name);
+            applyCondition(s, condition);
+            s.init = initialOffset(drawOffset(o.seed, d, scale * o.max_translation_m, scale * o.max_rotation_deg),
+                                   o.offset_frame, s.scene.distance_m);
+            s.stop.max_iterations = o.max_iterations;
+            s.scene.raycast.threads = 1;  // the study's threads are the runs
+            return s;
+          };
+          const auto withStudyColumns = [=](StudyRow row) {
+            row.push_back({"condition", condition});
+            row.push_back({"scale", csvNumber(scale)});
+            return row;
+          };
+          jobs.push_back({id,
+                          [=] {
+                            const Scenario s = setUp();
+                            return withStudyColumns(servoRunRow(id, d, name, s, runScenario(s)));
+                          },
+                          withStudyColumns(servoRunKey(id, d, name)),
+                          [=] { return withStudyColumns(failedServoRunRow(id, d, name, setUp())); }});
         }
   return jobs;
 }

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <opencv2/imgcodecs.hpp>
 #include <string_view>
 
@@ -13,6 +14,10 @@
 namespace histvs::sim {
 
 namespace {
+
+// Metres per stored unit: above a kilometre, no sensor's depth is meant (and
+// 16-bit units times 1e300 are all infinite in float).
+constexpr double kMaxDepthScale = 1000;
 
 std::string extensionOf(const std::string& path) {
   std::string e = std::filesystem::path(path).extension().string();
@@ -60,7 +65,16 @@ cv::Mat loadRaw(const std::string& path, double scale, int width, int height) {
                  " float32 map holds ", want, ".");
   cv::Mat m(height, width, CV_32FC1);
   std::memcpy(m.data, bytes.data(), want);
-  if (scale != 1) m *= scale;
+  if (scale != 1)
+    for (int v = 0; v < m.rows; ++v)
+      for (int u = 0; u < m.cols; ++u) {
+        float& z = m.at<float>(v, u);
+        const double scaled = z * scale;
+        if (std::isfinite(z) && !(scaled <= std::numeric_limits<float>::max()))
+          detail::fail("Depth map '", path, "': the depth at pixel (", u, ", ", v, ") is ", z, " units, ", scaled,
+                       " m at the scale ", scale, ": beyond float's range.");
+        z = static_cast<float>(scaled);
+      }
   return m;
 }
 
@@ -71,8 +85,9 @@ cv::Mat loadDepthMap(const std::string& path, const DepthMapFormat& f, int expec
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     detail::fail("Depth map '", path, "' does not exist or is not a file.");
-  if (!(std::isfinite(f.scale) && f.scale >= 0))
-    detail::fail("The depth scale must be finite and positive (metres per unit), got ", f.scale, ".");
+  if (!(std::isfinite(f.scale) && f.scale >= 0 && f.scale <= kMaxDepthScale))
+    detail::fail("The depth scale (--depth-scale) must be positive metres per stored unit, at most ", kMaxDepthScale,
+                 ", got ", f.scale, ".");
   if (f.width < 0 || f.height < 0 || (f.width == 0) != (f.height == 0))
     detail::fail("The raw depth map size must be two positive integers, got ", f.width, " x ", f.height, ".");
   const std::string ext = extensionOf(path);
@@ -89,13 +104,20 @@ cv::Mat loadDepthMap(const std::string& path, const DepthMapFormat& f, int expec
   if (m.cols != expected_width || m.rows != expected_height)
     detail::fail("Depth map '", path, "' is ", m.cols, " x ", m.rows, " but the images are ", expected_width, " x ",
                  expected_height, ".");
+  long usable = 0;
   for (int v = 0; v < m.rows; ++v)
     for (int u = 0; u < m.cols; ++u) {
       const float z = m.at<float>(v, u);
       if (std::isnan(z) || z < 0)
         detail::fail("Depth map '", path, "': the depth at pixel (", u, ", ", v, ") is ", z,
                      "; depths must be positive, 0 (not measured) or +inf (nothing there).");
+      if (z > 0 && std::isfinite(z)) ++usable;
     }
+  // Without one measured depth, every pixel reads as a hole or as nothing
+  // there, and the interaction matrices would rest on no depth at all.
+  if (usable == 0)
+    detail::fail("Depth map '", path, "' has no usable depth: all its ", m.total(),
+                 " pixels are 0 (not measured) or +inf (nothing there).");
   return m;
 }
 

@@ -24,6 +24,20 @@ struct SceneCase {
   double distance_m;  // desired camera to the scene's origin, and the constant Z
 };
 
+// A value listed twice would run its scenes or its runs twice, and the
+// summary, which groups rows by name, would count them twice.
+void listedOnce(const char* option, const std::vector<std::string>& items) {
+  for (auto it = items.begin(); it != items.end(); ++it)
+    if (std::find(items.begin(), it, *it) != it) detail::fail(option, " lists '", *it, "' twice; give each once.");
+}
+
+// Ratios as the scene names spell them.
+std::vector<std::string> spelled(const std::vector<double>& ratios) {
+  std::vector<std::string> out;
+  for (double r : ratios) out.push_back(csvNumber(r));
+  return out;
+}
+
 bool has(const DepthStudyOptions& o, const std::string& family) {
   return std::find(o.families.begin(), o.families.end(), family) != o.families.end();
 }
@@ -78,6 +92,14 @@ void DepthStudyOptions::validate() const {
   };
   ratios("--relief-ratios", relief_ratios, 0.9);
   ratios("--object-ratios", object_ratios, 0.9);
+  listedOnce("--relief-ratios", spelled(relief_ratios));
+  listedOnce("--object-ratios", spelled(object_ratios));
+  listedOnce("--wall-ratios", spelled(wall_ratios));
+  listedOnce("--families", families);
+  listedOnce("--features", features);
+  std::vector<std::string> mode_names;
+  for (DepthMode m : modes) mode_names.push_back(toString(m));
+  listedOnce("--modes", mode_names);
   for (const std::string& f : families)
     if (f != "relief" && f != "box" && f != "wall" && f != "slanted" && f != "nothing")
       detail::fail("Unknown scene family '", f, "' for the depth study; expected relief, box, wall, slanted or nothing.");
@@ -172,26 +194,35 @@ std::vector<StudyJob> depthStudyJobs(const DepthStudyOptions& o) {
       for (const std::string& feature : o.features)
         for (DepthMode mode : o.modes) {
           const std::string method = feature + "/" + toString(mode);
-          jobs.push_back({id, [=] {
-                            Scenario s = base;
-                            s.method = histvs::method(methodOf(feature));
-                            setDepthMode(s.method, mode);
-                            if (o.depth_edge_radius >= 0) setDepthEdgeRadius(s.method, o.depth_edge_radius);
-                            s.scene.raycast_scene = sc.scene;
-                            s.scene.scene_name = sc.name;
-                            s.scene.raycast.threads = 1;  // the study's threads are the runs
-                            s.scene.distance_m = s.scene.constant_z = sc.distance_m;
-                            s.init = drawOffset(o.seed, d, o.max_translation_m, o.max_rotation_deg);
-                            s.stop.max_iterations = o.max_iterations;
-                            const ScenarioRun run = runScenario(s);
-                            StudyRow row = servoRunRow(id, d, method, s, run);
-                            row.push_back({"scene", sc.name});
-                            row.push_back({"scene_kind", sc.kind});
-                            row.push_back({"nonplanarity", csvNumber(sc.nonplanarity)});
-                            row.push_back({"feature", feature});
-                            row.push_back({"depth_mode", toString(mode)});
-                            return row;
-                          }});
+          const auto setUp = [=] {
+            Scenario s = base;
+            s.method = histvs::method(methodOf(feature));
+            setDepthMode(s.method, mode);
+            if (o.depth_edge_radius >= 0) setDepthEdgeRadius(s.method, o.depth_edge_radius);
+            s.scene.raycast_scene = sc.scene;
+            s.scene.scene_name = sc.name;
+            s.scene.raycast.threads = 1;  // the study's threads are the runs
+            s.scene.distance_m = s.scene.constant_z = sc.distance_m;
+            s.init = drawOffset(o.seed, d, o.max_translation_m, o.max_rotation_deg);
+            s.stop.max_iterations = o.max_iterations;
+            return s;
+          };
+          const auto withStudyColumns = [=](StudyRow row) {
+            row.push_back({"scene", sc.name});
+            row.push_back({"scene_kind", sc.kind});
+            row.push_back({"nonplanarity", csvNumber(sc.nonplanarity)});
+            row.push_back({"feature", feature});
+            row.push_back({"depth_mode", toString(mode)});
+            return row;
+          };
+          StudyRow key = servoRunKey(id, d, method);
+          key.insert(key.end(), {{"scene", sc.name}, {"feature", feature}, {"depth_mode", toString(mode)}});
+          jobs.push_back({id,
+                          [=] {
+                            const Scenario s = setUp();
+                            return withStudyColumns(servoRunRow(id, d, method, s, runScenario(s)));
+                          },
+                          key, [=] { return withStudyColumns(failedServoRunRow(id, d, method, setUp())); }});
           ++id;
         }
   return jobs;

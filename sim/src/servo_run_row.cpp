@@ -15,12 +15,12 @@ std::string csvNumber(double v) {
   return b;
 }
 
-StudyRow servoRunRow(int id, int draw, const std::string& method, const Scenario& s, const ScenarioRun& run) {
-  constexpr double kDeg = M_PI / 180.0;
-  const ServoSummary& r = run.summary;
-  const bool success = r.final_error.translation_m < 1e-3 && r.final_error.rotation_deg < 0.1;
-  const bool precise = r.final_error.translation_m < 1e-4 && r.final_error.rotation_deg < 0.01;
-  const int sw = r.switch_iterations.empty() ? -1 : r.switch_iterations.front();
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+// run, draw, method and the initial offset: what a row holds before its run.
+StudyRow initialColumns(int id, int draw, const std::string& method, const Scenario& s, const PoseError& offset) {
   return StudyRow{{"run", std::to_string(id)},
                   {"draw", std::to_string(draw)},
                   {"method", method},
@@ -30,15 +30,42 @@ StudyRow servoRunRow(int id, int draw, const std::string& method, const Scenario
                   {"rx_deg", csvNumber(s.init(3) / kDeg)},
                   {"ry_deg", csvNumber(s.init(4) / kDeg)},
                   {"rz_deg", csvNumber(s.init(5) / kDeg)},
-                  {"offset_translation_m", csvNumber(r.initial_error.translation_m)},
-                  {"offset_rotation_deg", csvNumber(r.initial_error.rotation_deg)},
-                  {"success", success ? "1" : "0"},
-                  {"precise", precise ? "1" : "0"},
-                  {"iterations", std::to_string(r.iterations)},
-                  {"switch_iteration", std::to_string(sw)},
-                  {"final_translation_m", csvNumber(r.final_error.translation_m)},
-                  {"final_rotation_deg", csvNumber(r.final_error.rotation_deg)},
-                  {"stop_reason", toString(r.termination)}};
+                  {"offset_translation_m", csvNumber(offset.translation_m)},
+                  {"offset_rotation_deg", csvNumber(offset.rotation_deg)}};
+}
+
+}  // namespace
+
+StudyRow servoRunKey(int id, int draw, const std::string& method) {
+  return StudyRow{{"run", std::to_string(id)}, {"draw", std::to_string(draw)}, {"method", method}};
+}
+
+StudyRow servoRunRow(int id, int draw, const std::string& method, const Scenario& s, const ScenarioRun& run) {
+  const ServoSummary& r = run.summary;
+  const bool success = r.final_error.translation_m < 1e-3 && r.final_error.rotation_deg < 0.1;
+  const bool precise = r.final_error.translation_m < 1e-4 && r.final_error.rotation_deg < 0.01;
+  const int sw = r.switch_iterations.empty() ? -1 : r.switch_iterations.front();
+  StudyRow row = initialColumns(id, draw, method, s, r.initial_error);
+  row.insert(row.end(), {{"success", success ? "1" : "0"},
+                         {"precise", precise ? "1" : "0"},
+                         {"iterations", std::to_string(r.iterations)},
+                         {"switch_iteration", std::to_string(sw)},
+                         {"final_translation_m", csvNumber(r.final_error.translation_m)},
+                         {"final_rotation_deg", csvNumber(r.final_error.rotation_deg)},
+                         {"stop_reason", toString(r.termination)}});
+  return row;
+}
+
+StudyRow failedServoRunRow(int id, int draw, const std::string& method, const Scenario& s) {
+  StudyRow row = initialColumns(id, draw, method, s, poseError(poseFromVector(s.init)));
+  row.insert(row.end(), {{"success", "0"},
+                         {"precise", "0"},
+                         {"iterations", ""},
+                         {"switch_iteration", ""},
+                         {"final_translation_m", ""},
+                         {"final_rotation_deg", ""},
+                         {"stop_reason", "error"}});
+  return row;
 }
 
 nlohmann::json successByGroup(const std::vector<StudyRow>& rows, const std::string& key) {

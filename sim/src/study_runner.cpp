@@ -1,25 +1,28 @@
 #include "histvs_sim/study_runner.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <mutex>
 #include <oneapi/tbb/parallel_for_each.h>
 #include <oneapi/tbb/task_arena.h>
-#include <set>
-#include <sstream>
-#include <stdexcept>
 
 #include "histvs/error.hpp"
 #include "histvs_sim/atomic_file.hpp"
+#include "histvs_sim/resource_error.hpp"
+#include "histvs_sim/run_log.hpp"
+#include "histvs_sim/study_folder.hpp"
 
 namespace histvs::sim {
 
@@ -73,7 +76,82 @@ std::string csvHeader(const StudyRow& row) {
   return s + "\n";
 }
 
-int idOf(const StudyRow& row) { return std::stoi(field(row, "run")); }
+std::vector<std::string> namesOf(const StudyRow& row) {
+  std::vector<std::string> out;
+  for (const auto& [name, value] : row) out.push_back(name);
+  return out;
+}
+
+// A run id as the log writes it: decimal digits, nothing else.
+bool parseId(const std::string& text, int& id) {
+  if (text.empty() || text.size() > 9 || !std::all_of(text.begin(), text.end(), ::isdigit)) return false;
+  id = std::stoi(text);
+  return true;
+}
+
+// "run 39 (draw 4, method orientation-zncc, condition nominal)".
+std::string describe(const StudyJob& job) {
+  std::string s = "run " + std::to_string(job.id);
+  std::string rest;
+  for (const auto& [name, value] : job.key)
+    if (name != "run") rest += (rest.empty() ? "" : ", ") + name + " " + value;
+  return rest.empty() ? s : s + " (" + rest + ")";
+}
+
+std::string readLog(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ResourceError("Cannot read '" + path + "': " + std::strerror(errno) + ".");
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// A finished run as the log holds it.
+struct Logged {
+  StudyRow row;
+  std::string message;
+};
+
+// The append-only side of runs.log: one write and one sync per line, and a
+// write cut short (a full disk) taken back, so the log holds whole lines.
+class LogAppender {
+ public:
+  explicit LogAppender(std::string path) : path_(std::move(path)) {
+    fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw ResourceError("Cannot open '" + path_ + "' for appending: " + std::strerror(errno) + ".");
+    struct stat st {};
+    empty_ = ::fstat(fd_, &st) == 0 && st.st_size == 0;
+  }
+  ~LogAppender() { ::close(fd_); }
+  LogAppender(const LogAppender&) = delete;
+  LogAppender& operator=(const LogAppender&) = delete;
+
+  bool empty() const { return empty_; }
+
+  void append(const std::string& text) {
+    struct stat st {};
+    if (::fstat(fd_, &st) != 0) fail(errno, "");
+    std::size_t done = 0;
+    while (done < text.size()) {
+      const ssize_t n = ::write(fd_, text.data() + done, text.size() - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) {
+        const int error = n < 0 ? errno : ENOSPC;
+        const bool taken_back = ::ftruncate(fd_, st.st_size) == 0;
+        fail(error, taken_back ? "" : "; the line cut short stays in it, and a resume drops it");
+      }
+      done += static_cast<std::size_t>(n);
+    }
+    if (::fdatasync(fd_) != 0) fail(errno, "");
+    empty_ = false;
+  }
+
+ private:
+  [[noreturn]] void fail(int error, const std::string& more) const {
+    throw ResourceError("Cannot append to '" + path_ + "': " + std::strerror(error) + more + ".");
+  }
+  std::string path_;
+  int fd_ = -1;
+  bool empty_ = true;
+};
 
 }  // namespace
 
@@ -97,6 +175,21 @@ const std::string& field(const StudyRow& row, const std::string& name) {
   for (const auto& [k, v] : row)
     if (k == name) return v;
   detail::fail("A study row has no column '", name, "'.");
+}
+
+void settleMessages(std::vector<StudyRow>& rows) {
+  bool any = false;
+  for (const StudyRow& r : rows)
+    for (const auto& [k, v] : r) any = any || (k == "message" && !v.empty());
+  for (StudyRow& r : rows) {
+    std::string message;
+    const auto it = std::find_if(r.begin(), r.end(), [](const auto& c) { return c.first == "message"; });
+    if (it != r.end()) {
+      message = it->second;
+      r.erase(it);
+    }
+    if (any) r.emplace_back("message", message);
+  }
 }
 
 std::string rowsToCsv(const std::vector<StudyRow>& rows) {
@@ -131,41 +224,85 @@ std::vector<StudyRow> readRows(const std::string& path) {
   return rows;
 }
 
-StudyOutcome runStudy(const std::vector<StudyJob>& jobs, const StudyOptions& o) {
+StudyOutcome runStudy(const StudyFolder& folder, const std::vector<StudyJob>& jobs, const StudyOptions& o) {
   if (o.threads < 1 || o.threads > 256) detail::fail("--threads must be in 1..256, got ", o.threads, ".");
-  std::filesystem::create_directories(o.out_dir);
-  const std::string log_path = (std::filesystem::path(o.out_dir) / "runs.log").string();
+  std::map<int, const StudyJob*> by_id;
+  for (const StudyJob& j : jobs)
+    if (!by_id.emplace(j.id, &j).second) detail::fail("Two runs of the study have the id ", j.id, ".");
+  const std::vector<std::string> columns =
+      !jobs.empty() && jobs.front().failed ? namesOf(jobs.front().failed()) : std::vector<std::string>{};
+  const std::string log_path = folder.path("runs.log");
 
-  // Rows already done: complete lines of the log (a line cut by a crash
-  // has too few fields or no newline and is dropped).
-  std::map<int, StudyRow> done;
-  std::string header_text;
+  StudyOutcome outcome;
+  std::mutex m;  // the log, `done`, the counters and the warnings
+  auto warn = [&](const std::string& w) {
+    outcome.warnings.push_back(w);
+    std::fprintf(stderr, "histvs %s: %s\n", o.label.c_str(), w.c_str());
+  };
+
+  // The rows already done: the log's rows that prove themselves.
+  std::map<int, Logged> done;
+  std::vector<int> logged_order;  // the ids of `done` as the log holds them
   if (std::filesystem::exists(log_path)) {
-    std::ifstream in(log_path);
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    const auto last_newline = text.rfind('\n');
-    text = last_newline == std::string::npos ? "" : text.substr(0, last_newline + 1);
-    std::istringstream lines(text);
-    std::string line;
-    std::vector<std::string> header;
-    while (std::getline(lines, line)) {
-      auto cells = splitCsvLine(line);
-      if (header.empty()) {
-        header = cells;
-        header_text = line + "\n";
+    RunLog log = parseRunLog(readLog(log_path));
+    bool rewrite = !log.checksummed || !log.problems.empty();
+    for (const RunLogProblem& p : log.problems)
+      warn("runs.log line " + std::to_string(p.line) + " " + p.what + "; dropped, the run it held is done again.");
+    if (!columns.empty() && !log.entries.empty() && log.columns != columns) {
+      warn("runs.log's columns are not this study's; its " + std::to_string(log.entries.size()) +
+           " rows are dropped and their runs done again.");
+      log.entries.clear();
+      rewrite = true;
+    }
+    if (!log.checksummed && !log.entries.empty())
+      warn("runs.log was written before its rows carried checksums: its rows are checked against the study and "
+           "written again with theirs.");
+    for (RunLogEntry& e : log.entries) {
+      const std::string where = "runs.log line " + std::to_string(e.line);
+      int id = 0;
+      const auto run = std::find_if(e.row.begin(), e.row.end(), [](const auto& c) { return c.first == "run"; });
+      std::string problem;
+      const auto job = run != e.row.end() && parseId(run->second, id) ? by_id.find(id) : by_id.end();
+      if (run == e.row.end() || !parseId(run->second, id)) {
+        problem = "has no run id";
+      } else if (job == by_id.end()) {
+        problem = "holds run " + run->second + ", which is not a run of this study (" + std::to_string(jobs.size()) +
+                  " runs)";
+      } else if (!o.shard.owns(id)) {
+        problem = "holds run " + run->second + ", which belongs to another shard";
+      } else if (done.count(id)) {
+        problem = "logs run " + run->second + " a second time";
+      } else {
+        for (const auto& [name, value] : job->second->key) {
+          const auto c = std::find_if(e.row.begin(), e.row.end(), [&](const auto& x) { return x.first == name; });
+          if (c == e.row.end() || c->second != value) {
+            problem = "holds run " + run->second + " with " + name + " '" + (c == e.row.end() ? "" : c->second) +
+                      "', where the study's run " + run->second + " has '" + value + "'";
+            break;
+          }
+        }
+      }
+      if (!problem.empty()) {
+        warn(where + " " + problem + "; dropped" + (job != by_id.end() && o.shard.owns(id) && !done.count(id)
+                                                       ? ", the run is done again."
+                                                       : "."));
+        rewrite = true;
         continue;
       }
-      if (cells.size() != header.size() || cells == header) continue;
-      StudyRow r;
-      for (std::size_t i = 0; i < cells.size(); ++i) r.emplace_back(header[i], cells[i]);
-      done[idOf(r)] = std::move(r);
+      done[id] = {std::move(e.row), std::move(e.message)};
+      logged_order.push_back(id);
     }
-    // Rewrite the log without any torn tail so appends start on a clean line.
-    writeFileAtomic(log_path, text);
+    // Rewrite the log with the rows kept, so that appends start on a clean
+    // line and a dropped row is not read again.
+    if (rewrite) {
+      std::string text;
+      for (int id : logged_order)
+        text += (text.empty() ? runLogHeader(done[id].row) : "") + runLogLine(done[id].row, done[id].message);
+      writeFileAtomic(log_path, text);
+    }
   }
 
   std::vector<const StudyJob*> todo;
-  StudyOutcome outcome;
   for (const StudyJob& j : jobs) {
     if (!o.shard.owns(j.id)) continue;
     if (done.count(j.id))
@@ -174,28 +311,30 @@ StudyOutcome runStudy(const std::vector<StudyJob>& jobs, const StudyOptions& o) 
       todo.push_back(&j);
   }
 
-  const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  if (fd < 0) throw std::runtime_error("Cannot open '" + log_path + "' for appending.");
-  std::mutex m;
-  bool wrote_header = !header_text.empty();
+  LogAppender log(log_path);
   const auto start = std::chrono::steady_clock::now();
   const bool tty = ::isatty(STDERR_FILENO);
   int finished = 0;
   SignalGuard guard;
   auto runOne = [&](const StudyJob* job) {
     if (g_stop.load()) return;
-    StudyRow row = job->run();
-    std::lock_guard lock(m);
-    std::string text;
-    if (!wrote_header) {
-      text = csvHeader(row);
-      wrote_header = true;
+    Logged l;
+    try {
+      l.row = job->run();
+    } catch (const std::exception& e) {
+      if (!job->failed) throw;
+      l.message = oneLineMessage(e.what());
+    } catch (...) {
+      if (!job->failed) throw;
+      l.message = "an exception that is not a std::exception";
     }
-    text += csvLine(row);
-    // One write per line: a line is in the log whole or not at all.
-    if (::write(fd, text.data(), text.size()) != static_cast<ssize_t>(text.size()))
-      throw std::runtime_error("Cannot append to '" + log_path + "'.");
-    done[job->id] = std::move(row);
+    if (!l.message.empty()) l.row = job->failed();
+    std::lock_guard lock(m);
+    log.append((log.empty() ? runLogHeader(l.row) : "") + runLogLine(l.row, l.message));
+    if (!l.message.empty())
+      warn(describe(*job) + " failed: " + l.message + " It is recorded as failed (stop_reason error) and the "
+           "study goes on.");
+    done[job->id] = std::move(l);
     ++finished;
     if (!o.quiet) {
       const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -207,14 +346,18 @@ StudyOutcome runStudy(const std::vector<StudyJob>& jobs, const StudyOptions& o) 
   };
   tbb::task_arena arena(o.threads);
   arena.execute([&] { tbb::parallel_for_each(todo.begin(), todo.end(), runOne); });
-  ::fsync(fd);
-  ::close(fd);
   if (!o.quiet && tty && finished) std::fprintf(stderr, "\n");
   outcome.ran = finished;
   outcome.interrupted = g_stop.load();
-  for (auto& [id, row] : done)
-    if (o.shard.owns(id)) outcome.rows.push_back(row);
-  writeFileAtomic((std::filesystem::path(o.out_dir) / "results.csv").string(), rowsToCsv(outcome.rows));
+  for (auto& [id, l] : done) {
+    outcome.rows.push_back(l.row);
+    if (!l.message.empty()) {
+      outcome.rows.back().emplace_back("message", l.message);
+      ++outcome.failed;
+    }
+  }
+  settleMessages(outcome.rows);
+  writeFileAtomic(folder.path("results.csv"), rowsToCsv(outcome.rows));
   return outcome;
 }
 

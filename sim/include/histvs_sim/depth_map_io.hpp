@@ -11,8 +11,8 @@
 namespace histvs::sim {
 
 struct DepthMapFormat {
-  // Metres per stored unit; 0 picks the default: 0.001 (millimetres) for
-  // 16-bit images, 1 for raw float32.
+  // Metres per stored unit, at most 1000; 0 picks the default: 0.001
+  // (millimetres) for 16-bit images, 1 for raw float32.
   double scale = 0;
   // Raw float32 only: the map's size; 0 x 0 takes the expected size.
   int width = 0, height = 0;
@@ -21,8 +21,9 @@ struct DepthMapFormat {
 // Reads `path` (.png, .tif, .tiff: a 16-bit image; .raw, .f32, .bin: float32)
 // into a CV_32FC1 map in metres of expected_width x expected_height. Throws
 // InvalidArgument naming the file when it cannot be read, is not of its
-// kind, has the wrong size or holds a NaN or negative depth (with the
-// pixel and its value).
+// kind, has the wrong size, holds a NaN or negative depth (with the pixel
+// and its value) or a depth the scale takes beyond float's range, or holds
+// no usable depth at all (every pixel 0 or +inf).
 cv::Mat loadDepthMap(const std::string& path, const DepthMapFormat& format, int expected_width,
                      int expected_height);
 

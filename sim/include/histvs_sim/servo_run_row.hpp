@@ -15,6 +15,13 @@ namespace histvs::sim {
 // run, draw, method, the initial offset (tx..rz and its size), success,
 // precise, iterations, switch_iteration, final errors, stop_reason.
 StudyRow servoRunRow(int id, int draw, const std::string& method, const Scenario& s, const ScenarioRun& run);
+// The same columns for a run that threw (StudyJob::failed): its initial
+// offset, success and precise 0, stop_reason "error", and empty cells for
+// what it never reached (iterations, switch_iteration, final errors).
+StudyRow failedServoRunRow(int id, int draw, const std::string& method, const Scenario& s);
+// The columns of those rows that say which run it is (StudyJob::key): run,
+// draw, method.
+StudyRow servoRunKey(int id, int draw, const std::string& method);
 
 // A number as the CSV files write it (9 significant digits).
 std::string csvNumber(double v);

@@ -1,18 +1,28 @@
 #pragma once
 // The machinery every study shares: many independent closed-loop runs,
-// spread over the cores, resumable, shardable, interrupt-safe.
+// spread over the cores, resumable, shardable, interrupt-safe, in a folder
+// that one writer holds (study_folder.hpp).
 //
 // Each run has a stable id and is computed from its specification alone, so
 // the rows do not depend on the thread count or on the shard split. Finished
-// rows are appended (one write per line) to DIR/runs.log as they complete;
-// a rerun skips the ids already there, and an interrupted run (SIGINT,
-// SIGTERM) stops launching runs, lets the running ones finish, and leaves
-// only complete lines. results.csv is then written atomically, sorted by id.
+// rows are appended to DIR/runs.log as they complete, one write and one sync
+// per line, each line with its checksum (run_log.hpp). A rerun checks every
+// logged row against the study (its run is one of the study's and this
+// shard's, its identifying columns are that run's, it is logged once, its
+// checksum holds), keeps the rows that pass and does the rest again; a row
+// that fails is dropped with a warning naming its line and why. An
+// interrupted run (SIGINT, SIGTERM) stops launching runs and lets the
+// running ones finish; one killed outright leaves at most a cut last line.
+// A run that throws is recorded as failed (its job's failed row, with the
+// exception's sentence as its message) and the study goes on. results.csv
+// is then written atomically, sorted by id.
 #include <functional>
 #include <string>
 #include <vector>
 
 namespace histvs::sim {
+
+class StudyFolder;
 
 // One result row: column names and values, in a fixed column order.
 using StudyRow = std::vector<std::pair<std::string, std::string>>;
@@ -20,6 +30,13 @@ using StudyRow = std::vector<std::pair<std::string, std::string>>;
 struct StudyJob {
   int id = 0;
   std::function<StudyRow()> run;
+  // The columns of its rows that say which run this is (run, draw, method,
+  // condition, ...) and their values: a logged row counts as this run's only
+  // when it has them. Empty: the run id alone.
+  StudyRow key{};
+  // The row of this run when `run` throws: the columns of its rows, saying
+  // it failed (stop_reason "error"). Empty: an exception stops the study.
+  std::function<StudyRow()> failed{};
 };
 
 struct Shard {
@@ -32,26 +49,38 @@ struct Shard {
 Shard parseShard(const std::string& text);
 
 struct StudyOptions {
-  std::string out_dir;
   int threads = 2;
   Shard shard;
   bool quiet = false;
-  std::string label = "study";  // for the progress line
+  std::string label = "study";  // for the progress line and the warnings
 };
 
 struct StudyOutcome {
-  std::vector<StudyRow> rows;  // every finished row of this shard, sorted by id
+  // Every finished row of this shard, sorted by id; with a "message" column
+  // when one of them failed (settleMessages).
+  std::vector<StudyRow> rows;
   int ran = 0, skipped = 0;
+  int failed = 0;  // rows of failed runs among `rows`
   bool interrupted = false;
+  // What the rerun dropped from runs.log, and the runs that failed, as
+  // printed on stderr.
+  std::vector<std::string> warnings;
 };
 
-// Runs the jobs this shard owns that runs.log does not already hold, then
-// writes results.csv. Throws std::runtime_error on I/O failure.
-StudyOutcome runStudy(const std::vector<StudyJob>& jobs, const StudyOptions& options);
+// Runs the jobs this shard owns that runs.log does not already hold, in the
+// held folder, then writes results.csv. Throws ResourceError when a file
+// cannot be read or written (the log then holds whole lines only).
+StudyOutcome runStudy(const StudyFolder& folder, const std::vector<StudyJob>& jobs, const StudyOptions& options);
+
+// The rows of failed runs carry their message in a last "message" column.
+// Puts that column on every row (empty for runs that did not fail) when one
+// of them has a message, and on none otherwise: the results of a study
+// without failures have the columns they always had.
+void settleMessages(std::vector<StudyRow>& rows);
 
 // CSV text of rows (header from the first row).
 std::string rowsToCsv(const std::vector<StudyRow>& rows);
-// Rows of a results.csv or runs.log file; throws InvalidArgument on a malformed file.
+// Rows of a results.csv file; throws InvalidArgument on a malformed file.
 std::vector<StudyRow> readRows(const std::string& path);
 // Value of a column in a row; throws InvalidArgument if it is missing.
 const std::string& field(const StudyRow& row, const std::string& name);

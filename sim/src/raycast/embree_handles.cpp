@@ -24,6 +24,8 @@ const char* EmbreeError::codeName() const noexcept {
   }
 }
 
+bool EmbreeError::outOfMemory() const noexcept { return code_ == RTC_ERROR_OUT_OF_MEMORY; }
+
 namespace embree {
 namespace {
 

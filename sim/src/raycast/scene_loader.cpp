@@ -145,7 +145,11 @@ class Parser {
     fs::path p(given);
     if (p.is_relative()) p = base_dir_ / p;
     std::error_code ec;
-    if (!fs::is_regular_file(p, ec)) fail(node, key, "the file '" + given + "' (" + p.string() + ") does not exist");
+    if (!fs::is_regular_file(p, ec))
+      fail(node, key,
+           "the file '" + given + "' (" + p.string() + ") " +
+               (fs::is_directory(p, ec) ? "is a folder, not a file"
+                                        : fs::exists(p, ec) ? "is not a regular file" : "does not exist"));
     return p.string();
   }
 

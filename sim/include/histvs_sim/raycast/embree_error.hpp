@@ -16,6 +16,9 @@ class EmbreeError : public std::runtime_error {
   int code() const noexcept { return code_; }
   // RTC_ERROR_* spelled out, e.g. "RTC_ERROR_OUT_OF_MEMORY".
   const char* codeName() const noexcept;
+  // Embree could not allocate (RTC_ERROR_OUT_OF_MEMORY): the machine's
+  // limit, not a fault of histvs.
+  bool outOfMemory() const noexcept;
   const std::string& embreeMessage() const noexcept { return message_; }
 
  private:
