@@ -51,6 +51,7 @@ TEST(HostileInput, DryRunRefusesWhatTheRunRefusesWithTheSameSentence) {
       {"--depth-scale 0.001", "describe the --desired-depth file, and none is given"},
       {"--depth-size 4x3", "describe the --desired-depth file, and none is given"},
       {"--desired-depth " + file, "uses the constant depth Z; add --depth desired"},
+      {"--plane-size 0.05x0.05", "The desired view sees too little of the scene"},
   };
   for (const auto& [args, needle] : cases) {
     const std::string out = args.rfind("--out", 0) == 0 ? "" : " --out " + (dir / "out").string();
@@ -61,11 +62,15 @@ TEST(HostileInput, DryRunRefusesWhatTheRunRefusesWithTheSameSentence) {
     EXPECT_EQ(dry.output, run.output) << args;
   }
   // The bounds do not refuse what is sensible.
-  EXPECT_EQ(program("servo --quiet --dry-run --dt 0.5 --init 0.1,0,0,0,0,359 --image-size 8192x4096 --out " +
-                   (dir / "ok").string() + " > /dev/null")
+  EXPECT_EQ(program("servo --quiet --dry-run --dt 0.5 --init 0.1,0,0,0,0,359 --image-size 640x480 --out " +
+                    (dir / "ok").string() + " > /dev/null")
                 .code,
             0);
   EXPECT_FALSE(std::filesystem::exists(dir / "ok")) << "a dry run created its --out";
+  // The largest size passes its bound (and is refused for what the preset's
+  // camera then sees).
+  const ShellResult largest = program("servo --quiet --dry-run --image-size 8192x4096");
+  EXPECT_EQ(largest.output.find("--image-size"), std::string::npos) << largest.output;
 }
 
 TEST(HostileInput, AnUnwritableOutIsRefusedBeforeTheRunForEveryCommand) {

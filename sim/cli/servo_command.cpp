@@ -254,11 +254,11 @@ nlohmann::json setupJson(const sim::Scenario& s, const std::string& texture) {
 int runServoCommand(const ServoArgs& a) {
   const sim::Scenario s = configure(a);
   if (a.dry_run) {
-    // Builds what the run would (scene, renderer, servo) without running it.
-    std::string texture;
-    (void)sim::makeRenderer(s.scene, texture);
-    (void)Servo(s.method, s.scene.camera, s.scene.width, s.scene.height, s.stop);
+    // Checks the folder and sets up what the run would (scene, plant, servo
+    // and its desired view) without moving: it refuses what the run
+    // refuses, in the same order.
     sim::checkOutputFolder("--out", a.out);
+    const std::string texture = sim::checkScenario(s);
     std::printf("%s\n", setupJson(s, texture).dump(2).c_str());
     return 0;
   }

@@ -52,10 +52,11 @@ class ObservedPlant : public Plant {
   const FrameObserver& observe_;
 };
 
-}  // namespace
-
-ScenarioRun runScenario(const Scenario& s, const ProgressCallback& progress, const FrameObserver& observe) {
-  ScenarioRun run;
+// What a run does before its first iteration, where it refuses what it
+// refuses before anything moves: the plant at the initial pose, the servo
+// with its desired frame. Then `loop(plant, servo)`.
+template <class Loop>
+void setUp(const Scenario& s, ScenarioRun& run, Loop&& loop) {
   const Scene& sc = s.scene;
   sc.validate();
   Vector6d desired;
@@ -88,15 +89,30 @@ ScenarioRun runScenario(const Scenario& s, const ProgressCallback& progress, con
     for (std::size_t c = 0; c < 3; ++c) desired_frame.colour[c] = greyView(desired_colour[c]);
   servo.setDesired(desired_frame);
   run.initial = plant.renderAt(plant.cMo()).image.clone();
-  if (observe) {
-    ObservedPlant observed(plant, observe);
-    run.summary = runServo(observed, servo, s.loop, progress);
-  } else {
-    run.summary = runServo(plant, servo, s.loop, progress);
-  }
-  run.servo = toJson(servo);
-  // The last frame the servo saw, perturbations included, at the final pose.
-  run.final_image = plant.last().image.clone();
+  loop(plant, servo);
+}
+
+}  // namespace
+
+std::string checkScenario(const Scenario& s) {
+  ScenarioRun run;
+  setUp(s, run, [](SimulatedPlant&, Servo&) {});
+  return run.texture;
+}
+
+ScenarioRun runScenario(const Scenario& s, const ProgressCallback& progress, const FrameObserver& observe) {
+  ScenarioRun run;
+  setUp(s, run, [&](SimulatedPlant& plant, Servo& servo) {
+    if (observe) {
+      ObservedPlant observed(plant, observe);
+      run.summary = runServo(observed, servo, s.loop, progress);
+    } else {
+      run.summary = runServo(plant, servo, s.loop, progress);
+    }
+    run.servo = toJson(servo);
+    // The last frame the servo saw, perturbations included, at the final pose.
+    run.final_image = plant.last().image.clone();
+  });
   return run;
 }
 

@@ -28,4 +28,10 @@ using FrameObserver = std::function<void(const Frame&)>;
 // fully covered by the scene.
 ScenarioRun runScenario(const Scenario& s, const ProgressCallback& progress = {}, const FrameObserver& observe = {});
 
+// What runScenario does before its first iteration, with the same
+// exceptions: the scene, the plant at the initial pose and the servo built,
+// the desired view rendered and set; nothing moves (--dry-run). Returns the
+// texture used, as ScenarioRun::texture.
+std::string checkScenario(const Scenario& s);
+
 }  // namespace histvs::sim
