@@ -128,3 +128,29 @@ def test_a_depth_study_runs_from_python(tmp_path):
     assert r.ran == d.run_count() == 1
     assert r.rows[0]["depth_mode"] == "constant" and r.rows[0]["feature"] == "photometric"
     assert r.summary["methods"]["photometric/constant"]["draws"] == 1 and "relief-0.1" in r.summary["by_scene"]
+
+
+def test_a_folder_has_one_writer_at_a_time(tmp_path):
+    o = histvs.CompareOptions()
+    o.draws, o.methods, o.max_iterations = 20, ["photometric"], 100
+    first = {}
+    t = threading.Thread(target=lambda: first.update(r=histvs.run_compare(o, str(tmp_path), threads=1)))
+    t.start()
+    while not (tmp_path / "runs.log").exists():
+        time.sleep(0.01)
+    with pytest.raises(RuntimeError, match=f"is in use by process {os.getpid()} on host"):
+        histvs.run_compare(o, str(tmp_path), threads=1)
+    t.join()
+    assert first["r"].ran == 20
+
+
+def test_runs_that_raise_are_failed_rows_and_the_study_goes_on(tmp_path, monkeypatch):
+    # The default texture is a file that is no image: every run raises.
+    (tmp_path / "images" / "Klimt").mkdir(parents=True)
+    (tmp_path / "images" / "Klimt" / "Klimt.pgm").write_text("not an image")
+    monkeypatch.setenv("VISP_INPUT_IMAGE_PATH", str(tmp_path / "images"))
+    r = histvs.run_compare(small_compare(), str(tmp_path / "out"))
+    assert r.failed == r.ran == 4 and not r.interrupted
+    assert all(row["stop_reason"] == "error" and row["message"].startswith("Texture file") for row in r.rows)
+    assert r.rows == histvs.read_rows(str(tmp_path / "out" / "results.csv"))
+    assert r.summary["methods"]["photometric"]["draws"] == 2
