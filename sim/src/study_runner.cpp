@@ -273,11 +273,13 @@ StudyOutcome runStudy(const StudyFolder& folder, const std::vector<StudyJob>& jo
       } else if (done.count(id)) {
         problem = "logs run " + run->second + " a second time";
       } else {
-        for (const auto& [name, value] : job->second->key) {
-          const auto c = std::find_if(e.row.begin(), e.row.end(), [&](const auto& x) { return x.first == name; });
-          if (c == e.row.end() || c->second != value) {
-            problem = "holds run " + run->second + " with " + name + " '" + (c == e.row.end() ? "" : c->second) +
-                      "', where the study's run " + run->second + " has '" + value + "'";
+        for (const auto& column : job->second->key) {
+          const auto c =
+              std::find_if(e.row.begin(), e.row.end(), [&](const auto& x) { return x.first == column.first; });
+          if (c == e.row.end() || c->second != column.second) {
+            problem = "holds run " + run->second + " with " + column.first + " '" +
+                      (c == e.row.end() ? "" : c->second) + "', where the study's run " + run->second + " has '" +
+                      column.second + "'";
             break;
           }
         }

@@ -3,20 +3,33 @@
 // The input is split into words at newline and NUL bytes ("servo\n--bins\n300"
 // is `histvs servo --bins 300`). Only commands that return quickly and write
 // nowhere but the work directory (fuzz_support.hpp) are run:
-//   servo   always with --dry-run (validates and prints the set-up, runs
-//           nothing) and --out forced into the work directory; --image-size
-//           at most 640 x 480 pixels;
-//   render  with --out forced into the work directory, --image-size at most
-//           64 x 64 (16 x 12 when not given), --supersampling at most 4;
+//   servo          always with --dry-run (validates and sets up the run, moves
+//                  nothing); --image-size at most 640 x 480 pixels, or beyond
+//                  the program's bound (refused before anything is allocated);
+//   render         --image-size at most 64 x 64 (16 x 12 when not given) or
+//                  beyond the bound, --supersampling at most 4;
+//   study compare  run for real, with --quiet --no-plots and at most 2
+//                  draws, 2 methods (photometric when not given), 2
+//                  conditions, 2 scales, 3 iterations (2 when not given), 2
+//                  threads: the study folder, its lock, study.json, runs.log
+//                  and resumes in the work directory;
+//   study depth    always with --dry-run;
+//   study merge    its shard folders taken in the work directory;
 //   any input whose first word is not a subcommand (parse errors, --help).
-// Inputs naming study or fidelity, a subcommand after the first word, a word
-// with '/', or more than 64 words are skipped. --scene and --texture values
-// are taken relative to the work directory, whose fixtures plane.yaml,
-// objects.yaml and tiny.pgm they can name.
+// --out is taken in the work directory too (a folder there, resumed or
+// refused by the next input that names it), except for three values that
+// name places where nothing can be written: "proc" (/proc), "under-file"
+// (under the regular file tiny.pgm) and the empty word. Inputs naming
+// fidelity, study submit or status, a subcommand out of place, a word with
+// '/' or --dry-run, or more than 64 words are skipped. --scene and
+// --texture values are taken relative to the work directory, whose fixtures
+// plane.yaml, objects.yaml and tiny.pgm they can name.
 //
 // The exit code must be 0, 1 or 2. A line "histvs: failure: ..." on stderr means an
-// exception other than histvs::InvalidArgument reached the top level; that is
+// exception other than histvs::InvalidArgument or the machine's refusal
+// (histvs::sim::ResourceError, out of memory) reached the top level; that is
 // reported as a bug too. Set HISTVS_FUZZ_VERBOSE=1 to see the program's output.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -28,10 +41,13 @@
 
 #include "commands.hpp"
 #include "fuzz_support.hpp"
+#include "parse.hpp"
 
 namespace {
 
 constexpr std::size_t kMaxWords = 64;
+// Images beyond the program's bound are refused before anything is allocated.
+constexpr double kRefusedPixels = static_cast<double>(histvs::cli::kMaxImagePixels);
 
 std::vector<std::string> splitWords(const std::uint8_t* data, std::size_t size) {
   std::vector<std::string> words;
@@ -82,14 +98,15 @@ bool readNumber(const std::string& text, double& x) {
 }
 
 // Whether every value of `option` ("WxH") that could be accepted is at most
-// `max_pixels` pixels.
+// `max_pixels` pixels, or beyond the program's bound (refused at once).
 bool sizeWithin(const std::vector<std::string>& w, const std::string& option, double max_pixels) {
   for (const std::string& v : values(w, option)) {
     const std::size_t x = v.find('x');
     if (x == std::string::npos || v.find('x', x + 1) != std::string::npos) continue;
     double a = 0, b = 0;
     if (!readNumber(v.substr(0, x), a) || !readNumber(v.substr(x + 1), b)) continue;
-    if (!(std::abs(a) * std::abs(b) <= max_pixels)) return false;
+    const double pixels = std::abs(a) * std::abs(b);
+    if (!(pixels <= max_pixels || pixels > kRefusedPixels)) return false;
   }
   return true;
 }
@@ -102,17 +119,44 @@ bool numberWithin(const std::vector<std::string>& w, const std::string& option, 
   return true;
 }
 
-// Drops every --out and its value; the harness sets its own.
-std::vector<std::string> withoutOut(const std::vector<std::string>& w) {
+// Whether every value of `option` lists at most `max` comma-separated items.
+bool itemsWithin(const std::vector<std::string>& w, const std::string& option, std::size_t max) {
+  for (const std::string& v : values(w, option))
+    if (static_cast<std::size_t>(std::count(v.begin(), v.end(), ',')) >= max) return false;
+  return true;
+}
+
+bool given(const std::vector<std::string>& w, const std::string& option) {
+  for (const std::string& x : w)
+    if (x == option || startsWith(x, option + "=")) return true;
+  return false;
+}
+
+// A --out value in the work directory, or one of the places where nothing
+// can be written.
+std::string outDir(const std::string& v) {
+  if (v.empty()) return v;
+  if (v == "proc") return "/proc/histvs-fuzz";
+  if (v == "under-file") return (histvs::fuzz::workDir() / "tiny.pgm" / "out").string();
+  return (histvs::fuzz::workDir() / v).string();
+}
+
+// Every --out value taken by outDir; without one, the work directory's out.
+std::vector<std::string> rebaseOut(const std::vector<std::string>& w) {
   std::vector<std::string> out;
+  bool any = false;
   for (std::size_t i = 0; i < w.size(); ++i) {
-    if (w[i] == "--out") {
-      ++i;
-      continue;
+    if (w[i] == "--out" && i + 1 < w.size()) {
+      out.insert(out.end(), {"--out", outDir(w[++i])});
+      any = true;
+    } else if (startsWith(w[i], "--out=")) {
+      out.push_back("--out=" + outDir(w[i].substr(6)));
+      any = true;
+    } else {
+      out.push_back(w[i]);
     }
-    if (startsWith(w[i], "--out=")) continue;
-    out.push_back(w[i]);
   }
+  if (!any) out.insert(out.end(), {"--out", outDir("out")});
   return out;
 }
 
@@ -126,27 +170,73 @@ void rebasePaths(std::vector<std::string>& w) {
     }
 }
 
+// study compare, bounded to a few runs of a few iterations; false to skip.
+bool boundedCompare(std::vector<std::string>& rest) {
+  if (!numberWithin(rest, "--threads", 2) || !numberWithin(rest, "--draws", 2) ||
+      !numberWithin(rest, "--max-iterations", 3) || !itemsWithin(rest, "--methods", 2) ||
+      !itemsWithin(rest, "--conditions", 2) || !itemsWithin(rest, "--scales", 2))
+    return false;
+  for (const auto& [option, value] : {std::pair{"--draws", "1"}, {"--max-iterations", "2"}, {"--methods", "photometric"}})
+    if (!given(rest, option)) rest.insert(rest.end(), {option, value});
+  for (const char* flag : {"--quiet", "--no-plots"})
+    if (!given(rest, flag)) rest.emplace_back(flag);
+  return true;
+}
+
+// study merge: every word but the options and --out's value names a shard
+// folder in the work directory.
+void rebaseShards(std::vector<std::string>& rest) {
+  for (std::size_t i = 0; i < rest.size(); ++i) {
+    if (rest[i] == "--out") {
+      ++i;
+      continue;
+    }
+    if (!rest[i].empty() && rest[i][0] != '-') rest[i] = (histvs::fuzz::workDir() / rest[i]).string();
+  }
+  if (!given(rest, "--no-plots")) rest.emplace_back("--no-plots");
+}
+
+bool isSubcommand(const std::string& w) {
+  for (const char* s : {"servo", "render", "study", "fidelity", "fidelity-depth", "compare", "depth", "merge", "submit",
+                        "status"})
+    if (w == s) return true;
+  return false;
+}
+
 // The words to run after "histvs", or false to skip the input.
 bool safeCommand(std::vector<std::string>& w) {
   if (w.size() > kMaxWords) return false;
-  for (std::size_t i = 0; i < w.size(); ++i) {
-    if (w[i].find('/') != std::string::npos) return false;
-    const bool subcommand = w[i] == "servo" || w[i] == "render" || w[i] == "study" || w[i] == "fidelity";
-    if (subcommand && (i > 0 || w[i] == "study" || w[i] == "fidelity")) return false;
-    if (startsWith(w[i], "--dry-run")) return false;  // --dry-run=false would run the servo
+  for (const std::string& x : w) {
+    if (x.find('/') != std::string::npos) return false;
+    if (startsWith(x, "--dry-run")) return false;  // --dry-run=false would run the servo
+    // Their =false forms would draw figures with a Python process, or print
+    // the progress line.
+    if (startsWith(x, "--no-plots=") || startsWith(x, "--quiet=")) return false;
   }
-  if (w.empty() || (w[0] != "servo" && w[0] != "render")) return true;  // no subcommand: parse only
-  if (!numberWithin(w, "--threads", 4)) return false;
-  const std::string out = (histvs::fuzz::workDir() / "out").string();
-  std::vector<std::string> rest = withoutOut({w.begin() + 1, w.end()});
+  if (w.empty() || !isSubcommand(w[0])) return true;  // no subcommand: parse only
+  const bool study = w[0] == "study";
+  const std::size_t first_option = study ? 2 : 1;
+  if (study && (w.size() < 2 || (w[1] != "compare" && w[1] != "depth" && w[1] != "merge"))) return false;
+  if (w[0] != "servo" && w[0] != "render" && !study) return false;
+  for (std::size_t i = first_option; i < w.size(); ++i)
+    if (isSubcommand(w[i])) return false;
+  std::vector<std::string> rest = rebaseOut({w.begin() + static_cast<std::ptrdiff_t>(first_option), w.end()});
   rebasePaths(rest);
-  std::vector<std::string> head = {w[0], "--out", out};
+  std::vector<std::string> head(w.begin(), w.begin() + static_cast<std::ptrdiff_t>(first_option));
   if (w[0] == "servo") {
-    if (!sizeWithin(rest, "--image-size", 640 * 480)) return false;
+    if (!numberWithin(rest, "--threads", 4) || !sizeWithin(rest, "--image-size", 640 * 480)) return false;
+    head.push_back("--dry-run");
+  } else if (w[0] == "render") {
+    if (!numberWithin(rest, "--threads", 4) || !sizeWithin(rest, "--image-size", 64 * 64) ||
+        !numberWithin(rest, "--supersampling", 4))
+      return false;
+    if (values(rest, "--image-size").empty()) head.insert(head.end(), {"--image-size", "16x12"});
+  } else if (w[1] == "compare") {
+    if (!boundedCompare(rest)) return false;
+  } else if (w[1] == "depth") {
     head.push_back("--dry-run");
   } else {
-    if (!sizeWithin(rest, "--image-size", 64 * 64) || !numberWithin(rest, "--supersampling", 4)) return false;
-    if (values(rest, "--image-size").empty()) head.insert(head.end(), {"--image-size", "16x12"});
+    rebaseShards(rest);
   }
   head.insert(head.end(), rest.begin(), rest.end());
   w = std::move(head);
