@@ -140,3 +140,26 @@ TEST(HostileInput, SmallerOnes) {
   expectRefused(program("study compare --dry-run --scales 1,1.0"), "a scale twice", "--scales lists '1' twice");
   expectRefused(program("study depth --dry-run --modes exact,exact"), "a mode twice", "--modes lists 'exact' twice");
 }
+
+TEST(HostileInput, OutOfMemoryIsASentence) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer reserves more address space than the limit below leaves";
+#else
+  const auto dir = fresh("memory");
+  std::filesystem::create_directories(dir);
+  // A heightfield of 4096 x 4096 cells: Embree's buffers need gigabytes.
+  std::ofstream(dir / "big.yaml") << "surfaces:\n  - kind: heightfield\n    size: [1.0, 1.0]\n    amplitude: 0.01\n"
+                                     "    frequency: 64\n    cells_per_wavelength: 64\n";
+  const auto limited = [](const char* kib) {
+    return "bash -c 'ulimit -v " + std::string(kib) + "; exec \"$0\" \"$@\"' " + std::string(HISTVS_CLI);
+  };
+  expectRefused(shellOutput(limited("1200000") + " render --scene " + (dir / "big.yaml").string() + " --image-size 64x48 --out " +
+                            (dir / "r").string()),
+                "Embree out of memory", "Out of memory: the machine could not allocate");
+  // 8000 x 4000 images, within the size bound: OpenCV cannot allocate them.
+  expectRefused(shellOutput(limited("400000") + " servo --quiet --scenario paper-4dof --camera 4000,4000,4000,2000 "
+                                      "--image-size 8000x4000 --out " +
+                            (dir / "s").string()),
+                "images out of memory", "Out of memory: the machine could not allocate");
+#endif
+}

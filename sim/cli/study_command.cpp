@@ -191,6 +191,7 @@ int runMerge(const std::string& out, const std::vector<std::string>& inputs, boo
   sim::settleMessages(all);
   const StudyKind kind = kindOf(opts);
   const sim::StudyFolder folder(out, opts);
+  folder.remove("summary.json");  // as runStudy does: a summary.json is its results.csv's
   sim::writeFileAtomic(folder.path("results.csv"), sim::rowsToCsv(all));
   const nlohmann::json summary = kind.summary(all);
   sim::writeFileAtomic(folder.path("summary.json"), summary.dump(2) + "\n");

@@ -125,4 +125,10 @@ StudyFolder::~StudyFolder() { ::close(lock_fd_); }
 
 std::string StudyFolder::path(const std::string& name) const { return (std::filesystem::path(dir_) / name).string(); }
 
+void StudyFolder::remove(const std::string& name) const {
+  std::error_code ec;
+  if (!std::filesystem::remove(path(name), ec) && ec)
+    throw ResourceError("Cannot remove '" + path(name) + "': " + ec.message() + ".");
+}
+
 }  // namespace histvs::sim

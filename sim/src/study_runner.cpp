@@ -359,6 +359,9 @@ StudyOutcome runStudy(const StudyFolder& folder, const std::vector<StudyJob>& jo
     }
   }
   settleMessages(outcome.rows);
+  // The summary callers write from these rows goes first, so that a folder
+  // whose summary.json is there holds the results.csv it summarises.
+  folder.remove("summary.json");
   writeFileAtomic(folder.path("results.csv"), rowsToCsv(outcome.rows));
   return outcome;
 }

@@ -30,6 +30,8 @@ class StudyFolder {
   const std::string& dir() const { return dir_; }
   // DIR/name.
   std::string path(const std::string& name) const;
+  // Removes DIR/name if it is there; throws ResourceError when it cannot.
+  void remove(const std::string& name) const;
 
  private:
   std::string dir_;

@@ -68,7 +68,8 @@ struct StudyOutcome {
 };
 
 // Runs the jobs this shard owns that runs.log does not already hold, in the
-// held folder, then writes results.csv. Throws ResourceError when a file
+// held folder, then removes summary.json (the callers write it from the
+// rows, after) and writes results.csv. Throws ResourceError when a file
 // cannot be read or written (the log then holds whole lines only).
 StudyOutcome runStudy(const StudyFolder& folder, const std::vector<StudyJob>& jobs, const StudyOptions& options);
 
