@@ -82,7 +82,6 @@ RunLog parseRunLog(const std::string& text) {
       break;
     }
     const std::string line = text.substr(start, end - start);
-    const std::string whole = text.substr(start, end - start + 1);
     start = end + 1;
     std::vector<std::string> cells = cellsOf(line);
     if (header.empty()) {
@@ -99,7 +98,6 @@ RunLog parseRunLog(const std::string& text) {
     }
     RunLogEntry e;
     e.line = number;
-    e.text = whole;
     if (log.checksummed) {
       const std::string body = line.substr(0, line.rfind(','));
       if (cells.back() != hex(crc32(body))) {

@@ -153,6 +153,69 @@ class LogAppender {
   bool empty_ = true;
 };
 
+// Why a logged row is not the run it claims to be of this shard's study, or
+// empty when it is.
+std::string problemOf(const StudyRow& row, const std::map<int, const StudyJob*>& by_id, const Shard& shard,
+                      const std::map<int, Logged>& done) {
+  const auto run = std::find_if(row.begin(), row.end(), [](const auto& c) { return c.first == "run"; });
+  int id = 0;
+  if (run == row.end() || !parseId(run->second, id)) return "has no run id";
+  const auto job = by_id.find(id);
+  if (job == by_id.end())
+    return "holds run " + run->second + ", which is not a run of this study (" + std::to_string(by_id.size()) +
+           " runs); dropped.";
+  if (!shard.owns(id)) return "holds run " + run->second + ", which belongs to another shard; dropped.";
+  if (done.count(id)) return "logs run " + run->second + " a second time; dropped.";
+  for (const auto& column : job->second->key) {
+    const auto c = std::find_if(row.begin(), row.end(), [&](const auto& x) { return x.first == column.first; });
+    if (c == row.end() || c->second != column.second)
+      return "holds run " + run->second + " with " + column.first + " '" + (c == row.end() ? "" : c->second) +
+             "', where the study's run " + run->second + " has '" + column.second + "'; dropped, the run is done again.";
+  }
+  return "";
+}
+
+// The runs already done: the logged rows that prove themselves (run_log.hpp
+// and problemOf), each other line dropped with a warning. The log is
+// rewritten with the rows kept when any was dropped or it predates the
+// checksums, so that appends start on a clean line and a dropped row is not
+// read again.
+std::map<int, Logged> loggedRuns(const std::string& log_path, const std::vector<StudyJob>& jobs,
+                                 const std::map<int, const StudyJob*>& by_id, const Shard& shard,
+                                 const std::function<void(const std::string&)>& warn) {
+  std::map<int, Logged> done;
+  if (!std::filesystem::exists(log_path)) return done;
+  RunLog log = parseRunLog(readLog(log_path));
+  bool rewrite = !log.checksummed || !log.problems.empty();
+  for (const RunLogProblem& p : log.problems)
+    warn("runs.log line " + std::to_string(p.line) + " " + p.what + "; dropped, the run it held is done again.");
+  const std::vector<std::string> columns =
+      !jobs.empty() && jobs.front().failed ? namesOf(jobs.front().failed()) : std::vector<std::string>{};
+  if (!columns.empty() && !log.entries.empty() && log.columns != columns) {
+    warn("runs.log's columns are not this study's; its " + std::to_string(log.entries.size()) +
+         " rows are dropped and their runs done again.");
+    log.entries.clear();
+    rewrite = true;
+  }
+  if (!log.checksummed && !log.entries.empty())
+    warn("runs.log was written before its rows carried checksums: its rows are checked against the study and "
+         "written again with theirs.");
+  std::string kept;
+  for (RunLogEntry& e : log.entries) {
+    const std::string problem = problemOf(e.row, by_id, shard, done);
+    if (!problem.empty()) {
+      warn("runs.log line " + std::to_string(e.line) + " " + problem);
+      rewrite = true;
+      continue;
+    }
+    kept += (kept.empty() ? runLogHeader(e.row) : "") + runLogLine(e.row, e.message);
+    const int id = std::stoi(field(e.row, "run"));
+    done[id] = {std::move(e.row), std::move(e.message)};
+  }
+  if (rewrite) writeFileAtomic(log_path, kept);
+  return done;
+}
+
 }  // namespace
 
 Shard parseShard(const std::string& text) {
@@ -229,8 +292,6 @@ StudyOutcome runStudy(const StudyFolder& folder, const std::vector<StudyJob>& jo
   std::map<int, const StudyJob*> by_id;
   for (const StudyJob& j : jobs)
     if (!by_id.emplace(j.id, &j).second) detail::fail("Two runs of the study have the id ", j.id, ".");
-  const std::vector<std::string> columns =
-      !jobs.empty() && jobs.front().failed ? namesOf(jobs.front().failed()) : std::vector<std::string>{};
   const std::string log_path = folder.path("runs.log");
 
   StudyOutcome outcome;
@@ -239,70 +300,7 @@ StudyOutcome runStudy(const StudyFolder& folder, const std::vector<StudyJob>& jo
     outcome.warnings.push_back(w);
     std::fprintf(stderr, "histvs %s: %s\n", o.label.c_str(), w.c_str());
   };
-
-  // The rows already done: the log's rows that prove themselves.
-  std::map<int, Logged> done;
-  std::vector<int> logged_order;  // the ids of `done` as the log holds them
-  if (std::filesystem::exists(log_path)) {
-    RunLog log = parseRunLog(readLog(log_path));
-    bool rewrite = !log.checksummed || !log.problems.empty();
-    for (const RunLogProblem& p : log.problems)
-      warn("runs.log line " + std::to_string(p.line) + " " + p.what + "; dropped, the run it held is done again.");
-    if (!columns.empty() && !log.entries.empty() && log.columns != columns) {
-      warn("runs.log's columns are not this study's; its " + std::to_string(log.entries.size()) +
-           " rows are dropped and their runs done again.");
-      log.entries.clear();
-      rewrite = true;
-    }
-    if (!log.checksummed && !log.entries.empty())
-      warn("runs.log was written before its rows carried checksums: its rows are checked against the study and "
-           "written again with theirs.");
-    for (RunLogEntry& e : log.entries) {
-      const std::string where = "runs.log line " + std::to_string(e.line);
-      int id = 0;
-      const auto run = std::find_if(e.row.begin(), e.row.end(), [](const auto& c) { return c.first == "run"; });
-      std::string problem;
-      const auto job = run != e.row.end() && parseId(run->second, id) ? by_id.find(id) : by_id.end();
-      if (run == e.row.end() || !parseId(run->second, id)) {
-        problem = "has no run id";
-      } else if (job == by_id.end()) {
-        problem = "holds run " + run->second + ", which is not a run of this study (" + std::to_string(jobs.size()) +
-                  " runs)";
-      } else if (!o.shard.owns(id)) {
-        problem = "holds run " + run->second + ", which belongs to another shard";
-      } else if (done.count(id)) {
-        problem = "logs run " + run->second + " a second time";
-      } else {
-        for (const auto& column : job->second->key) {
-          const auto c =
-              std::find_if(e.row.begin(), e.row.end(), [&](const auto& x) { return x.first == column.first; });
-          if (c == e.row.end() || c->second != column.second) {
-            problem = "holds run " + run->second + " with " + column.first + " '" +
-                      (c == e.row.end() ? "" : c->second) + "', where the study's run " + run->second + " has '" +
-                      column.second + "'";
-            break;
-          }
-        }
-      }
-      if (!problem.empty()) {
-        warn(where + " " + problem + "; dropped" + (job != by_id.end() && o.shard.owns(id) && !done.count(id)
-                                                       ? ", the run is done again."
-                                                       : "."));
-        rewrite = true;
-        continue;
-      }
-      done[id] = {std::move(e.row), std::move(e.message)};
-      logged_order.push_back(id);
-    }
-    // Rewrite the log with the rows kept, so that appends start on a clean
-    // line and a dropped row is not read again.
-    if (rewrite) {
-      std::string text;
-      for (int id : logged_order)
-        text += (text.empty() ? runLogHeader(done[id].row) : "") + runLogLine(done[id].row, done[id].message);
-      writeFileAtomic(log_path, text);
-    }
-  }
+  std::map<int, Logged> done = loggedRuns(log_path, jobs, by_id, o.shard, warn);
 
   std::vector<const StudyJob*> todo;
   for (const StudyJob& j : jobs) {
@@ -321,16 +319,22 @@ StudyOutcome runStudy(const StudyFolder& folder, const std::vector<StudyJob>& jo
   auto runOne = [&](const StudyJob* job) {
     if (g_stop.load()) return;
     Logged l;
+    bool threw = false;
     try {
       l.row = job->run();
     } catch (const std::exception& e) {
       if (!job->failed) throw;
-      l.message = oneLineMessage(e.what());
+      threw = true;
+      l.message = e.what();
     } catch (...) {
       if (!job->failed) throw;
+      threw = true;
       l.message = "an exception that is not a std::exception";
     }
-    if (!l.message.empty()) l.row = job->failed();
+    if (threw) {
+      l.message = oneLineMessage(l.message.empty() ? "an exception without a message" : l.message);
+      l.row = job->failed();
+    }
     std::lock_guard lock(m);
     log.append((log.empty() ? runLogHeader(l.row) : "") + runLogLine(l.row, l.message));
     if (!l.message.empty())

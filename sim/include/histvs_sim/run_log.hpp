@@ -35,7 +35,6 @@ struct RunLogEntry {
   int line = 0;  // 1-based line number in the file
   StudyRow row;  // the columns of the header, less message and checksum
   std::string message;
-  std::string text;  // the line as written, with its newline
 };
 
 struct RunLogProblem {
