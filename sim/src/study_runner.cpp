@@ -159,7 +159,7 @@ std::string problemOf(const StudyRow& row, const std::map<int, const StudyJob*>&
                       const std::map<int, Logged>& done) {
   const auto run = std::find_if(row.begin(), row.end(), [](const auto& c) { return c.first == "run"; });
   int id = 0;
-  if (run == row.end() || !parseId(run->second, id)) return "has no run id";
+  if (run == row.end() || !parseId(run->second, id)) return "has no run id; dropped.";
   const auto job = by_id.find(id);
   if (job == by_id.end())
     return "holds run " + run->second + ", which is not a run of this study (" + std::to_string(by_id.size()) +
