@@ -3,16 +3,19 @@
 // The input is split into words at newline and NUL bytes ("servo\n--bins\n300"
 // is `histvs servo --bins 300`). Only commands that return quickly and write
 // nowhere but the work directory (fuzz_support.hpp) are run:
-//   servo          always with --dry-run (validates and sets up the run, moves
-//                  nothing); --image-size at most 640 x 480 pixels, or beyond
-//                  the program's bound (refused before anything is allocated);
+//   servo          always with --dry-run (validates and sets up the run,
+//                  rendering the desired and initial views, moves nothing);
+//                  --image-size at most 320 x 240 pixels, or beyond the
+//                  program's bound (refused before anything is allocated),
+//                  --supersampling at most 2 (or beyond 16, refused);
 //   render         --image-size at most 64 x 64 (16 x 12 when not given) or
-//                  beyond the bound, --supersampling at most 4;
-//   study compare  run for real, with --quiet --no-plots and at most 2
-//                  draws, 2 methods (photometric when not given), 2
-//                  conditions, 2 scales, 3 iterations (2 when not given), 2
-//                  threads: the study folder, its lock, study.json, runs.log
-//                  and resumes in the work directory;
+//                  beyond the bound, --supersampling at most 4 (or beyond 16);
+//   study compare  run for real, with --quiet --no-plots and at most 4 runs
+//                  (draws x methods x conditions x scales, 2 draws at most;
+//                  1 draw and photometric when not given) of at most 3
+//                  iterations (2 when not given), 2 threads: the study
+//                  folder, its lock, study.json, runs.log and resumes in the
+//                  work directory;
 //   study depth    always with --dry-run;
 //   study merge    its shard folders taken in the work directory;
 //   any input whose first word is not a subcommand (parse errors, --help).
@@ -119,10 +122,12 @@ bool numberWithin(const std::vector<std::string>& w, const std::string& option, 
   return true;
 }
 
-// Whether every value of `option` lists at most `max` comma-separated items.
-bool itemsWithin(const std::vector<std::string>& w, const std::string& option, std::size_t max) {
-  for (const std::string& v : values(w, option))
-    if (static_cast<std::size_t>(std::count(v.begin(), v.end(), ',')) >= max) return false;
+// --supersampling at most `max`, or beyond the renderers' bound of 16 (refused).
+bool supersamplingWithin(const std::vector<std::string>& w, double max) {
+  for (const std::string& v : values(w, "--supersampling")) {
+    double x = 0;
+    if (readNumber(v, x) && !(std::abs(x) <= max || std::abs(x) > 16)) return false;
+  }
   return true;
 }
 
@@ -170,11 +175,24 @@ void rebasePaths(std::vector<std::string>& w) {
     }
 }
 
-// study compare, bounded to a few runs of a few iterations; false to skip.
+// The number of items the values of `option` list at most (1 without one).
+std::size_t itemsOf(const std::vector<std::string>& w, const std::string& option) {
+  std::size_t n = 1;
+  for (const std::string& v : values(w, option))
+    n = std::max(n, static_cast<std::size_t>(std::count(v.begin(), v.end(), ',')) + 1);
+  return n;
+}
+
+// study compare, bounded to at most 4 runs of a few iterations; false to skip.
 bool boundedCompare(std::vector<std::string>& rest) {
   if (!numberWithin(rest, "--threads", 2) || !numberWithin(rest, "--draws", 2) ||
-      !numberWithin(rest, "--max-iterations", 3) || !itemsWithin(rest, "--methods", 2) ||
-      !itemsWithin(rest, "--conditions", 2) || !itemsWithin(rest, "--scales", 2))
+      !numberWithin(rest, "--max-iterations", 3))
+    return false;
+  double draws = 1;
+  for (const std::string& v : values(rest, "--draws")) readNumber(v, draws);
+  if (std::max(1.0, std::abs(draws)) * static_cast<double>(itemsOf(rest, "--methods") * itemsOf(rest, "--conditions") *
+                                                           itemsOf(rest, "--scales")) >
+      4)
     return false;
   for (const auto& [option, value] : {std::pair{"--draws", "1"}, {"--max-iterations", "2"}, {"--methods", "photometric"}})
     if (!given(rest, option)) rest.insert(rest.end(), {option, value});
@@ -224,11 +242,14 @@ bool safeCommand(std::vector<std::string>& w) {
   rebasePaths(rest);
   std::vector<std::string> head(w.begin(), w.begin() + static_cast<std::ptrdiff_t>(first_option));
   if (w[0] == "servo") {
-    if (!numberWithin(rest, "--threads", 4) || !sizeWithin(rest, "--image-size", 640 * 480)) return false;
+    // The dry run renders the desired and the initial views.
+    if (!numberWithin(rest, "--threads", 4) || !sizeWithin(rest, "--image-size", 320 * 240) ||
+        !supersamplingWithin(rest, 2))
+      return false;
     head.push_back("--dry-run");
   } else if (w[0] == "render") {
     if (!numberWithin(rest, "--threads", 4) || !sizeWithin(rest, "--image-size", 64 * 64) ||
-        !numberWithin(rest, "--supersampling", 4))
+        !supersamplingWithin(rest, 4))
       return false;
     if (values(rest, "--image-size").empty()) head.insert(head.end(), {"--image-size", "16x12"});
   } else if (w[1] == "compare") {
