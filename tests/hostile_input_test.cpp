@@ -4,6 +4,7 @@
 // "histvs: failure: ..." line, and --dry-run refuses exactly what the run
 // refuses.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -162,4 +163,16 @@ TEST(HostileInput, OutOfMemoryIsASentence) {
                             (dir / "s").string()),
                 "images out of memory", "Out of memory: the machine could not allocate");
 #endif
+}
+
+TEST(HostileInput, AReadOnlyFileSystemIsRefusedBeforeTheRun) {
+  // Root writes into folders whose mode forbids it, so the folder is a
+  // read-only tmpfs in a mount namespace of its own: needs root.
+  if (::geteuid() != 0 || shellOutput("unshare -m true").code != 0) GTEST_SKIP() << "needs root and unshare -m";
+  const auto dir = fresh("read-only");
+  std::filesystem::create_directories(dir);
+  const ShellResult r = shellOutput("unshare -m sh -c 'mount -t tmpfs -o ro,size=16k tmpfs " + dir.string() + " && " +
+                                    std::string(HISTVS_CLI) + " servo --quiet --max-iterations 2 --out " +
+                                    dir.string() + "/out'");
+  expectRefused(r, "a read-only --out", "on a read-only file system");
 }
