@@ -43,10 +43,13 @@ gtest_discover_tests(histvs_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # SIGKILLs at random moments and two writers on one folder, a few of each
 # (the script's defaults, 100 and 100, are the measurement of
-# docs/reliability.md).
-add_test(NAME StudyCrash.RandomKillsAndTwoWriters COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-study-crashes 10 10)
-set_tests_properties(StudyCrash.RandomKillsAndTwoWriters PROPERTIES
-  ENVIRONMENT "HISTVS_CLI=$<TARGET_FILE:histvs_cli>" TIMEOUT 600)
+# docs/reliability.md). Not under the sanitizers, where its study takes
+# twenty times as long; their suite runs the study folders' C++ tests.
+if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  add_test(NAME StudyCrash.RandomKillsAndTwoWriters COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-study-crashes 10 10)
+  set_tests_properties(StudyCrash.RandomKillsAndTwoWriters PROPERTIES
+    ENVIRONMENT "HISTVS_CLI=$<TARGET_FILE:histvs_cli>" TIMEOUT 600)
+endif()
 
 # Its own executable: it replaces the global operator new to count allocations.
 add_executable(histvs_alloc_tests alloc_test.cpp)
