@@ -237,6 +237,59 @@ TEST(Servo, AnErrorThatKeepsGrowingIsASceneLost) {
   EXPECT_NE(st.message.find("rose"), std::string::npos) << st.message;
 }
 
+TEST(Servo, AViewThatLeavesAFeatureUndefinedIsASceneLostNotAnException) {
+  // The orientation stage on a uniform view: no window has a gradient.
+  Method m;
+  m.stages = {Stage{StageKind::orientation}};
+  StopRules stop;
+  stop.lost_untextured = 0;  // the rule that would see it first otherwise
+  Servo servo(m, CameraParameters{}, 320, 240, stop);
+  const cv::Mat desired = textured();
+  servo.setDesired(frameOf(desired));
+  const cv::Mat flat(240, 320, CV_8UC1, cv::Scalar(90));
+  ServoStep s;
+  ASSERT_NO_THROW(s = servo.step(frameOf(flat)));
+  EXPECT_EQ(s.status, ServoStatus::scene_lost);
+  EXPECT_TRUE(s.velocity.isZero());
+  EXPECT_NE(s.message.find("no gradient in any orientation window"), std::string::npos) << s.message;
+  // A desired frame it leaves undefined is still an error.
+  try {
+    servo.setDesired(frameOf(flat));
+    ADD_FAILURE() << "a desired frame without gradient was accepted";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("no gradient"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Servo, OnePeriodsStepIsBoundedWhateverTheEquations) {
+  // Normal equations that know almost nothing of the motion: H tiny, g not.
+  class Blind : public ServoFeature {
+   public:
+    void setDesired(const Frame&) override {}
+    NormalEquations evaluate(const Frame&) override {
+      NormalEquations ne;
+      ne.H = 1e-12 * Matrix6d::Identity();
+      ne.g << 1, -2, 3, 0.5, -0.5, 1;
+      ne.feature_error = 1;
+      return ne;
+    }
+    std::string name() const override { return "blind"; }
+  };
+  StopRules stop;
+  stop.lost_untextured = 0;
+  std::vector<std::unique_ptr<ServoFeature>> stages;
+  stages.push_back(std::make_unique<Blind>());
+  Servo servo(std::move(stages), ControlOptions{}, SwitchRule{}, stop);
+  const cv::Mat image = textured();
+  servo.setDesired({greyView(image), {}, 0.8});
+  const ServoStep s = servo.step({greyView(image), {}, 0.8});
+  ASSERT_TRUE(s.velocity.allFinite());
+  const double T = RobotModel{}.period_s, b = ControlOptions{}.max_step;
+  EXPECT_LE(s.velocity.head<3>().norm() * T, b * 0.8 * (1 + 1e-12));
+  EXPECT_LE(s.velocity.tail<3>().norm() * T, b * (1 + 1e-12));
+  EXPECT_GT(std::max(s.velocity.head<3>().norm() * T / (b * 0.8), s.velocity.tail<3>().norm() * T / b), 0.999);
+}
+
 TEST(Servo, TheIterationLimitAndNonFiniteEquationsEndTheServo) {
   std::vector<std::unique_ptr<ServoFeature>> one;
   one.push_back(std::make_unique<Scripted>(std::vector<double>{1.0, 0.9, 0.8, 0.7}, std::vector<double>{1.0}));

@@ -13,6 +13,8 @@ void ControlOptions::validate() const {
   if (!(std::isfinite(mu) && mu >= 0)) detail::fail("LM damping mu must be finite and non-negative, got ", mu, ".");
   if (!(std::isfinite(mu_final) && mu_final >= 0))
     detail::fail("LM damping mu_final must be finite and non-negative, got ", mu_final, ".");
+  if (!(std::isfinite(max_step) && max_step >= 0))
+    detail::fail("max_step must be finite and non-negative, got ", max_step, ".");
   if (adaptive_mu) {
     if (!(std::isfinite(mu_min) && mu_min >= 0 && std::isfinite(mu_max) && mu_max >= mu_min))
       detail::fail("Adaptive damping needs 0 <= mu_min <= mu_max, got ", mu_min, " and ", mu_max, ".");

@@ -104,8 +104,8 @@ void OrientationServoFeature::run(const kernels::OrientationPassInput& in, Histo
     }
   }
   if (windows_seen == 0)
-    detail::fail("The image has no gradient in any orientation window (uniform in all ", layout_.count(),
-                 "): its orientation histograms are undefined.");
+    throw UndefinedFeature("The image has no gradient in any orientation window (uniform in all " +
+                           std::to_string(layout_.count()) + "): its orientation histograms are undefined.");
 }
 
 void OrientationServoFeature::compute(const GreyView& image, const DepthView& depth, double z, Histograms& out) {

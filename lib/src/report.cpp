@@ -136,7 +136,8 @@ nlohmann::json toJson(const ControlOptions& o) {
                       {"mu", o.mu},
                       {"mu_switch_iteration", o.mu_switch_iteration},
                       {"mu_final", o.mu_final},
-                      {"adaptive_mu", o.adaptive_mu}};
+                      {"adaptive_mu", o.adaptive_mu},
+                      {"max_step", o.max_step}};
   if (o.adaptive_mu) {
     j["mu_min"] = o.mu_min;
     j["mu_max"] = o.mu_max;

@@ -231,7 +231,17 @@ ServoStep Servo::step(const Frame& frame) {
   out.iteration = iteration_;
   out.stage = stage_;
   const int it = iteration_++;
-  const NormalEquations ne = stages_[static_cast<std::size_t>(stage_)]->evaluate(frame);
+  NormalEquations ne;
+  try {
+    ne = stages_[static_cast<std::size_t>(stage_)]->evaluate(frame);
+  } catch (const UndefinedFeature& e) {
+    finish(out, ServoStatus::scene_lost,
+           "The view has left the scene: stage " + std::to_string(stage_ + 1) + " (" + stageName(stage_) +
+               ") is undefined on it. " + e.what());
+    status_ = out.status;
+    message_ = out.message;
+    return out;
+  }
   out.feature_error = ne.feature_error;
 
   if (!ne.H.allFinite() || !ne.g.allFinite() || !std::isfinite(ne.feature_error)) {
@@ -256,7 +266,13 @@ ServoStep Servo::step(const Frame& frame) {
   NormalEquations predicted = ne;
   if (robot_.delay_frames > 0) predicted.g += ne.H * pendingMotion();
   VelocityLaw& law = laws_[static_cast<std::size_t>(stage_)];
-  const Vector6d requested = gain_scale_ * law.step(predicted, it, stage_);
+  Vector6d requested = gain_scale_ * law.step(predicted, it, stage_);
+  // docs/derivation.md [step-bound].
+  if (const double b = law.options().max_step; b > 0 && requested.allFinite()) {
+    const double t = requested.head<3>().norm() * robot_.period_s / (b * z_);
+    const double r = requested.tail<3>().norm() * robot_.period_s / b;
+    if (std::max(t, r) > 1) requested /= std::max(t, r);
+  }
   out.mu = law.mu();
   out.gain_scale = gain_scale_;
   out.requested = requested;

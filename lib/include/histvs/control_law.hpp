@@ -35,6 +35,13 @@ struct ControlOptions {
   double mu_max = 1.0;
   double mu_decrease = 0.5;
   double mu_increase = 4.0;
+  // The servo scales the velocity down, keeping its direction, so that one
+  // period moves the camera by at most max_step Z and turns it by at most
+  // max_step radians (0: no bound; docs/derivation.md [step-bound]). The
+  // features are linear over much less; a larger step only comes from
+  // normal equations that do not know the motion (a view without texture,
+  // a depth of nothing).
+  double max_step = 0.25;
 
   // Throws InvalidArgument naming the first bad field.
   void validate() const;

@@ -37,7 +37,7 @@ enum class ServoStatus : int {
   gain_lowered,     // the step ran; the velocity oscillated, so the gain is halved from the next step on
   converged,        // final: the velocity (or the feature error) fell below its tolerance
   stalled,          // final: the last stage's error stopped improving (how 8-bit runs end at the goal)
-  scene_lost,       // final: the view has left the scene, or the error keeps growing
+  scene_lost,       // final: the view has left the scene, the error keeps growing, or the view leaves the feature undefined
   iteration_limit,  // final: max_iterations steps taken
   failed,           // final: the normal equations or the velocity are not finite
   oscillating,      // final: the error stopped improving while the velocity oscillated (docs/derivation.md [oscillation-rule])
