@@ -2,6 +2,7 @@
 add_library(histvs_lib
   src/camera.cpp
   src/pose.cpp
+  src/prepared_depth.cpp
   src/depth_mode.cpp
   src/window_layout.cpp
   src/histogram_grid.cpp

@@ -162,7 +162,7 @@ sim::FidelityReport colourFidelity(ColourSpace space, const Pose& at) {
   ColourServoFeature::Histograms hs;
   const sim::FidelityReport r = sim::measureFrameHistogramFidelity(
       c,
-      [&](const Frame& frame, const DepthView& depth, Eigen::MatrixXd& h, RowsX6& dh) {
+      [&](const Frame& frame, const PreparedDepthView& depth, Eigen::MatrixXd& h, RowsX6& dh) {
         f.compute(frame, depth, hs);
         h = hs.h;
         dh = hs.dh;

@@ -12,6 +12,8 @@
 
 #include "histvs/depth_mode.hpp"
 #include "histvs/error.hpp"
+#include "histvs/histogram_grid.hpp"
+#include "histvs/photometric.hpp"
 #include "histvs_sim/fidelity.hpp"
 #include "histvs_sim/raycast/raycast_renderer.hpp"
 #include "histvs_sim/raycast/scene_presets.hpp"
@@ -84,11 +86,11 @@ TEST(DepthMode, SelectorKeepsItsOwnCopyOfTheDesiredDepthAndRefusesMissingMaps) {
   DepthSelector desired(DepthMode::desired);
   desired.setDesired(with);
   depth.assign(depth.size(), 2.0f);  // the caller's buffer changes afterwards
-  EXPECT_FLOAT_EQ(desired.select(without)(3, 4), 0.5f);
+  EXPECT_FLOAT_EQ(desired.select(without).view()(3, 4), 0.5f);
 
   DepthSelector exact(DepthMode::exact);
   exact.setDesired(with);
-  EXPECT_FLOAT_EQ(exact.select(with)(3, 4), 2.0f);
+  EXPECT_FLOAT_EQ(exact.select(with).view()(3, 4), 2.0f);
   EXPECT_THROW(exact.select(without), InvalidArgument);
   EXPECT_THROW(DepthSelector(DepthMode::desired).setDesired(without), InvalidArgument);
 
@@ -133,7 +135,7 @@ TEST(DepthMode, HolesAndEmptyPixelsBecomeFiniteDepthsByTheDocumentedRule) {
   std::vector<std::uint8_t> image(12 * 10, 100);
   const Frame f{GreyView(image.data(), 12, 10), DepthView(depth.data(), 12, 10), 0.8};
   DepthSelector raw(DepthMode::exact, DepthEdgeOptions{0, 0, 1.05, 8});
-  const DepthView z = raw.select(f);
+  const DepthView z = raw.select(f).view();
   EXPECT_FLOAT_EQ(z(2, 3), 0.5f);  // filled from the surface around it
   EXPECT_FLOAT_EQ(z(11, 5), 0.5f);  // beside nothing: the farthest surface measured
   EXPECT_GT(z(10, 0), 1e5f);
@@ -143,7 +145,7 @@ TEST(DepthMode, HolesAndEmptyPixelsBecomeFiniteDepthsByTheDocumentedRule) {
   // next to the plane's edge, and leaves the others far.
   DepthSelector edges(DepthMode::exact);
   EXPECT_EQ(edges.edges().edge_radius, 1);
-  const DepthView e = edges.select(f);
+  const DepthView e = edges.select(f).view();
   EXPECT_FLOAT_EQ(e(9, 2), 0.5f);
   EXPECT_GT(e(10, 2), 1e5f);
   EXPECT_FLOAT_EQ(e(8, 2), 0.5f);
@@ -203,4 +205,50 @@ TEST(DepthMode, ExactDepthFollowsTheRenderedImagesBetterThanConstantZ) {
       EXPECT_LT(pe.ratio_error, pc.ratio_error) << scene.name;
       EXPECT_GE(p[1].overall.cosine, 0.9) << scene.name;
     }
+}
+
+TEST(DepthMode, TheLowLevelFeaturesPrepareARawMapAsTheExactModeDoes) {
+  // docs/usage.md: a raw map handed to HistogramGrid or Photometric is
+  // prepared as the exact mode prepares it, so the low-level path gives what
+  // the servo's features give, never the map as it came. The box scene's map
+  // with a band of holes (0) and a band of nothing (+inf).
+  const sim::RaycastScene scene(boxScene());
+  sim::RaycastRendering r;
+  const CameraParameters cam{386.0, 386.0, 160.0, 120.0};
+  renderRaycast(scene, poseFromVector((Vector6d() << 0.01, 0, kDistance, 0, 0, 0).finished()), cam, 320, 240, {}, r);
+  cv::Mat raw = r.depth.clone();
+  raw(cv::Rect(0, 100, 320, 6)).setTo(0.0f);
+  raw(cv::Rect(300, 0, 20, 240)).setTo(std::numeric_limits<float>::infinity());
+  const GreyView image(r.image.ptr<std::uint8_t>(), 320, 240);
+  const DepthView raw_view(raw.ptr<float>(), 320, 240);
+  const Frame frame{image, raw_view, kDistance};
+
+  HistogramGrid low({}, cam, 320, 240), mode({}, cam, 320, 240);
+  low.compute(image, raw_view);
+  DepthSelector exact(DepthMode::exact);
+  const PreparedDepthView prepared = exact.select(frame);
+  mode.compute(image, prepared);
+  EXPECT_TRUE(low.histograms() == mode.histograms());
+  EXPECT_TRUE(low.histogramJacobian() == mode.histogramJacobian());
+  // The preparation changed the map (holes, nothing, the box's edges), so
+  // reading it raw would not have given this.
+  int changed = 0;
+  for (int v = 0; v < 240; ++v)
+    for (int u = 0; u < 320; ++u) changed += prepared.view()(u, v) != raw_view(u, v);
+  EXPECT_GT(changed, 6 * 320 + 20 * 240);
+
+  Photometric ph({}, cam, 320, 240);
+  ph.setDesired(image);
+  DepthSelector photometric(DepthMode::exact, widenedToReach({}, kernels::gradientRadius(PhotometricOptions{}.gradient)));
+  const NormalEquations a = ph.normalEquations(image, raw_view), b = ph.normalEquations(image, photometric.select(frame));
+  EXPECT_TRUE(a.H == b.H);
+  EXPECT_TRUE(a.g == b.g);
+  // A NaN is still refused, with its pixel.
+  raw.at<float>(7, 11) = std::nanf("");
+  try {
+    low.compute(image, raw_view);
+    FAIL() << "a NaN depth was read";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("(11, 7)"), std::string::npos) << e.what();
+  }
 }

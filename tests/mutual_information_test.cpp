@@ -243,9 +243,11 @@ TEST(MutualInformation, BadInputThrowsWithASentence) {
   mi.setDesired(GreyView(s.desired.data(), s.w, s.h), {}, s.z);
   EXPECT_THROW(mi.evaluate(GreyView(s.current.data(), s.w - 1, s.h), {}, s.z), InvalidArgument);
   EXPECT_THROW(mi.evaluate(GreyView(s.current.data(), s.w, s.h), {}, -1.0), InvalidArgument);
-  const std::vector<float> depth(s.current.size(), -1.0f);
-  EXPECT_THROW(mi.evaluate(GreyView(s.current.data(), s.w, s.h), DepthView(depth.data(), s.w, s.h), s.z),
-               InvalidArgument);
+  // MI reads prepared maps only (prepared_depth.hpp): one of another size is refused.
+  const std::vector<float> depth((s.w - 2) * s.h, 0.8f);
+  std::vector<float> prepared, scratch;
+  const PreparedDepthView small = prepareDepthMap(DepthView(depth.data(), s.w - 2, s.h), {}, 1, prepared, scratch);
+  EXPECT_THROW(mi.evaluate(GreyView(s.current.data(), s.w, s.h), small, s.z), InvalidArgument);
   try {
     MutualInformationOptions o;
     o.spline_order = 5;

@@ -24,7 +24,7 @@ sim::FidelityReport fidelity(test::Texture texture, JacobianForm form) {
   OrientationServoFeature::Histograms hs;
   const sim::FidelityReport r = sim::measureHistogramFidelity(
       c,
-      [&](const cv::Mat& image, const DepthView& depth, Eigen::MatrixXd& h, RowsX6& dh) {
+      [&](const cv::Mat& image, const PreparedDepthView& depth, Eigen::MatrixXd& h, RowsX6& dh) {
         f.compute(greyView(image), depth, 0.8, hs);
         h = hs.h;
         dh = hs.dh;

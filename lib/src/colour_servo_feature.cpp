@@ -32,7 +32,7 @@ GreyView ColourServoFeature::plane(int q) const {
   return planes_[static_cast<std::size_t>(q)];
 }
 
-void ColourServoFeature::computeGrids(const Frame& frame, const DepthView& depth, std::vector<HistogramGrid>& grids) {
+void ColourServoFeature::computeGrids(const Frame& frame, const PreparedDepthView& depth, std::vector<HistogramGrid>& grids) {
   if (!frame.hasColour())
     detail::fail("The colour feature needs the frame's colour planes (Frame::colour); the frame is grey.");
   for (const GreyView& c : frame.colour)
@@ -72,7 +72,7 @@ void ColourServoFeature::stack(const std::vector<HistogramGrid>& grids, Histogra
   }
 }
 
-void ColourServoFeature::compute(const Frame& frame, const DepthView& depth, Histograms& out) {
+void ColourServoFeature::compute(const Frame& frame, const PreparedDepthView& depth, Histograms& out) {
   computeGrids(frame, depth, current_);
   stack(current_, out);
 }

@@ -1,52 +1,8 @@
 #include "histvs/depth_mode.hpp"
 
-#include <algorithm>
-#include <cmath>
-
 #include "histvs/error.hpp"
-#include "histvs_kernels/depth_edges.hpp"
 
 namespace histvs {
-
-void DepthEdgeOptions::validate() const {
-  if (edge_radius < 0 || edge_radius > 16)
-    detail::fail("The depth edge radius must be in 0..16 pixels, got ", edge_radius, ".");
-  if (desired_edge_radius < 0 || desired_edge_radius > 16)
-    detail::fail("The desired depth's edge radius must be in 0..16 pixels, got ", desired_edge_radius, ".");
-  if (!(std::isfinite(edge_ratio) && edge_ratio > 1))
-    detail::fail("The depth edge ratio must be finite and above 1, got ", edge_ratio, ".");
-  if (hole_radius < 0 || hole_radius > 256)
-    detail::fail("The depth hole radius must be in 0..256 pixels, got ", hole_radius, ".");
-}
-
-DepthEdgeOptions widenedToReach(DepthEdgeOptions o, int reach) {
-  for (int* r : {&o.edge_radius, &o.desired_edge_radius})
-    if (*r > 0) *r = std::max(*r, reach);
-  return o;
-}
-
-void checkDepthMap(const DepthView& d) {
-  for (int v = 0; v < d.height; ++v)
-    for (int u = 0; u < d.width; ++u) {
-      const float z = d(u, v);
-      if (std::isnan(z) || z < 0)
-        detail::fail("Depth at pixel (", u, ", ", v, ") is ", z,
-                     "; a depth must be positive metres, 0 (not measured) or +inf (nothing there).");
-    }
-}
-
-void prepareDepthMap(const DepthView& d, const DepthEdgeOptions& o, int edge_radius, std::vector<float>& out,
-                     std::vector<float>& scratch) {
-  if (d.empty()) detail::fail("The depth map is empty.");
-  checkDepthMap(d);
-  kernels::DepthEdgeParameters p;
-  p.edge_radius = edge_radius;
-  p.edge_ratio = o.edge_ratio;
-  p.hole_radius = o.hole_radius;
-  out.resize(static_cast<std::size_t>(d.width) * d.height);
-  scratch.resize(kernels::depthEdgesScratchFloats(d.width, d.height));
-  kernels::prepareDepthScalar(d.data, d.stride, d.width, d.height, p, out.data(), scratch.data());
-}
 
 DepthSelector::DepthSelector(DepthMode mode, const DepthEdgeOptions& edges) : mode_(mode), edges_(edges) {
   edges_.validate();
@@ -59,23 +15,19 @@ void DepthSelector::setDesired(const Frame& desired) {
   const DepthView& d = desired.depth_map;
   if (d.empty())
     detail::fail("Depth mode '", toString(mode_), "' needs the desired frame's depth map, and the frame has none.");
-  prepareDepthMap(d, edges_, edges_.edge_radius, desired_, scratch_);
-  desired_view_ = DepthView(desired_.data(), d.width, d.height);
-  desired_at_current_view_ = {};
+  desired_view_ = prepareDepthMap(d, edges_, edges_.edge_radius, desired_, scratch_);
   if (mode_ != DepthMode::desired) return;
-  prepareDepthMap(d, edges_, edges_.desired_edge_radius, desired_at_current_, scratch_);
-  desired_at_current_view_ = DepthView(desired_at_current_.data(), d.width, d.height);
+  desired_at_current_view_ = prepareDepthMap(d, edges_, edges_.desired_edge_radius, desired_at_current_, scratch_);
 }
 
-DepthView DepthSelector::select(const Frame& current) {
+PreparedDepthView DepthSelector::select(const Frame& current) {
   switch (mode_) {
     case DepthMode::constant:
       return {};
     case DepthMode::exact: {
       const DepthView& d = current.depth_map;
       if (d.empty()) detail::fail("Depth mode 'exact' needs each frame's depth map, and this frame has none.");
-      prepareDepthMap(d, edges_, edges_.edge_radius, current_, scratch_);
-      return DepthView(current_.data(), d.width, d.height);
+      return prepareDepthMap(d, edges_, edges_.edge_radius, current_, scratch_);
     }
     case DepthMode::desired:
       if (desired_at_current_view_.empty())

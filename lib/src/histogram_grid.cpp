@@ -103,24 +103,21 @@ void HistogramGrid::compute(const GreyView& image, double z) {
   run(in);
 }
 
-void HistogramGrid::compute(const GreyView& image, const DepthView& depth) {
+void HistogramGrid::compute(const GreyView& image, const PreparedDepthView& depth) {
   checkImage(image);
   if (depth.empty()) detail::fail("The depth map is empty.");
-  if (depth.width != width_ || depth.height != height_)
-    detail::fail("The depth map is ", depth.width, " x ", depth.height, " but the image is ", width_, " x ", height_,
+  if (depth.width() != width_ || depth.height() != height_)
+    detail::fail("The depth map is ", depth.width(), " x ", depth.height(), " but the image is ", width_, " x ", height_,
                  ".");
-  // The pass reads the depth one pixel beyond the active region.
-  const int b = options_.effectiveBorder() - 1;
-  for (int v = b; v < height_ - b; ++v)
-    for (int u = b; u < width_ - b; ++u) {
-      const float d = depth(u, v);
-      if (!(std::isfinite(d) && d > 0))
-        detail::fail("Depth at pixel (", u, ", ", v, ") must be finite and positive, got ", d, ".");
-    }
   kernels::HistogramPassInput in;
   in.image = toKernel(image);
-  in.depth = {depth.data, depth.stride, 0.0};
+  in.depth = {depth.view().data, depth.view().stride, 0.0};
   run(in);
+}
+
+void HistogramGrid::compute(const GreyView& image, const DepthView& raw_depth) {
+  const DepthEdgeOptions edges;
+  compute(image, prepareDepthMap(raw_depth, edges, edges.edge_radius, prepared_, prepare_scratch_));
 }
 
 void HistogramGrid::compute(const double* intensities, std::ptrdiff_t stride, double z) {

@@ -25,7 +25,7 @@ HistogramServoFeature::HistogramServoFeature(const HistogramServoOptions& option
       distance_(static_cast<std::size_t>(current_.windowCount())),
       scratch_(distance_.size()) {}
 
-void HistogramServoFeature::compute(HistogramGrid& grid, const Frame& frame, const DepthView& depth) {
+void HistogramServoFeature::compute(HistogramGrid& grid, const Frame& frame, const PreparedDepthView& depth) {
   if (depth.empty())
     grid.compute(frame.image, frame.constant_z);
   else

@@ -62,7 +62,7 @@ MutualInformation::MutualInformation(const MutualInformationOptions& options, co
   curvature_.assign(kernels::kCurvatureColumns * n, 0.0);
 }
 
-kernels::JointHistogramInput MutualInformation::input(const GreyView& current, const DepthView& depth,
+kernels::JointHistogramInput MutualInformation::input(const GreyView& current, const PreparedDepthView& depth,
                                                       double z) const {
   if (!hasDesired()) detail::fail("The MI feature has no desired image: call setDesired first.");
   checkImage(current, width_, height_, "current");
@@ -79,16 +79,10 @@ kernels::JointHistogramInput MutualInformation::input(const GreyView& current, c
   in.window_count = layout_.count();
   in.depth.constant_z = z;
   if (!depth.empty()) {
-    if (depth.width != width_ || depth.height != height_)
-      detail::fail("The depth map is ", depth.width, " x ", depth.height, " but the image is ", width_, " x ", height_,
-                   ".");
-    // The kernel form reads the depth one pixel beyond the windows.
-    const int b = options_.effectiveBorder() - 1;
-    for (int v = b; v < height_ - b; ++v)
-      for (int u = b; u < width_ - b; ++u)
-        if (!(std::isfinite(depth(u, v)) && depth(u, v) > 0))
-          detail::fail("Depth at pixel (", u, ", ", v, ") must be finite and positive, got ", depth(u, v), ".");
-    in.depth = {depth.data, depth.stride, z};
+    if (depth.width() != width_ || depth.height() != height_)
+      detail::fail("The depth map is ", depth.width(), " x ", depth.height(), " but the image is ", width_, " x ",
+                   height_, ".");
+    in.depth = {depth.view().data, depth.view().stride, z};
   }
   return in;
 }
@@ -100,19 +94,13 @@ void MutualInformation::pass(const kernels::JointHistogramInput& in, double* tab
     kernels::jointHistogramPassScalar(in, table);
 }
 
-void MutualInformation::setDesired(const GreyView& desired, const DepthView& depth, double z) {
+void MutualInformation::setDesired(const GreyView& desired, const PreparedDepthView& depth, double z) {
   checkImage(desired, width_, height_, "desired");
   desired_.resize(static_cast<std::size_t>(width_) * height_);
   for (int v = 0; v < height_; ++v)
     for (int u = 0; u < width_; ++u) desired_[static_cast<std::size_t>(v) * width_ + u] = desired(u, v);
   const GreyView own(desired_.data(), width_, height_);
-  DepthView own_depth;
-  if (!depth.empty()) {
-    desired_depth_.resize(static_cast<std::size_t>(width_) * height_);
-    for (int v = 0; v < height_; ++v)
-      for (int u = 0; u < width_; ++u) desired_depth_[static_cast<std::size_t>(v) * width_ + u] = depth(u, v);
-    own_depth = DepthView(desired_depth_.data(), width_, height_);
-  }
+  const PreparedDepthView own_depth = depth.copyTo(desired_depth_);
   kernels::JointHistogramInput in = input(own, own_depth, z);
   in.form = kernels::JacobianForm::spline;
   MiDerivatives at_goal;
@@ -121,7 +109,7 @@ void MutualInformation::setDesired(const GreyView& desired, const DepthView& dep
   desired_hessian_ = at_goal.hessian;
 }
 
-const MiDerivatives& MutualInformation::evaluate(const GreyView& current, const DepthView& depth, double z) {
+const MiDerivatives& MutualInformation::evaluate(const GreyView& current, const PreparedDepthView& depth, double z) {
   const kernels::JointHistogramInput in = input(current, depth, z);
   const bool at_current = options_.hessian == MiHessian::current;
   reduce(in, at_current, result_);

@@ -108,14 +108,14 @@ void OrientationServoFeature::run(const kernels::OrientationPassInput& in, Histo
                  "): its orientation histograms are undefined.");
 }
 
-void OrientationServoFeature::compute(const GreyView& image, const DepthView& depth, double z, Histograms& out) {
+void OrientationServoFeature::compute(const GreyView& image, const PreparedDepthView& depth, double z, Histograms& out) {
   if (image.empty() || image.width != width_ || image.height != height_)
     detail::fail("The orientation feature expects ", width_, " x ", height_, " images, got ", image.width, " x ",
                  image.height, ".");
   if (!(std::isfinite(z) && z > 0)) detail::fail("Depth Z must be finite and positive, got ", z, ".");
   kernels::OrientationPassInput in;
   in.image = toKernel(image);
-  in.depth = {depth.data, depth.stride, z};
+  in.depth = {depth.view().data, depth.view().stride, z};
   in.camera = camera_.intrinsics();
   in.gradient = options_.gradient;
   in.form = options_.jacobian;

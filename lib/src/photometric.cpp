@@ -181,22 +181,28 @@ NormalEquations Photometric::normalEquations(const GreyView& current, double z) 
   return run(in, options_.implementation, options_.threads);
 }
 
-kernels::PhotometricPassInput Photometric::input(const GreyView& current, const DepthView& depth) const {
+kernels::PhotometricPassInput Photometric::input(const GreyView& current, const PreparedDepthView& depth) const {
   kernels::PhotometricPassInput in = input(current);
-  if (depth.empty() || depth.width != width_ || depth.height != height_)
-    detail::fail("The depth map is ", depth.width, " x ", depth.height, " but the image is ", width_, " x ", height_,
-                 ".");
-  const int b = options_.border;
-  for (int v = b; v < height_ - b; ++v)
-    for (int u = b; u < width_ - b; ++u)
-      if (!(std::isfinite(depth(u, v)) && depth(u, v) > 0))
-        detail::fail("Depth at pixel (", u, ", ", v, ") must be finite and positive, got ", depth(u, v), ".");
-  in.depth = {depth.data, depth.stride, 0.0};
+  if (depth.empty() || depth.width() != width_ || depth.height() != height_)
+    detail::fail("The depth map is ", depth.width(), " x ", depth.height(), " but the image is ", width_, " x ",
+                 height_, ".");
+  in.depth = {depth.view().data, depth.view().stride, 0.0};
   return in;
 }
 
-NormalEquations Photometric::normalEquations(const GreyView& current, const DepthView& depth) const {
+PreparedDepthView Photometric::prepare(const DepthView& raw_depth, std::vector<float>& buffer) const {
+  const DepthEdgeOptions edges = widenedToReach(DepthEdgeOptions{}, kernels::gradientRadius(options_.gradient));
+  std::vector<float> scratch;
+  return prepareDepthMap(raw_depth, edges, edges.edge_radius, buffer, scratch);
+}
+
+NormalEquations Photometric::normalEquations(const GreyView& current, const PreparedDepthView& depth) const {
   return run(input(current, depth), options_.implementation, options_.threads);
+}
+
+NormalEquations Photometric::normalEquations(const GreyView& current, const DepthView& raw_depth) const {
+  std::vector<float> buffer;
+  return normalEquations(current, prepare(raw_depth, buffer));
 }
 
 NormalEquations Photometric::robustNormalEquations(const GreyView& current, double z, RobustScaleCarry* carry) const {
@@ -206,9 +212,15 @@ NormalEquations Photometric::robustNormalEquations(const GreyView& current, doub
   return runRobust(in, options_.implementation, options_.threads, carry);
 }
 
-NormalEquations Photometric::robustNormalEquations(const GreyView& current, const DepthView& depth,
+NormalEquations Photometric::robustNormalEquations(const GreyView& current, const PreparedDepthView& depth,
                                                    RobustScaleCarry* carry) const {
   return runRobust(input(current, depth), options_.implementation, options_.threads, carry);
+}
+
+NormalEquations Photometric::robustNormalEquations(const GreyView& current, const DepthView& raw_depth,
+                                                   RobustScaleCarry* carry) const {
+  std::vector<float> buffer;
+  return robustNormalEquations(current, prepare(raw_depth, buffer), carry);
 }
 
 void Photometric::interaction(const GreyView& current, double z,
@@ -222,13 +234,19 @@ void Photometric::interaction(const GreyView& current, double z,
   kernels::photometricInteractionScalar(in, L.data(), e.data());
 }
 
-void Photometric::interaction(const GreyView& current, const DepthView& depth,
+void Photometric::interaction(const GreyView& current, const PreparedDepthView& depth,
                               Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>& L, Eigen::VectorXd& e) const {
   const kernels::PhotometricPassInput in = input(current, depth);
   const auto n = static_cast<Eigen::Index>(kernels::photometricPixelCount(in));
   L.resize(n, 6);
   e.resize(n);
   kernels::photometricInteractionScalar(in, L.data(), e.data());
+}
+
+void Photometric::interaction(const GreyView& current, const DepthView& raw_depth,
+                              Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>& L, Eigen::VectorXd& e) const {
+  std::vector<float> buffer;
+  interaction(current, prepare(raw_depth, buffer), L, e);
 }
 
 }  // namespace histvs

@@ -24,13 +24,13 @@ void PhotometricServoFeature::setDesired(const Frame& desired) {
 NormalEquations PhotometricServoFeature::evaluate(const Frame& frame) {
   // The interaction at the desired image takes that image's own depth in
   // both map modes.
-  const DepthView depth = options_.photometric.interaction_at_desired ? depth_.desired() : depth_.select(frame);
+  const PreparedDepthView depth = options_.photometric.interaction_at_desired ? depth_.desired() : depth_.select(frame);
   if (options_.robust) return robustEquations(frame, depth);
   if (depth.empty()) return feature_.normalEquations(frame.image, frame.constant_z);
   return feature_.normalEquations(frame.image, depth);
 }
 
-NormalEquations PhotometricServoFeature::robustEquations(const Frame& frame, const DepthView& depth) {
+NormalEquations PhotometricServoFeature::robustEquations(const Frame& frame, const PreparedDepthView& depth) {
   if (options_.photometric.implementation == Implementation::simd) {
     if (depth.empty()) return feature_.robustNormalEquations(frame.image, frame.constant_z, &carry_);
     return feature_.robustNormalEquations(frame.image, depth, &carry_);

@@ -60,7 +60,7 @@ NormalEquations ZnccServoFeature::evaluate(const Frame& frame) {
   in.valid_low = options_.valid_low;
   in.valid_high = options_.valid_high;
   in.plane = options_.plane;
-  const DepthView depth = options_.interaction_at_desired ? depth_.desired() : depth_.select(frame);
+  const DepthView depth = (options_.interaction_at_desired ? depth_.desired() : depth_.select(frame)).view();
   in.depth = {depth.data, depth.stride, frame.constant_z};
   in.camera = camera_.intrinsics();
   in.gradient = options_.gradient;

@@ -94,7 +94,9 @@ void bindHistogramGrid(py::module_& m) {
           },
           py::arg("image"), py::arg("z") = 1.0, py::arg("depth") = py::none(),
           "Histograms and their Jacobian of a uint8 image (height, width), at constant depth z or with a float32 "
-          "depth map (metres). The arrays are read in place, never copied.")
+          "depth map (metres; 0 not measured, +inf nothing there), which is first prepared as the exact depth mode "
+          "prepares it (holes filled, occlusion edges given to their surface; docs/usage.md). The arrays are read "
+          "in place, never copied.")
       .def(
           "compute_intensities",
           [](HistogramGrid& g, py::handle intensities, double z) {
@@ -196,7 +198,8 @@ void bindPhotometric(py::module_& m) {
                                        : p.feature.normalEquations(f.image, f.depth_map);
           },
           py::arg("image"), py::arg("z") = 1.0, py::arg("depth") = py::none(),
-          "H = L^T L and g = L^T e in one pass, never forming L, at constant depth z or with a float32 depth map.")
+          "H = L^T L and g = L^T e in one pass, never forming L, at constant depth z or with a float32 depth map "
+          "(metres), prepared first as the exact depth mode prepares it for this feature.")
       .def(
           "interaction",
           [](const PyPhotometric& p, py::handle image, double z, py::handle depth) {
@@ -214,7 +217,7 @@ void bindPhotometric(py::module_& m) {
           },
           py::arg("image"), py::arg("z") = 1.0, py::arg("depth") = py::none(),
           "(L, e): the interaction matrix (N x 6) and the error (N), materialised in raster order inside the "
-          "border.")
+          "border; a depth map is prepared first, as in normal_equations.")
       .def_property_readonly(
           "options", [](const PyPhotometric& p) { return p.feature.options(); }, "The options (a copy).")
       .def_readonly("width", &PyPhotometric::width, "Image width, pixels.")

@@ -55,13 +55,13 @@ struct Views {
   }
   // The depth the mode gives the feature at a view whose own depth is
   // `depth`: empty for constant Z; valid until the next call.
-  DepthView depthFor(const cv::Mat& image, const cv::Mat& depth) {
+  PreparedDepthView depthFor(const cv::Mat& image, const cv::Mat& depth) {
     return selector.select(Frame{greyView(image), depthView(depth), c.distance_m});
   }
   void compute(HistogramGrid& g, const Pose& cdMc) {
     cv::Mat image, depth;
     render(cdMc, image, depth);
-    const DepthView z = depthFor(image, depth);
+    const PreparedDepthView z = depthFor(image, depth);
     if (z.empty())
       g.compute(greyView(image), c.distance_m);
     else
@@ -204,7 +204,7 @@ PhotometricFidelity measurePhotometricFidelity(const FidelityCase& c, const Phot
   feature.setDesired(greyView(image));
   Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor> L, scratch;
   Eigen::VectorXd e, ep, em;
-  const DepthView z = views.depthFor(image, depth);
+  const PreparedDepthView z = views.depthFor(image, depth);
   if (z.empty())
     feature.interaction(greyView(image), c.distance_m, L, e);
   else

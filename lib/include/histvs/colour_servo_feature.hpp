@@ -63,14 +63,15 @@ class ColourServoFeature : public ServoFeature {
     RowsX6 dh;
   };
   // Histograms and Jacobian of a colour frame of the configured size, at
-  // the depth `depth` (empty: the frame's constant_z); for tests.
-  void compute(const Frame& frame, const DepthView& depth, Histograms& out);
+  // the prepared depth map `depth` (prepared_depth.hpp; empty: the frame's
+  // constant_z); for tests.
+  void compute(const Frame& frame, const PreparedDepthView& depth, Histograms& out);
   // The planes the histograms are taken of (R, G, B or the two
   // chromaticity planes) of the last frame computed; for tests and figures.
   GreyView plane(int q) const;
 
  private:
-  void computeGrids(const Frame& frame, const DepthView& depth, std::vector<HistogramGrid>& grids);
+  void computeGrids(const Frame& frame, const PreparedDepthView& depth, std::vector<HistogramGrid>& grids);
   static void stack(const std::vector<HistogramGrid>& grids, Histograms& out);
 
   ColourServoOptions options_;

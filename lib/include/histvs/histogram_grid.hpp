@@ -10,6 +10,7 @@
 #include "histvs/camera.hpp"
 #include "histvs/image_view.hpp"
 #include "histvs/implementation.hpp"
+#include "histvs/prepared_depth.hpp"
 #include "histvs/window_layout.hpp"
 #include "histvs_kernels/histogram_pass.hpp"
 
@@ -67,9 +68,14 @@ class HistogramGrid {
   HistogramGrid& operator=(HistogramGrid&&) noexcept;
 
   // Histograms and their Jacobian for an 8-bit image, at constant depth z
-  // (the paper) or with a per-pixel depth map (metres, same size).
+  // (the paper), or with a per-pixel depth map of the image's size: a
+  // prepared one (prepared_depth.hpp; what the depth modes hand the
+  // features) read as it is, or a raw one (metres; 0 not measured, +inf
+  // nothing there) prepared first as the exact depth mode prepares it
+  // (DepthEdgeOptions' defaults, edge radius 1): docs/usage.md.
   void compute(const GreyView& image, double z);
-  void compute(const GreyView& image, const DepthView& depth);
+  void compute(const GreyView& image, const PreparedDepthView& depth);
+  void compute(const GreyView& image, const DepthView& raw_depth);
   // Histograms of a non-integer image (same size): for derivative checks.
   // The spline form takes its gradient from these intensities too.
   void compute(const double* intensities, std::ptrdiff_t stride, double z);
@@ -104,6 +110,7 @@ class HistogramGrid {
   std::vector<double> join_;                 // the windows' halves the chunks hand over (kernels::histogramPass)
   std::vector<std::vector<int>> ended_;      // per chunk, the windows it ended
   std::vector<char> done_;                   // per window, whether a chunk finished it
+  std::vector<float> prepared_, prepare_scratch_;  // a raw depth map, prepared
   Eigen::MatrixXd hist_;
   Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor> dhist_;
   Eigen::VectorXd weight_sum_;

@@ -48,7 +48,7 @@ class HistogramServoFeature : public ServoFeature {
   const HistogramGrid& desired() const { return desired_; }
 
  private:
-  static void compute(HistogramGrid& grid, const Frame& frame, const DepthView& depth);
+  static void compute(HistogramGrid& grid, const Frame& frame, const PreparedDepthView& depth);
 
   HistogramServoOptions options_;
   HistogramGrid current_, desired_;

@@ -15,6 +15,7 @@
 #include "histvs/implementation.hpp"
 #include "histvs/names.hpp"
 #include "histvs/pose.hpp"
+#include "histvs/prepared_depth.hpp"
 #include "histvs/window_layout.hpp"
 #include "histvs_kernels/joint_histogram.hpp"
 
@@ -76,12 +77,14 @@ class MutualInformation {
 
   // Keeps a copy of the desired image, its own MI (the maximum the servo
   // aims at) and, in the desired mode, the Hessian there.
-  void setDesired(const GreyView& desired, const DepthView& depth, double z);
+  // depth: the desired image's prepared depth map (prepared_depth.hpp: the
+  // depth modes make them), or empty for the constant z.
+  void setDesired(const GreyView& desired, const PreparedDepthView& depth, double z);
   bool hasDesired() const { return !desired_.empty(); }
 
   // MI of the current image against the desired one, G and H (depth: the
-  // map to use, or empty for the constant z).
-  const MiDerivatives& evaluate(const GreyView& current, const DepthView& depth, double z);
+  // prepared map to use, or empty for the constant z).
+  const MiDerivatives& evaluate(const GreyView& current, const PreparedDepthView& depth, double z);
   // The same for non-integer intensities (same size, stride width), with
   // L_I from a fixed 8-bit image and H taken at these intensities whatever
   // the mode: for derivative checks.
@@ -100,7 +103,7 @@ class MutualInformation {
   const MutualInformationOptions& options() const { return options_; }
 
  private:
-  kernels::JointHistogramInput input(const GreyView& current, const DepthView& depth, double z) const;
+  kernels::JointHistogramInput input(const GreyView& current, const PreparedDepthView& depth, double z) const;
   // MI and G from the table of `in`, and H when asked.
   void reduce(kernels::JointHistogramInput in, bool with_hessian, MiDerivatives& out);
   void pass(const kernels::JointHistogramInput& in, double* table) const;

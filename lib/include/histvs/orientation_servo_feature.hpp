@@ -65,8 +65,9 @@ class OrientationServoFeature : public ServoFeature {
   };
   const Histograms& current() const { return current_; }
   const Histograms& desired() const { return desired_; }
-  // Histograms and Jacobian of any image of the configured size (for tests).
-  void compute(const GreyView& image, const DepthView& depth, double z, Histograms& out);
+  // Histograms and Jacobian of any image of the configured size, with a
+  // prepared depth map (prepared_depth.hpp) or none (z); for tests.
+  void compute(const GreyView& image, const PreparedDepthView& depth, double z, Histograms& out);
   void compute(const double* intensities, std::ptrdiff_t stride, double z, Histograms& out);
 
  private:

@@ -11,6 +11,7 @@
 #include "histvs/implementation.hpp"
 #include "histvs/normal_equations.hpp"
 #include "histvs/pose.hpp"
+#include "histvs/prepared_depth.hpp"
 #include "histvs_kernels/photometric_pass.hpp"
 
 namespace histvs {
@@ -53,9 +54,15 @@ class Photometric {
   void setDesired(const GreyView& desired);
   bool hasDesired() const { return !desired_.empty(); }
 
-  // H = L^T L and g = L^T e accumulated in one pass, never forming L.
+  // H = L^T L and g = L^T e accumulated in one pass, never forming L. The
+  // depth is a constant z, a prepared map (prepared_depth.hpp) read as it is,
+  // or a raw map (metres; 0 not measured, +inf nothing there) prepared first
+  // as the exact depth mode prepares it for this feature (the edge radius
+  // widened to the gradient filter's reach, [photometric-edge]): here and in
+  // robustNormalEquations and interaction (docs/usage.md).
   NormalEquations normalEquations(const GreyView& current, double z) const;
-  NormalEquations normalEquations(const GreyView& current, const DepthView& depth) const;
+  NormalEquations normalEquations(const GreyView& current, const PreparedDepthView& depth) const;
+  NormalEquations normalEquations(const GreyView& current, const DepthView& raw_depth) const;
 
   // The Tukey-weighted normal equations of docs/derivation.md
   // [robust-pixels], never forming L either: the errors' histogram gives
@@ -64,21 +71,28 @@ class Photometric {
   // sum_squared_error stays unweighted. With a carry (not null), the scale is
   // checked first and the carry then holds this frame's.
   NormalEquations robustNormalEquations(const GreyView& current, double z, RobustScaleCarry* carry = nullptr) const;
-  NormalEquations robustNormalEquations(const GreyView& current, const DepthView& depth,
+  NormalEquations robustNormalEquations(const GreyView& current, const PreparedDepthView& depth,
+                                        RobustScaleCarry* carry = nullptr) const;
+  NormalEquations robustNormalEquations(const GreyView& current, const DepthView& raw_depth,
                                         RobustScaleCarry* carry = nullptr) const;
 
   // L (N x 6) and e (N) materialised, in raster order inside the border.
   void interaction(const GreyView& current, double z, Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>& L,
                    Eigen::VectorXd& e) const;
-  void interaction(const GreyView& current, const DepthView& depth,
+  void interaction(const GreyView& current, const PreparedDepthView& depth,
                    Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>& L, Eigen::VectorXd& e) const;
+  void interaction(const GreyView& current, const DepthView& raw_depth,
+                   Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>& L, Eigen::VectorXd& e) const;
+
+  // A raw map prepared as the overloads above prepare it, into `buffer`.
+  PreparedDepthView prepare(const DepthView& raw_depth, std::vector<float>& buffer) const;
 
   const PhotometricOptions& options() const { return options_; }
 
  private:
   kernels::PhotometricPassInput input(const GreyView& current) const;
-  // The pass input with a depth map, every value inside the border checked.
-  kernels::PhotometricPassInput input(const GreyView& current, const DepthView& depth) const;
+  // The pass input with a prepared depth map of the image's size.
+  kernels::PhotometricPassInput input(const GreyView& current, const PreparedDepthView& depth) const;
 
   PhotometricOptions options_;
   CameraParameters camera_;

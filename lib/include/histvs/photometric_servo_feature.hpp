@@ -43,7 +43,7 @@ class PhotometricServoFeature : public ServoFeature {
  private:
   PhotometricServoOptions options_;
   Photometric feature_;
-  NormalEquations robustEquations(const Frame& frame, const DepthView& depth);
+  NormalEquations robustEquations(const Frame& frame, const PreparedDepthView& depth);
 
   DepthSelector depth_;
   RobustScaleCarry carry_;  // the robust pass's scale, from one frame to the next

@@ -53,14 +53,14 @@ FidelityReport measureFidelity(const FidelityCase& c, const HistogramGridOptions
 // empty for constant depth) into histograms (windows x bins) and their
 // Jacobian (row k * bins + i); the bin residuals use sqrt(h + sqrt_epsilon).
 using HistogramFunction =
-    std::function<void(const cv::Mat& image, const DepthView& depth, Eigen::MatrixXd& h, RowsX6& dh)>;
+    std::function<void(const cv::Mat& image, const PreparedDepthView& depth, Eigen::MatrixXd& h, RowsX6& dh)>;
 FidelityReport measureHistogramFidelity(const FidelityCase& c, const HistogramFunction& compute, double sqrt_epsilon,
                                         const DepthEdgeOptions& edges = {});
 // The same for features that read the whole frame: `compute` gets the
 // rendered frame, its colour planes included when the scene is colour (each
 // plane pre-filtered as the image is), and the depth the case's mode gives.
 using FrameHistogramFunction =
-    std::function<void(const Frame& frame, const DepthView& depth, Eigen::MatrixXd& h, RowsX6& dh)>;
+    std::function<void(const Frame& frame, const PreparedDepthView& depth, Eigen::MatrixXd& h, RowsX6& dh)>;
 FidelityReport measureFrameHistogramFidelity(const FidelityCase& c, const FrameHistogramFunction& compute,
                                              double sqrt_epsilon, const DepthEdgeOptions& edges = {});
 
