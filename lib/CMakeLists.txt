@@ -25,6 +25,9 @@ add_library(histvs_lib
   src/texture_coverage.cpp
   src/servo.cpp
   src/servo_loop.cpp
+  src/replay.cpp
+  src/replay_report.cpp
+  src/depth_registration.cpp
   src/report.cpp)
 add_library(histvs::histvs ALIAS histvs_lib)
 target_include_directories(histvs_lib PUBLIC

@@ -24,6 +24,9 @@ add_library(histvs_sim
   src/depth_study.cpp
   src/atomic_file.cpp
   src/depth_map_io.cpp
+  src/visp_depth_file.cpp
+  src/pose_file.cpp
+  src/recorded_sequence.cpp
   src/perturbation.cpp
   src/raycast/embree_handles.cpp
   src/raycast/scene_description.cpp
@@ -52,6 +55,8 @@ add_library(histvs_cli_commands STATIC
   cli/fidelity_command.cpp
   cli/occlusion_fidelity_command.cpp
   cli/render_command.cpp
+  cli/replay_command.cpp
+  cli/plot_script.cpp
   cli/difference_image.cpp)
 target_link_libraries(histvs_cli_commands PUBLIC histvs_sim CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(histvs_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
@@ -61,7 +66,10 @@ add_executable(histvs_cli cli/main.cpp)
 target_link_libraries(histvs_cli PRIVATE histvs_cli_commands)
 target_compile_options(histvs_cli PRIVATE ${HISTVS_WARNINGS})
 set_target_properties(histvs_cli PROPERTIES OUTPUT_NAME histvs RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-# The study commands draw their figures with the plotting script of this tree
-# (HISTVS_SCRIPTS in the environment points elsewhere).
-target_compile_definitions(histvs_cli_commands PRIVATE HISTVS_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
+target_compile_definitions(histvs_cli_commands PRIVATE HISTVS_VERSION="${PROJECT_VERSION}")
+# The study and replay commands draw their figures with the plotting scripts
+# installed beside the program, or else those of this tree (HISTVS_SCRIPTS in
+# the environment points elsewhere; cli/plot_script.hpp).
+target_compile_definitions(histvs_cli_commands PRIVATE HISTVS_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts"
+  HISTVS_SCRIPTS_INSTALL_DIR="${CMAKE_INSTALL_DATADIR}/histvs/scripts")
 set_target_properties(histvs_cli PROPERTIES OUTPUT_NAME histvs RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

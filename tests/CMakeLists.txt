@@ -29,7 +29,9 @@ add_executable(histvs_tests
   mi_fidelity_test.cpp
   mi_servo_test.cpp
   submit_test.cpp
-  parallel_test.cpp)
+  parallel_test.cpp
+  replay_test.cpp
+  recorded_sequence_test.cpp)
 # histvs_cli_commands for submit_test, which feeds the Slurm output parsers directly.
 target_link_libraries(histvs_tests PRIVATE histvs_sim histvs_cli_commands GTest::gtest_main)
 target_compile_options(histvs_tests PRIVATE ${HISTVS_WARNINGS})

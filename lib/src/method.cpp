@@ -1,5 +1,6 @@
 #include "histvs/method.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "histvs/error.hpp"
@@ -324,6 +325,17 @@ std::string describeMethods() {
   std::string s;
   for (const Entry& e : kMethods) s += std::string("  ") + e.name + ": " + e.description + "\n";
   return s;
+}
+
+bool needsColour(const Stage& s) {
+  if (s.kind == StageKind::colour) return true;
+  if (s.kind != StageKind::combined) return false;
+  return std::find(s.combined.features.begin(), s.combined.features.end(), StageKind::colour) !=
+         s.combined.features.end();
+}
+
+bool needsColour(const Method& m) {
+  return std::any_of(m.stages.begin(), m.stages.end(), [](const Stage& s) { return needsColour(s); });
 }
 
 void setDepthMode(Method& m, DepthMode mode) {

@@ -13,14 +13,18 @@ void addAllCommands(CLI::App& app, Run& run) {
   addFidelityCommand(app, run);
   addOcclusionFidelityCommand(app, run);
   addRenderCommand(app, run);
+  addReplayCommand(app, run);
 }
 
 int runCommandLine(int argc, const char* const* argv) {
   CLI::App app{"histvs: direct visual servoing from multiple intensity histograms"};
+  app.set_version_flag("--version", "histvs " HISTVS_VERSION);
   Run run;
   addAllCommands(app, run);
   try {
     app.parse(argc, argv);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {

@@ -14,6 +14,7 @@ void addStudyCommand(CLI::App& root, Run& run);
 void addFidelityCommand(CLI::App& root, Run& run);
 void addOcclusionFidelityCommand(CLI::App& root, Run& run);
 void addRenderCommand(CLI::App& root, Run& run);
+void addReplayCommand(CLI::App& root, Run& run);
 
 // The histvs program's root app with every subcommand registered.
 void addAllCommands(CLI::App& app, Run& run);

@@ -1,9 +1,6 @@
 // histvs study compare | depth | merge: Monte-Carlo studies over many
 // closed-loop runs, spread over the cores, resumable and shardable
 // (study_runner.hpp), with their figures drawn by scripts/plot_study.py.
-#include <spawn.h>
-#include <sys/wait.h>
-
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -17,9 +14,8 @@
 #include "histvs_sim/conditions.hpp"
 #include "histvs_sim/depth_study.hpp"
 #include "histvs_sim/servo_run_row.hpp"
+#include "plot_script.hpp"
 #include "submit_command.hpp"
-
-extern char** environ;
 
 namespace histvs::cli {
 
@@ -101,28 +97,9 @@ void printTable(const nlohmann::json& summary) {
   }
 }
 
-// Draws the figures with scripts/plot_study.py (matplotlib, Debian's
-// /usr/bin/python3) when both are there; a study without figures is still
-// complete, so a missing plotter is a notice, not a failure.
-void plot(const std::filesystem::path& dir) {
-  const char* env = std::getenv("HISTVS_SCRIPTS");
-  const std::filesystem::path script = std::filesystem::path(env ? env : HISTVS_SCRIPTS_DIR) / "plot_study.py";
-  const char* python = "/usr/bin/python3";
-  if (!std::filesystem::exists(script) || !std::filesystem::exists(python)) {
-    std::fprintf(stderr, "histvs study: no figures (%s or %s missing); draw them later with "
-                         "/usr/bin/python3 scripts/plot_study.py %s\n", script.c_str(), python, dir.c_str());
-    return;
-  }
-  std::vector<std::string> args{python, script.string(), dir.string()};
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  int status = 0;
-  if (posix_spawn(&pid, python, nullptr, nullptr, argv.data(), environ) != 0 || waitpid(pid, &status, 0) < 0 ||
-      !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    std::fprintf(stderr, "histvs study: drawing the figures failed; the results are complete.\n");
-}
+// Draws the figures with plot_study.py (plot_script.hpp); a study without
+// figures is still complete.
+void plot(const std::filesystem::path& dir) { runPlotScript("plot_study.py", {dir.string()}, "histvs study"); }
 
 int runAny(const nlohmann::json& opts, const std::vector<sim::StudyJob>& jobs, const CommonArgs& c,
            const std::string& label) {

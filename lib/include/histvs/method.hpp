@@ -97,6 +97,12 @@ std::string methodDescription(const std::string& name);
 // "  name: description" lines for every method, for help texts.
 std::string describeMethods();
 
+// Whether a stage, or any stage of a method, reads the frames' colour planes
+// (a colour stage, or a combined stage that stacks one): such a method needs
+// a colour camera (Frame::colour).
+bool needsColour(const Stage& stage);
+bool needsColour(const Method& m);
+
 // Sets the depth mode of every stage.
 void setDepthMode(Method& m, DepthMode mode);
 // Sets every stage's occlusion-edge radii (DepthEdgeOptions::edge_radius and
