@@ -19,6 +19,7 @@ add_library(histvs_sim
   src/occlusion_fidelity.cpp
   src/study_runner.cpp
   src/compare_study.cpp
+  src/scene_overrides.cpp
   src/conditions.cpp
   src/servo_run_row.cpp
   src/depth_study.cpp

@@ -14,6 +14,7 @@
 #include "histvs_sim/conditions.hpp"
 #include "histvs_sim/depth_study.hpp"
 #include "histvs_sim/servo_run_row.hpp"
+#include "parse.hpp"
 #include "plot_script.hpp"
 #include "submit_command.hpp"
 
@@ -31,15 +32,31 @@ struct CommonArgs {
   bool dry_run = false;
 };
 
+// The scene options histvs servo also takes (scene_overrides.hpp), as given.
+struct SceneArgs {
+  sim::SceneOverrides overrides;
+  std::string plane_size, camera, image_size;
+  // The overrides with the compound values parsed and the paths absolute.
+  sim::SceneOverrides resolved() const {
+    sim::SceneOverrides o = overrides;
+    if (!plane_size.empty()) std::tie(o.plane_width_m, o.plane_height_m) = parseRealSize("--plane-size", plane_size);
+    if (!camera.empty()) o.camera = parseCamera("--camera", camera);
+    if (!image_size.empty()) std::tie(o.width, o.height) = parseIntSize("--image-size", image_size);
+    return o.resolved();
+  }
+};
+
 struct CompareArgs {
   sim::CompareOptions study;
   std::string methods;
+  SceneArgs scene;
   CommonArgs common{"out/compare"};
 };
 
 struct DepthArgs {
   sim::DepthStudyOptions study;
   std::vector<std::string> modes;
+  SceneArgs scene;
   CommonArgs common{"out/depth"};
 };
 
@@ -141,12 +158,14 @@ int runAny(const nlohmann::json& opts, const std::vector<sim::StudyJob>& jobs, c
 }
 
 int runCompare(CompareArgs a) {
-  a.study.methods = a.methods.empty() ? methodNames() : splitList(a.methods);
+  a.study.overrides = a.scene.resolved();
+  a.study.methods = a.methods.empty() ? sim::defaultMethods(a.study.colour) : splitList(a.methods);
   a.study.validate();
   return runAny(sim::toJson(a.study), sim::compareJobs(a.study), a.common, "study compare");
 }
 
 int runDepth(DepthArgs a) {
+  a.study.overrides = a.scene.resolved();
   if (!a.modes.empty()) {
     a.study.modes.clear();
     for (const std::string& m : a.modes) a.study.modes.push_back(parse<DepthMode>(m));
@@ -195,6 +214,26 @@ void addCommon(CLI::App* c, CommonArgs& a) {
               "Validate the options, print the study's definition and run count as JSON, run nothing");
 }
 
+// --texture, --scene, --camera, --image-size (and for study compare the
+// distance and plane size): the user's scene in place of the study's.
+void addSceneOptions(CLI::App* c, SceneArgs& a, bool planar) {
+  c->add_option("--texture", a.overrides.texture,
+                "Texture image file, grey or colour, on the scene's plane" +
+                    std::string(planar ? " (the scenario's)" : "s (the reliefs', boxes' and walls')"));
+  c->add_option("--scene", a.overrides.scene,
+                planar ? "A YAML scene for the ray caster (docs/scene-format.md) in place of the scenario's; the "
+                         "desired camera looks at its origin along +z from --distance"
+                       : "A YAML scene (docs/scene-format.md) in place of the families; the desired camera looks at "
+                         "its origin along +z from --distance");
+  if (planar) {
+    c->add_option("--distance", a.overrides.distance_m,
+                  "Desired camera to scene distance (m; default: the scenario's); the constant depth follows it");
+    c->add_option("--plane-size", a.plane_size, "Plane size WxH in metres (default: the scenario's)");
+  }
+  c->add_option("--camera", a.camera, "Intrinsics px,py,u0,v0 (default: the scenario's)");
+  c->add_option("--image-size", a.image_size, "Image size WxH in pixels (default: the scenario's)");
+}
+
 std::string joined(const std::vector<double>& v) {
   std::string s;
   for (double x : v) {
@@ -220,7 +259,9 @@ void addStudyCommand(CLI::App& root, Run& run) {
       ->capture_default_str();
   c->add_option("--max-rotation", a->study.max_rotation_deg, "Rotation angle uniform up to this (deg)")
       ->capture_default_str();
-  c->add_option("--methods", a->methods, "Comma-separated methods (default: all)");
+  c->add_option("--methods", a->methods,
+                "Comma-separated methods (default: those that fit the camera: every grey method, and with --colour "
+                "the colour ones too)");
   c->add_option("--max-iterations", a->study.max_iterations, "Iteration limit per run")->capture_default_str();
   c->add_option("--conditions", a->study.conditions, "Comma-separated conditions (below)")
       ->delimiter(',')
@@ -234,6 +275,7 @@ void addStudyCommand(CLI::App& root, Run& run) {
       ->default_str("1");
   c->add_flag("--colour", a->study.colour,
               "A colour camera for every run: the scene in colour (the colour Klimt, Klimt.ppm, by default)");
+  addSceneOptions(c, a->scene, true);
   addCommon(c, a->common);
   c->callback([&run, a] { run = [a] { return runCompare(*a); }; });
 
@@ -270,6 +312,7 @@ void addStudyCommand(CLI::App& root, Run& run) {
   dc->add_option("--depth-edge-radius", d->study.depth_edge_radius,
                  "Occlusion-edge rule radius of both map modes (docs/derivation.md section 12; 0: off; -1: defaults 1 and 6)")
       ->capture_default_str();
+  addSceneOptions(dc, d->scene, false);
   addCommon(dc, d->common);
   dc->callback([&run, d] { run = [d] { return runDepth(*d); }; });
 

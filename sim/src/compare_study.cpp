@@ -36,7 +36,10 @@ void CompareOptions::validate() const {
   if (!(std::isfinite(max_rotation_deg) && max_rotation_deg >= 0 && max_rotation_deg < 90))
     detail::fail("--max-rotation must be in [0, 90) degrees, got ", max_rotation_deg, ".");
   if (max_iterations < 1) detail::fail("--max-iterations must be at least 1, got ", max_iterations, ".");
-  for (const std::string& m : methods) histvs::method(m);
+  for (const std::string& m : methods)
+    if (!colour && needsColour(histvs::method(m)))
+      detail::fail("Method ", m, " reads colour planes and the study's camera is grey: add --colour, or leave ", m,
+                   " out of --methods.");
   if (conditions.empty()) detail::fail("--conditions must name at least one condition.");
   Scenario probe;
   for (const std::string& c : conditions) applyCondition(probe, c);
@@ -46,11 +49,21 @@ void CompareOptions::validate() const {
   for (double k : scales)
     if (!(std::isfinite(k) && k > 0 && k * max_rotation_deg < 90))
       detail::fail("--scales must be positive and keep the rotation below 90 deg, got ", k, ".");
-  (void)sim::scenario(scenario);
+  overrides.validate();
+  Scenario probe_scene = sim::scenario(scenario);
+  overrides.applyTo(probe_scene.scene);
+  probe_scene.scene.validate();
+}
+
+std::vector<std::string> defaultMethods(bool colour) {
+  std::vector<std::string> out;
+  for (const std::string& m : methodNames())
+    if (colour || !needsColour(histvs::method(m))) out.push_back(m);
+  return out;
 }
 
 nlohmann::json toJson(const CompareOptions& o) {
-  return {{"study", "compare"},
+  nlohmann::json j{{"study", "compare"},
           {"scenario", o.scenario},
           {"draws", o.draws},
           {"seed", o.seed},
@@ -62,6 +75,8 @@ nlohmann::json toJson(const CompareOptions& o) {
           {"scales", o.scales},
           {"offset_frame", o.offset_frame},
           {"colour", o.colour}};
+  addTo(j, o.overrides);
+  return j;
 }
 
 CompareOptions compareOptionsFromJson(const nlohmann::json& j) {
@@ -79,6 +94,7 @@ CompareOptions compareOptionsFromJson(const nlohmann::json& j) {
     o.offset_frame = j.at("offset_frame");
     // Studies written before colour scenes existed are grey.
     o.colour = j.value("colour", false);
+    o.overrides = sceneOverridesFromJson(j);
   } catch (const nlohmann::json::exception& e) {
     detail::fail("The compare study's description is incomplete or malformed: ", e.what());
   }
@@ -107,8 +123,9 @@ Vector6d initialOffset(const Vector6d& draw, const std::string& offset_frame, do
 
 std::vector<StudyJob> compareJobs(const CompareOptions& o) {
   o.validate();
-  const std::vector<std::string> methods = o.methods.empty() ? methodNames() : o.methods;
-  const Scenario base = scenario(o.scenario);
+  const std::vector<std::string> methods = o.methods.empty() ? defaultMethods(o.colour) : o.methods;
+  Scenario base = scenario(o.scenario);
+  o.overrides.applyTo(base.scene);
   const int m_count = static_cast<int>(methods.size()), c_count = static_cast<int>(o.conditions.size());
   std::vector<StudyJob> jobs;
   // Ids run over methods fastest, then draws, conditions and scales, so a

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <map>
 #include <memory>
@@ -9,6 +10,8 @@
 #include "histvs/error.hpp"
 #include "histvs_sim/compare_study.hpp"
 #include "histvs_sim/raycast/occlusion_scenes.hpp"
+#include "histvs_sim/raycast/raycast_renderer.hpp"
+#include "histvs_sim/raycast/scene_loader.hpp"
 #include "histvs_sim/raycast/scene_presets.hpp"
 #include "histvs_sim/scenario_run.hpp"
 #include "histvs_sim/servo_run_row.hpp"
@@ -25,11 +28,61 @@ struct SceneCase {
 };
 
 bool has(const DepthStudyOptions& o, const std::string& family) {
-  return std::find(o.families.begin(), o.families.end(), family) != o.families.end();
+  return o.overrides.scene.empty() && std::find(o.families.begin(), o.families.end(), family) != o.families.end();
+}
+
+// The study's texture in place of the default one, on every surface that
+// has the default one (the families' planes and walls; their objects keep
+// their procedural textures).
+SceneDescription retextured(SceneDescription d, const DepthStudyOptions& o) {
+  if (o.overrides.texture.empty()) return d;
+  const TextureSpec standard = defaultTextureSpec();
+  for (Surface& s : d.surfaces)
+    if (s.texture.kind == standard.kind && s.texture.path == standard.path && s.texture.seed == standard.seed &&
+        s.texture.mapping == standard.mapping) {
+      s.texture = TextureSpec{};
+      s.texture.kind = TextureKind::image;
+      s.texture.path = o.overrides.texture;
+      s.texture.mapping = standard.mapping;
+      s.texture.scale_m = standard.scale_m;
+    }
+  return d;
+}
+
+// A scene file's non-planarity: the depth range the desired camera sees,
+// over its distance.
+double depthRange(const RaycastScene& scene, const DepthStudyOptions& o, const Scenario& base) {
+  Vector6d d;
+  d << 0, 0, o.distance_m, 0, 0, 0;
+  RaycastOptions ro;
+  ro.threads = 1;
+  RaycastRendering r;
+  renderRaycast(scene, poseFromVector(d), base.scene.camera, base.scene.width, base.scene.height, ro, r);
+  double lo = std::numeric_limits<double>::infinity(), hi = 0;
+  for (int v = 0; v < r.depth.rows; ++v)
+    for (int u = 0; u < r.depth.cols; ++u)
+      if (const float z = r.depth.at<float>(v, u); z > 0) {
+        lo = std::min(lo, static_cast<double>(z));
+        hi = std::max(hi, static_cast<double>(z));
+      }
+  if (!(hi > 0)) detail::fail("The desired camera, ", o.distance_m, " m before scene '", o.overrides.scene, "', sees no surface of it.");
+  return (hi - lo) / o.distance_m;
+}
+
+// paper-nonplanar with the study's camera and image size.
+Scenario baseScenario(const DepthStudyOptions& o) {
+  Scenario s = scenario("paper-nonplanar");
+  if (o.overrides.camera) s.scene.camera = *o.overrides.camera;
+  if (o.overrides.width > 0) {
+    s.scene.width = o.overrides.width;
+    s.scene.height = o.overrides.height;
+  }
+  return s;
 }
 
 std::vector<Backdrop> backdropsOf(const DepthStudyOptions& o) {
   std::vector<Backdrop> out;
+  if (!o.overrides.scene.empty()) return out;
   for (const std::string& f : o.families)
     if (f != "relief" && f != "box") out.push_back(parseBackdrop(f));
   return out;
@@ -40,9 +93,16 @@ std::vector<Backdrop> backdropsOf(const DepthStudyOptions& o) {
 // plane, off the optical axis so that its sides show as the camera moves.
 std::vector<SceneCase> scenes(const DepthStudyOptions& o) {
   std::vector<SceneCase> out;
+  if (!o.overrides.scene.empty()) {
+    auto scene = std::make_shared<const RaycastScene>(loadSceneFile(o.overrides.scene), 1);
+    const double range = depthRange(*scene, o, baseScenario(o));
+    out.push_back({std::filesystem::path(o.overrides.scene).stem().string(), "file", range, scene, o.distance_m});
+    return out;
+  }
   for (double r : has(o, "relief") ? o.relief_ratios : std::vector<double>{})
     out.push_back({"relief-" + csvNumber(r), "relief", r,
-                   std::make_shared<const RaycastScene>(relief(r * o.distance_m, o.relief_frequency_per_m), 1),
+                   std::make_shared<const RaycastScene>(
+                       retextured(relief(r * o.distance_m, o.relief_frequency_per_m), o), 1),
                    o.distance_m});
   for (double r : has(o, "box") ? o.object_ratios : std::vector<double>{}) {
     PlaneWithObjectOptions p;
@@ -52,14 +112,15 @@ std::vector<SceneCase> scenes(const DepthStudyOptions& o) {
     Surface& box = d.surfaces.at(1);
     box.depth_m = r * o.distance_m;
     box.world_from_surface.translation().z() = -0.5 * box.depth_m;
-    out.push_back({"box-" + csvNumber(r), "object", r, std::make_shared<const RaycastScene>(d, 1), o.distance_m});
+    out.push_back(
+        {"box-" + csvNumber(r), "object", r, std::make_shared<const RaycastScene>(retextured(d, o), 1), o.distance_m});
   }
   // Non-planarity of the occlusion scenes: the wall's depth ratio (+inf
   // before nothing); scene_kind: the backdrop and the objects' texture.
   for (const OcclusionSceneSpec& spec : occlusionFamilies(backdropsOf(o), o.wall_ratios))
     out.push_back({spec.name(), std::string(toString(spec.backdrop)) + (spec.textured_objects ? "-textured" : "-flat"),
                    spec.backdrop == Backdrop::nothing ? std::numeric_limits<double>::infinity() : spec.depth_ratio,
-                   std::make_shared<const RaycastScene>(occlusionScene(spec, o.occlusion_distance_m), 1),
+                   std::make_shared<const RaycastScene>(retextured(occlusionScene(spec, o.occlusion_distance_m), o), 1),
                    o.occlusion_distance_m});
   return out;
 }
@@ -103,6 +164,14 @@ void DepthStudyOptions::validate() const {
     if (f != "histogram" && f != "photometric")
       detail::fail("Unknown feature '", f, "' for the depth study; expected histogram or photometric.");
   if (max_iterations < 1) detail::fail("--max-iterations must be at least 1, got ", max_iterations, ".");
+  overrides.validate();
+  if (overrides.distance_m != 0 || overrides.plane_width_m != 0)
+    detail::fail("The depth study sets its own distances (--distance, --occlusion-distance) and planes; a distance "
+                 "or plane size override does not apply to it.");
+  if (!overrides.scene.empty() && !overrides.texture.empty())
+    detail::fail("--texture retextures the depth study's own scenes; a scene file (--scene ", overrides.scene,
+                 ") names its own textures.");
+  baseScenario(*this).scene.validate();
   if (depthStudyRunCount(*this) == 0)
     detail::fail("The depth study needs at least one scene: give --families and their ratios.");
 }
@@ -110,7 +179,7 @@ void DepthStudyOptions::validate() const {
 nlohmann::json toJson(const DepthStudyOptions& o) {
   std::vector<std::string> modes;
   for (DepthMode m : o.modes) modes.push_back(toString(m));
-  return {{"study", "depth"},
+  nlohmann::json j{{"study", "depth"},
           {"relief_ratios", o.relief_ratios},
           {"object_ratios", o.object_ratios},
           {"distance_m", o.distance_m},
@@ -126,6 +195,8 @@ nlohmann::json toJson(const DepthStudyOptions& o) {
           {"wall_ratios", o.wall_ratios},
           {"occlusion_distance_m", o.occlusion_distance_m},
           {"depth_edge_radius", o.depth_edge_radius}};
+  addTo(j, o.overrides);
+  return j;
 }
 
 DepthStudyOptions depthStudyOptionsFromJson(const nlohmann::json& j) {
@@ -148,6 +219,8 @@ DepthStudyOptions depthStudyOptionsFromJson(const nlohmann::json& j) {
     o.wall_ratios = j.value("wall_ratios", o.wall_ratios);
     o.occlusion_distance_m = j.value("occlusion_distance_m", o.occlusion_distance_m);
     o.depth_edge_radius = j.value("depth_edge_radius", o.depth_edge_radius);
+    o.overrides = sceneOverridesFromJson(j);
+    o.overrides.distance_m = 0;  // "distance_m" is the study's own, distance_m above
   } catch (const nlohmann::json::exception& e) {
     detail::fail("The depth study's description is incomplete or malformed: ", e.what());
   }
@@ -156,7 +229,7 @@ DepthStudyOptions depthStudyOptionsFromJson(const nlohmann::json& j) {
 }
 
 std::size_t depthStudyRunCount(const DepthStudyOptions& o) {
-  const std::size_t scenes = (has(o, "relief") ? o.relief_ratios.size() : 0) +
+  const std::size_t scenes = (o.overrides.scene.empty() ? 0 : 1) + (has(o, "relief") ? o.relief_ratios.size() : 0) +
                              (has(o, "box") ? o.object_ratios.size() : 0) +
                              occlusionFamilies(backdropsOf(o), o.wall_ratios).size();
   return scenes * static_cast<std::size_t>(o.draws) * o.features.size() * o.modes.size();
@@ -164,7 +237,7 @@ std::size_t depthStudyRunCount(const DepthStudyOptions& o) {
 
 std::vector<StudyJob> depthStudyJobs(const DepthStudyOptions& o) {
   o.validate();
-  const Scenario base = scenario("paper-nonplanar");
+  const Scenario base = baseScenario(o);
   std::vector<StudyJob> jobs;
   int id = 0;
   for (const SceneCase& sc : scenes(o))

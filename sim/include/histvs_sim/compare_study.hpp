@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "histvs_sim/scenario.hpp"
+#include "histvs_sim/scene_overrides.hpp"
 #include "histvs_sim/study_runner.hpp"
 
 namespace histvs::sim {
@@ -18,7 +19,7 @@ struct CompareOptions {
   unsigned long long seed = 1;
   double max_translation_m = 0.05;
   double max_rotation_deg = 5.0;
-  std::vector<std::string> methods;  // names of histvs/method.hpp; empty: every method
+  std::vector<std::string> methods;  // names of histvs/method.hpp; empty: defaultMethods(colour)
   int max_iterations = 1000;
   std::vector<std::string> conditions{"nominal"};
   // Each draw is repeated with its offset times each scale: the same
@@ -35,9 +36,18 @@ struct CompareOptions {
   // Every run with a colour camera (Scene::colour): the scenario's scene in
   // colour, the default texture the colour Klimt.
   bool colour = false;
+  // The user's scene in place of the scenario's, or parts of it: texture,
+  // ray-cast scene, distance, plane size, camera, image size (what histvs
+  // servo takes; scene_overrides.hpp).
+  SceneOverrides overrides;
 
   void validate() const;
 };
+
+// The methods a study runs when it names none: those that fit the camera,
+// every method on a colour camera, and on a grey one those that do not read
+// colour planes (histvs::needsColour).
+std::vector<std::string> defaultMethods(bool colour);
 
 // The study's definition as study.json holds it (what a resumed run or a
 // merge checks it against), and back; fromJson throws InvalidArgument when

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "histvs/depth_mode.hpp"
+#include "histvs_sim/scene_overrides.hpp"
 #include "histvs_sim/study_runner.hpp"
 
 namespace histvs::sim {
@@ -43,6 +44,13 @@ struct DepthStudyOptions {
   // finish) and "photometric" (ViSP's law), as in study compare.
   std::vector<std::string> features{"histogram", "photometric"};
   int max_iterations = 800;
+  // The user's scene or texture (scene_overrides.hpp): a scene file is the
+  // study's one scene in place of the families, seen from distance_m (its
+  // non-planarity the desired view's depth range over distance_m); a
+  // texture replaces the default one on the families' planes and walls; the
+  // camera and the image size replace paper-nonplanar's. The distance and
+  // plane size are the study's own (distance_m, occlusion_distance_m).
+  SceneOverrides overrides;
   void validate() const;
 };
 
