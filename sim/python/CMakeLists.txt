@@ -18,7 +18,9 @@ pybind11_add_module(_histvs MODULE NO_EXTRAS
   renderers.cpp
   scenarios.cpp
   studies.cpp
-  timing.cpp)
+  timing.cpp
+  replay.cpp
+  messages.cpp)
 target_link_libraries(_histvs PRIVATE histvs_sim nlohmann_json::nlohmann_json)
 target_compile_options(_histvs PRIVATE ${HISTVS_WARNINGS})
 target_compile_definitions(_histvs PRIVATE HISTVS_VERSION="${PROJECT_VERSION}")

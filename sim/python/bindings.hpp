@@ -117,6 +117,10 @@ ArrayMat newImage(int width, int height, int cv_type);
 
 // --- shared helpers ----------------------------------------------------------
 
+// messages.cpp: a library sentence with its C++ names as Python spells them
+// (setDesired -> set_desired) and its pixels (u, v) as [row, column].
+std::string pythonSentence(const std::string& message);
+
 // nlohmann::json to the Python value it spells (dict, list, str, number).
 py::object toPython(const nlohmann::json& j);
 
@@ -142,6 +146,8 @@ struct PyServo {
   Servo servo;
   CameraParameters camera;
   int width, height;
+  // The z of the last set_desired, which step takes when given none.
+  double desired_z = 1.0;
 };
 
 // A renderer at a camera and image size. `make` builds a SceneRenderer of
@@ -172,5 +178,6 @@ void bindRenderers(py::module_& m);  // planar renderer, ray caster, scene files
 void bindScenarios(py::module_& m);  // scenes, scenarios, perturbations, SimulatedPlant
 void bindStudies(py::module_& m);    // compare and depth studies
 void bindTiming(py::module_& m);     // the native loop the benchmark compares against
+void bindReplay(py::module_& m);     // replay, RecordedSequence
 
 }  // namespace histvs::python

@@ -21,6 +21,9 @@ std::string shapeText(const py::array& a) {
   return os.str();
 }
 
+// "1 byte", "4 bytes".
+std::string bytes(py::ssize_t n) { return std::to_string(n) + (n == 1 || n == -1 ? " byte" : " bytes"); }
+
 template <class T>
 ImageView<T> view(py::handle obj, const char* what, const char* dtype, int width, int height) {
   if (!py::array_t<T>::check_(obj)) {
@@ -41,14 +44,14 @@ ImageView<T> view(py::handle obj, const char* what, const char* dtype, int width
   constexpr auto item = static_cast<py::ssize_t>(sizeof(T));
   // A dimension of size 1 has no meaningful stride (NumPy may store any).
   if (w > 1 && a.strides(1) != item)
-    detail::fail(what, "'s pixels in a row must be adjacent (column stride ", item, " bytes), got a column stride of ",
-                 a.strides(1), " bytes; pass np.ascontiguousarray(", what, ").");
+    detail::fail(what, "'s pixels in a row must be adjacent (column stride ", bytes(item), "), got a column stride of ",
+                 bytes(a.strides(1)), "; pass np.ascontiguousarray(", what, ").");
   const py::ssize_t row = h > 1 ? a.strides(0) : w * item;
   if (row % item != 0 || row < w * item)
-    detail::fail(what, "'s row stride must be a whole number of ", item, "-byte elements and at least one row (", w * item,
-                 " bytes), got ", row, " bytes; pass np.ascontiguousarray(", what, ").");
+    detail::fail(what, "'s row stride must be a whole number of ", item, "-byte elements and at least one row (",
+                 bytes(w * item), "), got ", bytes(row), "; pass np.ascontiguousarray(", what, ").");
   if (reinterpret_cast<std::uintptr_t>(a.data()) % alignof(T) != 0)
-    detail::fail(what, "'s data must be aligned to ", alignof(T), " bytes; pass np.ascontiguousarray(", what, ").");
+    detail::fail(what, "'s data must be aligned to ", bytes(alignof(T)), "; pass np.ascontiguousarray(", what, ").");
   return ImageView<T>(static_cast<const T*>(a.data()), static_cast<int>(w), static_cast<int>(h), row / item);
 }
 

@@ -1,6 +1,7 @@
 // The histvs Python module (_histvs, re-exported by the histvs package).
-// Errors keep the library's sentence: histvs::InvalidArgument (bad input)
-// becomes ValueError, every other exception RuntimeError.
+// Errors keep the library's sentence, in Python's terms (messages.cpp):
+// histvs::InvalidArgument (bad input) becomes ValueError, every other
+// exception RuntimeError.
 #include "bindings.hpp"
 
 namespace py = pybind11;
@@ -26,7 +27,7 @@ PYBIND11_MODULE(_histvs, m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const histvs::InvalidArgument& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
+      PyErr_SetString(PyExc_ValueError, hp::pythonSentence(e.what()).c_str());
     }
   });
   hp::bindGeometry(m);
@@ -39,6 +40,7 @@ PYBIND11_MODULE(_histvs, m) {
   hp::bindScenarios(m);
   hp::bindStudies(m);
   hp::bindTiming(m);
+  hp::bindReplay(m);
 
   m.def(
       "spellings",

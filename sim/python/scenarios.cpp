@@ -81,7 +81,9 @@ void bindScene(py::module_& m) {
   copyable(rc);
 
   py::class_<sim::Scene> s(m, "Scene", "What the camera looks at, and with which camera (scenario.hpp).");
-  s.def(py::init<>(), "The paper's camera at 320 x 240 before a 0.36 x 0.258 m plane 0.2 m away.")
+  s.def(py::init([] { return sim::scenario("paper-6dof").scene; }),
+        "The scene histvs servo runs with no options (paper-6dof): the paper's camera at 320 x 240 before the "
+        "default texture on a 1.44 x 1.032 m plane 0.8 m away, constant depth 0.8 m.")
       .def_readwrite("camera", &sim::Scene::camera, "The Camera.")
       .def_readwrite("width", &sim::Scene::width, "Image width, pixels.")
       .def_readwrite("height", &sim::Scene::height, "Image height, pixels.")
@@ -91,7 +93,16 @@ void bindScene(py::module_& m) {
       .def_readwrite("colour", &sim::Scene::colour,
                      "A colour camera: R, G, B rendered (the default texture the colour Klimt), frames carry the "
                      "planes, the grey image is their luma.")
-      .def_readwrite("distance_m", &sim::Scene::distance_m, "Desired camera to scene distance, m.")
+      .def_property(
+          "distance_m", [](const sim::Scene& sc) { return sc.distance_m; },
+          [](sim::Scene& sc, double v) {
+            // As histvs servo --distance: the constant depth follows the
+            // distance unless it was set apart.
+            if (sc.constant_z == sc.distance_m) sc.constant_z = v;
+            sc.distance_m = v;
+          },
+          "Desired camera to scene distance, m. Setting it moves constant_z with it, unless constant_z was set "
+          "to another value (as histvs servo --distance and --z).")
       .def_property(
           "raycast_scene",
           [](const sim::Scene& sc) {
@@ -103,7 +114,8 @@ void bindScene(py::module_& m) {
       .def_readwrite("scene_name", &sim::Scene::scene_name, "The ray-cast scene's name in reports.")
       .def_readwrite("raycast", &sim::Scene::raycast, "The RaycastOptions.")
       .def_readwrite("render", &sim::Scene::render, "The planar RenderOptions.")
-      .def_readwrite("constant_z", &sim::Scene::constant_z, "The constant depth frames report, m.")
+      .def_readwrite("constant_z", &sim::Scene::constant_z,
+                     "The constant depth frames report, m; it follows distance_m until set to another value.")
       .def_property_readonly(
           "desired_pose",
           [](const sim::Scene& sc) {

@@ -4,6 +4,7 @@
 // A step runs with the GIL released; the frame's arrays are read in place
 // during the call only, and the desired frame is copied by the library.
 #include <cstdio>
+#include <optional>
 
 #include "bindings.hpp"
 #include "histvs/report.hpp"
@@ -94,23 +95,27 @@ void bindServoClass(py::module_& m) {
           "set_desired",
           [](PyServo& s, py::handle image, py::handle depth, double z, py::handle colour) {
             const Frame f = frameOf(image, depth, z, s.width, s.height, colour);
-            py::gil_scoped_release nogil;
-            s.servo.setDesired(f);
+            {
+              py::gil_scoped_release nogil;
+              s.servo.setDesired(f);
+            }
+            s.desired_z = z;
           },
           py::arg("image"), py::arg("depth") = py::none(), py::arg("z") = 1.0, py::arg("colour") = py::none(),
           "Sets the goal and (re)starts the servo: a uint8 image (height, width), optionally its float32 depth "
-          "map (metres), and the constant depth z. The library copies what it keeps: the arrays may change "
-          "afterwards.")
+          "map (metres; 0 not measured, +inf nothing there), and the constant depth z, which step then takes "
+          "unless given another. The library copies what it keeps: the arrays may change afterwards.")
       .def(
           "step",
-          [](PyServo& s, py::handle image, py::handle depth, double z, py::handle colour) {
-            const Frame f = frameOf(image, depth, z, s.width, s.height, colour);
+          [](PyServo& s, py::handle image, py::handle depth, std::optional<double> z, py::handle colour) {
+            const Frame f = frameOf(image, depth, z.value_or(s.desired_z), s.width, s.height, colour);
             py::gil_scoped_release nogil;
             return s.servo.step(f);
           },
-          py::arg("image"), py::arg("depth") = py::none(), py::arg("z") = 1.0, py::arg("colour") = py::none(),
+          py::arg("image"), py::arg("depth") = py::none(), py::arg("z") = py::none(), py::arg("colour") = py::none(),
           "One iteration on the current frame (read in place during the call, never copied): the Step with the "
-          "velocity to send. Raises ValueError before set_desired, after a final status, or on a bad frame.")
+          "velocity to send. z: the constant depth, by default set_desired's. Raises ValueError before "
+          "set_desired, after a final status, or on a bad frame.")
       .def_property_readonly(
           "has_desired", [](const PyServo& s) { return s.servo.hasDesired(); }, "Whether set_desired has run.")
       .def_property_readonly(

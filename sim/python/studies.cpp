@@ -74,6 +74,22 @@ StudyResult runIn(const nlohmann::json& definition, const std::vector<sim::Study
 }
 
 void bindOptions(py::module_& m) {
+  py::class_<sim::SceneOverrides> so(m, "SceneOverrides",
+                                     "The user's scene for a study, what histvs servo takes (scene_overrides.hpp): "
+                                     "empty or zero fields keep the study's own.");
+  so.def(py::init<>(), "Nothing overridden.")
+      .def_readwrite("texture", &sim::SceneOverrides::texture, "A texture image file for the plane; '' keeps the study's.")
+      .def_readwrite("scene", &sim::SceneOverrides::scene, "A YAML scene file for the ray caster; '' keeps the study's.")
+      .def_readwrite("distance_m", &sim::SceneOverrides::distance_m,
+                     "Desired camera to scene distance, m (study compare; 0 keeps the scenario's).")
+      .def_readwrite("plane_width_m", &sim::SceneOverrides::plane_width_m, "The plane's width, m (0 keeps it).")
+      .def_readwrite("plane_height_m", &sim::SceneOverrides::plane_height_m, "The plane's height, m (0 keeps it).")
+      .def_readwrite("camera", &sim::SceneOverrides::camera, "A Camera, or None to keep the study's.")
+      .def_readwrite("width", &sim::SceneOverrides::width, "Image width, pixels (0 keeps it).")
+      .def_readwrite("height", &sim::SceneOverrides::height, "Image height, pixels (0 keeps it).")
+      .def("validate", &sim::SceneOverrides::validate, "Raises ValueError naming the first bad field.");
+  copyable(so);
+
   py::class_<sim::CompareOptions> c(m, "CompareOptions",
                                     "histvs study compare: methods side by side from the same random offsets, under "
                                     "each condition and offset scale (compare_study.hpp).");
@@ -85,11 +101,14 @@ void bindOptions(py::module_& m) {
       .def_readwrite("max_translation_m", &sim::CompareOptions::max_translation_m, "Translation uniform in a ball, m.")
       .def_readwrite("max_rotation_deg", &sim::CompareOptions::max_rotation_deg, "Rotation angle uniform up to this, deg.")
       .def_readwrite("methods", &sim::CompareOptions::methods,
-                     "Method names (assign a new list); empty: every method, as the CLI does.")
+                     "Method names (assign a new list); empty: the methods that fit the camera, as the CLI does "
+                     "(histvs.default_methods(colour)).")
       .def_readwrite("max_iterations", &sim::CompareOptions::max_iterations, "Iteration limit per run.")
       .def_readwrite("conditions", &sim::CompareOptions::conditions, "Condition names (assign a new list).")
       .def_readwrite("scales", &sim::CompareOptions::scales, "Offset scales (assign a new list).")
       .def_readwrite("offset_frame", &sim::CompareOptions::offset_frame, "'camera' (c*Mc) or 'object' (cMo, as ViSP).")
+      .def_readwrite("overrides", &sim::CompareOptions::overrides,
+                     "SceneOverrides: the user's texture, scene, distance, plane size, camera, image size.")
       .def("validate", &sim::CompareOptions::validate, "Raises ValueError with the CLI's sentence.")
       .def("to_json", [](const sim::CompareOptions& o) { return toPython(sim::toJson(o)); }, "The study.json definition.");
   copyable(c);
@@ -109,6 +128,9 @@ void bindOptions(py::module_& m) {
       .def_readwrite("modes", &sim::DepthStudyOptions::modes, "Depth modes: 'constant', 'exact', 'desired'.")
       .def_readwrite("features", &sim::DepthStudyOptions::features, "'histogram', 'photometric'.")
       .def_readwrite("max_iterations", &sim::DepthStudyOptions::max_iterations, "Iteration limit per run.")
+      .def_readwrite("overrides", &sim::DepthStudyOptions::overrides,
+                     "SceneOverrides: a scene file in place of the families, a texture for their planes and walls, "
+                     "the camera, the image size.")
       .def("validate", &sim::DepthStudyOptions::validate, "Raises ValueError with the CLI's sentence.")
       .def("run_count", &sim::depthStudyRunCount, "Runs in the whole study.")
       .def("to_json", [](const sim::DepthStudyOptions& o) { return toPython(sim::toJson(o)); }, "The study.json definition.");
@@ -145,7 +167,8 @@ void bindStudies(py::module_& m) {
       [](sim::CompareOptions o, const std::string& out_dir, int threads, py::handle shard, bool quiet) {
         const sim::Shard sh = shardOf(shard);
         py::gil_scoped_release nogil;
-        if (o.methods.empty()) o.methods = methodNames();
+        if (o.methods.empty()) o.methods = sim::defaultMethods(o.colour);
+        o.overrides = o.overrides.resolved();
         o.validate();
         return runIn(
             sim::toJson(o), sim::compareJobs(o), [o](const std::vector<sim::StudyRow>& rows) { return sim::compareSummary(rows, o); },
@@ -155,9 +178,10 @@ void bindStudies(py::module_& m) {
       py::arg("quiet") = true, compare_doc.c_str());
   m.def(
       "run_depth_study",
-      [](const sim::DepthStudyOptions& o, const std::string& out_dir, int threads, py::handle shard, bool quiet) {
+      [](sim::DepthStudyOptions o, const std::string& out_dir, int threads, py::handle shard, bool quiet) {
         const sim::Shard sh = shardOf(shard);
         py::gil_scoped_release nogil;
+        o.overrides = o.overrides.resolved();
         o.validate();
         return runIn(
             sim::toJson(o), sim::depthStudyJobs(o),
@@ -167,6 +191,9 @@ void bindStudies(py::module_& m) {
       py::arg("options"), py::arg("out_dir"), py::arg("threads") = 2, py::arg("shard") = "1/1",
       py::arg("quiet") = true, depth_doc.c_str());
 
+  m.def("default_methods", &sim::defaultMethods, py::arg("colour") = false,
+        "The methods a compare study runs when it names none: every method on a colour camera, the grey ones on "
+        "a grey camera.");
   m.def("draw_offset", &sim::drawOffset, py::arg("seed"), py::arg("index"), py::arg("max_translation_m"),
         py::arg("max_rotation_deg"), "The initial offset c*Mc of a study's draw: (tx, ty, tz, theta-u), m and rad.");
   m.def("initial_offset", &sim::initialOffset, py::arg("draw"), py::arg("offset_frame"), py::arg("distance_m"),

@@ -55,7 +55,7 @@ def test_bad_input_is_a_value_error_with_the_library_sentence(views):
         histvs.Servo("fast")
     with pytest.raises(ValueError, match="method must be a method name"):
         histvs.Servo(42)
-    with pytest.raises(ValueError, match="call setDesired first"):
+    with pytest.raises(ValueError, match="call set_desired first"):
         histvs.Servo().step(views["current"], z=0.8)
     with pytest.raises(ValueError, match="Unknown scenario"):
         histvs.scenario("paper-7dof")

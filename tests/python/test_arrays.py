@@ -87,7 +87,7 @@ def bad_images():
         ("image", np.zeros((H, W, 3), np.uint8), "convert a colour image to grey first"),
         ("image", np.zeros((120, 160), np.uint8), r"has shape \(120, 160\), expected \(240, 320\)"),
         ("image", np.zeros((W, H), np.uint8), r"has shape \(320, 240\), expected \(240, 320\)"),
-        ("image", wide[:, ::2], "pixels in a row must be adjacent .column stride 1 bytes., got a column stride of 2"),
+        ("image", wide[:, ::2], "pixels in a row must be adjacent .column stride 1 byte., got a column stride of 2"),
         ("image", np.zeros((W, H), np.uint8).T, "got a column stride of 240 bytes"),
         ("image", good[::-1], "row stride must be a whole number of 1-byte elements and at least one row"),
         ("depth", good.astype(np.float64), "must be a NumPy array of float32, got dtype float64"),
