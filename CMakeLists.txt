@@ -82,3 +82,4 @@ if(HISTVS_BUILD_BENCH AND HISTVS_BUILD_SIM)
 endif()
 
 include(cmake/install.cmake)
+include(cmake/package.cmake)

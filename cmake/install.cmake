@@ -1,6 +1,7 @@
-# Installation and packaging: the two static libraries and their headers, the
-# histvs program, the Python package, an exported CMake package (find_package(histvs CONFIG)) and
-# a pkg-config file (histvs.pc). Included at the end of the top-level
+# Installation: the static libraries and their headers, the histvs program
+# with its man page and plotting scripts, the Python package, an exported
+# CMake package (find_package(histvs CONFIG)) and a pkg-config file
+# (histvs.pc); cmake/package.cmake makes the Debian packages of them. Included at the end of the top-level
 # CMakeLists.txt, after all targets are defined.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -54,9 +55,18 @@ if(TARGET histvs_visp)
           COMPONENT Development)
 endif()
 
-# --- the command-line program -----------------------------------------------
+# --- the command-line program, its man page and its plotting scripts --------
+# The study and replay commands find the scripts in share/histvs/scripts
+# beside bin/ (sim/cli/plot_script.hpp).
 if(TARGET histvs_cli)
   install(TARGETS histvs_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT Runtime)
+  install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/plot_study.py ${PROJECT_SOURCE_DIR}/scripts/plot_replay.py
+                   ${PROJECT_SOURCE_DIR}/scripts/plot_run.py ${PROJECT_SOURCE_DIR}/scripts/plot_depth_edges.py
+                   ${PROJECT_SOURCE_DIR}/scripts/plot_fidelity.py
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/histvs/scripts COMPONENT Runtime)
+endif()
+if(TARGET histvs_man)
+  install(FILES ${CMAKE_BINARY_DIR}/man/histvs.1.gz DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT Runtime)
 endif()
 
 # --- the Python package (sim/python) ----------------------------------------

@@ -68,6 +68,24 @@ target_link_libraries(histvs_cli PRIVATE histvs_cli_commands)
 target_compile_options(histvs_cli PRIVATE ${HISTVS_WARNINGS})
 set_target_properties(histvs_cli PROPERTIES OUTPUT_NAME histvs RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_compile_definitions(histvs_cli_commands PRIVATE HISTVS_VERSION="${PROJECT_VERSION}")
+# The man page, written from the program's help by scripts/make_man_page.py
+# so that it says what `histvs COMMAND --help` says; cmake/install.cmake
+# installs it (and the Debian package ships it).
+find_program(HISTVS_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(HISTVS_PYTHON3 python3)
+if(HISTVS_PYTHON3)
+  set(HISTVS_MAN_PAGE ${CMAKE_BINARY_DIR}/man/histvs.1.gz)
+  add_custom_command(OUTPUT ${HISTVS_MAN_PAGE}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/man
+    COMMAND ${HISTVS_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/make_man_page.py $<TARGET_FILE:histvs_cli>
+            ${PROJECT_VERSION} ${HISTVS_MAN_PAGE}
+    DEPENDS histvs_cli ${PROJECT_SOURCE_DIR}/scripts/make_man_page.py
+    COMMENT "Writing the histvs(1) man page from the program's help"
+    VERBATIM)
+  add_custom_target(histvs_man ALL DEPENDS ${HISTVS_MAN_PAGE})
+else()
+  message(STATUS "histvs: no python3, so no man page")
+endif()
 # The study and replay commands draw their figures with the plotting scripts
 # installed beside the program, or else those of this tree (HISTVS_SCRIPTS in
 # the environment points elsewhere; cli/plot_script.hpp).
