@@ -9,7 +9,8 @@
 //   render  with --out forced into the work directory, --image-size at most
 //           64 x 64 (16 x 12 when not given), --supersampling at most 4;
 //   any input whose first word is not a subcommand (parse errors, --help).
-// Inputs naming study or fidelity, a subcommand after the first word, a word
+// Inputs naming study, fidelity or replay (which read and write files the
+// harness does not confine), a subcommand after the first word, a word
 // with '/', or more than 64 words are skipped. --scene and --texture values
 // are taken relative to the work directory, whose fixtures plane.yaml,
 // objects.yaml and tiny.pgm they can name.
@@ -131,8 +132,9 @@ bool safeCommand(std::vector<std::string>& w) {
   if (w.size() > kMaxWords) return false;
   for (std::size_t i = 0; i < w.size(); ++i) {
     if (w[i].find('/') != std::string::npos) return false;
-    const bool subcommand = w[i] == "servo" || w[i] == "render" || w[i] == "study" || w[i] == "fidelity";
-    if (subcommand && (i > 0 || w[i] == "study" || w[i] == "fidelity")) return false;
+    const bool subcommand =
+        w[i] == "servo" || w[i] == "render" || w[i] == "study" || w[i] == "fidelity" || w[i] == "replay";
+    if (subcommand && (i > 0 || w[i] == "study" || w[i] == "fidelity" || w[i] == "replay")) return false;
     if (startsWith(w[i], "--dry-run")) return false;  // --dry-run=false would run the servo
   }
   if (w.empty() || (w[0] != "servo" && w[0] != "render")) return true;  // no subcommand: parse only

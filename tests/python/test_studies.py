@@ -128,3 +128,21 @@ def test_a_depth_study_runs_from_python(tmp_path):
     assert r.ran == d.run_count() == 1
     assert r.rows[0]["depth_mode"] == "constant" and r.rows[0]["feature"] == "photometric"
     assert r.summary["methods"]["photometric/constant"]["draws"] == 1 and "relief-0.1" in r.summary["by_scene"]
+
+
+def test_a_study_on_the_users_texture_and_camera_gives_the_cli_rows(cli, tmp_path):
+    texture = tmp_path / "texture.png"
+    subprocess.run([cli, "render", "--scene", str(pathlib.Path(__file__).resolve().parents[2] / "sim/scenes/relief.yaml"),
+                    "--pose", "0,0,0.8,0,0,0", "--image-size", "200x150", "--out", str(tmp_path / "render")],
+                   check=True, stdout=subprocess.DEVNULL)
+    (tmp_path / "render" / "image.png").rename(texture)
+    o = small_compare()
+    o.overrides.texture = str(texture)
+    o.overrides.camera = histvs.Camera(900, 900, 100, 75)
+    o.overrides.width, o.overrides.height = 200, 150
+    r = histvs.run_compare(o, str(tmp_path / "py"), threads=2)
+    definition = json.loads((tmp_path / "py" / "study.json").read_text())
+    assert definition["texture"] == str(texture) and definition["image_size"] == [200, 150]
+    cli_compare(cli, tmp_path / "cli", "--texture", str(texture), "--camera", "900,900,100,75", "--image-size", "200x150")
+    assert histvs.read_rows(str(tmp_path / "cli" / "results.csv")) == r.rows
+    assert json.loads((tmp_path / "cli" / "study.json").read_text()) == definition
