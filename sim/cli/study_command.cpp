@@ -218,8 +218,8 @@ void addCommon(CLI::App* c, CommonArgs& a) {
 // distance and plane size): the user's scene in place of the study's.
 void addSceneOptions(CLI::App* c, SceneArgs& a, bool planar) {
   c->add_option("--texture", a.overrides.texture,
-                "Texture image file, grey or colour, on the scene's plane" +
-                    std::string(planar ? " (the scenario's)" : "s (the reliefs', boxes' and walls')"));
+                planar ? "Texture image file, grey or colour, on the scenario's plane in place of its own"
+                       : "Texture image file, grey or colour, on the families' planes and walls in place of Klimt");
   c->add_option("--scene", a.overrides.scene,
                 planar ? "A YAML scene for the ray caster (docs/scene-format.md) in place of the scenario's; the "
                          "desired camera looks at its origin along +z from --distance"
