@@ -81,20 +81,18 @@ ReplayResult replay(const Method& method, const CameraParameters& camera, int wi
   out.method = method.name;
   out.constant_z = desired.frame.constant_z;
 
-  // Built at the first frame with a pose: a second feature per stage,
-  // stepped on nothing, to read each frame's normal equations.
+  // A second feature per unweighted stage, stepped on nothing, to read the
+  // normal equations of the frames that have poses.
   std::vector<std::unique_ptr<ServoFeature>> probes;
-  auto probe = [&](int stage, const Frame& f) {
-    if (probes.empty()) {
-      for (const Stage& s : method.stages) {
-        std::unique_ptr<ServoFeature> p;
-        if (unweighted(s)) {
-          p = makeFeature(s, camera, width, height);
-          p->setDesired(desired.frame);
-        }
-        probes.push_back(std::move(p));
-      }
+  for (const Stage& s : method.stages) {
+    std::unique_ptr<ServoFeature> p;
+    if (unweighted(s)) {
+      p = makeFeature(s, camera, width, height);
+      p->setDesired(desired.frame);
     }
+    probes.push_back(std::move(p));
+  }
+  auto probe = [&](int stage, const Frame& f) {
     ServoFeature* p = probes[static_cast<std::size_t>(stage)].get();
     return p ? std::optional<NormalEquations>(p->evaluate(f)) : std::nullopt;
   };

@@ -93,8 +93,9 @@ struct ReplayResult {
 using ReplayProgress = std::function<void(const ReplayRecord&)>;
 
 // Steps a servo of `method` (at the camera and image size, with the stop
-// rules) through the frames `next` hands out, after setDesired(desired.frame).
-// The servo never sees a pose; the poses only judge its commands. Throws
+// rules) through the frames `next` hands out, after setDesired(desired.frame)
+// (the desired frame is read before the first frame, and copied where it is
+// kept). The servo never sees a pose; the poses only judge its commands. Throws
 // InvalidArgument on bad options, a bad frame (naming its index), or a
 // method a frame cannot serve (a colour method on grey frames).
 ReplayResult replay(const Method& method, const CameraParameters& camera, int width, int height,
