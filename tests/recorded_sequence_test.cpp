@@ -176,6 +176,8 @@ TEST(RecordedSequence, PatternsFoldersAndTheirFrameNumbers) {
   sim::RecordedSequence sf(folder, cam);
   EXPECT_EQ(sf.numbers(), (std::vector<int>{0, 1}));
   EXPECT_EQ(sf.load(1).image.at<std::uint8_t>(0, 0), 20);
+  EXPECT_EQ(sf.source(1), (d / "frames" / "f_002.png").string());
+  expectMessage([&] { sf.source(6); }, "frames are 0..5");
 
   sim::SequenceOptions bad;
   bad.images = (d / "frames" / "f_%03d_%d.png").string();

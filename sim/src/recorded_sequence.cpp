@@ -181,7 +181,13 @@ std::string RecordedSequence::patternPath(const std::string& pattern, int number
   return expand(parsePattern("--images", pattern), number);
 }
 
+void RecordedSequence::checkNumber(int number) const {
+  if (number < base_ || number >= base_ + count_)
+    detail::fail("Frame ", number, " is not in the sequence, whose frames are ", base_, "..", base_ + count_ - 1, ".");
+}
+
 std::string RecordedSequence::source(int number) const {
+  checkNumber(number);
   if (video_) return options_.video + " frame " + std::to_string(number);
   if (!folder_.empty()) return folder_[static_cast<std::size_t>(number)];
   return patternPath(options_.images, number);
@@ -229,8 +235,7 @@ cv::Mat RecordedSequence::loadDepth(const std::string& path, int w, int h) const
 }
 
 LoadedFrame RecordedSequence::load(int number) {
-  if (number < base_ || number >= base_ + count_)
-    detail::fail("Frame ", number, " is not in the sequence, whose frames are ", base_, "..", base_ + count_ - 1, ".");
+  checkNumber(number);
   LoadedFrame f;
   f.number = number;
   const std::string where = source(number);

@@ -81,7 +81,8 @@ class RecordedSequence {
   // The image size (the first frame's; every frame must have it).
   int width() const { return width_; }
   int height() const { return height_; }
-  // Where frame `number` comes from, for messages and reports.
+  // Where frame `number` comes from, for messages and reports; throws
+  // InvalidArgument for a number the sequence does not have.
   std::string source(int number) const;
   // The frame numbers of the whole sequence are first()..first() + count() - 1.
   int first() const { return base_; }
@@ -95,6 +96,7 @@ class RecordedSequence {
   LoadedFrame loadFiles(const std::string& image, const std::string& depth, const std::string& pose) const;
 
  private:
+  void checkNumber(int number) const;
   cv::Mat loadDepth(const std::string& path, int width, int height) const;
   void readImage(const std::string& path, LoadedFrame& out) const;
   void readVideoFrame(int number, LoadedFrame& out);
