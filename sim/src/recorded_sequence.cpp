@@ -1,6 +1,7 @@
 #include "histvs_sim/recorded_sequence.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <opencv2/imgproc.hpp>
