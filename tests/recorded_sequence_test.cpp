@@ -240,10 +240,12 @@ TEST(Replay, CastleSimuAgainstItsLastFrameFromOneCommand) {
   EXPECT_EQ(j["constant_z_from"], "the median of the desired depth map");
   // Every frame but the last, which is the goal, has an angle to it.
   EXPECT_EQ(j["goal_angle"]["frames"], 39);
+  // docs/replay.md: 42.6 deg, all 39 below 90 deg, with the default method.
   const double median = j["goal_angle"]["median_deg"].get<double>();
-  EXPECT_GT(median, 0.0);
-  EXPECT_LT(median, 90.0);
-  EXPECT_GE(j["goal_angle"]["below_90_deg"].get<int>(), 20);
+  EXPECT_GT(median, 20.0);
+  EXPECT_LT(median, 60.0);
+  EXPECT_GE(j["goal_angle"]["below_90_deg"].get<int>(), 35);
+  EXPECT_GT(j["predicted_change"]["correlation"].get<double>(), 0.9);
   const std::string csv = test::slurp(out / "replay.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 41);
   EXPECT_EQ(csv.find("nan"), std::string::npos);
