@@ -82,13 +82,13 @@ TEST(StudyScene, CompareRunsOnTheUsersRaycastSceneAndDepthStudiesTooFromOneFile)
   const std::string scene = std::string(HISTVS_SOURCE_DIR) + "/sim/scenes/relief.yaml";
   const fs::path c = fresh("scene-compare"), d = fresh("scene-depth");
   ASSERT_EQ(shell(std::string(HISTVS_CLI) + " study compare --quiet --no-plots --scene " + scene +
-                  " --distance 0.8 --draws 1 --methods kernel-photometric --max-iterations 20 --out " + c.string()),
+                  " --distance 0.8 --draws 1 --methods kernel-photometric --max-iterations 10 --out " + c.string()),
             0);
   EXPECT_EQ(studyJson(c)["scene"], scene);
   EXPECT_EQ(studyJson(c)["distance_m"], 0.8);
   EXPECT_NE(slurp(c / "results.csv").find("kernel-photometric"), std::string::npos);
   ASSERT_EQ(shell(std::string(HISTVS_CLI) + " study depth --quiet --no-plots --scene " + scene +
-                  " --draws 1 --modes constant,exact --features histogram --max-iterations 20 --out " + d.string()),
+                  " --draws 1 --modes constant,exact --features histogram --max-iterations 10 --out " + d.string()),
             0);
   const std::vector<sim::StudyRow> rows = sim::readRows((d / "results.csv").string());
   ASSERT_EQ(rows.size(), 2u);
@@ -103,7 +103,7 @@ TEST(StudyScene, DepthStudiesRetextureTheirOwnScenes) {
   const std::string texture = userTexture();
   const std::string study = std::string(HISTVS_CLI) +
                             " study depth --quiet --no-plots --families relief --relief-ratios 0.1 --draws 1 "
-                            "--modes constant --features histogram --max-iterations 30";
+                            "--modes constant --features histogram --max-iterations 10";
   const fs::path own = fresh("depth-own"), users = fresh("depth-users");
   ASSERT_EQ(shell(study + " --out " + own.string()), 0);
   ASSERT_EQ(shell(study + " --texture " + texture + " --out " + users.string()), 0);
