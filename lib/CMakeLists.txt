@@ -2,6 +2,7 @@
 add_library(histvs_lib
   src/camera.cpp
   src/pose.cpp
+  src/prepared_depth.cpp
   src/depth_mode.cpp
   src/window_layout.cpp
   src/histogram_grid.cpp
@@ -26,6 +27,9 @@ add_library(histvs_lib
   src/texture_coverage.cpp
   src/servo.cpp
   src/servo_loop.cpp
+  src/replay.cpp
+  src/replay_report.cpp
+  src/depth_registration.cpp
   src/report.cpp)
 add_library(histvs::histvs ALIAS histvs_lib)
 target_include_directories(histvs_lib PUBLIC

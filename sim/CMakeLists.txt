@@ -25,11 +25,15 @@ add_library(histvs_sim
   src/run_log.cpp
   src/output_folder.cpp
   src/compare_study.cpp
+  src/scene_overrides.cpp
   src/conditions.cpp
   src/servo_run_row.cpp
   src/depth_study.cpp
   src/atomic_file.cpp
   src/depth_map_io.cpp
+  src/visp_depth_file.cpp
+  src/pose_file.cpp
+  src/recorded_sequence.cpp
   src/perturbation.cpp
   src/raycast/embree_handles.cpp
   src/raycast/scene_description.cpp
@@ -59,6 +63,8 @@ add_library(histvs_cli_commands STATIC
   cli/fidelity_command.cpp
   cli/occlusion_fidelity_command.cpp
   cli/render_command.cpp
+  cli/replay_command.cpp
+  cli/plot_script.cpp
   cli/difference_image.cpp)
 target_link_libraries(histvs_cli_commands PUBLIC histvs_sim CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(histvs_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
@@ -68,7 +74,28 @@ add_executable(histvs_cli cli/main.cpp)
 target_link_libraries(histvs_cli PRIVATE histvs_cli_commands)
 target_compile_options(histvs_cli PRIVATE ${HISTVS_WARNINGS})
 set_target_properties(histvs_cli PROPERTIES OUTPUT_NAME histvs RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-# The study commands draw their figures with the plotting script of this tree
-# (HISTVS_SCRIPTS in the environment points elsewhere).
-target_compile_definitions(histvs_cli_commands PRIVATE HISTVS_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
+target_compile_definitions(histvs_cli_commands PRIVATE HISTVS_VERSION="${PROJECT_VERSION}")
+# The man page, written from the program's help by scripts/make_man_page.py
+# so that it says what `histvs COMMAND --help` says; cmake/install.cmake
+# installs it (and the Debian package ships it).
+find_program(HISTVS_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(HISTVS_PYTHON3 python3)
+if(HISTVS_PYTHON3)
+  set(HISTVS_MAN_PAGE ${CMAKE_BINARY_DIR}/man/histvs.1.gz)
+  add_custom_command(OUTPUT ${HISTVS_MAN_PAGE}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/man
+    COMMAND ${HISTVS_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/make_man_page.py $<TARGET_FILE:histvs_cli>
+            ${PROJECT_VERSION} ${HISTVS_MAN_PAGE}
+    DEPENDS histvs_cli ${PROJECT_SOURCE_DIR}/scripts/make_man_page.py
+    COMMENT "Writing the histvs(1) man page from the program's help"
+    VERBATIM)
+  add_custom_target(histvs_man ALL DEPENDS ${HISTVS_MAN_PAGE})
+else()
+  message(STATUS "histvs: no python3, so no man page")
+endif()
+# The study and replay commands draw their figures with the plotting scripts
+# installed beside the program, or else those of this tree (HISTVS_SCRIPTS in
+# the environment points elsewhere; cli/plot_script.hpp).
+target_compile_definitions(histvs_cli_commands PRIVATE HISTVS_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts"
+  HISTVS_SCRIPTS_INSTALL_DIR="${CMAKE_INSTALL_DATADIR}/histvs/scripts")
 set_target_properties(histvs_cli PROPERTIES OUTPUT_NAME histvs RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -1,5 +1,6 @@
 #include "histvs/method.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "histvs/error.hpp"
@@ -365,6 +366,17 @@ void editLaws(Method& m, const std::function<void(ControlOptions&)>& edit) {
   edit(m.control);
   for (Stage& s : m.stages)
     if (s.control) edit(*s.control);
+}
+
+bool needsColour(const Stage& s) {
+  if (s.kind == StageKind::colour) return true;
+  if (s.kind != StageKind::combined) return false;
+  return std::find(s.combined.features.begin(), s.combined.features.end(), StageKind::colour) !=
+         s.combined.features.end();
+}
+
+bool needsColour(const Method& m) {
+  return std::any_of(m.stages.begin(), m.stages.end(), [](const Stage& s) { return needsColour(s); });
 }
 
 void setDepthMode(Method& m, DepthMode mode) {

@@ -23,7 +23,7 @@
 // refused by the next input that names it), except for three values that
 // name places where nothing can be written: "proc" (/proc), "under-file"
 // (under the regular file tiny.pgm) and the empty word. Inputs naming
-// fidelity, study submit or status, a subcommand out of place, a word with
+// fidelity, replay, study submit or status, a subcommand out of place, a word with
 // '/' or --dry-run, or more than 64 words are skipped. --scene and
 // --texture values are taken relative to the work directory, whose fixtures
 // plane.yaml, objects.yaml and tiny.pgm they can name.
@@ -215,8 +215,8 @@ void rebaseShards(std::vector<std::string>& rest) {
 }
 
 bool isSubcommand(const std::string& w) {
-  for (const char* s : {"servo", "render", "study", "fidelity", "fidelity-depth", "compare", "depth", "merge", "submit",
-                        "status"})
+  for (const char* s : {"servo", "render", "study", "fidelity", "fidelity-depth", "replay", "compare", "depth", "merge",
+                        "submit", "status"})
     if (w == s) return true;
   return false;
 }
