@@ -153,9 +153,11 @@ HWY_INLINE void BlockSetup(const float* HWY_RESTRICT factors, int u, float* cons
       F2[c][p] = hn::LoadU(d, factors + c * kWalkFactorFloats + kWalkRowFloats + p * kL);
     }
   static_assert(kWalkCopies == 2);
+  // A slot the caller leaves unused has no copies (nullptr): it stays
+  // nullptr, as no mask names it, and no offset is applied to it.
   for (int s = 0; s < kWalkSlots; ++s) {
-    tables[s][0] = copies[s] + (u & 1) * kWalkCopyFloats;
-    tables[s][1] = copies[s] + ((u + 1) & 1) * kWalkCopyFloats;
+    tables[s][0] = copies[s] == nullptr ? nullptr : copies[s] + (u & 1) * kWalkCopyFloats;
+    tables[s][1] = copies[s] == nullptr ? nullptr : copies[s] + ((u + 1) & 1) * kWalkCopyFloats;
   }
 }
 

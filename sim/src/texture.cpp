@@ -92,19 +92,27 @@ cv::Mat proceduralTexture(int width, int height, unsigned seed) {
   if (width < 2 || height < 2) detail::fail("Procedural texture size must be at least 2 x 2, got ", width, " x ", height, ".");
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> U(0.0, 1.0);
-  cv::Mat f(height, width, CV_64F, cv::Scalar(0));
   // Sinusoids from coarse to fine with 1/f amplitudes: texture at every scale
-  // the histograms and gradients can see.
-  for (int n = 0; n < 48; ++n) {
+  // the histograms and gradients can see. Each is separable,
+  // amp sin(kx u + ky v + phase) = cos(ky v + phase) amp sin(kx u) + sin(ky v + phase) amp cos(kx u),
+  // so the sum is one product of a rows x 2n and a 2n x columns matrix.
+  constexpr int kSinusoids = 48;
+  cv::Mat rows(height, 2 * kSinusoids, CV_64F), columns(2 * kSinusoids, width, CV_64F);
+  for (int n = 0; n < kSinusoids; ++n) {
     const double freq = 2.0 * std::pow(2.0, 5.0 * U(rng));  // cycles per image width
     const double ang = 2 * M_PI * U(rng), phase = 2 * M_PI * U(rng);
     const double kx = 2 * M_PI * freq * std::cos(ang) / width, ky = 2 * M_PI * freq * std::sin(ang) / width;
     const double amp = 1.0 / std::sqrt(freq);
     for (int v = 0; v < height; ++v) {
-      double* row = f.ptr<double>(v);
-      for (int u = 0; u < width; ++u) row[u] += amp * std::sin(kx * u + ky * v + phase);
+      rows.at<double>(v, 2 * n) = std::cos(ky * v + phase);
+      rows.at<double>(v, 2 * n + 1) = std::sin(ky * v + phase);
+    }
+    for (int u = 0; u < width; ++u) {
+      columns.at<double>(2 * n, u) = amp * std::sin(kx * u);
+      columns.at<double>(2 * n + 1, u) = amp * std::cos(kx * u);
     }
   }
+  cv::Mat f = rows * columns;
   cv::Mat out;
   cv::normalize(f, f, 8.0, 247.0, cv::NORM_MINMAX);
   f.convertTo(out, CV_8U);

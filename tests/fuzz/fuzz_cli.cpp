@@ -5,9 +5,11 @@
 // nowhere but the work directory (fuzz_support.hpp) are run:
 //   servo          always with --dry-run (validates and sets up the run,
 //                  rendering the desired and initial views, moves nothing);
-//                  --image-size at most 320 x 240 pixels, or beyond the
-//                  program's bound (refused before anything is allocated),
-//                  --supersampling at most 2 (or beyond 16, refused);
+//                  --supersampling at most 2 (or beyond 16, refused),
+//                  --image-size at most 160 x 120 samples (pixels times
+//                  supersampling squared; 160 x 120, or 80 x 60
+//                  supersampled, when not given) or beyond the program's
+//                  bound (refused before anything is allocated);
 //   render         --image-size at most 64 x 64 (16 x 12 when not given) or
 //                  beyond the bound, --supersampling at most 4 (or beyond 16);
 //   study compare  run for real, with --quiet --no-plots and at most 4 runs
@@ -131,6 +133,16 @@ bool supersamplingWithin(const std::vector<std::string>& w, double max) {
   return true;
 }
 
+// The largest accepted --supersampling value (1 without one).
+double largestSupersampling(const std::vector<std::string>& w) {
+  double largest = 1;
+  for (const std::string& v : values(w, "--supersampling")) {
+    double x = 0;
+    if (readNumber(v, x) && std::abs(x) <= 16) largest = std::max(largest, std::abs(x));
+  }
+  return largest;
+}
+
 bool given(const std::vector<std::string>& w, const std::string& option) {
   for (const std::string& x : w)
     if (x == option || startsWith(x, option + "=")) return true;
@@ -242,11 +254,15 @@ bool safeCommand(std::vector<std::string>& w) {
   rebasePaths(rest);
   std::vector<std::string> head(w.begin(), w.begin() + static_cast<std::ptrdiff_t>(first_option));
   if (w[0] == "servo") {
-    // The dry run renders the desired and the initial views.
-    if (!numberWithin(rest, "--threads", 4) || !sizeWithin(rest, "--image-size", 320 * 240) ||
-        !supersamplingWithin(rest, 2))
+    // The dry run renders the desired and the initial views, at most
+    // 160 x 120 samples each (a ray-cast sample costs ~150 us under the
+    // sanitizers and the fuzzer's comparison tracing).
+    if (!numberWithin(rest, "--threads", 4) || !supersamplingWithin(rest, 2) ||
+        !sizeWithin(rest, "--image-size", 160 * 120 / std::pow(largestSupersampling(rest), 2)))
       return false;
     head.push_back("--dry-run");
+    if (values(rest, "--image-size").empty())
+      head.insert(head.end(), {"--image-size", largestSupersampling(rest) > 1 ? "80x60" : "160x120"});
   } else if (w[0] == "render") {
     if (!numberWithin(rest, "--threads", 4) || !sizeWithin(rest, "--image-size", 64 * 64) ||
         !supersamplingWithin(rest, 4))
