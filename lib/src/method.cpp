@@ -105,7 +105,7 @@ Stage stackedHistogramStage() {
 Stage finishingStage(StageKind kind) {
   Stage s{kind};
   s.control = ControlOptions{};
-  s.control->mu = 1e-5;
+  s.control->mu = 1e-4;
   return s;
 }
 

@@ -159,7 +159,7 @@ void bindMethod(py::module_& m) {
       .def_readwrite("preprocessing", &Stage::preprocessing, "The stage's Preprocessing.")
       .def_readwrite("control", &Stage::control,
                      "This stage's ControlOptions in place of the method's, or None (histvs's finishing stages damp "
-                     "with mu 1e-5).")
+                     "with mu 1e-4).")
       .def("validate", &Stage::validate, "Raises ValueError naming the first bad field.")
       .def("name", &Stage::name, "'histogram', 'photometric', 'blurred histogram', 'normalised photometric', ...")
       .def("to_json", [](const Stage& st) { return toPython(toJson(st)); }, "Every option, as a dict.")
@@ -171,7 +171,7 @@ void bindMethod(py::module_& m) {
                                       "(editing one edits the method).");
 
   m.def("finishing_stage", &finishingStage, py::arg("kind"),
-        "A finishing stage of histvs's methods ('photometric' or 'zncc'): its own law, with mu 1e-5.");
+        "A finishing stage of histvs's methods ('photometric' or 'zncc'): its own law, with mu 1e-4.");
   m.def(
       "edit_laws",
       [](Method& method, const py::function& edit) {

@@ -83,7 +83,7 @@ struct SwitchRule {
 // (docs/basin.md).
 Stage stackedHistogramStage();
 // A finishing stage of histvs's methods (photometric or zncc): its own law
-// with the method's gain and less damping (mu 1e-5) than the histogram
+// with the method's gain and less damping (mu 1e-4) than the histogram
 // stages', for the weakly observed motions a photometric error resolves
 // near the goal (docs/real-robot.md).
 Stage finishingStage(StageKind kind);
