@@ -5,6 +5,13 @@
 
 namespace histvs {
 
+nlohmann::json toJson(const DepthEdgeOptions& o) {
+  return {{"edge_radius", o.edge_radius},
+          {"desired_edge_radius", o.desired_edge_radius},
+          {"edge_ratio", o.edge_ratio},
+          {"hole_radius", o.hole_radius}};
+}
+
 nlohmann::json toJson(const HistogramServoOptions& o) {
   const HistogramGridOptions& g = o.grid;
   return {{"grid", {g.grid_x, g.grid_y}},
@@ -22,6 +29,7 @@ nlohmann::json toJson(const HistogramServoOptions& o) {
           {"law", toString(o.law)},
           {"interaction", o.interaction_at_desired ? "desired" : "current"},
           {"depth", toString(o.depth)},
+          {"depth_edges", toJson(o.depth_edges)},
           {"robust", o.robust}};
 }
 
@@ -33,6 +41,7 @@ nlohmann::json toJson(const PhotometricServoOptions& o) {
           {"threads", p.threads},
           {"implementation", toString(p.implementation)},
           {"depth", toString(o.depth)},
+          {"depth_edges", toJson(o.depth_edges)},
           {"robust", o.robust}};
 }
 
@@ -42,8 +51,11 @@ nlohmann::json toJson(const ZnccServoOptions& o) {
           {"border", o.border},
           {"interaction", o.interaction_at_desired ? "desired" : "current"},
           {"min_sigma", o.min_sigma},
+          {"valid", {o.valid_low, o.valid_high}},
+          {"plane", o.plane},
           {"implementation", toString(o.implementation)},
-          {"depth", toString(o.depth)}};
+          {"depth", toString(o.depth)},
+          {"depth_edges", toJson(o.depth_edges)}};
 }
 
 nlohmann::json toJson(const OrientationServoOptions& o) {
@@ -56,6 +68,7 @@ nlohmann::json toJson(const OrientationServoOptions& o) {
           {"sqrt_epsilon", o.sqrt_epsilon},
           {"interaction", o.interaction_at_desired ? "desired" : "current"},
           {"depth", toString(o.depth)},
+          {"depth_edges", toJson(o.depth_edges)},
           {"robust", o.robust},
           {"implementation", toString(o.implementation)}};
 }
@@ -72,7 +85,8 @@ nlohmann::json toJson(const MutualInformationServoOptions& o) {
           {"gradient", toString(m.gradient)},
           {"border", m.effectiveBorder()},
           {"implementation", toString(m.implementation)},
-          {"depth", toString(o.depth)}};
+          {"depth", toString(o.depth)},
+          {"depth_edges", toJson(o.depth_edges)}};
 }
 
 nlohmann::json toJson(const ColourServoOptions& o) {
@@ -81,6 +95,7 @@ nlohmann::json toJson(const ColourServoOptions& o) {
   h.grid = o.grid;
   h.interaction_at_desired = o.interaction_at_desired;
   h.depth = o.depth;
+  h.depth_edges = o.depth_edges;
   h.robust = o.robust;
   nlohmann::json j = toJson(h);
   j.erase("law");

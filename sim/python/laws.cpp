@@ -2,6 +2,7 @@
 // [gauss-newton], [levenberg-marquardt], [mu-schedule], [adaptive-mu]):
 // stateless (velocity) or with the damping state a run needs (VelocityLaw).
 #include "bindings.hpp"
+#include "histvs/report.hpp"
 
 namespace histvs::python {
 
@@ -23,6 +24,7 @@ void bindLaws(py::module_& m) {
       .def_readwrite("mu_decrease", &ControlOptions::mu_decrease, "Factor after an iteration whose error fell.")
       .def_readwrite("mu_increase", &ControlOptions::mu_increase, "Factor after an iteration whose error rose.")
       .def("validate", &ControlOptions::validate, "Raises ValueError naming the first bad field.")
+      .def("to_json", [](const ControlOptions& o) { return toPython(toJson(o)); }, "Every option, as a dict.")
       .def("mu_at", &ControlOptions::muAt, py::arg("iteration"), "The scheduled damping at an iteration.");
   copyable(c);
 

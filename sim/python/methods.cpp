@@ -12,6 +12,22 @@ namespace histvs::python {
 namespace {
 
 void bindStageOptions(py::module_& m) {
+  py::class_<DepthEdgeOptions> de(m, "DepthEdgeOptions",
+                                  "How a stage prepares depth maps at occlusion edges and holes (docs/derivation.md "
+                                  "[edge-owner-rule], [desired-edge-radius], [depth-holes]).");
+  de.def(py::init<>(), "Edge radius 1, desired edge radius 6, edge ratio 1.05, hole radius 8.")
+      .def_readwrite("edge_radius", &DepthEdgeOptions::edge_radius,
+                     "Pixels this close to an occlusion edge take the nearest depth there (0 turns the rule off).")
+      .def_readwrite("desired_edge_radius", &DepthEdgeOptions::desired_edge_radius,
+                     "The same for the desired map used with the current images (the desired mode).")
+      .def_readwrite("edge_ratio", &DepthEdgeOptions::edge_ratio,
+                     "Neighbouring depths farther apart than this factor are an occlusion edge (> 1).")
+      .def_readwrite("hole_radius", &DepthEdgeOptions::hole_radius,
+                     "A hole (depth 0) takes the largest depth within this many pixels.")
+      .def("validate", &DepthEdgeOptions::validate, "Raises ValueError naming the first bad field.")
+      .def("to_json", [](const DepthEdgeOptions& o) { return toPython(toJson(o)); }, "Every option, as a dict.");
+  copyable(de);
+
   py::class_<HistogramServoOptions> h(m, "HistogramServoOptions",
                                       "A histogram stage: its grid, its law and its depth (docs/derivation.md "
                                       "[l-rho], [bin-residuals]).");
@@ -21,6 +37,7 @@ void bindStageOptions(py::module_& m) {
       .def_readwrite("interaction_at_desired", &HistogramServoOptions::interaction_at_desired,
                      "Take the bin-residual Jacobian at the desired image (bins law only).")
       .def_readwrite("depth", &HistogramServoOptions::depth, "Depth of the interaction: 'constant', 'exact' or 'desired'.")
+      .def_readwrite("depth_edges", &HistogramServoOptions::depth_edges, "The DepthEdgeOptions of the map modes.")
       .def_readwrite("robust", &HistogramServoOptions::robust,
                      "Tukey weights on each window's distance (bins law only; docs/derivation.md [robust-windows]).")
       .def("validate", &HistogramServoOptions::validate, "Raises ValueError naming the first bad field.")
@@ -31,6 +48,7 @@ void bindStageOptions(py::module_& m) {
   p.def(py::init<>(), "ViSP's photometric feature at constant depth.")
       .def_readwrite("photometric", &PhotometricServoOptions::photometric, "The PhotometricOptions.")
       .def_readwrite("depth", &PhotometricServoOptions::depth, "'constant', 'exact' or 'desired'.")
+      .def_readwrite("depth_edges", &PhotometricServoOptions::depth_edges, "The DepthEdgeOptions of the map modes.")
       .def_readwrite("robust", &PhotometricServoOptions::robust,
                      "Tukey weights on each pixel's error (docs/derivation.md [robust-pixels]).")
       .def("validate", &PhotometricServoOptions::validate, "Raises ValueError naming the first bad field.")
@@ -52,6 +70,7 @@ void bindStageOptions(py::module_& m) {
       .def_readwrite("plane", &ZnccServoOptions::plane,
                      "Remove a fitted plane per tile, not only the mean (docs/derivation.md [zncc-plane]).")
       .def_readwrite("depth", &ZnccServoOptions::depth, "'constant', 'exact' or 'desired'.")
+      .def_readwrite("depth_edges", &ZnccServoOptions::depth_edges, "The DepthEdgeOptions of the map modes.")
       .def_readwrite("implementation", &ZnccServoOptions::implementation, "'simd' or 'scalar'.")
       .def("validate", &ZnccServoOptions::validate, "Raises ValueError naming the first bad field.")
       .def("to_json", [](const ZnccServoOptions& o) { return toPython(toJson(o)); }, "Every option, as a dict.");
@@ -73,6 +92,7 @@ void bindStageOptions(py::module_& m) {
       .def_readwrite("interaction_at_desired", &OrientationServoOptions::interaction_at_desired,
                      "The Jacobian at the desired image, constant over the run.")
       .def_readwrite("depth", &OrientationServoOptions::depth, "'constant', 'exact' or 'desired'.")
+      .def_readwrite("depth_edges", &OrientationServoOptions::depth_edges, "The DepthEdgeOptions of the map modes.")
       .def_readwrite("robust", &OrientationServoOptions::robust, "Tukey weights on the windows.")
       .def_readwrite("implementation", &OrientationServoOptions::implementation, "'simd' or 'scalar'.")
       .def("validate", &OrientationServoOptions::validate, "Raises ValueError naming the first bad field.")
@@ -102,6 +122,7 @@ void bindStageOptions(py::module_& m) {
   mis.def(py::init<>(), "The default MutualInformationOptions at constant depth.")
       .def_readwrite("mi", &MutualInformationServoOptions::mi, "The MutualInformationOptions.")
       .def_readwrite("depth", &MutualInformationServoOptions::depth, "'constant', 'exact' or 'desired'.")
+      .def_readwrite("depth_edges", &MutualInformationServoOptions::depth_edges, "The DepthEdgeOptions of the map modes.")
       .def("validate", &MutualInformationServoOptions::validate, "Raises ValueError naming the first bad field.")
       .def("to_json", [](const MutualInformationServoOptions& x) { return toPython(toJson(x)); },
            "Every option, as a dict.");
@@ -116,6 +137,7 @@ void bindStageOptions(py::module_& m) {
       .def_readwrite("interaction_at_desired", &ColourServoOptions::interaction_at_desired,
                      "The Jacobian at the desired image, constant over the run.")
       .def_readwrite("depth", &ColourServoOptions::depth, "'constant', 'exact' or 'desired'.")
+      .def_readwrite("depth_edges", &ColourServoOptions::depth_edges, "The DepthEdgeOptions of the map modes.")
       .def_readwrite("robust", &ColourServoOptions::robust, "Tukey weights on every plane's windows.")
       .def("planes", &ColourServoOptions::planes, "3 for rgb, 2 for the chromaticity spaces.")
       .def("validate", &ColourServoOptions::validate, "Raises ValueError naming the first bad field.")
@@ -188,7 +210,8 @@ void bindMethod(py::module_& m) {
       .def_readwrite("translation", &SwitchRule::translation, "Threshold on |v| / Z, 1/s.")
       .def_readwrite("rotation", &SwitchRule::rotation, "Threshold on |w|, rad/s.")
       .def_readwrite("patience", &SwitchRule::patience, "Consecutive iterations below both.")
-      .def("validate", &SwitchRule::validate, "Raises ValueError naming the bad field.");
+      .def("validate", &SwitchRule::validate, "Raises ValueError naming the bad field.")
+      .def("to_json", [](const SwitchRule& r) { return toPython(toJson(r)); }, "Every option, as a dict.");
   copyable(r);
 
   py::class_<Method> me(m, "Method", "A servo method as a value: stages, velocity law, switch rule (method.hpp).");

@@ -12,6 +12,7 @@
 
 namespace histvs {
 
+nlohmann::json toJson(const DepthEdgeOptions& o);
 nlohmann::json toJson(const HistogramServoOptions& o);
 nlohmann::json toJson(const PhotometricServoOptions& o);
 nlohmann::json toJson(const ZnccServoOptions& o);

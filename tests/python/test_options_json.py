@@ -1,0 +1,109 @@
+"""Every option of every feature kind, of the law and of the switch rule
+reaches the JSON that reports and studies record: changing any one of them
+changes the JSON (a field left out of toJson would not)."""
+
+import copy
+
+import pytest
+
+import histvs
+
+SPELLINGS = [v for v in histvs.spellings().values()]
+# Read-only views and lists the JSON spells otherwise (a combined stage's features).
+SKIPPED = {"features"}
+
+
+def properties(obj):
+    return [n for n, a in vars(type(obj)).items() if isinstance(a, property) and a.fset is not None and n not in SKIPPED]
+
+
+def changes(value):
+    """The other values to try for a leaf (a word may belong to several enums:
+    'desired' is a depth mode and an MI Hessian), or None for a struct."""
+    if isinstance(value, bool):
+        return [not value]
+    if isinstance(value, int):
+        return [value + 5]
+    if isinstance(value, float):
+        return [value * 1.5 + 0.125]
+    if isinstance(value, str):
+        out = [w[(w.index(value) + 1) % len(w)] for w in SPELLINGS if value in w and len(w) > 1]
+        assert out, f"no spelling list holds {value!r}"
+        return out
+    return None
+
+
+def leaves(root, path=()):
+    """(path, setter) for every settable leaf under root, options structs nested."""
+    obj = root
+    for p in path:
+        obj = getattr(obj, p)
+    for name in properties(obj):
+        value = getattr(obj, name)
+        if value is None:
+            continue
+        if changes(value) is None:
+            yield from leaves(root, path + (name,))
+        else:
+            yield path + (name,)
+
+
+def set_leaf(root, path, value):
+    objs = [root]
+    for p in path[:-1]:
+        objs.append(getattr(objs[-1], p))
+    setattr(objs[-1], path[-1], value)
+    # Nested structs come back by value: write each one back up the chain.
+    for i in range(len(path) - 2, -1, -1):
+        setattr(objs[i], path[i], objs[i + 1])
+
+
+def get_leaf(root, path):
+    obj = root
+    for p in path:
+        obj = getattr(obj, p)
+    return obj
+
+
+def adaptive_control():
+    # The adaptive damping's bounds and factors are reported when it is on.
+    c = histvs.ControlOptions()
+    c.adaptive_mu = True
+    return c
+
+
+OPTIONS = [histvs.HistogramServoOptions, histvs.PhotometricServoOptions, histvs.ZnccServoOptions,
+           histvs.OrientationServoOptions, histvs.MutualInformationServoOptions, histvs.ColourServoOptions,
+           adaptive_control, histvs.SwitchRule, histvs.DepthEdgeOptions]
+
+
+@pytest.mark.parametrize("cls", OPTIONS, ids=lambda c: c.__name__)
+def test_every_option_reaches_the_json(cls):
+    base = cls()
+    before = base.to_json()
+    paths = list(leaves(base))
+    assert len(paths) >= 2
+    missing = []
+    for path in paths:
+        o = copy.deepcopy(base)
+        for value in changes(get_leaf(o, path)):
+            try:
+                set_leaf(o, path, value)
+                break
+            except ValueError:
+                continue
+        assert get_leaf(o, path) == value, f"{'.'.join(path)} did not take {value!r}"
+        if o.to_json() == before:
+            missing.append(".".join(path))
+    assert not missing, f"{cls.__name__}: changing {missing} leaves to_json() as it was"
+
+
+def test_a_stage_reports_its_preprocessing_and_its_own_law():
+    s = histvs.Stage("photometric")
+    before = s.to_json()
+    s.preprocessing.blur_sigma = 1.5
+    assert s.to_json() != before
+    s = histvs.finishing_stage("photometric")
+    assert s.control is not None and s.control.mu == pytest.approx(1e-4)
+    before = histvs.Stage("photometric").to_json()
+    assert s.to_json() != before
