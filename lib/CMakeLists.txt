@@ -30,6 +30,7 @@ add_library(histvs_lib
   src/replay.cpp
   src/replay_report.cpp
   src/depth_registration.cpp
+  src/method_json.cpp
   src/report.cpp)
 add_library(histvs::histvs ALIAS histvs_lib)
 target_include_directories(histvs_lib PUBLIC

@@ -3,105 +3,48 @@
 #include <cmath>
 #include <cstdio>
 
+#include "option_fields.hpp"
+
 namespace histvs {
 
+namespace {
+
+// One struct's fields (option_fields.hpp) as a JSON object.
+template <class T, class List>
+nlohmann::json written(const T& o, List list) {
+  fields::JsonWriter w;
+  list(w, o);
+  return w.take();
+}
+
+}  // namespace
+
 nlohmann::json toJson(const DepthEdgeOptions& o) {
-  return {{"edge_radius", o.edge_radius},
-          {"desired_edge_radius", o.desired_edge_radius},
-          {"edge_ratio", o.edge_ratio},
-          {"hole_radius", o.hole_radius}};
+  return written(o, [](auto& v, const auto& x) { fields::depthEdges(v, x); });
 }
 
 nlohmann::json toJson(const HistogramServoOptions& o) {
-  const HistogramGridOptions& g = o.grid;
-  return {{"grid", {g.grid_x, g.grid_y}},
-          {"bins", g.bins},
-          {"spline_order", g.spline_order},
-          {"window", toString(g.window)},
-          {"gaussian_sigma", g.gaussian_sigma},
-          {"jacobian", toString(g.jacobian)},
-          {"gradient", toString(g.gradient)},
-          {"border", g.effectiveBorder()},
-          {"sqrt_epsilon", g.sqrt_epsilon},
-          {"min_window_pixels", g.min_window_pixels},
-          {"threads", g.threads},
-          {"implementation", toString(g.implementation)},
-          {"law", toString(o.law)},
-          {"interaction", o.interaction_at_desired ? "desired" : "current"},
-          {"depth", toString(o.depth)},
-          {"depth_edges", toJson(o.depth_edges)},
-          {"robust", o.robust}};
+  return written(o, [](auto& v, const auto& x) { fields::histogram(v, x); });
 }
 
 nlohmann::json toJson(const PhotometricServoOptions& o) {
-  const PhotometricOptions& p = o.photometric;
-  return {{"gradient", toString(p.gradient)},
-          {"border", p.border},
-          {"interaction", p.interaction_at_desired ? "desired" : "current"},
-          {"threads", p.threads},
-          {"implementation", toString(p.implementation)},
-          {"depth", toString(o.depth)},
-          {"depth_edges", toJson(o.depth_edges)},
-          {"robust", o.robust}};
+  return written(o, [](auto& v, const auto& x) { fields::photometric(v, x); });
 }
 
 nlohmann::json toJson(const ZnccServoOptions& o) {
-  return {{"tiles", {o.tiles_x, o.tiles_y}},
-          {"gradient", toString(o.gradient)},
-          {"border", o.border},
-          {"interaction", o.interaction_at_desired ? "desired" : "current"},
-          {"min_sigma", o.min_sigma},
-          {"valid", {o.valid_low, o.valid_high}},
-          {"plane", o.plane},
-          {"implementation", toString(o.implementation)},
-          {"depth", toString(o.depth)},
-          {"depth_edges", toJson(o.depth_edges)}};
+  return written(o, [](auto& v, const auto& x) { fields::zncc(v, x); });
 }
 
 nlohmann::json toJson(const OrientationServoOptions& o) {
-  return {{"grid", {o.grid_x, o.grid_y}},
-          {"bins", o.bins},
-          {"window", toString(o.window)},
-          {"jacobian", toString(o.jacobian)},
-          {"gradient", toString(o.gradient)},
-          {"border", o.effectiveBorder()},
-          {"sqrt_epsilon", o.sqrt_epsilon},
-          {"interaction", o.interaction_at_desired ? "desired" : "current"},
-          {"depth", toString(o.depth)},
-          {"depth_edges", toJson(o.depth_edges)},
-          {"robust", o.robust},
-          {"implementation", toString(o.implementation)}};
+  return written(o, [](auto& v, const auto& x) { fields::orientation(v, x); });
 }
 
 nlohmann::json toJson(const MutualInformationServoOptions& o) {
-  const MutualInformationOptions& m = o.mi;
-  return {{"bins", m.bins},
-          {"spline_order", m.spline_order},
-          {"jacobian", toString(m.jacobian)},
-          {"hessian", toString(m.hessian)},
-          {"hessian_form", toString(m.hessian_form)},
-          {"grid", {m.grid_x, m.grid_y}},
-          {"window", toString(m.window)},
-          {"gradient", toString(m.gradient)},
-          {"border", m.effectiveBorder()},
-          {"implementation", toString(m.implementation)},
-          {"depth", toString(o.depth)},
-          {"depth_edges", toJson(o.depth_edges)}};
+  return written(o, [](auto& v, const auto& x) { fields::mutualInformation(v, x); });
 }
 
 nlohmann::json toJson(const ColourServoOptions& o) {
-  // The grid's options, as the intensity stage reports them; the law is always bins.
-  HistogramServoOptions h;
-  h.grid = o.grid;
-  h.interaction_at_desired = o.interaction_at_desired;
-  h.depth = o.depth;
-  h.depth_edges = o.depth_edges;
-  h.robust = o.robust;
-  nlohmann::json j = toJson(h);
-  j.erase("law");
-  j["space"] = toString(o.space);
-  j["planes"] = o.planes();
-  return j;
+  return written(o, [](auto& v, const auto& x) { fields::colour(v, x); });
 }
 
 nlohmann::json toJson(const Stage& s) {
@@ -146,27 +89,11 @@ nlohmann::json toJson(const Stage& s) {
 }
 
 nlohmann::json toJson(const ControlOptions& o) {
-  nlohmann::json j = {{"law", toString(o.law)},
-                      {"lambda", o.lambda},
-                      {"mu", o.mu},
-                      {"mu_switch_iteration", o.mu_switch_iteration},
-                      {"mu_final", o.mu_final},
-                      {"adaptive_mu", o.adaptive_mu},
-                      {"max_step", o.max_step}};
-  if (o.adaptive_mu) {
-    j["mu_min"] = o.mu_min;
-    j["mu_max"] = o.mu_max;
-    j["mu_decrease"] = o.mu_decrease;
-    j["mu_increase"] = o.mu_increase;
-  }
-  return j;
+  return written(o, [](auto& v, const auto& x) { fields::control(v, x); });
 }
 
 nlohmann::json toJson(const SwitchRule& r) {
-  return {{"translation_over_z", r.translation},
-          {"rotation", r.rotation},
-          {"patience", r.patience},
-          {"or", "a stopping rule fires before the last stage"}};
+  return written(r, [](auto& v, const auto& x) { fields::switchRule(v, x); });
 }
 
 nlohmann::json toJson(const Method& m) {

@@ -13,6 +13,7 @@
 
 #include "commands.hpp"
 #include "histvs/error.hpp"
+#include "histvs/method_file.hpp"
 #include "histvs/replay_report.hpp"
 #include "histvs/report.hpp"
 #include "histvs_sim/atomic_file.hpp"
@@ -28,7 +29,7 @@ struct ReplayArgs {
   sim::SequenceOptions sequence;
   std::string camera, depth_camera, depth_extrinsics, pose_kind = "cMo";
   std::string desired, desired_frame, desired_depth, desired_pose;
-  std::string method = "kernel-photometric", depth_mode;
+  std::string method = "kernel-photometric", method_file, depth_mode;
   int depth_edge_radius = -1;
   double z = 0;
   StopRules stop;
@@ -84,7 +85,7 @@ Setup configure(ReplayArgs a) {
     detail::fail("--desired-depth and --desired-pose go with --desired FILE; a desired frame of the sequence has the "
                  "sequence's depth map and pose.");
   a.stop.validate();
-  s.method = method(a.method);
+  s.method = a.method_file.empty() ? method(a.method) : loadMethodFile(a.method_file);
   if (!a.depth_mode.empty()) setDepthMode(s.method, parse<DepthMode>(a.depth_mode));
   if (a.depth_edge_radius >= 0) setDepthEdgeRadius(s.method, a.depth_edge_radius);
   s.method.validate();
@@ -230,6 +231,9 @@ void addReplayCommand(CLI::App& root, Run& run) {
   c->add_option("--pose-kind", a->pose_kind, "cMo (the scene in the camera frame) | wMc (the camera in the world)")
       ->capture_default_str();
   c->add_option("--method", a->method, "The servo method: " + join(methodNames(), " | "))->capture_default_str();
+  c->add_option("--method-file", a->method_file,
+                "A method saved as JSON in place of --method (a run's summary.json, servo --dry-run's output, or "
+                "Method.to_json())");
   c->add_option("--depth", a->depth_mode,
                 "Depth mode of every stage: constant | exact (each frame's map) | desired (the desired map)");
   c->add_option("--depth-edge-radius", a->depth_edge_radius,

@@ -14,6 +14,7 @@
 #include "commands.hpp"
 #include "difference_image.hpp"
 #include "histvs/error.hpp"
+#include "histvs/method_file.hpp"
 #include "histvs/report.hpp"
 #include "histvs_sim/atomic_file.hpp"
 #include "histvs_sim/depth_map_io.hpp"
@@ -34,7 +35,7 @@ using Edit = std::function<void(sim::Scenario&)>;
 struct ServoArgs {
   std::string scenario = "paper-6dof";
   std::string out = "out/servo";
-  std::string method;
+  std::string method, method_file;
   // A measured depth map of the desired view, loaded once the scene is known
   // (depth_map_io.hpp).
   std::string desired_depth, depth_size;
@@ -182,6 +183,7 @@ bool readsDepthMaps(const Method& m) {
 sim::Scenario configure(const ServoArgs& a) {
   sim::Scenario s = sim::scenario(a.scenario);
   if (!a.method.empty()) s.method = method(a.method);
+  if (!a.method_file.empty()) s.method = loadMethodFile(a.method_file);
   for (const Edit& e : a.edits) e(s);
   s.robot = a.robot->resolved();
   if (a.desired_depth.empty() && (a.depth_scale_given || !a.depth_size.empty()))
@@ -610,6 +612,10 @@ void addServoCommand(CLI::App& root, Run& run) {
   c->add_option(
       "--method", args->method,
       "A whole method in place of the preset's: " + join(methodNames(), " | ") + "; the options below refine it");
+  c->add_option("--method-file", args->method_file,
+                "A method saved as JSON in place of the preset's (a run's summary.json, the --dry-run output, or "
+                "Method.to_json(); docs/usage.md); the options below refine it")
+      ->excludes("--method");
   addMethodOptions(c, args);
   addRuleOptions(c, args);
   addSceneOptions(c, args);

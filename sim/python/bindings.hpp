@@ -123,6 +123,8 @@ std::string pythonSentence(const std::string& message);
 
 // nlohmann::json to the Python value it spells (dict, list, str, number).
 py::object toPython(const nlohmann::json& j);
+// A dict, list or scalar of JSON's types as nlohmann::json (through the json module).
+nlohmann::json fromPython(const py::object& o);
 
 // A Python progress callback (None: none) for the C++ loop, which calls it
 // with the GIL released: it takes the GIL for each call.

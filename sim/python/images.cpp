@@ -105,6 +105,16 @@ py::array matToArray(const cv::Mat& m) {
 
 py::object toPython(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
 
+nlohmann::json fromPython(const py::object& o) {
+  std::string text;
+  try {
+    text = py::module_::import("json").attr("dumps")(o, py::arg("allow_nan") = false).cast<std::string>();
+  } catch (const py::error_already_set& e) {
+    detail::fail("Expected a dict of JSON values (str, int, float, bool, None, list, dict): ", e.what());
+  }
+  return nlohmann::json::parse(text);
+}
+
 Method methodOf(py::handle method) {
   if (py::isinstance<py::str>(method)) return histvs::method(method.cast<std::string>());
   if (py::isinstance<Method>(method)) return method.cast<Method>();

@@ -5,6 +5,7 @@
 #include <pybind11/stl_bind.h>
 
 #include "bindings.hpp"
+#include "histvs/method_file.hpp"
 #include "histvs/report.hpp"
 
 namespace histvs::python {
@@ -215,7 +216,8 @@ void bindMethod(py::module_& m) {
   copyable(r);
 
   py::class_<Method> me(m, "Method", "A servo method as a value: stages, velocity law, switch rule (method.hpp).");
-  me.def(py::init<>(), "histvs's default: the kernel-form histogram stage, then the photometric finish.")
+  me.def(py::init<>(), "histvs's default (kDefaultMethod): intensity and orientation histograms stacked, then the "
+                       "photometric finish.")
       .def_readwrite("name", &Method::name, "The registry name it was built from, or 'custom'.")
       .def_readwrite("stages", &Method::stages, "The StageList, in the order the stages run.")
       .def_readwrite("control", &Method::control, "The ControlOptions of the velocity law.")
@@ -223,9 +225,17 @@ void bindMethod(py::module_& m) {
       .def("validate", &Method::validate, "Raises ValueError naming the first bad field and its stage.")
       .def("stage_names", &Method::stageNames, "'histogram+photometric', from the stages' names.")
       .def("to_json", [](const Method& x) { return toPython(toJson(x)); }, "Every option of every stage, as a dict.")
+      .def_static(
+          "from_json", [](const py::object& d) { return methodFromJson(fromPython(d)); }, py::arg("json"),
+          "The method a to_json() dict (or a run's summary's 'method') describes; each stage starts from its kind's "
+          "defaults, so a dict may give only what it changes. Raises ValueError naming the first unknown key or bad "
+          "value.")
       .def("__repr__", [](const Method& x) { return "Method('" + x.name + "': " + x.stageNames() + ")"; });
   copyable(me);
 
+  m.def("load_method_file", &loadMethodFile, py::arg("path"),
+        "The Method a JSON file describes (Method.to_json() saved with json.dump, or a run's summary.json); raises "
+        "ValueError naming the file and the first bad key.");
   m.def("method_names", &methodNames, "Every named method, in the order the documentation lists them.");
   m.def("method", &method, py::arg("name"), "A new Method of that name; raises ValueError listing the known names.");
   m.def("method_description", &methodDescription, py::arg("name"), "One sentence on a named method and when to pick it.");

@@ -107,3 +107,67 @@ def test_a_stage_reports_its_preprocessing_and_its_own_law():
     assert s.control is not None and s.control.mu == pytest.approx(1e-4)
     before = histvs.Stage("photometric").to_json()
     assert s.to_json() != before
+
+
+KINDS = {"histogram": "histogram", "photometric": "photometric", "zncc": "zncc", "orientation": "orientation",
+         "mutual-information": "mutual_information", "colour": "colour"}
+
+
+@pytest.mark.parametrize("kind", sorted(KINDS))
+def test_every_option_of_a_stage_comes_back_from_the_json(kind):
+    """A stage's every leaf option, changed one at a time, survives
+    Method.to_json() -> Method.from_json() (what a method file holds)."""
+    attribute = KINDS[kind]
+    paths = list(leaves(getattr(histvs.Stage(kind), attribute)))
+    assert len(paths) >= 5
+    unchangeable = []
+    for path in paths:
+        stage = histvs.Stage(kind)
+        # The first change of the leaf the stage accepts (validate()).
+        for value in valid_changes(get_leaf(getattr(stage, attribute), path)):
+            options = getattr(histvs.Stage(kind), attribute)
+            try:
+                set_leaf(options, path, value)
+                setattr(stage, attribute, options)
+                stage.validate()
+                break
+            except ValueError:
+                continue
+        else:
+            unchangeable.append(".".join(path))
+            continue
+        m = histvs.Method()
+        m.stages = histvs.StageList([stage])
+        j = m.to_json()
+        back = histvs.Method.from_json(j)
+        assert back.to_json() == j, ".".join(path)
+        assert get_leaf(getattr(back.stages[0], attribute), path) == get_leaf(options, path) or path[-1] == "border", \
+            ".".join(path)
+    # The histogram grid's B-spline order has one value implemented (2); the
+    # orientation stage's kernel-form Jacobian needs its cos2 windows.
+    assert set(unchangeable) <= {"grid.spline_order", "window"}, f"no valid change found for {unchangeable}"
+
+
+def valid_changes(value):
+    """Changes to try until the stage accepts one (ranges differ per option)."""
+    if isinstance(value, bool):
+        return changes(value)
+    if isinstance(value, str):
+        return [w for words in SPELLINGS if value in words for w in words if w != value]
+    if isinstance(value, int):
+        return [value + 1, value - 1, value + 5, value * 2, value + 100]
+    return [value * 1.5, value * 0.5, value + 0.125, value * 1.05, 1.0]
+
+
+def test_every_named_method_comes_back_from_its_file(tmp_path):
+    import json
+
+    for name in histvs.method_names():
+        m = histvs.method(name)
+        path = tmp_path / f"{name}.json"
+        path.write_text(json.dumps(m.to_json(), indent=2))
+        assert histvs.load_method_file(str(path)).to_json() == m.to_json(), name
+    path = tmp_path / "bad.json"
+    path.write_text('{"stages": [{"kind": "histogram", "binz": 8}]}')
+    with pytest.raises(ValueError, match=r"bad\.json.*no option is called 'binz'"):
+        histvs.load_method_file(str(path))

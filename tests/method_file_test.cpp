@@ -1,0 +1,139 @@
+// A method as a file: toJson(Method) read back by methodFromJson gives the
+// same method (its JSON, and the same closed loop bit for bit), a file may
+// give only what it changes, bad keys and values are sentences naming
+// their place, and the CLI's --method-file runs what --dry-run printed.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "histvs/error.hpp"
+#include "histvs/method_file.hpp"
+#include "histvs/report.hpp"
+#include "histvs_sim/scenario.hpp"
+#include "histvs_sim/scenario_run.hpp"
+
+namespace histvs {
+namespace {
+
+TEST(MethodFile, EveryNamedMethodRoundTripsThroughItsJson) {
+  for (const std::string& name : methodNames()) {
+    for (bool adaptive : {false, true}) {
+      Method m = method(name);
+      m.control.adaptive_mu = adaptive;
+      const nlohmann::json j = toJson(m);
+      const Method back = methodFromJson(j);
+      EXPECT_EQ(toJson(back), j) << name;
+      // Through text too, as a file holds it.
+      EXPECT_EQ(toJson(methodFromJson(nlohmann::json::parse(j.dump(2)))), j) << name;
+    }
+  }
+}
+
+TEST(MethodFile, AMethodReadBackRunsTheSameLoopBitForBit) {
+  for (const char* name : {kDefaultMethod, "robust", "orientation-zncc", "mi-coarse-to-fine"}) {
+    sim::Scenario s = sim::scenario("paper-6dof");
+    s.method = method(name);
+    s.stop.max_iterations = 40;
+    const sim::ScenarioRun a = sim::runScenario(s);
+    s.method = methodFromJson(toJson(method(name)));
+    const sim::ScenarioRun b = sim::runScenario(s);
+    ASSERT_EQ(a.summary.records.size(), b.summary.records.size()) << name;
+    for (std::size_t i = 0; i < a.summary.records.size(); ++i) {
+      ASSERT_EQ(a.summary.records[i].velocity, b.summary.records[i].velocity) << name << " iteration " << i;
+      ASSERT_EQ(a.summary.records[i].feature_error, b.summary.records[i].feature_error) << name << " iteration " << i;
+    }
+  }
+}
+
+TEST(MethodFile, AFileGivesOnlyWhatItChanges) {
+  const Method m = methodFromJson(nlohmann::json::parse(R"({
+    "stages": [{"kind": "histogram", "bins": 8, "grid": [4, 3], "depth_edges": {"hole_radius": 2}},
+               {"kind": "photometric", "control": {"mu": 1e-4}}],
+    "control": {"lambda": 10}})"));
+  ASSERT_EQ(m.stages.size(), 2u);
+  EXPECT_EQ(m.stages[0].histogram.grid.bins, 8);
+  EXPECT_EQ(m.stages[0].histogram.grid.grid_x, 4);
+  EXPECT_EQ(m.stages[0].histogram.grid.grid_y, 3);
+  EXPECT_EQ(m.stages[0].histogram.depth_edges.hole_radius, 2);
+  EXPECT_EQ(m.stages[0].histogram.depth_edges.edge_radius, DepthEdgeOptions{}.edge_radius);
+  EXPECT_EQ(m.stages[0].histogram.grid.window, HistogramGridOptions{}.window);
+  ASSERT_TRUE(m.stages[1].control.has_value());
+  EXPECT_DOUBLE_EQ(m.stages[1].control->mu, 1e-4);
+  EXPECT_DOUBLE_EQ(m.control.lambda, 10);
+  EXPECT_DOUBLE_EQ(m.control.mu, ControlOptions{}.mu);
+}
+
+void expectRefused(const char* json, const std::string& words) {
+  try {
+    methodFromJson(nlohmann::json::parse(json));
+    ADD_FAILURE() << "accepted " << json;
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+  }
+}
+
+TEST(MethodFile, BadKeysAndValuesAreSentencesNamingTheirPlace) {
+  expectRefused(R"({"stages": [{"kind": "histogram", "binz": 8}]})", "stage 1 (histogram): no option is called 'binz'");
+  expectRefused(R"({"stages": [{"kind": "histogram"}, {"kind": "photometric", "depth_edges": {"edge_ratio": "x"}}]})",
+                "stage 2 (photometric), depth_edges: 'edge_ratio' must be a finite number");
+  expectRefused(R"({"stages": [{"kind": "histogram", "bins": 1}]})", "stage 1 (histogram): Histogram bins");
+  expectRefused(R"({"stages": [{"kind": "histogram", "bins": 2.5}]})", "'bins' must be a whole number, got 2.5");
+  expectRefused(R"({"stages": [{"kind": "histogram", "window": "square"}]})", "square");
+  expectRefused(R"({"stages": [{"kind": "histogram", "interaction": "now"}]})", "'desired' or 'current', got 'now'");
+  expectRefused(R"({"stages": [{"kind": "zncc", "tiles": [8]}]})", "'tiles' must be two whole numbers");
+  expectRefused(R"({"stages": [{"kind": "sift"}]})", "sift");
+  expectRefused(R"({"stages": [{"bins": 8}]})", "must say its \"kind\"");
+  expectRefused(R"({"stages": []})", "must list its \"stages\"");
+  expectRefused(R"({"stages": [{"kind": "histogram"}], "control": {"lambda": -1}})", "lambda");
+  expectRefused(R"({"stages": [{"kind": "histogram"}], "swtich": {}})", "no option is called 'swtich'");
+  expectRefused(R"([1, 2])", "must be a JSON object");
+}
+
+std::string runCli(const std::string& args, int& code) {
+  const std::string cmd = std::string(HISTVS_CLI) + " " + args + " 2>&1";
+  std::FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  while (std::fgets(buf.data(), buf.size(), p)) out += buf.data();
+  const int status = pclose(p);
+  code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return out;
+}
+
+TEST(MethodFile, TheCliRunsAMethodFileAsTheMethodItWasSavedFrom) {
+  const auto dir = std::filesystem::temp_directory_path() / "histvs-method-file-test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  int code = 0;
+  const std::string edited = "--method robust --bins 12 --lambda 9";
+  const std::string printed = runCli("servo --dry-run " + edited + " --out " + (dir / "a").string(), code);
+  ASSERT_EQ(code, 0) << printed;
+  const nlohmann::json dry = nlohmann::json::parse(printed);
+  {
+    std::ofstream f(dir / "method.json");
+    f << dry["method"].dump(2);
+  }
+  const std::string again =
+      runCli("servo --dry-run --method-file " + (dir / "method.json").string() + " --out " + (dir / "b").string(), code);
+  ASSERT_EQ(code, 0) << again;
+  EXPECT_EQ(nlohmann::json::parse(again)["method"], dry["method"]);
+
+  {
+    std::ofstream f(dir / "bad.json");
+    f << R"({"stages": [{"kind": "histogram", "binz": 8}]})";
+  }
+  const std::string bad =
+      runCli("servo --dry-run --method-file " + (dir / "bad.json").string() + " --out " + (dir / "c").string(), code);
+  EXPECT_EQ(code, 2) << bad;
+  EXPECT_NE(bad.find("bad.json"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("no option is called 'binz'"), std::string::npos) << bad;
+  const std::string both = runCli("servo --dry-run --method robust --method-file " + (dir / "method.json").string(), code);
+  EXPECT_EQ(code, 2) << both;
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace histvs
