@@ -2,6 +2,8 @@
 // same method (its JSON, and the same closed loop bit for bit), a file may
 // give only what it changes, bad keys and values are sentences naming
 // their place, and the CLI's --method-file runs what --dry-run printed.
+#include "histvs/method_file.hpp"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -10,7 +12,6 @@
 #include <fstream>
 
 #include "histvs/error.hpp"
-#include "histvs/method_file.hpp"
 #include "histvs/report.hpp"
 #include "histvs_sim/scenario.hpp"
 #include "histvs_sim/scenario_run.hpp"
@@ -116,8 +117,8 @@ TEST(MethodFile, TheCliRunsAMethodFileAsTheMethodItWasSavedFrom) {
     std::ofstream f(dir / "method.json");
     f << dry["method"].dump(2);
   }
-  const std::string again =
-      runCli("servo --dry-run --method-file " + (dir / "method.json").string() + " --out " + (dir / "b").string(), code);
+  const std::string again = runCli(
+      "servo --dry-run --method-file " + (dir / "method.json").string() + " --out " + (dir / "b").string(), code);
   ASSERT_EQ(code, 0) << again;
   EXPECT_EQ(nlohmann::json::parse(again)["method"], dry["method"]);
 
@@ -130,7 +131,8 @@ TEST(MethodFile, TheCliRunsAMethodFileAsTheMethodItWasSavedFrom) {
   EXPECT_EQ(code, 2) << bad;
   EXPECT_NE(bad.find("bad.json"), std::string::npos) << bad;
   EXPECT_NE(bad.find("no option is called 'binz'"), std::string::npos) << bad;
-  const std::string both = runCli("servo --dry-run --method robust --method-file " + (dir / "method.json").string(), code);
+  const std::string both =
+      runCli("servo --dry-run --method robust --method-file " + (dir / "method.json").string(), code);
   EXPECT_EQ(code, 2) << both;
   std::filesystem::remove_all(dir);
 }

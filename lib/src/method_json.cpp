@@ -1,11 +1,10 @@
-#include "histvs/method_file.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
 #include <sstream>
 
+#include "histvs/method_file.hpp"
 #include "option_fields.hpp"
 
 namespace histvs {

@@ -4,11 +4,11 @@
 // JSON name. JsonWriter turns the calls into a JSON object (report.cpp's
 // toJson), JsonReader reads one back (method_json.cpp's methodFromJson), so
 // the two directions cannot drift apart.
+#include <nlohmann/json.hpp>
 #include <string>
 #include <type_traits>
 #include <utility>
-
-#include <nlohmann/json.hpp>
+#include <vector>
 
 #include "histvs/colour_servo_feature.hpp"
 #include "histvs/control_law.hpp"

@@ -3,9 +3,8 @@
 // (toJson(Method), "method" in a run's summary.json) read back into a
 // Method that runs the same. The fields come from one list per options
 // struct (lib/src/option_fields.hpp), shared with toJson.
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "histvs/method.hpp"
 
