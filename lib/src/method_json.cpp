@@ -74,32 +74,26 @@ void JsonReader::flag(const char* name, bool& x, const char* yes, const char* no
 
 namespace {
 
-template <class T, class List>
-void read(fields::JsonReader& r, T& o, List list) {
-  list(r, o);
-}
-
 // The options of `kind` from the object r reads into the stage.
 void readKind(fields::JsonReader& r, StageKind kind, Stage& s) {
-  auto each = [&](auto& o, auto f) { read(r, o, f); };
   switch (kind) {
     case StageKind::histogram:
-      each(s.histogram, [](auto& v, auto& x) { fields::histogram(v, x); });
+      fields::histogram(r, s.histogram);
       break;
     case StageKind::photometric:
-      each(s.photometric, [](auto& v, auto& x) { fields::photometric(v, x); });
+      fields::photometric(r, s.photometric);
       break;
     case StageKind::zncc:
-      each(s.zncc, [](auto& v, auto& x) { fields::zncc(v, x); });
+      fields::zncc(r, s.zncc);
       break;
     case StageKind::orientation:
-      each(s.orientation, [](auto& v, auto& x) { fields::orientation(v, x); });
+      fields::orientation(r, s.orientation);
       break;
     case StageKind::mutual_information:
-      each(s.mutual_information, [](auto& v, auto& x) { fields::mutualInformation(v, x); });
+      fields::mutualInformation(r, s.mutual_information);
       break;
     case StageKind::colour:
-      each(s.colour, [](auto& v, auto& x) { fields::colour(v, x); });
+      fields::colour(r, s.colour);
       break;
     case StageKind::combined:
       break;
@@ -129,8 +123,7 @@ Stage stageFrom(const nlohmann::json& j, const std::string& place) {
   fields::JsonReader r(j, what);
   r.take("kind");
   r.take("name");  // written from the stage's options; nothing to read
-  r("blur_sigma_px", s.preprocessing.blur_sigma);
-  r("normalize", s.preprocessing.normalize);
+  fields::preprocessing(r, s.preprocessing);
   if (const nlohmann::json* c = r.take("control"); c && !c->is_null()) s.control = controlFrom(*c, what + ", control");
   if (kind == StageKind::combined) {
     r("weighting", s.combined.weighting);

@@ -20,6 +20,7 @@
 #include "histvs/orientation_servo_feature.hpp"
 #include "histvs/photometric_servo_feature.hpp"
 #include "histvs/prepared_depth.hpp"
+#include "histvs/preprocessed_servo_feature.hpp"
 #include "histvs/zncc_servo_feature.hpp"
 
 namespace histvs::fields {
@@ -136,6 +137,13 @@ void colour(V& v, T& o) {
   v("robust", o.robust);
   v("space", o.space);
   v.shown("planes", o.planes());
+}
+
+// A stage's preprocessing, written beside its kind's options.
+template <class V, class T>
+void preprocessing(V& v, T& p) {
+  v("blur_sigma_px", p.blur_sigma);
+  v("normalize", p.normalize);
 }
 
 // The adaptive damping's bounds and factors are written when it is on.

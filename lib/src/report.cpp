@@ -82,8 +82,7 @@ nlohmann::json toJson(const Stage& s) {
   }
   j["kind"] = toString(s.kind);
   j["name"] = s.name();
-  j["blur_sigma_px"] = s.preprocessing.blur_sigma;
-  j["normalize"] = s.preprocessing.normalize;
+  j.update(written(s.preprocessing, [](auto& v, const auto& x) { fields::preprocessing(v, x); }));
   if (s.control) j["control"] = toJson(*s.control);
   return j;
 }
