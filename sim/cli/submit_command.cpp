@@ -152,15 +152,6 @@ void writeManifest(const fs::path& dir, const nlohmann::json& m) {
   sim::writeFileAtomic(manifestPath(dir).string(), m.dump(2) + "\n");
 }
 
-std::vector<std::string> splitCommas(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream in(line);
-  std::string cell;
-  while (std::getline(in, cell, ',')) out.push_back(cell);
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
-}
-
 // Distinct run ids on the complete lines of a study's runs.log or
 // results.csv; a line torn by a kill, or a repeated header, does not count.
 std::size_t countRuns(const fs::path& p) {
@@ -169,12 +160,13 @@ std::size_t countRuns(const fs::path& p) {
   std::istringstream lines(text.substr(0, text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1));
   std::string line;
   if (!std::getline(lines, line)) return 0;
-  const std::vector<std::string> header = splitCommas(line);
+  const std::vector<std::string> header = sim::csvCells(line);
   const auto run = std::find(header.begin(), header.end(), "run");
   if (run == header.end()) return 0;
   std::set<std::string> ids;
   while (std::getline(lines, line)) {
-    const std::vector<std::string> cells = splitCommas(line);
+    if (line.empty()) continue;
+    const std::vector<std::string> cells = sim::csvCells(line);
     if (cells.size() == header.size() && cells != header) ids.insert(cells[run - header.begin()]);
   }
   return ids.size();

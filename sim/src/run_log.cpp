@@ -10,21 +10,6 @@ namespace {
 constexpr const char* kMessage = "message";
 constexpr const char* kChecksum = "checksum";
 
-std::vector<std::string> cellsOf(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (char c : line) {
-    if (c == ',') {
-      out.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  out.push_back(cur);
-  return out;
-}
-
 std::string hex(std::uint32_t v) {
   char b[9];
   std::snprintf(b, sizeof b, "%08x", v);
@@ -83,7 +68,7 @@ RunLog parseRunLog(const std::string& text) {
     }
     const std::string line = text.substr(start, end - start);
     start = end + 1;
-    std::vector<std::string> cells = cellsOf(line);
+    std::vector<std::string> cells = csvCells(line);
     if (header.empty()) {
       header = cells;
       log.checksummed = header.size() >= 2 && header[header.size() - 2] == kMessage && header.back() == kChecksum;

@@ -49,21 +49,6 @@ struct SignalGuard {
   }
 };
 
-std::vector<std::string> splitCsvLine(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (char c : line) {
-    if (c == ',') {
-      out.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  out.push_back(cur);
-  return out;
-}
-
 std::string csvLine(const StudyRow& row) {
   std::string s;
   for (std::size_t i = 0; i < row.size(); ++i) s += (i ? "," : "") + row[i].second;
@@ -218,6 +203,21 @@ std::map<int, Logged> loggedRuns(const std::string& log_path, const std::vector<
 
 }  // namespace
 
+std::vector<std::string> csvCells(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : line) {
+    if (c == ',') {
+      out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  out.push_back(cur);
+  return out;
+}
+
 Shard parseShard(const std::string& text) {
   const auto slash = text.find('/');
   int k = 0, n = 0;
@@ -272,7 +272,7 @@ std::vector<StudyRow> readRows(const std::string& path) {
   while (std::getline(in, line)) {
     ++n;
     if (line.empty()) continue;
-    auto cells = splitCsvLine(line);
+    auto cells = csvCells(line);
     if (header.empty()) {
       header = cells;
       continue;

@@ -81,6 +81,10 @@ void settleMessages(std::vector<StudyRow>& rows);
 
 // CSV text of rows (header from the first row).
 std::string rowsToCsv(const std::vector<StudyRow>& rows);
+// The cells of one line of a study's CSV files (no quoting: no cell holds a
+// comma, oneLineMessage); an empty cell wherever two commas meet or one ends
+// the line.
+std::vector<std::string> csvCells(const std::string& line);
 // Rows of a results.csv file; throws InvalidArgument on a malformed file.
 std::vector<StudyRow> readRows(const std::string& path);
 // Value of a column in a row; throws InvalidArgument if it is missing.
