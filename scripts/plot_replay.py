@@ -15,7 +15,6 @@ import json
 import math
 import os
 import sys
-import tempfile
 
 try:
     import matplotlib
@@ -26,6 +25,8 @@ except ImportError:
     print("plot_replay.py needs matplotlib: apt-get install python3-matplotlib, "
           "and run it with /usr/bin/python3", file=sys.stderr)
     sys.exit(2)
+
+from plot_run import save_atomic  # noqa: E402  (beside this script, installed with it)
 
 NUMERIC = ["frame", "number", "stage", "iteration", "restarted", "feature_error", "vx", "vy", "vz", "wx", "wy", "wz",
            "goal_translation_m", "goal_rotation_deg", "angle_deg", "translation_angle_deg",
@@ -160,22 +161,6 @@ def make_figure(cols, summary):
     return fig
 
 
-def save_atomic(fig, path):
-    directory = os.path.dirname(os.path.abspath(path))
-    fmt = os.path.splitext(path)[1].lstrip(".") or "png"
-    fd, tmp = tempfile.mkstemp(prefix=".figure-", suffix="." + fmt, dir=directory)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            fig.savefig(f, format=fmt, dpi=110)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
-
-
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("dir", help="the folder histvs replay --out wrote")
@@ -185,7 +170,7 @@ def main():
     summary = read_json(os.path.join(args.dir, "replay.json"))
     fig = make_figure(cols, summary)
     out = args.out or os.path.join(args.dir, "figure.png")
-    save_atomic(fig, out)
+    save_atomic(fig, out, dpi=110)
     print(out)
 
 

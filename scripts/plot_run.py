@@ -182,13 +182,16 @@ def make_figure(run_dir, traj, summary):
     return fig
 
 
-def save_atomic(fig, path):
+def save_atomic(fig, path, dpi=120):
+    """Writes the figure to a temporary file beside `path` and renames it
+    there, in the format its extension names (plot_replay.py and
+    real_robot_report.py use it too)."""
     directory = os.path.dirname(os.path.abspath(path))
     fmt = os.path.splitext(path)[1].lstrip(".") or "png"
     fd, tmp = tempfile.mkstemp(prefix=".figure-", suffix="." + fmt, dir=directory)
     try:
         with os.fdopen(fd, "wb") as f:
-            fig.savefig(f, format=fmt, dpi=120)
+            fig.savefig(f, format=fmt, dpi=dpi)
         # mkstemp creates the file 0600; give it the usual umask-based mode
         umask = os.umask(0)
         os.umask(umask)

@@ -19,6 +19,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from plot_run import save_atomic  # noqa: E402
+
 SCENES = [("visp5", "ViSP scene, 5 cm / 5 deg"), ("paper10", "paper-6dof, 10 cm / 10 deg"),
           ("paper20", "paper-6dof, 20 cm / 15 deg")]
 PEERS = ("photometric", "mi-coarse-to-fine")
@@ -84,8 +86,10 @@ def main():
             lines.append(f"| {name[5:]} | {m['draws']} | {100 * m['success_rate']:.0f} | "
                          f"{100 * m['precise_rate']:.0f} | {m['median_iterations_of_successes']} | {t} |")
     lines.append("")
-    with open(os.path.join(out, "tables.md"), "w") as f:
+    tables = os.path.join(out, "tables.md")
+    with open(tables + ".tmp", "w") as f:
         f.write("\n".join(lines) + "\n")
+    os.replace(tables + ".tmp", tables)
     print("\n".join(lines))
 
     fig, axes = plt.subplots(1, len(SCENES), figsize=(15, 4.2), sharey=True)
@@ -101,7 +105,7 @@ def main():
     axes[0].set_ylabel("success (%)")
     axes[-1].legend(fontsize="x-small", loc="lower left")
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "real-robot-success.png"), dpi=100)
+    save_atomic(fig, os.path.join(out, "real-robot-success.png"), dpi=100)
 
     if travel:
         fig, ax = plt.subplots(figsize=(7, 3.5))
@@ -111,7 +115,7 @@ def main():
         ax.set_ylabel("failed runs")
         ax.set_title("the default method's failed runs")
         fig.tight_layout()
-        fig.savefig(os.path.join(out, "real-robot-travel.png"), dpi=100)
+        save_atomic(fig, os.path.join(out, "real-robot-travel.png"), dpi=100)
     plot_bound(os.path.join(out, "real-robot-bound.png"))
     print(f"tables: {os.path.join(out, 'tables.md')}; figures: {out}/real-robot-*.png")
 
@@ -143,7 +147,7 @@ def plot_bound(path):
     ax.legend(fontsize="small", loc="lower right")
     ax.set_title("e(k+1) = e(k) - kappa lambda T e(k-d)")
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
+    save_atomic(fig, path, dpi=100)
 
 
 if __name__ == "__main__":
