@@ -6,8 +6,6 @@
 
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -15,6 +13,7 @@
 #include "histvs/report.hpp"
 #include "histvs_sim/scenario.hpp"
 #include "histvs_sim/scenario_run.hpp"
+#include "shell_support.hpp"
 
 namespace histvs {
 namespace {
@@ -93,20 +92,15 @@ TEST(MethodFile, BadKeysAndValuesAreSentencesNamingTheirPlace) {
   expectRefused(R"([1, 2])", "must be a JSON object");
 }
 
+// The program's output and exit code for these arguments.
 std::string runCli(const std::string& args, int& code) {
-  const std::string cmd = std::string(HISTVS_CLI) + " " + args + " 2>&1";
-  std::FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (std::fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int status = pclose(p);
-  code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return out;
+  const test::ShellResult r = test::shellOutput(std::string(HISTVS_CLI) + " " + args);
+  code = r.code;
+  return r.output;
 }
 
 TEST(MethodFile, TheCliRunsAMethodFileAsTheMethodItWasSavedFrom) {
-  const auto dir = std::filesystem::temp_directory_path() / "histvs-method-file-test";
-  std::filesystem::remove_all(dir);
+  const auto dir = test::freshDir("method-file", "cli");
   std::filesystem::create_directories(dir);
   int code = 0;
   const std::string edited = "--method robust --bins 12 --lambda 9";
