@@ -37,7 +37,8 @@ add_executable(histvs_tests
   replay_test.cpp
   recorded_sequence_test.cpp
   study_scene_test.cpp
-  method_file_test.cpp)
+  method_file_test.cpp
+  conditions_test.cpp)
 # histvs_cli_commands for submit_test, which feeds the Slurm output parsers directly.
 target_link_libraries(histvs_tests PRIVATE histvs_sim histvs_cli_commands GTest::gtest_main)
 target_compile_options(histvs_tests PRIVATE ${HISTVS_WARNINGS})

@@ -17,6 +17,7 @@
 #include "histvs/method_file.hpp"
 #include "histvs/report.hpp"
 #include "histvs_sim/atomic_file.hpp"
+#include "histvs_sim/conditions.hpp"
 #include "histvs_sim/depth_map_io.hpp"
 #include "histvs_sim/output_folder.hpp"
 #include "histvs_sim/raycast/scene_loader.hpp"
@@ -571,6 +572,10 @@ void addSceneOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
 
 void addPerturbationOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
   using S = sim::Scenario;
+  edit<std::string>(c, a, "--condition",
+                    "A study condition or combination (occlusion+lighting; histvs study compare --help lists them) in "
+                    "place of the scenario's perturbations; the options below, given after it, adjust it",
+                    [](S& s, const std::string& v) { sim::applyCondition(s, v); });
   edit<double>(c, a, "--occlusion", "Occluder covering this fraction of the image (0..1)",
                [](S& s, const double& v) { s.perturb.occluder.area_fraction = v; });
   edit<int>(c, a, "--occlusion-start", "Iteration at which the occluder appears",

@@ -158,6 +158,7 @@ int runCompare(CompareArgs a) {
   a.study.overrides = a.scene.resolved();
   a.study.methods = a.methods.empty() ? sim::defaultMethods(a.study.colour) : splitList(a.methods);
   a.study.robot = a.robot->resolved();
+  a.study.conditions = sim::expandConditions(a.study.conditions);
   a.study.validate();
   return runAny(sim::toJson(a.study), sim::compareJobs(a.study), a.common, "study compare");
 }
@@ -261,7 +262,7 @@ void addStudyCommand(CLI::App& root, Run& run) {
                 "Comma-separated methods (default: those that fit the camera: every grey method, and with --colour "
                 "the colour ones too)");
   c->add_option("--max-iterations", a->study.max_iterations, "Iteration limit per run")->capture_default_str();
-  c->add_option("--conditions", a->study.conditions, "Comma-separated conditions (below)")
+  c->add_option("--conditions", a->study.conditions, "Comma-separated conditions (below), combinations A+B, or pairs")
       ->delimiter(',')
       ->default_str("nominal");
   c->add_option("--offset-frame", a->study.offset_frame,

@@ -61,9 +61,12 @@ void bindPerturbations(py::module_& m) {
   copyable(p);
 
   m.def("condition_names", &sim::conditionNames, "The study conditions: nominal, occlusion, exposure, lighting, noise.");
+  m.def("condition_pairs", &sim::conditionPairs,
+        "Every condition, then every pair that combines ('occlusion+lighting', ...).");
   m.def("describe_conditions", &sim::describeConditions, "One line per condition.");
   m.def("apply_condition", &sim::applyCondition, py::arg("scenario"), py::arg("name"),
-        "Sets the scenario's perturbations for a condition, in place; raises ValueError on an unknown name.");
+        "Sets the scenario's perturbations for a condition or a combination such as 'occlusion+lighting', in place; "
+        "raises ValueError on an unknown name or parts that set the same perturbation.");
 }
 
 void bindScene(py::module_& m) {

@@ -48,9 +48,9 @@ void CompareOptions::validate() const {
                    " out of --methods.");
   listedOnce("--methods", methods);
   if (conditions.empty()) detail::fail("--conditions must name at least one condition.");
-  listedOnce("--conditions", conditions);
-  Scenario probe;
-  for (const std::string& c : conditions) applyCondition(probe, c);
+  std::vector<std::string> canonical;  // "lighting+occlusion" and "occlusion+lighting" are one condition
+  for (const std::string& c : conditions) canonical.push_back(canonicalCondition(c));
+  listedOnce("--conditions", canonical);
   if (offset_frame != "camera" && offset_frame != "object")
     detail::fail("--offset-frame must be camera or object, got '", offset_frame, "'.");
   if (scales.empty()) detail::fail("--scales must give at least one offset scale.");

@@ -1,44 +1,90 @@
 #include "histvs_sim/conditions.hpp"
 
+#include <algorithm>
+
 #include "histvs/error.hpp"
 
 namespace histvs::sim {
 
 namespace {
 
+// Each condition sets one part of the perturbations (its `part`) and leaves
+// the others alone, so that conditions on different parts compose; two on
+// the same part would overwrite each other, and a combination refuses them.
 struct Condition {
   const char* name;
+  const char* part;
   const char* description;
   void (*apply)(Perturbations&);
 };
 
 void exposure(Perturbations& p) {
-  p = Perturbations{};
+  p.lighting = Lighting{};
   p.lighting.gain = 1.2;
   p.lighting.offset = -10;
   p.lighting.start_iteration = 10;
 }
 
 const Condition kConditions[] = {
-    {"nominal", "no perturbation", [](Perturbations& p) { p = Perturbations{}; }},
-    {"occlusion", "a textured occluder of 15% of the image slides in from the right edge from iteration 10 (6 px per "
-                  "iteration, whole from iteration 31) and stays: the paper's experiment 4",
-     [](Perturbations& p) {
-       p = Perturbations{};
-       p.occluder = paperOccluder();
-     }},
-    {"exposure", "from iteration 10: a global exposure change, gain 1.2 and offset -10 grey levels", exposure},
-    {"lighting", "from iteration 10: gain 1.2, offset -10 grey levels and a 40-level gradient across the image",
+    {"nominal", "", "no perturbation", [](Perturbations&) {}},
+    {"occlusion", "occluder",
+     "a textured occluder of 15% of the image slides in from the right edge from iteration 10 (6 px per "
+     "iteration, whole from iteration 31) and stays: the paper's experiment 4",
+     [](Perturbations& p) { p.occluder = paperOccluder(); }},
+    {"exposure", "lighting", "from iteration 10: a global exposure change, gain 1.2 and offset -10 grey levels",
+     exposure},
+    {"lighting", "lighting", "from iteration 10: gain 1.2, offset -10 grey levels and a 40-level gradient across the image",
      [](Perturbations& p) {
        exposure(p);
        p.lighting.ramp = 40;
      }},
-    {"noise", "Gaussian sensor noise of 4 grey levels on every frame",
+    {"noise", "noise", "Gaussian sensor noise of 4 grey levels on every frame",
      [](Perturbations& p) {
-       p = Perturbations{};
+       p.noise = SensorNoise{};
        p.noise.sigma = 4;
      }},
 };
+
+std::string knownNames() {
+  std::string known;
+  for (const Condition& c : kConditions) {
+    if (!known.empty()) known += ", ";
+    known += c.name;
+  }
+  return known;
+}
+
+const Condition& find(const std::string& name, const std::string& whole) {
+  for (const Condition& c : kConditions)
+    if (name == c.name) return c;
+  if (name.empty()) detail::fail("Condition '", whole, "' has an empty part; join condition names with '+'.");
+  detail::fail("Unknown condition '", name, "'", name == whole ? "" : " in '" + whole + "'",
+               "; known conditions: ", knownNames(), ", or several joined with '+'.");
+}
+
+// The parts of `name` in the table's order, each checked.
+std::vector<const Condition*> parts(const std::string& name) {
+  std::vector<const Condition*> out;
+  std::size_t begin = 0;
+  for (;;) {
+    const std::size_t end = name.find('+', begin);
+    out.push_back(&find(name.substr(begin, end == std::string::npos ? std::string::npos : end - begin), name));
+    if (end == std::string::npos) break;
+    begin = end + 1;
+  }
+  std::sort(out.begin(), out.end());  // the table's order: kConditions is one array
+  for (std::size_t i = 1; i < out.size(); ++i) {
+    const Condition& a = *out[i - 1];
+    const Condition& b = *out[i];
+    if (&a == &b) detail::fail("Condition '", name, "' names ", a.name, " twice.");
+    if (out.size() > 1 && std::string(a.part).empty())
+      detail::fail("Condition '", name, "' combines ", a.name, ", which is no perturbation, with others; drop it.");
+    if (std::string(a.part) == b.part)
+      detail::fail("Condition '", name, "' combines ", a.name, " and ", b.name, ", which both set the ", a.part,
+                   "; keep one.");
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -48,24 +94,48 @@ std::vector<std::string> conditionNames() {
   return out;
 }
 
+std::vector<std::string> conditionPairs() {
+  std::vector<std::string> out = conditionNames();
+  for (const Condition& a : kConditions)
+    for (const Condition& b : kConditions)
+      if (&a < &b && *a.part && *b.part && std::string(a.part) != b.part)
+        out.push_back(std::string(a.name) + "+" + b.name);
+  return out;
+}
+
 std::string describeConditions() {
   std::string s;
   for (const Condition& c : kConditions) s += std::string("  ") + c.name + ": " + c.description + "\n";
+  s += "  A+B (for example occlusion+lighting): both at once, when they perturb different parts (not exposure with "
+       "lighting); pairs: every condition and every such pair\n";
   return s;
 }
 
-void applyCondition(Scenario& s, const std::string& name) {
-  for (const Condition& c : kConditions)
-    if (name == c.name) {
-      c.apply(s.perturb);
-      return;
-    }
-  std::string known;
-  for (const Condition& c : kConditions) {
-    if (!known.empty()) known += ", ";
-    known += c.name;
+std::string canonicalCondition(const std::string& name) {
+  std::string out;
+  for (const Condition* c : parts(name)) {
+    if (!out.empty()) out += "+";
+    out += c->name;
   }
-  detail::fail("Unknown condition '", name, "'; known conditions: ", known, ".");
+  return out;
+}
+
+std::vector<std::string> expandConditions(const std::vector<std::string>& names) {
+  std::vector<std::string> out;
+  for (const std::string& n : names)
+    if (n == "pairs") {
+      const std::vector<std::string> all = conditionPairs();
+      out.insert(out.end(), all.begin(), all.end());
+    } else {
+      out.push_back(canonicalCondition(n));
+    }
+  return out;
+}
+
+void applyCondition(Scenario& s, const std::string& name) {
+  const std::vector<const Condition*> ps = parts(name);
+  s.perturb = Perturbations{};
+  for (const Condition* c : ps) c->apply(s.perturb);
 }
 
 }  // namespace histvs::sim
