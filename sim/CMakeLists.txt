@@ -35,6 +35,7 @@ add_library(histvs_sim
   src/pose_file.cpp
   src/recorded_sequence.cpp
   src/perturbation.cpp
+  src/shading.cpp
   src/raycast/embree_handles.cpp
   src/raycast/scene_description.cpp
   src/raycast/scene_loader.cpp

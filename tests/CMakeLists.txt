@@ -9,6 +9,7 @@ add_executable(histvs_tests
   photometric_test.cpp
   control_test.cpp
   planar_renderer_test.cpp
+  lighting_test.cpp
   closed_loop_test.cpp
   bad_input_test.cpp
   cli_test.cpp

@@ -63,8 +63,11 @@ TEST(Conditions, CanonicalNamesFollowTheTable) {
   EXPECT_EQ(histvs::sim::canonicalCondition("lighting+occlusion"), "occlusion+lighting");
   EXPECT_EQ(histvs::sim::canonicalCondition("noise"), "noise");
   const std::vector<std::string> pairs = histvs::sim::conditionPairs();
-  // 5 conditions; the 4 perturbations make 6 pairs, less exposure+lighting (both the lighting).
-  EXPECT_EQ(pairs.size(), 5u + 5u);
+  // 9 conditions; the 8 perturbations make 28 pairs, less exposure+lighting (both the lighting) and the
+  // three pairs of ring-light, specular and shadow (all the light).
+  EXPECT_EQ(pairs.size(), 9u + 24u);
+  EXPECT_NE(std::find(pairs.begin(), pairs.end(), "noise+specular"), pairs.end());
+  EXPECT_EQ(std::find(pairs.begin(), pairs.end(), "ring-light+specular"), pairs.end());
   EXPECT_NE(std::find(pairs.begin(), pairs.end(), "occlusion+lighting"), pairs.end());
   EXPECT_EQ(std::find(pairs.begin(), pairs.end(), "exposure+lighting"), pairs.end());
   for (const std::string& p : pairs) EXPECT_EQ(histvs::sim::canonicalCondition(p), p);

@@ -42,6 +42,11 @@ std::pair<double, double> parseRealPair(const std::string& option, const std::st
   return {n[0], n[1]};
 }
 
+Eigen::Vector3d parsePoint(const std::string& option, const std::string& text) {
+  const auto n = numbers(option, text, ',', 3, "x,y,z");
+  return {n[0], n[1], n[2]};
+}
+
 Vector6d parsePose(const std::string& option, const std::string& text) {
   const auto n = numbers(option, text, ',', 6, "tx,ty,tz,rx,ry,rz (metres, degrees)");
   // Bounds that keep every pose, distance and angle computed from it finite

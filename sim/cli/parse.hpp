@@ -25,6 +25,8 @@ std::pair<int, int> parseImageSize(const std::string& option, const std::string&
 std::pair<double, double> parseRealSize(const std::string& option, const std::string& text);
 // "x,y": two finite reals of any sign.
 std::pair<double, double> parseRealPair(const std::string& option, const std::string& text);
+// "x,y,z": three finite reals of any sign.
+Eigen::Vector3d parsePoint(const std::string& option, const std::string& text);
 // Per-component bounds of a twist: "T,R" (the three translations, the
 // three rotations), six values, or "visp" (vpRobot's 0.2 m/s, 0.7 rad/s);
 // each positive. `units` names them in messages.

@@ -210,6 +210,27 @@ sim::Scenario configure(const ServoArgs& a) {
   return s;
 }
 
+nlohmann::json illuminationJson(const sim::Illumination& il) {
+  nlohmann::json j = nlohmann::json::object();
+  if (il.light) {
+    const sim::PointLight& l = *il.light;
+    j["light"] = {{"attached", sim::toString(l.attached)},
+                  {"position_m", {l.position.x(), l.position.y(), l.position.z()}},
+                  {"intensity", l.intensity},
+                  {"ambient", l.ambient},
+                  {"reference_distance_m", l.reference_distance_m}};
+  }
+  if (il.material) j["material"] = {{"ks", il.material->ks}, {"shininess", il.material->shininess}};
+  if (il.shadow) {
+    const sim::ShadowDisc& d = *il.shadow;
+    j["shadow"] = {{"centre_m", {d.centre.x(), d.centre.y(), d.centre.z()}},
+                   {"normal", {d.normal.x(), d.normal.y(), d.normal.z()}},
+                   {"radius_m", d.radius_m},
+                   {"start_iteration", d.start_iteration}};
+  }
+  return j;
+}
+
 nlohmann::json perturbationsJson(const sim::Perturbations& p) {
   return {{"occluder",
            {{"area_fraction", p.occluder.area_fraction},
@@ -223,7 +244,9 @@ nlohmann::json perturbationsJson(const sim::Perturbations& p) {
             {"offset", p.lighting.offset},
             {"ramp", p.lighting.ramp},
             {"start_iteration", p.lighting.start_iteration}}},
-          {"noise", {{"sigma", p.noise.sigma}, {"seed", p.noise.seed}}}};
+          {"noise", {{"sigma", p.noise.sigma}, {"seed", p.noise.seed}}},
+          {"illumination", illuminationJson(p.illumination)},
+          {"blur", {{"exposure_s", p.blur.exposure_s}, {"subframes", p.blur.subframes}}}};
 }
 
 // Everything a run was set up with: scenario, scene, method, rules, offset.
@@ -570,6 +593,25 @@ void addSceneOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
                     [](S& s, const std::string& v) { s.init = parsePose("--init", v); });
 }
 
+// --light: ring, world:x,y,z or none.
+void setLight(sim::Illumination& il, const std::string& v) {
+  if (v == "none") {
+    il = sim::Illumination{};
+    return;
+  }
+  sim::PointLight l = il.light.value_or(sim::PointLight{});
+  if (v == "ring") {
+    l.attached = sim::LightAttachment::camera;
+    l.position = Eigen::Vector3d::Zero();
+  } else if (v.rfind("world:", 0) == 0) {
+    l.attached = sim::LightAttachment::world;
+    l.position = parsePoint("--light", v.substr(6));
+  } else {
+    detail::fail("Option --light expects ring, world:x,y,z or none, got '", v, "'.");
+  }
+  il.light = l;
+}
+
 void addPerturbationOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
   using S = sim::Scenario;
   edit<std::string>(c, a, "--condition",
@@ -605,6 +647,34 @@ void addPerturbationOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
                [](S& s, const double& v) { s.perturb.noise.sigma = v; });
   edit<unsigned long long>(c, a, "--noise-seed", "Seed of the noise",
                            [](S& s, const unsigned long long& v) { s.perturb.noise.seed = v; });
+  edit<std::string>(c, a, "--light",
+                    "A point light that lights the desired and current images (docs/lighting.md): ring (at the "
+                    "camera centre), world:x,y,z (fixed in the scene's frame, metres) or none; it keeps the "
+                    "--specular material",
+                    [](S& s, const std::string& v) { setLight(s.perturb.illumination, v); });
+  auto lit = [](S& s, const char* option) -> sim::PointLight& {
+    if (!s.perturb.illumination.light)
+      detail::fail("Option ", option, " adjusts the point light, and none is set; give --light or --condition first.");
+    return *s.perturb.illumination.light;
+  };
+  edit<double>(c, a, "--light-ambient", "The point light's ambient part, 0..1 (default 0.3)",
+               [lit](S& s, const double& v) { lit(s, "--light-ambient").ambient = v; });
+  edit<double>(c, a, "--light-intensity",
+               "The point light's irradiance at its reference distance (by default the desired distance), "
+               "relative to the unlit albedo (default 1)",
+               [lit](S& s, const double& v) { lit(s, "--light-intensity").intensity = v; });
+  edit<std::string>(c, a, "--specular", "A glossy material ks,shininess (Blinn-Phong; ks in [0, 1]) under the point light",
+                    [lit](S& s, const std::string& v) {
+                      lit(s, "--specular");
+                      const auto [ks, n] = parseRealPair("--specular", v);
+                      s.perturb.illumination.material = sim::Material{ks, n};
+                    });
+  edit<double>(c, a, "--exposure-time",
+               "Motion blur: the shutter's open time in seconds; each frame averages --blur-subframes renders "
+               "along the camera's motion (0: sharp)",
+               [](S& s, const double& v) { s.perturb.blur.exposure_s = v; });
+  edit<int>(c, a, "--blur-subframes", "Renders averaged per blurred frame, 1..64 (default 8)",
+            [](S& s, const int& v) { s.perturb.blur.subframes = v; });
 }
 
 }  // namespace

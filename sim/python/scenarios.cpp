@@ -51,16 +51,76 @@ void bindPerturbations(py::module_& m) {
       .def("validate", &sim::SensorNoise::validate, "Raises ValueError naming the bad field.");
   copyable(n);
 
+  py::class_<sim::Material> mat(m, "Material", "Blinn-Phong: ks in [0, 1] weighs the specular lobe, shininess > 0.");
+  mat.def(py::init<>(), "Lambertian (ks 0).")
+      .def(py::init([](double ks, double shininess) { return sim::Material{ks, shininess}; }), py::arg("ks"),
+           py::arg("shininess"), "A glossy material.")
+      .def_readwrite("ks", &sim::Material::ks, "Specular coefficient, 0..1.")
+      .def_readwrite("shininess", &sim::Material::shininess, "Blinn-Phong exponent, > 0.")
+      .def("validate", &sim::Material::validate, "Raises ValueError naming the bad field.");
+  copyable(mat);
+
+  py::class_<sim::PointLight> pl(m, "PointLight",
+                                 "A point light fixed to the camera (a ring light) or the world: Lambertian and "
+                                 "Blinn-Phong shading, E = intensity (reference_distance_m / r)^2 (docs/lighting.md).");
+  pl.def(py::init<>(), "A ring light at the camera centre, intensity 1, ambient 0.3.")
+      .def_property(
+          "attached", [](const sim::PointLight& l) { return std::string(sim::toString(l.attached)); },
+          [](sim::PointLight& l, const std::string& v) { l.attached = sim::parseLightAttachment(v); },
+          "'camera' or 'world'.")
+      .def_readwrite("position", &sim::PointLight::position, "Metres, in the camera or the world frame.")
+      .def_readwrite("intensity", &sim::PointLight::intensity, "E at the reference distance, relative to the albedo.")
+      .def_readwrite("ambient", &sim::PointLight::ambient, "0..1: the part no direct light reaches.")
+      .def_readwrite("reference_distance_m", &sim::PointLight::reference_distance_m,
+                     "Metres; 0: the desired camera's distance in a closed-loop run, 1 m elsewhere.")
+      .def("validate", &sim::PointLight::validate, "Raises ValueError naming the bad field.");
+  copyable(pl);
+
+  py::class_<sim::ShadowDisc> sd(m, "ShadowDisc",
+                                 "A disc (world frame) that blocks the point light from start_iteration on; its "
+                                 "shadow is drawn, the disc is not.");
+  sd.def(py::init<>(), "None (radius 0).")
+      .def_readwrite("centre", &sim::ShadowDisc::centre, "Metres, world frame.")
+      .def_readwrite("normal", &sim::ShadowDisc::normal, "Its normal, world frame.")
+      .def_readwrite("radius_m", &sim::ShadowDisc::radius_m, "Metres, > 0.")
+      .def_readwrite("start_iteration", &sim::ShadowDisc::start_iteration, "The iteration its shadow falls at.")
+      .def("validate", &sim::ShadowDisc::validate, "Raises ValueError naming the bad field.");
+  copyable(sd);
+
+  py::class_<sim::Illumination> il(m, "Illumination",
+                                   "What the renderer is lit by beyond the scene's own light: a point light, a "
+                                   "material for every surface, a shadow disc (each None when absent).");
+  il.def(py::init<>(), "None.")
+      .def_readwrite("light", &sim::Illumination::light, "A PointLight or None.")
+      .def_readwrite("material", &sim::Illumination::material, "A Material or None.")
+      .def_readwrite("shadow", &sim::Illumination::shadow, "A ShadowDisc or None.")
+      .def("any", &sim::Illumination::any, "Whether any is set.")
+      .def("validate", &sim::Illumination::validate, "Raises ValueError naming the bad value.");
+  copyable(il);
+
+  py::class_<sim::MotionBlur> mb(m, "MotionBlur",
+                                 "Each frame averages subframes renders along the camera's last motion over an "
+                                 "exposure of exposure_s seconds (0: sharp).");
+  mb.def(py::init<>(), "None (exposure 0).")
+      .def_readwrite("exposure_s", &sim::MotionBlur::exposure_s, "Seconds, >= 0.")
+      .def_readwrite("subframes", &sim::MotionBlur::subframes, "Renders averaged, 1..64.")
+      .def("active", &sim::MotionBlur::active, "Whether it blurs.")
+      .def("validate", &sim::MotionBlur::validate, "Raises ValueError naming the bad field.");
+  copyable(mb);
+
   py::class_<sim::Perturbations> p(m, "Perturbations", "What the world does to the current images.");
   p.def(py::init<>(), "None.")
       .def_readwrite("occluder", &sim::Perturbations::occluder, "The Occluder.")
       .def_readwrite("lighting", &sim::Perturbations::lighting, "The Lighting change.")
       .def_readwrite("noise", &sim::Perturbations::noise, "The SensorNoise.")
-      .def("any", &sim::Perturbations::any, "Whether any is active.")
+      .def_readwrite("illumination", &sim::Perturbations::illumination,
+                     "The Illumination of every render, the desired one included.")
+      .def_readwrite("blur", &sim::Perturbations::blur, "The MotionBlur.")
+      .def("any", &sim::Perturbations::any, "Whether the occluder, the lighting change or the noise is active.")
       .def("validate", &sim::Perturbations::validate, "Raises ValueError naming the bad value.");
   copyable(p);
 
-  m.def("condition_names", &sim::conditionNames, "The study conditions: nominal, occlusion, exposure, lighting, noise.");
+  m.def("condition_names", &sim::conditionNames, "The study conditions: nominal, occlusion, exposure, lighting, noise, ring-light, specular, shadow, blur.");
   m.def("condition_pairs", &sim::conditionPairs,
         "Every condition, then every pair that combines ('occlusion+lighting', ...).");
   m.def("describe_conditions", &sim::describeConditions, "One line per condition.");

@@ -15,7 +15,7 @@ struct Condition {
   const char* name;
   const char* part;
   const char* description;
-  void (*apply)(Perturbations&);
+  void (*apply)(Scenario&);
 };
 
 void exposure(Perturbations& p) {
@@ -25,23 +25,74 @@ void exposure(Perturbations& p) {
   p.lighting.start_iteration = 10;
 }
 
+// A ring light at the camera centre; its reference distance left at 0 is
+// the desired camera's distance ([ring-light], [falloff]), so the desired
+// view's centre keeps its unlit brightness.
+PointLight ringLight() {
+  PointLight l;
+  l.attached = LightAttachment::camera;
+  l.ambient = 0.3;
+  return l;
+}
+
+// A world light behind the desired camera's plane and to its right, and a
+// disc between it and the scene that, from iteration 10, throws a shadow
+// over a third of the view's half-height around a point right of the view
+// centre. Sizes are the desired view's (Z, the half-width and half-height it
+// sees on the plane), so the shadow looks alike on every scenario; the disc
+// stays far outside the view ([cast-shadow]).
+void shadow(Scenario& s) {
+  const Scene& sc = s.scene;
+  const double z = sc.distance_m, half_w = z * sc.camera.u0 / sc.camera.px, half_h = z * sc.camera.v0 / sc.camera.py;
+  PointLight l;
+  l.attached = LightAttachment::world;
+  l.position = Eigen::Vector3d(1.5 * z, 0, -1.5 * z);
+  l.ambient = 0.3;
+  // E = 1 / cos(incidence) at the view centre: the unlit brightness there.
+  l.reference_distance_m = l.position.norm();
+  l.intensity = l.position.norm() / (1.5 * z);
+  const Eigen::Vector3d target(0.3 * half_w, 0, 0);
+  ShadowDisc d;
+  d.centre = l.position + 0.6 * (target - l.position);
+  d.normal = target - l.position;
+  d.radius_m = 0.6 * 0.3 * half_h;
+  d.start_iteration = 10;
+  s.perturb.illumination = Illumination{l, std::nullopt, d};
+}
+
 const Condition kConditions[] = {
-    {"nominal", "", "no perturbation", [](Perturbations&) {}},
+    {"nominal", "", "no perturbation", [](Scenario&) {}},
     {"occlusion", "occluder",
      "a textured occluder of 15% of the image slides in from the right edge from iteration 10 (6 px per "
      "iteration, whole from iteration 31) and stays: the paper's experiment 4",
-     [](Perturbations& p) { p.occluder = paperOccluder(); }},
+     [](Scenario& s) { s.perturb.occluder = paperOccluder(); }},
     {"exposure", "lighting", "from iteration 10: a global exposure change, gain 1.2 and offset -10 grey levels",
-     exposure},
+     [](Scenario& s) { exposure(s.perturb); }},
     {"lighting", "lighting", "from iteration 10: gain 1.2, offset -10 grey levels and a 40-level gradient across the image",
-     [](Perturbations& p) {
-       exposure(p);
-       p.lighting.ramp = 40;
+     [](Scenario& s) {
+       exposure(s.perturb);
+       s.perturb.lighting.ramp = 40;
      }},
     {"noise", "noise", "Gaussian sensor noise of 4 grey levels on every frame",
-     [](Perturbations& p) {
-       p.noise = SensorNoise{};
-       p.noise.sigma = 4;
+     [](Scenario& s) {
+       s.perturb.noise = SensorNoise{};
+       s.perturb.noise.sigma = 4;
+     }},
+    {"ring-light", "light",
+     "a point light at the camera centre (ambient 0.3, Lambertian, inverse-square), the desired image recorded "
+     "under it: the shading moves with the camera",
+     [](Scenario& s) { s.perturb.illumination = Illumination{ringLight(), std::nullopt, std::nullopt}; }},
+    {"specular", "light",
+     "the ring light on a glossy scene (Blinn-Phong, ks 0.2, shininess 40): a highlight that follows the camera",
+     [](Scenario& s) { s.perturb.illumination = Illumination{ringLight(), Material{0.2, 40}, std::nullopt}; }},
+    {"shadow", "light",
+     "a world-fixed point light, and from iteration 10 the shadow of a disc held outside the view over part of "
+     "the scene",
+     shadow},
+    {"blur", "motion", "motion blur: each frame averages 8 renders over an exposure of half a sampling period",
+     [](Scenario& s) {
+       s.perturb.blur = MotionBlur{};
+       s.perturb.blur.exposure_s = 0.5 * s.loop.dt;
      }},
 };
 
@@ -106,8 +157,9 @@ std::vector<std::string> conditionPairs() {
 std::string describeConditions() {
   std::string s;
   for (const Condition& c : kConditions) s += std::string("  ") + c.name + ": " + c.description + "\n";
-  s += "  A+B (for example occlusion+lighting): both at once, when they perturb different parts (not exposure with "
-       "lighting); pairs: every condition and every such pair\n";
+  s += "  A+B (for example occlusion+lighting, noise+specular): both at once, when they perturb different parts "
+       "(not exposure with lighting, nor two of ring-light, specular and shadow); pairs: every condition and every "
+       "such pair\n";
   return s;
 }
 
@@ -135,7 +187,7 @@ std::vector<std::string> expandConditions(const std::vector<std::string>& names)
 void applyCondition(Scenario& s, const std::string& name) {
   const std::vector<const Condition*> ps = parts(name);
   s.perturb = Perturbations{};
-  for (const Condition* c : ps) c->apply(s.perturb);
+  for (const Condition* c : ps) c->apply(s);
 }
 
 }  // namespace histvs::sim

@@ -61,10 +61,18 @@ void SensorNoise::validate() const {
     detail::fail("The noise sigma must be in [0, 128] grey levels, got ", sigma, ".");
 }
 
+void MotionBlur::validate() const {
+  if (!(finite(exposure_s) && exposure_s >= 0 && exposure_s <= 10))
+    detail::fail("The exposure time must be in [0, 10] s, got ", exposure_s, ".");
+  if (subframes < 1 || subframes > 64) detail::fail("The motion blur's sub-frames must be in 1..64, got ", subframes, ".");
+}
+
 void Perturbations::validate() const {
   occluder.validate();
   lighting.validate();
   noise.validate();
+  illumination.validate();
+  blur.validate();
 }
 
 namespace {

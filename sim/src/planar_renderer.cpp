@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <vector>
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -349,12 +350,53 @@ Run scanline(const Homography& h, const CameraParameters& cam, const Sampler& te
   return {first, last};
 }
 
+// The light of one frame in the camera frame, where the samples' points are
+// Z d ([planar-shading]).
+struct Lit {
+  LightAt light{};
+  Material material;
+  Eigen::Vector3d normal{0, 0, 1};  // the plane's, on the camera's side
+  bool disc = false;
+  Eigen::Vector3d disc_centre{0, 0, 0}, disc_normal{0, 0, 1};
+  double disc_radius = 0;
+};
+
+Lit litFrame(const Illumination& il, const Homography& h, const Pose& cMo) {
+  Lit l;
+  l.light = resolveLight(*il.light, Pose::Identity(), cMo);
+  l.material = il.material.value_or(Material{});
+  l.normal = h.no > 0 ? Eigen::Vector3d(-h.n) : h.n;
+  if (il.shadow) {
+    l.disc = true;
+    l.disc_centre = cMo * il.shadow->centre;
+    l.disc_normal = cMo.linear() * il.shadow->normal.normalized();
+    l.disc_radius = il.shadow->radius_m;
+  }
+  return l;
+}
+
+// Shades samples [first, last) of a line at image points (u_first + m du,
+// v) in place: their albedo in `grey` becomes the lit grey level.
+void shadeRun(const Lit& l, const Homography& h, const CameraParameters& cam, double v, double u_first, double du,
+              int first, int last, double* grey) {
+  const double y = (v - cam.v0) / cam.py;
+  const Eigen::Vector3d eye(0, 0, 0);
+  for (int m = first; m < last; ++m) {
+    const Eigen::Vector3d d((u_first + m * du - cam.u0) / cam.px, y, 1.0);
+    const Eigen::Vector3d p = (h.no / h.n.dot(d)) * d;
+    const bool lit = !l.disc || !discBlocks(l.disc_centre, l.disc_normal, l.disc_radius, p, l.light.position);
+    const Shade s = shade(l.light, l.material, p, l.normal, eye, lit);
+    grey[m] = grey[m] * s.diffuse + s.specular;
+  }
+}
+
 inline std::uint8_t toGrey(double g) { return static_cast<std::uint8_t>(std::lround(std::clamp(g, 0.0, 255.0))); }
 
 // One 8-bit texture seen through the homography into `image`, with the
 // depth and the uncovered count of the pixel centres.
+// `lit` null: the albedo, as without a light.
 void renderTexture(const cv::Mat& texture, const Homography& h, const CameraParameters& cam, int width, int height,
-                   const RenderOptions& options, cv::Mat& image, cv::Mat& depth, long& uncovered) {
+                   const RenderOptions& options, const Lit* lit, cv::Mat& image, cv::Mat& depth, long& uncovered) {
   image.create(height, width, CV_8UC1);
   depth.create(height, width, CV_32FC1);
   const Sampler tex(texture);
@@ -365,7 +407,7 @@ void renderTexture(const cv::Mat& texture, const Homography& h, const CameraPara
   // same image.
   auto rows = [&](int v0, int v1) {
     // The grey levels of a line of supersamples.
-    std::vector<double> grey(k > 1 ? static_cast<std::size_t>(width) * k : 0);
+    std::vector<double> grey(k > 1 || lit ? static_cast<std::size_t>(width) * k : 0);
     // k x k supersampling: per pixel, the background k^2 times plus, for each
     // sample that sees the texture, its grey minus the background.
     std::vector<double> acc(k > 1 ? width : 0);
@@ -382,14 +424,21 @@ void renderTexture(const cv::Mat& texture, const Homography& h, const CameraPara
       if (k == 1) {
         std::fill(irow, irow + run.first, background);
         std::fill(irow + run.last, irow + width, background);
+        if (lit) {
+          // The albedo unrounded, then shaded: one more pass over the run.
+          scanline<false>(h, cam, tex, v, 0.0, 1.0, width, {nullptr, nullptr, grey.data()});
+          shadeRun(*lit, h, cam, v, 0.0, 1.0, run.first, run.last, grey.data());
+          for (int m = run.first; m < run.last; ++m) irow[m] = toGrey(grey[m]);
+        }
         continue;
       }
       std::fill(acc.begin(), acc.end(), static_cast<double>(k * k * options.background));
       // Sample (i, j) of pixel (u, v) is at (u + (i + 1/2) / k - 1/2, v + (j + 1/2) / k - 1/2):
       // sample m = k u + i of a sample row sits at m / k + (1/2) / k - 1/2.
       for (int j = 0; j < k; ++j) {
-        const Run sub = scanline<false>(h, cam, tex, v + (j + 0.5) / k - 0.5, 0.5 / k - 0.5, 1.0 / k, width * k,
-                                        {nullptr, nullptr, grey.data()});
+        const double vj = v + (j + 0.5) / k - 0.5;
+        const Run sub = scanline<false>(h, cam, tex, vj, 0.5 / k - 0.5, 1.0 / k, width * k, {nullptr, nullptr, grey.data()});
+        if (lit) shadeRun(*lit, h, cam, vj, 0.5 / k - 0.5, 1.0 / k, sub.first, sub.last, grey.data());
         for (int m = sub.first; m < sub.last; ++m) acc[m / k] += grey[m] - options.background;
       }
       for (int u = 0; u < width; ++u) irow[u] = toGrey(acc[u] / (k * k));
@@ -414,21 +463,30 @@ void renderTexture(const cv::Mat& texture, const Homography& h, const CameraPara
 
 void renderPlanar(const PlanarScene& scene, const Pose& cMo, const CameraParameters& cam, int width, int height,
                   const RenderOptions& options, Rendering& out) {
+  renderPlanar(scene, cMo, cam, width, height, options, Illumination{}, out);
+}
+
+void renderPlanar(const PlanarScene& scene, const Pose& cMo, const CameraParameters& cam, int width, int height,
+                  const RenderOptions& options, const Illumination& illumination, Rendering& out) {
+  illumination.validate();
   scene.validate();
   cam.validate();
   options.validate();
   if (width <= 0 || height <= 0) detail::fail("Image size must be positive, got ", width, " x ", height, ".");
   if (!cMo.matrix().allFinite()) detail::fail("The camera pose is not finite.");
   const Homography h = homography(scene, cMo);
+  std::optional<Lit> lit;
+  if (illumination.light) lit = litFrame(illumination, h, cMo);
+  const Lit* l = lit ? &*lit : nullptr;
   if (!scene.isColour()) {
     for (cv::Mat& c : out.colour) c.release();
-    renderTexture(scene.texture, h, cam, width, height, options, out.image, out.depth, out.uncovered);
+    renderTexture(scene.texture, h, cam, width, height, options, l, out.image, out.depth, out.uncovered);
     return;
   }
   // Each plane is drawn as a grey texture is; the depth and coverage of
   // the pixel centres are the same for all three.
   for (std::size_t c = 0; c < 3; ++c)
-    renderTexture(scene.colour[c], h, cam, width, height, options, out.colour[c], out.depth, out.uncovered);
+    renderTexture(scene.colour[c], h, cam, width, height, options, l, out.colour[c], out.depth, out.uncovered);
   lumaOf(out.colour, out.image);
 }
 
@@ -439,7 +497,12 @@ PlanarRenderer::PlanarRenderer(PlanarScene scene, RenderOptions options)
 }
 
 void PlanarRenderer::render(const Pose& cMo, const CameraParameters& camera, int width, int height, Rendering& out) {
-  renderPlanar(scene_, cMo, camera, width, height, options_, out);
+  renderPlanar(scene_, cMo, camera, width, height, options_, illumination_, out);
+}
+
+void PlanarRenderer::setIllumination(const Illumination& illumination) {
+  illumination.validate();
+  illumination_ = illumination;
 }
 
 std::string PlanarRenderer::describe() const {

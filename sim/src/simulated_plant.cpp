@@ -1,6 +1,10 @@
 #include "histvs_sim/simulated_plant.hpp"
 
+#include <array>
+#include <cstdint>
 #include <limits>
+
+#include <opencv2/core.hpp>
 
 #include "histvs/error.hpp"
 #include "histvs/opencv_interop.hpp"
@@ -27,14 +31,64 @@ SimulatedPlant::SimulatedPlant(std::unique_ptr<SceneRenderer> renderer, const Ca
     detail::fail("Constant depth Z must be finite and positive, got ", constant_z, ".");
 }
 
+void SimulatedPlant::illuminate() {
+  Illumination il = perturbations_.illumination;
+  if (!il.any()) return;
+  if (il.light && il.light->reference_distance_m == 0) il.light->reference_distance_m = cdMo_.translation().norm();
+  if (il.shadow && frames_ < il.shadow->start_iteration) il.shadow.reset();
+  renderer_->setIllumination(il);
+}
+
 const Rendering& SimulatedPlant::renderAt(const Pose& cMo) {
+  illuminate();
   renderer_->render(cMo, camera_, width_, height_, rendering_);
   markNothingSeen(rendering_);
   return rendering_;
 }
 
+void SimulatedPlant::blurredImage(const MotionBlur& blur, Rendering& out) {
+  blur.validate();
+  illuminate();
+  const int k = blur.subframes;
+  std::array<cv::Mat, 4> sums;  // grey, or R, G, B
+  bool colour = false;
+  for (int j = 0; j < k; ++j) {
+    const double tau = blur.exposure_s * (1 - (j + 0.5) / k);
+    const Vector6d back = last_dt_ > 0 ? Vector6d(-last_motion_ * (tau / last_dt_)) : Vector6d::Zero();
+    renderer_->render((wMc_ * expSE3(back)).inverse(), camera_, width_, height_, subframe_);
+    colour = !subframe_.colour[0].empty();
+    for (std::size_t c = 0; c < (colour ? 3u : 1u); ++c) {
+      const cv::Mat& plane = colour ? subframe_.colour[c] : subframe_.image;
+      if (j == 0) sums[c] = cv::Mat::zeros(height_, width_, CV_32SC1);
+      cv::add(sums[c], plane, sums[c], cv::noArray(), CV_32S);
+    }
+  }
+  // The rounded mean: (sum + k / 2) / k in integers.
+  auto mean = [&](const cv::Mat& sum, cv::Mat& plane) {
+    plane.create(height_, width_, CV_8UC1);
+    for (int v = 0; v < height_; ++v) {
+      const std::int32_t* s = sum.ptr<std::int32_t>(v);
+      std::uint8_t* p = plane.ptr<std::uint8_t>(v);
+      for (int u = 0; u < width_; ++u) p[u] = static_cast<std::uint8_t>((s[u] + k / 2) / k);
+    }
+  };
+  if (colour) {
+    for (std::size_t c = 0; c < 3; ++c) mean(sums[c], out.colour[c]);
+    lumaOf(out.colour, out.image);
+  } else {
+    for (cv::Mat& c : out.colour) c.release();
+    mean(sums[0], out.image);
+  }
+}
+
 Frame SimulatedPlant::observe() {
   renderAt(cMo());
+  if (perturbations_.blur.active()) {
+    blurredImage(perturbations_.blur, blurred_);
+    blurred_.image.copyTo(rendering_.image);
+    for (std::size_t c = 0; c < 3; ++c)
+      if (!blurred_.colour[c].empty()) blurred_.colour[c].copyTo(rendering_.colour[c]);
+  }
   const bool colour = !rendering_.colour[0].empty();
   if (perturbations_.any()) {
     if (colour) {
@@ -66,6 +120,10 @@ void SimulatedPlant::setRobot(const RobotOptions& r) { robot_ = SimulatedRobot(r
 void SimulatedPlant::actuate(const Vector6d& v, double dt) {
   if (!v.allFinite()) detail::fail("The velocity is not finite.");
   const Pose motion = robot_.advance(v, dt);
+  if (perturbations_.blur.active()) {
+    last_motion_ = logSE3(motion);
+    last_dt_ = dt;
+  }
   travel_m_ += motion.translation().norm();
   wMc_ = wMc_ * motion;
 }

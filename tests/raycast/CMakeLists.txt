@@ -8,6 +8,7 @@ add_executable(histvs_raycast_tests
   solid_geometry_test.cpp
   relief_and_mesh_test.cpp
   shading_and_threads_test.cpp
+  point_light_test.cpp
   scene_loader_test.cpp
   embree_error_test.cpp)
 target_include_directories(histvs_raycast_tests PRIVATE ${PROJECT_SOURCE_DIR}/sim/src/raycast)

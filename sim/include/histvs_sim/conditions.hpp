@@ -3,7 +3,8 @@
 // compare --conditions, histvs servo --condition): what the world does to
 // the current images while the servo runs (perturbation.hpp), the same for
 // every method and draw. Conditions that perturb different parts (the
-// occluder, the lighting, the sensor noise) combine: "occlusion+lighting".
+// occluder, the lighting, the sensor noise, the light source, the motion)
+// combine: "occlusion+lighting", "noise+specular".
 #include <string>
 #include <vector>
 
@@ -11,7 +12,8 @@
 
 namespace histvs::sim {
 
-// nominal, occlusion, exposure, lighting, noise.
+// nominal, occlusion, exposure, lighting, noise, ring-light, specular,
+// shadow, blur.
 std::vector<std::string> conditionNames();
 // Every condition, then every pair that combines ("occlusion+exposure", ...):
 // what --conditions pairs expands to.
@@ -25,7 +27,8 @@ std::string describeConditions();
 // "occlusion+lighting"), so that a study lists each combination once;
 // throws InvalidArgument as applyCondition does.
 std::string canonicalCondition(const std::string& name);
-// Sets s.perturb for the condition or combination (replacing what it held);
+// Sets s.perturb for the condition or combination (replacing what it held),
+// sized to s's scene and period (shadow, blur);
 // throws InvalidArgument on an unknown name, a part named twice, nominal
 // combined, or two parts that set the same perturbation.
 void applyCondition(Scenario& s, const std::string& name);

@@ -1,13 +1,16 @@
 #pragma once
 // What the world does to the images that the servo's model leaves out: an
-// occluder that enters the view, a change of lighting, sensor noise. Each
-// is applied to the rendered current image from a chosen iteration on
+// occluder that enters the view, a change of lighting, sensor noise, a
+// point light and its shadows, motion blur. The first three are
+// applied to the rendered current image from a chosen iteration on
 // (never to the desired image, recorded beforehand), deterministically for
 // a seed, so that a study's runs repeat bit for bit. The order is physical:
 // the occluder is an object in the scene, the light falls on it too, the
 // sensor adds noise, and the result is quantised to 8 bits (rounded and
 // clamped to 0..255).
 #include <opencv2/core/mat.hpp>
+
+#include "histvs_sim/shading.hpp"
 
 namespace histvs::sim {
 
@@ -51,10 +54,28 @@ struct SensorNoise {
   void validate() const;
 };
 
+// The shutter stays open `exposure_s` seconds before each frame is read,
+// while the camera moves: the frame averages `subframes` renders at poses
+// spread over the exposure along the camera's last motion (docs/lighting.md
+// [motion-blur]). 0: a sharp image.
+struct MotionBlur {
+  double exposure_s = 0;
+  int subframes = 8;
+  bool active() const { return exposure_s > 0; }
+  void validate() const;
+};
+
+// The first three act on the rendered image (applyPerturbations); the
+// illumination is given to the renderer, which lights the desired image
+// too (the scene is lit, the world's light is no pixel operation); the blur
+// is the plant's, which renders the sub-frames.
 struct Perturbations {
   Occluder occluder;
   Lighting lighting;
   SensorNoise noise;
+  Illumination illumination;
+  MotionBlur blur;
+  // Whether applyPerturbations has anything to do.
   bool any() const { return occluder.area_fraction > 0 || lighting.active() || noise.sigma > 0; }
   // Throws InvalidArgument naming the bad value.
   void validate() const;

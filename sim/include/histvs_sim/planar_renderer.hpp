@@ -7,6 +7,10 @@
 // behind the camera, or runs parallel to it, as when the plane is seen
 // edge-on) take the grey level `background` and depth 0, and are counted in
 // `uncovered`: an honest picture of an empty view, never a crash.
+//
+// Under a point light (shading.hpp) each sample is shaded analytically from
+// its 3D point on the plane and the plane's normal (docs/lighting.md
+// [planar-shading]); without one the albedo is drawn as it always was.
 #include <opencv2/core/mat.hpp>
 
 #include "histvs/camera.hpp"
@@ -27,6 +31,10 @@ struct RenderOptions {
 // frame). Reuses the buffers of `out` when their size fits.
 void renderPlanar(const PlanarScene& scene, const Pose& cMo, const CameraParameters& camera, int width, int height,
                   const RenderOptions& options, Rendering& out);
+// The same lit by `illumination` (its material is the plane's; the disc,
+// if any, casts its shadow). An empty one gives renderPlanar's image above.
+void renderPlanar(const PlanarScene& scene, const Pose& cMo, const CameraParameters& camera, int width, int height,
+                  const RenderOptions& options, const Illumination& illumination, Rendering& out);
 
 // renderPlanar behind the SceneRenderer interface.
 class PlanarRenderer : public SceneRenderer {
@@ -35,11 +43,13 @@ class PlanarRenderer : public SceneRenderer {
   explicit PlanarRenderer(PlanarScene scene, RenderOptions options = {});
   void render(const Pose& cMo, const CameraParameters& camera, int width, int height, Rendering& out) override;
   std::string describe() const override;
+  void setIllumination(const Illumination& illumination) override;
   const PlanarScene& scene() const { return scene_; }
 
  private:
   PlanarScene scene_;
   RenderOptions options_;
+  Illumination illumination_;
 };
 
 }  // namespace histvs::sim

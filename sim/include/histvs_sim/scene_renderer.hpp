@@ -10,6 +10,7 @@
 
 #include "histvs/camera.hpp"
 #include "histvs/pose.hpp"
+#include "histvs_sim/shading.hpp"
 
 namespace histvs::sim {
 
@@ -27,10 +28,16 @@ class SceneRenderer {
   virtual ~SceneRenderer() = default;
   // The image and exact depth seen by a camera at pose cMo (the scene's
   // frame in the camera frame). May reuse the buffers of `out`; the result
-  // depends on the arguments only, never on earlier calls.
+  // depends on the arguments and the illumination set, never on earlier
+  // renders.
   virtual void render(const Pose& cMo, const CameraParameters& camera, int width, int height, Rendering& out) = 0;
   // One line for reports: the renderer and its scene.
   virtual std::string describe() const = 0;
+  // The light the following renders add to the scene's (shading.hpp): a
+  // point light, a material and a shadow disc, drawn whenever given (the
+  // plant gives the disc from its start iteration on). Throws
+  // InvalidArgument on a bad one.
+  virtual void setIllumination(const Illumination& illumination) = 0;
 };
 
 }  // namespace histvs::sim

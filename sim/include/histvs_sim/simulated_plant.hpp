@@ -27,8 +27,14 @@ class SimulatedPlant : public Plant {
 
   // The frame at the current pose, perturbed as set (the n-th call is
   // iteration n); where the view sees nothing, the depth map holds +inf.
+  // Under motion blur its image averages the sub-frames (blurredImage), its
+  // depth is the current pose's.
   Frame observe() override;
-  // Occluder, lighting and noise for the frames observe() returns from now on.
+  // Occluder, lighting, noise and blur for the frames observe() returns from
+  // now on, and the illumination of every render (renderAt too): a point
+  // light whose reference distance is 0 takes the desired camera's distance
+  // to the scene's origin ([falloff]); the shadow disc falls from its start
+  // iteration on.
   void setPerturbations(const Perturbations& p);
   // The robot that applies the velocities from now on (ideal by default).
   void setRobot(const RobotOptions& r);
@@ -47,6 +53,13 @@ class SimulatedPlant : public Plant {
   // (docs/derivation.md [no-surface-depth]).
   const Rendering& renderAt(const Pose& cMo);
   const Rendering& last() const { return rendering_; }
+  // What a shutter open for `blur.exposure_s` before now records
+  // ([motion-blur]): the average, rounded, of `blur.subframes` renders at
+  // wMc exp(-xi tau_j / dt), tau_j = T (1 - (j + 1/2) / k), with xi the log
+  // of the camera's last motion over its period dt (zero before the first).
+  // Written to `out` (its colour planes for a colour scene, the image their
+  // luma).
+  void blurredImage(const MotionBlur& blur, Rendering& out);
   const SceneRenderer& renderer() const { return *renderer_; }
 
  private:
@@ -62,6 +75,12 @@ class SimulatedPlant : public Plant {
   double travel_m_ = 0;
   cv::Mat occluder_face_;
   int frames_ = 0;
+  // The log of the last period's motion and the period (blur).
+  Vector6d last_motion_ = Vector6d::Zero();
+  double last_dt_ = 0;
+  Rendering subframe_, blurred_;
+  // Gives the renderer the illumination of frame `frames_`.
+  void illuminate();
 };
 
 }  // namespace histvs::sim

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 
 #include "exact_hit.hpp"
 #include "histvs/error.hpp"
@@ -38,6 +39,12 @@ struct Frame {
   const CameraParameters& camera;
   Eigen::Matrix3d world_from_camera;
   Eigen::Vector3d origin;  // camera centre, world frame
+  // The point light of this frame in the world frame, in place of the
+  // scene's directional one; the material every surface takes, if any; the
+  // disc whose shadow falls on the scene, if any (normal unit).
+  std::optional<LightAt> point = std::nullopt;
+  const Material* material = nullptr;
+  std::optional<ShadowDisc> disc = std::nullopt;
 };
 
 struct Tile {
@@ -53,14 +60,63 @@ struct Sample {
   std::array<double, 3> rgb{};
 };
 
-// What the light makes of an albedo at the hit: 1 without a light.
-double lighting(const Frame& f, const SurfaceData& s, const ExactHit& h, const Eigen::Vector3d& dir) {
-  if (!f.scene.light) return 1;
-  // The side of the surface the camera sees is the lit or the shaded one.
+// The world normal at the hit on the side the camera sees: the lit or the
+// shaded one.
+Eigen::Vector3d seenNormal(const SurfaceData& s, const ExactHit& h, const Eigen::Vector3d& dir) {
   Eigen::Vector3d n = s.world_from_surface.linear() * h.n;
   if (n.dot(dir) > 0) n = -n;
+  return n;
+}
+
+// What the directional light makes of an albedo at the hit: 1 without one.
+double lighting(const Frame& f, const Eigen::Vector3d& n) {
+  if (!f.scene.light) return 1;
   const DirectionalLight& l = *f.scene.light;
   return l.ambient + (1 - l.ambient) * std::max(0.0, n.dot(l.towards_light));
+}
+
+// Shadow rays start this far off the surface along its normal, so that they
+// do not meet the surface they leave (Embree's triangles are single
+// precision, the hit is exact): far above that error, far below a texel.
+double shadowOffset(const Eigen::Vector3d& p) { return 1e-5 * (1 + p.norm()); }
+
+// Which of the n hits see the point light ([cast-shadow]): one occlusion ray
+// per hit that faces the light, cast as one stream, then the disc.
+void shadows(const Frame& f, unsigned n, const std::array<bool, kTileRays>& hit,
+             const std::array<Eigen::Vector3d, kTileRays>& points, const std::array<Eigen::Vector3d, kTileRays>& normals,
+             std::array<bool, kTileRays>& lit) {
+  std::array<RTCRay, kTileRays> rays;
+  std::array<unsigned, kTileRays> index;
+  unsigned m = 0;
+  const Eigen::Vector3d& light = f.point->position;
+  for (unsigned i = 0; i < n; ++i) {
+    lit[i] = false;
+    if (!hit[i] || !(normals[i].dot(light - points[i]) > 0)) continue;
+    if (f.disc && discBlocks(f.disc->centre, f.disc->normal, f.disc->radius_m, points[i], light)) continue;
+    const Eigen::Vector3d o = points[i] + shadowOffset(points[i]) * normals[i];
+    const Eigen::Vector3d d = light - o;  // t in (0, 1) spans the segment to the light
+    RTCRay& r = rays[m];
+    r.org_x = static_cast<float>(o.x());
+    r.org_y = static_cast<float>(o.y());
+    r.org_z = static_cast<float>(o.z());
+    r.tnear = 0;
+    r.dir_x = static_cast<float>(d.x());
+    r.dir_y = static_cast<float>(d.y());
+    r.dir_z = static_cast<float>(d.z());
+    r.time = 0;
+    r.tfar = 1.0f - 1e-6f;
+    r.mask = ~0u;
+    r.id = m;
+    r.flags = 0;
+    index[m++] = i;
+  }
+  if (m == 0) return;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  rtcOccluded1M(f.scene.scene.get(), &context, rays.data(), m, sizeof(RTCRay));
+  embree::throwIfError("casting shadow rays");
+  // Embree sets tfar to -inf on an occluded ray.
+  for (unsigned j = 0; j < m; ++j) lit[index[j]] = rays[j].tfar >= 0;
 }
 
 // Casts the rays through (u + du, v + dv) for every pixel of the tile and
@@ -100,19 +156,33 @@ void castTile(const Frame& f, const Tile& t, double du, double dv, bool colour, 
   context.directions = dirs.data();
   rtcIntersect1M(f.scene.scene.get(), &context.base, rays.data(), n, sizeof(RTCRayHit));
   embree::throwIfError("casting primary rays");
+  std::array<ExactHit, kTileRays> hits;
+  std::array<bool, kTileRays> hit{};
+  std::array<Eigen::Vector3d, kTileRays> points, normals;
+  for (unsigned i = 0; i < n; ++i) {
+    hit[i] = rays[i].hit.geomID != RTC_INVALID_GEOMETRY_ID;
+    if (!hit[i]) continue;
+    const SurfaceData& s = f.scene.surfaces[rays[i].hit.geomID];
+    exactHit(s, rays[i].hit.primID, f.origin, dirs[i], rays[i].ray.tfar, hits[i]);
+    normals[i] = seenNormal(s, hits[i], dirs[i]);
+    points[i] = f.origin + hits[i].t * dirs[i];
+  }
+  std::array<bool, kTileRays> lit;
+  if (f.point) shadows(f, n, hit, points, normals, lit);
   for (unsigned i = 0; i < n; ++i) {
     Sample smp;
-    if (rays[i].hit.geomID != RTC_INVALID_GEOMETRY_ID) {
+    if (hit[i]) {
       const SurfaceData& s = f.scene.surfaces[rays[i].hit.geomID];
-      ExactHit h;
-      exactHit(s, rays[i].hit.primID, f.origin, dirs[i], rays[i].ray.tfar, h);
-      const double light = lighting(f, s, h, dirs[i]);
+      const ExactHit& h = hits[i];
+      const Shade sh = f.point ? shade(*f.point, f.material ? *f.material : s.material, points[i], normals[i], f.origin,
+                                       lit[i])
+                               : Shade{lighting(f, normals[i]), 0};
       smp.surface = &s;
       smp.depth = h.t;
       if (colour) {
-        for (std::size_t c = 0; c < 3; ++c) smp.rgb[c] = albedo(s, (*s.colour)[c], h) * light;
+        for (std::size_t c = 0; c < 3; ++c) smp.rgb[c] = albedo(s, (*s.colour)[c], h) * sh.diffuse + sh.specular;
       } else {
-        smp.grey = albedo(s, h) * light;
+        smp.grey = albedo(s, h) * sh.diffuse + sh.specular;
       }
     }
     sink(i, smp);
@@ -165,6 +235,12 @@ long renderTile(const Frame& f, const Tile& t, const RaycastOptions& o, RaycastR
 
 void renderRaycast(const RaycastScene& scene, const Pose& cMo, const CameraParameters& camera, int width, int height,
                    const RaycastOptions& options, RaycastRendering& out) {
+  renderRaycast(scene, cMo, camera, width, height, options, Illumination{}, out);
+}
+
+void renderRaycast(const RaycastScene& scene, const Pose& cMo, const CameraParameters& camera, int width, int height,
+                   const RaycastOptions& options, const Illumination& illumination, RaycastRendering& out) {
+  illumination.validate();
   camera.validate();
   options.validate();
   if (width <= 0 || height <= 0) detail::fail("Image size must be positive, got ", width, " x ", height, ".");
@@ -182,7 +258,14 @@ void renderRaycast(const RaycastScene& scene, const Pose& cMo, const CameraParam
   out.rays = static_cast<long>(width) * height * (k * k + (k % 2 == 0 ? 1 : 0));
 
   const Pose wMc = cMo.inverse();
-  const Frame frame{scene.impl(), camera, wMc.linear(), wMc.translation()};
+  Frame frame{scene.impl(), camera, wMc.linear(), wMc.translation()};
+  const std::optional<PointLight>& point = illumination.light ? illumination.light : scene.description().point_light;
+  if (point) frame.point = resolveLight(*point, wMc, Pose::Identity());
+  if (illumination.material) frame.material = &*illumination.material;
+  if (illumination.shadow) {
+    frame.disc = illumination.shadow;
+    frame.disc->normal.normalize();
+  }
   const int tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
   std::atomic<long> uncovered = 0;
   const int threads = options.threads > 0 ? options.threads : std::clamp(tbb::info::default_concurrency(), 1, 256);
@@ -201,11 +284,16 @@ RaycastRenderer::RaycastRenderer(std::shared_ptr<const RaycastScene> scene, Rayc
 }
 
 void RaycastRenderer::render(const Pose& cMo, const CameraParameters& camera, int width, int height, Rendering& out) {
-  renderRaycast(*scene_, cMo, camera, width, height, options_, last_);
+  renderRaycast(*scene_, cMo, camera, width, height, options_, illumination_, last_);
   out.image = last_.image;
   out.colour = last_.colour;
   out.depth = last_.depth;
   out.uncovered = last_.uncovered;
+}
+
+void RaycastRenderer::setIllumination(const Illumination& illumination) {
+  illumination.validate();
+  illumination_ = illumination;
 }
 
 std::string RaycastRenderer::describe() const {

@@ -189,6 +189,7 @@ RaycastScene::RaycastScene(const SceneDescription& description, int threads) : i
     s.amplitude = d.amplitude_m;
     s.wavenumber = 2 * std::numbers::pi * d.frequency_per_m;
     s.mapping = d.texture.mapping;
+    s.material = d.material;
     try {
       s.texture = textures.get(d.texture);
       s.colour = textures.colour(d.texture);

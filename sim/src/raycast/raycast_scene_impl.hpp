@@ -32,6 +32,7 @@ struct SurfaceData {
   std::shared_ptr<const std::array<cv::Mat, 3>> colour;
   TextureMapping mapping = TextureMapping::uv;
   double texels_per_m = 0;  // planar and triplanar: texture width / scale
+  Material material;
 };
 
 struct RaycastScene::Impl {

@@ -87,6 +87,7 @@ void Surface::validate() const {
   }
   try {
     texture.validate();
+    material.validate();
   } catch (const InvalidArgument& e) {
     detail::fail(who, ": ", e.what());
   }
@@ -107,6 +108,8 @@ void SceneDescription::validate() const {
     }
   }
   if (light) light->validate();
+  if (point_light) point_light->validate();
+  if (light && point_light) detail::fail("A scene has one light: a directional or a point light, got both.");
 }
 
 }  // namespace histvs::sim

@@ -1,8 +1,13 @@
 // The YAML scene format, version 1 (docs/scene-format.md has the details).
 //
 //   light:                          # optional; without it, albedo only
-//     towards: [0.3, -0.5, -1]      # world direction to the light
+//     kind: directional             # directional (default) | point
+//     towards: [0.3, -0.5, -1]      # directional: world direction to the light
 //     ambient: 0.3                  # 0..1
+//     attached: camera              # point: camera | world
+//     position: [0, 0, 0]           # point: metres in that frame (required for world)
+//     intensity: 1                  # point: E at the reference distance
+//     reference_distance: 0.2       # point: metres, optional (docs/lighting.md [falloff])
 //   surfaces:
 //     - kind: plane                 # plane | box | sphere | heightfield | mesh
 //       name: floor                 # optional, for messages
@@ -23,6 +28,7 @@
 //         height: 480               # procedural, optional
 //         mapping: uv               # uv | planar | triplanar, optional
 //         scale: 0.36               # planar and triplanar only: metres per image width
+//       material: {ks: 0.2, shininess: 40}  # optional, under a point light
 //
 // Keys that do not apply to a surface's kind are errors, not silently
 // ignored, so that a typo never renders a different scene than intended.
@@ -58,7 +64,7 @@ class Parser {
     if (!surfaces.IsSequence()) fail(surfaces, "surfaces", "expected a list of surfaces");
     for (std::size_t i = 0; i < surfaces.size(); ++i)
       d.surfaces.push_back(surface(surfaces[i], "surfaces[" + std::to_string(i) + "]", static_cast<int>(i)));
-    if (const YAML::Node light = root["light"]) d.light = directionalLight(light);
+    if (const YAML::Node l = root["light"]) light(l, d);
     return d;
   }
 
@@ -162,19 +168,19 @@ class Parser {
     std::vector<std::string_view> keys;
     if (k == "plane") {
       s.kind = SurfaceKind::plane;
-      keys = {"kind", "name", "id", "pose", "texture", "size"};
+      keys = {"kind", "name", "id", "pose", "texture", "material", "size"};
     } else if (k == "box") {
       s.kind = SurfaceKind::box;
-      keys = {"kind", "name", "id", "pose", "texture", "size"};
+      keys = {"kind", "name", "id", "pose", "texture", "material", "size"};
     } else if (k == "sphere") {
       s.kind = SurfaceKind::sphere;
-      keys = {"kind", "name", "id", "pose", "texture", "radius"};
+      keys = {"kind", "name", "id", "pose", "texture", "material", "radius"};
     } else if (k == "heightfield") {
       s.kind = SurfaceKind::heightfield;
-      keys = {"kind", "name", "id", "pose", "texture", "size", "amplitude", "frequency", "cells_per_wavelength"};
+      keys = {"kind", "name", "id", "pose", "texture", "material", "size", "amplitude", "frequency", "cells_per_wavelength"};
     } else if (k == "mesh") {
       s.kind = SurfaceKind::mesh;
-      keys = {"kind", "name", "id", "pose", "texture", "path", "scale"};
+      keys = {"kind", "name", "id", "pose", "texture", "material", "path", "scale"};
     } else {
       fail(kind, key + ".kind", "unknown surface kind '" + k + "' (expected plane, box, sphere, heightfield or mesh)");
     }
@@ -222,6 +228,7 @@ class Parser {
     }
     s.texture.seed = static_cast<unsigned>(index + 1);
     if (const YAML::Node t = node["texture"]) s.texture = texture(t, key + ".texture", s.texture.seed);
+    if (const YAML::Node m = node["material"]) s.material = material(m, key + ".material");
 
     // The checks above name the YAML key; this catches what only the whole
     // surface can tell (a heightfield too fine to tessellate).
@@ -269,19 +276,70 @@ class Parser {
     return t;
   }
 
-  DirectionalLight directionalLight(const YAML::Node& node) {
-    if (!node.IsMap()) fail(node, "light", "expected a map with 'towards' and 'ambient', got " + quoted(node));
-    allowKeys(node, "light", {"towards", "ambient"});
-    DirectionalLight l;
-    const YAML::Node towards = required(node, "towards", "light", "the world direction to the light");
-    const std::vector<double> v = numbers(towards, "light.towards", 3, false);
-    l.towards_light = Eigen::Vector3d(v[0], v[1], v[2]);
-    if (l.towards_light.norm() == 0) fail(towards, "light.towards", "must not be the zero vector");
-    if (const YAML::Node a = node["ambient"]) {
-      l.ambient = number(a, "light.ambient");
-      if (l.ambient < 0 || l.ambient > 1) fail(a, "light.ambient", "must be within 0..1, got " + a.Scalar());
+  Material material(const YAML::Node& node, const std::string& key) {
+    if (!node.IsMap()) fail(node, key, "expected a map with 'ks' and 'shininess', got " + quoted(node));
+    allowKeys(node, key, {"ks", "shininess"});
+    Material m;
+    if (const YAML::Node n = node["ks"]) {
+      m.ks = number(n, key + ".ks");
+      if (m.ks < 0 || m.ks > 1) fail(n, key + ".ks", "must be within 0..1, got " + n.Scalar());
     }
-    return l;
+    if (const YAML::Node n = node["shininess"]) m.shininess = positive(n, key + ".shininess");
+    try {
+      m.validate();
+    } catch (const InvalidArgument& e) {
+      fail(node, key, e.what());
+    }
+    return m;
+  }
+
+  double ambient(const YAML::Node& node) {
+    const double a = number(node, "light.ambient");
+    if (a < 0 || a > 1) fail(node, "light.ambient", "must be within 0..1, got " + node.Scalar());
+    return a;
+  }
+
+  // kind: directional (the default, the format's first light) or point.
+  void light(const YAML::Node& node, SceneDescription& d) {
+    if (!node.IsMap()) fail(node, "light", "expected a map describing the light, got " + quoted(node));
+    std::string k = "directional";
+    if (const YAML::Node kind = node["kind"]) {
+      k = text(kind, "light.kind");
+      if (k != "directional" && k != "point")
+        fail(kind, "light.kind", "unknown light kind '" + k + "' (expected directional or point)");
+    }
+    if (k == "directional") {
+      allowKeys(node, "light", {"kind", "towards", "ambient"});
+      DirectionalLight l;
+      const YAML::Node towards = required(node, "towards", "light", "the world direction to the light");
+      const std::vector<double> v = numbers(towards, "light.towards", 3, false);
+      l.towards_light = Eigen::Vector3d(v[0], v[1], v[2]);
+      if (l.towards_light.norm() == 0) fail(towards, "light.towards", "must not be the zero vector");
+      if (const YAML::Node a = node["ambient"]) l.ambient = ambient(a);
+      d.light = l;
+      return;
+    }
+    allowKeys(node, "light", {"kind", "attached", "position", "intensity", "ambient", "reference_distance"});
+    PointLight l;
+    if (const YAML::Node a = node["attached"]) {
+      const std::string v = text(a, "light.attached");
+      if (v == "camera") l.attached = LightAttachment::camera;
+      else if (v == "world") l.attached = LightAttachment::world;
+      else fail(a, "light.attached", "unknown attachment '" + v + "' (expected camera or world)");
+    }
+    if (const YAML::Node p = node["position"]) {
+      const std::vector<double> v = numbers(p, "light.position", 3, false);
+      l.position = Eigen::Vector3d(v[0], v[1], v[2]);
+    } else if (l.attached == LightAttachment::world) {
+      fail(node, "light", "the key 'position' is missing (a world light's position in metres)");
+    }
+    if (const YAML::Node n = node["intensity"]) {
+      l.intensity = number(n, "light.intensity");
+      if (l.intensity < 0 || l.intensity > 1000) fail(n, "light.intensity", "must be within 0..1000, got " + n.Scalar());
+    }
+    if (const YAML::Node a = node["ambient"]) l.ambient = ambient(a);
+    if (const YAML::Node n = node["reference_distance"]) l.reference_distance_m = positive(n, "light.reference_distance");
+    d.point_light = l;
   }
 
   std::string source_;

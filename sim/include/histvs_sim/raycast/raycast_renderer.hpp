@@ -9,9 +9,13 @@
 // each taking the grey level `background` when it sees nothing. Depth is
 // exact in double precision (exact_hit.hpp) before it is stored as float.
 //
-// Shading is the surface's albedo; under the scene's light (if any) it is
-// Lambertian, albedo * (ambient + (1 - ambient) * max(0, n . l)), which
-// depends on the surface point and never on the camera.
+// Shading is the surface's albedo; under the scene's directional light (if
+// any) it is Lambertian, albedo * (ambient + (1 - ambient) * max(0, n . l)),
+// which depends on the surface point and never on the camera. Under a point
+// light (the scene's, or the Illumination's in its place) it is Lambertian
+// plus each surface's Blinn-Phong lobe with inverse-square falloff, and
+// every surface casts shadows, found with Embree occlusion rays
+// (shading.hpp, docs/lighting.md).
 #include <array>
 #include <memory>
 
@@ -47,6 +51,10 @@ struct RaycastRendering {
 // their size fits. The result does not depend on `options.threads`.
 void renderRaycast(const RaycastScene& scene, const Pose& cMo, const CameraParameters& camera, int width, int height,
                    const RaycastOptions& options, RaycastRendering& out);
+// The same lit by `illumination`: its point light replaces the scene's
+// light, its material every surface's, and its disc casts a shadow.
+void renderRaycast(const RaycastScene& scene, const Pose& cMo, const CameraParameters& camera, int width, int height,
+                   const RaycastOptions& options, const Illumination& illumination, RaycastRendering& out);
 
 // renderRaycast behind the SceneRenderer interface. The scene is shared:
 // one RaycastScene serves every renderer that reads it, on any thread.
@@ -56,11 +64,13 @@ class RaycastRenderer : public SceneRenderer {
   // The Rendering shares the buffers of last(), which the next call overwrites.
   void render(const Pose& cMo, const CameraParameters& camera, int width, int height, Rendering& out) override;
   std::string describe() const override;
+  void setIllumination(const Illumination& illumination) override;
   const RaycastRendering& last() const { return last_; }
 
  private:
   std::shared_ptr<const RaycastScene> scene_;
   RaycastOptions options_;
+  Illumination illumination_;
   RaycastRendering last_;
 };
 

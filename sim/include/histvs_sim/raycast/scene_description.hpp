@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "histvs/pose.hpp"
+#include "histvs_sim/shading.hpp"
 
 namespace histvs::sim {
 
@@ -69,6 +70,8 @@ struct Surface {
   std::string mesh_path;  // mesh: the OBJ file
   double mesh_scale = 1;  // mesh: metres per OBJ unit
   TextureSpec texture;
+  // Under a point light: the specular lobe (ks 0: Lambertian only).
+  Material material;
 
   // Throws InvalidArgument naming the surface and the offending field.
   void validate() const;
@@ -87,6 +90,9 @@ struct DirectionalLight {
 struct SceneDescription {
   std::vector<Surface> surfaces;
   std::optional<DirectionalLight> light;  // absent: albedo only
+  // A point light (shading.hpp) in place of the directional one, shading
+  // with Blinn-Phong and casting shadows; at most one of the two.
+  std::optional<PointLight> point_light;
 
   void validate() const;
 };
