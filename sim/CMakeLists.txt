@@ -36,6 +36,7 @@ add_library(histvs_sim
   src/recorded_sequence.cpp
   src/perturbation.cpp
   src/shading.cpp
+  src/planar_shading.cpp
   src/raycast/embree_handles.cpp
   src/raycast/scene_description.cpp
   src/raycast/scene_loader.cpp
@@ -51,6 +52,8 @@ target_link_libraries(histvs_sim PUBLIC histvs_lib ${OpenCV_LIBS}
   PRIVATE TBB::tbb embree yaml-cpp tinyobjloader::tinyobjloader)
 target_include_directories(histvs_sim SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_compile_options(histvs_sim PRIVATE ${HISTVS_WARNINGS})
+# sqrt without the errno branch: the planar renderer's shading loop vectorises.
+set_source_files_properties(src/planar_shading.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 
 # The commands as a library, so that tests and fuzz targets drive the same
 # parsing and validation the program runs; main.cpp only dispatches.

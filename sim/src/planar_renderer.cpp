@@ -13,6 +13,7 @@
 #include "histvs/error.hpp"
 #include "histvs/parallel.hpp"
 #include "histvs_sim/texture.hpp"
+#include "planar_shading.hpp"
 
 namespace histvs::sim {
 
@@ -350,17 +351,6 @@ Run scanline(const Homography& h, const CameraParameters& cam, const Sampler& te
   return {first, last};
 }
 
-// The light of one frame in the camera frame, where the samples' points are
-// Z d ([planar-shading]).
-struct Lit {
-  LightAt light{};
-  Material material;
-  Eigen::Vector3d normal{0, 0, 1};  // the plane's, on the camera's side
-  bool disc = false;
-  Eigen::Vector3d disc_centre{0, 0, 0}, disc_normal{0, 0, 1};
-  double disc_radius = 0;
-};
-
 Lit litFrame(const Illumination& il, const Homography& h, const Pose& cMo) {
   Lit l;
   l.light = resolveLight(*il.light, Pose::Identity(), cMo);
@@ -373,21 +363,6 @@ Lit litFrame(const Illumination& il, const Homography& h, const Pose& cMo) {
     l.disc_radius = il.shadow->radius_m;
   }
   return l;
-}
-
-// Shades samples [first, last) of a line at image points (u_first + m du,
-// v) in place: their albedo in `grey` becomes the lit grey level.
-void shadeRun(const Lit& l, const Homography& h, const CameraParameters& cam, double v, double u_first, double du,
-              int first, int last, double* grey) {
-  const double y = (v - cam.v0) / cam.py;
-  const Eigen::Vector3d eye(0, 0, 0);
-  for (int m = first; m < last; ++m) {
-    const Eigen::Vector3d d((u_first + m * du - cam.u0) / cam.px, y, 1.0);
-    const Eigen::Vector3d p = (h.no / h.n.dot(d)) * d;
-    const bool lit = !l.disc || !discBlocks(l.disc_centre, l.disc_normal, l.disc_radius, p, l.light.position);
-    const Shade s = shade(l.light, l.material, p, l.normal, eye, lit);
-    grey[m] = grey[m] * s.diffuse + s.specular;
-  }
 }
 
 inline std::uint8_t toGrey(double g) { return static_cast<std::uint8_t>(std::lround(std::clamp(g, 0.0, 255.0))); }
@@ -427,7 +402,7 @@ void renderTexture(const cv::Mat& texture, const Homography& h, const CameraPara
         if (lit) {
           // The albedo unrounded, then shaded: one more pass over the run.
           scanline<false>(h, cam, tex, v, 0.0, 1.0, width, {nullptr, nullptr, grey.data()});
-          shadeRun(*lit, h, cam, v, 0.0, 1.0, run.first, run.last, grey.data());
+          shadeRun(*lit, h.n, h.no, cam, v, 0.0, 1.0, run.first, run.last, grey.data());
           for (int m = run.first; m < run.last; ++m) irow[m] = toGrey(grey[m]);
         }
         continue;
@@ -438,7 +413,7 @@ void renderTexture(const cv::Mat& texture, const Homography& h, const CameraPara
       for (int j = 0; j < k; ++j) {
         const double vj = v + (j + 0.5) / k - 0.5;
         const Run sub = scanline<false>(h, cam, tex, vj, 0.5 / k - 0.5, 1.0 / k, width * k, {nullptr, nullptr, grey.data()});
-        if (lit) shadeRun(*lit, h, cam, vj, 0.5 / k - 0.5, 1.0 / k, sub.first, sub.last, grey.data());
+        if (lit) shadeRun(*lit, h.n, h.no, cam, vj, 0.5 / k - 0.5, 1.0 / k, sub.first, sub.last, grey.data());
         for (int m = sub.first; m < sub.last; ++m) acc[m / k] += grey[m] - options.background;
       }
       for (int u = 0; u < width; ++u) irow[u] = toGrey(acc[u] / (k * k));

@@ -99,7 +99,7 @@ inline Shade shade(const LightAt& l, const Material& m, const Eigen::Vector3d& p
   if (m.ks > 0) {
     const Eigen::Vector3d half = to_light.normalized() + (eye - p).normalized();
     const double hn = half.squaredNorm() > 0 ? std::max(0.0, n.dot(half) / half.norm()) : 0;
-    s.specular = 255 * m.ks * e * std::pow(hn, m.shininess);
+    s.specular = 255 * m.ks * e * (hn > 0 ? std::exp(m.shininess * std::log(hn)) : 0.0);
   }
   return s;
 }
