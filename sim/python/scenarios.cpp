@@ -72,7 +72,7 @@ void bindPerturbations(py::module_& m) {
       .def_readwrite("intensity", &sim::PointLight::intensity, "E at the reference distance, relative to the albedo.")
       .def_readwrite("ambient", &sim::PointLight::ambient, "0..1: the part no direct light reaches.")
       .def_readwrite("reference_distance_m", &sim::PointLight::reference_distance_m,
-                     "Metres; 0: the desired camera's distance in a closed-loop run, 1 m elsewhere.")
+                     "Metres; 0: the desired camera's distance when given to a plant, 1 m elsewhere.")
       .def("validate", &sim::PointLight::validate, "Raises ValueError naming the bad field.");
   copyable(pl);
 

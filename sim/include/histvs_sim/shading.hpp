@@ -40,9 +40,10 @@ struct PointLight {
   Eigen::Vector3d position{0, 0, 0};  // metres, in the camera frame or the world (scene) frame
   double intensity = 1;               // E at distance d_ref, relative to the unlit albedo
   double ambient = 0.3;               // 0..1: the part that no direct light reaches
-  // d_ref in metres ([falloff]); 0: in a closed-loop run the desired camera's
-  // distance to the scene's origin, so that the desired view keeps the unlit
-  // image's brightness where it faces the light; 1 m elsewhere.
+  // d_ref in metres ([falloff]); 0: for a light the plant is given (its
+  // Perturbations) the desired camera's distance to the scene's origin, so
+  // that the desired view keeps the unlit image's brightness where it faces
+  // the light; 1 m for a renderer's or a scene file's own light.
   double reference_distance_m = 0;
   void validate() const;
 };
