@@ -5,7 +5,9 @@ Writes DIR/rates.png, DIR/final_errors.png, DIR/success_vs_offset.png,
 DIR/iterations.png and, when results.csv has a numeric `nonplanarity` column
 (histvs study depth), DIR/success_vs_nonplanarity.png, one panel per
 `scene_kind`; when it has `condition` and `scale` columns (histvs study
-compare), DIR/success_vs_condition.png, one panel per condition. Groups are the values of --group-by
+compare), DIR/condition_matrix.png (success and precise rates, groups by
+conditions) and, with several scales, DIR/success_vs_condition.png, one
+panel per condition. Groups are the values of --group-by
 (default: method), in order of first appearance with photometric first.
 
 Usage: /usr/bin/python3 scripts/plot_study.py DIR [--group-by COLUMN]
@@ -290,6 +292,36 @@ def plot_conditions(ctx, cols):
     save_atomic(fig, os.path.join(ctx["dir"], "success_vs_condition.png"))
 
 
+def plot_condition_matrix(ctx, cols):
+    """Groups by conditions, the colour the success rate and the text
+    success / precise in percent, at the smallest offset scale
+    (histvs study compare --conditions pairs)."""
+    conditions = np.array(cols["condition"])
+    scales = np.array([float(v) for v in cols["scale"]])
+    scale = scales.min()
+    names = list(dict.fromkeys(cols["condition"]))
+    success = np.full((len(ctx["groups"]), len(names)), np.nan)
+    precise = np.full_like(success, np.nan)
+    for i, m in enumerate(ctx["groups"]):
+        for j, name in enumerate(names):
+            keep = (ctx["keys"] == m) & (conditions == name) & (scales == scale)
+            if keep.any():
+                success[i, j] = ctx["num"]["success"][keep].mean()
+                precise[i, j] = ctx["num"]["precise"][keep].mean()
+    fig, ax = plt.subplots(figsize=(0.62 * len(names) + 3.5, 0.5 * len(ctx["groups"]) + 2.6))
+    ax.imshow(success, cmap="RdYlGn", vmin=0, vmax=1, aspect="auto")
+    for i in range(success.shape[0]):
+        for j in range(success.shape[1]):
+            if not np.isnan(success[i, j]):
+                ax.text(j, i, f"{100 * success[i, j]:.0f}\n{100 * precise[i, j]:.0f}", ha="center", va="center",
+                        fontsize=6)
+    ax.set_xticks(range(len(names)), names, rotation=60, ha="right", fontsize=7)
+    ax.set_yticks(range(len(ctx["groups"])), ctx["groups"], fontsize=8)
+    ax.set_title(f"{ctx['title']}\nscale {scale:g}: success % (colour, upper) and precise % (lower)", fontsize=9)
+    fig.tight_layout()
+    save_atomic(fig, os.path.join(ctx["dir"], "condition_matrix.png"))
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("dir", help="directory written by `histvs study compare` or `histvs study depth`")
@@ -316,7 +348,9 @@ def main():
     if "nonplanarity" in num:
         plot_nonplanarity(ctx)
     if "condition" in cols and "scale" in cols:
-        plot_conditions(ctx, cols)
+        plot_condition_matrix(ctx, cols)
+        if len(set(cols["scale"])) > 1:
+            plot_conditions(ctx, cols)
 
 
 if __name__ == "__main__":

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 
 #include "histvs/error.hpp"
@@ -21,8 +22,19 @@ namespace {
 
 // H = sum J^T J and g = sum J^T r from the residuals r = n - n* and their
 // Jacobian J = (Q L - n c) / sigma, tile by tile, pixel by pixel.
+// A valid pixel's residual n - n*, in the desired image's grey levels.
+struct PixelResidual {
+  int u, v;
+  double r;
+};
+
+// `tiles`, when given, receives each active tile's own equations (count: its
+// N), `residuals` each valid pixel's residual of an active tile; `levels`,
+// when given, holds the current grey levels in place of cur's (whose
+// gradients L still uses).
 NormalEquations materialised(const ZnccServoOptions& o, const test::View& view, const cv::Mat& des,
-                             const cv::Mat& cur) {
+                             const cv::Mat& cur, std::vector<NormalEquations>* tiles = nullptr,
+                             std::vector<PixelResidual>* residuals = nullptr, const cv::Mat* levels = nullptr) {
   PhotometricOptions po;
   po.gradient = o.gradient;
   po.border = o.border;
@@ -37,13 +49,15 @@ NormalEquations materialised(const ZnccServoOptions& o, const test::View& view, 
   const WindowLayout layout(320, 240, o.border, o.tiles_x, o.tiles_y, WindowShape::cell, 0.5);
   NormalEquations ne;
   for (const kernels::Window& w : layout.windows()) {
-    std::vector<int> rows;
+    std::vector<int> rows, us, vs;
     std::vector<double> I, D, pu, pv;
     for (int v = w.v_begin; v < w.v_end; ++v)
       for (int u = w.u_begin; u < w.u_end; ++u) {
-        const int i = cur.at<std::uint8_t>(v, u), d = des.at<std::uint8_t>(v, u);
+        const int i = (levels ? *levels : cur).at<std::uint8_t>(v, u), d = des.at<std::uint8_t>(v, u);
         if (i < o.valid_low || i > o.valid_high || d < o.valid_low || d > o.valid_high) continue;
         rows.push_back((v - o.border) * inner_w + (u - o.border));
+        us.push_back(u);
+        vs.push_back(v);
         I.push_back(i);
         D.push_back(d);
         pu.push_back((u - 0.5 * (w.u_begin + w.u_end - 1)) / (w.u_end - w.u_begin));
@@ -71,6 +85,16 @@ NormalEquations materialised(const ZnccServoOptions& o, const test::View& view, 
     ne.H += J.transpose() * J;
     ne.g += J.transpose() * r;
     ne.sum_squared_error += r.squaredNorm();
+    if (tiles) {
+      NormalEquations t;
+      t.H = J.transpose() * J;
+      t.g = J.transpose() * r;
+      t.sum_squared_error = r.squaredNorm();
+      t.count = N;
+      tiles->push_back(t);
+    }
+    if (residuals)
+      for (int k = 0; k < N; ++k) residuals->push_back({us[k], vs[k], r(k) * sigma_d});
   }
   return ne;
 }
@@ -181,6 +205,132 @@ TEST(Zncc, AGainAnOffsetAndWithThePlaneALightingGradientLeaveItUnchanged) {
   EXPECT_LT(plane_change, 0.1 * mean_change);
 }
 
+// A textured patch over the right part of the image, as an occluder that
+// entered the view.
+cv::Mat occluded(const cv::Mat& m) {
+  cv::Mat out = m.clone();
+  for (int v = 60; v < 160; ++v)
+    for (int u = 200; u < 300; ++u) out.at<std::uint8_t>(v, u) = static_cast<std::uint8_t>(40 + (u * 7 + v * 13) % 170);
+  return out;
+}
+
+// Tukey's weight of [robust-windows] for each value, from their median and MAD.
+std::vector<double> tukey(const std::vector<double>& d) {
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  const double med = median(d);
+  std::vector<double> dev;
+  for (double x : d) dev.push_back(std::abs(x - med));
+  const double spread = std::max(1.4826 * median(dev), 0.1 * med + 1e-9);
+  std::vector<double> w;
+  for (double x : d) {
+    const double r = std::max(0.0, x - med) / (4.685 * spread);
+    w.push_back(r < 1 ? (1 - r * r) * (1 - r * r) : 0.0);
+  }
+  return w;
+}
+
+TEST(Zncc, RobustWeightsLeaveOutOutlyingPixelsThenWeighTheTiles) {
+  // [robust-tile-pixels] then [robust-tiles], computed here from the
+  // pixel-by-pixel tiles with sorting for the medians, against the feature.
+  const test::View view = test::paperView(test::Texture::klimt);
+  const cv::Mat des = view.image();
+  Vector6d r;
+  r << 0.004, -0.003, 0.006, 0.004, 0.003, -0.005;
+  const cv::Mat cur = occluded(relit(view.image(poseFromVector(r)), 1.1, -5, 0.05));
+  ZnccServoOptions o;
+  o.robust = true;
+  std::vector<PixelResidual> residuals;
+  materialised(o, view, des, cur, nullptr, &residuals);
+  std::vector<double> values;
+  for (const PixelResidual& p : residuals) values.push_back(p.r);
+  std::vector<double> sorted = values;
+  std::sort(sorted.begin(), sorted.end());
+  const double med = sorted[sorted.size() / 2];
+  std::vector<double> dev;
+  for (double x : values) dev.push_back(std::abs(x - med));
+  std::sort(dev.begin(), dev.end());
+  const double cut = 4.685 * std::max(1.4826 * dev[dev.size() / 2], 1.0);
+  cv::Mat masked = cur.clone();
+  int left_out = 0;
+  for (const PixelResidual& p : residuals)
+    if (std::abs(p.r - med) > cut) {
+      masked.at<std::uint8_t>(p.v, p.u) = 0;
+      ++left_out;
+    }
+  // Off the goal the whole view is misaligned and its spread is wide: some
+  // pixels go, not all of the patch's.
+  EXPECT_GT(left_out, 500);
+  EXPECT_LT(left_out, 0.2 * static_cast<double>(residuals.size()));
+
+  std::vector<NormalEquations> tiles;
+  materialised(o, view, des, cur, &tiles, nullptr, &masked);  // the gradients stay cur's
+  ASSERT_GE(tiles.size(), 44u);
+  std::vector<double> d;
+  for (const NormalEquations& t : tiles) d.push_back(std::sqrt(t.sum_squared_error / t.count));
+  const std::vector<double> w = tukey(d);
+  NormalEquations ref;
+  for (std::size_t t = 0; t < tiles.size(); ++t) {
+    ref.H += w[t] * tiles[t].H;
+    ref.g += w[t] * tiles[t].g;
+    ref.sum_squared_error += w[t] * tiles[t].sum_squared_error;
+  }
+  for (Implementation impl : {Implementation::scalar, Implementation::simd}) {
+    o.implementation = impl;
+    ZnccServoFeature f(o, view.camera, 320, 240);
+    f.setDesired({greyView(des), {}, 0.8});
+    expectClose(f.evaluate({greyView(cur), {}, 0.8}), ref, impl == Implementation::scalar ? 1e-9 : 1e-5,
+                toString(impl).c_str());
+  }
+}
+
+TEST(Zncc, RobustTilesKeepTheGoalWhereTheOccluderWouldMoveIt) {
+  // At the desired pose, with the light changed and the patch over a part
+  // of the view: the plain feature's gradient pulls away from the goal, the
+  // robust one's is nearly nothing.
+  const test::View view = test::paperView(test::Texture::klimt);
+  const cv::Mat des = view.image();
+  const cv::Mat cur = occluded(relit(des, 1.2, -10, 0.1));
+  auto gradient = [&](bool robust) {
+    ZnccServoOptions o;
+    o.robust = robust;
+    ZnccServoFeature f(o, view.camera, 320, 240);
+    f.setDesired({greyView(des), {}, 0.8});
+    const NormalEquations ne = f.evaluate({greyView(cur), {}, 0.8});
+    return Vector6d(ne.H.ldlt().solve(ne.g));  // the Gauss-Newton step it would take
+  };
+  const Vector6d plain = gradient(false), robust = gradient(true);
+  // [robust-tile-pixels] at the goal: the patch's pixels, and others only in
+  // the tiles it touches, whose fit it spoils (a tile is 38 x 37 pixels).
+  ZnccServoOptions o;
+  o.robust = true;
+  std::vector<PixelResidual> residuals;
+  materialised(o, view, des, cur, nullptr, &residuals);
+  std::vector<double> dev;
+  for (const PixelResidual& p : residuals) dev.push_back(std::abs(p.r));
+  std::sort(dev.begin(), dev.end());
+  const double cut = 4.685 * std::max(1.4826 * dev[dev.size() / 2], 1.0);
+  int in_patch = 0, beside = 0, elsewhere = 0;
+  for (const PixelResidual& p : residuals)
+    if (std::abs(p.r) > cut) {
+      if (p.u >= 200 && p.u < 300 && p.v >= 60 && p.v < 160)
+        ++in_patch;
+      else if (p.u >= 200 - 38 && p.u < 300 + 38 && p.v >= 60 - 37 && p.v < 160 + 37)
+        ++beside;
+      else
+        ++elsewhere;
+    }
+  std::printf("  left out at the goal: %d pixels of the patch, %d beside it, %d elsewhere\n", in_patch, beside,
+              elsewhere);
+  EXPECT_GT(in_patch, 0.6 * 100 * 100);
+  EXPECT_EQ(elsewhere, 0);
+  std::printf("  step at the goal: %.3g plain, %.3g robust\n", plain.norm(), robust.norm());
+  EXPECT_GT(plain.norm(), 1e-3);
+  EXPECT_LT(robust.norm(), 0.02 * plain.norm());
+}
+
 TEST(Zncc, BadInputGetsASentence) {
   const CameraParameters camera{386, 386, 160, 120};
   ZnccServoOptions o;
@@ -193,6 +343,15 @@ TEST(Zncc, BadInputGetsASentence) {
   o.valid_low = 200;
   o.valid_high = 100;
   EXPECT_THROW(o.validate(), InvalidArgument);
+  o = {};
+  o.robust = true;
+  o.valid_low = 0;  // a pixel set to 0 would stay in the sums
+  try {
+    o.validate();
+    ADD_FAILURE() << "no exception";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("needs valid_low >= 1; got 0"), std::string::npos) << e.what();
+  }
   ZnccServoFeature f({}, camera, 320, 240);
   cv::Mat small(100, 100, CV_8UC1, cv::Scalar(0));
   try {

@@ -22,7 +22,7 @@ ColourServoFeature::ColourServoFeature(const ColourServoOptions& options, const 
   if (options_.space != ColourSpace::rgb)
     for (auto& c : chroma_) c.assign(static_cast<std::size_t>(width) * height, 0);
   distance_.assign(static_cast<std::size_t>(current_[0].windowCount()) * options_.planes(), 0.0);
-  scratch_ = distance_;
+  scratch_ = weight_ = distance_;
 }
 
 GreyView ColourServoFeature::plane(int q) const {
@@ -91,7 +91,7 @@ NormalEquations ColourServoFeature::evaluate(const Frame& frame) {
   binResiduals(cur_.h, des_.h, options_.grid.sqrt_epsilon, e_, &jac.dh, &jac.h, &J_);
   // The loop records the unweighted error: sum of rho over every plane's windows.
   const double error = e_.squaredNorm();
-  if (options_.robust) detail::weighWindows(e_, J_, options_.grid.bins, distance_, scratch_);
+  if (options_.robust) detail::weighWindows(e_, J_, options_.grid.bins, distance_, scratch_, weight_);
   NormalEquations ne;
   ne.H.noalias() = J_.transpose() * J_;
   ne.g.noalias() = J_.transpose() * e_;

@@ -23,7 +23,8 @@ HistogramServoFeature::HistogramServoFeature(const HistogramServoOptions& option
       desired_(options.grid, camera, width, height),
       depth_(options.depth, options.depth_edges),
       distance_(static_cast<std::size_t>(current_.windowCount())),
-      scratch_(distance_.size()) {}
+      scratch_(distance_.size()),
+      weight_(distance_.size()) {}
 
 void HistogramServoFeature::compute(HistogramGrid& grid, const Frame& frame, const PreparedDepthView& depth) {
   if (depth.empty())
@@ -48,7 +49,7 @@ NormalEquations HistogramServoFeature::evaluate(const Frame& frame) {
     binResiduals(current_, desired_, e_, &J_, options_.interaction_at_desired ? &desired_ : nullptr);
   // The loop records the unweighted error: sum_k rho_k over every window.
   const double error = e_.squaredNorm();
-  if (options_.robust && options_.law == HistogramLaw::bins) detail::weighWindows(e_, J_, current_.bins(), distance_, scratch_);
+  if (options_.robust && options_.law == HistogramLaw::bins) detail::weighWindows(e_, J_, current_.bins(), distance_, scratch_, weight_);
   NormalEquations ne;
   ne.H.noalias() = J_.transpose() * J_;
   ne.g.noalias() = J_.transpose() * e_;

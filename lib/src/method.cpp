@@ -277,6 +277,28 @@ const Entry kMethods[] = {
        m.stages = {Stage{StageKind::orientation}, finishingStage(StageKind::zncc)};
        return m;
      }},
+    {"robust-orientation-zncc",
+     "orientation-zncc with robust weights (Tukey) on the orientation windows and on the ZNCC tiles: for a world "
+     "that brings an occluder and a change of light at once",
+     [] {
+       Method m;
+       m.name = "robust-orientation-zncc";
+       m.stages = {Stage{StageKind::orientation}, finishingStage(StageKind::zncc)};
+       m.stages[0].orientation.robust = true;
+       m.stages[1].zncc.robust = true;
+       return m;
+     }},
+    {"robust-histogram-orientation-zncc",
+     "the default's stacked intensity and orientation stage with robust weights on both, then the robust ZNCC finish",
+     [] {
+       Method m;
+       m.name = "robust-histogram-orientation-zncc";
+       m.stages[0].histogram.robust = m.stages[0].orientation.robust = true;
+       m.stages[0].preprocessing.normalize = true;
+       m.stages[1] = finishingStage(StageKind::zncc);
+       m.stages[1].zncc.robust = true;
+       return m;
+     }},
     {"kernel-photometric-adaptive", "kernel-photometric with adaptive LM damping starting at mu 0.1",
      [] {
        Method m = kernelPhotometric();

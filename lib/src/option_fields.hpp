@@ -89,6 +89,7 @@ void zncc(V& v, T& o) {
   v("min_sigma", o.min_sigma);
   v.pair("valid", o.valid_low, o.valid_high);
   v("plane", o.plane);
+  v("robust", o.robust);
   v("implementation", o.implementation);
   v("depth", o.depth);
   v.nested("depth_edges", o.depth_edges);

@@ -48,7 +48,8 @@ OrientationServoFeature::OrientationServoFeature(const OrientationServoOptions& 
       layout_(orientationLayout(options, camera, width, height)),
       depth_(options.depth, widenedToReach(options.depth_edges, kernels::gradientRadius(options.gradient) + 1)),
       distance_(static_cast<std::size_t>(layout_.count())),
-      scratch_(distance_.size()) {
+      scratch_(distance_.size()),
+      weight_(distance_.size()) {
   table_.assign(static_cast<std::size_t>(layout_.count()) * options_.bins * kernels::kOrientationColumns, 0.0);
   kernels::OrientationPassInput probe;
   probe.image.width = width;
@@ -151,7 +152,7 @@ NormalEquations OrientationServoFeature::evaluate(const Frame& frame) {
   const Histograms& jac = options_.interaction_at_desired ? desired_ : current_;
   binResiduals(current_.h, desired_.h, options_.sqrt_epsilon, e_, &jac.dh, &jac.h, &J_);
   const double error = e_.squaredNorm();
-  if (options_.robust) detail::weighWindows(e_, J_, options_.bins, distance_, scratch_);
+  if (options_.robust) detail::weighWindows(e_, J_, options_.bins, distance_, scratch_, weight_);
   NormalEquations ne;
   ne.H.noalias() = J_.transpose() * J_;
   ne.g.noalias() = J_.transpose() * e_;

@@ -5,11 +5,10 @@
 
 namespace histvs::detail {
 
-void weighWindows(Eigen::VectorXd& e, RowsX6& J, int bins, std::vector<double>& distance,
-                  std::vector<double>& scratch) {
+void tukeyWeights(const std::vector<double>& distance, std::vector<double>& scratch, std::vector<double>& weight) {
   const std::size_t n = distance.size();
-  for (std::size_t k = 0; k < n; ++k)
-    distance[k] = e.segment(static_cast<Eigen::Index>(k) * bins, bins).norm();
+  weight.resize(n);
+  if (n == 0) return;
   auto median = [&](std::vector<double>& v) {
     std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(n / 2), v.end());
     return v[n / 2];
@@ -23,8 +22,17 @@ void weighWindows(Eigen::VectorXd& e, RowsX6& J, int bins, std::vector<double>& 
   constexpr double kTukey = 4.685;
   for (std::size_t k = 0; k < n; ++k) {
     const double r = std::max(0.0, distance[k] - med) / (kTukey * spread);
-    const double w = r < 1 ? (1 - r * r) * (1 - r * r) : 0.0;
-    const double root = std::sqrt(w);
+    weight[k] = r < 1 ? (1 - r * r) * (1 - r * r) : 0.0;
+  }
+}
+
+void weighWindows(Eigen::VectorXd& e, RowsX6& J, int bins, std::vector<double>& distance,
+                  std::vector<double>& scratch, std::vector<double>& weight) {
+  for (std::size_t k = 0; k < distance.size(); ++k)
+    distance[k] = e.segment(static_cast<Eigen::Index>(k) * bins, bins).norm();
+  tukeyWeights(distance, scratch, weight);
+  for (std::size_t k = 0; k < distance.size(); ++k) {
+    const double root = std::sqrt(weight[k]);
     const auto rows = static_cast<Eigen::Index>(k) * bins;
     e.segment(rows, bins) *= root;
     J.middleRows(rows, bins) *= root;

@@ -1,9 +1,11 @@
 #include "histvs/zncc_servo_feature.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "histvs/error.hpp"
 #include "histvs/window_layout.hpp"
+#include "robust_windows.hpp"
 
 namespace histvs {
 
@@ -17,6 +19,9 @@ void ZnccServoOptions::validate() const {
     detail::fail("ZNCC min_sigma must be finite and positive, got ", min_sigma, ".");
   if (!(0 <= valid_low && valid_low < valid_high && valid_high <= 255))
     detail::fail("ZNCC needs 0 <= valid_low < valid_high <= 255, got ", valid_low, " and ", valid_high, ".");
+  if (robust && valid_low < 1)
+    detail::fail("The robust ZNCC leaves a pixel out by setting it to 0, below valid_low, so it needs valid_low >= 1; "
+                 "got ", valid_low, ".");
 }
 
 ZnccServoFeature::ZnccServoFeature(const ZnccServoOptions& options, const CameraParameters& camera, int width,
@@ -34,6 +39,20 @@ ZnccServoFeature::ZnccServoFeature(const ZnccServoOptions& options, const Camera
   const WindowLayout layout(width, height, options_.border, options_.tiles_x, options_.tiles_y, WindowShape::cell, 0.5);
   for (const kernels::Window& w : layout.windows()) tiles_.push_back({w.u_begin, w.u_end, w.v_begin, w.v_end});
   sums_.assign(tiles_.size() * kernels::kZnccSums, 0.0);
+  tile_H_.resize(tiles_.size());
+  tile_g_.resize(tiles_.size());
+  tile_fit_.resize(tiles_.size());
+  tile_index_.reserve(tiles_.size());
+  if (options_.robust) {
+    masked_.assign(static_cast<std::size_t>(width) * height, 0);
+    residual_.reserve(static_cast<std::size_t>(width) * height);
+    scratch_pixels_.reserve(residual_.capacity());
+  }
+  tile_error_.reserve(tiles_.size());
+  tile_count_.reserve(tiles_.size());
+  distance_.reserve(tiles_.size());
+  scratch_.reserve(tiles_.size());
+  weight_.reserve(tiles_.size());
   desired_.assign(static_cast<std::size_t>(width) * height, 0);
 }
 
@@ -47,30 +66,7 @@ void ZnccServoFeature::setDesired(const Frame& desired) {
     for (int u = 0; u < width_; ++u) desired_[static_cast<std::size_t>(v) * width_ + u] = im(u, v);
 }
 
-NormalEquations ZnccServoFeature::evaluate(const Frame& frame) {
-  const GreyView& im = frame.image;
-  if (im.empty() || im.width != width_ || im.height != height_)
-    detail::fail("The ZNCC feature expects ", width_, " x ", height_, " images, got ", im.width, " x ", im.height,
-                 ".");
-  kernels::ZnccPassInput in;
-  const kernels::GreyImage desired{desired_.data(), width_, height_, width_};
-  in.current = toKernel(im);
-  in.desired = desired;
-  in.gradient_image = options_.interaction_at_desired ? desired : toKernel(im);
-  in.valid_low = options_.valid_low;
-  in.valid_high = options_.valid_high;
-  in.plane = options_.plane;
-  const DepthView depth = (options_.interaction_at_desired ? depth_.desired() : depth_.select(frame)).view();
-  in.depth = {depth.data, depth.stride, frame.constant_z};
-  in.camera = camera_.intrinsics();
-  in.gradient = options_.gradient;
-  in.tiles = tiles_.data();
-  in.tile_count = static_cast<int>(tiles_.size());
-  if (options_.implementation == Implementation::simd)
-    kernels::znccPass(in, sums_.data());
-  else
-    kernels::znccPassScalar(in, sums_.data());
-
+void ZnccServoFeature::tileEquations() {
   // docs/derivation.md [zncc-normal-equations], per tile, over its valid
   // pixels. Q removes the span of the basis (1, or 1, u', v'); with
   // G = basis^T basis and a_X = basis^T X, Q X . Q Y = X . Y - a_X^T G^-1 a_Y.
@@ -78,9 +74,9 @@ NormalEquations ZnccServoFeature::evaluate(const Frame& frame) {
   using Basis = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1>;
   using BasisL = Eigen::Matrix<double, Eigen::Dynamic, 6, 0, 3, 6>;
   const int k = options_.plane ? 3 : 1;
-  NormalEquations ne;
-  active_ = 0;
-  double error = 0, count = 0;
+  tile_error_.clear();
+  tile_count_.clear();
+  tile_index_.clear();
   for (std::size_t t = 0; t < tiles_.size(); ++t) {
     const double* s = sums_.data() + t * kernels::kZnccSums;
     const double N = s[kernels::kZnccCount];
@@ -113,7 +109,15 @@ NormalEquations ZnccServoFeature::evaluate(const Frame& frame) {
     const double qid = s[kernels::kZnccSumID] - aI.dot(gD);
     const double sigma = std::sqrt(std::max(0.0, qii / N)), sigma_d = std::sqrt(std::max(0.0, qdd / N));
     if (sigma < options_.min_sigma || sigma_d < options_.min_sigma) continue;
-    ++active_;
+    const std::size_t a_t = tile_error_.size();
+    // The fit a + b u' + c v' of each image and its spread, for the pixel residuals of [robust-tile-pixels].
+    TileFit& fit = tile_fit_[a_t];
+    fit.current.setZero();
+    fit.desired.setZero();
+    fit.current.head(k) = gI;
+    fit.desired.head(k) = gD;
+    fit.sigma = sigma;
+    fit.sigma_desired = sigma_d;
     Vector6d IL, DL;
     for (int a = 0; a < 6; ++a) {
       IL(a) = s[kernels::kZnccSumIL + a];
@@ -130,13 +134,116 @@ NormalEquations ZnccServoFeature::evaluate(const Frame& frame) {
     // The interaction's tile: the current image's (n, sigma) or the desired one's (n*, sigma*).
     const Vector6d c = (options_.interaction_at_desired ? ndL : nL) / N;
     const double sj = options_.interaction_at_desired ? sigma_d : sigma;
-    ne.H += (LQL - N * c * c.transpose()) / (sj * sj);
+    tile_H_[a_t] = (LQL - N * c * c.transpose()) / (sj * sj);
     if (options_.interaction_at_desired)
-      ne.g += (nL - ndL - c * (n_nd - N)) / sj;
+      tile_g_[a_t] = (nL - ndL - c * (n_nd - N)) / sj;
     else
-      ne.g += (c * n_nd - ndL) / sj;
-    error += 2 * (N - n_nd);  // sum (n - n*)^2
-    count += N;
+      tile_g_[a_t] = (c * n_nd - ndL) / sj;
+    tile_error_.push_back(2 * (N - n_nd));  // |n - n*|^2
+    tile_count_.push_back(N);
+    tile_index_.push_back(static_cast<int>(t));
+  }
+}
+
+void ZnccServoFeature::maskOutlyingPixels(const GreyView& im) {
+  // [robust-tile-pixels]: each valid pixel's residual n - n*, in the desired
+  // image's grey levels, against the median and MAD of all of them.
+  residual_.clear();
+  for (std::size_t a = 0; a < tile_index_.size(); ++a) {
+    const kernels::Tile& tile = tiles_[static_cast<std::size_t>(tile_index_[a])];
+    const TileFit& fit = tile_fit_[a];
+    for (int v = tile.v_begin; v < tile.v_end; ++v) {
+      const double pv = kernels::tileV(tile, v);
+      for (int u = tile.u_begin; u < tile.u_end; ++u) {
+        const int i = im(u, v), d = desired_[static_cast<std::size_t>(v) * width_ + u];
+        if (i < options_.valid_low || i > options_.valid_high || d < options_.valid_low || d > options_.valid_high)
+          continue;
+        const double pu = kernels::tileU(tile, u);
+        const double n = (i - fit.current(0) - fit.current(1) * pu - fit.current(2) * pv) / fit.sigma;
+        const double nd = (d - fit.desired(0) - fit.desired(1) * pu - fit.desired(2) * pv) / fit.sigma_desired;
+        residual_.push_back(static_cast<float>((n - nd) * fit.sigma_desired));
+      }
+    }
+  }
+  const std::size_t count = residual_.size();
+  auto median = [&] {
+    std::nth_element(scratch_pixels_.begin(), scratch_pixels_.begin() + static_cast<std::ptrdiff_t>(count / 2),
+                     scratch_pixels_.end());
+    return static_cast<double>(scratch_pixels_[count / 2]);
+  };
+  scratch_pixels_ = residual_;
+  const double med = count ? median() : 0.0;
+  for (std::size_t p = 0; p < count; ++p) scratch_pixels_[p] = static_cast<float>(std::abs(residual_[p] - med));
+  // The scale at least a grey level, as [robust-pixels]'s: at the goal the
+  // clean residuals vanish and the rounding to 8 bits is all that is left.
+  const double cut = 4.685 * std::max(1.4826 * (count ? median() : 0.0), 1.0);
+  for (int v = 0; v < height_; ++v)
+    for (int u = 0; u < width_; ++u) masked_[static_cast<std::size_t>(v) * width_ + u] = im(u, v);
+  std::size_t p = 0;
+  for (std::size_t a = 0; a < tile_index_.size(); ++a) {
+    const kernels::Tile& tile = tiles_[static_cast<std::size_t>(tile_index_[a])];
+    for (int v = tile.v_begin; v < tile.v_end; ++v)
+      for (int u = tile.u_begin; u < tile.u_end; ++u) {
+        const int i = im(u, v), d = desired_[static_cast<std::size_t>(v) * width_ + u];
+        if (i < options_.valid_low || i > options_.valid_high || d < options_.valid_low || d > options_.valid_high)
+          continue;
+        // Below valid_low, the pass leaves the pixel out of every sum of its tile.
+        if (std::abs(residual_[p++] - med) > cut) masked_[static_cast<std::size_t>(v) * width_ + u] = 0;
+      }
+  }
+}
+
+NormalEquations ZnccServoFeature::evaluate(const Frame& frame) {
+  const GreyView& im = frame.image;
+  if (im.empty() || im.width != width_ || im.height != height_)
+    detail::fail("The ZNCC feature expects ", width_, " x ", height_, " images, got ", im.width, " x ", im.height,
+                 ".");
+  kernels::ZnccPassInput in;
+  const kernels::GreyImage desired{desired_.data(), width_, height_, width_};
+  in.current = toKernel(im);
+  in.desired = desired;
+  in.gradient_image = options_.interaction_at_desired ? desired : toKernel(im);
+  in.valid_low = options_.valid_low;
+  in.valid_high = options_.valid_high;
+  in.plane = options_.plane;
+  const DepthView depth = (options_.interaction_at_desired ? depth_.desired() : depth_.select(frame)).view();
+  in.depth = {depth.data, depth.stride, frame.constant_z};
+  in.camera = camera_.intrinsics();
+  in.gradient = options_.gradient;
+  in.tiles = tiles_.data();
+  in.tile_count = static_cast<int>(tiles_.size());
+  auto pass = [&] {
+    if (options_.implementation == Implementation::simd)
+      kernels::znccPass(in, sums_.data());
+    else
+      kernels::znccPassScalar(in, sums_.data());
+    tileEquations();
+  };
+  pass();
+  if (options_.robust) {
+    // The second pass reads the current grey levels with the outlying
+    // pixels left out; the gradients stay the image's own.
+    maskOutlyingPixels(im);
+    in.current = {masked_.data(), width_, height_, width_};
+    pass();
+  }
+  active_ = static_cast<int>(tile_error_.size());
+  weight_.assign(tile_error_.size(), 1.0);
+  if (options_.robust) {
+    // [robust-tiles]: the distance per pixel, sqrt(2 (1 - ZNCC_t)), compares
+    // tiles of different valid counts.
+    distance_.resize(tile_error_.size());
+    for (std::size_t t = 0; t < distance_.size(); ++t)
+      distance_[t] = std::sqrt(std::max(0.0, tile_error_[t]) / tile_count_[t]);
+    detail::tukeyWeights(distance_, scratch_, weight_);
+  }
+  NormalEquations ne;
+  double error = 0, count = 0;
+  for (std::size_t t = 0; t < tile_error_.size(); ++t) {
+    ne.H += weight_[t] * tile_H_[t];
+    ne.g += weight_[t] * tile_g_[t];
+    error += weight_[t] * tile_error_[t];
+    count += tile_count_[t];
   }
   ne.sum_squared_error = error;
   ne.count = static_cast<long>(count);

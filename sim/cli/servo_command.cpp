@@ -482,10 +482,12 @@ void addMethodOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
                   st.colour.grid.implementation = i;
       });
   flag(c, a, "--robust",
-       "Robust weights: histogram windows (bins law) and photometric pixels spoilt by an occluder or a local "
-       "lighting change lose their say",
+       "Robust weights: histogram windows (bins law), orientation windows, ZNCC tiles and photometric pixels "
+       "spoilt by an occluder or a local lighting change lose their say",
        [](S& s) {
-         for (Stage& st : s.method.stages) st.histogram.robust = st.photometric.robust = st.colour.robust = true;
+         for (Stage& st : s.method.stages)
+           st.histogram.robust = st.photometric.robust = st.colour.robust = st.orientation.robust = st.zncc.robust =
+               true;
        });
   flag(c, a, "--normalize",
        "Intensity normalisation of both images for every stage (5th/95th percentiles to 32/224): undoes a global "

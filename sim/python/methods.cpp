@@ -70,6 +70,8 @@ void bindStageOptions(py::module_& m) {
       .def_readwrite("valid_high", &ZnccServoOptions::valid_high, "Pixels brighter than this are left out.")
       .def_readwrite("plane", &ZnccServoOptions::plane,
                      "Remove a fitted plane per tile, not only the mean (docs/derivation.md [zncc-plane]).")
+      .def_readwrite("robust", &ZnccServoOptions::robust,
+                     "Tukey weights on the tiles (docs/derivation.md [robust-tiles]).")
       .def_readwrite("depth", &ZnccServoOptions::depth, "'constant', 'exact' or 'desired'.")
       .def_readwrite("depth_edges", &ZnccServoOptions::depth_edges, "The DepthEdgeOptions of the map modes.")
       .def_readwrite("implementation", &ZnccServoOptions::implementation, "'simd' or 'scalar'.")

@@ -171,3 +171,17 @@ def test_every_named_method_comes_back_from_its_file(tmp_path):
     path.write_text('{"stages": [{"kind": "histogram", "binz": 8}]}')
     with pytest.raises(ValueError, match=r"bad\.json.*no option is called 'binz'"):
         histvs.load_method_file(str(path))
+
+
+def test_the_robust_methods_weigh_every_stage_and_say_so():
+    m = histvs.method("robust-histogram-orientation-zncc")
+    first, finish = m.stages[0], m.stages[1]
+    assert first.histogram.robust and first.orientation.robust and first.preprocessing.normalize
+    assert finish.zncc.robust and not histvs.method("orientation-zncc").stages[1].zncc.robust
+    assert m.to_json()["stages"][1]["robust"] is True
+    assert histvs.Method.from_json(m.to_json()).stages[1].zncc.robust
+    z = histvs.ZnccServoOptions()
+    z.robust = True
+    z.valid_low = 0
+    with pytest.raises(ValueError, match="valid_low >= 1; got 0"):
+        z.validate()

@@ -82,7 +82,7 @@ class ColourServoFeature : public ServoFeature {
   DepthSelector depth_;
   bool has_desired_ = false;
   Histograms cur_, des_;
-  std::vector<double> distance_, scratch_;
+  std::vector<double> distance_, scratch_, weight_;
   Eigen::VectorXd e_;
   RowsX6 J_;
 };

@@ -55,7 +55,7 @@ class HistogramServoFeature : public ServoFeature {
 
   DepthSelector depth_;
   bool has_desired_ = false;
-  std::vector<double> distance_, scratch_;
+  std::vector<double> distance_, scratch_, weight_;
   Eigen::VectorXd e_;
   RowsX6 J_;
 };

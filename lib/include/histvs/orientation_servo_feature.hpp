@@ -82,7 +82,7 @@ class OrientationServoFeature : public ServoFeature {
   std::vector<float> scratch_floats_;
   Histograms current_, desired_;
   bool has_desired_ = false;
-  std::vector<double> distance_, scratch_;
+  std::vector<double> distance_, scratch_, weight_;
   Eigen::VectorXd e_;
   RowsX6 J_;
 };

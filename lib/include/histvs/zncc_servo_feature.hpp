@@ -37,6 +37,11 @@ struct ZnccServoOptions {
   // not only their mean: a lighting gradient across the tile then cancels
   // too (docs/derivation.md [zncc-plane]).
   bool plane = true;
+  // Robust weights (docs/derivation.md [robust-tile-pixels], [robust-tiles]):
+  // pixels whose normalised residual lies far from the others' are left out
+  // of a second pass, then Tukey weights on the tiles: what an occluder, a
+  // shadow or a highlight spoils loses its say. Needs valid_low >= 1.
+  bool robust = false;
   DepthMode depth = DepthMode::constant;
   // How depth maps are prepared at occlusion edges; the radii are widened to
   // the gradient filter's reach ([photometric-edge]).
@@ -59,6 +64,16 @@ class ZnccServoFeature : public ServoFeature {
   int activeTiles() const { return active_; }
 
  private:
+  // Each active tile's fit of the basis to either image and its spread.
+  struct TileFit {
+    Eigen::Vector3d current, desired;
+    double sigma = 0, sigma_desired = 0;
+  };
+  // From sums_: each active tile's equations and fit.
+  void tileEquations();
+  // masked_ = the image with the outlying pixels of [robust-tile-pixels] set to 0.
+  void maskOutlyingPixels(const GreyView& image);
+
   ZnccServoOptions options_;
   CameraParameters camera_;
   int width_, height_;
@@ -66,6 +81,15 @@ class ZnccServoFeature : public ServoFeature {
   DepthSelector depth_;
   std::vector<std::uint8_t> desired_;
   std::vector<double> sums_;
+  // Each active tile's share of the normal equations, kept for the robust
+  // weights that need every tile's distance first.
+  std::vector<Matrix6d> tile_H_;
+  std::vector<Vector6d> tile_g_;
+  std::vector<TileFit> tile_fit_;
+  std::vector<int> tile_index_;  // the tile of each active one
+  std::vector<double> tile_error_, tile_count_, distance_, scratch_, weight_;
+  std::vector<std::uint8_t> masked_;
+  std::vector<float> residual_, scratch_pixels_;
   int active_ = 0;
 };
 

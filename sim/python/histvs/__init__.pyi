@@ -301,6 +301,7 @@ class ZnccServoOptions:
     valid_low: int
     valid_high: int
     plane: bool
+    robust: bool
     depth: str
     depth_edges: DepthEdgeOptions
     implementation: str
