@@ -6,6 +6,7 @@
 #include <cmath>
 #include <opencv2/core.hpp>
 
+#include "light_support.hpp"
 #include "histvs/error.hpp"
 #include "histvs_sim/conditions.hpp"
 #include "histvs_sim/planar_renderer.hpp"
@@ -52,19 +53,9 @@ std::string message(const std::function<void()>& f) {
   return "(accepted)";
 }
 
-sim::PointLight worldLight(const Eigen::Vector3d& world) {
-  sim::PointLight l;
-  l.attached = sim::LightAttachment::world;
-  l.position = world;
-  l.ambient = 0.25;
-  l.intensity = 1;
-  l.reference_distance_m = 0.3;
-  return l;
-}
-
 TEST(Lighting, LambertAtAPixelOfAPlaneUnderAPointLight) {
   // World (0.1, 0, -0.3) is camera (0.1, 0, 0.2): 0.3 m in front of the plane.
-  const sim::Illumination il{worldLight({0.1, 0, -0.3}), std::nullopt, std::nullopt};
+  const sim::Illumination il{test::worldLight({0.1, 0, -0.3}), std::nullopt, std::nullopt};
   const cv::Mat img = render(il);
   for (const auto& [u, v] : {std::pair{200, 120}, std::pair{60, 30}, std::pair{300, 200}}) {
     const Eigen::Vector3d p = pointAt(u, v), to_light = Eigen::Vector3d(0.1, 0, 0.2) - p;
@@ -84,7 +75,7 @@ TEST(Lighting, BlinnPhongPeaksAtTheMirrorPixel) {
   // A light at x = lx, 0.3 m in front of the plane, mirrors at (5/8) lx:
   // 48 px right of the centre for lx = 48 Z / (px 5/8).
   const double lx = 48 * kZ / (kCam.px * 0.625);
-  sim::Illumination il{worldLight({lx, 0, -0.3}), sim::Material{0.4, 4000}, std::nullopt};
+  sim::Illumination il{test::worldLight({lx, 0, -0.3}), sim::Material{0.4, 4000}, std::nullopt};
   const cv::Mat img = render(il);
   const Eigen::Vector3d light(lx, 0, 0.2), p = pointAt(208, 120), to_light = light - p;
   const double r2 = to_light.squaredNorm(), cos_l = 0.3 / std::sqrt(r2), e = 0.09 / r2;
@@ -118,8 +109,8 @@ TEST(Lighting, ADiscCastsItsShadowInsideAndNotOutside) {
   d.centre = 0.5 * (light_w + target_w);
   d.normal = light_w - target_w;
   d.radius_m = 0.01;
-  const sim::Illumination lit{worldLight(light_w), std::nullopt, std::nullopt};
-  const sim::Illumination shadowed{worldLight(light_w), std::nullopt, d};
+  const sim::Illumination lit{test::worldLight(light_w), std::nullopt, std::nullopt};
+  const sim::Illumination shadowed{test::worldLight(light_w), std::nullopt, d};
   const cv::Mat a = render(lit), b = render(shadowed);
   EXPECT_EQ(at(b, 120, 120), kAlbedo * 0.25);  // ambient only
   EXPECT_GT(at(a, 120, 120), kAlbedo * 0.25 + 20);

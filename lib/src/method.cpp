@@ -188,6 +188,14 @@ Method combinedThen(const char* name, std::vector<StageKind> parts, ColourSpace 
   return m;
 }
 
+// Gradient-orientation histograms, then the ZNCC finish.
+Method orientationZncc(const char* name) {
+  Method m;
+  m.name = name;
+  m.stages = {Stage{StageKind::orientation}, finishingStage(StageKind::zncc)};
+  return m;
+}
+
 Method robust() {
   Method m = kernelPhotometric();
   m.name = "robust";
@@ -271,19 +279,12 @@ const Entry kMethods[] = {
     {"orientation-zncc",
      "gradient-orientation histograms (kernel form), then the zero-mean normalised photometric finish per tile: "
      "nothing in it compares raw grey levels, for lighting that changes during the run",
-     [] {
-       Method m;
-       m.name = "orientation-zncc";
-       m.stages = {Stage{StageKind::orientation}, finishingStage(StageKind::zncc)};
-       return m;
-     }},
+     [] { return orientationZncc("orientation-zncc"); }},
     {"robust-orientation-zncc",
      "orientation-zncc with robust weights (Tukey) on the orientation windows and on the ZNCC tiles: for a world "
      "that brings an occluder and a change of light at once",
      [] {
-       Method m;
-       m.name = "robust-orientation-zncc";
-       m.stages = {Stage{StageKind::orientation}, finishingStage(StageKind::zncc)};
+       Method m = orientationZncc("robust-orientation-zncc");
        m.stages[0].orientation.robust = true;
        m.stages[1].zncc.robust = true;
        return m;

@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "../light_support.hpp"
 #include "histvs/error.hpp"
 #include "histvs_sim/planar_renderer.hpp"
 #include "histvs_sim/raycast/raycast_renderer.hpp"
@@ -34,15 +35,6 @@ sim::SceneDescription uniformScene(const TempDir& dir) {
   return d;
 }
 
-sim::PointLight worldLight(const Eigen::Vector3d& p) {
-  sim::PointLight l;
-  l.attached = sim::LightAttachment::world;
-  l.position = p;
-  l.ambient = 0.25;
-  l.reference_distance_m = 0.3;
-  return l;
-}
-
 cv::Mat render(const sim::SceneDescription& d, const sim::Illumination& il, int k = 1) {
   const sim::RaycastScene scene(d);
   sim::RaycastRendering out;
@@ -57,7 +49,7 @@ Eigen::Vector3d pointAt(double u, double v) { return kZ * pixelRay(kCam, u, v); 
 TEST(PointLight, LambertAtAKnownPixel) {
   TempDir dir;
   // World (0.1, 0, -0.3): 0.3 m in front of the plane, camera (0.1, 0, 0.2).
-  const cv::Mat img = render(uniformScene(dir), {worldLight({0.1, 0, -0.3}), std::nullopt, std::nullopt});
+  const cv::Mat img = render(uniformScene(dir), {test::worldLight({0.1, 0, -0.3}), std::nullopt, std::nullopt});
   for (const auto& [u, v] : {std::pair{200, 120}, std::pair{40, 200}}) {
     const Eigen::Vector3d to_light = Eigen::Vector3d(0.1, 0, 0.2) - pointAt(u, v);
     const double r2 = to_light.squaredNorm();
@@ -72,13 +64,13 @@ TEST(PointLight, BlinnPhongHighlightAtTheMirrorPixel) {
   d.surfaces[0].material = {0.4, 4000};
   // The light at x = lx mirrors 48 px right of the centre (lighting_test.cpp).
   const double lx = 48 * kZ / (kCam.px * 0.625);
-  const cv::Mat img = render(d, {worldLight({lx, 0, -0.3}), std::nullopt, std::nullopt});
+  const cv::Mat img = render(d, {test::worldLight({lx, 0, -0.3}), std::nullopt, std::nullopt});
   const Eigen::Vector3d to_light = Eigen::Vector3d(lx, 0, 0.2) - pointAt(208, 120);
   const double r2 = to_light.squaredNorm(), e = 0.09 / r2;
   EXPECT_NEAR(at(img, 208, 120), kAlbedo * (0.25 + 0.75 * e * 0.3 / std::sqrt(r2)) + 255 * 0.4 * e, 0.5 + 1e-6);
   EXPECT_GT(at(img, 208, 120), at(img, 203, 120) + 5);
   // The Illumination's material replaces the surface's.
-  const cv::Mat matte = render(d, {worldLight({lx, 0, -0.3}), sim::Material{}, std::nullopt});
+  const cv::Mat matte = render(d, {test::worldLight({lx, 0, -0.3}), sim::Material{}, std::nullopt});
   EXPECT_NEAR(at(matte, 208, 120), kAlbedo * (0.25 + 0.75 * e * 0.3 / std::sqrt(r2)), 0.5 + 1e-6);
 }
 
@@ -95,7 +87,7 @@ TEST(PointLight, ABoxCastsAShadowThroughOcclusionRays) {
                                        0.5 * (light.z() + target.z()));
   box.id = 1;
   d.surfaces.push_back(box);
-  const sim::Illumination il{worldLight(light), std::nullopt, std::nullopt};
+  const sim::Illumination il{test::worldLight(light), std::nullopt, std::nullopt};
   const cv::Mat img = render(d, il);
   const sim::RaycastScene scene(d);
   sim::RaycastRendering out;
@@ -120,7 +112,7 @@ TEST(PointLight, ADiscCastsAShadowToo) {
   disc.centre = 0.5 * (light + target);
   disc.normal = light - target;
   disc.radius_m = 0.01;
-  const cv::Mat img = render(uniformScene(dir), {worldLight(light), std::nullopt, disc});
+  const cv::Mat img = render(uniformScene(dir), {test::worldLight(light), std::nullopt, disc});
   EXPECT_EQ(at(img, 121, 120), kAlbedo * 0.25);
   EXPECT_GT(at(img, 250, 120), kAlbedo * 0.25 + 20);
 }
@@ -137,7 +129,7 @@ TEST(PointLight, ThePlanarRendererDrawsTheSameLitPlane) {
   sim::PointLight ring;
   ring.reference_distance_m = 0.45;
   for (const sim::Illumination& il : {sim::Illumination{ring, sim::Material{0.3, 30}, std::nullopt},
-                                      sim::Illumination{worldLight({0.1, -0.05, -0.25}), sim::Material{0.2, 60}, disc}}) {
+                                      sim::Illumination{test::worldLight({0.1, -0.05, -0.25}), sim::Material{0.2, 60}, disc}}) {
     for (int k : {1, 2}) {
       sim::Rendering ref;
       sim::renderPlanar(planar, cMo, kCam, 320, 240, {k, 17, 1}, il, ref);
