@@ -12,6 +12,7 @@
 #include "histvs/photometric_servo_feature.hpp"
 #include "histvs/preprocessed_servo_feature.hpp"
 #include "histvs/servo.hpp"
+#include "histvs/zncc_servo_feature.hpp"
 #include "test_scenes.hpp"
 
 namespace {
@@ -107,6 +108,19 @@ TEST(Allocation, RobustAndPreprocessedHistogramFeaturesAllocateNothingPerFrame) 
     f->setDesired({greyView(des), {}, 0.8});
     EXPECT_EQ(allocationsPerFrame(*f, Frame{greyView(cur), {}, 0.8}, Frame{greyView(des), {}, 0.8}), 0)
         << "blur " << p.blur_sigma << " normalize " << p.normalize;
+  }
+}
+
+TEST(Allocation, ZnccFeatureAllocatesNothingPerFrameRobustOrNot) {
+  const test::View view = test::paperView(test::Texture::klimt);
+  const cv::Mat des = view.image(), cur = view.image(poseFromVector(Vector6d::Constant(0.002)));
+  for (bool robust : {false, true}) {
+    ZnccServoOptions o;
+    o.robust = robust;
+    ZnccServoFeature f(o, view.camera, 320, 240);
+    f.setDesired({greyView(des), {}, 0.8});
+    EXPECT_EQ(allocationsPerFrame(f, Frame{greyView(cur), {}, 0.8}, Frame{greyView(des), {}, 0.8}), 0)
+        << "robust " << robust;
   }
 }
 
