@@ -25,9 +25,11 @@ namespace fs = std::filesystem;
 
 fs::path fresh(const std::string& name) { return test::freshDir("study-scene", name); }
 
-// A texture of the user's: the procedural one at another seed, as a PNG.
-std::string userTexture() {
-  const fs::path p = fs::temp_directory_path() / "histvs-study-scene-texture.png";
+// A texture of the user's: the procedural one at another seed, as a PNG,
+// one file per test: ctest runs the tests of this file side by side, and one
+// rewriting a file another's study is reading made that study's rows differ.
+std::string userTexture(const std::string& test) {
+  const fs::path p = fs::temp_directory_path() / ("histvs-study-scene-" + test + "-texture.png");
   cv::imwrite(p.string(), sim::proceduralTexture(480, 360, 11));
   return p.string();
 }
@@ -42,7 +44,7 @@ nlohmann::json studyJson(const fs::path& dir) { return nlohmann::json::parse(slu
 }  // namespace
 
 TEST(StudyScene, CompareRunsOnTheUsersTextureAndCameraAndShardsMergeExactly) {
-  const std::string texture = userTexture();
+  const std::string texture = userTexture("compare");
   const std::string options = " --texture " + texture + " --camera 400,400,80,60 --image-size 160x120";
   const fs::path whole = fresh("whole"), s1 = fresh("s1"), s2 = fresh("s2"), merged = fresh("merged"),
                  preset = fresh("preset");
@@ -100,7 +102,7 @@ TEST(StudyScene, CompareRunsOnTheUsersRaycastSceneAndDepthStudiesTooFromOneFile)
 }
 
 TEST(StudyScene, DepthStudiesRetextureTheirOwnScenes) {
-  const std::string texture = userTexture();
+  const std::string texture = userTexture("depth");
   const std::string study = std::string(HISTVS_CLI) +
                             " study depth --quiet --no-plots --families relief --relief-ratios 0.1 --draws 1 "
                             "--modes constant --features histogram --max-iterations 10";
@@ -124,9 +126,10 @@ TEST(StudyScene, ANamedMethodThatDoesNotFitTheCameraAndBadScenesAreRefused) {
   };
   refused("--methods chromaticity-zncc", "add --colour");
   refused("--texture /nonexistent/t.png", "/nonexistent/t.png");
-  refused("--texture " + userTexture() + " --scene " + std::string(HISTVS_SOURCE_DIR) + "/sim/scenes/relief.yaml",
+  refused("--texture " + userTexture("refused") + " --scene " + std::string(HISTVS_SOURCE_DIR) +
+              "/sim/scenes/relief.yaml",
           "--texture shapes the planar scene");
-  refused("--scenario paper-nonplanar --texture " + userTexture(), "is ray-cast");
+  refused("--scenario paper-nonplanar --texture " + userTexture("refused"), "is ray-cast");
   refused("--image-size 0x10", "--image-size");
   refused("--camera 0,1,2,3", "px");
   EXPECT_FALSE(fs::exists(out / "study.json"));
@@ -155,8 +158,8 @@ TEST(StudyScene, WithNoMethodsACompareStudyRunsThoseThatFitItsCamera) {
 TEST(StudyScene, SlurmSubmissionCarriesTheSceneOptionsToEveryTask) {
   const fs::path out = fresh("submit");
   const test::ShellResult r =
-      shellOutput(std::string(HISTVS_CLI) + " study submit compare --scenario paper-4dof --texture " + userTexture() +
-                  " --draws 4 --methods photometric --shards 2 --dry-run --out " + out.string());
+      shellOutput(std::string(HISTVS_CLI) + " study submit compare --scenario paper-4dof --texture " +
+                  userTexture("submit") + " --draws 4 --methods photometric --shards 2 --dry-run --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("--texture " + userTexture()), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--texture " + userTexture("submit")), std::string::npos) << r.output;
 }
