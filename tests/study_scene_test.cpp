@@ -159,7 +159,8 @@ TEST(StudyScene, SlurmSubmissionCarriesTheSceneOptionsToEveryTask) {
   const fs::path out = fresh("submit");
   const test::ShellResult r =
       shellOutput(std::string(HISTVS_CLI) + " study submit compare --scenario paper-4dof --texture " +
-                  userTexture("submit") + " --draws 4 --methods photometric --shards 2 --dry-run --out " + out.string());
+                  userTexture("submit") + " --draws 4 --methods photometric --shards 2 --dry-run --out " +
+                  out.string());
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("--texture " + userTexture("submit")), std::string::npos) << r.output;
 }
