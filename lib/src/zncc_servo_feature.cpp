@@ -46,6 +46,7 @@ ZnccServoFeature::ZnccServoFeature(const ZnccServoOptions& options, const Camera
   if (options_.robust) {
     masked_.assign(static_cast<std::size_t>(width) * height, 0);
     residual_.reserve(static_cast<std::size_t>(width) * height);
+    residual_pixel_.reserve(residual_.capacity());
     scratch_pixels_.reserve(residual_.capacity());
   }
   tile_error_.reserve(tiles_.size());
@@ -149,19 +150,22 @@ void ZnccServoFeature::maskOutlyingPixels(const GreyView& im) {
   // [robust-tile-pixels]: each valid pixel's residual n - n*, in the desired
   // image's grey levels, against the median and MAD of all of them.
   residual_.clear();
+  residual_pixel_.clear();
   for (std::size_t a = 0; a < tile_index_.size(); ++a) {
     const kernels::Tile& tile = tiles_[static_cast<std::size_t>(tile_index_[a])];
     const TileFit& fit = tile_fit_[a];
     for (int v = tile.v_begin; v < tile.v_end; ++v) {
       const double pv = kernels::tileV(tile, v);
       for (int u = tile.u_begin; u < tile.u_end; ++u) {
-        const int i = im(u, v), d = desired_[static_cast<std::size_t>(v) * width_ + u];
+        const int pixel = v * width_ + u;
+        const int i = im(u, v), d = desired_[static_cast<std::size_t>(pixel)];
         if (i < options_.valid_low || i > options_.valid_high || d < options_.valid_low || d > options_.valid_high)
           continue;
         const double pu = kernels::tileU(tile, u);
         const double n = (i - fit.current(0) - fit.current(1) * pu - fit.current(2) * pv) / fit.sigma;
         const double nd = (d - fit.desired(0) - fit.desired(1) * pu - fit.desired(2) * pv) / fit.sigma_desired;
         residual_.push_back(static_cast<float>((n - nd) * fit.sigma_desired));
+        residual_pixel_.push_back(pixel);
       }
     }
   }
@@ -177,20 +181,10 @@ void ZnccServoFeature::maskOutlyingPixels(const GreyView& im) {
   // The scale at least a grey level, as [robust-pixels]'s: at the goal the
   // clean residuals vanish and the rounding to 8 bits is all that is left.
   const double cut = 4.685 * std::max(1.4826 * (count ? median() : 0.0), 1.0);
-  for (int v = 0; v < height_; ++v)
-    for (int u = 0; u < width_; ++u) masked_[static_cast<std::size_t>(v) * width_ + u] = im(u, v);
-  std::size_t p = 0;
-  for (std::size_t a = 0; a < tile_index_.size(); ++a) {
-    const kernels::Tile& tile = tiles_[static_cast<std::size_t>(tile_index_[a])];
-    for (int v = tile.v_begin; v < tile.v_end; ++v)
-      for (int u = tile.u_begin; u < tile.u_end; ++u) {
-        const int i = im(u, v), d = desired_[static_cast<std::size_t>(v) * width_ + u];
-        if (i < options_.valid_low || i > options_.valid_high || d < options_.valid_low || d > options_.valid_high)
-          continue;
-        // Below valid_low, the pass leaves the pixel out of every sum of its tile.
-        if (std::abs(residual_[p++] - med) > cut) masked_[static_cast<std::size_t>(v) * width_ + u] = 0;
-      }
-  }
+  for (int v = 0; v < height_; ++v) std::copy_n(&im(0, v), width_, masked_.begin() + v * width_);
+  // Below valid_low, the second pass leaves the pixel out of every sum of its tile.
+  for (std::size_t p = 0; p < count; ++p)
+    if (std::abs(residual_[p] - med) > cut) masked_[static_cast<std::size_t>(residual_pixel_[p])] = 0;
 }
 
 NormalEquations ZnccServoFeature::evaluate(const Frame& frame) {

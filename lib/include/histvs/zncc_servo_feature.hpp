@@ -90,6 +90,7 @@ class ZnccServoFeature : public ServoFeature {
   std::vector<double> tile_error_, tile_count_, distance_, scratch_, weight_;
   std::vector<std::uint8_t> masked_;
   std::vector<float> residual_, scratch_pixels_;
+  std::vector<int> residual_pixel_;  // the pixel (v width + u) of each residual
   int active_ = 0;
 };
 
