@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "histvs/histogram_grid.hpp"
+#include "robust_windows.hpp"
 
 namespace histvs {
 
@@ -45,15 +46,10 @@ NormalEquations PhotometricServoFeature::robustEquations(const Frame& frame, con
   NormalEquations ne;
   ne.count = static_cast<long>(n);
   if (n == 0) return ne;
-  auto median = [&] {
-    std::nth_element(scratch_.begin(), scratch_.begin() + static_cast<std::ptrdiff_t>(n / 2), scratch_.end());
-    return scratch_[n / 2];
-  };
-  scratch_.assign(e_.data(), e_.data() + n);
-  const double med = median();
-  for (std::size_t i = 0; i < n; ++i) scratch_[i] = std::abs(e_[static_cast<Eigen::Index>(i)] - med);
+  const detail::MedianAndMad m = detail::medianAndMad(e_, n, scratch_);
+  const double med = m.median;
   constexpr double kTukey = 4.685;
-  const double cut = kTukey * std::max(1.4826 * median(), 1.0);
+  const double cut = kTukey * std::max(1.4826 * m.mad, 1.0);
   for (Eigen::Index i = 0; i < e_.size(); ++i) {
     const double r = (e_[i] - med) / cut;
     const double w = std::abs(r) < 1 ? (1 - r * r) * (1 - r * r) : 0.0;

@@ -9,16 +9,11 @@ void tukeyWeights(const std::vector<double>& distance, std::vector<double>& scra
   const std::size_t n = distance.size();
   weight.resize(n);
   if (n == 0) return;
-  auto median = [&](std::vector<double>& v) {
-    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(n / 2), v.end());
-    return v[n / 2];
-  };
-  scratch = distance;
-  const double med = median(scratch);
-  for (std::size_t k = 0; k < n; ++k) scratch[k] = std::abs(distance[k] - med);
+  const MedianAndMad m = medianAndMad(distance, n, scratch);
+  const double med = m.median;
   // 1.4826 MAD estimates a normal spread; the floor keeps windows that are
   // all alike (a clean view) from being cut on noise.
-  const double spread = std::max(1.4826 * median(scratch), 0.1 * med + 1e-9);
+  const double spread = std::max(1.4826 * m.mad, 0.1 * med + 1e-9);
   constexpr double kTukey = 4.685;
   for (std::size_t k = 0; k < n; ++k) {
     const double r = std::max(0.0, distance[k] - med) / (kTukey * spread);

@@ -1,13 +1,36 @@
 #pragma once
-// Robust window weights for the histogram features and the ZNCC tiles
-// (docs/derivation.md [robust-windows], [robust-tiles]): Tukey's biweight
-// of each window's distance above the median, scaled by the median absolute
-// deviation. Private to the library.
+// Robust weights for the histogram features, the ZNCC tiles and pixels and
+// the photometric pixels (docs/derivation.md section 8): Tukey's biweight,
+// scaled by the median absolute deviation. Private to the library.
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
 #include <vector>
 
 #include "histvs/matusita.hpp"
 
 namespace histvs::detail {
+
+struct MedianAndMad {
+  double median = 0, mad = 0;
+};
+
+// The median of values[0..n) and the median of |values - median|, each the
+// element of rank n / 2 (0-based), through `scratch` (resized to n). n > 0.
+template <class Values, class T>
+MedianAndMad medianAndMad(const Values& values, std::size_t n, std::vector<T>& scratch) {
+  auto rank = [&] {
+    std::nth_element(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(n / 2), scratch.end());
+    return static_cast<double>(scratch[n / 2]);
+  };
+  scratch.resize(n);
+  for (std::size_t i = 0; i < n; ++i) scratch[i] = static_cast<T>(values[i]);
+  MedianAndMad m;
+  m.median = rank();
+  for (std::size_t i = 0; i < n; ++i) scratch[i] = static_cast<T>(std::abs(values[i] - m.median));
+  m.mad = rank();
+  return m;
+}
 
 // weight[k] = w(r_k) of [robust-windows] for the distances; scratch and
 // weight are resized to distance's size (allocated once by a caller that

@@ -170,17 +170,12 @@ void ZnccServoFeature::maskOutlyingPixels(const GreyView& im) {
     }
   }
   const std::size_t count = residual_.size();
-  auto median = [&] {
-    std::nth_element(scratch_pixels_.begin(), scratch_pixels_.begin() + static_cast<std::ptrdiff_t>(count / 2),
-                     scratch_pixels_.end());
-    return static_cast<double>(scratch_pixels_[count / 2]);
-  };
-  scratch_pixels_ = residual_;
-  const double med = count ? median() : 0.0;
-  for (std::size_t p = 0; p < count; ++p) scratch_pixels_[p] = static_cast<float>(std::abs(residual_[p] - med));
+  const detail::MedianAndMad m =
+      count ? detail::medianAndMad(residual_, count, scratch_pixels_) : detail::MedianAndMad{};
+  const double med = m.median;
   // The scale at least a grey level, as [robust-pixels]'s: at the goal the
   // clean residuals vanish and the rounding to 8 bits is all that is left.
-  const double cut = 4.685 * std::max(1.4826 * (count ? median() : 0.0), 1.0);
+  const double cut = 4.685 * std::max(1.4826 * m.mad, 1.0);
   for (int v = 0; v < height_; ++v) std::copy_n(&im(0, v), width_, masked_.begin() + v * width_);
   // Below valid_low, the second pass leaves the pixel out of every sum of its tile.
   for (std::size_t p = 0; p < count; ++p)
