@@ -7,7 +7,9 @@ DIR/iterations.png and, when results.csv has a numeric `nonplanarity` column
 `scene_kind`; when it has `condition` and `scale` columns (histvs study
 compare), DIR/condition_matrix.png (success and precise rates, groups by
 conditions) and, with several scales, DIR/success_vs_condition.png, one
-panel per condition. Groups are the values of --group-by
+panel per condition; when it has a `roll_deg` column (study compare
+--draws-kind look-at), DIR/success_vs_roll.png, the success rate by the
+draws' roll about the optical axis. Groups are the values of --group-by
 (default: method), in order of first appearance with photometric first.
 
 Usage: /usr/bin/python3 scripts/plot_study.py DIR [--group-by COLUMN]
@@ -292,6 +294,32 @@ def plot_conditions(ctx, cols):
     save_atomic(fig, os.path.join(ctx["dir"], "success_vs_condition.png"))
 
 
+def plot_success_vs_roll(ctx, cols):
+    """Success rate by |roll| in 30 deg bins (look-at draws), one line per
+    group, the number of draws per bin under the axis."""
+    roll = np.abs(np.array([float(v) for v in cols["roll_deg"]]))
+    top = max(30.0, 30 * math.ceil(roll.max() / 30))
+    edges = np.arange(0, top + 1e-9, 30)
+    bins = np.clip(np.digitize(roll, edges) - 1, 0, len(edges) - 2)
+    centres = 0.5 * (edges[:-1] + edges[1:])
+    fig, ax = plt.subplots(figsize=(7.5, 4.2))
+    for m in ctx["groups"]:
+        keep = ctx["keys"] == m
+        rate = [ctx["num"]["success"][keep & (bins == b)].mean() if (keep & (bins == b)).any() else np.nan
+                for b in range(len(centres))]
+        ax.plot(centres, rate, marker="o", label=m, alpha=0.85)
+    first = ctx["keys"] == ctx["groups"][0]
+    labels = [f"{edges[b]:.0f}-{edges[b + 1]:.0f}\n({(first & (bins == b)).sum()})" for b in range(len(centres))]
+    ax.set_xticks(centres, labels, fontsize=8)
+    ax.set(ylim=(-0.06, 1.06), xlabel="|roll| about the optical axis, deg (draws)", ylabel="success rate",
+           title=ctx["title"])
+    ax.title.set_fontsize(9)
+    ax.grid(alpha=0.3)
+    ax.legend(title=ctx["group_by"], fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1))
+    fig.tight_layout()
+    save_atomic(fig, os.path.join(ctx["dir"], "success_vs_roll.png"))
+
+
 def plot_condition_matrix(ctx, cols):
     """Groups by conditions, the colour the success rate and the text
     success / precise in percent, at the smallest offset scale
@@ -341,12 +369,17 @@ def main():
            "keys": keys, "kinds": np.array(cols["scene_kind"]) if "scene_kind" in cols else None,
            "title": f"{summary['scenario']}: {summary['draws']} draws, offset translation in a "
                     f"ball of radius {100 * max_t:g} cm, rotation <= {max_r:g} deg"}
+    if summary.get("draws_kind") == "look-at":
+        ctx["title"] = (f"{summary['scenario']}: {summary['draws']} look-at draws, "
+                        f"roll <= {float(summary['max_roll_deg']):g} deg")
     plot_rates(ctx)
     plot_final_errors(ctx)
     plot_success_vs_offset(ctx)
     plot_iterations(ctx)
     if "nonplanarity" in num:
         plot_nonplanarity(ctx)
+    if "roll_deg" in cols:
+        plot_success_vs_roll(ctx, cols)
     if "condition" in cols and "scale" in cols:
         plot_condition_matrix(ctx, cols)
         if len(set(cols["scale"])) > 1:

@@ -25,6 +25,7 @@ add_library(histvs_sim
   src/run_log.cpp
   src/output_folder.cpp
   src/compare_study.cpp
+  src/draws.cpp
   src/scene_overrides.cpp
   src/conditions.cpp
   src/servo_run_row.cpp

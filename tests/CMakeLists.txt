@@ -20,6 +20,7 @@ add_executable(histvs_tests
   robustness_test.cpp
   simd_parity_test.cpp
   study_test.cpp
+  look_at_draws_test.cpp
   study_folder_test.cpp
   hostile_input_test.cpp
   study_crash_test.cpp

@@ -219,6 +219,28 @@ TEST(Servo, AViewThatLeavesTheSceneIsReportedAndStopped) {
   EXPECT_DOUBLE_EQ(untexturedFraction(greyView(half)), 0.5);
 }
 
+TEST(Servo, AStartPastTheScenesEdgeRunsAndLeavingItsBestViewIsASceneLost) {
+  std::vector<std::unique_ptr<ServoFeature>> one;
+  one.push_back(std::make_unique<Scripted>(std::vector<double>{1.0}, std::vector<double>{1.0}));
+  Servo servo(std::move(one), gaussNewton(), SwitchRule{});
+  const cv::Mat scene = textured();
+  servo.setDesired(frameOf(scene));
+  const auto blackLeft = [&scene](int columns) {
+    cv::Mat m = scene.clone();
+    m(cv::Rect(0, 0, columns, 240)).setTo(0);
+    return m;
+  };
+  // The run starts 40% past the edge, and goes on while it gets no worse
+  // than 30% beyond its best view.
+  EXPECT_EQ(servo.step(frameOf(blackLeft(128))).status, ServoStatus::running);
+  EXPECT_EQ(servo.step(frameOf(blackLeft(160))).status, ServoStatus::running);  // 50%
+  EXPECT_EQ(servo.step(frameOf(blackLeft(32))).status, ServoStatus::running);   // 10%, its best
+  const ServoStep st = servo.step(frameOf(blackLeft(144)));                      // 45%
+  EXPECT_EQ(st.status, ServoStatus::scene_lost);
+  EXPECT_NE(st.message.find("45%"), std::string::npos) << st.message;
+  EXPECT_NE(st.message.find("10% at best"), std::string::npos) << st.message;
+}
+
 TEST(Servo, AnErrorThatKeepsGrowingIsASceneLost) {
   std::vector<double> error;
   for (int i = 0; i < 40; ++i) error.push_back(i < 10 ? 1.0 - 0.05 * i : 0.55 * std::pow(1.1, i - 9));

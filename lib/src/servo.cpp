@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "histvs/error.hpp"
 
@@ -120,6 +121,7 @@ void Servo::setDesired(const Frame& desired) {
   for (auto& s : stages_) s->setDesired(desired);
   z_ = desired.constant_z;
   desired_untextured_ = stop_.lost_untextured > 0 ? untexturedFraction(desired.image, stop_.texture) : 0.0;
+  best_untextured_ = std::numeric_limits<double>::infinity();
   has_desired_ = true;
   iteration_ = 0;
   stage_ = 0;
@@ -248,12 +250,17 @@ ServoStep Servo::step(const Frame& frame) {
     finish(out, ServoStatus::failed, "The normal equations of stage " + std::to_string(stage_ + 1) + " (" +
                                          stageName(stage_) + ") are not finite (NaN or infinity).");
   } else if (stop_.lost_untextured > 0) {
+    // Against the desired view or the best view of the run, whichever has
+    // less texture: a start that already sees past the scene's edge is
+    // where the user put the camera, not a view that has left the scene
+    // (derivation.md [scene-lost]).
     const double f = untexturedFraction(frame.image, stop_.texture);
-    if (f > desired_untextured_ + stop_.lost_untextured)
+    best_untextured_ = std::min(best_untextured_, f);
+    if (f > std::max(desired_untextured_, best_untextured_) + stop_.lost_untextured)
       finish(out, ServoStatus::scene_lost,
              format("The view has left the scene: %.0f%% of the image has no texture, against %.0f%% in the "
-                    "desired view.",
-                    100 * f, 100 * desired_untextured_));
+                    "desired view and %.0f%% at best in this run.",
+                    100 * f, 100 * desired_untextured_, 100 * best_untextured_));
   }
   if (out.finished()) {
     status_ = out.status;

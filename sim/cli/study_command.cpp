@@ -54,6 +54,9 @@ struct CompareArgs {
   std::shared_ptr<RobotArgs> robot = std::make_shared<RobotArgs>();
   SceneArgs scene;
   CommonArgs common{"out/compare"};
+  // --max-translation or --max-rotation on the command line: they bound
+  // ball draws only, and a look-at study refuses them rather than ignore them.
+  bool ball_bounds_given = false;
 };
 
 struct DepthArgs {
@@ -159,6 +162,9 @@ int runCompare(CompareArgs a) {
   a.study.methods = a.methods.empty() ? sim::defaultMethods(a.study.colour) : splitList(a.methods);
   a.study.robot = a.robot->resolved();
   a.study.conditions = sim::expandConditions(a.study.conditions);
+  if (a.study.draws_kind == "look-at" && a.ball_bounds_given)
+    detail::fail("--max-translation and --max-rotation bound ball draws; look-at draws are set by the desired "
+                 "distance, --scales and --max-roll (docs/basin.md).");
   a.study.validate();
   return runAny(sim::toJson(a.study), sim::compareJobs(a.study), a.common, "study compare");
 }
@@ -254,9 +260,18 @@ void addStudyCommand(CLI::App& root, Run& run) {
   c->add_option("--scenario", a->study.scenario, "Scene, camera and desired pose from this preset")->capture_default_str();
   c->add_option("--draws", a->study.draws, "Random initial offsets")->capture_default_str();
   c->add_option("--seed", a->study.seed, "Seed of the draws")->capture_default_str();
-  c->add_option("--max-translation", a->study.max_translation_m, "Translation uniform in a ball of this radius (m)")
+  CLI::Option* max_t =
+      c->add_option("--max-translation", a->study.max_translation_m, "Translation uniform in a ball of this radius (m)")
+          ->capture_default_str();
+  CLI::Option* max_r =
+      c->add_option("--max-rotation", a->study.max_rotation_deg, "Rotation angle uniform up to this (deg)")
+          ->capture_default_str();
+  c->add_option("--draws-kind", a->study.draws_kind,
+                "ball: offsets in a ball (--max-translation, --max-rotation); look-at: the camera uniform within "
+                "+-d in x, y and +-d/4 in z of the desired one (d its distance), looking at a point of the scene "
+                "0.13 d to 0.53 d from its centre, rolled by up to --max-roll (docs/basin.md)")
       ->capture_default_str();
-  c->add_option("--max-rotation", a->study.max_rotation_deg, "Rotation angle uniform up to this (deg)")
+  c->add_option("--max-roll", a->study.max_roll_deg, "Look-at draws: roll about the optical axis uniform in +-this (deg)")
       ->capture_default_str();
   c->add_option("--methods", a->methods,
                 "Comma-separated methods (default: those that fit the camera: every grey method, and with --colour "
@@ -277,7 +292,10 @@ void addStudyCommand(CLI::App& root, Run& run) {
   addSceneOptions(c, a->scene, true);
   addRobotOptions(c, a->robot);
   addCommon(c, a->common);
-  c->callback([&run, a] { run = [a] { return runCompare(*a); }; });
+  c->callback([&run, a, max_t, max_r] {
+    a->ball_bounds_given = max_t->count() + max_r->count() > 0;
+    run = [a] { return runCompare(*a); };
+  });
 
   auto d = std::make_shared<DepthArgs>();
   CLI::App* dc = study->add_subcommand(

@@ -92,6 +92,10 @@ void bindOptions(py::module_& m) {
       .def_readwrite("conditions", &sim::CompareOptions::conditions, "Condition names (assign a new list).")
       .def_readwrite("scales", &sim::CompareOptions::scales, "Offset scales (assign a new list).")
       .def_readwrite("offset_frame", &sim::CompareOptions::offset_frame, "'camera' (c*Mc) or 'object' (cMo, as ViSP).")
+      .def_readwrite("draws_kind", &sim::CompareOptions::draws_kind,
+                     "'ball' (offsets in a ball) or 'look-at' (draw_look_at; max_translation_m and max_rotation_deg "
+                     "unused).")
+      .def_readwrite("max_roll_deg", &sim::CompareOptions::max_roll_deg, "Look-at draws: roll uniform in +-this, deg.")
       .def_readwrite("overrides", &sim::CompareOptions::overrides,
                      "SceneOverrides: the user's texture, scene, distance, plane size, camera, image size.")
       .def("validate", &sim::CompareOptions::validate, "Raises ValueError with the CLI's sentence.")
@@ -186,6 +190,15 @@ void bindStudies(py::module_& m) {
         py::arg("max_rotation_deg"), "The initial offset c*Mc of a study's draw: (tx, ty, tz, theta-u), m and rad.");
   m.def("initial_offset", &sim::initialOffset, py::arg("draw"), py::arg("offset_frame"), py::arg("distance_m"),
         "The initial c*Mc of a draw in the offset frame ('camera' or 'object') for a desired camera at distance_m.");
+  py::class_<sim::LookAtDraw>(m, "LookAtDraw", "A look-at draw (draw_look_at).")
+      .def_readonly("position_m", &sim::LookAtDraw::position_m, "The camera centre in the scene frame, m.")
+      .def_readonly("look_at_m", &sim::LookAtDraw::look_at_m, "The point of the plane z = 0 it looks at, m.")
+      .def_readonly("roll_deg", &sim::LookAtDraw::roll_deg, "Its roll about the optical axis, deg.");
+  m.def("draw_look_at", &sim::drawLookAt, py::arg("seed"), py::arg("index"), py::arg("distance_m"),
+        py::arg("scale") = 1.0, py::arg("max_roll_deg") = 0.0,
+        "A study's look-at draw about a desired camera distance_m before the scene (docs/basin.md).");
+  m.def("look_at_offset", &sim::lookAtOffset, py::arg("draw"), py::arg("distance_m"),
+        "The initial c*Mc of a look-at draw: (tx, ty, tz, theta-u), m and rad.");
   m.def(
       "read_rows", [](const std::string& path) { return rowsToPython(sim::readRows(path)); }, py::arg("path"),
       "The rows of a results.csv or runs.log, as dicts of column -> text.");

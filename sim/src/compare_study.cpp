@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <random>
 
 #include "histvs/error.hpp"
 #include "histvs_sim/conditions.hpp"
@@ -14,17 +13,6 @@
 namespace histvs::sim {
 
 namespace {
-
-constexpr double kDeg = M_PI / 180.0;
-
-// Uniform double in [0, 1) from 53 random bits: the same on every platform,
-// unlike std::uniform_real_distribution.
-double uniform(std::mt19937_64& g) { return static_cast<double>(g() >> 11) * 0x1.0p-53; }
-
-Eigen::Vector3d unitVector(std::mt19937_64& g) {
-  const double z = 2 * uniform(g) - 1, phi = 2 * M_PI * uniform(g), r = std::sqrt(std::max(0.0, 1 - z * z));
-  return {r * std::cos(phi), r * std::sin(phi), z};
-}
 
 // A name listed twice would run each of its draws twice and count them twice
 // in the summary, which groups rows by name.
@@ -53,10 +41,23 @@ void CompareOptions::validate() const {
   listedOnce("--conditions", canonical);
   if (offset_frame != "camera" && offset_frame != "object")
     detail::fail("--offset-frame must be camera or object, got '", offset_frame, "'.");
+  if (draws_kind != "ball" && draws_kind != "look-at")
+    detail::fail("--draws-kind must be ball or look-at, got '", draws_kind, "'.");
+  if (!(std::isfinite(max_roll_deg) && max_roll_deg >= 0 && max_roll_deg <= 180))
+    detail::fail("--max-roll must be in [0, 180] degrees, got ", max_roll_deg, ".");
+  if (draws_kind == "ball" && max_roll_deg != 0)
+    detail::fail("--max-roll ", max_roll_deg, " applies to look-at draws: add --draws-kind look-at.");
+  if (draws_kind == "look-at" && offset_frame != "camera")
+    detail::fail("--offset-frame ", offset_frame, " applies to ball draws; look-at draws place the camera themselves.");
   if (scales.empty()) detail::fail("--scales must give at least one offset scale.");
-  for (double k : scales)
-    if (!(std::isfinite(k) && k > 0 && k * max_rotation_deg < 90))
+  for (double k : scales) {
+    if (draws_kind == "ball" && !(std::isfinite(k) && k > 0 && k * max_rotation_deg < 90))
       detail::fail("--scales must be positive and keep the rotation below 90 deg, got ", k, ".");
+    // The box's depth is +-k d / 4: below 4 the camera stays in front of the scene.
+    if (draws_kind == "look-at" && !(std::isfinite(k) && k > 0 && k < 4))
+      detail::fail("--scales of look-at draws must be in (0, 4), which keeps the camera in front of the scene, got ",
+                   k, ".");
+  }
   std::vector<std::string> scale_names;  // as the rows and the summary spell them
   for (double k : scales) scale_names.push_back(csvNumber(k));
   listedOnce("--scales", scale_names);
@@ -86,6 +87,8 @@ nlohmann::json toJson(const CompareOptions& o) {
           {"conditions", o.conditions},
           {"scales", o.scales},
           {"offset_frame", o.offset_frame},
+          {"draws_kind", o.draws_kind},
+          {"max_roll_deg", o.max_roll_deg},
           {"colour", o.colour},
           {"robot", toJson(o.robot)}};
   addTo(j, o.overrides);
@@ -105,6 +108,9 @@ CompareOptions compareOptionsFromJson(const nlohmann::json& j) {
     o.conditions = j.at("conditions").get<std::vector<std::string>>();
     o.scales = j.at("scales").get<std::vector<double>>();
     o.offset_frame = j.at("offset_frame");
+    // Studies written before look-at draws drew in a ball.
+    o.draws_kind = j.value("draws_kind", std::string("ball"));
+    o.max_roll_deg = j.value("max_roll_deg", 0.0);
     // Studies written before colour scenes existed are grey.
     o.colour = j.value("colour", false);
     // Studies written before the robot model ran an ideal robot.
@@ -114,16 +120,6 @@ CompareOptions compareOptionsFromJson(const nlohmann::json& j) {
     detail::fail("The compare study's description is incomplete or malformed: ", e.what());
   }
   return o;
-}
-
-Vector6d drawOffset(unsigned long long seed, int index, double max_t, double max_r_deg) {
-  // One generator per draw, so a draw does not depend on which others run.
-  std::mt19937_64 g(seed * 0x9E3779B97F4A7C15ull + static_cast<unsigned long long>(index) * 0xBF58476D1CE4E5B9ull + 1);
-  const Eigen::Vector3d t = unitVector(g) * (max_t * std::cbrt(uniform(g)));
-  const Eigen::Vector3d r = unitVector(g) * (max_r_deg * kDeg * uniform(g));
-  Vector6d out;
-  out << t, r;
-  return out;
 }
 
 Vector6d initialOffset(const Vector6d& draw, const std::string& offset_frame, double distance_m) {
@@ -159,16 +155,29 @@ std::vector<StudyJob> compareJobs(const CompareOptions& o) {
             s.scene.colour = s.scene.colour || o.colour;
             s.method = histvs::method(name);
             applyCondition(s, condition);
-            s.init = initialOffset(drawOffset(o.seed, d, scale * o.max_translation_m, scale * o.max_rotation_deg),
-                                   o.offset_frame, s.scene.distance_m);
+            s.init = o.draws_kind == "look-at"
+                         ? lookAtOffset(drawLookAt(o.seed, d, s.scene.distance_m, scale, o.max_roll_deg),
+                                        s.scene.distance_m)
+                         : initialOffset(drawOffset(o.seed, d, scale * o.max_translation_m, scale * o.max_rotation_deg),
+                                         o.offset_frame, s.scene.distance_m);
             s.stop.max_iterations = o.max_iterations;
             s.robot = o.robot;
             s.scene.raycast.threads = 1;  // the study's threads are the runs
             return s;
           };
+          const double distance_m = base.scene.distance_m;
           const auto withStudyColumns = [=](StudyRow row) {
             row.push_back({"condition", condition});
             row.push_back({"scale", csvNumber(scale)});
+            if (o.draws_kind == "look-at") {
+              const LookAtDraw a = drawLookAt(o.seed, d, distance_m, scale, o.max_roll_deg);
+              row.insert(row.end(), {{"start_x_m", csvNumber(a.position_m.x())},
+                                     {"start_y_m", csvNumber(a.position_m.y())},
+                                     {"start_z_m", csvNumber(a.position_m.z())},
+                                     {"look_at_x_m", csvNumber(a.look_at_m.x())},
+                                     {"look_at_y_m", csvNumber(a.look_at_m.y())},
+                                     {"roll_deg", csvNumber(a.roll_deg)}});
+            }
             return row;
           };
           jobs.push_back({id,

@@ -107,6 +107,34 @@ Scenario paperNonplanar() {
   return s;
 }
 
+// The look-at draws' scenes (docs/basin.md, study compare --draws-kind
+// look-at): the paper's camera 0.6 m before the scene, as the learned
+// servos' benchmark puts it. A draw may stand 0.6 m aside and look at a
+// point 0.32 m from the centre: the 2 x 1.5 m plane keeps 90% of such views
+// more than 90% textured, where the paper-6dof plane keeps 70%.
+Scenario lookAtPlane() {
+  Scenario s = paperBase();
+  s.name = "look-at-plane";
+  s.description = "The look-at draws' plane: a 2 x 1.5 m Klimt plane 0.6 m away";
+  s.scene.plane_width_m = 2.0;
+  s.scene.plane_height_m = 1.5;
+  s.scene.distance_m = s.scene.constant_z = 0.6;
+  s.init = offset(0.06, -0.05, 0.04, 6, 8, 15);
+  return s;
+}
+
+// The same in the ray caster: a table top with a box and a ball on it over
+// a floor 0.4 m farther (raycast/scene_presets.hpp, table()); the features
+// keep one constant depth, 0.6 m.
+Scenario lookAtTable() {
+  Scenario s = lookAtPlane();
+  s.name = "look-at-table";
+  s.description = "The look-at draws' table: a 2 x 1.5 m top with a box and a ball, 0.6 m away, over a floor";
+  s.scene.raycast_scene = std::make_shared<const RaycastScene>(table());
+  s.scene.scene_name = "table with a box and a ball over a floor";
+  return s;
+}
+
 // Paper experiment 4: the paper-6dof run with an occluder covering 15% of
 // the image (a textured patch, 124 x 93 px) that slides in from the right
 // edge from iteration 10 on, 6 px per iteration, and stays once whole
@@ -139,10 +167,14 @@ void Scene::validate() const {
   raycast.validate();
 }
 
-std::vector<std::string> scenarioNames() { return {"paper-4dof", "paper-6dof", "paper-nonplanar", "paper-occlusion", "visp-photometric", "wide-6dof"};
+std::vector<std::string> scenarioNames() {
+  return {"look-at-plane", "look-at-table", "paper-4dof", "paper-6dof", "paper-nonplanar", "paper-occlusion",
+          "visp-photometric", "wide-6dof"};
 }
 
 Scenario scenario(const std::string& name) {
+  if (name == "look-at-plane") return lookAtPlane();
+  if (name == "look-at-table") return lookAtTable();
   if (name == "paper-4dof") return paper4dof();
   if (name == "paper-6dof") return paper6dof();
   if (name == "paper-nonplanar") return paperNonplanar();

@@ -172,3 +172,23 @@ def test_a_study_on_the_users_texture_and_camera_gives_the_cli_rows(cli, tmp_pat
     cli_compare(cli, tmp_path / "cli", "--texture", str(texture), "--camera", "900,900,100,75", "--image-size", "200x150")
     assert histvs.read_rows(str(tmp_path / "cli" / "results.csv")) == r.rows
     assert json.loads((tmp_path / "cli" / "study.json").read_text()) == definition
+
+
+def test_look_at_draws_from_python_are_the_studys(tmp_path):
+    o = histvs.CompareOptions()
+    o.scenario = "look-at-plane"
+    o.draws_kind = "look-at"
+    o.max_roll_deg = 90
+    o.draws = 2
+    o.seed = 11
+    o.methods = ["photometric"]
+    o.max_iterations = 2
+    result = histvs.run_compare(o, str(tmp_path / "look-at"), threads=1)
+    for row in result.rows:
+        a = histvs.draw_look_at(11, int(row["draw"]), 0.6, 1.0, 90)
+        assert abs(float(row["roll_deg"]) - a.roll_deg) < 1e-6
+        assert abs(float(row["start_y_m"]) - a.position_m[1]) < 1e-8
+        assert abs(float(row["tz_m"]) - histvs.look_at_offset(a, 0.6)[2]) < 1e-8
+    o.draws_kind = "ball"
+    with pytest.raises(ValueError, match="--max-roll"):
+        o.validate()

@@ -83,8 +83,10 @@ struct StopRules {
   int stall_iterations = 60;
   double stall_ratio = 0.01;
   // scene lost, by texture: the fraction of the current image without
-  // texture (texture_coverage.hpp) exceeds the desired image's by more than
-  // this (0: never).
+  // texture (texture_coverage.hpp) exceeds by more than this (0: never) the
+  // desired image's or, when every view of the run so far had less texture
+  // than the desired one, the best of them: a start past the scene's edge
+  // is not a scene lost, leaving the best view by this much is.
   double lost_untextured = 0.3;
   TextureCoverageOptions texture;
   // scene lost, by error: the feature error has risen at each of the last
@@ -184,6 +186,7 @@ class Servo {
   bool has_desired_ = false;
   double z_ = 1.0;
   double desired_untextured_ = 0;
+  double best_untextured_ = 0;  // the least untextured view since setDesired
   int iteration_ = 0;
   int stage_ = 0;
   ServoStatus status_ = ServoStatus::running;

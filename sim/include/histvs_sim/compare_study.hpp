@@ -1,12 +1,13 @@
 #pragma once
 // histvs study compare: servo methods side by side from the same random
-// initial offsets (translation uniform in a ball, rotation uniform in angle
-// up to a bound about a uniformly random axis), on one scenario's scene,
-// under each condition (conditions.hpp) and at each offset scale.
+// initial cameras (draws.hpp: an offset in a ball, or a look-at draw), on
+// one scenario's scene, under each condition (conditions.hpp) and at each
+// offset scale.
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "histvs_sim/draws.hpp"
 #include "histvs_sim/scenario.hpp"
 #include "histvs_sim/scene_overrides.hpp"
 #include "histvs_sim/study_runner.hpp"
@@ -33,6 +34,12 @@ struct CompareOptions {
   // centre stays near the optical axis: a much easier offset for the same
   // numbers (docs/robustness.md).
   std::string offset_frame = "camera";
+  // "ball": the offsets above. "look-at": look-at draws (draws.hpp) about
+  // the scenario's desired camera, max_translation_m and max_rotation_deg
+  // unused, each scale multiplying the box and the look-at radius; the rows
+  // record each draw's camera position, look-at point and roll.
+  std::string draws_kind = "ball";
+  double max_roll_deg = 0;  // look-at draws: roll uniform in [-max_roll_deg, max_roll_deg]
   // Every run with a colour camera (Scene::colour): the scenario's scene in
   // colour, the default texture the colour Klimt.
   bool colour = false;
@@ -57,9 +64,6 @@ std::vector<std::string> defaultMethods(bool colour);
 // a key is missing or has the wrong type.
 nlohmann::json toJson(const CompareOptions& o);
 CompareOptions compareOptionsFromJson(const nlohmann::json& j);
-
-// The initial offset of draw `index` (c*Mc: metres, theta-u radians).
-Vector6d drawOffset(unsigned long long seed, int index, double max_translation_m, double max_rotation_deg);
 
 // The initial c*Mc of a draw in the given offset frame, for a desired camera
 // at distance_m in front of the scene.

@@ -1,5 +1,7 @@
 #include "histvs_sim/raycast/scene_presets.hpp"
 
+#include <Eigen/Geometry>
+
 #include "histvs_sim/texture.hpp"
 
 namespace histvs::sim {
@@ -43,6 +45,36 @@ SceneDescription planeWithObject(const PlaneWithObjectOptions& o) {
   object.world_from_surface = Pose::Identity();
   object.world_from_surface.translation() = Eigen::Vector3d(o.object_position_m.x(), o.object_position_m.y(), -half);
   d.surfaces.push_back(object);
+  d.validate();
+  return d;
+}
+
+SceneDescription table() {
+  SceneDescription d;
+  const auto add = [&d](SurfaceKind kind, const char* name, int id, const Eigen::Vector3d& at, TextureSpec texture) {
+    Surface s;
+    s.kind = kind;
+    s.name = name;
+    s.id = id;
+    s.world_from_surface.translation() = at;
+    s.texture = std::move(texture);
+    d.surfaces.push_back(s);
+    return &d.surfaces.back();
+  };
+  Surface* top = add(SurfaceKind::plane, "top", 0, {0, 0, 0}, defaultTextureSpec());
+  top->width_m = 2.0;
+  top->height_m = 1.5;
+  const TextureSpec solid{TextureKind::procedural, {}, 2, 640, 480, TextureMapping::triplanar, 0.25};
+  Surface* box = add(SurfaceKind::box, "box", 1, {0.12, -0.08, -0.04}, solid);
+  box->width_m = box->height_m = box->depth_m = 0.08;
+  box->world_from_surface.linear() = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  TextureSpec ball_texture = solid;
+  ball_texture.seed = 3;
+  add(SurfaceKind::sphere, "ball", 2, {-0.14, 0.1, -0.04}, ball_texture)->radius_m = 0.04;
+  TextureSpec floor_texture{TextureKind::procedural, {}, 5, 1280, 960, TextureMapping::uv, 1.0};
+  Surface* floor = add(SurfaceKind::plane, "floor", 3, {0, 0, 0.4}, floor_texture);
+  floor->width_m = 6.0;
+  floor->height_m = 4.5;
   d.validate();
   return d;
 }

@@ -34,6 +34,13 @@ struct PlaneWithObjectOptions {
 // Surface 0 (id 0) is the plane, surface 1 (id 1) the object.
 SceneDescription planeWithObject(const PlaneWithObjectOptions& options = {});
 
+// A table seen from above for the look-at draws (docs/basin.md): a 2 x 1.5 m
+// top (the default texture, id 0) in the plane z = 0 with an 8 cm box (id 1)
+// and an 8 cm ball (id 2) standing on it, over a 6 x 4.5 m floor 0.4 m below
+// it (a procedural texture, id 3), so that a view past the top's edge sees
+// texture at another depth rather than nothing.
+SceneDescription table();
+
 struct ReliefOptions {
   double width_m = 1.44;
   double height_m = 1.032;
