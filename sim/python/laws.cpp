@@ -23,6 +23,9 @@ void bindLaws(py::module_& m) {
       .def_readwrite("mu_max", &ControlOptions::mu_max, "Adaptive damping's ceiling.")
       .def_readwrite("mu_decrease", &ControlOptions::mu_decrease, "Factor after an iteration whose error fell.")
       .def_readwrite("mu_increase", &ControlOptions::mu_increase, "Factor after an iteration whose error rose.")
+      .def_readwrite("max_step", &ControlOptions::max_step,
+                     "A period moves the camera by at most max_step Z and turns it by at most max_step rad (0: no "
+                     "bound; docs/derivation.md [step-bound]).")
       .def("validate", &ControlOptions::validate, "Raises ValueError naming the first bad field.")
       .def("to_json", [](const ControlOptions& o) { return toPython(toJson(o)); }, "Every option, as a dict.")
       .def("mu_at", &ControlOptions::muAt, py::arg("iteration"), "The scheduled damping at an iteration.");

@@ -30,6 +30,12 @@ PYBIND11_MODULE(_histvs, m) {
       PyErr_SetString(PyExc_ValueError, hp::pythonSentence(e.what()).c_str());
     }
   });
+  // pybind11 fills its table of NumPy's C API on the first array it makes,
+  // importing NumPy under a static guard: two threads that made their first
+  // arrays at once deadlocked (one held the guard and waited for the GIL,
+  // the other held the GIL and waited at the guard). Filled here, at import,
+  // under the GIL of the one thread that imports.
+  (void)py::array_t<double>(0);
   hp::bindGeometry(m);
   hp::bindFeatures(m);
   hp::bindLaws(m);

@@ -93,3 +93,27 @@ def test_a_study_releases_the_gil(tmp_path):
     o.draws, o.methods, o.max_iterations = 1, ["photometric"], 200
     folders = iter(range(5))
     assert released(lambda: lambda: histvs.run_compare(o, str(tmp_path / str(next(folders))), threads=1))
+
+
+def test_threads_that_convert_their_first_arrays_at_once_do_not_deadlock(tmp_path):
+    """The first Eigen -> NumPy conversion initialises pybind11's NumPy table,
+    which imports NumPy; two threads doing it at once used to deadlock (one
+    held the table's guard and waited for the GIL, the other the reverse).
+    A fresh interpreter, so that no conversion has happened before."""
+    import subprocess
+    import sys
+
+    script = tmp_path / "first_arrays.py"
+    script.write_text(
+        "import threading\n"
+        "import histvs\n"
+        "barrier = threading.Barrier(8)\n"
+        "def convert():\n"
+        "    barrier.wait()\n"
+        "    histvs.draw_offset(1, 0, 0.1, 10)\n"
+        "threads = [threading.Thread(target=convert) for _ in range(8)]\n"
+        "for t in threads: t.start()\n"
+        "for t in threads: t.join()\n"
+        "print('done')\n")
+    out = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=30)
+    assert out.returncode == 0 and out.stdout.strip() == "done", out.stderr
