@@ -307,7 +307,9 @@ def plot_success_vs_roll(ctx, cols):
         keep = ctx["keys"] == m
         rate = [ctx["num"]["success"][keep & (bins == b)].mean() if (keep & (bins == b)).any() else np.nan
                 for b in range(len(centres))]
-        ax.plot(centres, rate, marker="o", label=m, alpha=0.85)
+        # Lines that coincide stay visible: a small vertical shift per group.
+        shift = 0.012 * (ctx["groups"].index(m) - (len(ctx["groups"]) - 1) / 2)
+        ax.plot(centres, np.array(rate) + shift, marker="o", label=m, alpha=0.85)
     first = ctx["keys"] == ctx["groups"][0]
     labels = [f"{edges[b]:.0f}-{edges[b + 1]:.0f}\n({(first & (bins == b)).sum()})" for b in range(len(centres))]
     ax.set_xticks(centres, labels, fontsize=8)

@@ -192,3 +192,22 @@ def test_look_at_draws_from_python_are_the_studys(tmp_path):
     o.draws_kind = "ball"
     with pytest.raises(ValueError, match="--max-roll"):
         o.validate()
+
+
+def test_the_roll_estimates_script_reads_every_estimator(tmp_path):
+    """scripts/roll_estimates.py (docs/basin.md) on two look-at draws: one
+    line per estimator, errors within [0, 180] deg and counts that only grow
+    with the tolerance."""
+    import sys
+
+    from conftest import ROOT
+
+    out = subprocess.run([sys.executable, str(ROOT / "scripts" / "roll_estimates.py"), "--draws", "2",
+                          "--max-roll", "90"], capture_output=True, text=True, timeout=120,
+                         env={**os.environ, "PYTHONPATH": os.path.dirname(os.path.dirname(histvs.__file__))})
+    assert out.returncode == 0, out.stderr
+    lines = {line.split()[0]: line.split()[1:] for line in out.stdout.splitlines()[2:]}
+    assert set(lines) == {"global", "sectors", "search"}
+    for median, *counts in lines.values():
+        assert 0 <= float(median) <= 180
+        assert [int(c) for c in counts] == sorted(int(c) for c in counts) and int(counts[-1]) <= 2
