@@ -14,6 +14,7 @@
 #include "histvs/opencv_interop.hpp"
 #include "histvs/photometric.hpp"
 #include "histvs/photometric_servo_feature.hpp"
+#include "histvs/zncc_servo_feature.hpp"
 #include "histvs_sim/planar_renderer.hpp"
 
 namespace histvs::bench {
@@ -89,6 +90,24 @@ void robustPhotometricFrame(benchmark::State& state, PhotometricOptions o, int w
   options.photometric = o;
   options.robust = true;
   PhotometricServoFeature feature(options, im.camera, w, h);
+  feature.setDesired({greyView(im.desired), {}, 0.8});
+  for (auto _ : state) {
+    const NormalEquations ne = feature.evaluate({greyView(im.current), {}, 0.8});
+    benchmark::DoNotOptimize(ne.H.data());
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(w) * h);
+}
+
+// One frame of the ZNCC feature (zero-mean normalised photometric tiles):
+// one pass, or with robust weights the two passes of [robust-tile-pixels]
+// (the pixel residuals, their median and MAD, the masked second pass) and
+// the tiles' Tukey weights.
+void znccFrame(benchmark::State& state, Implementation impl, bool robust, int w, int h) {
+  const BenchImages& im = benchImages(w, h);
+  ZnccServoOptions options;
+  options.implementation = impl;
+  options.robust = robust;
+  ZnccServoFeature feature(options, im.camera, w, h);
   feature.setDesired({greyView(im.desired), {}, 0.8});
   for (auto _ : state) {
     const NormalEquations ne = feature.evaluate({greyView(im.current), {}, 0.8});
@@ -246,6 +265,13 @@ bool registerAll() {
         const std::string robust = std::string("photometric_robust/impl:") + toString(impl) +
                                    "/size:" + sizeName(w, h) + "/threads:" + std::to_string(threads);
         benchmark::RegisterBenchmark(robust.c_str(), [=](benchmark::State& s) { robustPhotometricFrame(s, o, w, h); })
+            ->Unit(benchmark::kMicrosecond)
+            ->UseRealTime();
+      }
+      for (bool robust : {false, true}) {
+        const std::string name = std::string("zncc/impl:") + toString(impl) + "/size:" + sizeName(w, h) +
+                                 "/robust:" + (robust ? "1" : "0");
+        benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& s) { znccFrame(s, impl, robust, w, h); })
             ->Unit(benchmark::kMicrosecond)
             ->UseRealTime();
       }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "histvs/matusita.hpp"
@@ -31,6 +32,13 @@ MedianAndMad medianAndMad(const Values& values, std::size_t n, std::vector<T>& s
   m.mad = rank();
   return m;
 }
+
+// The same for floats, exactly (the same two elements), by a radix select
+// over their bit patterns in place of nth_element: two passes over the n
+// values and a few over the candidates that share the sought element's
+// leading bits. What the ZNCC pixel mask sorts is one float per pixel, and
+// nth_element on them cost more than both of its passes together.
+MedianAndMad medianAndMad(const std::vector<float>& values, std::size_t n, std::vector<std::uint32_t>& scratch);
 
 // weight[k] = w(r_k) of [robust-windows] for the distances; scratch and
 // weight are resized to distance's size (allocated once by a caller that

@@ -148,28 +148,43 @@ void ZnccServoFeature::tileEquations() {
 
 void ZnccServoFeature::maskOutlyingPixels(const GreyView& im) {
   // [robust-tile-pixels]: each valid pixel's residual n - n*, in the desired
-  // image's grey levels, against the median and MAD of all of them.
-  residual_.clear();
-  residual_pixel_.clear();
+  // image's grey levels, against the median and MAD of all of them. With
+  // the tile's fits I ~ f(u', v'), D ~ f*(u', v') and spreads sigma, sigma*,
+  // (n - n*) sigma* = (sigma* / sigma) (I - f) - (D - f*), linear in u along
+  // a row: two multiplies and three adds per pixel.
+  std::size_t capacity = 0;
+  for (int t : tile_index_) {
+    const kernels::Tile& tile = tiles_[static_cast<std::size_t>(t)];
+    capacity += static_cast<std::size_t>(tile.u_end - tile.u_begin) * static_cast<std::size_t>(tile.v_end - tile.v_begin);
+  }
+  residual_.resize(capacity);
+  residual_pixel_.resize(capacity);
+  std::size_t count = 0;
+  const int lo = options_.valid_low, hi = options_.valid_high;
   for (std::size_t a = 0; a < tile_index_.size(); ++a) {
     const kernels::Tile& tile = tiles_[static_cast<std::size_t>(tile_index_[a])];
     const TileFit& fit = tile_fit_[a];
+    const double ratio = fit.sigma_desired / fit.sigma;
+    // f(u', v') = c0 + c1 u' + c2 v', u' = (u - centre) / length (kernels::tileU).
+    const double length = tile.u_end - tile.u_begin, centre = 0.5 * (tile.u_begin + tile.u_end - 1);
+    const double slope = (fit.desired(1) - ratio * fit.current(1)) / length;
     for (int v = tile.v_begin; v < tile.v_end; ++v) {
       const double pv = kernels::tileV(tile, v);
+      const double at_centre =
+          fit.desired(0) + fit.desired(2) * pv - ratio * (fit.current(0) + fit.current(2) * pv);
+      const std::uint8_t* current = &im(0, v);
+      const std::uint8_t* desired = desired_.data() + static_cast<std::size_t>(v) * width_;
       for (int u = tile.u_begin; u < tile.u_end; ++u) {
-        const int pixel = v * width_ + u;
-        const int i = im(u, v), d = desired_[static_cast<std::size_t>(pixel)];
-        if (i < options_.valid_low || i > options_.valid_high || d < options_.valid_low || d > options_.valid_high)
-          continue;
-        const double pu = kernels::tileU(tile, u);
-        const double n = (i - fit.current(0) - fit.current(1) * pu - fit.current(2) * pv) / fit.sigma;
-        const double nd = (d - fit.desired(0) - fit.desired(1) * pu - fit.desired(2) * pv) / fit.sigma_desired;
-        residual_.push_back(static_cast<float>((n - nd) * fit.sigma_desired));
-        residual_pixel_.push_back(pixel);
+        const int i = current[u], d = desired[u];
+        if (i < lo || i > hi || d < lo || d > hi) continue;
+        residual_[count] = static_cast<float>(ratio * i - d + at_centre + slope * (u - centre));
+        residual_pixel_[count] = v * width_ + u;
+        ++count;
       }
     }
   }
-  const std::size_t count = residual_.size();
+  residual_.resize(count);
+  residual_pixel_.resize(count);
   const detail::MedianAndMad m =
       count ? detail::medianAndMad(residual_, count, scratch_pixels_) : detail::MedianAndMad{};
   const double med = m.median;

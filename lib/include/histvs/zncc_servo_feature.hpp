@@ -7,6 +7,7 @@
 // offset, and with the plane a smooth lighting gradient, leave the error
 // unchanged. Its normal equations come from one pass of per-tile sums
 // (histvs_kernels/zncc_pass.hpp), without forming L.
+#include <cstdint>
 #include <vector>
 
 #include "histvs/camera.hpp"
@@ -89,7 +90,8 @@ class ZnccServoFeature : public ServoFeature {
   std::vector<int> tile_index_;  // the tile of each active one
   std::vector<double> tile_error_, tile_count_, distance_, scratch_, weight_;
   std::vector<std::uint8_t> masked_;
-  std::vector<float> residual_, scratch_pixels_;
+  std::vector<float> residual_;
+  std::vector<std::uint32_t> scratch_pixels_;  // the keys the median and MAD select among
   std::vector<int> residual_pixel_;  // the pixel (v width + u) of each residual
   int active_ = 0;
 };

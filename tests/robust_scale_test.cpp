@@ -1,0 +1,45 @@
+// The median and MAD of the robust weights (lib/src/robust_windows.hpp):
+// the radix select on floats picks exactly the elements nth_element picks.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "robust_windows.hpp"
+
+namespace {
+
+using histvs::detail::medianAndMad;
+
+void expectSameAsNthElement(const std::vector<float>& values) {
+  std::vector<float> by_sorting;
+  std::vector<std::uint32_t> keys;
+  const auto a = medianAndMad(values, values.size(), by_sorting);  // the template: nth_element
+  const auto b = medianAndMad(values, values.size(), keys);        // the radix select
+  EXPECT_EQ(a.median, b.median) << values.size() << " values";
+  EXPECT_EQ(a.mad, b.mad) << values.size() << " values";
+}
+
+}  // namespace
+
+TEST(RobustScale, TheRadixSelectPicksWhatNthElementPicks) {
+  std::mt19937 g(3);
+  for (std::size_t n : {1u, 2u, 3u, 4u, 5u, 17u, 1000u, 76800u}) {
+    std::vector<float> normal(n), grey(n), spiky(n);
+    std::normal_distribution<float> noise(0.5f, 3.0f);
+    std::uniform_int_distribution<int> level(-255, 255);
+    for (std::size_t i = 0; i < n; ++i) {
+      normal[i] = noise(g);
+      grey[i] = static_cast<float>(level(g) / 4);  // many equal values, zeros among them
+      spiky[i] = i % 7 == 0 ? 1e6f * noise(g) : 1e-6f * noise(g);  // far apart exponents
+    }
+    expectSameAsNthElement(normal);
+    expectSameAsNthElement(grey);
+    expectSameAsNthElement(spiky);
+  }
+  expectSameAsNthElement({-0.0f, 0.0f, -0.0f});
+  expectSameAsNthElement({std::numeric_limits<float>::lowest(), std::numeric_limits<float>::max(), -1e-30f, 1e-30f});
+  expectSameAsNthElement(std::vector<float>(1000, 42.0f));
+}
