@@ -149,35 +149,36 @@ std::vector<StudyJob> compareJobs(const CompareOptions& o) {
           const std::string name = methods[static_cast<std::size_t>(mi)];
           const std::string condition = o.conditions[static_cast<std::size_t>(ci)];
           const double scale = o.scales[static_cast<std::size_t>(si)];
+          // The draw's initial camera: it does not depend on the method or the condition.
+          const double distance_m = base.scene.distance_m;
+          const bool look_at = o.draws_kind == "look-at";
+          const LookAtDraw drawn = look_at ? drawLookAt(o.seed, d, distance_m, scale, o.max_roll_deg) : LookAtDraw{};
+          const Vector6d init =
+              look_at ? lookAtOffset(drawn, distance_m)
+                      : initialOffset(drawOffset(o.seed, d, scale * o.max_translation_m, scale * o.max_rotation_deg),
+                                      o.offset_frame, distance_m);
           // The run's scenario, and the columns its row adds to the servo's.
           const auto setUp = [=] {
             Scenario s = base;
             s.scene.colour = s.scene.colour || o.colour;
             s.method = histvs::method(name);
             applyCondition(s, condition);
-            s.init = o.draws_kind == "look-at"
-                         ? lookAtOffset(drawLookAt(o.seed, d, s.scene.distance_m, scale, o.max_roll_deg),
-                                        s.scene.distance_m)
-                         : initialOffset(drawOffset(o.seed, d, scale * o.max_translation_m, scale * o.max_rotation_deg),
-                                         o.offset_frame, s.scene.distance_m);
+            s.init = init;
             s.stop.max_iterations = o.max_iterations;
             s.robot = o.robot;
             s.scene.raycast.threads = 1;  // the study's threads are the runs
             return s;
           };
-          const double distance_m = base.scene.distance_m;
           const auto withStudyColumns = [=](StudyRow row) {
             row.push_back({"condition", condition});
             row.push_back({"scale", csvNumber(scale)});
-            if (o.draws_kind == "look-at") {
-              const LookAtDraw a = drawLookAt(o.seed, d, distance_m, scale, o.max_roll_deg);
-              row.insert(row.end(), {{"start_x_m", csvNumber(a.position_m.x())},
-                                     {"start_y_m", csvNumber(a.position_m.y())},
-                                     {"start_z_m", csvNumber(a.position_m.z())},
-                                     {"look_at_x_m", csvNumber(a.look_at_m.x())},
-                                     {"look_at_y_m", csvNumber(a.look_at_m.y())},
-                                     {"roll_deg", csvNumber(a.roll_deg)}});
-            }
+            if (look_at)
+              row.insert(row.end(), {{"start_x_m", csvNumber(drawn.position_m.x())},
+                                     {"start_y_m", csvNumber(drawn.position_m.y())},
+                                     {"start_z_m", csvNumber(drawn.position_m.z())},
+                                     {"look_at_x_m", csvNumber(drawn.look_at_m.x())},
+                                     {"look_at_y_m", csvNumber(drawn.look_at_m.y())},
+                                     {"roll_deg", csvNumber(drawn.roll_deg)}});
             return row;
           };
           jobs.push_back({id,
