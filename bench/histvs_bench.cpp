@@ -14,6 +14,7 @@
 #include "histvs/opencv_interop.hpp"
 #include "histvs/photometric.hpp"
 #include "histvs/photometric_servo_feature.hpp"
+#include "histvs/preprocessed_servo_feature.hpp"
 #include "histvs/zncc_servo_feature.hpp"
 #include "histvs_sim/planar_renderer.hpp"
 
@@ -112,6 +113,41 @@ void znccFrame(benchmark::State& state, Implementation impl, bool robust, int w,
   for (auto _ : state) {
     const NormalEquations ne = feature.evaluate({greyView(im.current), {}, 0.8});
     benchmark::DoNotOptimize(ne.H.data());
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(w) * h);
+}
+
+// A feature that does nothing, so that a preprocessed one times its
+// preprocessing alone.
+class NoFeature : public ServoFeature {
+ public:
+  void setDesired(const Frame&) override {}
+  NormalEquations evaluate(const Frame&) override { return {}; }
+  std::string name() const override { return "none"; }
+};
+
+// The intensity normalisation of a frame, with its percentiles or with the
+// light tracked (docs/derivation.md [light-tracking]). Tracked, the frames
+// alternate between the current image and a relit one (gain 1.1 and a
+// gradient of 30 grey levels across it), so that every frame is a change
+// of light and is undone pixel by pixel: the tracker's worst case.
+void preprocessFrame(benchmark::State& state, bool track_light, int w, int h) {
+  const BenchImages& im = benchImages(w, h);
+  cv::Mat relit(im.current.size(), CV_8UC1);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      relit.at<std::uint8_t>(y, x) =
+          cv::saturate_cast<std::uint8_t>(1.1 * im.current.at<std::uint8_t>(y, x) + 30.0 * x / w - 15);
+  Preprocessing pre;
+  pre.normalize = true;
+  pre.track_light = track_light;
+  PreprocessedServoFeature feature(std::make_unique<NoFeature>(), pre, w, h);
+  feature.setDesired({greyView(im.desired), {}, 0.8});
+  bool odd = false;
+  for (auto _ : state) {
+    const NormalEquations ne = feature.evaluate({greyView(odd && track_light ? relit : im.current), {}, 0.8});
+    benchmark::DoNotOptimize(ne.H.data());
+    odd = !odd;
   }
   state.SetItemsProcessed(state.iterations() * static_cast<long>(w) * h);
 }
@@ -298,6 +334,13 @@ bool registerAll() {
           ->Unit(benchmark::kMicrosecond)
           ->UseRealTime();
     }
+  for (auto [w, h] : kSizes)
+    for (bool track : {false, true})
+      benchmark::RegisterBenchmark(
+          ("preprocess/normalize/size:" + sizeName(w, h) + "/track_light:" + (track ? "1" : "0")).c_str(),
+          [=](benchmark::State& s) { preprocessFrame(s, track, w, h); })
+          ->Unit(benchmark::kMicrosecond)
+          ->UseRealTime();
   return true;
 }
 

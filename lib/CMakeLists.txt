@@ -16,6 +16,7 @@ add_library(histvs_lib
   src/photometric_servo_feature.cpp
   src/mutual_information.cpp
   src/mutual_information_servo_feature.cpp
+  src/light_tracker.cpp
   src/preprocessed_servo_feature.cpp
   src/zncc_servo_feature.cpp
   src/orientation_servo_feature.cpp

@@ -22,6 +22,7 @@ add_executable(histvs_tests
   study_test.cpp
   look_at_draws_test.cpp
   robust_scale_test.cpp
+  light_tracker_test.cpp
   study_folder_test.cpp
   hostile_input_test.cpp
   study_crash_test.cpp
@@ -44,7 +45,7 @@ add_executable(histvs_tests
   conditions_test.cpp)
 # histvs_cli_commands for submit_test, which feeds the Slurm output parsers directly.
 target_link_libraries(histvs_tests PRIVATE histvs_sim histvs_cli_commands GTest::gtest_main)
-# robust_scale_test reads the library's private robust_windows.hpp.
+# robust_scale_test and light_tracker_test read the library's private headers.
 target_include_directories(histvs_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
 target_compile_options(histvs_tests PRIVATE ${HISTVS_WARNINGS})
 target_compile_definitions(histvs_tests PRIVATE HISTVS_CLI="$<TARGET_FILE:histvs_cli>"

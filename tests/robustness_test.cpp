@@ -8,9 +8,11 @@
 #include <opencv2/imgproc.hpp>
 
 #include "histvs/error.hpp"
+#include "histvs/method.hpp"
 #include "histvs/opencv_interop.hpp"
 #include "histvs/preprocessed_servo_feature.hpp"
 #include "histvs_kernels/gaussian_blur.hpp"
+#include "histvs_sim/conditions.hpp"
 #include "histvs_sim/perturbation.hpp"
 #include "histvs_sim/scenario_run.hpp"
 #include "histvs_sim/texture.hpp"
@@ -29,6 +31,7 @@ class Probe : public ServoFeature {
   NormalEquations evaluate(const Frame& f) override {
     ++evaluations;
     current_mean = cv::mean(toMat(f.image))[0];
+    left_mean = cv::mean(toMat(f.image)(cv::Rect(0, 0, 160, 240)))[0];
     NormalEquations ne;
     ne.feature_error = 1;
     return ne;
@@ -38,7 +41,7 @@ class Probe : public ServoFeature {
     return cv::Mat(v.height, v.width, CV_8UC1, const_cast<std::uint8_t*>(v.data), static_cast<std::size_t>(v.stride));
   }
   int evaluations = 0;
-  double desired_mean = -1, current_mean = -1;
+  double desired_mean = -1, current_mean = -1, left_mean = -1;
 
  private:
   std::string name_;
@@ -129,6 +132,40 @@ TEST(Preprocessing, NormalisationUndoesAGlobalExposureChange) {
   EXPECT_THROW(PreprocessedServoFeature(std::make_unique<Probe>("p"), {25, false}, 320, 240), InvalidArgument);
 }
 
+TEST(Preprocessing, LightTrackingKeepsTheFirstFramesNormalisationThroughAShadow) {
+  // The first frame sets the percentiles; a shadow over a tenth of the next
+  // moves its 5th percentile, which plain normalisation follows and light
+  // tracking does not: what is not shadowed keeps its grey levels.
+  const cv::Mat t = sim::proceduralTexture(320, 240, 5);
+  cv::Mat shadowed = t.clone();
+  shadowed(cv::Rect(200, 60, 96, 80)) *= 0.3;
+  for (bool track : {false, true}) {
+    auto probe = std::make_unique<Probe>("probe");
+    Probe* seen = probe.get();
+    Preprocessing pre;
+    pre.normalize = true;
+    pre.track_light = track;
+    PreprocessedServoFeature f(std::move(probe), pre, 320, 240);
+    EXPECT_EQ(f.name(), track ? "light-tracked normalised probe" : "normalised probe");
+    f.setDesired({greyView(t), {}, 1});
+    f.evaluate({greyView(t), {}, 1});
+    const double before = seen->left_mean;
+    f.evaluate({greyView(shadowed), {}, 1});
+    if (track)
+      EXPECT_NEAR(seen->left_mean, before, 0.5);
+    else
+      EXPECT_GT(std::abs(seen->left_mean - before), 3);
+  }
+  Preprocessing bad;
+  bad.track_light = true;
+  try {
+    PreprocessedServoFeature(std::make_unique<Probe>("p"), bad, 320, 240);
+    ADD_FAILURE() << "light tracking without the normalisation was accepted";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("track_light true, normalize false"), std::string::npos) << e.what();
+  }
+}
+
 TEST(RobustServo, OcclusionNeedsTheRobustWeightsAndConvergesWithThem) {
   sim::Scenario s = sim::scenario("paper-occlusion");
   const ServoSummary robust = run(s);
@@ -151,6 +188,28 @@ TEST(RobustServo, NormalisationUndoesAnExposureChangeInTheLoop) {
               normalised.briefReport().c_str());
   EXPECT_FALSE(success(plain));
   EXPECT_TRUE(success(normalised));
+}
+
+TEST(RobustServo, LightTrackingHoldsAShadowThatComesWithAnExposureChange) {
+  // From 15 mm / 1.7 deg, a frame late within vpRobot's limits: at
+  // iteration 10 the exposure changes and a shadow falls on the view. With
+  // the percentiles of each frame the first stage runs 26 cm away
+  // (docs/robustness.md); with the light tracked it converges.
+  sim::Scenario s = sim::scenario("paper-6dof");
+  sim::applyCondition(s, "exposure+shadow");
+  const double degree = M_PI / 180;
+  s.init << 0.01, 0.01, 0.005, degree, degree, degree;
+  s.robot.robot.delay_frames = 1;
+  s.robot.robot.limits = VelocityLimits::visp();
+  s.method = method("robust-histogram-orientation-zncc");
+  ASSERT_TRUE(s.method.stages[0].preprocessing.track_light);
+  const ServoSummary tracked = run(s);
+  s.method.stages[0].preprocessing.track_light = false;
+  const ServoSummary plain = run(s);
+  std::printf("  exposure+shadow: tracked %s | percentiles per frame %s\n", tracked.briefReport().c_str(),
+              plain.briefReport().c_str());
+  EXPECT_TRUE(success(tracked));
+  EXPECT_GT(plain.final_error.translation_m, 0.05);
 }
 
 TEST(RobustServo, CoarseToFineSwitchesTwiceAndConverges) {

@@ -57,6 +57,7 @@ std::string Stage::name() const {
     }
   }
   if (preprocessing.normalize) n = "normalised " + n;
+  if (preprocessing.track_light) n = "light-tracked " + n;
   if (preprocessing.blur_sigma > 0) n = "blurred " + n;
   return n;
 }
@@ -290,12 +291,15 @@ const Entry kMethods[] = {
        return m;
      }},
     {"robust-histogram-orientation-zncc",
-     "the default's stacked intensity and orientation stage with robust weights on both, then the robust ZNCC finish",
+     "the default's stacked intensity and orientation stage with robust weights on both, on intensity-normalised "
+     "images whose changes of light are tracked frame to frame, then the robust ZNCC finish: for a world that brings "
+     "occluders, shadows and changes of light together",
      [] {
        Method m;
        m.name = "robust-histogram-orientation-zncc";
        m.stages[0].histogram.robust = m.stages[0].orientation.robust = true;
        m.stages[0].preprocessing.normalize = true;
+       m.stages[0].preprocessing.track_light = true;
        m.stages[1] = finishingStage(StageKind::zncc);
        m.stages[1].zncc.robust = true;
        return m;

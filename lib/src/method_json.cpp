@@ -137,7 +137,7 @@ Stage stageFrom(const nlohmann::json& j, const std::string& place) {
       fields::JsonReader pr((*parts)[i], part + " (" + toString(k) + ")");
       // Each part is written as a whole stage: its kind, name, preprocessing
       // and law are the combined stage's.
-      for (const char* shared : {"kind", "name", "blur_sigma_px", "normalize", "control"}) pr.take(shared);
+      for (const char* shared : {"kind", "name", "blur_sigma_px", "normalize", "track_light", "control"}) pr.take(shared);
       readKind(pr, k, s);
       pr.finish();
       s.combined.features.push_back(k);

@@ -145,6 +145,7 @@ template <class V, class T>
 void preprocessing(V& v, T& p) {
   v("blur_sigma_px", p.blur_sigma);
   v("normalize", p.normalize);
+  v("track_light", p.track_light);
 }
 
 // The adaptive damping's bounds and factors are written when it is on.

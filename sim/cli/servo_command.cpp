@@ -495,6 +495,18 @@ void addMethodOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
        [](S& s) {
          for (Stage& st : s.method.stages) st.preprocessing.normalize = true;
        });
+  flag(c, a, "--track-light",
+       "Light tracking on every normalised stage: a change of light during the run is fitted frame to frame on a grid "
+       "of cells and undone before the normalisation, whose percentiles stay those of the stage's first frame "
+       "(docs/derivation.md [light-tracking])",
+       [](S& s) {
+         bool any = false;
+         for (Stage& st : s.method.stages)
+           if (st.preprocessing.normalize) any = st.preprocessing.track_light = true;
+         if (!any)
+           detail::fail("--track-light tracks the light before the intensity normalisation, and no stage of ",
+                        s.method.name, " is normalised; give --normalize before it.");
+       });
   edit<std::string>(c, a, "--control", choices<ControlLaw>() + " (every stage)", [](S& s, const std::string& v) {
     const ControlLaw law = parse<ControlLaw>(v);
     editLaws(s.method, [&](ControlOptions& c) { c.law = law; });

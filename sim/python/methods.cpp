@@ -162,6 +162,8 @@ void bindStageOptions(py::module_& m) {
                      "Gaussian pre-filter, pixels, 0..20; 0: none (docs/derivation.md [gaussian-prefilter]).")
       .def_readwrite("normalize", &Preprocessing::normalize,
                      "Intensity normalisation after the blur (docs/derivation.md [intensity-normalisation]).")
+      .def_readwrite("track_light", &Preprocessing::track_light,
+                     "Light tracking before the normalisation, which it needs (docs/derivation.md [light-tracking]).")
       .def("any", &Preprocessing::any, "Whether any preprocessing is on.")
       .def("validate", &Preprocessing::validate, "Raises ValueError naming the bad field.");
   copyable(pre);

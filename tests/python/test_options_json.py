@@ -177,6 +177,11 @@ def test_the_robust_methods_weigh_every_stage_and_say_so():
     m = histvs.method("robust-histogram-orientation-zncc")
     first, finish = m.stages[0], m.stages[1]
     assert first.histogram.robust and first.orientation.robust and first.preprocessing.normalize
+    assert first.preprocessing.track_light and m.to_json()["stages"][0]["track_light"] is True
+    untracked = histvs.Method.from_json(m.to_json())
+    untracked.stages[0].preprocessing.normalize = False
+    with pytest.raises(ValueError, match="track_light true, normalize false"):
+        untracked.validate()
     assert finish.zncc.robust and not histvs.method("orientation-zncc").stages[1].zncc.robust
     assert m.to_json()["stages"][1]["robust"] is True
     assert histvs.Method.from_json(m.to_json()).stages[1].zncc.robust

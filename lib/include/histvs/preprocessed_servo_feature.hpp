@@ -9,7 +9,12 @@
 //   and 95th grey-level percentiles to 32 and 224, which undoes a global
 //   change of exposure (gain and offset) and, being a percentile, barely
 //   moves when an occluder enters. Neither the histograms nor the
-//   photometric error are invariant to lighting without it.
+//   photometric error are invariant to lighting without it;
+// - with the normalisation, light tracking: a change of light during the
+//   run, fitted frame to frame on a grid of cells, is undone before the
+//   normalisation, whose remap is the first frame's for the whole run, so
+//   that a shadow or an occluder, alone or with the change, moves it no
+//   more (docs/derivation.md [light-tracking]).
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -18,9 +23,14 @@
 
 namespace histvs {
 
+namespace detail {
+class LightTracker;
+}
+
 struct Preprocessing {
-  double blur_sigma = 0;   // pixels, 0..20; 0: no blur
-  bool normalize = false;  // intensity normalisation, applied after the blur
+  double blur_sigma = 0;     // pixels, 0..20; 0: no blur
+  bool normalize = false;    // intensity normalisation, applied after the blur
+  bool track_light = false;  // light tracking before the normalisation (needs it)
   bool any() const { return blur_sigma > 0 || normalize; }
   void validate() const;
 };
@@ -32,16 +42,20 @@ class PreprocessedServoFeature : public ServoFeature {
 
   void setDesired(const Frame& desired) override;
   NormalEquations evaluate(const Frame& current) override;
+  ~PreprocessedServoFeature() override;
   std::string name() const override;
 
  private:
-  Frame preprocessed(const Frame& frame, std::vector<std::uint8_t>& buffer);
+  // Blurs `frame` into `buffer` when asked; returns the frame seeing it.
+  Frame filtered(const Frame& frame, std::vector<std::uint8_t>& buffer);
 
   std::unique_ptr<ServoFeature> inner_;
   Preprocessing pre_;
   int width_, height_;
   std::vector<float> taps_, scratch_;
   std::vector<std::uint8_t> desired_, current_;
+  std::unique_ptr<detail::LightTracker> tracker_;
+  double reference_gain_ = 1, reference_offset_ = 0;  // the first frame's remap, kept
 };
 
 }  // namespace histvs
