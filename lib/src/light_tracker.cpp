@@ -50,9 +50,13 @@ void LightTracker::reset() {
 
 LightTracker::Cells LightTracker::cells(const std::uint8_t* image, int w, int h) {
   constexpr std::size_t n = kCellsU * kCellsV;
-  std::vector<std::array<int, 256>> histogram(n, std::array<int, 256>{});
-  std::vector<int> column(static_cast<std::size_t>(w));
-  for (int x = 0; x < w; ++x) column[static_cast<std::size_t>(x)] = x * kCellsU / w;
+  std::vector<std::array<int, 256>>& histogram = histogram_;
+  histogram.assign(n, std::array<int, 256>{});
+  if (column_.size() != static_cast<std::size_t>(w)) {
+    column_.resize(static_cast<std::size_t>(w));
+    for (int x = 0; x < w; ++x) column_[static_cast<std::size_t>(x)] = x * kCellsU / w;
+  }
+  const std::vector<int>& column = column_;
   for (int y = 0; y < h; ++y) {
     std::array<int, 256>* cells_of_row = histogram.data() + static_cast<std::ptrdiff_t>(y * kCellsV / h) * kCellsU;
     const std::uint8_t* row = image + static_cast<std::ptrdiff_t>(y) * w;

@@ -7,6 +7,7 @@
 // an occluder that enters moves a few cells by their own. A robust fit over
 // the cells finds the law and leaves those few out, which neither image's
 // percentiles can do. Private to the library.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -42,11 +43,15 @@ class LightTracker {
   struct Cells {
     std::vector<double> quantile;  // per cell, kQuantiles of its grey levels; -1 where unusable
   };
-  static Cells cells(const std::uint8_t* image, int w, int h);
+  Cells cells(const std::uint8_t* image, int w, int h);
   // The law from `from` to `to`; false when too few cells are usable.
   static bool fit(const Cells& from, const Cells& to, LightMap& law);
 
   Cells previous_;
+  // Scratch of cells(), kept between frames: each cell's grey-level
+  // histogram and each column's cell.
+  std::vector<std::array<int, 256>> histogram_;
+  std::vector<int> column_;
   bool have_previous_ = false, changed_ = false;
   LightMap map_;
 };

@@ -54,17 +54,16 @@ void normalize(std::uint8_t* image, int w, int h) {
 
 // The frame brought back to the first frame's light by `light`, then
 // remapped by `r` [light-tracking]: by a table when the light map is the
-// same across the image, per pixel when it has a gradient.
-void undoLight(std::uint8_t* image, int w, int h, const detail::LightMap& light, Remap r) {
+// same across the image, per pixel when it has a gradient. `us` holds each
+// column's u.
+void undoLight(std::uint8_t* image, int w, int h, const std::vector<double>& us, const detail::LightMap& light,
+               Remap r) {
   if (light.slope_u == 0 && light.slope_v == 0) {
     remap(image, static_cast<long>(w) * h, {r.gain * light.gain, r.gain * light.offset + r.offset});
     return;
   }
-  // The same arithmetic for every pixel as LightMap::at, the column's u
-  // computed once, and the rounding of grey() without a library call, so
-  // that the loop vectorises.
-  std::vector<double> us(static_cast<std::size_t>(w));
-  for (int x = 0; x < w; ++x) us[static_cast<std::size_t>(x)] = (2.0 * x + 1) / w - 1;
+  // The same arithmetic for every pixel as LightMap::at, and the rounding
+  // of grey() without a library call, so that the loop vectorises.
   for (int y = 0; y < h; ++y) {
     const double v = (2.0 * y + 1) / h - 1;
     std::uint8_t* row = image + static_cast<std::ptrdiff_t>(y) * w;
@@ -96,7 +95,11 @@ PreprocessedServoFeature::PreprocessedServoFeature(std::unique_ptr<ServoFeature>
   scratch_.resize(n);
   desired_.resize(n);
   current_.resize(n);
-  if (pre_.track_light) tracker_ = std::make_unique<detail::LightTracker>();
+  if (pre_.track_light) {
+    tracker_ = std::make_unique<detail::LightTracker>();
+    column_u_.resize(static_cast<std::size_t>(width));
+    for (int x = 0; x < width; ++x) column_u_[static_cast<std::size_t>(x)] = (2.0 * x + 1) / width - 1;
+  }
 }
 
 PreprocessedServoFeature::~PreprocessedServoFeature() = default;
@@ -136,7 +139,7 @@ NormalEquations PreprocessedServoFeature::evaluate(const Frame& current) {
       reference_gain_ = r.gain;
       reference_offset_ = r.offset;
     }
-    undoLight(current_.data(), width_, height_, tracker_->map(), {reference_gain_, reference_offset_});
+    undoLight(current_.data(), width_, height_, column_u_, tracker_->map(), {reference_gain_, reference_offset_});
   } else if (pre_.normalize) {
     normalize(current_.data(), width_, height_);
   }

@@ -56,6 +56,7 @@ class PreprocessedServoFeature : public ServoFeature {
   std::vector<std::uint8_t> desired_, current_;
   std::unique_ptr<detail::LightTracker> tracker_;
   double reference_gain_ = 1, reference_offset_ = 0;  // the first frame's remap, kept
+  std::vector<double> column_u_;  // each column's position in [-1, 1] for the light's gradient
 };
 
 }  // namespace histvs
