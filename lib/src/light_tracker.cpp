@@ -50,22 +50,20 @@ void LightTracker::reset() {
 
 LightTracker::Cells LightTracker::cells(const std::uint8_t* image, int w, int h) {
   constexpr std::size_t n = kCellsU * kCellsV;
-  std::vector<std::array<int, 256>>& histogram = histogram_;
-  histogram.assign(n, std::array<int, 256>{});
+  histogram_.assign(n, std::array<int, 256>{});
   if (column_.size() != static_cast<std::size_t>(w)) {
     column_.resize(static_cast<std::size_t>(w));
     for (int x = 0; x < w; ++x) column_[static_cast<std::size_t>(x)] = x * kCellsU / w;
   }
-  const std::vector<int>& column = column_;
   for (int y = 0; y < h; ++y) {
-    std::array<int, 256>* cells_of_row = histogram.data() + static_cast<std::ptrdiff_t>(y * kCellsV / h) * kCellsU;
+    std::array<int, 256>* cells_of_row = histogram_.data() + static_cast<std::ptrdiff_t>(y * kCellsV / h) * kCellsU;
     const std::uint8_t* row = image + static_cast<std::ptrdiff_t>(y) * w;
-    for (int x = 0; x < w; ++x) ++cells_of_row[column[static_cast<std::size_t>(x)]][row[x]];
+    for (int x = 0; x < w; ++x) ++cells_of_row[column_[static_cast<std::size_t>(x)]][row[x]];
   }
   Cells c;
   c.quantile.assign(n * kQuantiles.size(), -1);
   for (std::size_t k = 0; k < n; ++k) {
-    const std::array<int, 256>& hk = histogram[k];
+    const std::array<int, 256>& hk = histogram_[k];
     long total = 0;
     for (int count : hk) total += count;
     if (total == 0) continue;
