@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 
 #include "histvs_sim/compare_study.hpp"
 #include "shell_support.hpp"
@@ -88,4 +89,45 @@ TEST(Study, ObjectFrameOffsetsRotateAboutTheObjectOrigin) {
   EXPECT_TRUE(cMo.linear().isApprox(histvs::poseFromVector(draw).linear(), 1e-12));
   // The plane's centre stays near the optical axis; about the camera centre it swings away.
   EXPECT_LT(cMo.translation().head<2>().norm(), 0.03);
+}
+
+// A method file runs beside the named methods under its file's stem; the
+// same method as a named one gives that one's rows, and study.json keeps
+// the method itself, so a resumed study with an edited file is refused.
+TEST(Study, MethodFilesRunUnderTheirStemAndAreKeptInStudyJson) {
+  const auto dir = fresh("method-file"), out = fresh("method-file-out");
+  std::filesystem::create_directories(dir);
+  const std::string cli = HISTVS_CLI;
+  ASSERT_EQ(shell(cli + " servo --method bins-kernel --dry-run > " + (dir / "tuned.json").string()), 0);
+  const std::string study = kStudy + " --threads 2 --method-file " + (dir / "tuned.json").string();
+  ASSERT_EQ(shell(study + " --out " + out.string() + " > /dev/null"), 0);
+  const std::vector<histvs::sim::StudyRow> rows = histvs::sim::readRows((out / "results.csv").string());
+  ASSERT_EQ(rows.size(), 18u);  // 6 draws x (2 named + 1 file)
+  for (std::size_t i = 0; i < rows.size(); i += 3) {
+    EXPECT_EQ(histvs::sim::field(rows[i + 1], "method"), "bins-kernel");
+    EXPECT_EQ(histvs::sim::field(rows[i + 2], "method"), "tuned");
+    for (const char* column : {"final_translation_m", "final_rotation_deg", "iterations", "stop_reason"})
+      EXPECT_EQ(histvs::sim::field(rows[i + 2], column), histvs::sim::field(rows[i + 1], column)) << column;
+  }
+  const std::string spec = slurp(out / "study.json");
+  EXPECT_NE(spec.find("\"custom_methods\""), std::string::npos);
+  // The file edited (the gain), the same folder: a different study.
+  std::string text = slurp(dir / "tuned.json");
+  const std::size_t at = text.find("\"lambda\"");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, text.find(',', at) - at, "\"lambda\": 0.5");
+  std::ofstream(dir / "tuned.json") << text;
+  const auto refused = histvs::test::shellOutput(study + " --out " + out.string());
+  EXPECT_EQ(refused.code, 2);
+  EXPECT_NE(refused.output.find("custom_methods"), std::string::npos) << refused.output;
+  // A file whose stem a named method has, and a missing file, are sentences.
+  ASSERT_EQ(shell("cp " + (dir / "tuned.json").string() + " " + (dir / "photometric.json").string()), 0);
+  const auto clash = histvs::test::shellOutput(kStudy + " --method-file " + (dir / "photometric.json").string() +
+                                               " --out " + fresh("clash").string());
+  EXPECT_EQ(clash.code, 2);
+  EXPECT_NE(clash.output.find("named 'photometric'"), std::string::npos) << clash.output;
+  const auto missing = histvs::test::shellOutput(kStudy + " --method-file " + (dir / "none.json").string() +
+                                                 " --out " + fresh("missing").string());
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.output.find("none.json"), std::string::npos) << missing.output;
 }

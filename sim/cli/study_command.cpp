@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "histvs/error.hpp"
+#include "histvs/method_file.hpp"
 #include "histvs_sim/atomic_file.hpp"
 #include "histvs_sim/compare_study.hpp"
 #include "histvs_sim/conditions.hpp"
@@ -51,6 +52,7 @@ struct SceneArgs {
 struct CompareArgs {
   sim::CompareOptions study;
   std::string methods;
+  std::vector<std::string> method_files;
   std::shared_ptr<RobotArgs> robot = std::make_shared<RobotArgs>();
   SceneArgs scene;
   CommonArgs common{"out/compare"};
@@ -78,7 +80,7 @@ StudyKind kindOf(const nlohmann::json& opts) {
   if (study == "compare") {
     const sim::CompareOptions o = sim::compareOptionsFromJson(opts);
     return {[o](const std::vector<sim::StudyRow>& rows) { return sim::compareSummary(rows, o); },
-            static_cast<std::size_t>(o.draws) * o.methods.size() * o.conditions.size() * o.scales.size()};
+            static_cast<std::size_t>(o.draws) * sim::studyMethodNames(o).size() * o.conditions.size() * o.scales.size()};
   }
   if (study == "depth") {
     const sim::DepthStudyOptions o = sim::depthStudyOptionsFromJson(opts);
@@ -159,7 +161,16 @@ int runAny(const nlohmann::json& opts, const std::vector<sim::StudyJob>& jobs, c
 
 int runCompare(CompareArgs a) {
   a.study.overrides = a.scene.resolved();
-  a.study.methods = a.methods.empty() ? sim::defaultMethods(a.study.colour) : splitList(a.methods);
+  // Method files alone run alone: a study of a tuned method names its peers.
+  if (!a.methods.empty())
+    a.study.methods = splitList(a.methods);
+  else if (a.method_files.empty())
+    a.study.methods = sim::defaultMethods(a.study.colour);
+  for (const std::string& path : a.method_files) {
+    Method m = loadMethodFile(path);
+    m.name = std::filesystem::path(path).stem().string();
+    a.study.custom_methods.push_back(std::move(m));
+  }
   a.study.robot = a.robot->resolved();
   a.study.conditions = sim::expandConditions(a.study.conditions);
   if (a.study.draws_kind == "look-at" && a.ball_bounds_given)
@@ -276,6 +287,9 @@ void addStudyCommand(CLI::App& root, Run& run) {
   c->add_option("--methods", a->methods,
                 "Comma-separated methods (default: those that fit the camera: every grey method, and with --colour "
                 "the colour ones too)");
+  c->add_option("--method-file", a->method_files,
+                "A method of your own (a method JSON, a run's summary.json or a --dry-run's output), run under its "
+                "file's stem after --methods; repeat for several. Without --methods only the files run");
   c->add_option("--max-iterations", a->study.max_iterations, "Iteration limit per run")->capture_default_str();
   c->add_option("--conditions", a->study.conditions, "Comma-separated conditions (below), combinations A+B, or pairs")
       ->delimiter(',')

@@ -88,6 +88,9 @@ void bindOptions(py::module_& m) {
       .def_readwrite("methods", &sim::CompareOptions::methods,
                      "Method names (assign a new list); empty: the methods that fit the camera, as the CLI does "
                      "(histvs.default_methods(colour)).")
+      .def_readwrite("custom_methods", &sim::CompareOptions::custom_methods,
+                     "Methods of your own (assign a new list of Method), run after `methods` under their names, "
+                     "which no named method may have; with `methods` empty, only they run.")
       .def_readwrite("max_iterations", &sim::CompareOptions::max_iterations, "Iteration limit per run.")
       .def_readwrite("conditions", &sim::CompareOptions::conditions, "Condition names (assign a new list).")
       .def_readwrite("scales", &sim::CompareOptions::scales, "Offset scales (assign a new list).")
@@ -159,7 +162,7 @@ void bindStudies(py::module_& m) {
       [](sim::CompareOptions o, const std::string& out_dir, int threads, py::handle shard, bool quiet) {
         const sim::Shard sh = shardOf(shard);
         py::gil_scoped_release nogil;
-        if (o.methods.empty()) o.methods = sim::defaultMethods(o.colour);
+        if (o.methods.empty() && o.custom_methods.empty()) o.methods = sim::defaultMethods(o.colour);
         o.overrides = o.overrides.resolved();
         o.validate();
         return runIn(

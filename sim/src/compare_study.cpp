@@ -6,6 +6,8 @@
 #include <map>
 
 #include "histvs/error.hpp"
+#include "histvs/method_file.hpp"
+#include "histvs/report.hpp"
 #include "histvs_sim/conditions.hpp"
 #include "histvs_sim/scenario_run.hpp"
 #include "histvs_sim/servo_run_row.hpp"
@@ -34,7 +36,17 @@ void CompareOptions::validate() const {
     if (!colour && needsColour(histvs::method(m)))
       detail::fail("Method ", m, " reads colour planes and the study's camera is grey: add --colour, or leave ", m,
                    " out of --methods.");
-  listedOnce("--methods", methods);
+  for (const Method& m : custom_methods) {
+    m.validate();
+    if (!colour && needsColour(m))
+      detail::fail("Method ", m.name, " (--method-file) reads colour planes and the study's camera is grey: add "
+                   "--colour.");
+    const std::vector<std::string> named = methodNames();
+    if (m.name.empty() || std::find(named.begin(), named.end(), m.name) != named.end())
+      detail::fail("A method file's method is named '", m.name, "', which a named method has: the study's rows are "
+                   "grouped by name, so name it otherwise (the file's stem is its name).");
+  }
+  listedOnce("--methods and --method-file", studyMethodNames(*this));
   if (conditions.empty()) detail::fail("--conditions must name at least one condition.");
   std::vector<std::string> canonical;  // "lighting+occlusion" and "occlusion+lighting" are one condition
   for (const std::string& c : conditions) canonical.push_back(canonicalCondition(c));
@@ -68,6 +80,13 @@ void CompareOptions::validate() const {
   robot.validate();
 }
 
+std::vector<std::string> studyMethodNames(const CompareOptions& o) {
+  std::vector<std::string> names =
+      o.methods.empty() && o.custom_methods.empty() ? defaultMethods(o.colour) : o.methods;
+  for (const Method& m : o.custom_methods) names.push_back(m.name);
+  return names;
+}
+
 std::vector<std::string> defaultMethods(bool colour) {
   std::vector<std::string> out;
   for (const std::string& m : methodNames())
@@ -91,6 +110,13 @@ nlohmann::json toJson(const CompareOptions& o) {
           {"max_roll_deg", o.max_roll_deg},
           {"colour", o.colour},
           {"robot", toJson(o.robot)}};
+  // Only when there are some, so that the study.json of a study without
+  // them is what it always was (a resumed study compares it whole).
+  if (!o.custom_methods.empty()) {
+    nlohmann::json custom = nlohmann::json::array();
+    for (const Method& m : o.custom_methods) custom.push_back(toJson(m));
+    j["custom_methods"] = custom;
+  }
   addTo(j, o.overrides);
   return j;
 }
@@ -115,6 +141,8 @@ CompareOptions compareOptionsFromJson(const nlohmann::json& j) {
     o.colour = j.value("colour", false);
     // Studies written before the robot model ran an ideal robot.
     if (j.contains("robot")) o.robot = robotSetupFromJson(j.at("robot"));
+    if (j.contains("custom_methods"))
+      for (const nlohmann::json& m : j.at("custom_methods")) o.custom_methods.push_back(methodFromJson(m));
     o.overrides = sceneOverridesFromJson(j);
   } catch (const nlohmann::json::exception& e) {
     detail::fail("The compare study's description is incomplete or malformed: ", e.what());
@@ -134,7 +162,8 @@ Vector6d initialOffset(const Vector6d& draw, const std::string& offset_frame, do
 
 std::vector<StudyJob> compareJobs(const CompareOptions& o) {
   o.validate();
-  const std::vector<std::string> methods = o.methods.empty() ? defaultMethods(o.colour) : o.methods;
+  const std::vector<std::string> methods = studyMethodNames(o);
+  const std::size_t named_count = methods.size() - o.custom_methods.size();
   Scenario base = scenario(o.scenario);
   o.overrides.applyTo(base.scene);
   const int m_count = static_cast<int>(methods.size()), c_count = static_cast<int>(o.conditions.size());
@@ -147,6 +176,9 @@ std::vector<StudyJob> compareJobs(const CompareOptions& o) {
         for (int mi = 0; mi < m_count; ++mi) {
           const int id = ((si * c_count + ci) * o.draws + d) * m_count + mi;
           const std::string name = methods[static_cast<std::size_t>(mi)];
+          const Method chosen = static_cast<std::size_t>(mi) < named_count
+                                    ? histvs::method(name)
+                                    : o.custom_methods[static_cast<std::size_t>(mi) - named_count];
           const std::string condition = o.conditions[static_cast<std::size_t>(ci)];
           const double scale = o.scales[static_cast<std::size_t>(si)];
           // The draw's initial camera: it does not depend on the method or the condition.
@@ -161,7 +193,7 @@ std::vector<StudyJob> compareJobs(const CompareOptions& o) {
           const auto setUp = [=] {
             Scenario s = base;
             s.scene.colour = s.scene.colour || o.colour;
-            s.method = histvs::method(name);
+            s.method = chosen;
             applyCondition(s, condition);
             s.init = init;
             s.stop.max_iterations = o.max_iterations;

@@ -59,6 +59,26 @@ def test_a_rerun_resumes_and_a_different_study_is_refused(python_study):
         histvs.run_compare(other, python_study.out_dir)
 
 
+def test_a_method_of_ones_own_runs_as_the_cli_runs_its_file(cli, tmp_path):
+    tuned = histvs.method("bins-kernel")
+    tuned.name = "tuned"
+    o = small_compare()
+    o.methods = ["photometric"]
+    o.custom_methods = [tuned]
+    r = histvs.run_compare(o, str(tmp_path / "py"), threads=2)
+    assert [row["method"] for row in r.rows] == ["photometric", "tuned"] * 2
+    (tmp_path / "tuned.json").write_text(json.dumps(tuned.to_json()))
+    subprocess.run([cli, "study", "compare", "--scenario", "visp-photometric", "--draws", "2", "--seed", "3",
+                    "--methods", "photometric", "--method-file", str(tmp_path / "tuned.json"), "--max-iterations",
+                    "120", "--threads", "2", "--quiet", "--no-plots", "--out", str(tmp_path / "cli")], check=True,
+                   stdout=subprocess.DEVNULL)
+    assert r.rows == histvs.read_rows(str(tmp_path / "cli" / "results.csv"))
+    clash = small_compare()
+    clash.custom_methods = [histvs.method("photometric")]
+    with pytest.raises(ValueError, match="named 'photometric'"):
+        clash.validate()
+
+
 def test_a_torn_log_resumes_the_missing_runs(python_study, tmp_path):
     log = (pathlib.Path(python_study.out_dir) / "runs.log").read_text().splitlines(keepends=True)
     (tmp_path / "study.json").write_text((pathlib.Path(python_study.out_dir) / "study.json").read_text())

@@ -21,6 +21,12 @@ struct CompareOptions {
   double max_translation_m = 0.05;
   double max_rotation_deg = 5.0;
   std::vector<std::string> methods;  // names of histvs/method.hpp; empty: defaultMethods(colour)
+  // Methods of the user's own (histvs/method_file.hpp: --method-file), run
+  // after the named ones under their own Method::name, which must differ
+  // from every named method's and from each other's. When some are given
+  // and `methods` is empty, only they run. study.json keeps them whole, so
+  // a resumed study checks the methods, not the files' paths.
+  std::vector<Method> custom_methods;
   int max_iterations = 1000;
   std::vector<std::string> conditions{"nominal"};
   // Each draw is repeated with its offset times each scale: the same
@@ -53,6 +59,11 @@ struct CompareOptions {
 
   void validate() const;
 };
+
+// The methods' names in the order their runs' ids go: `methods` (or, when
+// it and custom_methods are both empty, defaultMethods(colour)), then
+// custom_methods'.
+std::vector<std::string> studyMethodNames(const CompareOptions& o);
 
 // The methods a study runs when it names none: those that fit the camera,
 // every method on a colour camera, and on a grey one those that do not read

@@ -940,6 +940,7 @@ class CompareOptions:
     max_translation_m: float
     max_rotation_deg: float
     methods: list[str]
+    custom_methods: list[Method]
     max_iterations: int
     conditions: list[str]
     scales: list[float]
