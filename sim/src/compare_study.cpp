@@ -46,7 +46,8 @@ void CompareOptions::validate() const {
       detail::fail("A method file's method is named '", m.name, "', which a named method has: the study's rows are "
                    "grouped by name, so name it otherwise (the file's stem is its name).");
   }
-  listedOnce("--methods and --method-file", studyMethodNames(*this));
+  listedOnce("--methods", methods);
+  if (!custom_methods.empty()) listedOnce("--methods and --method-file", studyMethodNames(*this));
   if (conditions.empty()) detail::fail("--conditions must name at least one condition.");
   std::vector<std::string> canonical;  // "lighting+occlusion" and "occlusion+lighting" are one condition
   for (const std::string& c : conditions) canonical.push_back(canonicalCondition(c));

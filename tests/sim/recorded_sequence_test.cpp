@@ -1,7 +1,7 @@
 // Recorded sequences on disk (histvs_sim/recorded_sequence.hpp): file
 // patterns, folders and videos, ViSP's depth files and pose files, the depth
-// camera's registration; and `histvs replay` on visp-images-data's
-// Castle-simu sequence and cube.mpeg video (docs/replay.md).
+// camera's registration (`histvs replay` on them:
+// tests/cli/replay_cli_test.cpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,15 +15,14 @@
 #include "histvs_sim/recorded_sequence.hpp"
 #include "histvs_sim/visp_depth_file.hpp"
 #include "shell_support.hpp"
+#include "visp_images.hpp"
 
 using namespace histvs;
 namespace fs = std::filesystem;
+using histvs::test::kCastle;
 
 namespace {
 
-const std::string kData = "/usr/share/visp-images-data/ViSP-images";
-const std::string kCastle = kData + "/mbt-depth/Castle-simu";
-const std::string kCube = kData + "/video/cube.mpeg";
 // The Castle-simu sequence's camera (Config/chateau.xml), and its depth
 // camera 5 cm to the side: ViSP's tests give the depth camera depth_M_color
 // = a translation of -5 cm along x, so the depth camera sits at x = +5 cm in
@@ -224,63 +223,3 @@ TEST(RecordedSequence, CastleSimuDepthMapsLineUpWithTheImageOnceRegistered) {
   }
 }
 
-TEST(Replay, CastleSimuAgainstItsLastFrameFromOneCommand) {
-  if (!fs::exists(kCastle)) GTEST_SKIP() << kCastle << " is not installed (visp-images-data)";
-  const fs::path out = test::freshDir("replay", "castle");
-  const std::string cmd = std::string(HISTVS_CLI) + " replay --images " + kCastle + "/Images/Image_%04d.pgm" +
-                          " --depth-maps " + kCastle + "/Depth/Depth_%04d.bin --depth-extrinsics 0.05,0,0,0,0,0" +
-                          " --poses " + kCastle + "/CameraPose/Camera_%03d.txt --camera 700,700,320,240" +
-                          " --desired-frame last --quiet --no-plots --out " + out.string();
-  const test::ShellResult r = test::shellOutput(cmd);
-  ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("median angle to the goal"), std::string::npos) << r.output;
-  const nlohmann::json j = nlohmann::json::parse(test::slurp(out / "replay.json"));
-  EXPECT_EQ(j["frames"], 40);
-  EXPECT_EQ(j["desired"]["source"], kCastle + "/Images/Image_0040.pgm");
-  EXPECT_EQ(j["constant_z_from"], "the median of the desired depth map");
-  // Every frame but the last, which is the goal, has an angle to it.
-  EXPECT_EQ(j["goal_angle"]["frames"], 39);
-  // docs/replay.md: 42.6 deg, all 39 below 90 deg, with the default method.
-  const double median = j["goal_angle"]["median_deg"].get<double>();
-  EXPECT_GT(median, 20.0);
-  EXPECT_LT(median, 60.0);
-  EXPECT_GE(j["goal_angle"]["below_90_deg"].get<int>(), 35);
-  EXPECT_GT(j["predicted_change"]["correlation"].get<double>(), 0.9);
-  const std::string csv = test::slurp(out / "replay.csv");
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 41);
-  EXPECT_EQ(csv.find("nan"), std::string::npos);
-  EXPECT_TRUE(fs::exists(out / "desired.png"));
-}
-
-TEST(Replay, CubeVideoAgainstItsLastFrame) {
-  if (!fs::exists(kCube)) GTEST_SKIP() << kCube << " is not installed (visp-images-data)";
-  const fs::path out = test::freshDir("replay", "cube");
-  const std::string cmd = std::string(HISTVS_CLI) + " replay --video " + kCube +
-                          " --camera 600,600,320,240 --z 1 --desired-frame last --quiet --no-plots --out " +
-                          out.string();
-  const test::ShellResult r = test::shellOutput(cmd);
-  ASSERT_EQ(r.code, 0) << r.output;
-  const nlohmann::json j = nlohmann::json::parse(test::slurp(out / "replay.json"));
-  const int frames = j["frames"].get<int>();
-  EXPECT_GT(frames, 10);
-  EXPECT_EQ(j["sequence"]["frames"], frames);
-  EXPECT_EQ(j["goal_angle"]["frames"], 0);  // no poses
-  EXPECT_TRUE(j["goal_angle"]["median_deg"].is_null());
-  const std::string csv = test::slurp(out / "replay.csv");
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), frames + 1);
-  EXPECT_EQ(csv.find("nan"), std::string::npos);
-  // Bad input is exit code 2 with a sentence naming it.
-  const test::ShellResult no_camera =
-      test::shellOutput(std::string(HISTVS_CLI) + " replay --video " + kCube + " --desired-frame last --out " + out.string());
-  EXPECT_EQ(no_camera.code, 2);
-  EXPECT_NE(no_camera.output.find("--camera px,py,u0,v0"), std::string::npos) << no_camera.output;
-  const test::ShellResult no_z = test::shellOutput(std::string(HISTVS_CLI) + " replay --video " + kCube +
-                                                   " --camera 600,600,320,240 --desired-frame last --out " + out.string());
-  EXPECT_EQ(no_z.code, 2);
-  EXPECT_NE(no_z.output.find("--z Z"), std::string::npos) << no_z.output;
-  const test::ShellResult past = test::shellOutput(std::string(HISTVS_CLI) + " replay --video " + kCube +
-                                                   " --camera 600,600,320,240 --z 1 --desired-frame 100000 --out " +
-                                                   out.string());
-  EXPECT_EQ(past.code, 2);
-  EXPECT_NE(past.output.find("100000"), std::string::npos) << past.output;
-}

@@ -35,7 +35,7 @@ Stage histogramAndOrientation(FeatureWeighting w) {
 }  // namespace
 
 TEST(Combined, SumsItsPartsWithTheirWeights) {
-  const test::View view = test::paperView(test::Texture::klimt);
+  const test::SimView view = test::simPaperView(test::Texture::klimt);
   const cv::Mat desired = view.image();
   Vector6d off;
   off << 0.01, -0.005, 0.01, 0.01, -0.01, 0.02;

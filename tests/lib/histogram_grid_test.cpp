@@ -6,17 +6,17 @@
 #include <random>
 #include <vector>
 
-#include "test_scenes.hpp"
+#include "planar_view.hpp"
 
 using namespace histvs;
 
 namespace {
 
-cv::Mat randomImage(int w, int h, unsigned seed) {
-  cv::Mat m(h, w, CV_8UC1);
+test::Image randomImage(int w, int h, unsigned seed) {
+  test::Image m(w, h);
   std::mt19937 rng(seed);
   for (int v = 0; v < h; ++v)
-    for (int u = 0; u < w; ++u) m.at<std::uint8_t>(v, u) = static_cast<std::uint8_t>(rng() & 255);
+    for (int u = 0; u < w; ++u) m.at(v, u) = static_cast<std::uint8_t>(rng() & 255);
   return m;
 }
 
@@ -25,11 +25,11 @@ const CameraParameters kCam{386, 386, 160, 120};
 }  // namespace
 
 TEST(HistogramGrid, EveryHistogramSumsToOne) {
-  const cv::Mat images[] = {randomImage(320, 240, 1), test::paperView(test::Texture::klimt).image()};
-  cv::Mat depth(240, 320, CV_32FC1);
+  const test::Image images[] = {randomImage(320, 240, 1), test::paperView(test::Texture::klimt).image()};
+  test::DepthImage depth(320, 240);
   for (int v = 0; v < 240; ++v)
-    for (int u = 0; u < 320; ++u) depth.at<float>(v, u) = 0.5f + 0.001f * u + 0.002f * v;
-  for (const cv::Mat& im : images)
+    for (int u = 0; u < 320; ++u) depth.at(v, u) = 0.5f + 0.001f * u + 0.002f * v;
+  for (const test::Image& im : images)
     for (WindowShape shape : {WindowShape::cell, WindowShape::gaussian, WindowShape::cos2})
       for (JacobianForm form : {JacobianForm::spline, JacobianForm::kernel})
         for (int bins : {2, 3, 16, 32, 256})
@@ -59,7 +59,7 @@ TEST(HistogramGrid, UniformImagesGiveTheSplineWeightsExactly) {
   // next (docs/derivation.md [floor-convention]): the hat spline's two weights, a partition of unity.
   for (int bins : {2, 16, 52, 256})
     for (int level = 0; level < 256; ++level) {
-      cv::Mat im(60, 80, CV_8UC1, cv::Scalar(level));
+      test::Image im(80, 60, level);
       HistogramGridOptions o;
       o.grid_x = o.grid_y = 2;
       o.bins = bins;
@@ -79,8 +79,8 @@ TEST(HistogramGrid, UniformImagesGiveTheSplineWeightsExactly) {
 
 TEST(HistogramGrid, TwoLevelImageHasExactHistogram) {
   // Left half black, right half white, one hard cell: half the mass in each end bin.
-  cv::Mat im(40, 64, CV_8UC1, cv::Scalar(0));
-  im(cv::Rect(32, 0, 32, 40)).setTo(255);
+  test::Image im(64, 40, 0);
+  im.fill(32, 0, 32, 40, 255);
   HistogramGridOptions o;
   o.grid_x = o.grid_y = 1;
   o.window = WindowShape::cell;
@@ -114,7 +114,7 @@ TEST(HistogramGrid, Cos2WindowsTileTheInterior) {
 }
 
 TEST(HistogramGrid, SplineFormConservesMassExactly) {
-  const cv::Mat im = test::paperView(test::Texture::klimt).image();
+  const test::Image im = test::paperView(test::Texture::klimt).image();
   HistogramGridOptions o;
   o.jacobian = JacobianForm::spline;
   HistogramGrid g(o, kCam, 320, 240);
@@ -133,7 +133,7 @@ TEST(HistogramGrid, ThreadCountDoesNotChangeABit) {
     view.width *= scale;
     view.height *= scale;
     view.camera = {386.0 * scale, 386.0 * scale, 160.0 * scale, 120.0 * scale};
-    const cv::Mat im = view.image();
+    const test::Image im = view.image();
     for (JacobianForm form : {JacobianForm::spline, JacobianForm::kernel}) {
       SCOPED_TRACE(std::to_string(view.width) + (form == JacobianForm::kernel ? " kernel" : " spline"));
       HistogramGridOptions o;
@@ -156,7 +156,7 @@ TEST(HistogramGrid, ThreadCountDoesNotChangeABit) {
         std::vector<double> shifted(static_cast<std::size_t>(view.width) * view.height);
         for (int v = 0; v < view.height; ++v)
           for (int u = 0; u < view.width; ++u)
-            shifted[static_cast<std::size_t>(v) * view.width + u] = im.at<std::uint8_t>(v, u) + 0.5;
+            shifted[static_cast<std::size_t>(v) * view.width + u] = im.at(v, u) + 0.5;
         many.compute(shifted.data(), view.width, 0.8);
         many.compute(greyView(im), 0.8);
         expectSame(", after a float image");

@@ -13,33 +13,35 @@
 #include "histvs/preprocessed_servo_feature.hpp"
 #include "histvs/servo.hpp"
 #include "histvs/zncc_servo_feature.hpp"
-#include "test_scenes.hpp"
+#include "planar_view.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
 }
 
-void* operator new(std::size_t n) {
+// Out of line, every one: inlined into a container's code, malloc meets a
+// sized operator delete there, a false -Wmismatched-new-delete.
+[[gnu::noinline]] void* operator new(std::size_t n) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
-void* operator new[](std::size_t n) { return operator new(n); }
-void* operator new(std::size_t n, std::align_val_t a) {
+[[gnu::noinline]] void* operator new[](std::size_t n) { return operator new(n); }
+[[gnu::noinline]] void* operator new(std::size_t n, std::align_val_t a) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
   const std::size_t al = static_cast<std::size_t>(a);
   if (void* p = std::aligned_alloc(al, (n + al - 1) / al * al)) return p;
   throw std::bad_alloc();
 }
-void* operator new[](std::size_t n, std::align_val_t a) { return operator new(n, a); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+[[gnu::noinline]] void* operator new[](std::size_t n, std::align_val_t a) { return operator new(n, a); }
+[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete[](void* p) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 using namespace histvs;
 
@@ -60,8 +62,8 @@ long allocationsPerFrame(Feature& feature, const Frame& a, const Frame& b) {
 
 TEST(Allocation, HistogramFeatureAllocatesNothingPerFrame) {
   const test::View view = test::paperView(test::Texture::klimt);
-  const cv::Mat des = view.image(), cur = view.image(poseFromVector(Vector6d::Constant(0.002)));
-  cv::Mat depth(240, 320, CV_32FC1, cv::Scalar(0.8f));
+  const test::Image des = view.image(), cur = view.image(poseFromVector(Vector6d::Constant(0.002)));
+  test::DepthImage depth(320, 240, 0.8f);
   for (JacobianForm form : {JacobianForm::spline, JacobianForm::kernel})
     for (HistogramLaw law : {HistogramLaw::rho, HistogramLaw::bins})
       for (int threads : {1, 2})
@@ -82,7 +84,7 @@ TEST(Allocation, HistogramFeatureAllocatesNothingPerFrame) {
 
 TEST(Allocation, PhotometricFeatureAllocatesNothingPerFrame) {
   const test::View view = test::paperView(test::Texture::klimt);
-  const cv::Mat des = view.image(), cur = view.image(poseFromVector(Vector6d::Constant(0.002)));
+  const test::Image des = view.image(), cur = view.image(poseFromVector(Vector6d::Constant(0.002)));
   for (int threads : {1, 2})
     for (bool at_desired : {true, false})
       for (bool robust : {false, true}) {
@@ -99,7 +101,7 @@ TEST(Allocation, PhotometricFeatureAllocatesNothingPerFrame) {
 
 TEST(Allocation, RobustAndPreprocessedHistogramFeaturesAllocateNothingPerFrame) {
   const test::View view = test::paperView(test::Texture::klimt);
-  const cv::Mat des = view.image(), cur = view.image(poseFromVector(Vector6d::Constant(0.002)));
+  const test::Image des = view.image(), cur = view.image(poseFromVector(Vector6d::Constant(0.002)));
   HistogramServoOptions o;
   o.robust = true;
   for (const Preprocessing& p : {Preprocessing{0, false}, Preprocessing{3, false}, Preprocessing{2, true}}) {
@@ -113,7 +115,7 @@ TEST(Allocation, RobustAndPreprocessedHistogramFeaturesAllocateNothingPerFrame) 
 
 TEST(Allocation, ZnccFeatureAllocatesNothingPerFrameRobustOrNot) {
   const test::View view = test::paperView(test::Texture::klimt);
-  const cv::Mat des = view.image(), cur = view.image(poseFromVector(Vector6d::Constant(0.002)));
+  const test::Image des = view.image(), cur = view.image(poseFromVector(Vector6d::Constant(0.002)));
   for (bool robust : {false, true}) {
     ZnccServoOptions o;
     o.robust = robust;
@@ -126,8 +128,8 @@ TEST(Allocation, ZnccFeatureAllocatesNothingPerFrameRobustOrNot) {
 
 TEST(Allocation, MutualInformationFeatureAllocatesNothingPerFrame) {
   const test::View view = test::paperView(test::Texture::klimt);
-  const cv::Mat des = view.image(), cur = view.image(poseFromVector(Vector6d::Constant(0.002)));
-  cv::Mat depth(240, 320, CV_32FC1, cv::Scalar(0.8f));
+  const test::Image des = view.image(), cur = view.image(poseFromVector(Vector6d::Constant(0.002)));
+  test::DepthImage depth(320, 240, 0.8f);
   for (JacobianForm form : {JacobianForm::spline, JacobianForm::kernel})
     for (MiHessian hessian : {MiHessian::desired, MiHessian::current})
       for (Implementation impl : {Implementation::simd, Implementation::scalar})
@@ -150,7 +152,7 @@ TEST(Allocation, MutualInformationFeatureAllocatesNothingPerFrame) {
 
 TEST(Allocation, ServoStepAllocatesNothingPerFrame) {
   const test::View view = test::paperView(test::Texture::klimt);
-  const cv::Mat des = view.image(), cur = view.image(poseFromVector(Vector6d::Constant(0.004)));
+  const test::Image des = view.image(), cur = view.image(poseFromVector(Vector6d::Constant(0.004)));
   for (const char* name : {"kernel-photometric", "photometric", "robust", "coarse-to-fine", "mi", "mi-coarse-to-fine"}) {
     Servo servo(method(name), view.camera, 320, 240);
     servo.setDesired({greyView(des), {}, 0.8});

@@ -10,7 +10,7 @@
 #include "histvs/error.hpp"
 #include "histvs/replay.hpp"
 #include "histvs/replay_report.hpp"
-#include "test_scenes.hpp"
+#include "planar_view.hpp"
 
 using namespace histvs;
 
@@ -20,7 +20,7 @@ namespace {
 // the camera at c*Mc = init to the goal: n frames, the last at the goal.
 struct Recording {
   test::View view = test::paperView(test::Texture::klimt);
-  std::vector<cv::Mat> images;
+  std::vector<test::Image> images;
   std::vector<Pose> cMo;
 };
 
@@ -163,7 +163,7 @@ TEST(Replay, RestartsTheServoAfterItStopsOrEndsTheReplayThere) {
 
 TEST(Replay, BadFramesAndMethodsAreRefusedWithASentence) {
   const Recording r = approach(kInit, 4);
-  const cv::Mat small(200, 320, CV_8UC1, cv::Scalar(90));
+  const test::Image small(320, 200, 90);
   const FrameSource wrong = [&](int k, RecordedFrame& out) {
     if (k > 3) return false;
     out = frameOf(r, static_cast<std::size_t>(k), false);

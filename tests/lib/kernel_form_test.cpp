@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "histvs/histogram_grid.hpp"
-#include "test_scenes.hpp"
+#include "planar_view.hpp"
 
 using namespace histvs;
 
@@ -27,11 +27,11 @@ double massLeak(const HistogramGrid& g) {
 
 // A smooth, low-contrast texture: neighbouring pixels differ by far less
 // than a bin, so the spline's linearisation holds over the motion.
-cv::Mat smoothTexture() {
-  cv::Mat t(480, 640, CV_8UC1);
+test::Image smoothTexture() {
+  test::Image t(640, 480);
   for (int v = 0; v < 480; ++v)
     for (int u = 0; u < 640; ++u)
-      t.at<std::uint8_t>(v, u) = static_cast<std::uint8_t>(
+      t.at(v, u) = static_cast<std::uint8_t>(
           std::lround(128 + 50 * std::sin(u * 0.013 + 0.4) * std::cos(v * 0.017) + 30 * std::sin((u + 2 * v) * 0.007)));
   return t;
 }
@@ -45,7 +45,7 @@ TEST(KernelForm, Cos2WindowsConserveMassHardCellsDoNot) {
   // discretisation of the sum. Hard cells have no such border decay and
   // their missing boundary term shows up as a leak of the whole derivative.
   const test::View view = test::paperView(test::Texture::klimt);
-  const cv::Mat im = view.image();
+  const test::Image im = view.image();
   HistogramGridOptions o;
   o.jacobian = JacobianForm::kernel;
   o.window = WindowShape::cos2;
@@ -63,7 +63,7 @@ TEST(KernelForm, Cos2WindowsConserveMassHardCellsDoNot) {
 TEST(KernelForm, AgreesWithTheSplineFormOnASmoothLowContrastTexture) {
   test::View view = test::paperView(test::Texture::procedural);
   view.scene.texture = smoothTexture();
-  const cv::Mat im = view.image(poseFromVector(Vector6d::Constant(0.002)));
+  const test::Image im = view.image(poseFromVector(Vector6d::Constant(0.002)));
   HistogramGridOptions o;
   o.window = WindowShape::cos2;
   o.bins = 16;

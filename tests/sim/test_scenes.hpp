@@ -1,25 +1,24 @@
 #pragma once
-// Rendered test views shared by the suites: the paper's planar scenes with
-// the Klimt photograph (when installed) or the procedural texture.
+// Test views of the simulator's suites, drawn by the simulator's planar
+// renderer (the library's suites draw theirs with lib/planar_view.hpp,
+// whose Texture choice they share): the paper's planar scenes with the
+// Klimt photograph (when installed) or the procedural texture.
 #include <string>
 
 #include "histvs/opencv_interop.hpp"
 #include "histvs_sim/planar_renderer.hpp"
 #include "histvs_sim/scenario.hpp"
 #include "histvs_sim/texture.hpp"
+#include "lib/planar_view.hpp"
 
 namespace histvs::test {
 
-enum class Texture { klimt, procedural };
-
-inline std::string name(Texture t) { return t == Texture::klimt ? "klimt" : "procedural"; }
-
-inline cv::Mat texture(Texture t) {
+inline cv::Mat simTexture(Texture t) {
   if (t == Texture::klimt && !sim::defaultTexturePath().empty()) return sim::loadTexture(sim::defaultTexturePath());
   return sim::proceduralTexture(640, 480, 7);
 }
 
-struct View {
+struct SimView {
   sim::PlanarScene scene;
   CameraParameters camera;
   int width = 320, height = 240;
@@ -40,9 +39,9 @@ struct View {
 };
 
 // The paper-6dof scene (plane 1.44 x 1.032 m at 0.8 m, 45 deg field of view).
-inline View paperView(Texture t) {
-  View v;
-  v.scene.texture = texture(t);
+inline SimView simPaperView(Texture t) {
+  SimView v;
+  v.scene.texture = simTexture(t);
   v.scene.width_m = 1.44;
   v.scene.height_m = 1.032;
   v.camera = {386, 386, 160, 120};

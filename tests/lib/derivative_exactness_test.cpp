@@ -9,7 +9,7 @@
 #include "histvs/histogram_grid.hpp"
 #include "histvs/matusita.hpp"
 #include "histvs/photometric.hpp"
-#include "test_scenes.hpp"
+#include "planar_view.hpp"
 
 using namespace histvs;
 
@@ -18,7 +18,7 @@ namespace {
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>;
 
 struct Case {
-  cv::Mat image, desired_image;
+  test::Image image, desired_image;
   CameraParameters cam{386, 386, 160, 120};
   double z = 0.8;
   HistogramGridOptions options;
@@ -35,7 +35,7 @@ Case makeCase(test::Texture t, WindowShape window, GradientFilter gradient) {
   s.desired_image = view.image();
   // 31 = Nc - 1 is prime to 255, so no 8-bit level in 1..254 sits on a knot
   // of the hat spline, where the derivative jumps.
-  s.image = cv::max(cv::min(s.image, 254), 1);
+  s.image = test::clamped(s.image, 1, 254);
   s.options.bins = 32;
   s.options.window = window;
   s.options.jacobian = JacobianForm::spline;
@@ -57,7 +57,7 @@ std::vector<double> perturbed(const Case& s, int j, double eps) {
   Eigen::Index n = 0;
   for (int v = 0; v < 240; ++v)
     for (int u = 0; u < 320; ++u) {
-      double I = s.image.at<std::uint8_t>(v, u);
+      double I = s.image.at(v, u);
       if (u >= s.border && u < 320 - s.border && v >= s.border && v < 240 - s.border) I += eps * s.L_I(n++, j);
       out[static_cast<std::size_t>(v) * 320 + u] = I;
     }
@@ -120,7 +120,7 @@ TEST(PhotometricExactness, NormalEquationsMatchTheMaterialisedMatrixAndFiniteDif
   const test::View view = test::paperView(test::Texture::klimt);
   Vector6d off;
   off << 0.004, -0.003, 0.01, 0.01, -0.008, 0.02;
-  const cv::Mat cur = view.image(poseFromVector(off)), des = view.image();
+  const test::Image cur = view.image(poseFromVector(off)), des = view.image();
   const CameraParameters cam{386, 386, 160, 120};
   for (bool at_desired : {true, false}) {
     PhotometricOptions po;

@@ -5,6 +5,7 @@
 #include "histvs/error.hpp"
 #include "histvs_sim/planar_renderer.hpp"
 #include "histvs_sim/texture.hpp"
+#include "lib/planar_view.hpp"
 
 using namespace histvs;
 using namespace histvs::sim;
@@ -194,5 +195,48 @@ TEST(Texture, ProceduralIsDeterministicAndKlimtLoadsWhenInstalled) {
     const cv::Mat k = loadTexture(defaultTexturePath());
     EXPECT_EQ(k.type(), CV_8UC1);
     EXPECT_GT(k.cols, 100);
+  }
+}
+
+// The library's suites draw their views without the simulator
+// (tests/lib/planar_view.hpp); they are the simulator's views: the same
+// texture, and the same grey levels but for rounding (the renderer's vector
+// paths fuse multiply-adds) on a few pixels, by one level at most.
+TEST(PlanarRenderer, TheLibrarySuitesViewsAreTheSimulatorsViews) {
+  const test::Image lib_procedural = test::proceduralTexture(640, 480, 7);
+  const cv::Mat sim_procedural = proceduralTexture(640, 480, 7);
+  int texture_off = 0;
+  for (int v = 0; v < 480; ++v)
+    for (int u = 0; u < 640; ++u) {
+      const int d = std::abs(lib_procedural.at(v, u) - sim_procedural.at<std::uint8_t>(v, u));
+      EXPECT_LE(d, 1) << u << ", " << v;
+      texture_off += d > 0;
+    }
+  EXPECT_LT(texture_off, 640 * 480 / 100);
+  for (test::Texture t : {test::Texture::klimt, test::Texture::procedural}) {
+    test::View view = test::paperView(t);
+    PlanarScene scene;
+    scene.texture = cv::Mat(view.scene.texture.rows, view.scene.texture.cols, CV_8UC1,
+                            view.scene.texture.pixels.data()).clone();
+    scene.width_m = view.scene.width_m;
+    scene.height_m = view.scene.height_m;
+    Vector6d off;
+    off << 0.04, -0.03, 0.1, 0.1, -0.15, 0.4;
+    for (double k : {0.0, 0.3, 1.0, 4.0}) {
+      const Pose cdMc = poseFromVector(k * off);
+      test::DepthImage depth;
+      const test::Image lib = view.image(cdMc, &depth);
+      Rendering r;
+      renderPlanar(scene, view.cMo(cdMc), view.camera, view.width, view.height, {}, r);
+      int off_by_one = 0;
+      for (int v = 0; v < view.height; ++v)
+        for (int u = 0; u < view.width; ++u) {
+          const int d = std::abs(lib.at(v, u) - r.image.at<std::uint8_t>(v, u));
+          ASSERT_LE(d, 1) << test::name(t) << " scale " << k << " pixel " << u << ", " << v;
+          off_by_one += d;
+          EXPECT_NEAR(depth.at(v, u), r.depth.at<float>(v, u), 1e-5 * (1 + depth.at(v, u)));
+        }
+      EXPECT_LT(off_by_one, view.width * view.height / 1000) << test::name(t) << " scale " << k;
+    }
   }
 }

@@ -14,7 +14,8 @@
 #include "histvs/error.hpp"
 #include "histvs/mutual_information.hpp"
 #include "histvs_kernels/gradient.hpp"
-#include "test_scenes.hpp"
+#include "histvs/histogram_grid.hpp"
+#include "planar_view.hpp"
 
 using namespace histvs;
 
@@ -99,10 +100,10 @@ TEST(MutualInformation, BinsSumToOneAndMiIsLargestAtTheGoal) {
     // contrast can share more with I*), but it does for a camera moved
     // away from the goal on a real scene.
     const test::View view = test::paperView(test::Texture::klimt);
-    const cv::Mat des = view.image();
+    const test::Image des = view.image();
     Vector6d off_goal;
     off_goal << 0.01, 0.005, 0.01, 0.5 * M_PI / 180, 0, 0.5 * M_PI / 180;
-    const cv::Mat cur = view.image(poseFromVector(off_goal));
+    const test::Image cur = view.image(poseFromVector(off_goal));
     MutualInformation scene(o, view.camera, 320, 240);
     scene.setDesired(greyView(des), {}, 0.8);
     const double off = scene.evaluate(greyView(cur), {}, 0.8).mi;
@@ -175,7 +176,7 @@ TEST(MutualInformation, PaperHessianIsNotTheDerivativeOfTheGradient) {
 
 TEST(MutualInformation, DesiredHessianIsNegativeDefinite) {
   const test::View view = test::paperView(test::Texture::klimt);
-  const cv::Mat des = view.image();
+  const test::Image des = view.image();
   for (MiHessianForm form : {MiHessianForm::paper, MiHessianForm::exact})
     for (int order : {3, 4}) {
       MutualInformationOptions o;

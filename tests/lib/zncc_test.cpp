@@ -14,7 +14,7 @@
 #include "histvs/photometric.hpp"
 #include "histvs/window_layout.hpp"
 #include "histvs/zncc_servo_feature.hpp"
-#include "test_scenes.hpp"
+#include "planar_view.hpp"
 
 using namespace histvs;
 
@@ -32,9 +32,9 @@ struct PixelResidual {
 // N), `residuals` each valid pixel's residual of an active tile; `levels`,
 // when given, holds the current grey levels in place of cur's (whose
 // gradients L still uses).
-NormalEquations materialised(const ZnccServoOptions& o, const test::View& view, const cv::Mat& des,
-                             const cv::Mat& cur, std::vector<NormalEquations>* tiles = nullptr,
-                             std::vector<PixelResidual>* residuals = nullptr, const cv::Mat* levels = nullptr) {
+NormalEquations materialised(const ZnccServoOptions& o, const test::View& view, const test::Image& des,
+                             const test::Image& cur, std::vector<NormalEquations>* tiles = nullptr,
+                             std::vector<PixelResidual>* residuals = nullptr, const test::Image* levels = nullptr) {
   PhotometricOptions po;
   po.gradient = o.gradient;
   po.border = o.border;
@@ -53,7 +53,7 @@ NormalEquations materialised(const ZnccServoOptions& o, const test::View& view, 
     std::vector<double> I, D, pu, pv;
     for (int v = w.v_begin; v < w.v_end; ++v)
       for (int u = w.u_begin; u < w.u_end; ++u) {
-        const int i = (levels ? *levels : cur).at<std::uint8_t>(v, u), d = des.at<std::uint8_t>(v, u);
+        const int i = (levels ? *levels : cur).at(v, u), d = des.at(v, u);
         if (i < o.valid_low || i > o.valid_high || d < o.valid_low || d > o.valid_high) continue;
         rows.push_back((v - o.border) * inner_w + (u - o.border));
         us.push_back(u);
@@ -108,12 +108,11 @@ void expectClose(const NormalEquations& a, const NormalEquations& b, double tol,
   EXPECT_NEAR(a.sum_squared_error, b.sum_squared_error, tol * b.sum_squared_error) << what;
 }
 
-cv::Mat relit(const cv::Mat& m, double gain, double offset, double ramp_per_px) {
-  cv::Mat out(m.size(), CV_8UC1);
+test::Image relit(const test::Image& m, double gain, double offset, double ramp_per_px) {
+  test::Image out(m.cols, m.rows);
   for (int v = 0; v < m.rows; ++v)
     for (int u = 0; u < m.cols; ++u)
-      out.at<std::uint8_t>(v, u) = cv::saturate_cast<std::uint8_t>(gain * m.at<std::uint8_t>(v, u) + offset +
-                                                                    ramp_per_px * u);
+      out.at(v, u) = static_cast<std::uint8_t>(std::clamp(std::lrint(gain * m.at(v, u) + offset + ramp_per_px * u), 0L, 255L));
   return out;
 }
 
@@ -121,10 +120,10 @@ cv::Mat relit(const cv::Mat& m, double gain, double offset, double ramp_per_px) 
 
 TEST(Zncc, OnePassNormalEquationsEqualThePixelByPixelOnes) {
   const test::View view = test::paperView(test::Texture::klimt);
-  const cv::Mat des = view.image();
+  const test::Image des = view.image();
   Vector6d r;
   r << 0.004, -0.003, 0.006, 0.004, 0.003, -0.005;
-  const cv::Mat cur = relit(view.image(poseFromVector(r)), 1.2, -10, 0.1);  // some pixels saturate
+  const test::Image cur = relit(view.image(poseFromVector(r)), 1.2, -10, 0.1);  // some pixels saturate
   for (bool plane : {false, true})
     for (bool at_desired : {false, true}) {
       ZnccServoOptions o;
@@ -148,21 +147,21 @@ TEST(Zncc, ItsGradientFollowsTheReRenderedImages) {
   // d|r|^2/dv = 2 J^T r = 2 g: against central differences of the error of
   // re-rendered images, axis by axis, at a pose a little off the goal.
   const test::View view = test::paperView(test::Texture::klimt);
-  const cv::Mat des = view.image();
+  const test::Image des = view.image();
   Vector6d off;
   off << 0.01, -0.008, 0.012, 0.6 * M_PI / 180, -0.5 * M_PI / 180, 0.8 * M_PI / 180;
   const Pose cdMc = poseFromVector(off);
   ZnccServoOptions o;
   ZnccServoFeature f(o, view.camera, 320, 240);
   f.setDesired({greyView(des), {}, 0.8});
-  const cv::Mat cur = view.image(cdMc);
+  const test::Image cur = view.image(cdMc);
   const NormalEquations ne = f.evaluate({greyView(cur), {}, 0.8});
   Vector6d numeric;
   for (int j = 0; j < 6; ++j) {
     const double h = 1e-3;  // 1 mm or 1 mrad: about a pixel of image motion
     Vector6d step = Vector6d::Zero();
     step(j) = h;
-    const cv::Mat plus = view.image(cdMc * expSE3(step)), minus = view.image(cdMc * expSE3(-step));
+    const test::Image plus = view.image(cdMc * expSE3(step)), minus = view.image(cdMc * expSE3(-step));
     numeric(j) = (f.evaluate({greyView(plus), {}, 0.8}).sum_squared_error -
                   f.evaluate({greyView(minus), {}, 0.8}).sum_squared_error) /
                  (2 * h);
@@ -176,13 +175,13 @@ TEST(Zncc, ItsGradientFollowsTheReRenderedImages) {
 
 TEST(Zncc, AGainAnOffsetAndWithThePlaneALightingGradientLeaveItUnchanged) {
   const test::View view = test::paperView(test::Texture::klimt);
-  const cv::Mat des = view.image();
+  const test::Image des = view.image();
   Vector6d r;
   r << 0.003, 0.002, -0.004, 0.002, -0.003, 0.004;
   // Grey levels in 40..142, so that 2 I - 30 stays an exact integer inside 1..254.
-  const cv::Mat base = relit(view.image(poseFromVector(r)), 0.4, 40, 0);
-  const cv::Mat desired = relit(des, 0.4, 40, 0);
-  auto evaluate = [&](const ZnccServoOptions& o, const cv::Mat& cur) {
+  const test::Image base = relit(view.image(poseFromVector(r)), 0.4, 40, 0);
+  const test::Image desired = relit(des, 0.4, 40, 0);
+  auto evaluate = [&](const ZnccServoOptions& o, const test::Image& cur) {
     ZnccServoFeature f(o, view.camera, 320, 240);
     f.setDesired({greyView(desired), {}, 0.8});
     return f.evaluate({greyView(cur), {}, 0.8});
@@ -198,7 +197,7 @@ TEST(Zncc, AGainAnOffsetAndWithThePlaneALightingGradientLeaveItUnchanged) {
   // A lighting gradient of 0.25 grey levels per pixel (80 across the image):
   // the plane takes it out, up to the rounding to 8 bits; the mean alone
   // does not.
-  const cv::Mat ramp = relit(base, 1, 0, 0.25);
+  const test::Image ramp = relit(base, 1, 0, 0.25);
   const double plane_change = std::abs(evaluate(plane, ramp).feature_error - evaluate(plane, base).feature_error);
   const double mean_change = std::abs(evaluate(mean, ramp).feature_error - evaluate(mean, base).feature_error);
   std::printf("  ramp: error change %.3g with the plane, %.3g with the mean\n", plane_change, mean_change);
@@ -207,10 +206,10 @@ TEST(Zncc, AGainAnOffsetAndWithThePlaneALightingGradientLeaveItUnchanged) {
 
 // A textured patch over the right part of the image, as an occluder that
 // entered the view.
-cv::Mat occluded(const cv::Mat& m) {
-  cv::Mat out = m.clone();
+test::Image occluded(const test::Image& m) {
+  test::Image out = m;
   for (int v = 60; v < 160; ++v)
-    for (int u = 200; u < 300; ++u) out.at<std::uint8_t>(v, u) = static_cast<std::uint8_t>(40 + (u * 7 + v * 13) % 170);
+    for (int u = 200; u < 300; ++u) out.at(v, u) = static_cast<std::uint8_t>(40 + (u * 7 + v * 13) % 170);
   return out;
 }
 
@@ -236,10 +235,10 @@ TEST(Zncc, RobustWeightsLeaveOutOutlyingPixelsThenWeighTheTiles) {
   // [robust-tile-pixels] then [robust-tiles], computed here from the
   // pixel-by-pixel tiles with sorting for the medians, against the feature.
   const test::View view = test::paperView(test::Texture::klimt);
-  const cv::Mat des = view.image();
+  const test::Image des = view.image();
   Vector6d r;
   r << 0.004, -0.003, 0.006, 0.004, 0.003, -0.005;
-  const cv::Mat cur = occluded(relit(view.image(poseFromVector(r)), 1.1, -5, 0.05));
+  const test::Image cur = occluded(relit(view.image(poseFromVector(r)), 1.1, -5, 0.05));
   ZnccServoOptions o;
   o.robust = true;
   std::vector<PixelResidual> residuals;
@@ -253,11 +252,11 @@ TEST(Zncc, RobustWeightsLeaveOutOutlyingPixelsThenWeighTheTiles) {
   for (double x : values) dev.push_back(std::abs(x - med));
   std::sort(dev.begin(), dev.end());
   const double cut = 4.685 * std::max(1.4826 * dev[dev.size() / 2], 1.0);
-  cv::Mat masked = cur.clone();
+  test::Image masked = cur;
   int left_out = 0;
   for (const PixelResidual& p : residuals)
     if (std::abs(p.r - med) > cut) {
-      masked.at<std::uint8_t>(p.v, p.u) = 0;
+      masked.at(p.v, p.u) = 0;
       ++left_out;
     }
   // Off the goal the whole view is misaligned and its spread is wide: some
@@ -291,8 +290,8 @@ TEST(Zncc, RobustTilesKeepTheGoalWhereTheOccluderWouldMoveIt) {
   // of the view: the plain feature's gradient pulls away from the goal, the
   // robust one's is nearly nothing.
   const test::View view = test::paperView(test::Texture::klimt);
-  const cv::Mat des = view.image();
-  const cv::Mat cur = occluded(relit(des, 1.2, -10, 0.1));
+  const test::Image des = view.image();
+  const test::Image cur = occluded(relit(des, 1.2, -10, 0.1));
   auto gradient = [&](bool robust) {
     ZnccServoOptions o;
     o.robust = robust;
@@ -353,7 +352,7 @@ TEST(Zncc, BadInputGetsASentence) {
     EXPECT_NE(std::string(e.what()).find("needs valid_low >= 1; got 0"), std::string::npos) << e.what();
   }
   ZnccServoFeature f({}, camera, 320, 240);
-  cv::Mat small(100, 100, CV_8UC1, cv::Scalar(0));
+  test::Image small(100, 100, 0);
   try {
     f.setDesired({greyView(small), {}, 1});
     ADD_FAILURE() << "no exception";

@@ -1,7 +1,7 @@
 // A method as a file: toJson(Method) read back by methodFromJson gives the
 // same method (its JSON, and the same closed loop bit for bit), a file may
 // give only what it changes, bad keys and values are sentences naming
-// their place, and the CLI's --method-file runs what --dry-run printed.
+// their place (the CLI's --method-file: tests/cli/method_file_cli_test.cpp).
 #include "histvs/method_file.hpp"
 
 #include <gtest/gtest.h>
@@ -13,7 +13,6 @@
 #include "histvs/report.hpp"
 #include "histvs_sim/scenario.hpp"
 #include "histvs_sim/scenario_run.hpp"
-#include "shell_support.hpp"
 
 namespace histvs {
 namespace {
@@ -90,45 +89,6 @@ TEST(MethodFile, BadKeysAndValuesAreSentencesNamingTheirPlace) {
   expectRefused(R"({"stages": [{"kind": "histogram"}], "control": {"lambda": -1}})", "lambda");
   expectRefused(R"({"stages": [{"kind": "histogram"}], "swtich": {}})", "no option is called 'swtich'");
   expectRefused(R"([1, 2])", "must be a JSON object");
-}
-
-// The program's output and exit code for these arguments.
-std::string runCli(const std::string& args, int& code) {
-  const test::ShellResult r = test::shellOutput(std::string(HISTVS_CLI) + " " + args);
-  code = r.code;
-  return r.output;
-}
-
-TEST(MethodFile, TheCliRunsAMethodFileAsTheMethodItWasSavedFrom) {
-  const auto dir = test::freshDir("method-file", "cli");
-  std::filesystem::create_directories(dir);
-  int code = 0;
-  const std::string edited = "--method robust --bins 12 --lambda 9";
-  const std::string printed = runCli("servo --dry-run " + edited + " --out " + (dir / "a").string(), code);
-  ASSERT_EQ(code, 0) << printed;
-  const nlohmann::json dry = nlohmann::json::parse(printed);
-  {
-    std::ofstream f(dir / "method.json");
-    f << dry["method"].dump(2);
-  }
-  const std::string again = runCli(
-      "servo --dry-run --method-file " + (dir / "method.json").string() + " --out " + (dir / "b").string(), code);
-  ASSERT_EQ(code, 0) << again;
-  EXPECT_EQ(nlohmann::json::parse(again)["method"], dry["method"]);
-
-  {
-    std::ofstream f(dir / "bad.json");
-    f << R"({"stages": [{"kind": "histogram", "binz": 8}]})";
-  }
-  const std::string bad =
-      runCli("servo --dry-run --method-file " + (dir / "bad.json").string() + " --out " + (dir / "c").string(), code);
-  EXPECT_EQ(code, 2) << bad;
-  EXPECT_NE(bad.find("bad.json"), std::string::npos) << bad;
-  EXPECT_NE(bad.find("no option is called 'binz'"), std::string::npos) << bad;
-  const std::string both =
-      runCli("servo --dry-run --method robust --method-file " + (dir / "method.json").string(), code);
-  EXPECT_EQ(code, 2) << both;
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

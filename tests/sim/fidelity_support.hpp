@@ -12,7 +12,7 @@ namespace histvs::test {
 
 // Finite differences of images re-rendered by the planar renderer, at the
 // camera displaced by cdMc from the view's desired pose.
-inline sim::FidelityCase fidelityCase(const View& view, const Pose& cdMc, double step_pixels = 4) {
+inline sim::FidelityCase fidelityCase(const SimView& view, const Pose& cdMc, double step_pixels = 4) {
   sim::FidelityCase c;
   c.renderer = std::make_shared<sim::PlanarRenderer>(view.scene, view.render);
   c.camera = view.camera;

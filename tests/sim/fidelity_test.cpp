@@ -15,7 +15,7 @@ namespace {
 
 sim::FidelityReport measure(test::Texture t, JacobianForm form, WindowShape window, const Pose& at,
                             double prefilter = 0, double step = 4) {
-  sim::FidelityCase c = test::fidelityCase(test::paperView(t), at, step);
+  sim::FidelityCase c = test::fidelityCase(test::simPaperView(t), at, step);
   c.prefilter_sigma = prefilter;
   HistogramGridOptions o;
   o.jacobian = form;

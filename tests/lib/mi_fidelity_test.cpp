@@ -12,10 +12,11 @@
 #include <cmath>
 #include <cstdio>
 
-#include <opencv2/imgproc.hpp>
 
 #include "histvs/mutual_information.hpp"
-#include "test_scenes.hpp"
+#include "histvs_kernels/gaussian_blur.hpp"
+#include "histvs/histogram_grid.hpp"
+#include "planar_view.hpp"
 
 using namespace histvs;
 
@@ -75,18 +76,22 @@ Eigen::MatrixXd histogramJacobian(const MutualInformation& mi) {
 }
 
 // The view at cdMc, Gaussian-filtered with sigma `blur` px when positive
-// (the pre-filter of mi-coarse-to-fine's first stage).
-cv::Mat render(const test::View& view, const Pose& cdMc, double blur) {
-  cv::Mat image = view.image(cdMc);
-  if (blur > 0) cv::GaussianBlur(image, image, cv::Size(0, 0), blur, blur, cv::BORDER_REPLICATE);
-  return image;
+// (the pre-filter of mi-coarse-to-fine's first stage, with its kernel).
+test::Image render(const test::View& view, const Pose& cdMc, double blur) {
+  test::Image image = view.image(cdMc);
+  if (blur <= 0) return image;
+  test::Image out(image.cols, image.rows);
+  std::vector<float> scratch(image.pixels.size());
+  kernels::gaussianBlur(toKernel(image.view()), kernels::gaussianTaps(blur), scratch.data(), out.pixels.data(),
+                        out.cols);
+  return out;
 }
 
 MiFidelity measure(test::Texture t, MutualInformationOptions o, const Pose& at, double blur = 0) {
   const test::View view = test::paperView(t);
   o.hessian = MiHessian::desired;
   MutualInformation mi(o, view.camera, view.width, view.height);
-  const cv::Mat des = render(view, Pose::Identity(), blur), cur = render(view, at, blur);
+  const test::Image des = render(view, Pose::Identity(), blur), cur = render(view, at, blur);
   mi.setDesired(greyView(des), {}, view.distance);
   const Matrix6d h_desired = mi.desiredHessian();
   const MiDerivatives here = mi.evaluate(greyView(cur), {}, view.distance);
@@ -110,7 +115,7 @@ MiFidelity measure(test::Texture t, MutualInformationOptions o, const Pose& at, 
   for (int j = 0; j < 6; ++j) {
     Vector6d xi = Vector6d::Zero();
     xi(j) = h[j];
-    const cv::Mat plus = render(view, at * expSE3(xi), blur), minus = render(view, at * expSE3(-xi), blur);
+    const test::Image plus = render(view, at * expSE3(xi), blur), minus = render(view, at * expSE3(-xi), blur);
     const MiDerivatives dplus = mi.evaluate(greyView(plus), {}, view.distance);
     const Eigen::VectorXd pp = histogram(mi);
     const MiDerivatives dminus = mi.evaluate(greyView(minus), {}, view.distance);

@@ -9,16 +9,16 @@
 #include "histvs/histogram_grid.hpp"
 #include "histvs/photometric.hpp"
 #include "histvs/photometric_servo_feature.hpp"
-#include "test_scenes.hpp"
+#include "planar_view.hpp"
 
 using namespace histvs;
 
 TEST(SimdParity, HistogramGridMatchesTheScalarReference) {
   const test::View view = test::paperView(test::Texture::klimt);
-  const cv::Mat im = view.image();
-  cv::Mat depth(240, 320, CV_32FC1);
+  const test::Image im = view.image();
+  test::DepthImage depth(320, 240);
   for (int v = 0; v < 240; ++v)
-    for (int u = 0; u < 320; ++u) depth.at<float>(v, u) = 0.7f + 0.0005f * u + 0.0003f * v;
+    for (int u = 0; u < 320; ++u) depth.at(v, u) = 0.7f + 0.0005f * u + 0.0003f * v;
   for (JacobianForm form : {JacobianForm::spline, JacobianForm::kernel})
     for (WindowShape window : {WindowShape::gaussian, WindowShape::cos2})
       for (int threads : {1, 2})
@@ -51,7 +51,7 @@ TEST(SimdParity, PhotometricNormalEquationsMatchTheScalarReference) {
   const test::View view = test::paperView(test::Texture::klimt);
   Vector6d off;
   off << 0.004, -0.003, 0.01, 0.01, -0.008, 0.02;
-  const cv::Mat cur = view.image(poseFromVector(off)), des = view.image();
+  const test::Image cur = view.image(poseFromVector(off)), des = view.image();
   for (bool at_desired : {true, false})
     for (int threads : {1, 2}) {
       PhotometricOptions o;
@@ -80,12 +80,12 @@ TEST(SimdParity, RobustPhotometricFusedPassesMatchTheMaterialisedDefinition) {
   const test::View view = test::paperView(test::Texture::klimt);
   Vector6d off;
   off << 0.004, -0.003, 0.01, 0.01, -0.008, 0.02;
-  const cv::Mat des = view.image();
-  cv::Mat cur = view.image(poseFromVector(off));
-  cur(cv::Rect(200, 40, 70, 90)).setTo(255);
-  cv::Mat depth(240, 320, CV_32FC1);
+  const test::Image des = view.image();
+  test::Image cur = view.image(poseFromVector(off));
+  cur.fill(200, 40, 70, 90, 255);
+  test::DepthImage depth(320, 240);
   for (int v = 0; v < 240; ++v)
-    for (int u = 0; u < 320; ++u) depth.at<float>(v, u) = 0.7f + 0.0005f * u + 0.0003f * v;
+    for (int u = 0; u < 320; ++u) depth.at(v, u) = 0.7f + 0.0005f * u + 0.0003f * v;
   for (DepthMode mode : {DepthMode::constant, DepthMode::exact})
     for (bool at_desired : {true, false})
       for (int threads : {1, 2}) {
@@ -134,7 +134,7 @@ TEST(SimdParity, RobustPhotometricFusedPassesMatchTheMaterialisedDefinition) {
 
 TEST(SimdParity, ThreadCountDoesNotChangeABitOnTheDefaultPath) {
   const test::View view = test::paperView(test::Texture::klimt);
-  const cv::Mat cur = view.image(), des = view.image(poseFromVector(Vector6d::Constant(0.003)));
+  const test::Image cur = view.image(), des = view.image(poseFromVector(Vector6d::Constant(0.003)));
   PhotometricOptions o;
   Photometric one(o, view.camera, 320, 240);
   o.threads = 2;

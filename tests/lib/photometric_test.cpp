@@ -7,13 +7,13 @@
 #include <utility>
 
 #include "histvs/photometric.hpp"
-#include "test_scenes.hpp"
+#include "planar_view.hpp"
 
 using namespace histvs;
 
 TEST(Photometric, ErrorVanishesAtTheGoalAndInteractionPredictsSmallMotions) {
   const test::View view = test::paperView(test::Texture::klimt);
-  const cv::Mat des = view.image();
+  const test::Image des = view.image();
   PhotometricOptions po;
   Photometric ph(po, view.camera, 320, 240);
   ph.setDesired(greyView(des));
@@ -32,7 +32,7 @@ TEST(Photometric, ErrorVanishesAtTheGoalAndInteractionPredictsSmallMotions) {
   for (int axis : {0, 1, 3, 4}) {
     Vector6d d = Vector6d::Zero();
     d(axis) = (axis < 3 ? 0.8 / 386 : 1.0 / 386) / 3;
-    const cv::Mat moved = view.image(expSE3(d));
+    const test::Image moved = view.image(expSE3(d));
     Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor> L2;
     Eigen::VectorXd e2;
     ph.interaction(greyView(moved), 0.8, L2, e2);
@@ -49,7 +49,7 @@ TEST(Photometric, ErrorVanishesAtTheGoalAndInteractionPredictsSmallMotions) {
 // every frame's carried scale is the image's own.
 TEST(Photometric, CarriedRobustScaleChangesNoBit) {
   const test::View view = test::paperView(test::Texture::klimt);
-  const cv::Mat des = view.image();
+  const test::Image des = view.image();
   Vector6d start;
   start << 0.02, -0.015, 0.03, 0.05, -0.04, 0.08;
   for (Implementation impl : {Implementation::simd, Implementation::scalar})
@@ -61,8 +61,8 @@ TEST(Photometric, CarriedRobustScaleChangesNoBit) {
       ph.setDesired(greyView(des));
       RobustScaleCarry carry;
       for (int k = 0; k < 24; ++k) {
-        cv::Mat cur = view.image(poseFromVector(start * std::pow(0.8, k)));
-        cur(cv::Rect(0, 0, 120, 90)).setTo(250);  // an occluder
+        test::Image cur = view.image(poseFromVector(start * std::pow(0.8, k)));
+        cur.fill(0, 0, 120, 90, 250);  // an occluder
         SCOPED_TRACE("frame " + std::to_string(k) + " threads " + std::to_string(threads));
         const std::optional<kernels::TukeyScale> before = carry.scale;
         const long held = carry.held;
@@ -92,10 +92,10 @@ TEST(Photometric, CarriedRobustScaleChangesNoBit) {
 // NaN, out of range) never holds and never changes the result.
 TEST(Photometric, WrongCarriedRobustScaleIsOnlyRejected) {
   const test::View view = test::paperView(test::Texture::klimt);
-  const cv::Mat des = view.image();
+  const test::Image des = view.image();
   Vector6d d;
   d << 0.01, 0.0, 0.02, 0.0, 0.03, 0.0;
-  const cv::Mat cur = view.image(poseFromVector(d));
+  const test::Image cur = view.image(poseFromVector(d));
   PhotometricOptions po;
   Photometric ph(po, view.camera, 320, 240);
   ph.setDesired(greyView(des));

@@ -68,8 +68,8 @@ light: {towards: [0.3, -0.5, -1], ambient: 0.3}
 )";
 
 // The paper-6dof view of the colour Klimt (or the procedural colour texture).
-test::View colourView() {
-  test::View v = test::paperView(test::Texture::klimt);
+test::SimView colourView() {
+  test::SimView v = test::simPaperView(test::Texture::klimt);
   v.scene.colour = sim::defaultColourTexture();
   sim::lumaOf(v.scene.colour, v.scene.texture);
   return v;
@@ -153,7 +153,7 @@ TEST(Colour, TheColourKlimtIsTheColourOfTheGreyOne) {
 namespace {
 
 sim::FidelityReport colourFidelity(ColourSpace space, const Pose& at) {
-  const test::View view = colourView();
+  const test::SimView view = colourView();
   const sim::FidelityCase c = test::fidelityCase(view, at);
   ColourServoOptions o;
   o.space = space;
@@ -190,7 +190,7 @@ TEST(Colour, KernelFormJacobiansFollowReRenderedColourImages) {
 }
 
 TEST(Colour, ChromaticityPlanesIgnoreAGainAndHueIgnoresAnOffset) {
-  const test::View view = colourView();
+  const test::SimView view = colourView();
   sim::Rendering r;
   sim::renderPlanar(view.scene, view.cMo(), view.camera, 320, 240, {}, r);
   // Channels squeezed into 20..122, then doubled: exact in 8 bits.

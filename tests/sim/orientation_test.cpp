@@ -14,7 +14,7 @@ using namespace histvs;
 namespace {
 
 sim::FidelityReport fidelity(test::Texture texture, JacobianForm form) {
-  const test::View view = test::paperView(texture);
+  const test::SimView view = test::simPaperView(texture);
   Vector6d off;
   off << 0.004, -0.003, 0.005, 0.003, 0.002, -0.004;
   const sim::FidelityCase c = test::fidelityCase(view, poseFromVector(off));
@@ -57,7 +57,7 @@ TEST(Orientation, TheFormThroughSecondDerivativesDoesNotOnAPhotograph) {
 }
 
 TEST(Orientation, HistogramsSumToOneAndIgnoreGainAndOffset) {
-  const test::View view = test::paperView(test::Texture::klimt);
+  const test::SimView view = test::simPaperView(test::Texture::klimt);
   const cv::Mat image = view.image();
   // Grey levels squeezed into 30..132: the same image doubled and shifted
   // (20..224) is then exact in 8 bits, its gradients exactly twice as large.
@@ -80,7 +80,7 @@ TEST(Orientation, HistogramsSumToOneAndIgnoreGainAndOffset) {
 // normal equations stay finite; only an image uniform in every window is
 // refused.
 TEST(Orientation, AWindowWithoutGradientIsEmptyAndTheOthersSteer) {
-  const test::View view = test::paperView(test::Texture::klimt);
+  const test::SimView view = test::simPaperView(test::Texture::klimt);
   const cv::Mat image = view.image();
   cv::Mat half = image.clone();
   half(cv::Rect(0, 0, 128, 240)).setTo(cv::Scalar(90));

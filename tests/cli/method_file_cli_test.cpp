@@ -1,0 +1,54 @@
+// The CLI's --method-file runs what --dry-run printed, and a bad file is
+// exit code 2 with a sentence naming the file and the key.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "shell_support.hpp"
+
+namespace histvs {
+namespace {
+
+// The program's output and exit code for these arguments.
+std::string runCli(const std::string& args, int& code) {
+  const test::ShellResult r = test::shellOutput(std::string(HISTVS_CLI) + " " + args);
+  code = r.code;
+  return r.output;
+}
+
+TEST(MethodFile, TheCliRunsAMethodFileAsTheMethodItWasSavedFrom) {
+  const auto dir = test::freshDir("method-file", "cli");
+  std::filesystem::create_directories(dir);
+  int code = 0;
+  const std::string edited = "--method robust --bins 12 --lambda 9";
+  const std::string printed = runCli("servo --dry-run " + edited + " --out " + (dir / "a").string(), code);
+  ASSERT_EQ(code, 0) << printed;
+  const nlohmann::json dry = nlohmann::json::parse(printed);
+  {
+    std::ofstream f(dir / "method.json");
+    f << dry["method"].dump(2);
+  }
+  const std::string again = runCli(
+      "servo --dry-run --method-file " + (dir / "method.json").string() + " --out " + (dir / "b").string(), code);
+  ASSERT_EQ(code, 0) << again;
+  EXPECT_EQ(nlohmann::json::parse(again)["method"], dry["method"]);
+
+  {
+    std::ofstream f(dir / "bad.json");
+    f << R"({"stages": [{"kind": "histogram", "binz": 8}]})";
+  }
+  const std::string bad =
+      runCli("servo --dry-run --method-file " + (dir / "bad.json").string() + " --out " + (dir / "c").string(), code);
+  EXPECT_EQ(code, 2) << bad;
+  EXPECT_NE(bad.find("bad.json"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("no option is called 'binz'"), std::string::npos) << bad;
+  const std::string both =
+      runCli("servo --dry-run --method robust --method-file " + (dir / "method.json").string(), code);
+  EXPECT_EQ(code, 2) << both;
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace histvs
