@@ -3,7 +3,15 @@
 #include <algorithm>
 #include <cmath>
 
+#include "histvs/colour_servo_feature.hpp"
+#include "histvs/combined_servo_feature.hpp"
 #include "histvs/error.hpp"
+#include "histvs/histogram_servo_feature.hpp"
+#include "histvs/mutual_information_servo_feature.hpp"
+#include "histvs/orientation_servo_feature.hpp"
+#include "histvs/photometric_servo_feature.hpp"
+#include "histvs/preprocessed_servo_feature.hpp"
+#include "histvs/zncc_servo_feature.hpp"
 
 namespace histvs {
 

@@ -6,7 +6,7 @@
 #include "histvs/depth_mode.hpp"
 #include "histvs/error.hpp"
 #include "histvs/histogram_servo_feature.hpp"
-#include "histvs/implementation.hpp"
+#include "histvs/stage_options.hpp"
 #include "histvs/method.hpp"
 #include "histvs/mutual_information.hpp"
 #include "histvs/servo.hpp"

@@ -18,7 +18,7 @@
 #include "histvs/depth_mode.hpp"
 #include "histvs/error.hpp"
 #include "histvs/histogram_servo_feature.hpp"
-#include "histvs/implementation.hpp"
+#include "histvs/stage_options.hpp"
 #include "histvs/method.hpp"
 #include "histvs/names.hpp"
 #include "histvs/pose.hpp"

@@ -63,3 +63,11 @@ endif()
 target_compile_options(histvs_headers_cxx17 PRIVATE -Wall -Wextra -Wpedantic -Werror)
 add_test(NAME PublicHeaders.EachCompilesOnItsOwnAsCxx17
          COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target histvs_headers_cxx17)
+
+# What `#include <histvs/servo.hpp>` brings: the servo, its method and the
+# options of its stages, not the features' passes.
+add_test(NAME PublicHeaders.ServoPullsInAtMost15
+         COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} -DHEADER=histvs/servo.hpp -DMAX=15
+                 "-DINCLUDES=${PROJECT_SOURCE_DIR}/lib/include;${PROJECT_SOURCE_DIR}/kernels/include;${EIGEN3_INCLUDE_DIR}"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/header_count.cmake
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -6,6 +6,7 @@
 
 #include <cstdio>
 
+#include "histvs/combined_servo_feature.hpp"
 #include "histvs/error.hpp"
 #include "histvs/method.hpp"
 #include "histvs_sim/scenario_run.hpp"

@@ -24,11 +24,6 @@
 
 namespace histvs::kernels {
 
-enum class JacobianForm : int {
-  spline = 0,  // differentiate the spline through the image gradient (the paper)
-  kernel = 1,  // move the derivative onto the window weights (docs/derivation.md [kernel-form])
-};
-
 constexpr int tableColumns(JacobianForm form) { return form == JacobianForm::spline ? 8 : 14; }
 
 // A separable weighting window w(u, v) = wu[u - u_begin] * wv[v - v_begin] on

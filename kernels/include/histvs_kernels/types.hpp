@@ -34,6 +34,12 @@ enum class GradientFilter : int {
   visp7 = 2,    // ViSP's 7-tap derivative filter (vpImageFilter::derivativeFilterX)
 };
 
+// How a histogram's derivative with respect to the camera motion is formed.
+enum class JacobianForm : int {
+  spline = 0,  // differentiate the spline through the image gradient (the paper)
+  kernel = 1,  // move the derivative onto the window weights (docs/derivation.md [kernel-form])
+};
+
 // How far a filter reaches from the centre pixel.
 constexpr int gradientRadius(GradientFilter f) {
   return f == GradientFilter::visp7 ? 3 : 1;

@@ -18,34 +18,10 @@
 #include "histvs/histogram_grid.hpp"
 #include "histvs/matusita.hpp"
 #include "histvs/servo_feature.hpp"
+#include "histvs/stage_options.hpp"
 #include "histvs_kernels/chromaticity.hpp"
 
 namespace histvs {
-
-enum class ColourSpace : int {
-  rgb,              // the R, G and B planes: three histogram grids
-  rg_chromaticity,  // r = R / (R + G + B) and g = G / (R + G + B), scaled to 0..255: two grids
-  hue_saturation,   // hue (a turn over 0..255) and saturation (max - min) / max: two grids
-};
-
-struct ColourServoOptions {
-  ColourSpace space = ColourSpace::rg_chromaticity;
-  // The windows and bins of every plane, as for grey levels; the
-  // chromaticity conversion runs with grid.implementation too.
-  HistogramGridOptions grid;
-  // Take the bin-residual Jacobian at the desired image (constant over the run).
-  bool interaction_at_desired = false;
-  DepthMode depth = DepthMode::constant;
-  DepthEdgeOptions depth_edges;  // how the map modes prepare each map
-  // Tukey weights on the windows of every plane, as the intensity feature's
-  // ([robust-windows]): a window is one plane's histogram in one cell.
-  bool robust = false;
-
-  // Throws InvalidArgument naming the first bad field.
-  void validate() const;
-  // Planes per frame: 3 for rgb, 2 for the chromaticity spaces.
-  int planes() const { return space == ColourSpace::rgb ? 3 : 2; }
-};
 
 class ColourServoFeature : public ServoFeature {
  public:

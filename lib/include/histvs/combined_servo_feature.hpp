@@ -15,26 +15,9 @@
 #include <vector>
 
 #include "histvs/servo_feature.hpp"
+#include "histvs/stage_options.hpp"
 
 namespace histvs {
-
-enum class StageKind : int;
-
-enum class FeatureWeighting : int {
-  none,
-  residual_count,
-  desired_trace,
-};
-
-struct CombinedServoOptions {
-  // The stage kinds stacked, each with the stage's options of that kind;
-  // two or more, each once, none of them combined.
-  std::vector<StageKind> features;
-  FeatureWeighting weighting = FeatureWeighting::desired_trace;
-
-  // Throws InvalidArgument naming the first bad field.
-  void validate() const;
-};
 
 class CombinedServoFeature : public ServoFeature {
  public:

@@ -11,14 +11,9 @@
 #include "histvs/names.hpp"
 #include "histvs/prepared_depth.hpp"
 #include "histvs/servo_feature.hpp"
+#include "histvs/stage_options.hpp"
 
 namespace histvs {
-
-enum class DepthMode : int {
-  constant,  // the frame's constant_z everywhere (the paper)
-  exact,     // the current frame's depth map
-  desired,   // the desired frame's depth map, kept from setDesired
-};
 
 // The depth a feature works with, frame after frame, in a given mode.
 class DepthSelector {

@@ -9,54 +9,12 @@
 
 #include "histvs/camera.hpp"
 #include "histvs/image_view.hpp"
-#include "histvs/implementation.hpp"
 #include "histvs/prepared_depth.hpp"
+#include "histvs/stage_options.hpp"
 #include "histvs/window_layout.hpp"
 #include "histvs_kernels/histogram_pass.hpp"
 
 namespace histvs {
-
-using kernels::GradientFilter;
-using kernels::JacobianForm;
-
-struct HistogramGridOptions {
-  // Windows along u and v (1..16 each). The paper settles on 5 x 5.
-  int grid_x = 5;
-  int grid_y = 5;
-  // Histogram bins Nc (2..256); intensities map to Ibar = I (Nc - 1) / 255.
-  int bins = 16;
-  // B-spline order; 2 is the hat of the paper. Orders 3 and 4 are reserved
-  // for the smoother splines of mutual-information servoing and rejected
-  // until they are implemented.
-  int spline_order = 2;
-  // Window shape: cos2 (docs/derivation.md [cos2-window]) is the default, gaussian the paper's.
-  WindowShape window = WindowShape::cos2;
-  // Gaussian window standard deviation, as a fraction of the cell size.
-  double gaussian_sigma = 0.5;
-  // How dp/dr is formed: kernel (docs/derivation.md [kernel-form], measured far closer to the
-  // truth) or spline (the paper, through the image gradient).
-  JacobianForm jacobian = JacobianForm::kernel;
-  // Image gradient filter, used by the spline form.
-  GradientFilter gradient = GradientFilter::central;
-  // Pixels left out on each side of the image; raised to the gradient
-  // filter's reach if smaller (the depth map's gradient needs one pixel).
-  int border = 3;
-  // Regularisation of the square roots of the Matusita distance:
-  // sqrt(p + sqrt_epsilon) (docs/derivation.md [bin-residuals]); keeps near-empty bins finite.
-  double sqrt_epsilon = 1e-6;
-  // A window must hold at least this many pixels.
-  int min_window_pixels = 64;
-  // Worker threads for the per-window pass (1 = the calling thread only).
-  // Each window's result is independent of how windows are grouped, so
-  // results are identical bit for bit whatever the count.
-  int threads = 1;
-  Implementation implementation = Implementation::simd;
-
-  // Throws InvalidArgument naming the first bad field.
-  void validate() const;
-  // Border actually used.
-  int effectiveBorder() const;
-};
 
 class HistogramGrid {
  public:

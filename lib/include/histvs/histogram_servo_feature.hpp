@@ -8,32 +8,9 @@
 #include "histvs/histogram_grid.hpp"
 #include "histvs/matusita.hpp"
 #include "histvs/servo_feature.hpp"
+#include "histvs/stage_options.hpp"
 
 namespace histvs {
-
-enum class HistogramLaw : int {
-  rho,   // e = (rho_1 .. rho_n), L = L_rho: the paper's law
-  bins,  // e = bin residuals sqrt(p) - sqrt(p*), J their Jacobian: Gauss-Newton on sum rho
-};
-
-struct HistogramServoOptions {
-  HistogramGridOptions grid;
-  HistogramLaw law = HistogramLaw::bins;
-  // Take the bin-residual Jacobian at the desired image (constant over the
-  // run). Undefined for the rho law, whose L_rho vanishes at the goal.
-  bool interaction_at_desired = false;
-  // The depth of the interaction matrices (depth_mode.hpp).
-  DepthMode depth = DepthMode::constant;
-  DepthEdgeOptions depth_edges;  // how the map modes prepare each map
-  // Robust window weights (bins law only): each window's rows are weighted
-  // by Tukey's biweight of its Hellinger distance above the median, scaled
-  // by the median absolute deviation, so that the windows an occluder or a
-  // local lighting change spoils lose their say instead of steering the
-  // camera (iteratively reweighted least squares, one reweighting per frame).
-  bool robust = false;
-
-  void validate() const;
-};
 
 class HistogramServoFeature : public ServoFeature {
  public:

@@ -13,16 +13,10 @@
 #include <vector>
 
 #include "histvs/camera.hpp"
-#include "histvs/colour_servo_feature.hpp"
-#include "histvs/combined_servo_feature.hpp"
 #include "histvs/control_law.hpp"
-#include "histvs/histogram_servo_feature.hpp"
-#include "histvs/mutual_information_servo_feature.hpp"
 #include "histvs/names.hpp"
-#include "histvs/orientation_servo_feature.hpp"
-#include "histvs/photometric_servo_feature.hpp"
-#include "histvs/preprocessed_servo_feature.hpp"
-#include "histvs/zncc_servo_feature.hpp"
+#include "histvs/servo_feature.hpp"
+#include "histvs/stage_options.hpp"
 
 namespace histvs {
 

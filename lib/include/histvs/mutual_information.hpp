@@ -12,57 +12,14 @@
 
 #include "histvs/camera.hpp"
 #include "histvs/image_view.hpp"
-#include "histvs/implementation.hpp"
 #include "histvs/names.hpp"
 #include "histvs/pose.hpp"
 #include "histvs/prepared_depth.hpp"
+#include "histvs/stage_options.hpp"
 #include "histvs/window_layout.hpp"
 #include "histvs_kernels/joint_histogram.hpp"
 
 namespace histvs {
-
-// Where the Hessian is taken (docs/derivation.md [mi-hessian-desired]).
-enum class MiHessian : int {
-  desired,  // at the desired image, once per setDesired (the paper)
-  current,  // at each current image
-};
-
-// The first-order part of the Hessian (docs/derivation.md [mi-hessian]).
-enum class MiHessianForm : int {
-  paper,  // sum dp dp^T (1/p_ij - 1/p_i): the paper's eq., and ViSP's template tracker
-  exact,  // sum dp dp^T / p_ij - sum_i dp_i dp_i^T / p_i: the derivative of G
-};
-
-struct MutualInformationOptions {
-  // Nc, the bins over 0..255 (2..64); the histograms carry Nc + 2 with the
-  // spline's tails. The paper's experiments use 8.
-  int bins = 8;
-  // B-spline order of the Parzen windows: 3 (quadratic) or 4 (cubic).
-  int spline_order = 4;
-  // spline: dp/dr through the current image's gradient (the paper);
-  // kernel: the derivative moved onto the window weights and the desired
-  // image (docs/derivation.md [mi-kernel-form]), which needs windows that
-  // vanish on their border (cos2).
-  kernels::JacobianForm jacobian = kernels::JacobianForm::spline;
-  MiHessian hessian = MiHessian::desired;
-  MiHessianForm hessian_form = MiHessianForm::paper;
-  // One MI over the whole image (1 x 1, the paper) or the sum of the MI of
-  // every window of a grid (docs/derivation.md [mi-windows]).
-  int grid_x = 1;
-  int grid_y = 1;
-  // cell: every pixel weighs one (the paper); cos2: smooth windows;
-  // gaussian: cells weighted with sigma half the cell size.
-  WindowShape window = WindowShape::cell;
-  kernels::GradientFilter gradient = kernels::GradientFilter::central;
-  // Pixels left out on each side (raised to the gradient filter's reach,
-  // and to one for the depth map's gradient in the kernel form).
-  int border = 10;
-  Implementation implementation = Implementation::simd;
-
-  // Throws InvalidArgument naming the first bad field.
-  void validate() const;
-  int effectiveBorder() const;
-};
 
 // MI, its gradient and its Hessian at one image (sums over the windows).
 struct MiDerivatives {

@@ -11,18 +11,9 @@
 #include "histvs/depth_mode.hpp"
 #include "histvs/mutual_information.hpp"
 #include "histvs/servo_feature.hpp"
+#include "histvs/stage_options.hpp"
 
 namespace histvs {
-
-struct MutualInformationServoOptions {
-  MutualInformationOptions mi;
-  // The depth of L_I (depth_mode.hpp).
-  DepthMode depth = DepthMode::constant;
-  DepthEdgeOptions depth_edges;  // how the map modes prepare each map
-
-  // Throws InvalidArgument naming the first bad field.
-  void validate() const { mi.validate(); }
-};
 
 class MutualInformationServoFeature : public ServoFeature {
  public:

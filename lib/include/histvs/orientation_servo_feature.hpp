@@ -14,36 +14,13 @@
 #include "histvs/camera.hpp"
 #include "histvs/depth_mode.hpp"
 #include "histvs/histogram_grid.hpp"
-#include "histvs/implementation.hpp"
 #include "histvs/matusita.hpp"
 #include "histvs/servo_feature.hpp"
+#include "histvs/stage_options.hpp"
 #include "histvs/window_layout.hpp"
 #include "histvs_kernels/orientation_pass.hpp"
 
 namespace histvs {
-
-struct OrientationServoOptions {
-  int grid_x = 5;  // windows along u and v, 1..16
-  int grid_y = 5;
-  int bins = 12;  // angle bins over the circle, 4..64
-  WindowShape window = WindowShape::cos2;
-  JacobianForm jacobian = JacobianForm::kernel;
-  GradientFilter gradient = GradientFilter::sobel;
-  // Pixels left out on each side; raised to the filter's reach plus one
-  // (the spline form differentiates the gradient once more).
-  int border = 3;
-  double sqrt_epsilon = 1e-6;  // sqrt(h + eps) in the residuals
-  bool interaction_at_desired = false;
-  DepthMode depth = DepthMode::constant;
-  DepthEdgeOptions depth_edges;  // how depth maps are prepared at occlusion edges
-  // Tukey weights on the windows, as the intensity feature's ([robust-windows]).
-  bool robust = false;
-  Implementation implementation = Implementation::simd;
-
-  // Throws InvalidArgument naming the first bad field.
-  void validate() const;
-  int effectiveBorder() const;
-};
 
 class OrientationServoFeature : public ServoFeature {
  public:

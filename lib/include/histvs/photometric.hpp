@@ -8,29 +8,13 @@
 
 #include "histvs/camera.hpp"
 #include "histvs/image_view.hpp"
-#include "histvs/implementation.hpp"
 #include "histvs/normal_equations.hpp"
 #include "histvs/pose.hpp"
 #include "histvs/prepared_depth.hpp"
+#include "histvs/stage_options.hpp"
 #include "histvs_kernels/photometric_pass.hpp"
 
 namespace histvs {
-
-struct PhotometricOptions {
-  // ViSP's vpFeatureLuminance uses its 7-tap derivative filter and a
-  // 10-pixel border.
-  kernels::GradientFilter gradient = kernels::GradientFilter::visp7;
-  int border = 10;
-  // Interaction from the desired image's gradient (ViSP's default, constant
-  // over a run) or from the current one.
-  bool interaction_at_desired = true;
-  // Threads for the pass. The image is always cut into the same strips and
-  // their sums added in order, so the count cannot change a bit.
-  int threads = 1;
-  Implementation implementation = Implementation::simd;
-
-  void validate() const;
-};
 
 // The median and MAD of the errors (kernels::TukeyScale), carried from one
 // frame to the next by a caller that evaluates a sequence. The robust pass

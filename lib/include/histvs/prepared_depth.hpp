@@ -10,29 +10,9 @@
 #include <vector>
 
 #include "histvs/image_view.hpp"
+#include "histvs/stage_options.hpp"
 
 namespace histvs {
-
-// How a depth map is prepared (kernels/depth_edges.hpp, docs/derivation.md
-// section 12).
-struct DepthEdgeOptions {
-  // Pixels within this many pixels of an occlusion edge take the nearest
-  // depth there (docs/derivation.md [edge-owner-rule]); 0 turns the rule off.
-  // For a map used with its own image: each frame's map, the desired map at
-  // the desired image.
-  int edge_radius = 1;
-  // The same for the desired map used with the current images (the desired
-  // mode's select): wider, so that the jump stays on far-surface pixels while
-  // the silhouettes are a few pixels from where the desired view saw them
-  // (docs/derivation.md [desired-edge-radius]).
-  int desired_edge_radius = 6;
-  // Neighbouring depths farther apart than this factor are an occlusion edge.
-  double edge_ratio = 1.05;
-  // A hole (depth 0) takes the largest depth measured within this many
-  // pixels, or else counts as empty (docs/derivation.md [depth-holes]).
-  int hole_radius = 8;
-  void validate() const;
-};
 
 // The options for a feature whose intensity gradient reaches `reach` pixels
 // (kernels::gradientRadius): the pixels whose gradient spans an occlusion

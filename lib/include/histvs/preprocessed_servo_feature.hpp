@@ -20,20 +20,13 @@
 #include <vector>
 
 #include "histvs/servo_feature.hpp"
+#include "histvs/stage_options.hpp"
 
 namespace histvs {
 
 namespace detail {
 class LightTracker;
 }
-
-struct Preprocessing {
-  double blur_sigma = 0;     // pixels, 0..20; 0: no blur
-  bool normalize = false;    // intensity normalisation, applied after the blur
-  bool track_light = false;  // light tracking before the normalisation (needs it)
-  bool any() const { return blur_sigma > 0 || normalize; }
-  void validate() const;
-};
 
 class PreprocessedServoFeature : public ServoFeature {
  public:

@@ -5,15 +5,10 @@
 #include <vector>
 
 #include "histvs/names.hpp"
+#include "histvs/stage_options.hpp"
 #include "histvs_kernels/histogram_pass.hpp"
 
 namespace histvs {
-
-enum class WindowShape : int {
-  cell,      // hard cells, w = 1 (the paper without its kernel)
-  gaussian,  // hard cells weighted by a Gaussian centred on the cell (the paper)
-  cos2,      // half-overlapping cos^2 windows, zero on the region border (docs/derivation.md [cos2-window])
-};
 
 class WindowLayout {
  public:

@@ -12,46 +12,11 @@
 
 #include "histvs/camera.hpp"
 #include "histvs/depth_mode.hpp"
-#include "histvs/implementation.hpp"
 #include "histvs/servo_feature.hpp"
+#include "histvs/stage_options.hpp"
 #include "histvs_kernels/zncc_pass.hpp"
 
 namespace histvs {
-
-struct ZnccServoOptions {
-  // Tiles along u and v (1..32 each), equal cells inside the border.
-  int tiles_x = 8;
-  int tiles_y = 6;
-  kernels::GradientFilter gradient = kernels::GradientFilter::visp7;
-  // Pixels left out on each side; at least the gradient filter's reach.
-  int border = 10;
-  // L_I from the desired image (constant over the run) or the current one.
-  bool interaction_at_desired = false;
-  // A tile whose standard deviation (grey levels), in either image, is
-  // below this carries no texture to normalise and is left out.
-  double min_sigma = 1.0;
-  // Pixels whose grey level, in either image, lies outside [valid_low,
-  // valid_high] are left out: a saturated pixel does not follow a change of
-  // gain and offset, and would pull the goal away.
-  int valid_low = 1, valid_high = 254;
-  // Remove from each tile a plane a + b u + c v fitted to its grey levels,
-  // not only their mean: a lighting gradient across the tile then cancels
-  // too (docs/derivation.md [zncc-plane]).
-  bool plane = true;
-  // Robust weights (docs/derivation.md [robust-tile-pixels], [robust-tiles]):
-  // pixels whose normalised residual lies far from the others' are left out
-  // of a second pass, then Tukey weights on the tiles: what an occluder, a
-  // shadow or a highlight spoils loses its say. Needs valid_low >= 1.
-  bool robust = false;
-  DepthMode depth = DepthMode::constant;
-  // How depth maps are prepared at occlusion edges; the radii are widened to
-  // the gradient filter's reach ([photometric-edge]).
-  DepthEdgeOptions depth_edges;
-  Implementation implementation = Implementation::simd;
-
-  // Throws InvalidArgument naming the first bad field.
-  void validate() const;
-};
 
 class ZnccServoFeature : public ServoFeature {
  public:
