@@ -32,6 +32,7 @@ add_library(histvs_lib
   src/replay_report.cpp
   src/depth_registration.cpp
   src/method_json.cpp
+  src/method_option.cpp
   src/report.cpp)
 add_library(histvs::histvs ALIAS histvs_lib)
 target_include_directories(histvs_lib PUBLIC

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "histvs/error.hpp"
+#include "histvs/method_file.hpp"
 
 namespace histvs::cli {
 
@@ -120,6 +121,25 @@ std::string join(const std::vector<std::string>& items, const char* separator) {
     out += i;
   }
   return out;
+}
+
+const char* const kSetHelp =
+    "Any option of the method, by its place in the --dry-run's \"method\": PLACE=VALUE, e.g. stages.1.bins=12, "
+    "stages.2.tiles=[6,4], stages.*.robust=true (every stage that has it), control.lambda=9 (stages counted from 1; "
+    "the value is JSON, a bare word a word); applied after the options above, in order; repeatable (docs/usage.md)";
+
+Method withOptions(const std::string& option, Method m, const std::vector<std::string>& assignments) {
+  for (const std::string& a : assignments) {
+    const std::size_t eq = a.find('=');
+    if (eq == std::string::npos || eq == 0)
+      detail::fail(option, " takes PLACE=VALUE (e.g. stages.1.bins=12), got '", a, "'.");
+    try {
+      m = withOption(m, a.substr(0, eq), a.substr(eq + 1));
+    } catch (const InvalidArgument& e) {
+      detail::fail(option, " ", a, ": ", e.what());
+    }
+  }
+  return m;
 }
 
 }  // namespace histvs::cli

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "histvs/camera.hpp"
+#include "histvs/method.hpp"
 #include "histvs/pose.hpp"
 
 namespace histvs::cli {
@@ -35,5 +36,10 @@ Vector6d parseBounds(const std::string& option, const std::string& text, const c
 std::string join(const std::vector<std::string>& items, const char* separator);
 // "px,py,u0,v0".
 CameraParameters parseCamera(const std::string& option, const std::string& text);
+
+// The help of --set, and the method with each "PLACE=VALUE" of `assignments`
+// set in turn (histvs::withOption).
+extern const char* const kSetHelp;
+Method withOptions(const std::string& option, Method m, const std::vector<std::string>& assignments);
 
 }  // namespace histvs::cli

@@ -30,6 +30,7 @@ struct ReplayArgs {
   std::string camera, depth_camera, depth_extrinsics, pose_kind = "cMo";
   std::string desired, desired_frame, desired_depth, desired_pose;
   std::string method = "kernel-photometric", method_file, depth_mode;
+  std::vector<std::string> sets;
   int depth_edge_radius = -1;
   double z = 0;
   StopRules stop;
@@ -88,6 +89,7 @@ Setup configure(ReplayArgs a) {
   s.method = a.method_file.empty() ? method(a.method) : loadMethodFile(a.method_file);
   if (!a.depth_mode.empty()) setDepthMode(s.method, parse<DepthMode>(a.depth_mode));
   if (a.depth_edge_radius >= 0) setDepthEdgeRadius(s.method, a.depth_edge_radius);
+  s.method = withOptions("--set", s.method, a.sets);
   s.method.validate();
   s.sequence = std::make_unique<sim::RecordedSequence>(a.sequence, s.camera);
   sim::RecordedSequence& seq = *s.sequence;
@@ -238,6 +240,7 @@ void addReplayCommand(CLI::App& root, Run& run) {
                 "Depth mode of every stage: constant | exact (each frame's map) | desired (the desired map)");
   c->add_option("--depth-edge-radius", a->depth_edge_radius,
                 "Occlusion-edge rule radius of the map modes (docs/derivation.md [edge-owner-rule]; 0: off)");
+  c->add_option("--set", a->sets, kSetHelp);
   c->add_option("--z", a->z, "Constant depth Z in metres (default: the median of the desired depth map)");
   c->add_option("--max-iterations", a->stop.max_iterations, "The servo's iteration limit")->capture_default_str();
   c->add_option("--stop-velocity", a->stop.velocity, "Converged when |v| stays below this (0: never)")

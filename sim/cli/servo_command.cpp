@@ -523,6 +523,12 @@ void addMethodOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
   flag(c, a, "--adaptive-mu",
        "LM damping that falls while the feature error falls and rises when it rises (--mu is the start)",
        [](S& s) { editLaws(s.method, [](ControlOptions& c) { c.adaptive_mu = true; }); });
+  c->add_option_function<std::vector<std::string>>(
+      "--set",
+      [a](const std::vector<std::string>& v) {
+        a->edits.push_back([v](S& s) { s.method = withOptions("--set", s.method, v); });
+      },
+      kSetHelp);
 }
 
 void addRuleOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {

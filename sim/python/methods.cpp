@@ -234,6 +234,18 @@ void bindMethod(py::module_& m) {
           "The method a to_json() dict (or a run's summary's 'method') describes; each stage starts from its kind's "
           "defaults, so a dict may give only what it changes. Raises ValueError naming the first unknown key or bad "
           "value.")
+      .def(
+          "with_option",
+          [](const Method& x, const std::string& place, const py::object& value) {
+            // A Python value goes as its JSON; a str as a word, as the CLI's --set takes it.
+            const std::string text =
+                py::isinstance<py::str>(value) ? value.cast<std::string>() : fromPython(value).dump();
+            return withOption(x, place, text);
+          },
+          py::arg("place"), py::arg("value"),
+          "A copy with one option set by its place in to_json(): 'control.lambda', 'stages.2.bins' (stages counted "
+          "from 1), 'stages.*.robust' (every stage that has it); what the CLI's --set does. Raises ValueError naming "
+          "the place or the bad value.")
       .def("__repr__", [](const Method& x) { return "Method('" + x.name + "': " + x.stageNames() + ")"; });
   copyable(me);
 

@@ -21,6 +21,17 @@ Method methodFromJson(const nlohmann::json& j);
 Stage stageFromJson(const nlohmann::json& j);
 ControlOptions controlFromJson(const nlohmann::json& j);
 
+// The method with one option set, by its place in the method's JSON (what
+// toJson writes and --dry-run prints): "control.lambda", "switch.patience",
+// "stages.2.bins", "stages.1.features.2.bins" (stages and a combined stage's
+// features counted from 1, as the sentences count them), or "stages.*.robust"
+// for every stage, and every combined stage's feature, that has the option.
+// The value is JSON (12, true, [7, 5], "sobel"), a bare word a word. Throws
+// InvalidArgument naming the place when no option is there, when the place
+// is written from other options (a stage's name), or with methodFromJson's
+// sentence when the value does not fit.
+Method withOption(const Method& m, const std::string& path, const std::string& value);
+
 // Reads a JSON method file (a run's summary.json is accepted too: its
 // "servo"/"method" or "method" entry is taken). Throws InvalidArgument
 // naming the file.

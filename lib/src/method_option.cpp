@@ -1,0 +1,105 @@
+#include <algorithm>
+#include <cctype>
+#include <string>
+#include <vector>
+
+#include "histvs/error.hpp"
+#include "histvs/method_file.hpp"
+#include "histvs/report.hpp"
+
+namespace histvs {
+
+namespace {
+
+std::vector<std::string> split(const std::string& path) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t dot = path.find('.', start);
+    parts.push_back(path.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+    if (dot == std::string::npos) return parts;
+    start = dot + 1;
+  }
+}
+
+bool isCount(const std::string& s) {
+  return !s.empty() && s.size() < 6 && std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isdigit(c); });
+}
+
+std::string keysOf(const nlohmann::json& j) {
+  std::string out;
+  for (const auto& [k, v] : j.items()) out += (out.empty() ? "" : ", ") + k;
+  return out;
+}
+
+// Sets `value` at parts[at..] under `node` (`where` is the path so far, for
+// the sentences); returns how many options it set.
+int assign(nlohmann::json& node, const std::vector<std::string>& parts, std::size_t at, const std::string& where,
+           const nlohmann::json& value) {
+  const std::string& part = parts[at];
+  const std::string here = where.empty() ? part : where + "." + part;
+  const bool last = at + 1 == parts.size();
+  if (node.is_array()) {
+    if (part == "*") {
+      // Every element that has the rest of the path; in a combined stage,
+      // its features too.
+      int set = 0;
+      for (nlohmann::json& e : node) {
+        if (e.is_object() && e.contains(parts[at + 1])) set += assign(e, parts, at + 1, here, value);
+        if (e.is_object() && e.contains("features") && e["features"].is_array() &&
+            !(last || parts[at + 1] == "features"))
+          for (nlohmann::json& f : e["features"])
+            if (f.is_object() && f.contains(parts[at + 1]) && !e.contains(parts[at + 1]))
+              set += assign(f, parts, at + 1, here, value);
+      }
+      return set;
+    }
+    if (!isCount(part) || std::stoul(part) < 1 || std::stoul(part) > node.size())
+      detail::fail("No option is at '", here, "': ", where, " has ", node.size(),
+                   " entries, counted from 1 (or * for every one).");
+    if (last) detail::fail("'", here, "' is a whole entry of ", where, "; give one of its options after it.");
+    return assign(node[std::stoul(part) - 1], parts, at + 1, here, value);
+  }
+  if (!node.is_object() || !node.contains(part))
+    detail::fail("No option is at '", here, "'", node.is_object() ? "; the options there: " + keysOf(node) : "", ".");
+  if (last) {
+    node[part] = value;
+    return 1;
+  }
+  return assign(node[part], parts, at + 1, here, value);
+}
+
+// What the path names in a method's JSON, for the check after reading back.
+const nlohmann::json* at(const nlohmann::json& node, const std::vector<std::string>& parts, std::size_t i) {
+  if (i == parts.size()) return &node;
+  if (node.is_array() && isCount(parts[i]) && std::stoul(parts[i]) >= 1 && std::stoul(parts[i]) <= node.size())
+    return at(node[std::stoul(parts[i]) - 1], parts, i + 1);
+  if (node.is_object() && node.contains(parts[i])) return at(node[parts[i]], parts, i + 1);
+  return nullptr;
+}
+
+}  // namespace
+
+Method withOption(const Method& m, const std::string& path, const std::string& value) {
+  if (path.empty()) detail::fail("An option's place must not be empty (e.g. control.lambda or stages.1.bins).");
+  nlohmann::json j = toJson(m);
+  // A value is JSON (12, true, [7, 5], "sobel"); a bare word is a word.
+  nlohmann::json v = nlohmann::json::parse(value, nullptr, false);
+  if (v.is_discarded()) v = value;
+  const std::vector<std::string> parts = split(path);
+  if (assign(j, parts, 0, "", v) == 0)
+    detail::fail("No stage of the method has the option '", parts.back(), "' that '", path, "' sets.");
+  Method out = methodFromJson(j);
+  // A place the report writes from other options (a stage's name, a combined
+  // stage's shared preprocessing repeated in its features) reads nothing back.
+  if (path.find('*') == std::string::npos) {
+    const nlohmann::json back = toJson(out);
+    const nlohmann::json* got = at(back, parts, 0);
+    if (!got || *got != v)
+      detail::fail("'", path, "' is written from the method's other options and cannot be set itself",
+                   got ? " (it reads back as " + got->dump() + ")" : "", ".");
+  }
+  return out;
+}
+
+}  // namespace histvs
