@@ -31,6 +31,7 @@ add_library(histvs_sim
   src/servo_run_row.cpp
   src/depth_study.cpp
   src/atomic_file.cpp
+  src/method_files.cpp
   src/depth_map_io.cpp
   src/visp_depth_file.cpp
   src/pose_file.cpp

@@ -3,6 +3,7 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 #include "histvs/method_file.hpp"
 #include "option_fields.hpp"
@@ -198,6 +199,10 @@ Method loadMethodFile(const std::string& path) {
   } catch (const nlohmann::json::exception& e) {
     detail::fail("The method file '", path, "' is not JSON: ", e.what());
   }
+  return methodFromFile(std::move(j), path);
+}
+
+Method methodFromFile(nlohmann::json j, const std::string& path) {
   // A run's summary.json or a dry run's output holds the method under
   // "servo" or at "method".
   if (j.is_object() && !j.contains("stages")) {

@@ -13,7 +13,7 @@
 
 #include "commands.hpp"
 #include "histvs/error.hpp"
-#include "histvs/method_file.hpp"
+#include "histvs_sim/method_files.hpp"
 #include "histvs/replay_report.hpp"
 #include "histvs/report.hpp"
 #include "histvs_sim/atomic_file.hpp"
@@ -86,7 +86,7 @@ Setup configure(ReplayArgs a) {
     detail::fail("--desired-depth and --desired-pose go with --desired FILE; a desired frame of the sequence has the "
                  "sequence's depth map and pose.");
   a.stop.validate();
-  s.method = a.method_file.empty() ? method(a.method) : loadMethodFile(a.method_file);
+  s.method = a.method_file.empty() ? method(a.method) : sim::readMethodFile(a.method_file);
   if (!a.depth_mode.empty()) setDepthMode(s.method, parse<DepthMode>(a.depth_mode));
   if (a.depth_edge_radius >= 0) setDepthEdgeRadius(s.method, a.depth_edge_radius);
   s.method = withOptions("--set", s.method, a.sets);

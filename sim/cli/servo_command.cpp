@@ -14,11 +14,11 @@
 #include "commands.hpp"
 #include "difference_image.hpp"
 #include "histvs/error.hpp"
-#include "histvs/method_file.hpp"
 #include "histvs/report.hpp"
 #include "histvs_sim/atomic_file.hpp"
 #include "histvs_sim/conditions.hpp"
 #include "histvs_sim/depth_map_io.hpp"
+#include "histvs_sim/method_files.hpp"
 #include "histvs_sim/output_folder.hpp"
 #include "histvs_sim/raycast/scene_loader.hpp"
 #include "histvs_sim/resource_error.hpp"
@@ -36,7 +36,7 @@ using Edit = std::function<void(sim::Scenario&)>;
 struct ServoArgs {
   std::string scenario = "paper-6dof";
   std::string out = "out/servo";
-  std::string method, method_file;
+  std::string method, method_file, save_method;
   // A measured depth map of the desired view, loaded once the scene is known
   // (depth_map_io.hpp).
   std::string desired_depth, depth_size;
@@ -184,7 +184,7 @@ bool readsDepthMaps(const Method& m) {
 sim::Scenario configure(const ServoArgs& a) {
   sim::Scenario s = sim::scenario(a.scenario);
   if (!a.method.empty()) s.method = method(a.method);
-  if (!a.method_file.empty()) s.method = loadMethodFile(a.method_file);
+  if (!a.method_file.empty()) s.method = sim::readMethodFile(a.method_file);
   for (const Edit& e : a.edits) e(s);
   s.robot = a.robot->resolved();
   if (a.desired_depth.empty() && (a.depth_scale_given || !a.depth_size.empty()))
@@ -283,6 +283,8 @@ nlohmann::json setupJson(const sim::Scenario& s, const std::string& texture) {
 
 int runServoCommand(const ServoArgs& a) {
   const sim::Scenario s = configure(a);
+  // Before the run, so that a dry run keeps the method it validated.
+  if (!a.save_method.empty()) sim::writeMethodFile(a.save_method, s.method);
   if (a.dry_run) {
     // Checks the folder and sets up what the run would (scene, plant, servo
     // and its desired view) without moving: it refuses what the run
@@ -708,8 +710,9 @@ void addServoCommand(CLI::App& root, Run& run) {
       "--method", args->method,
       "A whole method in place of the preset's: " + join(methodNames(), " | ") + "; the options below refine it");
   c->add_option("--method-file", args->method_file,
-                "A method saved as JSON in place of the preset's (a run's summary.json, the --dry-run output, or "
-                "Method.to_json(); docs/usage.md); the options below refine it")
+                "A method saved as JSON or YAML (.yaml, .yml) in place of the preset's (a run's summary.json, the "
+                "--dry-run output, --save-method's file, or Method.to_json(); docs/usage.md); the options below refine "
+                "it")
       ->excludes("--method");
   addMethodOptions(c, args);
   addRuleOptions(c, args);
@@ -718,6 +721,9 @@ void addServoCommand(CLI::App& root, Run& run) {
   addRobotOptions(c, args->robot);
   c->add_flag("--quiet", args->quiet, "No progress line");
   c->add_flag("--dry-run", args->dry_run, "Validate the options, print the resolved set-up as JSON, do not run");
+  c->add_option("--save-method", args->save_method,
+                "Write the method, with every option above applied, to this file (JSON, or YAML for .yaml and .yml) "
+                "before the run, for --method-file to read back (docs/usage.md)");
   c->footer("Methods:\n" + describeMethods());
   c->callback([&run, args] { run = [args] { return runServoCommand(*args); }; });
 }

@@ -9,7 +9,7 @@
 
 #include "commands.hpp"
 #include "histvs/error.hpp"
-#include "histvs/method_file.hpp"
+#include "histvs_sim/method_files.hpp"
 #include "histvs_sim/atomic_file.hpp"
 #include "histvs_sim/compare_study.hpp"
 #include "histvs_sim/conditions.hpp"
@@ -167,7 +167,7 @@ int runCompare(CompareArgs a) {
   else if (a.method_files.empty())
     a.study.methods = sim::defaultMethods(a.study.colour);
   for (const std::string& path : a.method_files) {
-    Method m = loadMethodFile(path);
+    Method m = sim::readMethodFile(path);
     m.name = std::filesystem::path(path).stem().string();
     a.study.custom_methods.push_back(std::move(m));
   }

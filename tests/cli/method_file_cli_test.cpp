@@ -50,5 +50,27 @@ TEST(MethodFile, TheCliRunsAMethodFileAsTheMethodItWasSavedFrom) {
   std::filesystem::remove_all(dir);
 }
 
+// --save-method writes the method every option built, as YAML or JSON by
+// its extension, and --method-file reads it back into the same method.
+TEST(MethodFile, TheCliSavesAMethodAsYamlAndReadsItBack) {
+  const auto dir = test::freshDir("method-file", "save");
+  std::filesystem::create_directories(dir);
+  int code = 0;
+  for (const char* file : {"tuned.yaml", "tuned.json"}) {
+    const std::string saved = (dir / file).string();
+    const std::string printed = runCli("servo --dry-run --method robust --bins 12 --set stages.2.border=12 "
+                                       "--save-method " + saved + " --out " + (dir / "a").string(),
+                                       code);
+    ASSERT_EQ(code, 0) << printed;
+    const std::string again =
+        runCli("servo --dry-run --method-file " + saved + " --out " + (dir / "b").string(), code);
+    ASSERT_EQ(code, 0) << again;
+    EXPECT_EQ(nlohmann::json::parse(again)["method"], nlohmann::json::parse(printed)["method"]) << file;
+  }
+  const std::string bad = runCli("servo --dry-run --save-method " + (dir / "none" / "m.yaml").string(), code);
+  EXPECT_EQ(code, 2) << bad;
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace histvs

@@ -162,3 +162,11 @@ def test_bad_places_and_values_are_sentences(cli):
             m.with_option(place, value)
     r = subprocess.run([cli, "servo", "--dry-run", "--set", "control.lambda"], capture_output=True, text=True)
     assert r.returncode == 2 and "PLACE=VALUE" in r.stderr
+
+
+def test_a_method_saved_as_yaml_or_json_loads_back(tmp_path):
+    m = histvs.method("robust-histogram-orientation-zncc").with_option("stages.2.tiles", [6, 4])
+    for name in ["tuned.yaml", "tuned.json"]:
+        histvs.save_method_file(m, str(tmp_path / name))
+        assert histvs.load_method_file(str(tmp_path / name)).to_json() == m.to_json()
+    assert (tmp_path / "tuned.yaml").read_text().startswith("control:")

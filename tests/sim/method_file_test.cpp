@@ -1,7 +1,8 @@
 // A method as a file: toJson(Method) read back by methodFromJson gives the
 // same method (its JSON, and the same closed loop bit for bit), a file may
 // give only what it changes, bad keys and values are sentences naming
-// their place (the CLI's --method-file: tests/cli/method_file_cli_test.cpp).
+// their place; YAML files hold the same keys (histvs_sim/method_files.hpp)
+// (the CLI's --method-file: tests/cli/method_file_cli_test.cpp).
 #include "histvs/method_file.hpp"
 
 #include <gtest/gtest.h>
@@ -11,6 +12,7 @@
 
 #include "histvs/error.hpp"
 #include "histvs/report.hpp"
+#include "histvs_sim/method_files.hpp"
 #include "histvs_sim/scenario.hpp"
 #include "histvs_sim/scenario_run.hpp"
 
@@ -89,6 +91,54 @@ TEST(MethodFile, BadKeysAndValuesAreSentencesNamingTheirPlace) {
   expectRefused(R"({"stages": [{"kind": "histogram"}], "control": {"lambda": -1}})", "lambda");
   expectRefused(R"({"stages": [{"kind": "histogram"}], "swtich": {}})", "no option is called 'swtich'");
   expectRefused(R"([1, 2])", "must be a JSON object");
+}
+
+TEST(MethodFile, EveryNamedMethodRoundTripsThroughYamlAndJsonFiles) {
+  const auto dir = std::filesystem::temp_directory_path() / "histvs-method-file-yaml";
+  std::filesystem::create_directories(dir);
+  for (const std::string& name : methodNames()) {
+    Method m = method(name);
+    m.switch_rule.translation = 0.0031;  // a number whose text must be kept exactly
+    for (const char* file : {"m.yaml", "m.YML", "m.json"}) {
+      const std::string path = (dir / file).string();
+      sim::writeMethodFile(path, m);
+      EXPECT_EQ(toJson(sim::readMethodFile(path)), toJson(m)) << name << " " << file;
+    }
+  }
+  // YAML is what was written for .yaml, and a hand-written file gives only what it changes.
+  std::ifstream written(dir / "m.yaml");
+  std::string first;
+  std::getline(written, first);
+  EXPECT_EQ(first, "control:");
+  {
+    std::ofstream f(dir / "small.yaml");
+    f << "# tuned by hand\nstages:\n  - kind: histogram\n    bins: 8\n    grid: [4, 3]\n    gradient: sobel\n"
+         "  - {kind: photometric, control: {mu: 1e-4}}\ncontrol: {lambda: 10}\n";
+  }
+  const Method small = sim::readMethodFile((dir / "small.yaml").string());
+  ASSERT_EQ(small.stages.size(), 2u);
+  EXPECT_EQ(small.stages[0].histogram.grid.bins, 8);
+  EXPECT_EQ(small.stages[0].histogram.grid.grid_x, 4);
+  EXPECT_EQ(small.stages[0].histogram.grid.gradient, GradientFilter::sobel);
+  EXPECT_EQ(small.stages[1].control->mu, 1e-4);
+  EXPECT_EQ(small.control.lambda, 10.0);
+  // Bad YAML names the file and the line; a quoted number is a word, which bins refuses.
+  for (const auto& [text, said] : std::vector<std::pair<std::string, std::string>>{
+           {"stages:\n  - kind: histogram\n    bins: [8\n", "line 4"},
+           {"stages:\n  - kind: histogram\n    bins: \"8\"\n", "'bins' must be a whole number"}}) {
+    {
+      std::ofstream f(dir / "bad.yaml");
+      f << text;
+    }
+    try {
+      sim::readMethodFile((dir / "bad.yaml").string());
+      ADD_FAILURE() << "accepted " << text;
+    } catch (const InvalidArgument& e) {
+      EXPECT_NE(std::string(e.what()).find("bad.yaml"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(said), std::string::npos) << e.what();
+    }
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

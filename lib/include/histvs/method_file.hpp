@@ -36,5 +36,8 @@ Method withOption(const Method& m, const std::string& path, const std::string& v
 // "servo"/"method" or "method" entry is taken). Throws InvalidArgument
 // naming the file.
 Method loadMethodFile(const std::string& path);
+// The same from a file's contents, parsed (from JSON, or from YAML by the
+// simulator's readMethodFile); `path` names the file in the sentences.
+Method methodFromFile(nlohmann::json contents, const std::string& path);
 
 }  // namespace histvs
