@@ -82,6 +82,16 @@ const nlohmann::json* at(const nlohmann::json& node, const std::vector<std::stri
 
 Method withOption(const Method& m, const std::string& path, const std::string& value) {
   if (path.empty()) detail::fail("An option's place must not be empty (e.g. control.lambda or stages.1.bins).");
+  // No option takes more than a short list: a longer or deeper value is a
+  // mistake, and refused before it is parsed.
+  int depth = 0, deepest = 0;
+  for (char c : value) {
+    depth += c == '[' || c == '{' ? 1 : c == ']' || c == '}' ? -1 : 0;
+    deepest = std::max(deepest, depth);
+  }
+  if (value.size() > 1000 || deepest > 4)
+    detail::fail("The value for '", path, "' is ", value.size(), " characters nested ", deepest,
+                 " deep; an option takes a number, a word, or a short list.");
   nlohmann::json j = toJson(m);
   // A value is JSON (12, true, [7, 5], "sobel"); a bare word is a word.
   nlohmann::json v = nlohmann::json::parse(value, nullptr, false);
