@@ -3,8 +3,8 @@
 #include <map>
 #include <mutex>
 
-#include "histvs_sim/planar_renderer.hpp"
-#include "histvs_sim/texture.hpp"
+#include "histvs_sim/render/planar_renderer.hpp"
+#include "histvs_sim/render/texture.hpp"
 
 namespace histvs::bench {
 

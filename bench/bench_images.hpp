@@ -6,7 +6,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include "histvs/camera.hpp"
-#include "histvs_sim/planar_scene.hpp"
+#include "histvs_sim/render/planar_scene.hpp"
 
 namespace histvs::bench {
 

@@ -15,8 +15,8 @@
 #include "histvs/opencv_interop.hpp"
 #include "histvs/orientation_servo_feature.hpp"
 #include "histvs_kernels/chromaticity.hpp"
-#include "histvs_sim/planar_renderer.hpp"
-#include "histvs_sim/texture.hpp"
+#include "histvs_sim/render/planar_renderer.hpp"
+#include "histvs_sim/render/texture.hpp"
 
 namespace histvs::bench {
 

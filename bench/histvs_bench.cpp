@@ -6,7 +6,6 @@
 #include <string>
 
 #include "bench_images.hpp"
-#include "servo_frames.hpp"
 #include "histvs/control_law.hpp"
 #include "histvs/histogram_grid.hpp"
 #include "histvs/histogram_servo_feature.hpp"
@@ -16,7 +15,8 @@
 #include "histvs/photometric_servo_feature.hpp"
 #include "histvs/preprocessed_servo_feature.hpp"
 #include "histvs/zncc_servo_feature.hpp"
-#include "histvs_sim/planar_renderer.hpp"
+#include "histvs_sim/render/planar_renderer.hpp"
+#include "servo_frames.hpp"
 
 namespace histvs::bench {
 

@@ -2,8 +2,8 @@
 
 #include <map>
 
-#include "histvs_sim/scenario.hpp"
-#include "histvs_sim/scenario_run.hpp"
+#include "histvs_sim/scenarios/scenario.hpp"
+#include "histvs_sim/scenarios/scenario_run.hpp"
 
 namespace histvs::bench {
 

@@ -17,7 +17,7 @@ struct ServoFrames {
   double constant_z = 0;
 };
 
-// The run of a preset scenario (histvs_sim/scenario.hpp), cached per name.
+// The run of a preset scenario (histvs_sim/scenarios/scenario.hpp), cached per name.
 const ServoFrames& servoFrames(const std::string& scenario);
 
 }  // namespace histvs::bench

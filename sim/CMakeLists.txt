@@ -10,35 +10,35 @@ find_package(yaml-cpp REQUIRED)
 find_package(tinyobjloader REQUIRED)
 
 add_library(histvs_sim
-  src/texture.cpp
-  src/planar_renderer.cpp
-  src/simulated_plant.cpp
-  src/simulated_robot.cpp
-  src/calibration_error.cpp
-  src/robot_setup.cpp
-  src/scenario.cpp
-  src/scenario_run.cpp
-  src/fidelity.cpp
-  src/occlusion_fidelity.cpp
-  src/study_runner.cpp
-  src/study_folder.cpp
-  src/run_log.cpp
-  src/output_folder.cpp
-  src/compare_study.cpp
-  src/draws.cpp
-  src/scene_overrides.cpp
-  src/conditions.cpp
-  src/servo_run_row.cpp
-  src/depth_study.cpp
-  src/atomic_file.cpp
-  src/method_files.cpp
-  src/depth_map_io.cpp
-  src/visp_depth_file.cpp
-  src/pose_file.cpp
-  src/recorded_sequence.cpp
-  src/perturbation.cpp
-  src/shading.cpp
-  src/planar_shading.cpp
+  src/render/texture.cpp
+  src/render/planar_renderer.cpp
+  src/render/shading.cpp
+  src/render/planar_shading.cpp
+  src/plant/simulated_plant.cpp
+  src/plant/simulated_robot.cpp
+  src/plant/calibration_error.cpp
+  src/plant/robot_setup.cpp
+  src/plant/conditions.cpp
+  src/plant/perturbation.cpp
+  src/scenarios/scenario.cpp
+  src/scenarios/scenario_run.cpp
+  src/scenarios/fidelity.cpp
+  src/scenarios/occlusion_fidelity.cpp
+  src/scenarios/scene_overrides.cpp
+  src/studies/study_runner.cpp
+  src/studies/study_folder.cpp
+  src/studies/run_log.cpp
+  src/studies/output_folder.cpp
+  src/studies/compare_study.cpp
+  src/studies/draws.cpp
+  src/studies/servo_run_row.cpp
+  src/studies/depth_study.cpp
+  src/files/atomic_file.cpp
+  src/files/method_files.cpp
+  src/files/depth_map_io.cpp
+  src/files/visp_depth_file.cpp
+  src/files/pose_file.cpp
+  src/files/recorded_sequence.cpp
   src/raycast/embree_handles.cpp
   src/raycast/scene_description.cpp
   src/raycast/scene_loader.cpp
@@ -55,7 +55,7 @@ target_link_libraries(histvs_sim PUBLIC histvs_lib ${OpenCV_LIBS}
 target_include_directories(histvs_sim SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_compile_options(histvs_sim PRIVATE ${HISTVS_WARNINGS})
 # sqrt without the errno branch: the planar renderer's shading loop vectorises.
-set_source_files_properties(src/planar_shading.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+set_source_files_properties(src/render/planar_shading.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 
 # The commands as a library, so that tests and fuzz targets drive the same
 # parsing and validation the program runs; main.cpp only dispatches.
@@ -65,7 +65,7 @@ add_library(histvs_cli_commands STATIC
   cli/robot_options.cpp
   cli/servo_command.cpp
   cli/study_command.cpp
-  cli/submit_command.cpp
+  cluster/submit_command.cpp
   cli/fidelity_command.cpp
   cli/occlusion_fidelity_command.cpp
   cli/render_command.cpp
@@ -73,7 +73,7 @@ add_library(histvs_cli_commands STATIC
   cli/plot_script.cpp
   cli/difference_image.cpp)
 target_link_libraries(histvs_cli_commands PUBLIC histvs_sim CLI11::CLI11 nlohmann_json::nlohmann_json)
-target_include_directories(histvs_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+target_include_directories(histvs_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli ${CMAKE_CURRENT_SOURCE_DIR}/cluster)
 target_compile_options(histvs_cli_commands PRIVATE ${HISTVS_WARNINGS})
 
 add_executable(histvs_cli cli/main.cpp)

@@ -6,8 +6,8 @@
 #include <opencv2/core.hpp>
 
 #include "histvs/error.hpp"
+#include "histvs_sim/files/resource_error.hpp"
 #include "histvs_sim/raycast/embree_error.hpp"
-#include "histvs_sim/resource_error.hpp"
 
 namespace histvs::cli {
 

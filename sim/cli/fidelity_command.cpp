@@ -1,5 +1,5 @@
 // histvs fidelity: the analytic histogram Jacobians against finite
-// differences of re-rendered images (sim/fidelity.hpp), over a sweep of
+// differences of re-rendered images (sim/scenarios/fidelity.hpp), over a sweep of
 // forms, windows and the settings that change the answer.
 #include <cstdio>
 #include <filesystem>
@@ -7,12 +7,12 @@
 
 #include "commands.hpp"
 #include "histvs/error.hpp"
-#include "histvs_sim/atomic_file.hpp"
-#include "histvs_sim/fidelity.hpp"
-#include "histvs_sim/scenario.hpp"
-#include "histvs_sim/study_folder.hpp"
-#include "histvs_sim/study_runner.hpp"
-#include "histvs_sim/texture.hpp"
+#include "histvs_sim/files/atomic_file.hpp"
+#include "histvs_sim/render/texture.hpp"
+#include "histvs_sim/scenarios/fidelity.hpp"
+#include "histvs_sim/scenarios/scenario.hpp"
+#include "histvs_sim/studies/study_folder.hpp"
+#include "histvs_sim/studies/study_runner.hpp"
 
 namespace histvs::cli {
 

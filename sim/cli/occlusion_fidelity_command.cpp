@@ -1,16 +1,16 @@
 // histvs fidelity-depth: the interaction matrices on scenes with large depth
 // jumps (objects before a wall, a slanted wall or nothing), per depth
 // variant, against finite differences of re-rendered images
-// (sim/occlusion_fidelity.hpp).
+// (sim/scenarios/occlusion_fidelity.hpp).
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 
 #include "commands.hpp"
-#include "histvs_sim/atomic_file.hpp"
-#include "histvs_sim/occlusion_fidelity.hpp"
-#include "histvs_sim/study_folder.hpp"
-#include "histvs_sim/study_runner.hpp"
+#include "histvs_sim/files/atomic_file.hpp"
+#include "histvs_sim/scenarios/occlusion_fidelity.hpp"
+#include "histvs_sim/studies/study_folder.hpp"
+#include "histvs_sim/studies/study_runner.hpp"
 
 namespace histvs::cli {
 

@@ -12,10 +12,10 @@
 
 #include "commands.hpp"
 #include "histvs/error.hpp"
-#include "histvs_sim/atomic_file.hpp"
-#include "histvs_sim/output_folder.hpp"
+#include "histvs_sim/files/atomic_file.hpp"
 #include "histvs_sim/raycast/raycast_renderer.hpp"
 #include "histvs_sim/raycast/scene_loader.hpp"
+#include "histvs_sim/studies/output_folder.hpp"
 #include "parse.hpp"
 
 namespace histvs::cli {

@@ -13,11 +13,11 @@
 
 #include "commands.hpp"
 #include "histvs/error.hpp"
-#include "histvs_sim/method_files.hpp"
 #include "histvs/replay_report.hpp"
 #include "histvs/report.hpp"
-#include "histvs_sim/atomic_file.hpp"
-#include "histvs_sim/recorded_sequence.hpp"
+#include "histvs_sim/files/atomic_file.hpp"
+#include "histvs_sim/files/method_files.hpp"
+#include "histvs_sim/files/recorded_sequence.hpp"
 #include "parse.hpp"
 #include "plot_script.hpp"
 

@@ -1,10 +1,10 @@
 #pragma once
-// The options that set the robot's side of a run (sim/robot_setup.hpp),
+// The options that set the robot's side of a run (sim/plant/robot_setup.hpp),
 // shared by histvs servo and histvs study compare.
 #include <CLI/CLI.hpp>
 #include <memory>
 
-#include "histvs_sim/robot_setup.hpp"
+#include "histvs_sim/plant/robot_setup.hpp"
 
 namespace histvs::cli {
 

@@ -18,16 +18,16 @@
 #include "histvs/depth_mode.hpp"
 #include "histvs/error.hpp"
 #include "histvs/histogram_servo_feature.hpp"
-#include "histvs/stage_options.hpp"
 #include "histvs/method.hpp"
 #include "histvs/names.hpp"
 #include "histvs/pose.hpp"
 #include "histvs/servo.hpp"
 #include "histvs/servo_loop.hpp"
+#include "histvs/stage_options.hpp"
 #include "histvs/window_layout.hpp"
 #include "histvs_sim/raycast/raycast_renderer.hpp"
-#include "histvs_sim/scenario.hpp"
-#include "histvs_sim/scene_renderer.hpp"
+#include "histvs_sim/render/scene_renderer.hpp"
+#include "histvs_sim/scenarios/scenario.hpp"
 
 // Method::stages is bound as a list whose items are the stages themselves,
 // so that method.stages[0].histogram.grid.bins = 8 edits the method.

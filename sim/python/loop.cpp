@@ -8,7 +8,7 @@
 #include "bindings.hpp"
 #include "histvs/report.hpp"
 #include "histvs/servo_loop.hpp"
-#include "histvs_sim/simulated_plant.hpp"
+#include "histvs_sim/plant/simulated_plant.hpp"
 
 namespace histvs::python {
 

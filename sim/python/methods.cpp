@@ -6,8 +6,8 @@
 
 #include "bindings.hpp"
 #include "histvs/method_file.hpp"
-#include "histvs_sim/method_files.hpp"
 #include "histvs/report.hpp"
+#include "histvs_sim/files/method_files.hpp"
 
 namespace histvs::python {
 

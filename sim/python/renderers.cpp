@@ -4,11 +4,11 @@
 // they are given is the array's memory). Scenes for the ray caster come
 // from YAML files (docs/scene-format.md) or from the study presets.
 #include "bindings.hpp"
-#include "histvs_sim/planar_renderer.hpp"
 #include "histvs_sim/raycast/scene_loader.hpp"
 #include "histvs_sim/raycast/scene_presets.hpp"
-#include "histvs_sim/scenario_run.hpp"
-#include "histvs_sim/texture.hpp"
+#include "histvs_sim/render/planar_renderer.hpp"
+#include "histvs_sim/render/texture.hpp"
+#include "histvs_sim/scenarios/scenario_run.hpp"
 
 namespace histvs::python {
 

@@ -7,7 +7,7 @@
 
 #include "bindings.hpp"
 #include "histvs/replay_report.hpp"
-#include "histvs_sim/recorded_sequence.hpp"
+#include "histvs_sim/files/recorded_sequence.hpp"
 
 namespace histvs::python {
 

@@ -5,7 +5,7 @@
 // (RobotSetup, a Scenario's `robot`).
 #include "bindings.hpp"
 #include "histvs/report.hpp"
-#include "histvs_sim/robot_setup.hpp"
+#include "histvs_sim/plant/robot_setup.hpp"
 
 namespace histvs::python {
 

@@ -5,10 +5,10 @@
 // (docs/derivation.md [integration]) that a Python loop or run_servo drives.
 #include "bindings.hpp"
 #include "histvs/report.hpp"
-#include "histvs_sim/conditions.hpp"
-#include "histvs_sim/perturbation.hpp"
-#include "histvs_sim/scenario_run.hpp"
-#include "histvs_sim/simulated_plant.hpp"
+#include "histvs_sim/plant/conditions.hpp"
+#include "histvs_sim/plant/perturbation.hpp"
+#include "histvs_sim/plant/simulated_plant.hpp"
+#include "histvs_sim/scenarios/scenario_run.hpp"
 
 namespace histvs::python {
 

@@ -5,10 +5,10 @@
 // runs.log, results.csv, summary.json; no figures: scripts/plot_study.py
 // draws them), so the CLI can resume or merge what Python started.
 #include "bindings.hpp"
-#include "histvs_sim/atomic_file.hpp"
-#include "histvs_sim/compare_study.hpp"
-#include "histvs_sim/depth_study.hpp"
-#include "histvs_sim/study_folder.hpp"
+#include "histvs_sim/files/atomic_file.hpp"
+#include "histvs_sim/studies/compare_study.hpp"
+#include "histvs_sim/studies/depth_study.hpp"
+#include "histvs_sim/studies/study_folder.hpp"
 
 namespace histvs::python {
 

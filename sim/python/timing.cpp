@@ -9,7 +9,7 @@
 
 #include "bindings.hpp"
 #include "histvs/opencv_interop.hpp"
-#include "histvs_sim/scenario_run.hpp"
+#include "histvs_sim/scenarios/scenario_run.hpp"
 
 namespace histvs::python {
 

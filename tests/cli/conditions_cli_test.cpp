@@ -1,4 +1,4 @@
-// Combined conditions (histvs_sim/conditions.hpp) from the command line:
+// Combined conditions (histvs_sim/plant/conditions.hpp) from the command line:
 // histvs servo applies them in order, and a study refuses one listed twice
 // in two spellings.
 #include <gtest/gtest.h>

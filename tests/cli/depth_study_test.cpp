@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "histvs/error.hpp"
-#include "histvs_sim/depth_study.hpp"
+#include "histvs_sim/studies/depth_study.hpp"
 #include "shell_support.hpp"
 
 namespace {

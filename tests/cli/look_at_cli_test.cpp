@@ -2,8 +2,8 @@
 // each draw as drawLookAt makes it, and ball bounds are refused.
 #include <gtest/gtest.h>
 
-#include "histvs_sim/compare_study.hpp"
-#include "histvs_sim/study_runner.hpp"
+#include "histvs_sim/studies/compare_study.hpp"
+#include "histvs_sim/studies/study_runner.hpp"
 #include "shell_support.hpp"
 
 namespace {

@@ -9,9 +9,9 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "histvs_sim/compare_study.hpp"
-#include "histvs_sim/depth_study.hpp"
-#include "histvs_sim/texture.hpp"
+#include "histvs_sim/render/texture.hpp"
+#include "histvs_sim/studies/compare_study.hpp"
+#include "histvs_sim/studies/depth_study.hpp"
 #include "shell_support.hpp"
 
 using namespace histvs;

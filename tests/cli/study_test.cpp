@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "histvs_sim/compare_study.hpp"
+#include "histvs_sim/studies/compare_study.hpp"
 #include "shell_support.hpp"
 
 namespace {

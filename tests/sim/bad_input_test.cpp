@@ -8,10 +8,10 @@
 
 #include "histvs/error.hpp"
 #include "histvs/histogram_grid.hpp"
-#include "histvs/opencv_interop.hpp"
 #include "histvs/matusita.hpp"
+#include "histvs/opencv_interop.hpp"
 #include "histvs/photometric.hpp"
-#include "histvs_sim/texture.hpp"
+#include "histvs_sim/render/texture.hpp"
 
 using namespace histvs;
 

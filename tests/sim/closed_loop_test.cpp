@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "histvs/error.hpp"
-#include "histvs_sim/scenario_run.hpp"
+#include "histvs_sim/scenarios/scenario_run.hpp"
 
 using namespace histvs;
 

@@ -10,14 +10,14 @@
 #include <cstdio>
 #include <opencv2/core.hpp>
 
+#include "fidelity_support.hpp"
 #include "histvs/colour_servo_feature.hpp"
 #include "histvs/error.hpp"
 #include "histvs/method.hpp"
-#include "histvs_sim/fidelity.hpp"
 #include "histvs_sim/raycast/raycast_renderer.hpp"
 #include "histvs_sim/raycast/scene_loader.hpp"
-#include "histvs_sim/scenario_run.hpp"
-#include "fidelity_support.hpp"
+#include "histvs_sim/scenarios/fidelity.hpp"
+#include "histvs_sim/scenarios/scenario_run.hpp"
 
 using namespace histvs;
 

@@ -9,7 +9,7 @@
 #include "histvs/combined_servo_feature.hpp"
 #include "histvs/error.hpp"
 #include "histvs/method.hpp"
-#include "histvs_sim/scenario_run.hpp"
+#include "histvs_sim/scenarios/scenario_run.hpp"
 #include "test_scenes.hpp"
 
 using namespace histvs;

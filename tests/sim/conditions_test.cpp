@@ -5,7 +5,7 @@
 #include <algorithm>
 
 #include "histvs/error.hpp"
-#include "histvs_sim/conditions.hpp"
+#include "histvs_sim/plant/conditions.hpp"
 
 namespace {
 

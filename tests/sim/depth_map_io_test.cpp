@@ -1,6 +1,6 @@
-// Depth maps from files (sim/depth_map_io.hpp): 16-bit images in sensor
+// Depth maps from files (sim/files/depth_map_io.hpp): 16-bit images in sensor
 // units, raw float32 maps, and every way the input can be wrong.
-#include "histvs_sim/depth_map_io.hpp"
+#include "histvs_sim/files/depth_map_io.hpp"
 
 #include <gtest/gtest.h>
 

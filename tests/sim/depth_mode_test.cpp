@@ -14,9 +14,9 @@
 #include "histvs/error.hpp"
 #include "histvs/histogram_grid.hpp"
 #include "histvs/photometric.hpp"
-#include "histvs_sim/fidelity.hpp"
 #include "histvs_sim/raycast/raycast_renderer.hpp"
 #include "histvs_sim/raycast/scene_presets.hpp"
+#include "histvs_sim/scenarios/fidelity.hpp"
 
 using namespace histvs;
 

@@ -1,11 +1,11 @@
 #pragma once
-// The re-rendering fidelity case of a test view (histvs_sim/fidelity.hpp)
+// The re-rendering fidelity case of a test view (histvs_sim/scenarios/fidelity.hpp)
 // and the one line each fidelity test prints of its report.
 #include <cstdio>
 #include <memory>
 #include <string>
 
-#include "histvs_sim/fidelity.hpp"
+#include "histvs_sim/scenarios/fidelity.hpp"
 #include "test_scenes.hpp"
 
 namespace histvs::test {

@@ -1,13 +1,13 @@
 // Fidelity where the interaction matrix is an approximation: the analytic
 // histogram Jacobians against central finite differences of images
-// re-rendered at poses r +- h along each axis (sim/fidelity.hpp). The
+// re-rendered at poses r +- h along each axis (sim/scenarios/fidelity.hpp). The
 // figures are printed; the bounds are the ones docs/interaction.md derives.
 #include <gtest/gtest.h>
 
 #include <cstdio>
 
 #include "fidelity_support.hpp"
-#include "histvs_sim/fidelity.hpp"
+#include "histvs_sim/scenarios/fidelity.hpp"
 
 using namespace histvs;
 

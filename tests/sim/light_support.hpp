@@ -3,7 +3,7 @@
 // their hand-computed pixels under (docs/lighting.md).
 #include <Eigen/Core>
 
-#include "histvs_sim/shading.hpp"
+#include "histvs_sim/render/shading.hpp"
 
 namespace histvs::test {
 

@@ -6,14 +6,14 @@
 #include <cmath>
 #include <opencv2/core.hpp>
 
-#include "light_support.hpp"
 #include "histvs/error.hpp"
-#include "histvs_sim/conditions.hpp"
-#include "histvs_sim/planar_renderer.hpp"
-#include "histvs_sim/scenario_run.hpp"
-#include "histvs_sim/shading.hpp"
-#include "histvs_sim/simulated_plant.hpp"
-#include "histvs_sim/texture.hpp"
+#include "histvs_sim/plant/conditions.hpp"
+#include "histvs_sim/plant/simulated_plant.hpp"
+#include "histvs_sim/render/planar_renderer.hpp"
+#include "histvs_sim/render/shading.hpp"
+#include "histvs_sim/render/texture.hpp"
+#include "histvs_sim/scenarios/scenario_run.hpp"
+#include "light_support.hpp"
 
 namespace {
 

@@ -7,10 +7,10 @@
 #include <cmath>
 
 #include "histvs/error.hpp"
-#include "histvs_sim/compare_study.hpp"
-#include "histvs_sim/study_runner.hpp"
-#include "histvs_sim/planar_renderer.hpp"
-#include "histvs_sim/texture.hpp"
+#include "histvs_sim/render/planar_renderer.hpp"
+#include "histvs_sim/render/texture.hpp"
+#include "histvs_sim/studies/compare_study.hpp"
+#include "histvs_sim/studies/study_runner.hpp"
 
 namespace {
 

@@ -1,7 +1,7 @@
 // A method as a file: toJson(Method) read back by methodFromJson gives the
 // same method (its JSON, and the same closed loop bit for bit), a file may
 // give only what it changes, bad keys and values are sentences naming
-// their place; YAML files hold the same keys (histvs_sim/method_files.hpp)
+// their place; YAML files hold the same keys (histvs_sim/files/method_files.hpp)
 // (the CLI's --method-file: tests/cli/method_file_cli_test.cpp).
 #include "histvs/method_file.hpp"
 
@@ -12,9 +12,9 @@
 
 #include "histvs/error.hpp"
 #include "histvs/report.hpp"
-#include "histvs_sim/method_files.hpp"
-#include "histvs_sim/scenario.hpp"
-#include "histvs_sim/scenario_run.hpp"
+#include "histvs_sim/files/method_files.hpp"
+#include "histvs_sim/scenarios/scenario.hpp"
+#include "histvs_sim/scenarios/scenario_run.hpp"
 
 namespace histvs {
 namespace {

@@ -3,7 +3,7 @@
 
 #include <cstdio>
 
-#include "histvs_sim/scenario_run.hpp"
+#include "histvs_sim/scenarios/scenario_run.hpp"
 
 using namespace histvs;
 

@@ -8,8 +8,8 @@
 #include <limits>
 
 #include "histvs/error.hpp"
-#include "histvs_sim/occlusion_fidelity.hpp"
-#include "histvs_sim/scenario_run.hpp"
+#include "histvs_sim/scenarios/occlusion_fidelity.hpp"
+#include "histvs_sim/scenarios/scenario_run.hpp"
 
 using namespace histvs;
 

@@ -4,10 +4,10 @@
 // through the image's second derivatives does not; bad input gets a sentence.
 #include <gtest/gtest.h>
 
+#include "fidelity_support.hpp"
 #include "histvs/error.hpp"
 #include "histvs/orientation_servo_feature.hpp"
-#include "fidelity_support.hpp"
-#include "histvs_sim/fidelity.hpp"
+#include "histvs_sim/scenarios/fidelity.hpp"
 
 using namespace histvs;
 

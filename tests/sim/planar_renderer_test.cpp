@@ -3,8 +3,8 @@
 #include <opencv2/core.hpp>
 
 #include "histvs/error.hpp"
-#include "histvs_sim/planar_renderer.hpp"
-#include "histvs_sim/texture.hpp"
+#include "histvs_sim/render/planar_renderer.hpp"
+#include "histvs_sim/render/texture.hpp"
 #include "lib/planar_view.hpp"
 
 using namespace histvs;

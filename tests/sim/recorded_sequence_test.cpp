@@ -1,4 +1,4 @@
-// Recorded sequences on disk (histvs_sim/recorded_sequence.hpp): file
+// Recorded sequences on disk (histvs_sim/files/recorded_sequence.hpp): file
 // patterns, folders and videos, ViSP's depth files and pose files, the depth
 // camera's registration (`histvs replay` on them:
 // tests/cli/replay_cli_test.cpp).
@@ -11,9 +11,9 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "histvs/error.hpp"
-#include "histvs_sim/pose_file.hpp"
-#include "histvs_sim/recorded_sequence.hpp"
-#include "histvs_sim/visp_depth_file.hpp"
+#include "histvs_sim/files/pose_file.hpp"
+#include "histvs_sim/files/recorded_sequence.hpp"
+#include "histvs_sim/files/visp_depth_file.hpp"
 #include "shell_support.hpp"
 #include "visp_images.hpp"
 

@@ -15,9 +15,9 @@
 #include "histvs/report.hpp"
 #include "histvs/servo.hpp"
 #include "histvs/velocity_limits.hpp"
-#include "histvs_sim/scenario.hpp"
-#include "histvs_sim/scenario_run.hpp"
-#include "histvs_sim/simulated_robot.hpp"
+#include "histvs_sim/plant/simulated_robot.hpp"
+#include "histvs_sim/scenarios/scenario.hpp"
+#include "histvs_sim/scenarios/scenario_run.hpp"
 
 using namespace histvs;
 

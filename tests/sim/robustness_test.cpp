@@ -12,10 +12,10 @@
 #include "histvs/opencv_interop.hpp"
 #include "histvs/preprocessed_servo_feature.hpp"
 #include "histvs_kernels/gaussian_blur.hpp"
-#include "histvs_sim/conditions.hpp"
-#include "histvs_sim/perturbation.hpp"
-#include "histvs_sim/scenario_run.hpp"
-#include "histvs_sim/texture.hpp"
+#include "histvs_sim/plant/conditions.hpp"
+#include "histvs_sim/plant/perturbation.hpp"
+#include "histvs_sim/render/texture.hpp"
+#include "histvs_sim/scenarios/scenario_run.hpp"
 
 using namespace histvs;
 

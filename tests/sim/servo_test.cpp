@@ -11,8 +11,8 @@
 #include "histvs/opencv_interop.hpp"
 #include "histvs/report.hpp"
 #include "histvs/servo.hpp"
-#include "histvs_sim/scenario_run.hpp"
-#include "histvs_sim/simulated_plant.hpp"
+#include "histvs_sim/plant/simulated_plant.hpp"
+#include "histvs_sim/scenarios/scenario_run.hpp"
 
 using namespace histvs;
 

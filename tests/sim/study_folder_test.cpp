@@ -15,10 +15,10 @@
 #include <stdexcept>
 
 #include "histvs/error.hpp"
-#include "histvs_sim/resource_error.hpp"
-#include "histvs_sim/run_log.hpp"
-#include "histvs_sim/study_folder.hpp"
-#include "histvs_sim/study_runner.hpp"
+#include "histvs_sim/files/resource_error.hpp"
+#include "histvs_sim/studies/run_log.hpp"
+#include "histvs_sim/studies/study_folder.hpp"
+#include "histvs_sim/studies/study_runner.hpp"
 #include "shell_support.hpp"
 
 namespace {

@@ -6,9 +6,9 @@
 #include <string>
 
 #include "histvs/opencv_interop.hpp"
-#include "histvs_sim/planar_renderer.hpp"
-#include "histvs_sim/scenario.hpp"
-#include "histvs_sim/texture.hpp"
+#include "histvs_sim/render/planar_renderer.hpp"
+#include "histvs_sim/render/texture.hpp"
+#include "histvs_sim/scenarios/scenario.hpp"
 #include "lib/planar_view.hpp"
 
 namespace histvs::test {

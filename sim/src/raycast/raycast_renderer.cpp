@@ -13,8 +13,8 @@
 #include "exact_hit.hpp"
 #include "histvs/error.hpp"
 #include "histvs/parallel.hpp"
+#include "histvs_sim/render/texture.hpp"
 #include "raycast_scene_impl.hpp"
-#include "histvs_sim/texture.hpp"
 #include "texture_mapping.hpp"
 
 namespace histvs::sim {

@@ -11,7 +11,7 @@
 
 #include "exact_hit.hpp"
 #include "histvs/error.hpp"
-#include "histvs_sim/texture.hpp"
+#include "histvs_sim/render/texture.hpp"
 #include "obj_mesh.hpp"
 #include "raycast_scene_impl.hpp"
 

@@ -2,7 +2,7 @@
 
 #include <Eigen/Geometry>
 
-#include "histvs_sim/texture.hpp"
+#include "histvs_sim/render/texture.hpp"
 
 namespace histvs::sim {
 

@@ -5,9 +5,9 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "histvs_sim/planar_renderer.hpp"
 #include "histvs_sim/raycast/raycast_renderer.hpp"
-#include "histvs_sim/texture.hpp"
+#include "histvs_sim/render/planar_renderer.hpp"
+#include "histvs_sim/render/texture.hpp"
 #include "raycast_test_support.hpp"
 
 namespace histvs::test {

@@ -10,10 +10,10 @@
 
 #include "../light_support.hpp"
 #include "histvs/error.hpp"
-#include "histvs_sim/planar_renderer.hpp"
 #include "histvs_sim/raycast/raycast_renderer.hpp"
 #include "histvs_sim/raycast/scene_loader.hpp"
-#include "histvs_sim/texture.hpp"
+#include "histvs_sim/render/planar_renderer.hpp"
+#include "histvs_sim/render/texture.hpp"
 #include "raycast_test_support.hpp"
 
 namespace histvs::test {

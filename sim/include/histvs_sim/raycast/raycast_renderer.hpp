@@ -24,7 +24,7 @@
 #include "histvs/camera.hpp"
 #include "histvs/pose.hpp"
 #include "histvs_sim/raycast/raycast_scene.hpp"
-#include "histvs_sim/scene_renderer.hpp"
+#include "histvs_sim/render/scene_renderer.hpp"
 
 namespace histvs::sim {
 

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "histvs/pose.hpp"
-#include "histvs_sim/shading.hpp"
+#include "histvs_sim/render/shading.hpp"
 
 namespace histvs::sim {
 
