@@ -27,10 +27,19 @@ if(_histvs_export_targets)
           RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT Runtime)
 endif()
 
+# Of the kernels' headers, those the library's public headers include: the
+# types, and the passes whose results HistogramGrid, Photometric and
+# MutualInformation hold. The others (SIMD plumbing, gradients, blur, depth
+# edges, the orientation, ZNCC and colour passes) are the library's own
+# business. scripts/test checks that the installed headers compile on their
+# own and that there are at most 30 of them.
 if(TARGET histvs_kernels)
-  install(DIRECTORY ${PROJECT_SOURCE_DIR}/kernels/include/histvs_kernels
-          DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT Development
-          FILES_MATCHING PATTERN "*.hpp")
+  install(FILES
+            ${PROJECT_SOURCE_DIR}/kernels/include/histvs_kernels/types.hpp
+            ${PROJECT_SOURCE_DIR}/kernels/include/histvs_kernels/histogram_pass.hpp
+            ${PROJECT_SOURCE_DIR}/kernels/include/histvs_kernels/photometric_pass.hpp
+            ${PROJECT_SOURCE_DIR}/kernels/include/histvs_kernels/joint_histogram.hpp
+          DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/histvs_kernels COMPONENT Development)
 endif()
 if(TARGET histvs_lib)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/lib/include/histvs

@@ -35,8 +35,14 @@ add_library(histvs_lib
   src/method_option.cpp
   src/report.cpp)
 add_library(histvs::histvs ALIAS histvs_lib)
+# include/: the public headers, installed. internal/: the feature classes,
+# the depth selector and the thread pool, which a program reaches through
+# method.hpp's Stage and makeFeature; the simulator, the bindings, the
+# benchmarks and the tests of this tree include them, an installed package
+# does not have them.
 target_include_directories(histvs_lib PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/internal>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(histvs_lib PUBLIC histvs_kernels Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE TBB::tbb)
 target_compile_options(histvs_lib PRIVATE ${HISTVS_WARNINGS})

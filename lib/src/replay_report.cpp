@@ -1,4 +1,4 @@
-#include "histvs/replay_report.hpp"
+#include "histvs/report.hpp"
 
 #include <cstdio>
 #include <map>

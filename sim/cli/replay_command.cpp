@@ -13,7 +13,6 @@
 
 #include "commands.hpp"
 #include "histvs/error.hpp"
-#include "histvs/replay_report.hpp"
 #include "histvs/report.hpp"
 #include "histvs_sim/files/atomic_file.hpp"
 #include "histvs_sim/files/method_files.hpp"

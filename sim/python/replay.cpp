@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "bindings.hpp"
-#include "histvs/replay_report.hpp"
+#include "histvs/report.hpp"
 #include "histvs_sim/files/recorded_sequence.hpp"
 
 namespace histvs::python {

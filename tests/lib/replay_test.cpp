@@ -9,7 +9,7 @@
 #include "histvs/depth_registration.hpp"
 #include "histvs/error.hpp"
 #include "histvs/replay.hpp"
-#include "histvs/replay_report.hpp"
+#include "histvs/report.hpp"
 #include "planar_view.hpp"
 
 using namespace histvs;
