@@ -41,13 +41,13 @@ int assign(nlohmann::json& node, const std::vector<std::string>& parts, std::siz
   const bool last = at + 1 == parts.size();
   if (node.is_array()) {
     if (part == "*") {
+      if (last) detail::fail("'", here, "' names whole entries of ", where, "; give one of their options after it.");
       // Every element that has the rest of the path; in a combined stage,
       // its features too.
       int set = 0;
       for (nlohmann::json& e : node) {
         if (e.is_object() && e.contains(parts[at + 1])) set += assign(e, parts, at + 1, here, value);
-        if (e.is_object() && e.contains("features") && e["features"].is_array() &&
-            !(last || parts[at + 1] == "features"))
+        if (e.is_object() && e.contains("features") && e["features"].is_array() && parts[at + 1] != "features")
           for (nlohmann::json& f : e["features"])
             if (f.is_object() && f.contains(parts[at + 1]) && !e.contains(parts[at + 1]))
               set += assign(f, parts, at + 1, here, value);
@@ -63,6 +63,12 @@ int assign(nlohmann::json& node, const std::vector<std::string>& parts, std::siz
   if (!node.is_object() || !node.contains(part))
     detail::fail("No option is at '", here, "'", node.is_object() ? "; the options there: " + keysOf(node) : "", ".");
   if (last) {
+    // A pair of numbers (a grid, tiles, the valid range) is one option; a map
+    // or a list of stages is a group of them.
+    const nlohmann::json& old = node[part];
+    if (old.is_object() || (old.is_array() && !old.empty() && old.front().is_object()))
+      detail::fail("'", here, "' is a group of options; give one of them after it (", here, ".",
+                   old.is_array() ? "1" : old.begin().key(), ", ...).");
     node[part] = value;
     return 1;
   }

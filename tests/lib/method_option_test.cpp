@@ -60,6 +60,9 @@ TEST(MethodOption, BadPlacesAndValuesAreSentencesNamingThem) {
   EXPECT_NE(refusal(m, "stages.1.bins", "1").find("stage 1 (histogram)"), std::string::npos);
   EXPECT_NE(refusal(m, "stages.1.gradient", "fast").find("fast"), std::string::npos);
   EXPECT_NE(refusal(m, "", "1").find("must not be empty"), std::string::npos);
+  for (const char* whole : {"stages.*", "stages.1", "stages", "control"})
+    EXPECT_NE(refusal(m, whole, "1").find("give one of"), std::string::npos) << whole;
+  EXPECT_NE(refusal(m, "stages.1.features.1.bins", "1").find("No option is at"), std::string::npos);
   EXPECT_NE(refusal(m, "stages.1.grid", std::string(100000, '[')).find("a short list"), std::string::npos);
   EXPECT_NE(refusal(method("robust-histogram-orientation-zncc"), "stages.1.features.1.normalize", "true")
                 .find("cannot be set itself"),
