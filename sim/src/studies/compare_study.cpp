@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <memory>
 
 #include "histvs/error.hpp"
 #include "histvs/method_file.hpp"
@@ -164,7 +165,13 @@ Vector6d initialOffset(const Vector6d& draw, const std::string& offset_frame, do
 std::vector<StudyJob> compareJobs(const CompareOptions& o) {
   o.validate();
   const std::vector<std::string> methods = studyMethodNames(o);
+  // Each method built once and shared by its jobs (a study holds draws x
+  // conditions x scales of them): the named ones, then the user's.
   const std::size_t named_count = methods.size() - o.custom_methods.size();
+  std::vector<std::shared_ptr<const Method>> resolved;
+  for (std::size_t i = 0; i < methods.size(); ++i)
+    resolved.push_back(std::make_shared<const Method>(i < named_count ? histvs::method(methods[i])
+                                                                      : o.custom_methods[i - named_count]));
   Scenario base = scenario(o.scenario);
   o.overrides.applyTo(base.scene);
   const int m_count = static_cast<int>(methods.size()), c_count = static_cast<int>(o.conditions.size());
@@ -177,9 +184,7 @@ std::vector<StudyJob> compareJobs(const CompareOptions& o) {
         for (int mi = 0; mi < m_count; ++mi) {
           const int id = ((si * c_count + ci) * o.draws + d) * m_count + mi;
           const std::string name = methods[static_cast<std::size_t>(mi)];
-          const Method chosen = static_cast<std::size_t>(mi) < named_count
-                                    ? histvs::method(name)
-                                    : o.custom_methods[static_cast<std::size_t>(mi) - named_count];
+          const std::shared_ptr<const Method> chosen = resolved[static_cast<std::size_t>(mi)];
           const std::string condition = o.conditions[static_cast<std::size_t>(ci)];
           const double scale = o.scales[static_cast<std::size_t>(si)];
           // The draw's initial camera: it does not depend on the method or the condition.
@@ -194,7 +199,7 @@ std::vector<StudyJob> compareJobs(const CompareOptions& o) {
           const auto setUp = [=] {
             Scenario s = base;
             s.scene.colour = s.scene.colour || o.colour;
-            s.method = chosen;
+            s.method = *chosen;
             applyCondition(s, condition);
             s.init = init;
             s.stop.max_iterations = o.max_iterations;
