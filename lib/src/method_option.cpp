@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cctype>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,8 +23,15 @@ std::vector<std::string> split(const std::string& path) {
   }
 }
 
-bool isCount(const std::string& s) {
-  return !s.empty() && s.size() < 6 && std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isdigit(c); });
+// The entry of an array that a part of a place names, counted from 1; none
+// when the part is not such a count.
+std::optional<std::size_t> entry(const nlohmann::json& array, const std::string& part) {
+  if (part.empty() || part.size() > 5 ||
+      !std::all_of(part.begin(), part.end(), [](unsigned char c) { return std::isdigit(c); }))
+    return std::nullopt;
+  const std::size_t k = std::stoul(part);
+  if (k < 1 || k > array.size()) return std::nullopt;
+  return k - 1;
 }
 
 std::string keysOf(const nlohmann::json& j) {
@@ -54,11 +62,12 @@ int assign(nlohmann::json& node, const std::vector<std::string>& parts, std::siz
       }
       return set;
     }
-    if (!isCount(part) || std::stoul(part) < 1 || std::stoul(part) > node.size())
+    const std::optional<std::size_t> k = entry(node, part);
+    if (!k)
       detail::fail("No option is at '", here, "': ", where, " has ", node.size(),
                    " entries, counted from 1 (or * for every one).");
     if (last) detail::fail("'", here, "' is a whole entry of ", where, "; give one of its options after it.");
-    return assign(node[std::stoul(part) - 1], parts, at + 1, here, value);
+    return assign(node[*k], parts, at + 1, here, value);
   }
   if (!node.is_object() || !node.contains(part))
     detail::fail("No option is at '", here, "'", node.is_object() ? "; the options there: " + keysOf(node) : "", ".");
@@ -78,8 +87,10 @@ int assign(nlohmann::json& node, const std::vector<std::string>& parts, std::siz
 // What the path names in a method's JSON, for the check after reading back.
 const nlohmann::json* at(const nlohmann::json& node, const std::vector<std::string>& parts, std::size_t i) {
   if (i == parts.size()) return &node;
-  if (node.is_array() && isCount(parts[i]) && std::stoul(parts[i]) >= 1 && std::stoul(parts[i]) <= node.size())
-    return at(node[std::stoul(parts[i]) - 1], parts, i + 1);
+  if (node.is_array()) {
+    const std::optional<std::size_t> k = entry(node, parts[i]);
+    return k ? at(node[*k], parts, i + 1) : nullptr;
+  }
   if (node.is_object() && node.contains(parts[i])) return at(node[parts[i]], parts, i + 1);
   return nullptr;
 }
