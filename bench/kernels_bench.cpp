@@ -3,6 +3,7 @@
 //   kernel/histogram/impl:{scalar,simd}/size:WxH/grid:5/bins:B/form:{spline,kernel}
 //   kernel/{photometric,photometric_robust,photometric_robust_checked,photometric_error_histogram,
 //           photometric_scale_counts}/impl:{scalar,simd}/size:WxH[/gradient:visp7]
+//   kernel/texture_sampling/impl:{scalar,simd}/size:WxH/view:{magnified,rotated}
 // The spline form runs on hard cells (the paper's setting), the kernel form
 // on the half-overlapping cos^2 windows it needs (docs/derivation.md
 // [cos2-window], [boundary-term]); constant Z, central-difference gradient.
@@ -19,6 +20,7 @@
 #include "histvs_kernels/histogram_pass.hpp"
 #include "histvs_kernels/photometric_pass.hpp"
 #include "histvs_kernels/simd.hpp"
+#include "histvs_kernels/texture_sampling.hpp"
 
 namespace histvs::kernels {
 namespace {
@@ -186,6 +188,35 @@ void photometricBench(benchmark::State& state, bool simd, int width, int height,
   if (simd) state.SetLabel(activeTarget());
 }
 
+// A width x height view of a 1024 x 768 texture, one line per image row, as
+// the planar renderer draws a plane: `rotated` turns the view by 30 deg
+// about its centre (the taps then come by gathers), `magnified` shows 0.7
+// texels per pixel along the rows, under a slight perspective.
+void textureSamplingBench(benchmark::State& state, bool simd, int width, int height, bool rotated) {
+  const int cols = 1024, rows = 768;
+  const std::vector<std::uint8_t> texels = texture(cols, rows, 0.3);
+  const TextureView tex{texels.data(), static_cast<std::size_t>(cols), cols, rows};
+  std::vector<float> depth(static_cast<std::size_t>(width));
+  std::vector<std::uint8_t> image(static_cast<std::size_t>(width));
+  const double c = rotated ? std::cos(std::numbers::pi / 6) : 1.0, s = rotated ? std::sin(std::numbers::pi / 6) : 0.0;
+  for (auto _ : state) {
+    for (int v = 0; v < height; ++v) {
+      const double y = v - height / 2.0;
+      const double d0 = 1.0, d1 = rotated ? 0.0 : 1e-5;
+      TextureLine line{(512 - 0.7 * (c * width / 2.0 + s * y)) * d0, 0.7 * c, (384 + 0.7 * (c * y - s * width / 2.0)) * d0,
+                       0.7 * s, d0, d1, 0.8, 0, width};
+      if (simd)
+        sampleTexturePixels(tex, line, {depth.data(), image.data()});
+      else
+        sampleTexturePixelsScalar(tex, line, {depth.data(), image.data()});
+      benchmark::DoNotOptimize(image.data());
+    }
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(width) * height);
+  if (simd) state.SetLabel(activeTarget());
+}
+
 std::string sizeName(int width, int height) { return std::to_string(width) + "x" + std::to_string(height); }
 
 const bool registered = [] {
@@ -216,6 +247,13 @@ const bool registered = [] {
           benchmark::RegisterBenchmark(name.c_str(), photometricBench, simd, size[0], size[1], kind, filter)
               ->Unit(benchmark::kMicrosecond);
         }
+    for (const auto& size : sizes)
+      for (bool rotated : {false, true}) {
+        const std::string name = "kernel/texture_sampling/impl:" + impl + "/size:" + sizeName(size[0], size[1]) +
+                                 "/view:" + (rotated ? "rotated" : "magnified");
+        benchmark::RegisterBenchmark(name.c_str(), textureSamplingBench, simd, size[0], size[1], rotated)
+            ->Unit(benchmark::kMicrosecond);
+      }
   }
   return true;
 }();

@@ -18,7 +18,8 @@ add_library(histvs_kernels
   src/depth_edges.cpp
   src/chromaticity.cpp
   src/chromaticity_simd.cpp
-
+  src/texture_sampling.cpp
+  src/texture_sampling_simd.cpp
   src/joint_histogram.cpp
   src/joint_histogram_simd.cpp)
 add_library(histvs::kernels ALIAS histvs_kernels)

@@ -11,7 +11,7 @@ add_executable(histvs_kernel_tests
   zncc_pass_simd_test.cpp
   orientation_pass_simd_test.cpp
   chromaticity_simd_test.cpp
-
+  texture_sampling_simd_test.cpp
   joint_histogram_simd_test.cpp)
 target_link_libraries(histvs_kernel_tests PRIVATE histvs::kernels GTest::gtest_main)
 target_compile_options(histvs_kernel_tests PRIVATE ${HISTVS_WARNINGS})

@@ -2,16 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <optional>
 #include <vector>
 
-#if defined(__x86_64__) && defined(__GNUC__)
-#include <immintrin.h>
-#endif
-
 #include "histvs/error.hpp"
 #include "histvs/parallel.hpp"
+#include "histvs_kernels/texture_sampling.hpp"
 #include "histvs_sim/render/texture.hpp"
 #include "planar_shading.hpp"
 
@@ -79,44 +75,7 @@ struct Affine {
   double at(double m) const { return f0 + f1 * m; }
 };
 
-// Bilinear sampling with texel centres at integer coordinates, clamped at the
-// texture's edges. The second tap's offsets are 0 on a one-texel-wide or
-// -high texture so that it never reads outside.
-struct Sampler {
-  const std::uint8_t* data;
-  std::size_t step;
-  int cols, rows;
-  int du, dv;  // offset of the second tap: 1 and step, or 0 on a degenerate axis
-
-  explicit Sampler(const cv::Mat& t)
-      : data(t.data),
-        step(t.step[0]),
-        cols(t.cols),
-        rows(t.rows),
-        du(t.cols > 1 ? 1 : 0),
-        dv(t.rows > 1 ? static_cast<int>(t.step[0]) : 0) {}
-
-  double operator()(double tu, double tv) const {
-    tu = std::clamp(tu, 0.0, cols - 1.0);
-    tv = std::clamp(tv, 0.0, rows - 1.0);
-    const int u0 = std::min(static_cast<int>(tu), cols - 1 - du), v0 = std::min(static_cast<int>(tv), rows - 1 - (dv != 0));
-    const double a = tu - u0, b = tv - v0;
-    const std::uint8_t* p = data + v0 * step + u0;
-    const double top = p[0] + a * (p[du] - p[0]);
-    const double bottom = p[dv] + a * (p[dv + du] - p[dv]);
-    return top + b * (bottom - top);
-  }
-};
-
-// Samples m in [first, last) of a line on which A, B, D are affine in m,
-// each the bilinear sample at (A / D, B / D) at depth n.o / D.
-struct RunInput {
-  Affine A, B, D;
-  double no;
-  int first, last;
-};
-
-// Where a run's samples go: for pixels (kPixels) the depth and the 8-bit
+// Where a line's samples go: for pixels (kPixels) the depth and the 8-bit
 // grey level, else the unrounded grey level of supersamples.
 struct RunOutput {
   float* depth;
@@ -124,174 +83,17 @@ struct RunOutput {
   double* grey;
 };
 
+// Samples m in [first, last) of a line on which A, B, D are affine in m,
+// each the bilinear sample at (A / D, B / D) at depth n.o / D: the kernels'
+// texture sampling (vectorised, dispatched per target).
 template <bool kPixels>
-void sampleRunScalar(const RunInput& in, const Sampler& tex, const RunOutput& out) {
-  for (int m = in.first; m < in.last; ++m) {
-    const double r = 1.0 / in.D.at(m);
-    const double g = tex(in.A.at(m) * r, in.B.at(m) * r);
-    if constexpr (kPixels) {
-      out.depth[m] = static_cast<float>(in.no * r);
-      // Grey levels lie in [0, 255]: adding 1/2 and truncating is lround.
-      out.image[m] = static_cast<std::uint8_t>(g + 0.5);
-    } else {
-      out.grey[m] = g;
-    }
-  }
-}
-
-#if defined(__x86_64__) && defined(__GNUC__)
-// Four samples at a time with AVX2 gathers, the same arithmetic as the scalar
-// path up to fused multiply-adds. A 32-bit gather at the top-left texel
-// brings both top taps (bytes 0 and 1); one ending at the bottom-right texel
-// brings both bottom taps (bytes 2 and 3). Both stay inside the texture when
-// it has at least 2 x 2 texels and 32-bit offsets reach all of it, which
-// sampleRun checks.
-template <bool kPixels>
-__attribute__((target("avx2,fma"))) void sampleRunAvx2(const RunInput& in, const Sampler& tex, const RunOutput& out) {
-  const __m256d a0 = _mm256_set1_pd(in.A.f0), a1 = _mm256_set1_pd(in.A.f1);
-  const __m256d b0 = _mm256_set1_pd(in.B.f0), b1 = _mm256_set1_pd(in.B.f1);
-  const __m256d d0 = _mm256_set1_pd(in.D.f0), d1 = _mm256_set1_pd(in.D.f1);
-  const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), half = _mm256_set1_pd(0.5);
-  const __m256d no = _mm256_set1_pd(in.no);
-  const __m256d umax = _mm256_set1_pd(tex.cols - 1.0), vmax = _mm256_set1_pd(tex.rows - 1.0);
-  const __m128i u0max = _mm_set1_epi32(tex.cols - 2), v0max = _mm_set1_epi32(tex.rows - 2);
-  const __m128i step = _mm_set1_epi32(static_cast<int>(tex.step)), byte = _mm_set1_epi32(0xff);
-  const int* top_base = reinterpret_cast<const int*>(tex.data);
-  const int* bottom_base = reinterpret_cast<const int*>(tex.data + tex.step - 2);
-  int m = in.first;
-  __m256d mm = _mm256_add_pd(_mm256_set1_pd(m), _mm256_setr_pd(0, 1, 2, 3));
-  for (; m + 4 <= in.last; m += 4, mm = _mm256_add_pd(mm, _mm256_set1_pd(4))) {
-    const __m256d r = _mm256_div_pd(one, _mm256_fmadd_pd(d1, mm, d0));
-    const __m256d tu = _mm256_min_pd(_mm256_max_pd(_mm256_mul_pd(_mm256_fmadd_pd(a1, mm, a0), r), zero), umax);
-    const __m256d tv = _mm256_min_pd(_mm256_max_pd(_mm256_mul_pd(_mm256_fmadd_pd(b1, mm, b0), r), zero), vmax);
-    const __m128i iu = _mm_min_epi32(_mm256_cvttpd_epi32(tu), u0max);
-    const __m128i iv = _mm_min_epi32(_mm256_cvttpd_epi32(tv), v0max);
-    const __m256d fa = _mm256_sub_pd(tu, _mm256_cvtepi32_pd(iu)), fb = _mm256_sub_pd(tv, _mm256_cvtepi32_pd(iv));
-    const __m128i offset = _mm_add_epi32(_mm_mullo_epi32(iv, step), iu);
-    const __m128i top = _mm_i32gather_epi32(top_base, offset, 1);
-    const __m128i bottom = _mm_i32gather_epi32(bottom_base, offset, 1);
-    const __m256d p00 = _mm256_cvtepi32_pd(_mm_and_si128(top, byte));
-    const __m256d p01 = _mm256_cvtepi32_pd(_mm_and_si128(_mm_srli_epi32(top, 8), byte));
-    const __m256d p10 = _mm256_cvtepi32_pd(_mm_and_si128(_mm_srli_epi32(bottom, 16), byte));
-    const __m256d p11 = _mm256_cvtepi32_pd(_mm_srli_epi32(bottom, 24));
-    const __m256d t = _mm256_fmadd_pd(fa, _mm256_sub_pd(p01, p00), p00);
-    const __m256d bt = _mm256_fmadd_pd(fa, _mm256_sub_pd(p11, p10), p10);
-    const __m256d g = _mm256_fmadd_pd(fb, _mm256_sub_pd(bt, t), t);
-    if constexpr (kPixels) {
-      _mm_storeu_ps(out.depth + m, _mm256_cvtpd_ps(_mm256_mul_pd(no, r)));
-      const __m128i g32 = _mm256_cvttpd_epi32(_mm256_add_pd(g, half));
-      const __m128i g8 = _mm_packus_epi16(_mm_packus_epi32(g32, g32), _mm_setzero_si128());
-      const int four = _mm_cvtsi128_si32(g8);
-      std::memcpy(out.image + m, &four, 4);
-    } else {
-      _mm256_storeu_pd(out.grey + m, g);
-    }
-  }
-  sampleRunScalar<kPixels>({in.A, in.B, in.D, in.no, m, in.last}, tex, out);
-}
-
-// Eight samples at a time with AVX-512, lane for lane the arithmetic of
-// sampleRunAvx2, so that both give the same images bit for bit. The taps
-// are the same 32-bit words too; where the eight samples read one or two
-// texture rows and a span of at most kSpan texels (true of most of a view
-// that is not minified or rotated far about the optical axis: along an image
-// row the texture coordinates are monotonic, so the first and last samples
-// bound the span), 32-byte loads and byte permutes fetch them instead of the
-// gathers.
-// GCC 12's AVX-512 intrinsics start some results from deliberately undefined
-// vectors, which its -Wmaybe-uninitialized reports inside its own headers.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-// Per 32-bit lane, the 4 bytes from p + (lane's byte index in `bytes`).
-__attribute__((target("avx512f,avx512vl,avx512bw,avx512dq,avx512vbmi,avx2,fma"))) inline __m256i textureWords(
-    __m256i bytes, const std::uint8_t* p) {
-  return _mm256_permutexvar_epi8(bytes, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)));
-}
-
-template <bool kPixels>
-__attribute__((target("avx512f,avx512vl,avx512bw,avx512dq,avx512vbmi,avx2,fma"))) void sampleRunAvx512(
-    const RunInput& in, const Sampler& tex, const RunOutput& out) {
-  constexpr int kSpan = 28;  // + 4 bytes per word: inside the 32 loaded
-  const __m512d a0 = _mm512_set1_pd(in.A.f0), a1 = _mm512_set1_pd(in.A.f1);
-  const __m512d b0 = _mm512_set1_pd(in.B.f0), b1 = _mm512_set1_pd(in.B.f1);
-  const __m512d d0 = _mm512_set1_pd(in.D.f0), d1 = _mm512_set1_pd(in.D.f1);
-  const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0), half = _mm512_set1_pd(0.5);
-  const __m512d no = _mm512_set1_pd(in.no);
-  const __m512d umax = _mm512_set1_pd(tex.cols - 1.0), vmax = _mm512_set1_pd(tex.rows - 1.0);
-  const __m256i u0max = _mm256_set1_epi32(tex.cols - 2), v0max = _mm256_set1_epi32(tex.rows - 2);
-  const __m256i step = _mm256_set1_epi32(static_cast<int>(tex.step)), byte = _mm256_set1_epi32(0xff);
-  const __m256i spread = _mm256_set1_epi32(0x01010101), word = _mm256_set1_epi32(0x03020100);
-  const int* top_base = reinterpret_cast<const int*>(tex.data);
-  const int* bottom_base = reinterpret_cast<const int*>(tex.data + tex.step - 2);
-  float* const depth = out.depth;
-  std::uint8_t* const image = out.image;
-  double* const grey = out.grey;
-  const int last = in.last;
-  int m = in.first;
-  __m512d mm = _mm512_add_pd(_mm512_set1_pd(m), _mm512_setr_pd(0, 1, 2, 3, 4, 5, 6, 7));
-  for (; m + 8 <= last; m += 8, mm = _mm512_add_pd(mm, _mm512_set1_pd(8))) {
-    const __m512d r = _mm512_div_pd(one, _mm512_fmadd_pd(d1, mm, d0));
-    const __m512d tu = _mm512_min_pd(_mm512_max_pd(_mm512_mul_pd(_mm512_fmadd_pd(a1, mm, a0), r), zero), umax);
-    const __m512d tv = _mm512_min_pd(_mm512_max_pd(_mm512_mul_pd(_mm512_fmadd_pd(b1, mm, b0), r), zero), vmax);
-    const __m256i iu = _mm256_min_epi32(_mm512_cvttpd_epi32(tu), u0max);
-    const __m256i iv = _mm256_min_epi32(_mm512_cvttpd_epi32(tv), v0max);
-    const __m512d fa = _mm512_sub_pd(tu, _mm512_cvtepi32_pd(iu)), fb = _mm512_sub_pd(tv, _mm512_cvtepi32_pd(iv));
-    __m256i top, bottom;
-    const int u_first = _mm256_extract_epi32(iu, 0), u_last = _mm256_extract_epi32(iu, 7);
-    const int v_first = _mm256_extract_epi32(iv, 0), v_last = _mm256_extract_epi32(iv, 7);
-    const int base = std::min(u_first, u_last), v_low = std::min(v_first, v_last);
-    // The bottom word starts 2 texels left of its sample, so its 32 bytes
-    // end at base + 30, which must stay inside the texture's last row. The
-    // samples may straddle two texture rows: those of the upper one read
-    // rows v_low + 1 and v_low + 2 (v_low + 2 <= rows - 1 as iv <= rows - 2).
-    if (std::abs(v_last - v_first) <= 1 && std::abs(u_last - u_first) <= kSpan && base + 30 <= tex.cols) {
-      const std::uint8_t* row = tex.data + static_cast<std::size_t>(v_low) * tex.step + base;
-      const __m256i bytes =
-          _mm256_add_epi32(_mm256_mullo_epi32(_mm256_sub_epi32(iu, _mm256_set1_epi32(base)), spread), word);
-      top = textureWords(bytes, row);
-      bottom = textureWords(bytes, row + tex.step - 2);
-      if (v_first != v_last) {
-        const __mmask8 upper = _mm256_cmpgt_epi32_mask(iv, _mm256_set1_epi32(v_low));
-        top = _mm256_mask_blend_epi32(upper, top, textureWords(bytes, row + tex.step));
-        bottom = _mm256_mask_blend_epi32(upper, bottom, textureWords(bytes, row + 2 * tex.step - 2));
-      }
-    } else {
-      const __m256i offset = _mm256_add_epi32(_mm256_mullo_epi32(iv, step), iu);
-      top = _mm256_i32gather_epi32(top_base, offset, 1);
-      bottom = _mm256_i32gather_epi32(bottom_base, offset, 1);
-    }
-    const __m512d p00 = _mm512_cvtepi32_pd(_mm256_and_si256(top, byte));
-    const __m512d p01 = _mm512_cvtepi32_pd(_mm256_and_si256(_mm256_srli_epi32(top, 8), byte));
-    const __m512d p10 = _mm512_cvtepi32_pd(_mm256_and_si256(_mm256_srli_epi32(bottom, 16), byte));
-    const __m512d p11 = _mm512_cvtepi32_pd(_mm256_srli_epi32(bottom, 24));
-    const __m512d t = _mm512_fmadd_pd(fa, _mm512_sub_pd(p01, p00), p00);
-    const __m512d bt = _mm512_fmadd_pd(fa, _mm512_sub_pd(p11, p10), p10);
-    const __m512d g = _mm512_fmadd_pd(fb, _mm512_sub_pd(bt, t), t);
-    if constexpr (kPixels) {
-      _mm256_storeu_ps(depth + m, _mm512_cvtpd_ps(_mm512_mul_pd(no, r)));
-      // g + 1/2 lies in [0, 256): the int32 to int8 narrowing keeps it.
-      const __m256i g32 = _mm512_cvttpd_epi32(_mm512_add_pd(g, half));
-      _mm_storel_epi64(reinterpret_cast<__m128i*>(image + m), _mm256_cvtepi32_epi8(g32));
-    } else {
-      _mm512_storeu_pd(grey + m, g);
-    }
-  }
-  sampleRunAvx2<kPixels>({in.A, in.B, in.D, in.no, m, in.last}, tex, out);
-}
-#pragma GCC diagnostic pop
-#endif
-
-template <bool kPixels>
-void sampleRun(const RunInput& in, const Sampler& tex, const RunOutput& out) {
-#if defined(__x86_64__) && defined(__GNUC__)
-  static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-  static const bool avx512 = avx2 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
-                             __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq") &&
-                             __builtin_cpu_supports("avx512vbmi");
-  if (avx2 && tex.cols >= 2 && tex.rows >= 2 && static_cast<double>(tex.rows) * tex.step < 2147483647.0)
-    return avx512 ? sampleRunAvx512<kPixels>(in, tex, out) : sampleRunAvx2<kPixels>(in, tex, out);
-#endif
-  sampleRunScalar<kPixels>(in, tex, out);
+void sampleRun(const Affine& A, const Affine& B, const Affine& D, double no, int first, int last,
+               const kernels::TextureView& tex, const RunOutput& out) {
+  const kernels::TextureLine line{A.f0, A.f1, B.f0, B.f1, D.f0, D.f1, no, first, last};
+  if constexpr (kPixels)
+    kernels::sampleTexturePixels(tex, line, {out.depth, out.image});
+  else
+    kernels::sampleTextureGrey(tex, line, out.grey);
 }
 
 // One line of n samples at image points (u_m, v) with u_m = u_first + m du.
@@ -304,7 +106,7 @@ struct Run {
 };
 
 template <bool kPixels>
-Run scanline(const Homography& h, const CameraParameters& cam, const Sampler& tex, double v, double u_first, double du,
+Run scanline(const Homography& h, const CameraParameters& cam, const kernels::TextureView& tex, double v, double u_first, double du,
              int n, const RunOutput& out) {
   if (!(h.no != 0) || !std::isfinite(h.no)) return {0, 0};
   const double y = (v - cam.v0) / cam.py;
@@ -347,7 +149,7 @@ Run scanline(const Homography& h, const CameraParameters& cam, const Sampler& te
   while (first > 0 && inside(first - 1)) --first;
   while (last < n && inside(last)) ++last;
 
-  sampleRun<kPixels>({A, B, D, h.no, first, last}, tex, out);
+  sampleRun<kPixels>(A, B, D, h.no, first, last, tex, out);
   return {first, last};
 }
 
@@ -374,7 +176,7 @@ void renderTexture(const cv::Mat& texture, const Homography& h, const CameraPara
                    const RenderOptions& options, const Lit* lit, cv::Mat& image, cv::Mat& depth, long& uncovered) {
   image.create(height, width, CV_8UC1);
   depth.create(height, width, CV_32FC1);
-  const Sampler tex(texture);
+  const kernels::TextureView tex{texture.data, texture.step[0], texture.cols, texture.rows};
   const int k = options.supersampling;
   const auto background = static_cast<std::uint8_t>(options.background);
   // Rows [v0, v1); returns how many of their pixels see no texture. Every
