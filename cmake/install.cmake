@@ -64,6 +64,23 @@ if(TARGET histvs_visp)
           COMPONENT Development)
 endif()
 
+# --- the optional file component (histvs::io), on its own export set as
+# histvs::visp is: find_package(histvs COMPONENTS io) asks for it ------------
+if(TARGET histvs_io)
+  install(TARGETS histvs_io
+          EXPORT histvsIoTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT Development
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT Runtime)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/lib/io/include/histvs/io
+          DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/histvs COMPONENT Development
+          FILES_MATCHING PATTERN "*.hpp")
+  install(EXPORT histvsIoTargets
+          FILE histvsIoTargets.cmake
+          NAMESPACE histvs::
+          DESTINATION ${HISTVS_INSTALL_CMAKEDIR}
+          COMPONENT Development)
+endif()
+
 # --- the command-line program, its man page and its plotting scripts --------
 # The study and replay commands find the scripts in share/histvs/scripts
 # beside bin/ (sim/cli/plot_script.hpp).

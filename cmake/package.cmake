@@ -52,12 +52,12 @@ set(CPACK_DEBIAN_HISTVS_PACKAGE_CONTROL_EXTRA
     "${CMAKE_CURRENT_LIST_DIR}/debian/postinst;${CMAKE_CURRENT_LIST_DIR}/debian/prerm")
 
 set(CPACK_DEBIAN_DEV_PACKAGE_NAME histvs-dev)
-set(CPACK_DEBIAN_DEV_DESCRIPTION "The development files: the static libraries (histvs::histvs and, built with
-ViSP, histvs::visp), their C++17 headers, the CMake package
-(find_package(histvs CONFIG)) and the pkg-config file histvs.pc.")
+set(CPACK_DEBIAN_DEV_DESCRIPTION "The development files: the static libraries (histvs::histvs, histvs::io for
+depth-map files and, built with ViSP, histvs::visp), their C++17 headers, the
+CMake package (find_package(histvs CONFIG)) and the pkg-config file histvs.pc.")
 set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS
     "histvs (= ${PROJECT_VERSION}), libeigen3-dev, libtbb-dev, libhwy-dev, nlohmann-json3-dev")
-set(CPACK_DEBIAN_DEV_PACKAGE_SUGGESTS "libvisp-dev, pkg-config, cmake")
+set(CPACK_DEBIAN_DEV_PACKAGE_SUGGESTS "libvisp-dev, libopencv-dev, pkg-config, cmake")
 
 # The variables above are read when CPack is included; the components are
 # declared after it.

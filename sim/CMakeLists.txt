@@ -35,7 +35,6 @@ add_library(histvs_sim
   src/studies/depth_study.cpp
   src/files/atomic_file.cpp
   src/files/method_files.cpp
-  src/files/depth_map_io.cpp
   src/files/visp_depth_file.cpp
   src/files/pose_file.cpp
   src/files/recorded_sequence.cpp
@@ -50,7 +49,7 @@ add_library(histvs_sim
   src/raycast/raycast_scene.cpp
   src/raycast/raycast_renderer.cpp)
 target_include_directories(histvs_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(histvs_sim PUBLIC histvs_lib ${OpenCV_LIBS}
+target_link_libraries(histvs_sim PUBLIC histvs_lib histvs_io ${OpenCV_LIBS}
   PRIVATE TBB::tbb embree yaml-cpp tinyobjloader::tinyobjloader)
 target_include_directories(histvs_sim SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_compile_options(histvs_sim PRIVATE ${HISTVS_WARNINGS})

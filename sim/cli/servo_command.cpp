@@ -16,7 +16,7 @@
 #include "histvs/error.hpp"
 #include "histvs/report.hpp"
 #include "histvs_sim/files/atomic_file.hpp"
-#include "histvs_sim/files/depth_map_io.hpp"
+#include "histvs/io/depth_map_file.hpp"
 #include "histvs_sim/files/method_files.hpp"
 #include "histvs_sim/files/resource_error.hpp"
 #include "histvs_sim/plant/conditions.hpp"
@@ -38,7 +38,7 @@ struct ServoArgs {
   std::string out = "out/servo";
   std::string method, method_file, save_method;
   // A measured depth map of the desired view, loaded once the scene is known
-  // (depth_map_io.hpp).
+  // (histvs/io/depth_map_file.hpp).
   std::string desired_depth, depth_size;
   double depth_scale = 0;
   bool depth_scale_given = false;
@@ -197,10 +197,10 @@ sim::Scenario configure(const ServoArgs& a) {
     if (a.depth_scale_given && !(a.depth_scale > 0))
       detail::fail("Option --depth-scale must be positive (metres per stored unit), got ", a.depth_scale,
                    "; leave it out for the default (0.001 for 16-bit files, 1 for float32).");
-    sim::DepthMapFormat f{a.depth_scale, 0, 0};
+    io::DepthMapFormat f{a.depth_scale, 0, 0};
     if (!a.depth_size.empty()) std::tie(f.width, f.height) = parseIntSize("--depth-size", a.depth_size);
     s.scene.desired_depth =
-        std::make_shared<const cv::Mat>(sim::loadDepthMap(a.desired_depth, f, s.scene.width, s.scene.height));
+        std::make_shared<const cv::Mat>(io::readDepthMap(a.desired_depth, f, s.scene.width, s.scene.height));
   }
   s.method.validate();
   s.scene.validate();

@@ -7,6 +7,9 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 
-find_package(histvs CONFIG REQUIRED)
+find_package(histvs CONFIG REQUIRED COMPONENTS io)
 add_executable(app main.cpp)
 target_link_libraries(app PRIVATE histvs::histvs)
+# The file component: depth maps from files (docs/usage.md).
+add_executable(io_app io_main.cpp)
+target_link_libraries(io_app PRIVATE histvs::io)

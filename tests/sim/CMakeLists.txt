@@ -11,7 +11,6 @@ add_executable(histvs_sim_tests
   closed_loop_test.cpp
   bad_input_test.cpp
   depth_mode_test.cpp
-  depth_map_io_test.cpp
   occlusion_test.cpp
   robustness_test.cpp
   look_at_draws_test.cpp

@@ -9,7 +9,7 @@
 
 #include "histvs/depth_registration.hpp"
 #include "histvs/error.hpp"
-#include "histvs_sim/files/depth_map_io.hpp"
+#include "histvs/io/depth_map_file.hpp"
 #include "histvs_sim/files/pose_file.hpp"
 #include "histvs_sim/files/visp_depth_file.hpp"
 
@@ -227,7 +227,7 @@ cv::Mat RecordedSequence::loadDepth(const std::string& path, int w, int h) const
     format = e == ".bin" && isVispDepthFile(path) ? "visp-bin" : "standard";
   }
   cv::Mat raw = format == "visp-bin" ? loadVispDepthFile(path, options_.depth_scale, w, h)
-                                     : loadDepthMap(path, DepthMapFormat{options_.depth_scale, 0, 0}, w, h);
+                                     : io::readDepthMap(path, io::DepthMapFormat{options_.depth_scale, 0, 0}, w, h);
   if (!options_.colour_M_depth) return raw;
   std::vector<float> out;
   registerDepthMap(DepthView(raw.ptr<float>(), raw.cols, raw.rows, static_cast<std::ptrdiff_t>(raw.step1())),

@@ -32,7 +32,7 @@ struct SequenceOptions {
   bool colour = false;
   // A printf pattern of depth maps numbered as the images (empty: none),
   // of the images' size: "auto" reads 16-bit PNG or TIFF and raw float32
-  // (depth_map_io.hpp) by extension, and a .bin whose header and length say
+  // (histvs/io/depth_map_file.hpp) by extension, and a .bin whose header and length say
   // so as ViSP's (visp_depth_file.hpp); "png16", "float32" and "visp-bin"
   // name the format. depth_scale: metres per unit (0: the format's default).
   std::string depth;

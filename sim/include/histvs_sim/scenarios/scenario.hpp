@@ -41,7 +41,7 @@ struct Scene {
   // The constant depth the frames report for features that assume one
   // (the paper: the desired depth).
   double constant_z = 0.2;
-  // A measured depth map of the desired view (depth_map_io.hpp) that the
+  // A measured depth map of the desired view (histvs/io/depth_map_file.hpp) that the
   // features get in place of the rendered one; empty: the rendered one.
   std::shared_ptr<const cv::Mat> desired_depth;
 

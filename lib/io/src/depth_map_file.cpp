@@ -1,4 +1,4 @@
-#include "histvs_sim/files/depth_map_io.hpp"
+#include "histvs/io/depth_map_file.hpp"
 
 #include <bit>
 #include <cmath>
@@ -11,7 +11,7 @@
 
 #include "histvs/error.hpp"
 
-namespace histvs::sim {
+namespace histvs::io {
 
 namespace {
 
@@ -80,7 +80,7 @@ cv::Mat loadRaw(const std::string& path, double scale, int width, int height) {
 
 }  // namespace
 
-cv::Mat loadDepthMap(const std::string& path, const DepthMapFormat& f, int expected_width, int expected_height) {
+cv::Mat readDepthMap(const std::string& path, const DepthMapFormat& f, int expected_width, int expected_height) {
   if (path.empty()) detail::fail("The depth map file name is empty.");
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
@@ -121,4 +121,4 @@ cv::Mat loadDepthMap(const std::string& path, const DepthMapFormat& f, int expec
   return m;
 }
 
-}  // namespace histvs::sim
+}  // namespace histvs::io

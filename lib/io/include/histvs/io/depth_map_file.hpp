@@ -1,6 +1,6 @@
 #pragma once
-// Depth maps from an RGB-D sensor or another program, for the depth modes
-// (histvs/depth_mode.hpp): a 16-bit single-channel PNG or TIFF (millimetres
+// Depth maps from an RGB-D sensor or another program, for the servo's depth
+// (a DepthView of the map: histvs/opencv_interop.hpp): a 16-bit single-channel PNG or TIFF (millimetres
 // by default, 0 where the sensor measured nothing), or raw little-endian
 // float32 values in raster order (metres by default; +inf for "nothing
 // there"). docs/derivation.md section 12 says what holes and empty pixels become.
@@ -8,7 +8,7 @@
 
 #include <opencv2/core/mat.hpp>
 
-namespace histvs::sim {
+namespace histvs::io {
 
 struct DepthMapFormat {
   // Metres per stored unit, at most 1000; 0 picks the default: 0.001
@@ -24,7 +24,7 @@ struct DepthMapFormat {
 // kind, has the wrong size, holds a NaN or negative depth (with the pixel
 // and its value) or a depth the scale takes beyond float's range, or holds
 // no usable depth at all (every pixel 0 or +inf).
-cv::Mat loadDepthMap(const std::string& path, const DepthMapFormat& format, int expected_width,
+cv::Mat readDepthMap(const std::string& path, const DepthMapFormat& format, int expected_width,
                      int expected_height);
 
-}  // namespace histvs::sim
+}  // namespace histvs::io
