@@ -46,29 +46,31 @@ if(HISTVS_BUILD_SIM)
   add_subdirectory(sim)
 endif()
 
-# The Python module (sim/python) binds the library and the simulator. It is
-# built by default when pybind11 and Python's headers are found; Debian's
-# /usr/bin/python3 is preferred to whatever python3 comes first on PATH
-# (a pyenv interpreter lacks Debian's NumPy), set Python_EXECUTABLE to choose.
-if(HISTVS_BUILD_SIM)
-  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
-    set(Python_EXECUTABLE /usr/bin/python3)
-  endif()
-  find_package(Python 3 QUIET COMPONENTS Interpreter Development.Module)
-  if(Python_FOUND)
-    find_package(pybind11 CONFIG QUIET)
-  endif()
+# The Python module binds the library (lib/python) and, when it is built,
+# the simulator (sim/python). It is built by default when pybind11 and
+# Python's headers are found; Debian's /usr/bin/python3 is preferred to
+# whatever python3 comes first on PATH (a pyenv interpreter lacks Debian's
+# NumPy), set Python_EXECUTABLE to choose.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python 3 QUIET COMPONENTS Interpreter Development.Module)
+if(Python_FOUND)
+  find_package(pybind11 CONFIG QUIET)
 endif()
 set(_histvs_python_default OFF)
-if(HISTVS_BUILD_SIM AND pybind11_FOUND)
+if(pybind11_FOUND)
   set(_histvs_python_default ON)
 endif()
-option(HISTVS_BUILD_PYTHON "Build the Python module (pybind11; needs the simulator)" ${_histvs_python_default})
+option(HISTVS_BUILD_PYTHON "Build the Python module (pybind11)" ${_histvs_python_default})
 if(HISTVS_BUILD_PYTHON)
-  if(NOT HISTVS_BUILD_SIM OR NOT pybind11_FOUND)
-    message(FATAL_ERROR "HISTVS_BUILD_PYTHON needs HISTVS_BUILD_SIM and pybind11 (Debian: pybind11-dev python3-dev)")
+  if(NOT pybind11_FOUND)
+    message(FATAL_ERROR "HISTVS_BUILD_PYTHON needs pybind11 and Python's headers (Debian: pybind11-dev python3-dev)")
   endif()
-  add_subdirectory(sim/python)
+  add_subdirectory(lib/python)
+  if(HISTVS_BUILD_SIM)
+    add_subdirectory(sim/python)
+  endif()
 endif()
 if(HISTVS_BUILD_TESTS)
   enable_testing()

@@ -95,16 +95,16 @@ if(TARGET histvs_man)
   install(FILES ${CMAKE_BINARY_DIR}/man/histvs.1.gz DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT Runtime)
 endif()
 
-# --- the Python package (sim/python) ----------------------------------------
+# --- the Python package (lib/python; sim/python adds to it) ------------------
 # Debian's python3 reads <prefix>/lib/python3/dist-packages for prefix /usr;
 # for any other prefix, put that folder on PYTHONPATH (docs/python.md).
 set(HISTVS_PYTHON_INSTALL_DIR "lib/python3/dist-packages"
     CACHE STRING "Where the histvs Python package is installed (relative to the prefix)")
 if(TARGET _histvs)
   install(TARGETS _histvs LIBRARY DESTINATION ${HISTVS_PYTHON_INSTALL_DIR}/histvs COMPONENT Python)
-  install(FILES ${PROJECT_SOURCE_DIR}/sim/python/histvs/__init__.py
-                ${PROJECT_SOURCE_DIR}/sim/python/histvs/__init__.pyi
-                ${PROJECT_SOURCE_DIR}/sim/python/histvs/py.typed
+  install(FILES ${PROJECT_SOURCE_DIR}/lib/python/histvs/__init__.py
+                ${PROJECT_SOURCE_DIR}/lib/python/histvs/__init__.pyi
+                ${PROJECT_SOURCE_DIR}/lib/python/histvs/py.typed
           DESTINATION ${HISTVS_PYTHON_INSTALL_DIR}/histvs COMPONENT Python)
 endif()
 

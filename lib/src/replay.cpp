@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <vector>
 
 #include "histvs/error.hpp"
 
@@ -207,6 +208,18 @@ int ReplayResult::changeSignsAgree() const {
     return r.predicted_change && r.measured_change && (*r.predicted_change > 0) == (*r.measured_change > 0) &&
            (*r.predicted_change < 0) == (*r.measured_change < 0);
   }));
+}
+
+std::optional<double> medianDepth(const DepthView& depth) {
+  std::vector<float> z;
+  for (int v = 0; v < depth.height; ++v)
+    for (int u = 0; u < depth.width; ++u) {
+      const float d = depth(u, v);
+      if (d > 0 && std::isfinite(d)) z.push_back(d);
+    }
+  if (z.empty()) return std::nullopt;
+  std::nth_element(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(z.size() / 2), z.end());
+  return z[z.size() / 2];
 }
 
 }  // namespace histvs

@@ -13,6 +13,8 @@
 
 #include "commands.hpp"
 #include "histvs/error.hpp"
+#include "histvs/opencv_interop.hpp"
+#include "histvs/replay.hpp"
 #include "histvs/report.hpp"
 #include "histvs_sim/files/atomic_file.hpp"
 #include "histvs_sim/files/method_files.hpp"
@@ -105,7 +107,7 @@ Setup configure(ReplayArgs a) {
   if (a.z > 0) {
     s.z = a.z;
     s.z_from = "--z";
-  } else if (const std::optional<double> m = s.desired.depth.empty() ? std::nullopt : sim::medianDepth(s.desired.depth)) {
+  } else if (const std::optional<double> m = s.desired.depth.empty() ? std::nullopt : medianDepth(depthView(s.desired.depth))) {
     s.z = *m;
     s.z_from = "the median of the desired depth map";
   } else {

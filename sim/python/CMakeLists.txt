@@ -1,36 +1,14 @@
-# The histvs Python module: _histvs (pybind11) inside the pure-Python package
-# histvs, with its type stub. It binds the library and the simulator, so it
-# is built with the simulator. The build tree's python/ folder is importable
-# as it is (PYTHONPATH=build/release/python); cmake/install.cmake installs
-# the package.
-# NO_EXTRAS: no link-time optimisation, whose serial link step costs minutes
-# for nothing measurable; the passes the bindings call are in the static
-# libraries, optimised as they are built.
-pybind11_add_module(_histvs MODULE NO_EXTRAS
-  module.cpp
-  images.cpp
-  geometry.cpp
-  features.cpp
-  laws.cpp
-  robot.cpp
-  methods.cpp
-  servo.cpp
-  loop.cpp
+# The simulator's part of the histvs Python module (lib/python defines the
+# module, _histvs): the simulated robot, method files in YAML, renderers,
+# scenarios, studies, the native loop and recorded sequences.
+target_sources(_histvs PRIVATE
+  simulator.cpp
+  arrays.cpp
+  robot_setup.cpp
+  method_files.cpp
   renderers.cpp
   scenarios.cpp
   studies.cpp
   timing.cpp
-  replay.cpp
-  messages.cpp)
-target_link_libraries(_histvs PRIVATE histvs_sim nlohmann_json::nlohmann_json)
-target_compile_options(_histvs PRIVATE ${HISTVS_WARNINGS})
-target_compile_definitions(_histvs PRIVATE HISTVS_VERSION="${PROJECT_VERSION}")
-set(HISTVS_PYTHON_PACKAGE_DIR ${CMAKE_BINARY_DIR}/python/histvs)
-set_target_properties(_histvs PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${HISTVS_PYTHON_PACKAGE_DIR})
-
-# The pure-Python side of the package, copied beside the module at build time.
-set(_histvs_python_files histvs/__init__.py histvs/__init__.pyi histvs/py.typed)
-foreach(_f IN LISTS _histvs_python_files)
-  configure_file(${_f} ${CMAKE_BINARY_DIR}/python/${_f} COPYONLY)
-endforeach()
-
+  recordings.cpp)
+target_link_libraries(_histvs PRIVATE histvs_sim)

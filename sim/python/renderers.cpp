@@ -3,7 +3,7 @@
 // arrays (the renderers reuse a buffer of the right size, and the buffer
 // they are given is the array's memory). Scenes for the ray caster come
 // from YAML files (docs/scene-format.md) or from the study presets.
-#include "bindings.hpp"
+#include "sim_bindings.hpp"
 #include "histvs_sim/raycast/scene_loader.hpp"
 #include "histvs_sim/raycast/scene_presets.hpp"
 #include "histvs_sim/render/planar_renderer.hpp"

@@ -3,7 +3,7 @@
 // it (runScenario) with the GIL released; the conditions of the studies;
 // and the simulated plant, a free-flying camera in front of a scene
 // (docs/derivation.md [integration]) that a Python loop or run_servo drives.
-#include "bindings.hpp"
+#include "sim_bindings.hpp"
 #include "histvs/report.hpp"
 #include "histvs_sim/plant/conditions.hpp"
 #include "histvs_sim/plant/perturbation.hpp"
@@ -247,7 +247,7 @@ py::array bufferView(const cv::Mat& m, py::handle plant) {
 }
 
 void bindPlant(py::module_& m) {
-  py::class_<sim::SimulatedPlant>(m, "SimulatedPlant",
+  py::class_<sim::SimulatedPlant, Plant>(m, "SimulatedPlant",
                                   "A free-flying camera in front of a scene: it integrates the velocity, wMc <- wMc "
                                   "exp(v dt), renders the image and exact depth, and knows the true pose error.")
       .def(py::init([](const PyRenderer& r, const Pose& cdMo, const Pose& cdMc, double constant_z) {

@@ -4,7 +4,7 @@
 // folder gets what `histvs study compare|depth` writes (study.json,
 // runs.log, results.csv, summary.json; no figures: scripts/plot_study.py
 // draws them), so the CLI can resume or merge what Python started.
-#include "bindings.hpp"
+#include "sim_bindings.hpp"
 #include "histvs_sim/files/atomic_file.hpp"
 #include "histvs_sim/studies/compare_study.hpp"
 #include "histvs_sim/studies/depth_study.hpp"

@@ -7,7 +7,7 @@
 // same trajectory bit for bit.
 #include <chrono>
 
-#include "bindings.hpp"
+#include "sim_bindings.hpp"
 #include "histvs/opencv_interop.hpp"
 #include "histvs_sim/scenarios/scenario_run.hpp"
 

@@ -107,4 +107,8 @@ ReplayResult replay(const Method& method, const CameraParameters& camera, int wi
 // either is zero.
 std::optional<double> twistAngleDeg(const Vector6d& a, const Vector6d& b, double z);
 
+// The median of a depth map's measured depths (positive and finite), the
+// constant Z a replay defaults to; none when no pixel is measured.
+std::optional<double> medianDepth(const DepthView& depth);
+
 }  // namespace histvs

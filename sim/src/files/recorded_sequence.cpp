@@ -299,16 +299,4 @@ RecordedFrame LoadedFrame::view(double constant_z) const {
   return r;
 }
 
-std::optional<double> medianDepth(const cv::Mat& depth) {
-  std::vector<float> z;
-  for (int v = 0; v < depth.rows; ++v)
-    for (int u = 0; u < depth.cols; ++u) {
-      const float d = depth.at<float>(v, u);
-      if (d > 0 && std::isfinite(d)) z.push_back(d);
-    }
-  if (z.empty()) return std::nullopt;
-  std::nth_element(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(z.size() / 2), z.end());
-  return z[z.size() / 2];
-}
-
 }  // namespace histvs::sim

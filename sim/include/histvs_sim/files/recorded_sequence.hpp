@@ -114,8 +114,4 @@ class RecordedSequence {
   std::unique_ptr<Video> video_;
 };
 
-// The median of a depth map's measured depths (positive and finite), the
-// constant Z a replay defaults to; none when no pixel is measured.
-std::optional<double> medianDepth(const cv::Mat& depth);
-
 }  // namespace histvs::sim

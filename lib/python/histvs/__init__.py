@@ -1,10 +1,11 @@
 """histvs: direct visual servoing from multiple intensity histograms.
 
-The C++ library and simulator (Bateux & Marchand, ICRA 2015), for Python:
-the servo (``Servo``: ``set_desired`` then ``step`` per frame), the named
-methods, the features and velocity laws below it, the planar renderer and
-the ray caster, the closed loop (``run_servo``) with a plant written in
-Python or the simulated one, the preset scenarios and the studies.
+The C++ library (Bateux & Marchand, ICRA 2015), for Python: the servo
+(``Servo``: ``set_desired`` then ``step`` per frame), the named methods, the
+features and velocity laws below it, the closed loop (``run_servo``) with a
+plant written in Python, the replay of recorded frames; and, when the module
+is built with the simulator (``has_simulator``), the planar renderer and the
+ray caster, the simulated plant, the preset scenarios and the studies.
 
 Images are NumPy ``uint8`` arrays and depth maps ``float32`` arrays of shape
 (height, width), read in place without a copy; poses are 4 x 4 ``float64``

@@ -2,7 +2,9 @@
 // What the binding files of the histvs Python module share: the casters
 // that turn the library's enums into their spellings (names.hpp) and poses
 // into 4 x 4 NumPy arrays, the zero-copy views of NumPy images, the Python
-// faces of the servo and the renderers, and one bind function per area.
+// face of the servo, one bind function per area, and what the optional
+// simulator part (sim/python, bindSimulator) adds to the library's loop and
+// replay. The library's part needs no header of the simulator's.
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -10,7 +12,9 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -25,9 +29,7 @@
 #include "histvs/servo_loop.hpp"
 #include "histvs/stage_options.hpp"
 #include "histvs/window_layout.hpp"
-#include "histvs_sim/raycast/raycast_renderer.hpp"
-#include "histvs_sim/render/scene_renderer.hpp"
-#include "histvs_sim/scenarios/scenario.hpp"
+#include "histvs/replay.hpp"
 
 // Method::stages is bound as a list whose items are the stages themselves,
 // so that method.stages[0].histogram.grid.bins = 8 edits the method.
@@ -105,16 +107,6 @@ ImageView<double> intensityView(py::handle array, const char* what, int width, i
 // width) array is one), each viewed as the image is.
 Frame frameOf(py::handle image, py::handle depth, double z, int width, int height, py::handle colour = py::none());
 
-// New arrays holding a copy of an image (CV_8UC1, CV_32FC1 or CV_32SC1).
-py::array matToArray(const cv::Mat& m);
-// A NumPy array of the size and a cv::Mat header on its memory, for the
-// renderers to draw into without a copy.
-struct ArrayMat {
-  py::array array;
-  cv::Mat mat;
-};
-ArrayMat newImage(int width, int height, int cv_type);
-
 // --- shared helpers ----------------------------------------------------------
 
 // messages.cpp: a library sentence with its C++ names as Python spells them
@@ -152,35 +144,36 @@ struct PyServo {
   double desired_z = 1.0;
 };
 
-// A renderer at a camera and image size. `make` builds a SceneRenderer of
-// the same scene for a SimulatedPlant, which owns its renderer; the ray
-// caster's scene is shared between them, never copied.
-struct PyRenderer {
-  std::function<std::unique_ptr<sim::SceneRenderer>()> make;
-  std::unique_ptr<sim::SceneRenderer> renderer;
-  std::shared_ptr<const sim::RaycastScene> raycast;  // set for the ray caster
-  sim::RaycastOptions raycast_options;
-  CameraParameters camera;
-  int width = 320, height = 240;
-  std::string label;
-  long uncovered = 0;
+// A frame of a replay from Python, and the object it came from, kept until
+// the next frame replaces it.
+struct PyFrame {
+  py::object holder;
+  RecordedFrame frame;
 };
 
-// A PyRenderer of a scenario's scene (sim::makeRenderer).
-std::shared_ptr<PyRenderer> rendererOf(const sim::Scene& scene);
+// What the simulator part teaches the library's replay about its own frame
+// type (histvs.LoadedFrame): each hook returns nothing for an object that is
+// not one, and the replay then reads a tuple (image, depth or None, cMo or
+// None).
+struct ReplayFrameHooks {
+  std::function<std::optional<PyFrame>(py::handle item, const char* what, int width, int height, double z)> frame;
+  std::function<std::optional<std::pair<int, int>>(py::handle item)> size;
+  // The median of the frame's depth map; an empty optional inside: no depth.
+  std::function<std::optional<std::optional<double>>(py::handle item)> median_depth;
+};
+ReplayFrameHooks& replayFrameHooks();
 
 // --- one bind function per area, in the order module.cpp calls them --------
-void bindGeometry(py::module_& m);   // camera, poses
-void bindFeatures(py::module_& m);   // HistogramGrid, Matusita, Photometric, features
-void bindLaws(py::module_& m);       // ControlOptions, velocity, VelocityLaw
-void bindRobot(py::module_& m);      // VelocityLimits, RobotModel, the simulated robot and calibration errors
-void bindMethods(py::module_& m);    // Stage, Method, the registry
-void bindServo(py::module_& m);      // StopRules, Servo, Step
-void bindLoop(py::module_& m);       // LoopOptions, run_servo, Python plants
-void bindRenderers(py::module_& m);  // planar renderer, ray caster, scene files, textures
-void bindScenarios(py::module_& m);  // scenes, scenarios, perturbations, SimulatedPlant
-void bindStudies(py::module_& m);    // compare and depth studies
-void bindTiming(py::module_& m);     // the native loop the benchmark compares against
-void bindReplay(py::module_& m);     // replay, RecordedSequence
+void bindGeometry(py::module_& m);  // camera, poses
+void bindFeatures(py::module_& m);  // HistogramGrid, Matusita, Photometric, features
+void bindLaws(py::module_& m);      // ControlOptions, velocity, VelocityLaw
+void bindRobot(py::module_& m);     // VelocityLimits, RobotModel
+void bindMethods(py::module_& m);   // Stage, Method, the registry
+void bindServo(py::module_& m);     // StopRules, Servo, Step
+void bindLoop(py::module_& m);      // LoopOptions, run_servo, Python plants and the C++ Plant base
+void bindReplay(py::module_& m);    // replay, its records
+// The simulator's part (sim/python/simulator.cpp) when the module is built
+// with it, else nothing (lib/python/no_simulator.cpp); sets has_simulator.
+void bindSimulator(py::module_& m);
 
 }  // namespace histvs::python

@@ -1,14 +1,14 @@
 // The closed loop around a servo (servo_loop.hpp): run_servo drives a plant
 // until the servo stops, with a record per iteration and a summary. The
-// plant is the C++ SimulatedPlant, run with the GIL released throughout, or
-// any Python object with observe(), actuate(velocity, dt) and optionally
-// pose_error(): the loop then takes the GIL for each of those calls only.
+// plant is a C++ Plant (the simulator's SimulatedPlant), run with the GIL
+// released throughout, or any Python object with observe(), actuate(velocity,
+// dt) and optionally pose_error(): the loop then takes the GIL for each of
+// those calls only.
 #include <cstdio>
 
 #include "bindings.hpp"
 #include "histvs/report.hpp"
 #include "histvs/servo_loop.hpp"
-#include "histvs_sim/plant/simulated_plant.hpp"
 
 namespace histvs::python {
 
@@ -162,12 +162,15 @@ ProgressCallback progressOf(py::handle progress) {
 
 void bindLoop(py::module_& m) {
   bindRecords(m);
+  // The C++ plants' base (servo_loop.hpp): not made from Python; the
+  // simulator's SimulatedPlant derives from it.
+  py::class_<Plant>(m, "_NativePlant", "A plant written in C++ (histvs::Plant).");
   m.def(
       "run_servo",
       [](py::object plant, PyServo& servo, const LoopOptions& options, py::handle progress) {
         const ProgressCallback cb = progressOf(progress);
-        if (py::isinstance<sim::SimulatedPlant>(plant)) {
-          auto& p = plant.cast<sim::SimulatedPlant&>();
+        if (py::isinstance<Plant>(plant)) {
+          auto& p = plant.cast<Plant&>();
           py::gil_scoped_release nogil;
           return runServo(p, servo.servo, options, cb);
         }

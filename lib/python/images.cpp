@@ -85,24 +85,6 @@ Frame frameOf(py::handle image, py::handle depth, double z, int width, int heigh
   return f;
 }
 
-ArrayMat newImage(int width, int height, int cv_type) {
-  const std::vector<py::ssize_t> shape{height, width};
-  py::array a;
-  if (cv_type == CV_8UC1)
-    a = py::array_t<std::uint8_t>(shape);
-  else if (cv_type == CV_32FC1)
-    a = py::array_t<float>(shape);
-  else
-    a = py::array_t<std::int32_t>(shape);
-  return {a, cv::Mat(height, width, cv_type, a.mutable_data())};
-}
-
-py::array matToArray(const cv::Mat& m) {
-  ArrayMat out = newImage(m.cols, m.rows, m.type());
-  m.copyTo(out.mat);
-  return out.array;
-}
-
 py::object toPython(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
 
 nlohmann::json fromPython(const py::object& o) {

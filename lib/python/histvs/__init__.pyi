@@ -1,12 +1,16 @@
-# Type stub of the histvs package (the _histvs module re-exported, and Plant).
-# tests/python/test_stub.py holds it to the module: every public name of the
-# package and of each class is declared here, and nothing else.
+# Type stub of the histvs package (the _histvs module re-exported, and Plant),
+# built with the simulator: without it (has_simulator False) the names of
+# the simulator's part (renderers, scenarios, studies, RecordedSequence, ...)
+# are absent. tests/python/test_stub.py holds it to the module: every public
+# name of the package and of each class is declared here, and nothing else.
 from typing import Any, Callable, Iterable, Iterator, Optional, Protocol, Sequence, Tuple, Union, overload
 
 import numpy as np
 import numpy.typing as npt
 
 __version__: str
+# Whether the module was built with the simulator's part.
+has_simulator: bool
 
 _Image = npt.NDArray[np.uint8]
 _Depth = npt.NDArray[np.float32]

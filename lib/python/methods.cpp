@@ -7,7 +7,6 @@
 #include "bindings.hpp"
 #include "histvs/method_file.hpp"
 #include "histvs/report.hpp"
-#include "histvs_sim/files/method_files.hpp"
 
 namespace histvs::python {
 
@@ -250,12 +249,6 @@ void bindMethod(py::module_& m) {
       .def("__repr__", [](const Method& x) { return "Method('" + x.name + "': " + x.stageNames() + ")"; });
   copyable(me);
 
-  m.def("load_method_file", &sim::readMethodFile, py::arg("path"),
-        "The Method a JSON or YAML (.yaml, .yml) file describes (Method.to_json() saved with json.dump, "
-        "save_method_file's file, or a run's summary.json); raises ValueError naming the file and the first bad key.");
-  m.def("save_method_file", [](const Method& x, const std::string& path) { sim::writeMethodFile(path, x); },
-        py::arg("method"), py::arg("path"),
-        "Writes the method's to_json() to the file, as YAML for .yaml and .yml and JSON otherwise, atomically.");
   m.def("method_names", &methodNames, "Every named method, in the order the documentation lists them.");
   m.def("method", &method, py::arg("name"), "A new Method of that name; raises ValueError listing the known names.");
   m.def("method_description", &methodDescription, py::arg("name"), "One sentence on a named method and when to pick it.");

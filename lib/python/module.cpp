@@ -1,4 +1,6 @@
-// The histvs Python module (_histvs, re-exported by the histvs package).
+// The histvs Python module (_histvs, re-exported by the histvs package): the
+// library's bindings (lib/python), then the simulator's (sim/python) when
+// the module is built with it.
 // Errors keep the library's sentence, in Python's terms (messages.cpp):
 // histvs::InvalidArgument (bad input) becomes ValueError, every other
 // exception RuntimeError.
@@ -21,7 +23,8 @@ PYBIND11_MODULE(_histvs, m) {
   namespace hp = histvs::python;
   m.doc() =
       "histvs: direct visual servoing from multiple intensity histograms (Bateux & Marchand, ICRA 2015). "
-      "Servo, features, velocity laws, renderers, scenarios and studies; images are NumPy arrays read in place.";
+      "Servo, features, velocity laws and replay; with the simulator (has_simulator), renderers, scenarios and "
+      "studies. Images are NumPy arrays read in place.";
   m.attr("__version__") = HISTVS_VERSION;
   py::register_exception_translator([](std::exception_ptr p) {
     try {
@@ -43,11 +46,8 @@ PYBIND11_MODULE(_histvs, m) {
   hp::bindMethods(m);
   hp::bindServo(m);
   hp::bindLoop(m);
-  hp::bindRenderers(m);
-  hp::bindScenarios(m);
-  hp::bindStudies(m);
-  hp::bindTiming(m);
   hp::bindReplay(m);
+  hp::bindSimulator(m);
 
   m.def(
       "spellings",

@@ -1,13 +1,13 @@
 // Replaying a recorded sequence through the servo (histvs/replay.hpp,
 // docs/replay.md): histvs.replay steps a servo through frames a Python
-// iterable hands out, or through a RecordedSequence read from files as
-// `histvs replay` reads them. The servo runs with the GIL released; the GIL
-// is taken back only to get the next frame and to call progress.
+// iterable hands out (with the simulator, a RecordedSequence read from files
+// as `histvs replay` reads them: sim/python/recordings.cpp). The servo runs
+// with the GIL released; the GIL is taken back only to get the next frame
+// and to call progress.
 #include <cmath>
 
 #include "bindings.hpp"
 #include "histvs/report.hpp"
-#include "histvs_sim/files/recorded_sequence.hpp"
 
 namespace histvs::python {
 
@@ -15,23 +15,13 @@ namespace {
 
 py::object orNone(const std::optional<double>& v) { return v ? py::cast(*v) : py::none(); }
 
-// A frame from Python: a LoadedFrame, or a tuple (image, depth or None, cMo
-// or None). The objects are kept until the next frame replaces them.
-struct PyFrame {
-  py::object holder;
-  RecordedFrame frame;
-};
-
+// A frame from Python: one the simulator's hook knows (a LoadedFrame), or a
+// tuple (image, depth or None, cMo or None).
 PyFrame frameFrom(py::handle item, const char* what, int width, int height, double z) {
+  if (replayFrameHooks().frame)
+    if (std::optional<PyFrame> f = replayFrameHooks().frame(item, what, width, height, z)) return std::move(*f);
   PyFrame f;
   f.holder = py::reinterpret_borrow<py::object>(item);
-  if (py::isinstance<sim::LoadedFrame>(item)) {
-    const auto& lf = item.cast<const sim::LoadedFrame&>();
-    if (lf.image.cols != width || lf.image.rows != height)
-      detail::fail(what, " is ", lf.image.cols, " x ", lf.image.rows, ", expected ", width, " x ", height, ".");
-    f.frame = lf.view(z);
-    return f;
-  }
   if (!py::isinstance<py::tuple>(item) || py::len(item) != 3)
     detail::fail(what, " must be a histvs.LoadedFrame or a tuple (image, depth or None, cMo or None), got ",
                  Py_TYPE(item.ptr())->tp_name, ".");
@@ -45,12 +35,10 @@ PyFrame frameFrom(py::handle item, const char* what, int width, int height, doub
   return f;
 }
 
-// The desired frame's image size, from a LoadedFrame or a tuple's image.
+// The desired frame's image size.
 std::pair<int, int> sizeOf(py::handle desired) {
-  if (py::isinstance<sim::LoadedFrame>(desired)) {
-    const auto& lf = desired.cast<const sim::LoadedFrame&>();
-    return {lf.image.cols, lf.image.rows};
-  }
+  if (replayFrameHooks().size)
+    if (const std::optional<std::pair<int, int>> s = replayFrameHooks().size(desired)) return *s;
   if (!py::isinstance<py::tuple>(desired) || py::len(desired) != 3)
     detail::fail("desired must be a histvs.LoadedFrame or a tuple (image, depth or None, cMo or None), got ",
                  Py_TYPE(desired.ptr())->tp_name, ".");
@@ -65,18 +53,16 @@ double constantZ(py::handle desired, py::handle z, int width, int height) {
     if (!(std::isfinite(v) && v > 0)) detail::fail("z must be a positive depth in metres, got ", v, ".");
     return v;
   }
-  cv::Mat depth;
-  if (py::isinstance<sim::LoadedFrame>(desired)) {
-    depth = desired.cast<const sim::LoadedFrame&>().depth;
+  std::optional<double> median;
+  std::optional<std::optional<double>> hooked;
+  if (replayFrameHooks().median_depth) hooked = replayFrameHooks().median_depth(desired);
+  if (hooked) {
+    median = *hooked;
   } else {
     const py::handle d = py::reinterpret_borrow<py::tuple>(desired)[1];
-    if (!d.is_none()) {
-      const DepthView v = depthView(d, "desired depth", width, height);
-      depth = cv::Mat(v.height, v.width, CV_32FC1, const_cast<float*>(v.data),
-                      static_cast<std::size_t>(v.stride) * sizeof(float));
-    }
+    if (!d.is_none()) median = medianDepth(depthView(d, "desired depth", width, height));
   }
-  if (const std::optional<double> m = depth.empty() ? std::nullopt : sim::medianDepth(depth)) return *m;
+  if (median) return *median;
   detail::fail("replay needs the scene's depth for the constant-depth interaction: pass z (metres), or a desired "
                "depth map that measures some pixels.");
 }
@@ -184,81 +170,15 @@ void bindResult(py::module_& m) {
       .def("to_csv", &replayCsv, "One CSV row per frame, as histvs replay writes replay.csv.");
 }
 
-void bindSequence(py::module_& m) {
-  py::class_<sim::LoadedFrame>(m, "LoadedFrame", "One frame of a RecordedSequence, with its own buffers.")
-      .def_readonly("number", &sim::LoadedFrame::number, "The frame's number in the sequence (-1: a file of its own).")
-      .def_property_readonly(
-          "image", [](const sim::LoadedFrame& f) { return matToArray(f.image); }, "The grey image (a new uint8 array).")
-      .def_property_readonly(
-          "depth", [](const sim::LoadedFrame& f) { return f.depth.empty() ? py::object(py::none()) : matToArray(f.depth); },
-          "The depth map in metres in the image's pixels, registered (a new float32 array), or None.")
-      .def_property_readonly(
-          "cMo", [](const sim::LoadedFrame& f) { return f.cMo ? py::cast(*f.cMo) : py::none(); },
-          "The recorded pose (cMo, 4 x 4), or None.");
-
-  py::class_<sim::RecordedSequence>(m, "RecordedSequence",
-                                    "A recorded sequence on disk, read as histvs replay reads it (docs/replay.md).")
-      .def(py::init([](const CameraParameters& camera, const std::string& images, const std::string& video, int first,
-                       int last, int step, bool colour, const std::string& depth_maps, const std::string& depth_format,
-                       double depth_scale, std::optional<CameraParameters> depth_camera, std::optional<Pose> depth_extrinsics,
-                       const std::string& poses, const std::string& pose_kind) {
-             sim::SequenceOptions o;
-             o.images = images;
-             o.video = video;
-             o.first = first;
-             o.last = last;
-             o.step = step;
-             o.colour = colour;
-             o.depth = depth_maps;
-             o.depth_format = depth_format;
-             o.depth_scale = depth_scale;
-             o.depth_camera = depth_camera;
-             o.colour_M_depth = depth_extrinsics;
-             o.poses = poses;
-             if (pose_kind != "cMo" && pose_kind != "wMc")
-               detail::fail("pose_kind must be 'cMo' or 'wMc', got '", pose_kind, "'.");
-             o.poses_wMc = pose_kind == "wMc";
-             py::gil_scoped_release nogil;
-             return std::make_unique<sim::RecordedSequence>(o, camera);
-           }),
-           py::arg("camera"), py::kw_only(), py::arg("images") = "", py::arg("video") = "", py::arg("first") = -1,
-           py::arg("last") = -1, py::arg("step") = 1, py::arg("colour") = false, py::arg("depth_maps") = "",
-           py::arg("depth_format") = "auto", py::arg("depth_scale") = 0.0, py::arg("depth_camera") = py::none(),
-           py::arg("depth_extrinsics") = py::none(), py::arg("poses") = "", py::arg("pose_kind") = "cMo",
-           "images: a file pattern ('Images/Image_%04d.pgm') or a folder; or video: a video file. depth_maps: a "
-           "pattern of depth files numbered as the frames (16-bit PNG/TIFF, float32 .raw/.f32, ViSP's .bin); "
-           "depth_extrinsics: the depth camera's pose in the image camera's frame (4 x 4), to register the maps; "
-           "poses: a pattern of pose files or one file with a pose per line. Raises ValueError naming what is "
-           "missing or bad.")
-      .def_property_readonly(
-          "numbers", [](const sim::RecordedSequence& s) { return s.numbers(); }, "The frame numbers replayed, in order.")
-      .def_property_readonly("width", &sim::RecordedSequence::width, "Image width, pixels.")
-      .def_property_readonly("height", &sim::RecordedSequence::height, "Image height, pixels.")
-      .def("source", &sim::RecordedSequence::source, py::arg("number"), "Where frame `number` comes from.")
-      .def(
-          "load",
-          [](sim::RecordedSequence& s, int number) {
-            py::gil_scoped_release nogil;
-            return s.load(number);
-          },
-          py::arg("number"), "Frame `number` (any frame of the sequence) as a LoadedFrame.")
-      .def("__len__", [](const sim::RecordedSequence& s) { return s.numbers().size(); })
-      .def(
-          "__iter__",
-          [](py::object self) {
-            auto& s = self.cast<sim::RecordedSequence&>();
-            py::list frames;
-            for (int n : s.numbers()) frames.append(n);
-            return py::iter(py::module_::import("builtins").attr("map")(self.attr("load"), frames));
-          },
-          "The frames of numbers, loaded one at a time.");
-}
-
 }  // namespace
+
+ReplayFrameHooks& replayFrameHooks() {
+  static ReplayFrameHooks hooks;
+  return hooks;
+}
 
 void bindReplay(py::module_& m) {
   bindResult(m);
-  bindSequence(m);
   m.def(
       "replay",
       [](py::handle desired, py::iterable frames, const CameraParameters& camera, py::handle method, py::handle z,
@@ -293,8 +213,9 @@ void bindReplay(py::module_& m) {
       py::arg("desired"), py::arg("frames"), py::arg("camera"), py::arg("method") = "kernel-photometric",
       py::arg("z") = py::none(), py::arg("stop") = StopRules{}, py::arg("restart") = true,
       py::arg("progress") = py::none(),
-      "Steps a servo of `method` through `frames` (an iterable of tuples (image, depth or None, cMo or None), "
-      "or a histvs.RecordedSequence) after setting the desired frame (a tuple or a LoadedFrame), as a live loop "
+      "Steps a servo of `method` through `frames` (an iterable of tuples (image, depth or None, cMo or None); "
+      "with the simulator, a histvs.RecordedSequence) after setting the desired frame (a tuple, or with the "
+      "simulator a LoadedFrame), as a live loop "
       "would: what it commands at each frame and, with poses, the angle to the true direction to the goal "
       "(docs/replay.md). z: the constant depth (default: the median of the desired depth map). restart: start "
       "the servo again after it stops (else end there). progress(record) is called after each frame. Returns "
