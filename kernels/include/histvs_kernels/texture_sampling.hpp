@@ -26,8 +26,9 @@ struct TextureLine {
   int first = 0, last = 0;
 };
 
-// Where the samples go, indexed by m: for pixels, the depth (float) and the
-// grey level rounded to 8 bits; for supersamples, the unrounded grey level.
+// Where pixels' samples go, indexed by m: the depth (float) and the grey
+// level rounded to 8 bits. (Supersamples go to a line of unrounded grey
+// levels: sampleTextureGrey.)
 struct TexturePixels {
   float* depth = nullptr;
   std::uint8_t* image = nullptr;
