@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstddef>
 
+#include "rank_median.hpp"
+
 namespace histvs::detail {
 
 namespace {
@@ -26,11 +28,7 @@ constexpr double kTukey = 4.685;
 // How many times better than no change a law must explain the cells.
 constexpr double kExplained = 3;
 
-double median(std::vector<double> v) {
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
+double median(std::vector<double> v) { return detail::rankMedian(v); }
 
 double cellU(int cu) { return (2.0 * cu + 1) / kCellsU - 1; }
 double cellV(int cv) { return (2.0 * cv + 1) / kCellsV - 1; }

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "histvs/error.hpp"
+#include "rank_median.hpp"
 
 namespace histvs {
 
@@ -218,8 +219,7 @@ std::optional<double> medianDepth(const DepthView& depth) {
       if (d > 0 && std::isfinite(d)) z.push_back(d);
     }
   if (z.empty()) return std::nullopt;
-  std::nth_element(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(z.size() / 2), z.end());
-  return z[z.size() / 2];
+  return detail::rankMedian(z);
 }
 
 }  // namespace histvs

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "histvs/matusita.hpp"
+#include "rank_median.hpp"
 
 namespace histvs::detail {
 
@@ -20,10 +21,7 @@ struct MedianAndMad {
 // element of rank n / 2 (0-based), through `scratch` (resized to n). n > 0.
 template <class Values, class T>
 MedianAndMad medianAndMad(const Values& values, std::size_t n, std::vector<T>& scratch) {
-  auto rank = [&] {
-    std::nth_element(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(n / 2), scratch.end());
-    return static_cast<double>(scratch[n / 2]);
-  };
+  auto rank = [&] { return static_cast<double>(rankMedian(scratch)); };
   scratch.resize(n);
   for (std::size_t i = 0; i < n; ++i) scratch[i] = static_cast<T>(values[i]);
   MedianAndMad m;
