@@ -14,7 +14,6 @@
 #include <memory>
 #include <optional>
 #include <string>
-#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -152,16 +151,11 @@ struct PyFrame {
 };
 
 // What the simulator part teaches the library's replay about its own frame
-// type (histvs.LoadedFrame): each hook returns nothing for an object that is
-// not one, and the replay then reads a tuple (image, depth or None, cMo or
-// None).
-struct ReplayFrameHooks {
-  std::function<std::optional<PyFrame>(py::handle item, const char* what, int width, int height, double z)> frame;
-  std::function<std::optional<std::pair<int, int>>(py::handle item)> size;
-  // The median of the frame's depth map; an empty optional inside: no depth.
-  std::function<std::optional<std::optional<double>>(py::handle item)> median_depth;
-};
-ReplayFrameHooks& replayFrameHooks();
+// type (histvs.LoadedFrame): the frame an object holds, as views of its
+// buffers at the constant depth z, or nothing for an object that is not one
+// (the replay then reads a tuple (image, depth or None, cMo or None)).
+using ReplayFrameReader = std::function<std::optional<RecordedFrame>(py::handle item, double z)>;
+ReplayFrameReader& replayFrameReader();
 
 // --- one bind function per area, in the order module.cpp calls them --------
 void bindGeometry(py::module_& m);  // camera, poses

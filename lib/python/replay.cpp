@@ -15,13 +15,23 @@ namespace {
 
 py::object orNone(const std::optional<double>& v) { return v ? py::cast(*v) : py::none(); }
 
-// A frame from Python: one the simulator's hook knows (a LoadedFrame), or a
-// tuple (image, depth or None, cMo or None).
+// The frame the simulator's reader finds in an object (a LoadedFrame), if any.
+std::optional<RecordedFrame> readerFrame(py::handle item, double z) {
+  return replayFrameReader() ? replayFrameReader()(item, z) : std::nullopt;
+}
+
+// A frame from Python: one the reader knows, or a tuple (image, depth or
+// None, cMo or None).
 PyFrame frameFrom(py::handle item, const char* what, int width, int height, double z) {
-  if (replayFrameHooks().frame)
-    if (std::optional<PyFrame> f = replayFrameHooks().frame(item, what, width, height, z)) return std::move(*f);
   PyFrame f;
   f.holder = py::reinterpret_borrow<py::object>(item);
+  if (std::optional<RecordedFrame> r = readerFrame(item, z)) {
+    const GreyView& image = r->frame.image;
+    if (image.width != width || image.height != height)
+      detail::fail(what, " is ", image.width, " x ", image.height, ", expected ", width, " x ", height, ".");
+    f.frame = std::move(*r);
+    return f;
+  }
   if (!py::isinstance<py::tuple>(item) || py::len(item) != 3)
     detail::fail(what, " must be a histvs.LoadedFrame or a tuple (image, depth or None, cMo or None), got ",
                  Py_TYPE(item.ptr())->tp_name, ".");
@@ -37,8 +47,7 @@ PyFrame frameFrom(py::handle item, const char* what, int width, int height, doub
 
 // The desired frame's image size.
 std::pair<int, int> sizeOf(py::handle desired) {
-  if (replayFrameHooks().size)
-    if (const std::optional<std::pair<int, int>> s = replayFrameHooks().size(desired)) return *s;
+  if (const std::optional<RecordedFrame> r = readerFrame(desired, 1.0)) return {r->frame.image.width, r->frame.image.height};
   if (!py::isinstance<py::tuple>(desired) || py::len(desired) != 3)
     detail::fail("desired must be a histvs.LoadedFrame or a tuple (image, depth or None, cMo or None), got ",
                  Py_TYPE(desired.ptr())->tp_name, ".");
@@ -53,16 +62,14 @@ double constantZ(py::handle desired, py::handle z, int width, int height) {
     if (!(std::isfinite(v) && v > 0)) detail::fail("z must be a positive depth in metres, got ", v, ".");
     return v;
   }
-  std::optional<double> median;
-  std::optional<std::optional<double>> hooked;
-  if (replayFrameHooks().median_depth) hooked = replayFrameHooks().median_depth(desired);
-  if (hooked) {
-    median = *hooked;
+  DepthView depth;
+  if (const std::optional<RecordedFrame> r = readerFrame(desired, 1.0)) {
+    depth = r->frame.depth_map;
   } else {
     const py::handle d = py::reinterpret_borrow<py::tuple>(desired)[1];
-    if (!d.is_none()) median = medianDepth(depthView(d, "desired depth", width, height));
+    if (!d.is_none()) depth = depthView(d, "desired depth", width, height);
   }
-  if (median) return *median;
+  if (const std::optional<double> m = depth.empty() ? std::nullopt : medianDepth(depth)) return *m;
   detail::fail("replay needs the scene's depth for the constant-depth interaction: pass z (metres), or a desired "
                "depth map that measures some pixels.");
 }
@@ -172,9 +179,9 @@ void bindResult(py::module_& m) {
 
 }  // namespace
 
-ReplayFrameHooks& replayFrameHooks() {
-  static ReplayFrameHooks hooks;
-  return hooks;
+ReplayFrameReader& replayFrameReader() {
+  static ReplayFrameReader reader;
+  return reader;
 }
 
 void bindReplay(py::module_& m) {

@@ -1,8 +1,7 @@
 // Recorded sequences on disk for the replay (docs/replay.md):
 // RecordedSequence reads them as `histvs replay` does, LoadedFrame is one of
-// their frames, and the replay's hooks (bindings.hpp) let histvs.replay take
-// LoadedFrames where it takes tuples.
-#include "histvs/opencv_interop.hpp"
+// their frames, and the replay's frame reader (bindings.hpp) lets
+// histvs.replay take LoadedFrames where it takes tuples.
 #include "histvs_sim/files/recorded_sequence.hpp"
 #include "sim_bindings.hpp"
 
@@ -80,25 +79,11 @@ void bindSequence(py::module_& m) {
           "The frames of numbers, loaded one at a time.");
 }
 
-// The replay's frames, sizes and depths of LoadedFrames.
-void hookLoadedFrames() {
-  ReplayFrameHooks& h = replayFrameHooks();
-  h.frame = [](py::handle item, const char* what, int width, int height, double z) -> std::optional<PyFrame> {
+// The replay reads a LoadedFrame as views of its buffers.
+void readLoadedFrames() {
+  replayFrameReader() = [](py::handle item, double z) -> std::optional<RecordedFrame> {
     if (!py::isinstance<sim::LoadedFrame>(item)) return std::nullopt;
-    const auto& lf = item.cast<const sim::LoadedFrame&>();
-    if (lf.image.cols != width || lf.image.rows != height)
-      detail::fail(what, " is ", lf.image.cols, " x ", lf.image.rows, ", expected ", width, " x ", height, ".");
-    return PyFrame{py::reinterpret_borrow<py::object>(item), lf.view(z)};
-  };
-  h.size = [](py::handle item) -> std::optional<std::pair<int, int>> {
-    if (!py::isinstance<sim::LoadedFrame>(item)) return std::nullopt;
-    const auto& lf = item.cast<const sim::LoadedFrame&>();
-    return std::pair{lf.image.cols, lf.image.rows};
-  };
-  h.median_depth = [](py::handle item) -> std::optional<std::optional<double>> {
-    if (!py::isinstance<sim::LoadedFrame>(item)) return std::nullopt;
-    const cv::Mat& depth = item.cast<const sim::LoadedFrame&>().depth;
-    return depth.empty() ? std::optional<double>() : medianDepth(histvs::depthView(depth));
+    return item.cast<const sim::LoadedFrame&>().view(z);
   };
 }
 
@@ -106,7 +91,7 @@ void hookLoadedFrames() {
 
 void bindRecordings(py::module_& m) {
   bindSequence(m);
-  hookLoadedFrames();
+  readLoadedFrames();
 }
 
 }  // namespace histvs::python

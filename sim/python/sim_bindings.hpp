@@ -45,6 +45,6 @@ void bindRenderers(py::module_& m);    // planar renderer, ray caster, scene fil
 void bindScenarios(py::module_& m);    // scenes, scenarios, perturbations, SimulatedPlant
 void bindStudies(py::module_& m);      // compare and depth studies
 void bindTiming(py::module_& m);       // the native loop the benchmark compares against
-void bindRecordings(py::module_& m);   // RecordedSequence and LoadedFrame, and replay's hooks for them
+void bindRecordings(py::module_& m);   // RecordedSequence and LoadedFrame, and the replay's reader for them
 
 }  // namespace histvs::python
