@@ -47,39 +47,30 @@ if(TARGET histvs_lib)
           FILES_MATCHING PATTERN "*.hpp")
 endif()
 
-# --- the optional ViSP component: its own export set, so that the package
-# works without ViSP and find_package(histvs COMPONENTS visp) asks for it ----
-if(TARGET histvs_visp)
-  install(TARGETS histvs_visp
-          EXPORT histvsVispTargets
+# --- the optional components, each on its own export set so that the
+# package works without it and find_package(histvs COMPONENTS <name>) asks
+# for it: visp (histvs::visp, with ViSP) and io (histvs::io, with OpenCV).
+# lib/<name>/include/histvs/<name> holds a component's headers; its targets
+# file is histvs<Name>Targets.cmake, which histvsConfig.cmake includes. ---
+function(histvs_install_component target name export)
+  if(NOT TARGET ${target})
+    return()
+  endif()
+  install(TARGETS ${target}
+          EXPORT ${export}
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT Development
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT Runtime)
-  install(DIRECTORY ${PROJECT_SOURCE_DIR}/lib/visp/include/histvs/visp
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/lib/${name}/include/histvs/${name}
           DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/histvs COMPONENT Development
           FILES_MATCHING PATTERN "*.hpp")
-  install(EXPORT histvsVispTargets
-          FILE histvsVispTargets.cmake
+  install(EXPORT ${export}
+          FILE ${export}.cmake
           NAMESPACE histvs::
           DESTINATION ${HISTVS_INSTALL_CMAKEDIR}
           COMPONENT Development)
-endif()
-
-# --- the optional file component (histvs::io), on its own export set as
-# histvs::visp is: find_package(histvs COMPONENTS io) asks for it ------------
-if(TARGET histvs_io)
-  install(TARGETS histvs_io
-          EXPORT histvsIoTargets
-          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT Development
-          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT Runtime)
-  install(DIRECTORY ${PROJECT_SOURCE_DIR}/lib/io/include/histvs/io
-          DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/histvs COMPONENT Development
-          FILES_MATCHING PATTERN "*.hpp")
-  install(EXPORT histvsIoTargets
-          FILE histvsIoTargets.cmake
-          NAMESPACE histvs::
-          DESTINATION ${HISTVS_INSTALL_CMAKEDIR}
-          COMPONENT Development)
-endif()
+endfunction()
+histvs_install_component(histvs_visp visp histvsVispTargets)
+histvs_install_component(histvs_io io histvsIoTargets)
 
 # --- the command-line program, its man page and its plotting scripts --------
 # The study and replay commands find the scripts in share/histvs/scripts
