@@ -1,9 +1,10 @@
 #pragma once
 // Depth maps from an RGB-D sensor or another program, for the servo's depth
-// (a DepthView of the map: histvs/opencv_interop.hpp): a 16-bit single-channel PNG or TIFF (millimetres
-// by default, 0 where the sensor measured nothing), or raw little-endian
-// float32 values in raster order (metres by default; +inf for "nothing
-// there"). docs/derivation.md section 12 says what holes and empty pixels become.
+// (a DepthView of the map: histvs/opencv_interop.hpp): a 16-bit
+// single-channel PNG or TIFF (millimetres by default, 0 where the sensor
+// measured nothing), or raw little-endian float32 values in raster order
+// (metres by default; +inf for "nothing there"). docs/derivation.md
+// section 12 says what holes and empty pixels become.
 #include <string>
 
 #include <opencv2/core/mat.hpp>
