@@ -12,6 +12,47 @@ namespace histvs::python {
 
 namespace {
 
+// A stage's or a combined part's options as the Python object of their
+// struct, a reference into `parent` (editing it edits the stage).
+template <class V>
+py::object optionsObject(V& options, py::handle parent) {
+  return std::visit(
+      [&](auto& o) { return py::cast(&o, py::return_value_policy::reference_internal, parent); }, options);
+}
+
+// A feature's options from their Python object, or a kind's defaults from its name.
+FeatureOptions featureFrom(py::handle h) {
+  if (py::isinstance<py::str>(h)) return featureOptions(h.cast<StageKind>());
+  if (py::isinstance<HistogramServoOptions>(h)) return h.cast<HistogramServoOptions>();
+  if (py::isinstance<PhotometricServoOptions>(h)) return h.cast<PhotometricServoOptions>();
+  if (py::isinstance<ZnccServoOptions>(h)) return h.cast<ZnccServoOptions>();
+  if (py::isinstance<OrientationServoOptions>(h)) return h.cast<OrientationServoOptions>();
+  if (py::isinstance<MutualInformationServoOptions>(h)) return h.cast<MutualInformationServoOptions>();
+  if (py::isinstance<ColourServoOptions>(h)) return h.cast<ColourServoOptions>();
+  throw py::type_error("A combined stage's feature is a kind's name or its options (HistogramServoOptions, ...), got " +
+                       py::repr(h).cast<std::string>() + ".");
+}
+
+StageOptions stageOptionsFrom(py::handle h) {
+  if (py::isinstance<CombinedServoOptions>(h)) return h.cast<CombinedServoOptions>();
+  if (py::isinstance<py::str>(h)) return Stage{h.cast<StageKind>()}.options;
+  return std::visit([](auto&& o) -> StageOptions { return std::move(o); }, featureFrom(h));
+}
+
+// stage.<kind>: the stage's options of that kind, its own or a combined
+// stage's part; ValueError when it runs none.
+template <class T>
+void kindProperty(py::class_<Stage>& s, const char* name) {
+  static const std::string kind = toString(kindOf<T>());
+  static const std::string doc = kind + " options: the stage's own when it is a " + kind +
+                                 " stage, or its combined part's; ValueError when it runs none. Setting them "
+                                 "replaces those options.";
+  s.def_property(
+      name, [](py::object self) { return py::cast(&self.cast<Stage&>().get<T>(), py::return_value_policy::reference_internal, self); },
+      [](Stage& st, const T& o) { st.get<T>() = o; },
+      doc.c_str());
+}
+
 void bindStageOptions(py::module_& m) {
   py::class_<DepthEdgeOptions> de(m, "DepthEdgeOptions",
                                   "How a stage prepares depth maps at occlusion edges and holes (docs/derivation.md "
@@ -148,10 +189,24 @@ void bindStageOptions(py::module_& m) {
   copyable(c);
 
   py::class_<CombinedServoOptions> cb(m, "CombinedServoOptions",
-                                      "Several stage kinds stacked in one stage, each with the stage's options of "
-                                      "that kind (docs/derivation.md [combined-stage]).");
+                                      "Several features stacked in one stage, each with its own options "
+                                      "(docs/derivation.md [combined-stage]).");
   cb.def(py::init<>(), "No features yet (two or more are needed), weighted by their curvature at the goal.")
-      .def_readwrite("features", &CombinedServoOptions::features, "The stage kinds stacked, e.g. ['histogram', 'orientation'].")
+      .def_property(
+          "features",
+          [](py::object self) {
+            py::list out;
+            for (FeatureOptions& f : self.cast<CombinedServoOptions&>().features) out.append(optionsObject(f, self));
+            return out;
+          },
+          [](CombinedServoOptions& c, const py::iterable& parts) {
+            std::vector<FeatureOptions> features;
+            for (py::handle h : parts) features.push_back(featureFrom(h));
+            c.features = std::move(features);
+          },
+          "The features' options, in order (each edits the stage); set it from options or kinds, e.g. "
+          "['histogram', 'orientation'] for their defaults.")
+      .def("kinds", &CombinedServoOptions::kinds, "The features' kinds, in order.")
       .def_readwrite("weighting", &CombinedServoOptions::weighting, "'none', 'residual-count' or 'desired-trace'.")
       .def("validate", &CombinedServoOptions::validate, "Raises ValueError naming the first bad field.");
   copyable(cb);
@@ -170,20 +225,29 @@ void bindStageOptions(py::module_& m) {
 }
 
 void bindMethod(py::module_& m) {
-  py::class_<Stage> s(m, "Stage", "One stage of a method: a feature kind with its options and preprocessing.");
+  py::class_<Stage> s(m, "Stage",
+                      "One stage of a method: the options of its feature (or of a combined stage's features), its "
+                      "preprocessing and its own law.");
   s.def(py::init([](StageKind kind) { return Stage{kind}; }), py::arg("kind") = StageKind::histogram,
-        "A stage of a kind ('histogram', 'photometric', 'zncc', 'orientation', 'mutual-information', 'colour') with "
-        "default options.")
-      .def_readwrite("kind", &Stage::kind, "The feature kind: histvs.spellings()['stage_kind'].")
-      .def_readwrite("histogram", &Stage::histogram, "HistogramServoOptions, read when kind is 'histogram'.")
-      .def_readwrite("photometric", &Stage::photometric, "PhotometricServoOptions, read when kind is 'photometric'.")
-      .def_readwrite("zncc", &Stage::zncc, "ZnccServoOptions, read when kind is 'zncc'.")
-      .def_readwrite("orientation", &Stage::orientation, "OrientationServoOptions, read when kind is 'orientation'.")
-      .def_readwrite("mutual_information", &Stage::mutual_information,
-                     "MutualInformationServoOptions, read when kind is 'mutual-information'.")
-      .def_readwrite("colour", &Stage::colour, "ColourServoOptions, read when kind is 'colour'.")
-      .def_readwrite("combined", &Stage::combined, "CombinedServoOptions, read when kind is 'combined'.")
-      .def_readwrite("preprocessing", &Stage::preprocessing, "The stage's Preprocessing.")
+        "A stage of a kind ('histogram', 'photometric', 'zncc', 'orientation', 'mutual-information', 'colour', "
+        "'combined') with default options.")
+      .def(py::init([](py::handle options) { return Stage{stageOptionsFrom(options)}; }), py::arg("options"),
+           "A stage that runs these options (HistogramServoOptions, ..., CombinedServoOptions).")
+      .def_property_readonly("kind", &Stage::kind, "The feature kind: histvs.spellings()['stage_kind'].")
+      .def_property(
+          "options", [](py::object self) { return optionsObject(self.cast<Stage&>().options, self); },
+          [](Stage& st, py::handle options) { st.options = stageOptionsFrom(options); },
+          "The options of the stage's kind (editing them edits the stage); setting options of another kind "
+          "changes the kind.")
+      .def("feature_kinds", &Stage::featureKinds, "The kinds it runs: its own, or a combined stage's features'.");
+  kindProperty<HistogramServoOptions>(s, "histogram");
+  kindProperty<PhotometricServoOptions>(s, "photometric");
+  kindProperty<ZnccServoOptions>(s, "zncc");
+  kindProperty<OrientationServoOptions>(s, "orientation");
+  kindProperty<MutualInformationServoOptions>(s, "mutual_information");
+  kindProperty<ColourServoOptions>(s, "colour");
+  kindProperty<CombinedServoOptions>(s, "combined");
+  s.def_readwrite("preprocessing", &Stage::preprocessing, "The stage's Preprocessing.")
       .def_readwrite("control", &Stage::control,
                      "This stage's ControlOptions in place of the method's, or None (histvs's finishing stages damp "
                      "with mu 1e-4).")
@@ -253,8 +317,31 @@ void bindMethod(py::module_& m) {
   m.def("method", &method, py::arg("name"), "A new Method of that name; raises ValueError listing the known names.");
   m.def("method_description", &methodDescription, py::arg("name"), "One sentence on a named method and when to pick it.");
   m.def("describe_methods", &describeMethods, "'  name: description' lines for every method.");
+  // The method edits of method.hpp, in place, as histvs servo's options make them.
   m.def("set_depth_mode", &setDepthMode, py::arg("method"), py::arg("mode"),
         "Sets the depth mode ('constant', 'exact' or 'desired') of every stage of the method, in place.");
+  m.def("set_depth_edge_radius", &setDepthEdgeRadius, py::arg("method"), py::arg("radius"),
+        "Sets every feature's occlusion-edge radii (0 turns the rule off), in place.");
+  m.def("set_gradient", &setGradient, py::arg("method"), py::arg("filter"),
+        "Sets every feature's gradient filter, in place.");
+  m.def("set_border", &setBorder, py::arg("method"), py::arg("border"), "Sets every feature's border, in place.");
+  m.def("set_implementation", &setImplementation, py::arg("method"), py::arg("implementation"),
+        "Sets every feature's kernels ('simd' or 'scalar'), in place.");
+  m.def("set_interaction", &setInteraction, py::arg("method"), py::arg("at_desired"),
+        "Where every feature that has the choice takes its interaction (True: at the desired image), in place.");
+  m.def("set_threads", &setThreads, py::arg("method"), py::arg("threads"),
+        "The threads of every feature that has them (intensity, colour, photometric), in place.");
+  m.def("set_robust", &setRobust, py::arg("method"), py::arg("robust"),
+        "Robust weights on or off in every feature that has them (all but mutual information), in place.");
+  m.def("keep_only", &keepOnly, py::arg("method"), py::arg("kind"),
+        "Keeps only the stages of that kind (a default one if there is none), in place.");
+  m.def("set_finish", &setFinish, py::arg("method"), py::arg("kind"),
+        "The finishing stage: None drops the photometric and zncc stages after the first; 'photometric' or 'zncc' "
+        "makes the last finishing stage that kind, or appends one. In place.");
+  m.def("set_coarse", &setCoarse, py::arg("method"), py::arg("sigma"),
+        "A first histogram stage on images blurred with sigma (px) before the unblurred one; 0 removes it. In place.");
+  m.def("combine_first", &combineFirst, py::arg("method"), py::arg("kinds"),
+        "The first stage becomes a combined stage of these kinds, keeping the options of a kind it ran. In place.");
 }
 
 // One stage's feature with the size it was built for.

@@ -9,15 +9,39 @@
 
 namespace histvs {
 
+FeatureOptions featureOptions(StageKind kind) {
+  switch (kind) {
+    case StageKind::histogram:
+      return HistogramServoOptions{};
+    case StageKind::photometric:
+      return PhotometricServoOptions{};
+    case StageKind::zncc:
+      return ZnccServoOptions{};
+    case StageKind::orientation:
+      return OrientationServoOptions{};
+    case StageKind::mutual_information:
+      return MutualInformationServoOptions{};
+    case StageKind::colour:
+      return ColourServoOptions{};
+    case StageKind::combined:
+      break;
+  }
+  detail::fail("A combined stage cannot contain another combined stage.");
+}
+
+std::vector<StageKind> CombinedServoOptions::kinds() const {
+  std::vector<StageKind> k;
+  for (const FeatureOptions& f : features) k.push_back(kindOf(f));
+  return k;
+}
+
 void CombinedServoOptions::validate() const {
   if (features.size() < 2)
     detail::fail("A combined stage stacks two or more features, got ", features.size(), ".");
-  for (std::size_t i = 0; i < features.size(); ++i) {
-    if (features[i] == StageKind::combined) detail::fail("A combined stage cannot contain another combined stage.");
+  for (std::size_t i = 0; i < features.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
-      if (features[j] == features[i])
-        detail::fail("A combined stage has each feature once; '", toString(features[i]), "' appears twice.");
-  }
+      if (features[j].index() == features[i].index())
+        detail::fail("A combined stage has each feature once; '", toString(kindOf(features[i])), "' appears twice.");
   toString(weighting);
 }
 

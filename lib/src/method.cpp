@@ -15,53 +15,54 @@
 
 namespace histvs {
 
+Stage::Stage(StageKind kind) {
+  if (kind == StageKind::combined)
+    options = CombinedServoOptions{};
+  else
+    std::visit([&](auto&& o) { options = std::move(o); }, featureOptions(kind));
+}
+
+std::vector<StageKind> Stage::featureKinds() const {
+  if (const auto* c = std::get_if<CombinedServoOptions>(&options)) return c->kinds();
+  return {kind()};
+}
+
+namespace {
+
+// Blurring and normalisation act on the grey image; the colour planes would pass through untouched.
+void checkColourPreprocessing(StageKind kind, const Preprocessing& p) {
+  if (kind == StageKind::colour && p.any())
+    detail::fail("A colour stage takes no preprocessing (blur_sigma ", p.blur_sigma, ", normalize ",
+                 p.normalize ? "true" : "false", "): it acts on the grey image only.");
+}
+
+}  // namespace
+
 void Stage::validate() const {
-  switch (kind) {
-    case StageKind::histogram:
-      histogram.validate();
-      break;
-    case StageKind::photometric:
-      photometric.validate();
-      break;
-    case StageKind::zncc:
-      zncc.validate();
-      break;
-    case StageKind::orientation:
-      orientation.validate();
-      break;
-    case StageKind::mutual_information:
-      mutual_information.validate();
-      break;
-    case StageKind::combined:
-      combined.validate();
-      for (StageKind k : combined.features) {
-        Stage part = *this;
-        part.kind = k;
-        try {
-          part.validate();
-        } catch (const InvalidArgument& e) {
-          detail::fail("Its ", toString(k), " feature: ", e.what());
-        }
+  if (const auto* c = std::get_if<CombinedServoOptions>(&options)) {
+    c->validate();
+    for (const FeatureOptions& part : c->features) {
+      try {
+        std::visit([](const auto& o) { o.validate(); }, part);
+        checkColourPreprocessing(kindOf(part), preprocessing);
+      } catch (const InvalidArgument& e) {
+        detail::fail("Its ", toString(kindOf(part)), " feature: ", e.what());
       }
-      break;
-    case StageKind::colour:
-      colour.validate();
-      // Blurring and normalisation act on the grey image; the colour planes would pass through untouched.
-      if (preprocessing.any())
-        detail::fail("A colour stage takes no preprocessing (blur_sigma ", preprocessing.blur_sigma, ", normalize ",
-                     preprocessing.normalize ? "true" : "false", "): it acts on the grey image only.");
-      break;
+    }
+  } else {
+    std::visit([](const auto& o) { o.validate(); }, options);
+    checkColourPreprocessing(kind(), preprocessing);
   }
   preprocessing.validate();
   if (control) control->validate();
 }
 
 std::string Stage::name() const {
-  std::string n = toString(kind);
-  if (kind == StageKind::combined) {
-    for (std::size_t i = 0; i < combined.features.size(); ++i) {
+  std::string n = toString(kind());
+  if (const auto* c = std::get_if<CombinedServoOptions>(&options)) {
+    for (std::size_t i = 0; i < c->features.size(); ++i) {
       n += i == 0 ? ' ' : '&';
-      n += toString(combined.features[i]);
+      n += toString(kindOf(c->features[i]));
     }
   }
   if (preprocessing.normalize) n = "normalised " + n;
@@ -69,6 +70,18 @@ std::string Stage::name() const {
   if (preprocessing.blur_sigma > 0) n = "blurred " + n;
   return n;
 }
+
+namespace detail {
+
+void failNoFeature(const Stage& stage, StageKind kind) {
+  fail("The ", stage.name(), " stage runs no ", toString(kind), " feature.");
+}
+
+void failNoStage(const Method& m, const std::string& what, StageKind kind) {
+  fail(what, " sets the ", toString(kind), " stages; method ", m.name, " (", m.stageNames(), ") has none.");
+}
+
+}  // namespace detail
 
 void SwitchRule::validate() const {
   if (!(std::isfinite(translation) && translation >= 0))
@@ -101,8 +114,7 @@ std::string Method::stageNames() const {
 }
 
 Stage stackedHistogramStage() {
-  Stage s{StageKind::combined};
-  s.combined.features = {StageKind::histogram, StageKind::orientation};
+  Stage s{CombinedServoOptions{{HistogramServoOptions{}, OrientationServoOptions{}}}};
   s.control = ControlOptions{};
   s.control->mu = 1;
   s.control->adaptive_mu = true;
@@ -124,11 +136,11 @@ namespace {
 constexpr double kPaperLambda = 25.0;
 
 Stage histogramStage(WindowShape window, JacobianForm form, HistogramLaw law) {
-  Stage s{StageKind::histogram};
-  s.histogram.grid.window = window;
-  s.histogram.grid.jacobian = form;
-  s.histogram.law = law;
-  return s;
+  HistogramServoOptions h;
+  h.grid.window = window;
+  h.grid.jacobian = form;
+  h.law = law;
+  return Stage{h};
 }
 
 Method histogramOnly(const char* name, WindowShape window, JacobianForm form, HistogramLaw law) {
@@ -179,21 +191,17 @@ Method miCoarseToFine(const char* name) {
 Method colourThen(const char* name, ColourSpace space, StageKind finish) {
   Method m;
   m.name = name;
-  Stage colour{StageKind::colour};
-  colour.colour.space = space;
-  m.stages = {colour, finishingStage(finish)};
+  ColourServoOptions colour;
+  colour.space = space;
+  m.stages = {Stage{colour}, finishingStage(finish)};
   return m;
 }
 
-// One combined stage of `parts` (each with its default options, colour
-// planes in `space`), then `finish`.
-Method combinedThen(const char* name, std::vector<StageKind> parts, ColourSpace space, StageKind finish) {
+// One combined stage of `parts`, then `finish`.
+Method combinedThen(const char* name, std::vector<FeatureOptions> parts, StageKind finish) {
   Method m;
   m.name = name;
-  Stage combined{StageKind::combined};
-  combined.combined.features = std::move(parts);
-  combined.colour.space = space;
-  m.stages = {combined, finishingStage(finish)};
+  m.stages = {Stage{CombinedServoOptions{std::move(parts)}}, finishingStage(finish)};
   return m;
 }
 
@@ -208,8 +216,8 @@ Method orientationZncc(const char* name) {
 Method robust() {
   Method m = kernelPhotometric();
   m.name = "robust";
-  m.stages[0].histogram.robust = true;
-  m.stages[1].photometric.robust = true;
+  m.stages[0].get<HistogramServoOptions>().robust = true;
+  m.stages[1].get<PhotometricServoOptions>().robust = true;
   return m;
 }
 
@@ -294,8 +302,8 @@ const Entry kMethods[] = {
      "that brings an occluder and a change of light at once",
      [] {
        Method m = orientationZncc("robust-orientation-zncc");
-       m.stages[0].orientation.robust = true;
-       m.stages[1].zncc.robust = true;
+       m.stages[0].get<OrientationServoOptions>().robust = true;
+       m.stages[1].get<ZnccServoOptions>().robust = true;
        return m;
      }},
     {"robust-histogram-orientation-zncc",
@@ -305,11 +313,10 @@ const Entry kMethods[] = {
      [] {
        Method m;
        m.name = "robust-histogram-orientation-zncc";
-       m.stages[0].histogram.robust = m.stages[0].orientation.robust = true;
+       m.stages[1] = finishingStage(StageKind::zncc);
+       setRobust(m, true);
        m.stages[0].preprocessing.normalize = true;
        m.stages[0].preprocessing.track_light = true;
-       m.stages[1] = finishingStage(StageKind::zncc);
-       m.stages[1].zncc.robust = true;
        return m;
      }},
     {"kernel-photometric-adaptive", "kernel-photometric with adaptive LM damping starting at mu 0.1",
@@ -332,10 +339,10 @@ const Entry kMethods[] = {
     {"mi-grid", "mi-coarse-to-fine with the MI of each of 3 x 3 cos^2 windows summed: slower, and finer at the end",
      [] {
        Method m = miCoarseToFine("mi-grid");
-       for (Stage& s : m.stages) {
-         s.mutual_information.mi.grid_x = s.mutual_information.mi.grid_y = 3;
-         s.mutual_information.mi.window = WindowShape::cos2;
-       }
+       editFeatures<MutualInformationServoOptions>(m, "mi-grid", [](MutualInformationServoOptions& o) {
+         o.mi.grid_x = o.mi.grid_y = 3;
+         o.mi.window = WindowShape::cos2;
+       });
        return m;
      }},
     {"colour-photometric",
@@ -359,8 +366,9 @@ const Entry kMethods[] = {
      "rg-chromaticity and gradient-orientation histograms stacked in one stage (each weighted by its curvature at "
      "the goal), then the zero-mean normalised finish: nothing in it follows a gain of the light",
      [] {
-       return combinedThen("chromaticity-orientation-zncc", {StageKind::colour, StageKind::orientation},
-                           ColourSpace::rg_chromaticity, StageKind::zncc);
+       ColourServoOptions colour;
+       colour.space = ColourSpace::rg_chromaticity;
+       return combinedThen("chromaticity-orientation-zncc", {colour, OrientationServoOptions{}}, StageKind::zncc);
      }},
     {"hue-zncc",
      "hue-saturation histograms (kernel form), then the zero-mean normalised photometric finish per tile: the "
@@ -404,63 +412,216 @@ void editLaws(Method& m, const std::function<void(ControlOptions&)>& edit) {
 }
 
 bool needsColour(const Stage& s) {
-  if (s.kind == StageKind::colour) return true;
-  if (s.kind != StageKind::combined) return false;
-  return std::find(s.combined.features.begin(), s.combined.features.end(), StageKind::colour) !=
-         s.combined.features.end();
+  const std::vector<StageKind> kinds = s.featureKinds();
+  return std::find(kinds.begin(), kinds.end(), StageKind::colour) != kinds.end();
 }
 
 bool needsColour(const Method& m) {
   return std::any_of(m.stages.begin(), m.stages.end(), [](const Stage& s) { return needsColour(s); });
 }
 
-void setDepthMode(Method& m, DepthMode mode) {
+void editGrids(Method& m, const std::string& what, const std::function<void(HistogramGridOptions&)>& f) {
+  bool any = false;
   for (Stage& s : m.stages)
-    s.histogram.depth = s.photometric.depth = s.zncc.depth = s.orientation.depth = s.mutual_information.depth =
-        s.colour.depth = mode;
+    forEachFeature(s, [&](auto& o) {
+      using T = std::decay_t<decltype(o)>;
+      if constexpr (std::is_same_v<T, HistogramServoOptions> || std::is_same_v<T, ColourServoOptions>) {
+        f(o.grid);
+        any = true;
+      }
+    });
+  if (!any)
+    detail::fail(what, " sets the histogram and colour stages; method ", m.name, " (", m.stageNames(),
+                 ") has none.");
+}
+
+namespace {
+
+// Calls f on every feature of every stage.
+template <class F>
+void everyFeature(Method& m, F&& f) {
+  for (Stage& s : m.stages) forEachFeature(s, f);
+}
+
+// Each kind's options that live in a nested struct, by reference.
+GradientFilter& gradientOf(HistogramServoOptions& o) { return o.grid.gradient; }
+GradientFilter& gradientOf(PhotometricServoOptions& o) { return o.photometric.gradient; }
+GradientFilter& gradientOf(ZnccServoOptions& o) { return o.gradient; }
+GradientFilter& gradientOf(OrientationServoOptions& o) { return o.gradient; }
+GradientFilter& gradientOf(MutualInformationServoOptions& o) { return o.mi.gradient; }
+GradientFilter& gradientOf(ColourServoOptions& o) { return o.grid.gradient; }
+
+int& borderOf(HistogramServoOptions& o) { return o.grid.border; }
+int& borderOf(PhotometricServoOptions& o) { return o.photometric.border; }
+int& borderOf(ZnccServoOptions& o) { return o.border; }
+int& borderOf(OrientationServoOptions& o) { return o.border; }
+int& borderOf(MutualInformationServoOptions& o) { return o.mi.border; }
+int& borderOf(ColourServoOptions& o) { return o.grid.border; }
+
+Implementation& implementationOf(HistogramServoOptions& o) { return o.grid.implementation; }
+Implementation& implementationOf(PhotometricServoOptions& o) { return o.photometric.implementation; }
+Implementation& implementationOf(ZnccServoOptions& o) { return o.implementation; }
+Implementation& implementationOf(OrientationServoOptions& o) { return o.implementation; }
+Implementation& implementationOf(MutualInformationServoOptions& o) { return o.mi.implementation; }
+Implementation& implementationOf(ColourServoOptions& o) { return o.grid.implementation; }
+
+bool* interactionOf(HistogramServoOptions& o) { return &o.interaction_at_desired; }
+bool* interactionOf(PhotometricServoOptions& o) { return &o.photometric.interaction_at_desired; }
+bool* interactionOf(ZnccServoOptions& o) { return &o.interaction_at_desired; }
+bool* interactionOf(OrientationServoOptions& o) { return &o.interaction_at_desired; }
+bool* interactionOf(MutualInformationServoOptions&) { return nullptr; }
+bool* interactionOf(ColourServoOptions& o) { return &o.interaction_at_desired; }
+
+int* threadsOf(HistogramServoOptions& o) { return &o.grid.threads; }
+int* threadsOf(PhotometricServoOptions& o) { return &o.photometric.threads; }
+int* threadsOf(ZnccServoOptions&) { return nullptr; }
+int* threadsOf(OrientationServoOptions&) { return nullptr; }
+int* threadsOf(MutualInformationServoOptions&) { return nullptr; }
+int* threadsOf(ColourServoOptions& o) { return &o.grid.threads; }
+
+bool* robustOf(HistogramServoOptions& o) { return &o.robust; }
+bool* robustOf(PhotometricServoOptions& o) { return &o.robust; }
+bool* robustOf(ZnccServoOptions& o) { return &o.robust; }
+bool* robustOf(OrientationServoOptions& o) { return &o.robust; }
+bool* robustOf(MutualInformationServoOptions&) { return nullptr; }
+bool* robustOf(ColourServoOptions& o) { return &o.robust; }
+
+bool finishing(const Stage& s) { return s.kind() == StageKind::photometric || s.kind() == StageKind::zncc; }
+
+}  // namespace
+
+void setDepthMode(Method& m, DepthMode mode) {
+  everyFeature(m, [&](auto& o) { o.depth = mode; });
 }
 
 void setDepthEdgeRadius(Method& m, int radius) {
-  for (Stage& s : m.stages)
-    for (DepthEdgeOptions* e : {&s.histogram.depth_edges, &s.photometric.depth_edges, &s.zncc.depth_edges,
-                                &s.orientation.depth_edges, &s.mutual_information.depth_edges, &s.colour.depth_edges})
-      e->edge_radius = e->desired_edge_radius = radius;
+  everyFeature(m, [&](auto& o) { o.depth_edges.edge_radius = o.depth_edges.desired_edge_radius = radius; });
+}
+
+void setGradient(Method& m, GradientFilter filter) {
+  everyFeature(m, [&](auto& o) { gradientOf(o) = filter; });
+}
+
+void setBorder(Method& m, int border) {
+  everyFeature(m, [&](auto& o) { borderOf(o) = border; });
+}
+
+void setImplementation(Method& m, Implementation implementation) {
+  everyFeature(m, [&](auto& o) { implementationOf(o) = implementation; });
+}
+
+void setInteraction(Method& m, bool at_desired) {
+  everyFeature(m, [&](auto& o) {
+    if (bool* x = interactionOf(o)) *x = at_desired;
+  });
+}
+
+void setThreads(Method& m, int threads) {
+  everyFeature(m, [&](auto& o) {
+    if (int* x = threadsOf(o)) *x = threads;
+  });
+}
+
+void setRobust(Method& m, bool robust) {
+  everyFeature(m, [&](auto& o) {
+    if (bool* x = robustOf(o)) *x = robust;
+  });
+}
+
+void keepOnly(Method& m, StageKind kind) {
+  std::vector<Stage> kept;
+  for (const Stage& s : m.stages)
+    if (s.kind() == kind) kept.push_back(s);
+  if (kept.empty()) kept.emplace_back(kind);
+  m.stages = kept;
+  m.name = "custom";
+}
+
+void setFinish(Method& m, std::optional<StageKind> kind) {
+  std::vector<Stage>& st = m.stages;
+  if (!kind) {
+    while (st.size() > 1 && finishing(st.back())) st.pop_back();
+  } else if (*kind == StageKind::photometric || *kind == StageKind::zncc) {
+    if (st.size() > 1 && finishing(st.back())) {
+      if (st.back().kind() != *kind) st.back().options = Stage(*kind).options;
+    } else {
+      st.push_back(finishingStage(*kind));
+    }
+  } else {
+    detail::fail("A finishing stage is photometric or zncc, got ", toString(*kind), ".");
+  }
+  m.name = "custom";
+}
+
+void setCoarse(Method& m, double sigma) {
+  if (!(std::isfinite(sigma) && sigma >= 0))
+    detail::fail("The coarse stage's blur sigma must be finite and non-negative (px; 0 removes the stage), got ",
+                 sigma, ".");
+  std::vector<Stage>& st = m.stages;
+  const bool has = st.size() > 1 && st[0].kind() == StageKind::histogram && st[0].preprocessing.blur_sigma > 0;
+  if (sigma == 0) {
+    if (has) st.erase(st.begin());
+  } else if (has) {
+    st[0].preprocessing.blur_sigma = sigma;
+  } else {
+    if (st[0].kind() != StageKind::histogram)
+      detail::fail("A coarse stage prefilters a histogram stage; method ", m.name, " (", m.stageNames(),
+                   ") starts with a ", toString(st[0].kind()), " stage.");
+    Stage coarse = st[0];
+    coarse.preprocessing.blur_sigma = sigma;
+    st.insert(st.begin(), coarse);
+  }
+  m.name = "custom";
+}
+
+void combineFirst(Method& m, const std::vector<StageKind>& kinds) {
+  Stage& first = m.stages.front();
+  CombinedServoOptions c;
+  if (const auto* was = std::get_if<CombinedServoOptions>(&first.options)) c.weighting = was->weighting;
+  for (StageKind k : kinds) {
+    if (k == StageKind::combined) detail::fail("A combined stage cannot contain another combined stage.");
+    // The options of that kind the stage ran, else the kind's defaults.
+    FeatureOptions part = featureOptions(k);
+    std::visit(
+        [&](auto& o) {
+          if (const auto* had = first.find<std::decay_t<decltype(o)>>()) o = *had;
+        },
+        part);
+    c.features.push_back(std::move(part));
+  }
+  first.options = std::move(c);
+  m.name = "custom";
 }
 
 std::unique_ptr<ServoFeature> makeFeature(const Stage& stage, const CameraParameters& camera, int width, int height) {
   stage.validate();
   std::unique_ptr<ServoFeature> f;
-  switch (stage.kind) {
-    case StageKind::histogram:
-      f = std::make_unique<HistogramServoFeature>(stage.histogram, camera, width, height);
-      break;
-    case StageKind::photometric:
-      f = std::make_unique<PhotometricServoFeature>(stage.photometric, camera, width, height);
-      break;
-    case StageKind::zncc:
-      f = std::make_unique<ZnccServoFeature>(stage.zncc, camera, width, height);
-      break;
-    case StageKind::orientation:
-      f = std::make_unique<OrientationServoFeature>(stage.orientation, camera, width, height);
-      break;
-    case StageKind::mutual_information:
-      f = std::make_unique<MutualInformationServoFeature>(stage.mutual_information, camera, width, height);
-      break;
-    case StageKind::colour:
-      f = std::make_unique<ColourServoFeature>(stage.colour, camera, width, height);
-      break;
-    case StageKind::combined: {
-      // The parts see the frame as the stage does: preprocessing wraps the whole.
-      std::vector<std::unique_ptr<ServoFeature>> parts;
-      for (StageKind k : stage.combined.features) {
-        Stage part = stage;
-        part.kind = k;
-        part.preprocessing = {};
-        parts.push_back(makeFeature(part, camera, width, height));
-      }
-      f = std::make_unique<CombinedServoFeature>(std::move(parts), stage.combined.weighting);
-      break;
-    }
+  if (const auto* c = std::get_if<CombinedServoOptions>(&stage.options)) {
+    // The parts see the frame as the stage does: preprocessing wraps the whole.
+    std::vector<std::unique_ptr<ServoFeature>> parts;
+    for (const FeatureOptions& part : c->features)
+      parts.push_back(std::visit([&](const auto& o) { return makeFeature(Stage{o}, camera, width, height); }, part));
+    f = std::make_unique<CombinedServoFeature>(std::move(parts), c->weighting);
+  } else {
+    f = std::visit(
+        [&](const auto& o) -> std::unique_ptr<ServoFeature> {
+          using T = std::decay_t<decltype(o)>;
+          if constexpr (std::is_same_v<T, HistogramServoOptions>)
+            return std::make_unique<HistogramServoFeature>(o, camera, width, height);
+          else if constexpr (std::is_same_v<T, PhotometricServoOptions>)
+            return std::make_unique<PhotometricServoFeature>(o, camera, width, height);
+          else if constexpr (std::is_same_v<T, ZnccServoOptions>)
+            return std::make_unique<ZnccServoFeature>(o, camera, width, height);
+          else if constexpr (std::is_same_v<T, OrientationServoOptions>)
+            return std::make_unique<OrientationServoFeature>(o, camera, width, height);
+          else if constexpr (std::is_same_v<T, MutualInformationServoOptions>)
+            return std::make_unique<MutualInformationServoFeature>(o, camera, width, height);
+          else if constexpr (std::is_same_v<T, ColourServoOptions>)
+            return std::make_unique<ColourServoFeature>(o, camera, width, height);
+          else
+            return nullptr;  // combined, taken above
+        },
+        stage.options);
   }
   if (stage.preprocessing.any())
     f = std::make_unique<PreprocessedServoFeature>(std::move(f), stage.preprocessing, width, height);

@@ -75,30 +75,25 @@ void JsonReader::flag(const char* name, bool& x, const char* yes, const char* no
 
 namespace {
 
-// The options of `kind` from the object r reads into the stage.
-void readKind(fields::JsonReader& r, StageKind kind, Stage& s) {
-  switch (kind) {
-    case StageKind::histogram:
-      fields::histogram(r, s.histogram);
-      break;
-    case StageKind::photometric:
-      fields::photometric(r, s.photometric);
-      break;
-    case StageKind::zncc:
-      fields::zncc(r, s.zncc);
-      break;
-    case StageKind::orientation:
-      fields::orientation(r, s.orientation);
-      break;
-    case StageKind::mutual_information:
-      fields::mutualInformation(r, s.mutual_information);
-      break;
-    case StageKind::colour:
-      fields::colour(r, s.colour);
-      break;
-    case StageKind::combined:
-      break;
-  }
+// The options of a feature from the object r reads.
+void readFeature(fields::JsonReader& r, FeatureOptions& f) {
+  std::visit(
+      [&](auto& o) {
+        using T = std::decay_t<decltype(o)>;
+        if constexpr (std::is_same_v<T, HistogramServoOptions>)
+          fields::histogram(r, o);
+        else if constexpr (std::is_same_v<T, PhotometricServoOptions>)
+          fields::photometric(r, o);
+        else if constexpr (std::is_same_v<T, ZnccServoOptions>)
+          fields::zncc(r, o);
+        else if constexpr (std::is_same_v<T, OrientationServoOptions>)
+          fields::orientation(r, o);
+        else if constexpr (std::is_same_v<T, MutualInformationServoOptions>)
+          fields::mutualInformation(r, o);
+        else
+          fields::colour(r, o);
+      },
+      f);
 }
 
 StageKind kindOf(const nlohmann::json& j, const std::string& what) {
@@ -127,7 +122,8 @@ Stage stageFrom(const nlohmann::json& j, const std::string& place) {
   fields::preprocessing(r, s.preprocessing);
   if (const nlohmann::json* c = r.take("control"); c && !c->is_null()) s.control = controlFrom(*c, what + ", control");
   if (kind == StageKind::combined) {
-    r("weighting", s.combined.weighting);
+    CombinedServoOptions c;
+    r("weighting", c.weighting);
     const nlohmann::json* parts = r.take("features");
     if (!parts || !parts->is_array())
       detail::fail(what, ": \"features\" must list the stacked stages, each as a stage's JSON.");
@@ -139,12 +135,16 @@ Stage stageFrom(const nlohmann::json& j, const std::string& place) {
       // Each part is written as a whole stage: its kind, name, preprocessing
       // and law are the combined stage's.
       for (const char* shared : {"kind", "name", "blur_sigma_px", "normalize", "track_light", "control"}) pr.take(shared);
-      readKind(pr, k, s);
+      FeatureOptions f = featureOptions(k);
+      readFeature(pr, f);
       pr.finish();
-      s.combined.features.push_back(k);
+      c.features.push_back(std::move(f));
     }
+    s.options = std::move(c);
   } else {
-    readKind(r, kind, s);
+    FeatureOptions f = featureOptions(kind);
+    readFeature(r, f);
+    std::visit([&](auto& o) { s.options = std::move(o); }, f);
   }
   r.finish();
   try {

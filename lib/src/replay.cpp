@@ -22,22 +22,17 @@ std::optional<double> angleDeg(const Eigen::VectorXd& a, const Eigen::VectorXd& 
 // weights or a combined stage's weighting enter H and g (docs/replay.md
 // [predicted-change]).
 bool unweighted(const Stage& s) {
-  switch (s.kind) {
-    case StageKind::histogram:
-      return !s.histogram.robust;
-    case StageKind::photometric:
-      return !s.photometric.robust;
-    case StageKind::orientation:
-      return !s.orientation.robust;
-    case StageKind::colour:
-      return !s.colour.robust;
-    case StageKind::zncc:
-    case StageKind::mutual_information:
-      return true;
-    case StageKind::combined:
-      return false;
-  }
-  return false;
+  return std::visit(
+      [](const auto& o) {
+        using T = std::decay_t<decltype(o)>;
+        if constexpr (std::is_same_v<T, CombinedServoOptions>)
+          return false;
+        else if constexpr (std::is_same_v<T, MutualInformationServoOptions>)
+          return true;
+        else
+          return !o.robust;
+      },
+      s.options);
 }
 
 // The normal equations of one stage at one frame, from the probe feature

@@ -49,38 +49,26 @@ nlohmann::json toJson(const ColourServoOptions& o) {
 
 nlohmann::json toJson(const Stage& s) {
   nlohmann::json j;
-  switch (s.kind) {
-    case StageKind::histogram:
-      j = toJson(s.histogram);
-      break;
-    case StageKind::photometric:
-      j = toJson(s.photometric);
-      break;
-    case StageKind::zncc:
-      j = toJson(s.zncc);
-      break;
-    case StageKind::orientation:
-      j = toJson(s.orientation);
-      break;
-    case StageKind::mutual_information:
-      j = toJson(s.mutual_information);
-      break;
-    case StageKind::colour:
-      j = toJson(s.colour);
-      break;
-    case StageKind::combined: {
-      nlohmann::json parts = nlohmann::json::array();
-      for (StageKind k : s.combined.features) {
-        Stage part = s;
-        part.kind = k;
-        part.preprocessing = {};
-        parts.push_back(toJson(part));
-      }
-      j = {{"weighting", toString(s.combined.weighting)}, {"features", parts}};
-      break;
+  if (const auto* c = std::get_if<CombinedServoOptions>(&s.options)) {
+    // Each part as a whole stage of its kind, with the combined stage's law.
+    nlohmann::json parts = nlohmann::json::array();
+    for (const FeatureOptions& f : c->features) {
+      Stage part = std::visit([](const auto& o) { return Stage{o}; }, f);
+      part.control = s.control;
+      parts.push_back(toJson(part));
     }
+    j = {{"weighting", toString(c->weighting)}, {"features", parts}};
+  } else {
+    j = std::visit(
+        [](const auto& o) -> nlohmann::json {
+          if constexpr (std::is_same_v<std::decay_t<decltype(o)>, CombinedServoOptions>)
+            return nullptr;  // taken above
+          else
+            return toJson(o);
+        },
+        s.options);
   }
-  j["kind"] = toString(s.kind);
+  j["kind"] = toString(s.kind());
   j["name"] = s.name();
   j.update(written(s.preprocessing, [](auto& v, const auto& x) { fields::preprocessing(v, x); }));
   if (s.control) j["control"] = toJson(*s.control);

@@ -57,101 +57,39 @@ std::string choices() {
   return join(names<E>(), " | ");
 }
 
-// Whether a stage runs a feature of `kind`: its own kind, or one of a
-// combined stage's features (which read the stage's options of that kind).
-bool runs(const Stage& st, StageKind kind) {
-  if (st.kind == kind) return true;
-  if (st.kind != StageKind::combined) return false;
-  for (StageKind k : st.combined.features)
-    if (k == kind) return true;
-  return false;
+// Applies `f` to the options of kind T of every stage that runs that kind
+// (method.hpp's editFeatures): an option that sets a kind the method does
+// not have is an error, not a silent no-op.
+template <class T>
+void forFeatures(sim::Scenario& s, const char* option, const std::function<void(T&)>& f) {
+  editFeatures<T>(s.method, std::string("Option ") + option, f);
 }
 
-// Applies `f` to every stage that runs a feature of kind `kind`; an option
-// that sets a kind the method does not have is an error, not a silent no-op.
-void forStages(sim::Scenario& s, StageKind kind, const char* option, const std::function<void(Stage&)>& f) {
-  bool any = false;
-  for (Stage& st : s.method.stages)
-    if (runs(st, kind)) {
-      f(st);
-      any = true;
-    }
-  if (!any)
-    detail::fail("Option ", option, " sets the ", toString(kind), " stages; method ", s.method.name, " (",
-                 s.method.stageNames(), ") has none.");
-}
-
-void forHistograms(sim::Scenario& s, const char* option, const std::function<void(HistogramServoOptions&)>& f) {
-  forStages(s, StageKind::histogram, option, [&](Stage& st) { f(st.histogram); });
-}
-
-// The histogram grids of the intensity and the colour stages: the options
-// that shape windows and bins set both.
 void forGrids(sim::Scenario& s, const char* option, const std::function<void(HistogramGridOptions&)>& f) {
-  bool any = false;
-  for (Stage& st : s.method.stages) {
-    if (runs(st, StageKind::histogram)) f(st.histogram.grid);
-    if (runs(st, StageKind::colour)) f(st.colour.grid);
-    any = any || runs(st, StageKind::histogram) || runs(st, StageKind::colour);
-  }
-  if (!any)
-    detail::fail("Option ", option, " sets the histogram and colour stages; method ", s.method.name, " (",
-                 s.method.stageNames(), ") has none.");
+  editGrids(s.method, std::string("Option ") + option, f);
 }
 
 void forMi(sim::Scenario& s, const char* option, const std::function<void(MutualInformationOptions&)>& f) {
-  forStages(s, StageKind::mutual_information, option, [&](Stage& st) { f(st.mutual_information.mi); });
+  forFeatures<MutualInformationServoOptions>(s, option, [&](MutualInformationServoOptions& o) { f(o.mi); });
 }
 
-// --feature K: the method keeps only its stages of kind K (one default stage
-// of that kind if it has none).
-void keepOnly(sim::Scenario& s, StageKind kind) {
-  std::vector<Stage> kept;
-  for (const Stage& st : s.method.stages)
-    if (st.kind == kind) kept.push_back(st);
-  if (kept.empty()) kept.emplace_back(kind);
-  s.method.stages = kept;
-  s.method.name = "custom";
-}
-
-// --finish none | photometric | zncc: the finishing stages (photometric or
-// zncc) after the histogram stages are dropped, or the last one becomes (or a
-// new last one is) a stage of that kind.
+// --finish none | photometric | zncc (method.hpp's setFinish).
 void setFinish(sim::Scenario& s, const std::string& finish) {
-  std::vector<Stage>& st = s.method.stages;
-  auto finishing = [](const Stage& x) { return x.kind == StageKind::photometric || x.kind == StageKind::zncc; };
-  if (finish == "none") {
-    while (st.size() > 1 && finishing(st.back())) st.pop_back();
-  } else if (finish == "photometric" || finish == "zncc") {
-    const StageKind kind = parse<StageKind>(finish);
-    if (st.size() > 1 && finishing(st.back()))
-      st.back().kind = kind;
-    else
-      st.push_back(finishingStage(kind));
-  } else {
+  if (finish == "none")
+    histvs::setFinish(s.method, std::nullopt);
+  else if (finish == "photometric" || finish == "zncc")
+    histvs::setFinish(s.method, parse<StageKind>(finish));
+  else
     detail::fail("Option --finish must be none, photometric or zncc, got '", finish, "'.");
-  }
-  s.method.name = "custom";
 }
 
-// --coarse-sigma S: a first histogram stage on images blurred with sigma S
-// before the unfiltered one (S = 0 removes it).
+// --coarse-sigma S (method.hpp's setCoarse), its errors naming the option.
 void setCoarse(sim::Scenario& s, double sigma) {
-  std::vector<Stage>& st = s.method.stages;
-  const bool has = st.size() > 1 && st[0].kind == StageKind::histogram && st[0].preprocessing.blur_sigma > 0;
-  if (sigma == 0) {
-    if (has) st.erase(st.begin());
-  } else if (has) {
-    st[0].preprocessing.blur_sigma = sigma;
-  } else {
-    if (st[0].kind != StageKind::histogram)
-      detail::fail("Option --coarse-sigma prefilters a histogram stage; method ", s.method.name, " (",
-                   s.method.stageNames(), ") starts with a ", toString(st[0].kind), " stage.");
-    Stage coarse = st[0];
-    coarse.preprocessing.blur_sigma = sigma;
-    st.insert(st.begin(), coarse);
+  try {
+    histvs::setCoarse(s.method, sigma);
+  } catch (const InvalidArgument& e) {
+    detail::fail("Option --coarse-sigma: ", e.what());
   }
-  s.method.name = "custom";
 }
 
 // Registers an option whose value edits the scenario.
@@ -171,14 +109,9 @@ CLI::Option* flag(CLI::App* c, const std::shared_ptr<ServoArgs>& a, const std::s
 // Whether a stage builds its interaction matrix from a depth map (any depth
 // mode but constant), which is what --desired-depth gives.
 bool readsDepthMaps(const Method& m) {
-  for (const Stage& st : m.stages)
-    for (const auto& [kind, mode] : {std::pair{StageKind::histogram, st.histogram.depth},
-                                     {StageKind::photometric, st.photometric.depth}, {StageKind::zncc, st.zncc.depth},
-                                     {StageKind::orientation, st.orientation.depth},
-                                     {StageKind::mutual_information, st.mutual_information.depth},
-                                     {StageKind::colour, st.colour.depth}})
-      if (runs(st, kind) && mode != DepthMode::constant) return true;
-  return false;
+  bool any = false;
+  for (const Stage& st : m.stages) forEachFeature(st, [&](const auto& o) { any = any || o.depth != DepthMode::constant; });
+  return any;
 }
 
 sim::Scenario configure(const ServoArgs& a) {
@@ -337,7 +270,7 @@ int runServoCommand(const ServoArgs& a) {
 void addMethodOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
   using S = sim::Scenario;
   edit<std::string>(c, a, "--feature", "Keep only the stages of this kind: " + choices<StageKind>(),
-                    [](S& s, const std::string& v) { keepOnly(s, parse<StageKind>(v)); });
+                    [](S& s, const std::string& v) { keepOnly(s.method, parse<StageKind>(v)); });
   edit<std::string>(c, a, "--finish", "Finishing stage after the histogram stages: none | photometric | zncc",
                     [](S& s, const std::string& v) { setFinish(s, v); });
   edit<double>(c, a, "--coarse-sigma",
@@ -375,43 +308,40 @@ void addMethodOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
                     "The first stage becomes one stage stacking these kinds (comma-separated, two or more, each "
                     "with that stage's options): e.g. histogram,orientation",
                     [](S& s, const std::string& v) {
-                      Stage& first = s.method.stages.front();
-                      first.combined.features.clear();
+                      std::vector<StageKind> kinds;
                       std::stringstream list(v);
-                      for (std::string k; std::getline(list, k, ',');)
-                        first.combined.features.push_back(parse<StageKind>(k));
-                      first.kind = StageKind::combined;
-                      s.method.name = "custom";
+                      for (std::string k; std::getline(list, k, ',');) kinds.push_back(parse<StageKind>(k));
+                      combineFirst(s.method, kinds);
                     });
   edit<std::string>(c, a, "--weighting",
                     "How a combined stage weighs its features: " + choices<FeatureWeighting>() +
                         " (docs/derivation.md [combined-stage])",
                     [](S& s, const std::string& v) {
                       const FeatureWeighting w = parse<FeatureWeighting>(v);
-                      forStages(s, StageKind::combined, "--weighting", [&](Stage& st) { st.combined.weighting = w; });
+                      forFeatures<CombinedServoOptions>(s, "--weighting", [&](CombinedServoOptions& c) { c.weighting = w; });
                     });
   edit<std::string>(c, a, "--colour-space", "Planes of the colour stages: " + choices<ColourSpace>(),
                     [](S& s, const std::string& v) {
                       const ColourSpace space = parse<ColourSpace>(v);
-                      forStages(s, StageKind::colour, "--colour-space", [&](Stage& st) { st.colour.space = space; });
+                      forFeatures<ColourServoOptions>(s, "--colour-space", [&](ColourServoOptions& c) { c.space = space; });
                     });
   edit<std::string>(c, a, "--law", "Histogram law: rho (the paper) | bins (bin residuals)",
                     [](S& s, const std::string& v) {
                       const HistogramLaw l = parse<HistogramLaw>(v);
-                      forHistograms(s, "--law", [&](HistogramServoOptions& h) { h.law = l; });
+                      forFeatures<HistogramServoOptions>(s, "--law", [&](HistogramServoOptions& h) { h.law = l; });
                     });
   edit<std::string>(c, a, "--zncc-tiles", "ZNCC tiles: G or GXxGY (1..32 each)", [](S& s, const std::string& v) {
     const auto n = parseIntSize("--zncc-tiles", v.find('x') == std::string::npos ? v + "x" + v : v);
-    forStages(s, StageKind::zncc, "--zncc-tiles", [&](Stage& st) { std::tie(st.zncc.tiles_x, st.zncc.tiles_y) = n; });
+    forFeatures<ZnccServoOptions>(s, "--zncc-tiles", [&](ZnccServoOptions& z) { std::tie(z.tiles_x, z.tiles_y) = n; });
   });
   edit<std::string>(
       c, a, "--orientation-grid", "Orientation windows: G or GXxGY (1..16 each)", [](S& s, const std::string& v) {
         const auto n = parseIntSize("--orientation-grid", v.find('x') == std::string::npos ? v + "x" + v : v);
-        forStages(s, StageKind::orientation, "--orientation-grid",
-                  [&](Stage& st) { std::tie(st.orientation.grid_x, st.orientation.grid_y) = n; });
+        forFeatures<OrientationServoOptions>(s, "--orientation-grid",
+                                             [&](OrientationServoOptions& o) { std::tie(o.grid_x, o.grid_y) = n; });
       });
   edit<int>(c, a, "--orientation-bins", "Orientation bins over the circle (4..64)", [](S& s, const int& v) {
-    forStages(s, StageKind::orientation, "--orientation-bins", [&](Stage& st) { st.orientation.bins = v; });
+    forFeatures<OrientationServoOptions>(s, "--orientation-bins", [&](OrientationServoOptions& o) { o.bins = v; });
   });
   edit<int>(c, a, "--mi-bins", "MI bins Nc (2..64; the histograms carry Nc + 2)",
             [](S& s, const int& v) { forMi(s, "--mi-bins", [&](MutualInformationOptions& m) { m.bins = v; }); });
@@ -445,23 +375,15 @@ void addMethodOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
   });
   // The options below set every stage that has them.
   edit<std::string>(c, a, "--gradient", choices<GradientFilter>(), [](S& s, const std::string& v) {
-    const GradientFilter f = parse<GradientFilter>(v);
-    for (Stage& st : s.method.stages)
-      st.histogram.grid.gradient = st.photometric.photometric.gradient = st.zncc.gradient = st.orientation.gradient =
-          st.mutual_information.mi.gradient = st.colour.grid.gradient = f;
+    setGradient(s.method, parse<GradientFilter>(v));
   });
   edit<int>(c, a, "--border", "Pixels left out on each side", [](S& s, const int& v) {
-    for (Stage& st : s.method.stages)
-      st.histogram.grid.border = st.photometric.photometric.border = st.zncc.border = st.orientation.border =
-          st.mutual_information.mi.border = st.colour.grid.border = v;
+    setBorder(s.method, v);
   });
   edit<std::string>(c, a, "--interaction", "current | desired", [](S& s, const std::string& v) {
     if (v != "current" && v != "desired")
       detail::fail("Option --interaction must be current or desired, got '", v, "'.");
-    for (Stage& st : s.method.stages)
-      st.histogram.interaction_at_desired = st.photometric.photometric.interaction_at_desired =
-          st.zncc.interaction_at_desired = st.orientation.interaction_at_desired =
-              st.colour.interaction_at_desired = v == "desired";
+    setInteraction(s.method, v == "desired");
   });
   edit<std::string>(c, a, "--depth",
                     "constant (the paper) | exact (the current view's depth map) | desired (the desired view's map)",
@@ -471,26 +393,14 @@ void addMethodOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
             "and 6 for the desired map with current images; 0: off)",
             [](S& s, const int& v) { setDepthEdgeRadius(s.method, v); });
   edit<int>(c, a, "--threads", "Threads for the feature passes (results identical for any count)",
-            [](S& s, const int& v) {
-              for (Stage& st : s.method.stages)
-                st.histogram.grid.threads = st.photometric.photometric.threads = st.colour.grid.threads = v;
-            });
+            [](S& s, const int& v) { setThreads(s.method, v); });
   edit<std::string>(
-      c, a, "--impl", "Kernels: simd (vectorised) | scalar (the double reference)", [](S& s, const std::string& v) {
-        const Implementation i = parse<Implementation>(v);
-        for (Stage& st : s.method.stages)
-          st.histogram.grid.implementation = st.photometric.photometric.implementation = st.zncc.implementation =
-              st.orientation.implementation = st.mutual_information.mi.implementation =
-                  st.colour.grid.implementation = i;
-      });
+      c, a, "--impl", "Kernels: simd (vectorised) | scalar (the double reference)",
+      [](S& s, const std::string& v) { setImplementation(s.method, parse<Implementation>(v)); });
   flag(c, a, "--robust",
        "Robust weights: histogram windows (bins law), orientation windows, ZNCC tiles and photometric pixels "
        "spoilt by an occluder or a local lighting change lose their say",
-       [](S& s) {
-         for (Stage& st : s.method.stages)
-           st.histogram.robust = st.photometric.robust = st.colour.robust = st.orientation.robust = st.zncc.robust =
-               true;
-       });
+       [](S& s) { setRobust(s.method, true); });
   flag(c, a, "--normalize",
        "Intensity normalisation of both images for every stage (5th/95th percentiles to 32/224): undoes a global "
        "change of exposure",

@@ -28,26 +28,26 @@ std::string refusal(const Method& m, const std::string& place, const std::string
 TEST(MethodOption, SetsTheOptionAtItsPlaceAndNothingElse) {
   const Method m = method("robust-histogram-orientation-zncc");
   const Method e = withOption(m, "stages.2.tiles", "[6, 4]");
-  EXPECT_EQ(e.stages[1].zncc.tiles_x, 6);
-  EXPECT_EQ(e.stages[1].zncc.tiles_y, 4);
+  EXPECT_EQ(e.stages[1].get<ZnccServoOptions>().tiles_x, 6);
+  EXPECT_EQ(e.stages[1].get<ZnccServoOptions>().tiles_y, 4);
   Method expected = m;
-  expected.stages[1].zncc.tiles_x = 6;
-  expected.stages[1].zncc.tiles_y = 4;
+  expected.stages[1].get<ZnccServoOptions>().tiles_x = 6;
+  expected.stages[1].get<ZnccServoOptions>().tiles_y = 4;
   EXPECT_EQ(toJson(e), toJson(expected));
-  EXPECT_EQ(withOption(m, "stages.1.features.2.bins", "10").stages[0].orientation.bins, 10);
-  EXPECT_EQ(withOption(m, "stages.2.gradient", "sobel").stages[1].zncc.gradient, GradientFilter::sobel);
+  EXPECT_EQ(withOption(m, "stages.1.features.2.bins", "10").stages[0].get<OrientationServoOptions>().bins, 10);
+  EXPECT_EQ(withOption(m, "stages.2.gradient", "sobel").stages[1].get<ZnccServoOptions>().gradient, GradientFilter::sobel);
   EXPECT_EQ(withOption(m, "control.lambda", "9").control.lambda, 9.0);
   EXPECT_EQ(withOption(m, "switch.patience", "8").switch_rule.patience, 8);
 }
 
 TEST(MethodOption, AStarReachesEveryStageAndCombinedFeatureThatHasTheOption) {
   const Method e = withOption(method("robust-histogram-orientation-zncc"), "stages.*.robust", "false");
-  EXPECT_FALSE(e.stages[0].histogram.robust);
-  EXPECT_FALSE(e.stages[0].orientation.robust);
-  EXPECT_FALSE(e.stages[1].zncc.robust);
+  EXPECT_FALSE(e.stages[0].get<HistogramServoOptions>().robust);
+  EXPECT_FALSE(e.stages[0].get<OrientationServoOptions>().robust);
+  EXPECT_FALSE(e.stages[1].get<ZnccServoOptions>().robust);
   const Method b = withOption(method("kernel-photometric"), "stages.*.border", "12");
-  EXPECT_EQ(b.stages[0].histogram.grid.border, 12);
-  EXPECT_EQ(b.stages[1].photometric.photometric.border, 12);
+  EXPECT_EQ(b.stages[0].get<HistogramServoOptions>().grid.border, 12);
+  EXPECT_EQ(b.stages[1].get<PhotometricServoOptions>().photometric.border, 12);
 }
 
 TEST(MethodOption, BadPlacesAndValuesAreSentencesNamingThem) {

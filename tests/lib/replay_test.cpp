@@ -72,6 +72,21 @@ TEST(Replay, StepsTheServoFrameByFrameAsALoopOfYourOwnWould) {
   EXPECT_EQ(out.constant_z, 0.8);
 }
 
+TEST(Replay, RobustWeightsLeaveThePredictedChangeOut) {
+  // Weights that move from frame to frame (Tukey's, on windows or tiles)
+  // enter H and g: |e|^2 is then not the cost the normal equations model.
+  const Recording r = approach(kInit, 6);
+  const auto changes = [&](bool robust) {
+    ZnccServoOptions z;
+    z.robust = robust;
+    Method m;
+    m.stages = {Stage{z}};
+    return replay(m, r.view.camera, 320, 240, {}, frameOf(r, 5, true), sourceOf(r, true)).changeCount();
+  };
+  EXPECT_EQ(changes(false), 5);
+  EXPECT_EQ(changes(true), 0);
+}
+
 TEST(Replay, OnARecordedApproachTheCommandsPointToTheGoalAndTheModelPredictsTheError) {
   const Recording r = approach(kInit, 16);
   const ReplayResult out =

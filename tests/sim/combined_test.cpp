@@ -27,10 +27,7 @@ void expectMessage(F&& f, const std::string& needle) {
 }
 
 Stage histogramAndOrientation(FeatureWeighting w) {
-  Stage s{StageKind::combined};
-  s.combined.features = {StageKind::histogram, StageKind::orientation};
-  s.combined.weighting = w;
-  return s;
+  return Stage{CombinedServoOptions{{HistogramServoOptions{}, OrientationServoOptions{}}, w}};
 }
 
 }  // namespace
@@ -85,14 +82,17 @@ TEST(Combined, TheCombinedMethodsConverge) {
 
 TEST(Combined, BadStacksGetASentence) {
   Stage s{StageKind::combined};
-  s.combined.features = {StageKind::histogram};
+  auto& parts = s.get<CombinedServoOptions>().features;
+  parts = {HistogramServoOptions{}};
   expectMessage([&] { s.validate(); }, "two or more features, got 1");
-  s.combined.features = {StageKind::histogram, StageKind::histogram};
+  parts = {HistogramServoOptions{}, HistogramServoOptions{}};
   expectMessage([&] { s.validate(); }, "'histogram' appears twice");
-  s.combined.features = {StageKind::histogram, StageKind::combined};
-  expectMessage([&] { s.validate(); }, "cannot contain another combined stage");
-  s.combined.features = {StageKind::histogram, StageKind::orientation};
-  s.orientation.bins = 2;
+  expectMessage([] { (void)featureOptions(StageKind::combined); }, "cannot contain another combined stage");
+  Method m;
+  expectMessage([&] { combineFirst(m, {StageKind::histogram, StageKind::combined}); },
+                "cannot contain another combined stage");
+  parts = {HistogramServoOptions{}, OrientationServoOptions{}};
+  s.get<OrientationServoOptions>().bins = 2;
   expectMessage([&] { s.validate(); }, "Its orientation feature: Orientation bins must be in 4..64, got 2");
   expectMessage([] { (void)parse<FeatureWeighting>("equal"); }, "desired-trace");
 }

@@ -6,6 +6,9 @@
 // reports, the CLI and the bindings write and read these fields
 // (lib/src/option_fields.hpp). Each validate() throws InvalidArgument
 // naming the first bad field.
+#include <cstddef>
+#include <type_traits>
+#include <variant>
 #include <vector>
 
 #include "histvs/names.hpp"
@@ -15,6 +18,18 @@ namespace histvs {
 
 using kernels::GradientFilter;
 using kernels::JacobianForm;
+
+// The feature a stage runs (method.hpp's Stage); each kind has its options
+// struct below, and StageOptions holds one of them, in this order.
+enum class StageKind : int {
+  histogram,           // the multiple-histogram feature (histogram_servo_feature.hpp)
+  photometric,         // the photometric feature (photometric_servo_feature.hpp)
+  zncc,                // the zero-mean normalised photometric feature per tile (zncc_servo_feature.hpp)
+  orientation,         // gradient-orientation histograms per window (orientation_servo_feature.hpp)
+  mutual_information,  // mutual-information servoing, a peer (mutual_information_servo_feature.hpp)
+  colour,              // colour or chromaticity histograms per window (colour_servo_feature.hpp)
+  combined,            // several of the above stacked in one stage (combined_servo_feature.hpp)
+};
 
 // Which kernels a feature runs: the hand-vectorised ones (the default,
 // dispatched at run time to the best instruction set the CPU has) or the
@@ -298,15 +313,54 @@ enum class FeatureWeighting : int {
   desired_trace,
 };
 
+// The options of one feature, as their kind's struct: the alternatives are
+// in StageKind's order, so a value's index() is its kind.
+using FeatureOptions = std::variant<HistogramServoOptions, PhotometricServoOptions, ZnccServoOptions,
+                                    OrientationServoOptions, MutualInformationServoOptions, ColourServoOptions>;
+
+// The kind of a feature's options.
+inline StageKind kindOf(const FeatureOptions& o) { return static_cast<StageKind>(o.index()); }
+// The default options of a kind; throws InvalidArgument for combined, which is no feature of its own.
+FeatureOptions featureOptions(StageKind kind);
+
 struct CombinedServoOptions {
-  // The stage kinds stacked, each with the stage's options of that kind;
-  // two or more, each once, none of them combined.
-  std::vector<StageKind> features;
+  // The features stacked, each with its own options: two or more, each kind once.
+  std::vector<FeatureOptions> features;
   FeatureWeighting weighting = FeatureWeighting::desired_trace;
 
   // Throws InvalidArgument naming the first bad field.
   void validate() const;
+  // The kinds of the features, in their order.
+  std::vector<StageKind> kinds() const;
 };
+
+// The options of a stage: one feature's, or a combined stage's; in
+// StageKind's order, as FeatureOptions.
+using StageOptions = std::variant<HistogramServoOptions, PhotometricServoOptions, ZnccServoOptions,
+                                  OrientationServoOptions, MutualInformationServoOptions, ColourServoOptions,
+                                  CombinedServoOptions>;
+
+namespace detail {
+// The index of T among a variant's alternatives (their count when absent).
+template <class T, class V>
+struct AlternativeIndex;
+template <class T, class... Ts>
+struct AlternativeIndex<T, std::variant<Ts...>> {
+  static constexpr std::size_t value = [] {
+    std::size_t i = 0;
+    (void)((std::is_same_v<T, Ts> ? false : (++i, true)) && ...);
+    return i;
+  }();
+};
+}  // namespace detail
+
+// The kind whose options struct T is (HistogramServoOptions: histogram, ...).
+template <class T>
+constexpr StageKind kindOf() {
+  constexpr std::size_t i = detail::AlternativeIndex<T, StageOptions>::value;
+  static_assert(i < std::variant_size_v<StageOptions>, "not the options struct of a stage kind");
+  return static_cast<StageKind>(i);
+}
 
 struct Preprocessing {
   double blur_sigma = 0;     // pixels, 0..20; 0: no blur
