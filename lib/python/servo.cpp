@@ -67,6 +67,9 @@ void bindStopRules(py::module_& m) {
                      "Scene lost when the error rose at each of this many iterations (0: never) ...")
       .def_readwrite("lost_rising_ratio", &StopRules::lost_rising_ratio, "... and stands above this times its best.")
       .def_readwrite("oscillation", &StopRules::oscillation, "The OscillationRule.")
+      .def_readwrite("workspace_radius", &StopRules::workspace_radius,
+                     "Metres (0: none): the servo stops ('workspace-limit') rather than send a velocity that takes "
+                     "the camera farther from where it started (docs/derivation.md [workspace-limit]).")
       .def("validate", &StopRules::validate, "Raises ValueError naming the first bad field.")
       .def("to_json", [](const StopRules& r) { return toPython(toJson(r)); }, "Every rule, as a dict.");
   copyable(s);
@@ -83,7 +86,7 @@ void bindStep(py::module_& m) {
           "What the velocity law asked for, before the robot's limits (a new float64 array of 6).")
       .def_readonly("status", &ServoStep::status,
                     "'running', 'stage-switched', 'gain-lowered', or a final one: 'converged', 'stalled', "
-                    "'oscillating', 'scene-lost', 'iteration-limit', 'failed'.")
+                    "'oscillating', 'scene-lost', 'iteration-limit', 'workspace-limit', 'failed'.")
       .def_readonly("message", &ServoStep::message, "A sentence on what happened; empty while running.")
       .def_readonly("feature_error", &ServoStep::feature_error, "The stage's feature error at this frame.")
       .def_readonly("stage", &ServoStep::stage, "The stage that evaluated this frame (0-based).")

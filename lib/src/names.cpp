@@ -110,7 +110,7 @@ struct Table<ServoStatus> {
       {ServoStatus::gain_lowered, "gain-lowered"}, {ServoStatus::converged, "converged"},
       {ServoStatus::stalled, "stalled"},       {ServoStatus::scene_lost, "scene-lost"},
       {ServoStatus::iteration_limit, "iteration-limit"}, {ServoStatus::failed, "failed"},
-      {ServoStatus::oscillating, "oscillating"}};
+      {ServoStatus::oscillating, "oscillating"}, {ServoStatus::workspace_limit, "workspace-limit"}};
 };
 
 template <class E>

@@ -101,6 +101,7 @@ nlohmann::json toJson(const StopRules& r) {
           {"texture_max_range", r.texture.max_range},
           {"lost_rising_iterations", r.lost_rising_iterations},
           {"lost_rising_ratio", r.lost_rising_ratio},
+          {"workspace_radius_m", r.workspace_radius},
           {"oscillation",
            {{"window", r.oscillation.window},
             {"correlation", r.oscillation.correlation},

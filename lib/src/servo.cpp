@@ -42,6 +42,9 @@ void StopRules::validate() const {
   if (!(std::isfinite(lost_rising_ratio) && lost_rising_ratio >= 1))
     detail::fail("lost_rising_ratio must be finite and at least 1, got ", lost_rising_ratio, ".");
   oscillation.validate();
+  if (!(std::isfinite(workspace_radius) && workspace_radius >= 0))
+    detail::fail("workspace_radius must be finite and non-negative (metres; 0: no limit), got ", workspace_radius,
+                 ".");
 }
 
 namespace {
@@ -122,6 +125,8 @@ void Servo::setDesired(const Frame& desired) {
   z_ = desired.constant_z;
   desired_untextured_ = stop_.lost_untextured > 0 ? untexturedFraction(desired.image, stop_.texture) : 0.0;
   best_untextured_ = std::numeric_limits<double>::infinity();
+  displacement_ = Pose::Identity();
+  first_error_ = 0;
   has_desired_ = true;
   iteration_ = 0;
   stage_ = 0;
@@ -287,8 +292,20 @@ ServoStep Servo::step(const Frame& frame) {
   const Vector6d v = robot_.limits.any() ? limitVelocity(requested, sent_.front(), robot_.period_s, robot_.limits)
                                          : requested;
   out.velocity = v;
+  if (it == 0) first_error_ = ne.feature_error;
   if (!v.allFinite()) {
     finish(out, ServoStatus::failed, "The velocity law gave a non-finite velocity.");
+  } else if (stop_.workspace_radius > 0 &&
+             (displacement_ * expSE3(v * robot_.period_s)).translation().norm() > stop_.workspace_radius) {
+    // docs/derivation.md [workspace-limit].
+    finish(out, ServoStatus::workspace_limit,
+           format("The next velocity would take the camera %.3g m from where it started, out of the workspace "
+                  "radius (%.3g m), with the feature error at %.3g of its first value.",
+                  (displacement_ * expSE3(v * robot_.period_s)).translation().norm(), stop_.workspace_radius,
+                  first_error_ > 0 ? ne.feature_error / first_error_ : 1.0) +
+               " Raise StopRules::workspace_radius (--workspace-radius) if the goal is that far, or start closer.");
+  }
+  if (out.finished()) {
     status_ = out.status;
     message_ = out.message;
     return out;
@@ -380,6 +397,7 @@ ServoStep Servo::step(const Frame& frame) {
   }
   std::rotate(sent_.rbegin(), sent_.rbegin() + 1, sent_.rend());
   sent_.front() = out.velocity;
+  if (stop_.workspace_radius > 0) displacement_ = displacement_ * expSE3(out.velocity * robot_.period_s);
   status_ = out.status;
   message_ = out.message;
   return out;

@@ -455,6 +455,10 @@ void addRuleOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
                [](S& s, const double& v) { s.stop.lost_untextured = v; });
   edit<int>(c, a, "--lost-rising", "Scene lost when the feature error rises this many iterations in a row (0: never)",
             [](S& s, const int& v) { s.stop.lost_rising_iterations = v; });
+  edit<double>(c, a, "--workspace-radius",
+               "Metres (0: none): stop, as workspace-limit, rather than send a velocity that takes the camera "
+               "farther from where it started (docs/derivation.md [workspace-limit])",
+               [](S& s, const double& v) { s.stop.workspace_radius = v; });
   edit<int>(c, a, "--oscillation-window",
             "Steps over which an oscillating velocity is recognised (0: never; docs/derivation.md [oscillation-rule])",
             [](S& s, const int& v) { s.stop.oscillation.window = v; });

@@ -291,6 +291,9 @@ void addStudyCommand(CLI::App& root, Run& run) {
                 "A method of your own (a method JSON, a run's summary.json or a --dry-run's output), run under its "
                 "file's stem after --methods; repeat for several. Without --methods only the files run");
   c->add_option("--max-iterations", a->study.max_iterations, "Iteration limit per run")->capture_default_str();
+  c->add_option("--workspace-radius", a->study.workspace_radius_m,
+                "Each run's workspace radius around its start (m; 0: none; histvs servo --help, docs/real-robot.md)")
+      ->capture_default_str();
   c->add_option("--conditions", a->study.conditions, "Comma-separated conditions (below), combinations A+B, or pairs")
       ->delimiter(',')
       ->default_str("nominal");

@@ -92,6 +92,8 @@ void bindOptions(py::module_& m) {
                      "Methods of your own (assign a new list of Method), run after `methods` under their names, "
                      "which no named method may have; with `methods` empty, only they run.")
       .def_readwrite("max_iterations", &sim::CompareOptions::max_iterations, "Iteration limit per run.")
+      .def_readwrite("workspace_radius_m", &sim::CompareOptions::workspace_radius_m,
+                     "Each run's StopRules.workspace_radius, metres (0: none).")
       .def_readwrite("conditions", &sim::CompareOptions::conditions, "Condition names (assign a new list).")
       .def_readwrite("scales", &sim::CompareOptions::scales, "Offset scales (assign a new list).")
       .def_readwrite("offset_frame", &sim::CompareOptions::offset_frame, "'camera' (c*Mc) or 'object' (cMo, as ViSP).")

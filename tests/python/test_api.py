@@ -39,7 +39,7 @@ def test_methods_by_name_are_editable_values():
 def test_enums_are_the_library_spellings():
     sp = histvs.spellings()
     assert sp["status"] == ["running", "stage-switched", "gain-lowered", "converged", "stalled", "scene-lost",
-                            "iteration-limit", "failed", "oscillating"]
+                            "iteration-limit", "failed", "oscillating", "workspace-limit"]
     assert sp["control_law"] == ["gauss-newton", "levenberg-marquardt"]
     o = histvs.HistogramGridOptions()
     for w in sp["window"]:
@@ -89,6 +89,19 @@ def test_a_finished_servo_refuses_to_step_until_set_desired(views):
         servo.step(views["current"], z=0.8)
     servo.set_desired(views["desired"], z=0.8)
     assert servo.step(views["current"], z=0.8).iteration == 0
+
+
+def test_a_workspace_radius_stops_the_servo_before_it_leaves_it(views):
+    stop = histvs.StopRules()
+    stop.workspace_radius = 1e-4  # the first step of any offset leaves it
+    servo = histvs.Servo(stop=stop)
+    servo.set_desired(views["desired"], z=0.8)
+    s = servo.step(views["current"], z=0.8)
+    assert s.status == "workspace-limit" and s.finished and not s.velocity.any()
+    assert "workspace radius (0.0001 m)" in s.message and stop.to_json()["workspace_radius_m"] == 1e-4
+    stop.workspace_radius = -1
+    with pytest.raises(ValueError, match="workspace_radius must be finite and non-negative"):
+        histvs.Servo(stop=stop)
 
 
 def test_poses_round_trip_in_metres_and_radians():

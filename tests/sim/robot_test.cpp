@@ -335,6 +335,70 @@ TEST(ServoLimits, TheServoKeepsItsOutputWithinTheRobotsLimitsAndReportsWhatItAsk
   }
 }
 
+TEST(WorkspaceLimit, TheServoStopsBeforeAVelocityTakesTheCameraOutOfItsRadius) {
+  // The linear loop's goal is 0.55 m from the start; a radius of 0.2 m
+  // stops the run on the sphere's inside, by the servo's own account of the
+  // velocities it sent, which is the camera's here (no delay, no noise).
+  for (const double delay : {0.0, 1.0}) {
+    const Eigen::Vector3d start(0.5, -0.2, 0.1);
+    Eigen::Vector3d x = start;
+    ControlOptions c;
+    c.law = ControlLaw::gauss_newton;
+    StopRules stop;
+    stop.lost_untextured = 0;
+    stop.workspace_radius = 0.2;
+    RobotModel robot;
+    robot.limits = VelocityLimits::visp();
+    robot.delay_frames = delay;
+    std::vector<std::unique_ptr<ServoFeature>> stages;
+    stages.push_back(std::make_unique<LinearFeature>(&x));
+    Servo servo(std::move(stages), c, SwitchRule{}, stop, "linear", robot);
+    cv::Mat image(8, 8, CV_8UC1, cv::Scalar(0));
+    servo.setDesired({greyView(image), {}, 1.0});
+    // The robot applies each velocity `delay` periods after it is sent.
+    std::vector<Vector6d> pending(static_cast<std::size_t>(delay), Vector6d::Zero());
+    ServoStep s;
+    double farthest = 0;
+    for (int k = 0; k < 200 && !s.finished(); ++k) {
+      s = servo.step({greyView(image), {}, 1.0});
+      pending.push_back(s.velocity);
+      x += pending.front().head<3>() * 0.04;
+      pending.erase(pending.begin());
+      farthest = std::max(farthest, (x - start).norm());
+    }
+    for (const Vector6d& v : pending) {
+      x += v.head<3>() * 0.04;
+      farthest = std::max(farthest, (x - start).norm());
+    }
+    EXPECT_EQ(s.status, ServoStatus::workspace_limit) << s.message;
+    EXPECT_NE(s.message.find("out of the workspace radius (0.2 m)"), std::string::npos) << s.message;
+    EXPECT_LE(farthest, 0.2 + 1e-12) << "delay " << delay;
+    EXPECT_GT(farthest, 0.2 - 0.2 * 0.04 - 1e-12) << "delay " << delay;  // within one step of the sphere
+  }
+  StopRules bad;
+  bad.workspace_radius = -0.1;
+  expectMessage([&] { bad.validate(); }, "workspace_radius must be finite and non-negative");
+}
+
+TEST(WorkspaceLimit, ARadiusTheRunStaysInsideChangesNothing) {
+  sim::Scenario s = sim::scenario("paper-6dof");
+  s.robot.robot.limits = VelocityLimits::visp();
+  s.robot.robot.delay_frames = 1;
+  s.robot.servo_delay_frames = 1;
+  const sim::ScenarioRun free = sim::runScenario(s);
+  s.stop.workspace_radius = 1.0;
+  const sim::ScenarioRun bounded = sim::runScenario(s);
+  ASSERT_EQ(free.summary.records.size(), bounded.summary.records.size());
+  for (std::size_t k = 0; k < free.summary.records.size(); ++k)
+    ASSERT_EQ(free.summary.records[k].velocity, bounded.summary.records[k].velocity) << "iteration " << k;
+  EXPECT_EQ(bounded.summary.termination, free.summary.termination);
+  // A radius the run must leave stops it there, short of the goal.
+  s.stop.workspace_radius = 0.05;
+  const sim::ScenarioRun stopped = sim::runScenario(s);
+  EXPECT_EQ(stopped.summary.termination, ServoStatus::workspace_limit) << stopped.summary.message;
+  EXPECT_FALSE(stopped.summary.success);
+}
+
 // The preset's servo from its offset, with the robot set up as given;
 // judged on the true pose.
 sim::ScenarioRun robotRun(const sim::RobotSetup& robot, const std::string& name = "paper-6dof") {

@@ -41,6 +41,7 @@ enum class ServoStatus : int {
   iteration_limit,  // final: max_iterations steps taken
   failed,           // final: the normal equations or the velocity are not finite
   oscillating,      // final: the error stopped improving while the velocity oscillated (docs/derivation.md [oscillation-rule])
+  workspace_limit,  // final: the next velocity would take the camera out of StopRules::workspace_radius (docs/derivation.md [workspace-limit])
 };
 
 // Whether a status ends the servo.
@@ -95,6 +96,13 @@ struct StopRules {
   int lost_rising_iterations = 25;
   double lost_rising_ratio = 2.0;
   OscillationRule oscillation;
+  // workspace limit: the next velocity would take the camera centre
+  // farther than this from where the run started (metres; 0: never), by the
+  // servo's own account of the velocities it has sent; it is not sent. For
+  // a robot program that knows how far from the goal it starts: a run that
+  // fails slides away while its error falls (docs/real-robot.md), and no
+  // rule on the error alone tells it from one that converges.
+  double workspace_radius = 0;
 
   // Throws InvalidArgument naming the first bad field.
   void validate() const;
@@ -187,6 +195,10 @@ class Servo {
   double z_ = 1.0;
   double desired_untextured_ = 0;
   double best_untextured_ = 0;  // the least untextured view since setDesired
+  // Where the velocities sent since setDesired take the camera, in the
+  // frame it started in (docs/derivation.md [workspace-limit]).
+  Pose displacement_ = Pose::Identity();
+  double first_error_ = 0;  // the feature error of the first step
   int iteration_ = 0;
   int stage_ = 0;
   ServoStatus status_ = ServoStatus::running;

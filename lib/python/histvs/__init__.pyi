@@ -538,6 +538,7 @@ class StopRules:
     lost_rising_iterations: int
     lost_rising_ratio: float
     oscillation: OscillationRule
+    workspace_radius: float
     def __init__(self) -> None: ...
     def validate(self) -> None: ...
     def to_json(self) -> dict: ...
@@ -976,6 +977,7 @@ class CompareOptions:
     methods: list[str]
     custom_methods: list[Method]
     max_iterations: int
+    workspace_radius_m: float
     conditions: list[str]
     scales: list[float]
     offset_frame: str

@@ -33,6 +33,9 @@ void CompareOptions::validate() const {
   if (!(std::isfinite(max_rotation_deg) && max_rotation_deg >= 0 && max_rotation_deg < 90))
     detail::fail("--max-rotation must be in [0, 90) degrees, got ", max_rotation_deg, ".");
   if (max_iterations < 1) detail::fail("--max-iterations must be at least 1, got ", max_iterations, ".");
+  if (!(std::isfinite(workspace_radius_m) && workspace_radius_m >= 0))
+    detail::fail("--workspace-radius must be finite and non-negative (metres; 0: no limit), got ",
+                 workspace_radius_m, ".");
   for (const std::string& m : methods)
     if (!colour && needsColour(histvs::method(m)))
       detail::fail("Method ", m, " reads colour planes and the study's camera is grey: add --colour, or leave ", m,
@@ -114,6 +117,7 @@ nlohmann::json toJson(const CompareOptions& o) {
           {"robot", toJson(o.robot)}};
   // Only when there are some, so that the study.json of a study without
   // them is what it always was (a resumed study compares it whole).
+  if (o.workspace_radius_m > 0) j["workspace_radius_m"] = o.workspace_radius_m;
   if (!o.custom_methods.empty()) {
     nlohmann::json custom = nlohmann::json::array();
     for (const Method& m : o.custom_methods) custom.push_back(toJson(m));
@@ -132,6 +136,7 @@ CompareOptions compareOptionsFromJson(const nlohmann::json& j) {
     o.max_translation_m = j.at("max_translation_m");
     o.max_rotation_deg = j.at("max_rotation_deg");
     o.max_iterations = j.at("max_iterations");
+    o.workspace_radius_m = j.value("workspace_radius_m", 0.0);
     o.methods = j.at("methods").get<std::vector<std::string>>();
     o.conditions = j.at("conditions").get<std::vector<std::string>>();
     o.scales = j.at("scales").get<std::vector<double>>();
@@ -203,6 +208,7 @@ std::vector<StudyJob> compareJobs(const CompareOptions& o) {
             applyCondition(s, condition);
             s.init = init;
             s.stop.max_iterations = o.max_iterations;
+            s.stop.workspace_radius = o.workspace_radius_m;
             s.robot = o.robot;
             s.scene.raycast.threads = 1;  // the study's threads are the runs
             return s;

@@ -28,6 +28,8 @@ struct CompareOptions {
   // a resumed study checks the methods, not the files' paths.
   std::vector<Method> custom_methods;
   int max_iterations = 1000;
+  // Each run's StopRules::workspace_radius (metres; 0: no limit).
+  double workspace_radius_m = 0;
   std::vector<std::string> conditions{"nominal"};
   // Each draw is repeated with its offset times each scale: the same
   // directions at several magnitudes.
