@@ -15,6 +15,7 @@ servo; the true pose error is recorded for the figure.
 
 import argparse
 import collections
+import copy
 import pathlib
 
 import matplotlib
@@ -77,6 +78,11 @@ def main():
     reporting = histvs.StopRules()
     reporting.max_iterations = a.max_iterations
     reporting.oscillation.max_reductions = 0
+    # A robot program knows how far from the goal it starts: a workspace
+    # radius of three times that stops a run that fails before it flies
+    # away (docs/real-robot.md, "A workspace radius").
+    bounded = copy.copy(stop)
+    bounded.workspace_radius = 3 * float(np.linalg.norm(np.asarray(s.init)[:3]))
     told = histvs.RobotModel()
     told.period_s = s.loop.dt
     told.delay_frames = a.delay
@@ -89,7 +95,7 @@ def main():
     histvs.edit_laws(deadbeat, paper_gain)
     variants = {
         "told nothing": (histvs.RobotModel(), "kernel-photometric", stop),
-        f"told the delay ({a.delay}) and the limits": (told, "kernel-photometric", stop),
+        f"told the delay ({a.delay}), the limits and a workspace": (told, "kernel-photometric", bounded),
         "lambda dt = 1, told nothing": (histvs.RobotModel(), deadbeat, reporting),
     }
     runs = {}
