@@ -443,48 +443,46 @@ void everyFeature(Method& m, F&& f) {
   for (Stage& s : m.stages) forEachFeature(s, f);
 }
 
-// Each kind's options that live in a nested struct, by reference.
-GradientFilter& gradientOf(HistogramServoOptions& o) { return o.grid.gradient; }
-GradientFilter& gradientOf(PhotometricServoOptions& o) { return o.photometric.gradient; }
-GradientFilter& gradientOf(ZnccServoOptions& o) { return o.gradient; }
-GradientFilter& gradientOf(OrientationServoOptions& o) { return o.gradient; }
-GradientFilter& gradientOf(MutualInformationServoOptions& o) { return o.mi.gradient; }
-GradientFilter& gradientOf(ColourServoOptions& o) { return o.grid.gradient; }
+// Where each kind keeps the fields every feature shares (nullptr: the kind
+// has no such option).
+struct SharedFields {
+  GradientFilter* gradient;
+  int* border;
+  Implementation* implementation;
+  bool* interaction_at_desired;
+  int* threads;
+  bool* robust;
+};
 
-int& borderOf(HistogramServoOptions& o) { return o.grid.border; }
-int& borderOf(PhotometricServoOptions& o) { return o.photometric.border; }
-int& borderOf(ZnccServoOptions& o) { return o.border; }
-int& borderOf(OrientationServoOptions& o) { return o.border; }
-int& borderOf(MutualInformationServoOptions& o) { return o.mi.border; }
-int& borderOf(ColourServoOptions& o) { return o.grid.border; }
+SharedFields shared(HistogramServoOptions& o) {
+  return {&o.grid.gradient, &o.grid.border, &o.grid.implementation, &o.interaction_at_desired, &o.grid.threads,
+          &o.robust};
+}
+SharedFields shared(PhotometricServoOptions& o) {
+  PhotometricOptions& p = o.photometric;
+  return {&p.gradient, &p.border, &p.implementation, &p.interaction_at_desired, &p.threads, &o.robust};
+}
+SharedFields shared(ZnccServoOptions& o) {
+  return {&o.gradient, &o.border, &o.implementation, &o.interaction_at_desired, nullptr, &o.robust};
+}
+SharedFields shared(OrientationServoOptions& o) {
+  return {&o.gradient, &o.border, &o.implementation, &o.interaction_at_desired, nullptr, &o.robust};
+}
+SharedFields shared(MutualInformationServoOptions& o) {
+  return {&o.mi.gradient, &o.mi.border, &o.mi.implementation, nullptr, nullptr, nullptr};
+}
+SharedFields shared(ColourServoOptions& o) {
+  return {&o.grid.gradient, &o.grid.border, &o.grid.implementation, &o.interaction_at_desired, &o.grid.threads,
+          &o.robust};
+}
 
-Implementation& implementationOf(HistogramServoOptions& o) { return o.grid.implementation; }
-Implementation& implementationOf(PhotometricServoOptions& o) { return o.photometric.implementation; }
-Implementation& implementationOf(ZnccServoOptions& o) { return o.implementation; }
-Implementation& implementationOf(OrientationServoOptions& o) { return o.implementation; }
-Implementation& implementationOf(MutualInformationServoOptions& o) { return o.mi.implementation; }
-Implementation& implementationOf(ColourServoOptions& o) { return o.grid.implementation; }
-
-bool* interactionOf(HistogramServoOptions& o) { return &o.interaction_at_desired; }
-bool* interactionOf(PhotometricServoOptions& o) { return &o.photometric.interaction_at_desired; }
-bool* interactionOf(ZnccServoOptions& o) { return &o.interaction_at_desired; }
-bool* interactionOf(OrientationServoOptions& o) { return &o.interaction_at_desired; }
-bool* interactionOf(MutualInformationServoOptions&) { return nullptr; }
-bool* interactionOf(ColourServoOptions& o) { return &o.interaction_at_desired; }
-
-int* threadsOf(HistogramServoOptions& o) { return &o.grid.threads; }
-int* threadsOf(PhotometricServoOptions& o) { return &o.photometric.threads; }
-int* threadsOf(ZnccServoOptions&) { return nullptr; }
-int* threadsOf(OrientationServoOptions&) { return nullptr; }
-int* threadsOf(MutualInformationServoOptions&) { return nullptr; }
-int* threadsOf(ColourServoOptions& o) { return &o.grid.threads; }
-
-bool* robustOf(HistogramServoOptions& o) { return &o.robust; }
-bool* robustOf(PhotometricServoOptions& o) { return &o.robust; }
-bool* robustOf(ZnccServoOptions& o) { return &o.robust; }
-bool* robustOf(OrientationServoOptions& o) { return &o.robust; }
-bool* robustOf(MutualInformationServoOptions&) { return nullptr; }
-bool* robustOf(ColourServoOptions& o) { return &o.robust; }
+// Sets the shared field `field` of every feature that has it.
+template <class T>
+void setShared(Method& m, T* SharedFields::*field, T value) {
+  everyFeature(m, [&](auto& o) {
+    if (T* x = shared(o).*field) *x = value;
+  });
+}
 
 bool finishing(const Stage& s) { return s.kind() == StageKind::photometric || s.kind() == StageKind::zncc; }
 
@@ -498,35 +496,19 @@ void setDepthEdgeRadius(Method& m, int radius) {
   everyFeature(m, [&](auto& o) { o.depth_edges.edge_radius = o.depth_edges.desired_edge_radius = radius; });
 }
 
-void setGradient(Method& m, GradientFilter filter) {
-  everyFeature(m, [&](auto& o) { gradientOf(o) = filter; });
-}
+void setGradient(Method& m, GradientFilter filter) { setShared(m, &SharedFields::gradient, filter); }
 
-void setBorder(Method& m, int border) {
-  everyFeature(m, [&](auto& o) { borderOf(o) = border; });
-}
+void setBorder(Method& m, int border) { setShared(m, &SharedFields::border, border); }
 
 void setImplementation(Method& m, Implementation implementation) {
-  everyFeature(m, [&](auto& o) { implementationOf(o) = implementation; });
+  setShared(m, &SharedFields::implementation, implementation);
 }
 
-void setInteraction(Method& m, bool at_desired) {
-  everyFeature(m, [&](auto& o) {
-    if (bool* x = interactionOf(o)) *x = at_desired;
-  });
-}
+void setInteraction(Method& m, bool at_desired) { setShared(m, &SharedFields::interaction_at_desired, at_desired); }
 
-void setThreads(Method& m, int threads) {
-  everyFeature(m, [&](auto& o) {
-    if (int* x = threadsOf(o)) *x = threads;
-  });
-}
+void setThreads(Method& m, int threads) { setShared(m, &SharedFields::threads, threads); }
 
-void setRobust(Method& m, bool robust) {
-  everyFeature(m, [&](auto& o) {
-    if (bool* x = robustOf(o)) *x = robust;
-  });
-}
+void setRobust(Method& m, bool robust) { setShared(m, &SharedFields::robust, robust); }
 
 void keepOnly(Method& m, StageKind kind) {
   std::vector<Stage> kept;
