@@ -24,9 +24,9 @@ FeatureOptions featureOptions(StageKind kind) {
     case StageKind::colour:
       return ColourServoOptions{};
     case StageKind::combined:
-      break;
+      detail::fail("A combined stage cannot contain another combined stage.");
   }
-  detail::fail("A combined stage cannot contain another combined stage.");
+  detail::fail("No stage kind has the value ", static_cast<int>(kind), ".");
 }
 
 std::vector<StageKind> CombinedServoOptions::kinds() const {
