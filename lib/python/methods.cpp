@@ -20,23 +20,32 @@ py::object optionsObject(V& options, py::handle parent) {
       [&](auto& o) { return py::cast(&o, py::return_value_policy::reference_internal, parent); }, options);
 }
 
-// A feature's options from their Python object, or a kind's defaults from its name.
-FeatureOptions featureFrom(py::handle h) {
-  if (py::isinstance<py::str>(h)) return featureOptions(h.cast<StageKind>());
+// A feature's options from their Python object; none when it is no options struct of a feature.
+std::optional<FeatureOptions> featureObject(py::handle h) {
   if (py::isinstance<HistogramServoOptions>(h)) return h.cast<HistogramServoOptions>();
   if (py::isinstance<PhotometricServoOptions>(h)) return h.cast<PhotometricServoOptions>();
   if (py::isinstance<ZnccServoOptions>(h)) return h.cast<ZnccServoOptions>();
   if (py::isinstance<OrientationServoOptions>(h)) return h.cast<OrientationServoOptions>();
   if (py::isinstance<MutualInformationServoOptions>(h)) return h.cast<MutualInformationServoOptions>();
   if (py::isinstance<ColourServoOptions>(h)) return h.cast<ColourServoOptions>();
+  return std::nullopt;
+}
+
+// A combined stage's part: its options, or a kind's defaults from its name.
+FeatureOptions featureFrom(py::handle h) {
+  if (py::isinstance<py::str>(h)) return featureOptions(h.cast<StageKind>());
+  if (std::optional<FeatureOptions> f = featureObject(h)) return *f;
   throw py::type_error("A combined stage's feature is a kind's name or its options (HistogramServoOptions, ...), got " +
                        py::repr(h).cast<std::string>() + ".");
 }
 
+// A stage's options: any kind's options struct (CombinedServoOptions too).
 StageOptions stageOptionsFrom(py::handle h) {
   if (py::isinstance<CombinedServoOptions>(h)) return h.cast<CombinedServoOptions>();
-  if (py::isinstance<py::str>(h)) return Stage{h.cast<StageKind>()}.options;
-  return std::visit([](auto&& o) -> StageOptions { return std::move(o); }, featureFrom(h));
+  if (std::optional<FeatureOptions> f = featureObject(h))
+    return std::visit([](auto&& o) -> StageOptions { return std::move(o); }, std::move(*f));
+  throw py::type_error("A stage's options are one kind's options (HistogramServoOptions, ..., CombinedServoOptions), "
+                       "got " + py::repr(h).cast<std::string>() + "; Stage(kind) takes a kind's name.");
 }
 
 // stage.<kind>: the stage's options of that kind, its own or a combined
@@ -231,7 +240,7 @@ void bindMethod(py::module_& m) {
   s.def(py::init([](StageKind kind) { return Stage{kind}; }), py::arg("kind") = StageKind::histogram,
         "A stage of a kind ('histogram', 'photometric', 'zncc', 'orientation', 'mutual-information', 'colour', "
         "'combined') with default options.")
-      .def(py::init([](py::handle options) { return Stage{stageOptionsFrom(options)}; }), py::arg("options"),
+      .def(py::init([](const py::object& options) { return Stage{stageOptionsFrom(options)}; }), py::arg("options"),
            "A stage that runs these options (HistogramServoOptions, ..., CombinedServoOptions).")
       .def_property_readonly("kind", &Stage::kind, "The feature kind: histvs.spellings()['stage_kind'].")
       .def_property(

@@ -25,6 +25,8 @@ def test_a_stage_is_the_options_of_its_kind():
     z.options = o
     assert z.kind == "orientation" and z.orientation.bins == 20
     assert histvs.Stage(o).to_json() == z.to_json()
+    with pytest.raises(TypeError, match="A stage's options are one kind's options.*got 5"):
+        z.options = 5
 
 
 def test_a_combined_stages_parts_are_its_own():
