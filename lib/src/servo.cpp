@@ -293,15 +293,16 @@ ServoStep Servo::step(const Frame& frame) {
                                          : requested;
   out.velocity = v;
   if (it == 0) first_error_ = ne.feature_error;
+  // Where this velocity takes the camera (docs/derivation.md [workspace-limit]).
+  const Pose next = stop_.workspace_radius > 0 && v.allFinite() ? displacement_ * expSE3(v * robot_.period_s)
+                                                                 : displacement_;
   if (!v.allFinite()) {
     finish(out, ServoStatus::failed, "The velocity law gave a non-finite velocity.");
-  } else if (stop_.workspace_radius > 0 &&
-             (displacement_ * expSE3(v * robot_.period_s)).translation().norm() > stop_.workspace_radius) {
-    // docs/derivation.md [workspace-limit].
+  } else if (stop_.workspace_radius > 0 && next.translation().norm() > stop_.workspace_radius) {
     finish(out, ServoStatus::workspace_limit,
            format("The next velocity would take the camera %.3g m from where it started, out of the workspace "
                   "radius (%.3g m), with the feature error at %.3g of its first value.",
-                  (displacement_ * expSE3(v * robot_.period_s)).translation().norm(), stop_.workspace_radius,
+                  next.translation().norm(), stop_.workspace_radius,
                   first_error_ > 0 ? ne.feature_error / first_error_ : 1.0) +
                " Raise StopRules::workspace_radius (--workspace-radius) if the goal is that far, or start closer.");
   }
@@ -397,7 +398,8 @@ ServoStep Servo::step(const Frame& frame) {
   }
   std::rotate(sent_.rbegin(), sent_.rbegin() + 1, sent_.rend());
   sent_.front() = out.velocity;
-  if (stop_.workspace_radius > 0) displacement_ = displacement_ * expSE3(out.velocity * robot_.period_s);
+  // A later rule that stopped the servo sent nothing.
+  if (!out.finished()) displacement_ = next;
   status_ = out.status;
   message_ = out.message;
   return out;
