@@ -94,7 +94,7 @@ set(HISTVS_PYTHON_INSTALL_DIR "lib/python3/dist-packages"
 if(TARGET _histvs)
   install(TARGETS _histvs LIBRARY DESTINATION ${HISTVS_PYTHON_INSTALL_DIR}/histvs COMPONENT Python)
   install(FILES ${PROJECT_SOURCE_DIR}/lib/python/histvs/__init__.py
-                ${PROJECT_SOURCE_DIR}/lib/python/histvs/__init__.pyi
+                ${CMAKE_BINARY_DIR}/python/histvs/__init__.pyi
                 ${PROJECT_SOURCE_DIR}/lib/python/histvs/py.typed
           DESTINATION ${HISTVS_PYTHON_INSTALL_DIR}/histvs COMPONENT Python)
 endif()

@@ -23,7 +23,8 @@ pybind11_add_module(_histvs MODULE NO_EXTRAS
 if(NOT HISTVS_BUILD_SIM)
   target_sources(_histvs PRIVATE no_simulator.cpp)
 endif()
-target_include_directories(_histvs PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# fields.hpp binds the options from the library's schema, lib/src/option_fields.hpp.
+target_include_directories(_histvs PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/lib/src)
 target_link_libraries(_histvs PRIVATE histvs_lib nlohmann_json::nlohmann_json)
 target_compile_options(_histvs PRIVATE ${HISTVS_WARNINGS})
 target_compile_definitions(_histvs PRIVATE HISTVS_VERSION="${PROJECT_VERSION}")
@@ -31,7 +32,23 @@ set(HISTVS_PYTHON_PACKAGE_DIR ${CMAKE_BINARY_DIR}/python/histvs)
 set_target_properties(_histvs PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${HISTVS_PYTHON_PACKAGE_DIR})
 
 # The pure-Python side of the package, copied beside the module at build time.
-set(_histvs_python_files histvs/__init__.py histvs/__init__.pyi histvs/py.typed)
+set(_histvs_python_files histvs/__init__.py histvs/py.typed)
 foreach(_f IN LISTS _histvs_python_files)
   configure_file(${_f} ${CMAKE_BINARY_DIR}/python/${_f} COPYONLY)
 endforeach()
+
+# The type stub, written from its template with each options struct's fields
+# from the library's schema (stub_fields.cpp).
+add_executable(histvs_stub stub_fields.cpp)
+target_include_directories(histvs_stub PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
+target_link_libraries(histvs_stub PRIVATE histvs_lib nlohmann_json::nlohmann_json)
+target_compile_options(histvs_stub PRIVATE ${HISTVS_WARNINGS})
+set(HISTVS_PYTHON_STUB ${HISTVS_PYTHON_PACKAGE_DIR}/__init__.pyi)
+add_custom_command(
+  OUTPUT ${HISTVS_PYTHON_STUB}
+  COMMAND histvs_stub ${CMAKE_CURRENT_SOURCE_DIR}/histvs/__init__.pyi.in ${HISTVS_PYTHON_STUB}
+  DEPENDS histvs_stub ${CMAKE_CURRENT_SOURCE_DIR}/histvs/__init__.pyi.in
+  COMMENT "Writing the Python stub from the options' schema"
+  VERBATIM)
+add_custom_target(histvs_python_stub ALL DEPENDS ${HISTVS_PYTHON_STUB})
+add_dependencies(_histvs histvs_python_stub)

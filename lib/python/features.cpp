@@ -6,6 +6,7 @@
 // runs with the GIL released; results come back as new NumPy arrays, so
 // they stay what they were when the object computes again.
 #include "bindings.hpp"
+#include "fields.hpp"
 #include "histvs/matusita.hpp"
 #include "histvs/photometric.hpp"
 #include "histvs/texture_coverage.hpp"
@@ -20,40 +21,16 @@ void bindOptions(py::module_& m) {
   py::class_<HistogramGridOptions> g(m, "HistogramGridOptions",
                                      "The windows, bins and Jacobian form of a histogram grid (histogram_grid.hpp).");
   g.def(py::init<>(), "histvs's defaults: 5 x 5 cos2 windows, 16 bins, kernel-form Jacobian.")
-      .def_readwrite("grid_x", &HistogramGridOptions::grid_x, "Windows along u, 1..16.")
-      .def_readwrite("grid_y", &HistogramGridOptions::grid_y, "Windows along v, 1..16.")
-      .def_readwrite("bins", &HistogramGridOptions::bins, "Histogram bins, 2..256.")
-      .def_readwrite("spline_order", &HistogramGridOptions::spline_order, "B-spline order; 2 (the hat) only.")
-      .def_readwrite("window", &HistogramGridOptions::window, "Window shape: 'cell', 'gaussian' or 'cos2'.")
-      .def_readwrite("gaussian_sigma", &HistogramGridOptions::gaussian_sigma,
-                     "Gaussian window sigma, as a fraction of the cell size.")
-      .def_readwrite("jacobian", &HistogramGridOptions::jacobian,
-                     "dp/dr form: 'kernel' (docs/derivation.md [kernel-form]) or 'spline' (the paper's).")
-      .def_readwrite("gradient", &HistogramGridOptions::gradient,
-                     "Image gradient filter of the spline form: 'central', 'sobel' or 'visp7'.")
-      .def_readwrite("border", &HistogramGridOptions::border, "Pixels left out on each side.")
-      .def_readwrite("sqrt_epsilon", &HistogramGridOptions::sqrt_epsilon,
-                     "Regularisation of the square roots: sqrt(p + eps).")
-      .def_readwrite("min_window_pixels", &HistogramGridOptions::min_window_pixels,
-                     "The fewest pixels a window may hold.")
-      .def_readwrite("threads", &HistogramGridOptions::threads,
-                     "Threads for the per-window pass; results are identical for any count.")
-      .def_readwrite("implementation", &HistogramGridOptions::implementation,
-                     "'simd' (vectorised kernels) or 'scalar' (the double-precision references).")
       .def("validate", &HistogramGridOptions::validate, "Raises ValueError naming the first bad field.")
       .def("effective_border", &HistogramGridOptions::effectiveBorder,
            "The border actually used (at least the gradient filter's reach).");
+  bindFields(g);
   copyable(g);
 
   py::class_<PhotometricOptions> p(m, "PhotometricOptions", "The photometric feature's filter, border and interaction.");
   p.def(py::init<>(), "ViSP's choices: the 7-tap filter, a 10-pixel border, the interaction at the desired image.")
-      .def_readwrite("gradient", &PhotometricOptions::gradient, "Gradient filter: 'central', 'sobel' or 'visp7'.")
-      .def_readwrite("border", &PhotometricOptions::border, "Pixels left out on each side.")
-      .def_readwrite("interaction_at_desired", &PhotometricOptions::interaction_at_desired,
-                     "Take L_I from the desired image's gradient (constant over a run) instead of the current one.")
-      .def_readwrite("threads", &PhotometricOptions::threads, "Threads for the pass; results are identical for any count.")
-      .def_readwrite("implementation", &PhotometricOptions::implementation, "'simd' or 'scalar'.")
       .def("validate", &PhotometricOptions::validate, "Raises ValueError naming the first bad field.");
+  bindFields(p);
   copyable(p);
 }
 

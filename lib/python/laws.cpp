@@ -2,6 +2,7 @@
 // [gauss-newton], [levenberg-marquardt], [mu-schedule], [adaptive-mu]):
 // stateless (velocity) or with the damping state a run needs (VelocityLaw).
 #include "bindings.hpp"
+#include "fields.hpp"
 #include "histvs/report.hpp"
 
 namespace histvs::python {
@@ -9,26 +10,10 @@ namespace histvs::python {
 void bindLaws(py::module_& m) {
   py::class_<ControlOptions> c(m, "ControlOptions", "A velocity law, its gain and its damping schedule.");
   c.def(py::init<>(), "Levenberg-Marquardt, lambda = 7.5 (lambda dt = 0.3 at 25 Hz), mu = 1e-3.")
-      .def_readwrite("law", &ControlOptions::law, "'gauss-newton' or 'levenberg-marquardt'.")
-      .def_readwrite("lambda_", &ControlOptions::lambda,
-                     "Gain, 1/s (docs/derivation.md [delay-stability]: lambda dt = 0.3 holds with 0 to 2 periods of "
-                     "delay). C++: lambda.")
-      .def_readwrite("mu", &ControlOptions::mu, "LM damping; larger is closer to steepest descent.")
-      .def_readwrite("mu_switch_iteration", &ControlOptions::mu_switch_iteration,
-                     "mu becomes mu_final from this iteration on (-1: never), as ViSP's photometric example does.")
-      .def_readwrite("mu_final", &ControlOptions::mu_final, "The damping after mu_switch_iteration.")
-      .def_readwrite("adaptive_mu", &ControlOptions::adaptive_mu,
-                     "Damping that falls while the feature error falls and rises when it rises (mu is its start).")
-      .def_readwrite("mu_min", &ControlOptions::mu_min, "Adaptive damping's floor.")
-      .def_readwrite("mu_max", &ControlOptions::mu_max, "Adaptive damping's ceiling.")
-      .def_readwrite("mu_decrease", &ControlOptions::mu_decrease, "Factor after an iteration whose error fell.")
-      .def_readwrite("mu_increase", &ControlOptions::mu_increase, "Factor after an iteration whose error rose.")
-      .def_readwrite("max_step", &ControlOptions::max_step,
-                     "A period moves the camera by at most max_step Z and turns it by at most max_step rad (0: no "
-                     "bound; docs/derivation.md [step-bound]).")
       .def("validate", &ControlOptions::validate, "Raises ValueError naming the first bad field.")
       .def("to_json", [](const ControlOptions& o) { return toPython(toJson(o)); }, "Every option, as a dict.")
       .def("mu_at", &ControlOptions::muAt, py::arg("iteration"), "The scheduled damping at an iteration.");
+  bindFields(c);
   copyable(c);
 
   m.def(

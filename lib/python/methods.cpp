@@ -5,6 +5,7 @@
 #include <pybind11/stl_bind.h>
 
 #include "bindings.hpp"
+#include "fields.hpp"
 #include "histvs/method_file.hpp"
 #include "histvs/report.hpp"
 
@@ -67,134 +68,69 @@ void bindStageOptions(py::module_& m) {
                                   "How a stage prepares depth maps at occlusion edges and holes (docs/derivation.md "
                                   "[edge-owner-rule], [desired-edge-radius], [depth-holes]).");
   de.def(py::init<>(), "Edge radius 1, desired edge radius 6, edge ratio 1.05, hole radius 8.")
-      .def_readwrite("edge_radius", &DepthEdgeOptions::edge_radius,
-                     "Pixels this close to an occlusion edge take the nearest depth there (0 turns the rule off).")
-      .def_readwrite("desired_edge_radius", &DepthEdgeOptions::desired_edge_radius,
-                     "The same for the desired map used with the current images (the desired mode).")
-      .def_readwrite("edge_ratio", &DepthEdgeOptions::edge_ratio,
-                     "Neighbouring depths farther apart than this factor are an occlusion edge (> 1).")
-      .def_readwrite("hole_radius", &DepthEdgeOptions::hole_radius,
-                     "A hole (depth 0) takes the largest depth within this many pixels.")
       .def("validate", &DepthEdgeOptions::validate, "Raises ValueError naming the first bad field.")
       .def("to_json", [](const DepthEdgeOptions& o) { return toPython(toJson(o)); }, "Every option, as a dict.");
+  bindFields(de);
   copyable(de);
 
   py::class_<HistogramServoOptions> h(m, "HistogramServoOptions",
                                       "A histogram stage: its grid, its law and its depth (docs/derivation.md "
                                       "[l-rho], [bin-residuals]).");
   h.def(py::init<>(), "The kernel-form grid with the bin-residual law at constant depth.")
-      .def_readwrite("grid", &HistogramServoOptions::grid, "The HistogramGridOptions.")
-      .def_readwrite("law", &HistogramServoOptions::law, "'bins' (Gauss-Newton on the bin residuals) or 'rho' (the paper's).")
-      .def_readwrite("interaction_at_desired", &HistogramServoOptions::interaction_at_desired,
-                     "Take the bin-residual Jacobian at the desired image (bins law only).")
-      .def_readwrite("depth", &HistogramServoOptions::depth, "Depth of the interaction: 'constant', 'exact' or 'desired'.")
-      .def_readwrite("depth_edges", &HistogramServoOptions::depth_edges, "The DepthEdgeOptions of the map modes.")
-      .def_readwrite("robust", &HistogramServoOptions::robust,
-                     "Tukey weights on each window's distance (bins law only; docs/derivation.md [robust-windows]).")
       .def("validate", &HistogramServoOptions::validate, "Raises ValueError naming the first bad field.")
       .def("to_json", [](const HistogramServoOptions& o) { return toPython(toJson(o)); }, "Every option, as a dict.");
+  bindFields(h);
   copyable(h);
 
   py::class_<PhotometricServoOptions> p(m, "PhotometricServoOptions", "A photometric stage: its feature and depth.");
   p.def(py::init<>(), "ViSP's photometric feature at constant depth.")
-      .def_readwrite("photometric", &PhotometricServoOptions::photometric, "The PhotometricOptions.")
-      .def_readwrite("depth", &PhotometricServoOptions::depth, "'constant', 'exact' or 'desired'.")
-      .def_readwrite("depth_edges", &PhotometricServoOptions::depth_edges, "The DepthEdgeOptions of the map modes.")
-      .def_readwrite("robust", &PhotometricServoOptions::robust,
-                     "Tukey weights on each pixel's error (docs/derivation.md [robust-pixels]).")
       .def("validate", &PhotometricServoOptions::validate, "Raises ValueError naming the first bad field.")
       .def("to_json", [](const PhotometricServoOptions& o) { return toPython(toJson(o)); }, "Every option, as a dict.");
+  bindFields(p);
   copyable(p);
 
   py::class_<ZnccServoOptions> z(m, "ZnccServoOptions",
                                  "A zero-mean normalised photometric stage per tile (docs/derivation.md [zncc-error]).");
   z.def(py::init<>(), "8 x 6 tiles, the 7-tap filter, a fitted plane removed per tile, constant depth.")
-      .def_readwrite("tiles_x", &ZnccServoOptions::tiles_x, "Tiles along u, 1..32.")
-      .def_readwrite("tiles_y", &ZnccServoOptions::tiles_y, "Tiles along v, 1..32.")
-      .def_readwrite("gradient", &ZnccServoOptions::gradient, "'central', 'sobel' or 'visp7'.")
-      .def_readwrite("border", &ZnccServoOptions::border, "Pixels left out on each side.")
-      .def_readwrite("interaction_at_desired", &ZnccServoOptions::interaction_at_desired,
-                     "L_I from the desired image instead of the current one.")
-      .def_readwrite("min_sigma", &ZnccServoOptions::min_sigma, "Tiles flatter than this (grey levels) are left out.")
-      .def_readwrite("valid_low", &ZnccServoOptions::valid_low, "Pixels darker than this are left out.")
-      .def_readwrite("valid_high", &ZnccServoOptions::valid_high, "Pixels brighter than this are left out.")
-      .def_readwrite("plane", &ZnccServoOptions::plane,
-                     "Remove a fitted plane per tile, not only the mean (docs/derivation.md [zncc-plane]).")
-      .def_readwrite("robust", &ZnccServoOptions::robust,
-                     "Tukey weights on the tiles (docs/derivation.md [robust-tiles]).")
-      .def_readwrite("depth", &ZnccServoOptions::depth, "'constant', 'exact' or 'desired'.")
-      .def_readwrite("depth_edges", &ZnccServoOptions::depth_edges, "The DepthEdgeOptions of the map modes.")
-      .def_readwrite("implementation", &ZnccServoOptions::implementation, "'simd' or 'scalar'.")
       .def("validate", &ZnccServoOptions::validate, "Raises ValueError naming the first bad field.")
       .def("to_json", [](const ZnccServoOptions& o) { return toPython(toJson(o)); }, "Every option, as a dict.");
+  bindFields(z);
   copyable(z);
 
   py::class_<OrientationServoOptions> o(m, "OrientationServoOptions",
                                         "Gradient-orientation histograms per window (docs/derivation.md "
                                         "[orientation-histogram]).");
   o.def(py::init<>(), "5 x 5 cos2 windows, 12 angle bins, the kernel form, Sobel gradients, constant depth.")
-      .def_readwrite("grid_x", &OrientationServoOptions::grid_x, "Windows along u, 1..16.")
-      .def_readwrite("grid_y", &OrientationServoOptions::grid_y, "Windows along v, 1..16.")
-      .def_readwrite("bins", &OrientationServoOptions::bins, "Angle bins over the circle, 4..64.")
-      .def_readwrite("window", &OrientationServoOptions::window, "'cell', 'gaussian' or 'cos2'.")
-      .def_readwrite("jacobian", &OrientationServoOptions::jacobian,
-                     "'kernel' (docs/derivation.md [orientation-kernel-form]) or 'spline'.")
-      .def_readwrite("gradient", &OrientationServoOptions::gradient, "'central', 'sobel' or 'visp7'.")
-      .def_readwrite("border", &OrientationServoOptions::border, "Pixels left out on each side.")
-      .def_readwrite("sqrt_epsilon", &OrientationServoOptions::sqrt_epsilon, "sqrt(h + eps) in the residuals.")
-      .def_readwrite("interaction_at_desired", &OrientationServoOptions::interaction_at_desired,
-                     "The Jacobian at the desired image, constant over the run.")
-      .def_readwrite("depth", &OrientationServoOptions::depth, "'constant', 'exact' or 'desired'.")
-      .def_readwrite("depth_edges", &OrientationServoOptions::depth_edges, "The DepthEdgeOptions of the map modes.")
-      .def_readwrite("robust", &OrientationServoOptions::robust, "Tukey weights on the windows.")
-      .def_readwrite("implementation", &OrientationServoOptions::implementation, "'simd' or 'scalar'.")
       .def("validate", &OrientationServoOptions::validate, "Raises ValueError naming the first bad field.")
       .def("to_json", [](const OrientationServoOptions& x) { return toPython(toJson(x)); }, "Every option, as a dict.");
+  bindFields(o);
   copyable(o);
 
   py::class_<MutualInformationOptions> mio(m, "MutualInformationOptions",
                                            "Mutual information of the current and desired images (Dame & Marchand, "
                                            "docs/peers.md).");
   mio.def(py::init<>(), "8 bins, cubic B-splines, the Hessian at the desired image, one window.")
-      .def_readwrite("bins", &MutualInformationOptions::bins, "Bins over 0..255, 2..64.")
-      .def_readwrite("spline_order", &MutualInformationOptions::spline_order, "3 (quadratic) or 4 (cubic).")
-      .def_readwrite("jacobian", &MutualInformationOptions::jacobian, "'spline' (the paper) or 'kernel'.")
-      .def_readwrite("hessian", &MutualInformationOptions::hessian, "Where the Hessian is taken: 'desired' or 'current'.")
-      .def_readwrite("hessian_form", &MutualInformationOptions::hessian_form, "'paper' or 'exact'.")
-      .def_readwrite("grid_x", &MutualInformationOptions::grid_x, "Windows along u (1: one MI over the image).")
-      .def_readwrite("grid_y", &MutualInformationOptions::grid_y, "Windows along v.")
-      .def_readwrite("window", &MutualInformationOptions::window, "'cell', 'gaussian' or 'cos2'.")
-      .def_readwrite("gradient", &MutualInformationOptions::gradient, "'central', 'sobel' or 'visp7'.")
-      .def_readwrite("border", &MutualInformationOptions::border, "Pixels left out on each side.")
-      .def_readwrite("implementation", &MutualInformationOptions::implementation, "'simd' or 'scalar'.")
       .def("validate", &MutualInformationOptions::validate, "Raises ValueError naming the first bad field.");
+  bindFields(mio);
   copyable(mio);
 
   py::class_<MutualInformationServoOptions> mis(m, "MutualInformationServoOptions",
                                                 "A mutual-information stage: its MI options and its depth.");
   mis.def(py::init<>(), "The default MutualInformationOptions at constant depth.")
-      .def_readwrite("mi", &MutualInformationServoOptions::mi, "The MutualInformationOptions.")
-      .def_readwrite("depth", &MutualInformationServoOptions::depth, "'constant', 'exact' or 'desired'.")
-      .def_readwrite("depth_edges", &MutualInformationServoOptions::depth_edges, "The DepthEdgeOptions of the map modes.")
       .def("validate", &MutualInformationServoOptions::validate, "Raises ValueError naming the first bad field.")
       .def("to_json", [](const MutualInformationServoOptions& x) { return toPython(toJson(x)); },
            "Every option, as a dict.");
+  bindFields(mis);
   copyable(mis);
 
   py::class_<ColourServoOptions> c(m, "ColourServoOptions",
                                    "Colour or chromaticity histograms on the intensity windows (docs/derivation.md "
                                    "[colour-histograms]).");
   c.def(py::init<>(), "rg-chromaticity planes, each on the default grid (5 x 5 cos2 windows, 16 bins, kernel form).")
-      .def_readwrite("space", &ColourServoOptions::space, "'rgb', 'rg-chromaticity' or 'hue-saturation'.")
-      .def_readwrite("grid", &ColourServoOptions::grid, "The HistogramGridOptions of every plane.")
-      .def_readwrite("interaction_at_desired", &ColourServoOptions::interaction_at_desired,
-                     "The Jacobian at the desired image, constant over the run.")
-      .def_readwrite("depth", &ColourServoOptions::depth, "'constant', 'exact' or 'desired'.")
-      .def_readwrite("depth_edges", &ColourServoOptions::depth_edges, "The DepthEdgeOptions of the map modes.")
-      .def_readwrite("robust", &ColourServoOptions::robust, "Tukey weights on every plane's windows.")
       .def("planes", &ColourServoOptions::planes, "3 for rgb, 2 for the chromaticity spaces.")
       .def("validate", &ColourServoOptions::validate, "Raises ValueError naming the first bad field.")
       .def("to_json", [](const ColourServoOptions& x) { return toPython(toJson(x)); }, "Every option, as a dict.");
+  bindFields(c);
   copyable(c);
 
   py::class_<CombinedServoOptions> cb(m, "CombinedServoOptions",
@@ -222,14 +158,9 @@ void bindStageOptions(py::module_& m) {
 
   py::class_<Preprocessing> pre(m, "Preprocessing", "What a stage's images, desired and current, go through first.");
   pre.def(py::init<>(), "None.")
-      .def_readwrite("blur_sigma", &Preprocessing::blur_sigma,
-                     "Gaussian pre-filter, pixels, 0..20; 0: none (docs/derivation.md [gaussian-prefilter]).")
-      .def_readwrite("normalize", &Preprocessing::normalize,
-                     "Intensity normalisation after the blur (docs/derivation.md [intensity-normalisation]).")
-      .def_readwrite("track_light", &Preprocessing::track_light,
-                     "Light tracking before the normalisation, which it needs (docs/derivation.md [light-tracking]).")
       .def("any", &Preprocessing::any, "Whether any preprocessing is on.")
       .def("validate", &Preprocessing::validate, "Raises ValueError naming the bad field.");
+  bindFields(pre);
   copyable(pre);
 }
 
@@ -285,11 +216,9 @@ void bindMethod(py::module_& m) {
                            "When the servo moves to the next stage: |v|/Z and |w| below these for `patience` "
                            "iterations (docs/derivation.md [switch-rule]).");
   r.def(py::init<>(), "0.002 1/s, 0.002 rad/s, 5 iterations.")
-      .def_readwrite("translation", &SwitchRule::translation, "Threshold on |v| / Z, 1/s.")
-      .def_readwrite("rotation", &SwitchRule::rotation, "Threshold on |w|, rad/s.")
-      .def_readwrite("patience", &SwitchRule::patience, "Consecutive iterations below both.")
       .def("validate", &SwitchRule::validate, "Raises ValueError naming the bad field.")
       .def("to_json", [](const SwitchRule& r) { return toPython(toJson(r)); }, "Every option, as a dict.");
+  bindFields(r);
   copyable(r);
 
   py::class_<Method> me(m, "Method", "A servo method as a value: stages, velocity law, switch rule (method.hpp).");
@@ -319,6 +248,17 @@ void bindMethod(py::module_& m) {
           "A copy with one option set by its place in to_json(): 'control.lambda', 'stages.2.bins' (stages counted "
           "from 1), 'stages.*.robust' (every stage that has it); what the CLI's --set does. Raises ValueError naming "
           "the place or the bad value.")
+      .def(
+          "describe_options",
+          [](const Method& x) {
+            py::list out;
+            for (const OptionHelp& o : describeOptions(x))
+              out.append(py::dict(py::arg("place") = o.place, py::arg("value") = toPython(nlohmann::json::parse(o.value)),
+                                  py::arg("help") = o.help));
+            return out;
+          },
+          "Every option of the method as {'place', 'value', 'help'}: its place for with_option (and the CLI's "
+          "--set), its value, and what it does (histvs servo --list-options prints the same).")
       .def("__repr__", [](const Method& x) { return "Method('" + x.name + "': " + x.stageNames() + ")"; });
   copyable(me);
 

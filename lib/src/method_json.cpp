@@ -55,7 +55,7 @@ double JsonReader::number(const char* name, const nlohmann::json& v) const {
   return v.get<double>();
 }
 
-void JsonReader::pair(const char* name, int& a, int& b) {
+void JsonReader::pair(const char* name, const char*, int& a, const char*, const char*, int& b, const char*) {
   const nlohmann::json* v = take(name);
   if (!v) return;
   if (!v->is_array() || v->size() != 2) bad(name, *v, "two whole numbers, [a, b]");
@@ -63,7 +63,7 @@ void JsonReader::pair(const char* name, int& a, int& b) {
   b = static_cast<int>(integer(name, (*v)[1]));
 }
 
-void JsonReader::flag(const char* name, bool& x, const char* yes, const char* no) {
+void JsonReader::flag(const char* name, const char*, bool& x, const char* yes, const char* no, const char*) {
   const nlohmann::json* v = take(name);
   if (!v) return;
   const std::string t = text(name, *v);
@@ -77,23 +77,7 @@ namespace {
 
 // The options of a feature from the object r reads.
 void readFeature(fields::JsonReader& r, FeatureOptions& f) {
-  std::visit(
-      [&](auto& o) {
-        using T = std::decay_t<decltype(o)>;
-        if constexpr (std::is_same_v<T, HistogramServoOptions>)
-          fields::histogram(r, o);
-        else if constexpr (std::is_same_v<T, PhotometricServoOptions>)
-          fields::photometric(r, o);
-        else if constexpr (std::is_same_v<T, ZnccServoOptions>)
-          fields::zncc(r, o);
-        else if constexpr (std::is_same_v<T, OrientationServoOptions>)
-          fields::orientation(r, o);
-        else if constexpr (std::is_same_v<T, MutualInformationServoOptions>)
-          fields::mutualInformation(r, o);
-        else
-          fields::colour(r, o);
-      },
-      f);
+  std::visit([&](auto& o) { fields::of(r, o); }, f);
 }
 
 StageKind kindOf(const nlohmann::json& j, const std::string& what) {
@@ -107,7 +91,7 @@ StageKind kindOf(const nlohmann::json& j, const std::string& what) {
 ControlOptions controlFrom(const nlohmann::json& j, const std::string& what) {
   ControlOptions c;
   fields::JsonReader r(j, what);
-  fields::control(r, c);
+  fields::of(r, c);
   r.finish();
   return c;
 }
@@ -119,7 +103,7 @@ Stage stageFrom(const nlohmann::json& j, const std::string& place) {
   fields::JsonReader r(j, what);
   r.take("kind");
   r.take("name");  // written from the stage's options; nothing to read
-  fields::preprocessing(r, s.preprocessing);
+  fields::of(r, s.preprocessing);
   if (const nlohmann::json* c = r.take("control"); c && !c->is_null()) s.control = controlFrom(*c, what + ", control");
   if (kind == StageKind::combined) {
     CombinedServoOptions c;
@@ -182,7 +166,7 @@ Method methodFromJson(const nlohmann::json& j) {
   if (const nlohmann::json* c = r.take("control")) m.control = controlFrom(*c, "The method's control");
   if (const nlohmann::json* sw = r.take("switch")) {
     fields::JsonReader sr(*sw, "The method's switch");
-    fields::switchRule(sr, m.switch_rule);
+    fields::of(sr, m.switch_rule);
     sr.finish();
   }
   r.finish();

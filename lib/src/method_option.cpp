@@ -7,6 +7,7 @@
 #include "histvs/error.hpp"
 #include "histvs/method_file.hpp"
 #include "histvs/report.hpp"
+#include "option_fields.hpp"
 
 namespace histvs {
 
@@ -95,7 +96,50 @@ const nlohmann::json* at(const nlohmann::json& node, const std::vector<std::stri
   return nullptr;
 }
 
+// The help of one struct's fields, under `prefix`.
+template <class T>
+void describe(std::vector<std::pair<std::string, std::string>>& out, const std::string& prefix, const T& o) {
+  fields::Describer d(prefix);
+  fields::of(d, o);
+  for (auto& e : d.take()) out.push_back(std::move(e));
+}
+
+void describeStage(std::vector<std::pair<std::string, std::string>>& out, const std::string& prefix, const Stage& s) {
+  if (const auto* c = std::get_if<CombinedServoOptions>(&s.options)) {
+    out.emplace_back(prefix + "weighting", "How the stacked features are weighted: 'none', 'residual-count' or "
+                                           "'desired-trace' (docs/derivation.md [combined-stage]).");
+    for (std::size_t k = 0; k < c->features.size(); ++k)
+      std::visit([&](const auto& f) { describe(out, prefix + "features." + std::to_string(k + 1) + ".", f); },
+                 c->features[k]);
+  } else {
+    std::visit(
+        [&](const auto& o) {
+          if constexpr (!std::is_same_v<std::decay_t<decltype(o)>, CombinedServoOptions>) describe(out, prefix, o);
+        },
+        s.options);
+  }
+  describe(out, prefix, s.preprocessing);
+  if (s.control) describe(out, prefix + "control.", *s.control);
+}
+
 }  // namespace
+
+std::vector<OptionHelp> describeOptions(const Method& m) {
+  std::vector<std::pair<std::string, std::string>> help;
+  for (std::size_t i = 0; i < m.stages.size(); ++i)
+    describeStage(help, "stages." + std::to_string(i + 1) + ".", m.stages[i]);
+  describe(help, "control.", m.control);
+  describe(help, "switch.", m.switch_rule);
+  const nlohmann::json j = toJson(m);
+  std::vector<OptionHelp> out;
+  for (auto& [place, text] : help) {
+    // A field toJson leaves out (the adaptive damping's bounds when it is
+    // off; a combined part's own kind and name) has no place to set.
+    const nlohmann::json* v = at(j, split(place), 0);
+    if (v) out.push_back({place, v->dump(), std::move(text)});
+  }
+  return out;
+}
 
 Method withOption(const Method& m, const std::string& path, const std::string& value) {
   if (path.empty()) detail::fail("An option's place must not be empty (e.g. control.lambda or stages.1.bins).");

@@ -1,9 +1,13 @@
 #pragma once
-// Each options struct of a method lists its fields once, in a function
-// template `fields(v, o)` that calls the visitor `v` on every field with its
-// JSON name. JsonWriter turns the calls into a JSON object (report.cpp's
-// toJson), JsonReader reads one back (method_json.cpp's methodFromJson), so
-// the two directions cannot drift apart.
+// The schema of a method's options: each options struct lists its fields
+// once, in Schema<T>::visit(v, o), which calls the visitor `v` on every field
+// with its JSON name, its Python name where it differs, and its help text.
+// JsonWriter turns the calls into a JSON object (report.cpp's toJson),
+// JsonReader reads one back (method_json.cpp's methodFromJson), Describer
+// lists the places and their help (describeOptions, histvs servo
+// --list-options), and the Python module binds each struct's properties and
+// writes their stub from the same calls (lib/python/fields.hpp), so none of
+// them can drift from the others.
 #include <nlohmann/json.hpp>
 #include <string>
 #include <type_traits>
@@ -25,180 +29,282 @@
 
 namespace histvs::fields {
 
-// The visitor's calls, for a field x named n:
-//   v(n, x)                   a number, a bool or an enum (by its spelling)
-//   v.pair(n, a, b)           two ints as [a, b]
-//   v.flag(n, x, yes, no)     a bool spelled as one of two words
-//   v.computed(n, x, shown)   written as `shown` (what the feature uses,
-//                             e.g. the effective border), read into x
-//   v.nested(n, x)            an options struct with fields() of its own
+// The visitor's calls, for a field x with JSON name n and help text h:
+//   v(n, x, h)                  a number, a bool or an enum (by its spelling);
+//                               Python calls it n too
+//   v.renamed(n, p, x, h)       the same, called p in Python (and C++)
+//   v.pair(n, pa, a, ha, pb, b, hb)
+//                               two ints written as [a, b], pa and pb in Python
+//   v.flag(n, p, x, yes, no, h) a bool written as one of two words, p in Python
+//   v.computed(n, x, shown, h)  written as `shown` (what the feature uses,
+//                               e.g. the effective border), read into x
+//   v.nested(n, x, h)           an options struct with a Schema of its own,
+//                               written as an object
+//   v.inlined(n, x, h)          the same, its fields written among these
+//                               (Python keeps it as the property n)
+//   v.shown(n, value)           written only (Python: a method of its own)
+// A visitor that only writes may skip fields by reading() == false.
+template <class T>
+struct Schema;
+
+template <class T, class = void>
+struct HasSchema : std::false_type {};
+template <class T>
+struct HasSchema<T, std::void_t<decltype(Schema<T>::python)>> : std::true_type {};
 
 template <class V, class T>
-void depthEdges(V& v, T& o) {
-  v("edge_radius", o.edge_radius);
-  v("desired_edge_radius", o.desired_edge_radius);
-  v("edge_ratio", o.edge_ratio);
-  v("hole_radius", o.hole_radius);
+void of(V& v, T& o) {
+  Schema<std::remove_const_t<T>>::visit(v, o);
 }
+
+inline constexpr const char* kDepth = "Depth of the interaction: 'constant', 'exact' or 'desired'.";
+inline constexpr const char* kDepthEdges = "The DepthEdgeOptions of the map modes.";
+inline constexpr const char* kGradient = "Gradient filter: 'central', 'sobel' or 'visp7'.";
+inline constexpr const char* kBorder = "Pixels left out on each side.";
+inline constexpr const char* kImplementation = "'simd' (vectorised kernels) or 'scalar' (the double-precision references).";
+inline constexpr const char* kWindow = "Window shape: 'cell', 'gaussian' or 'cos2'.";
+inline constexpr const char* kThreads = "Threads for the pass; results are identical for any count.";
+inline constexpr const char* kAtDesired = "The Jacobian at the desired image, constant over the run.";
+
+template <>
+struct Schema<DepthEdgeOptions> {
+  static constexpr const char* python = "DepthEdgeOptions";
+  template <class V, class T>
+  static void visit(V& v, T& o) {
+    v("edge_radius", o.edge_radius,
+      "Pixels this close to an occlusion edge take the nearest depth there (0 turns the rule off).");
+    v("desired_edge_radius", o.desired_edge_radius,
+      "The same for the desired map used with the current images (the desired mode).");
+    v("edge_ratio", o.edge_ratio, "Neighbouring depths farther apart than this factor are an occlusion edge (> 1).");
+    v("hole_radius", o.hole_radius, "A hole (depth 0) takes the largest depth within this many pixels.");
+  }
+};
 
 // The histogram grid's fields, shared by the intensity and colour stages.
-template <class V, class G>
-void grid(V& v, G& g) {
-  v.pair("grid", g.grid_x, g.grid_y);
-  v("bins", g.bins);
-  v("spline_order", g.spline_order);
-  v("window", g.window);
-  v("gaussian_sigma", g.gaussian_sigma);
-  v("jacobian", g.jacobian);
-  v("gradient", g.gradient);
-  v.computed("border", g.border, g.effectiveBorder());
-  v("sqrt_epsilon", g.sqrt_epsilon);
-  v("min_window_pixels", g.min_window_pixels);
-  v("threads", g.threads);
-  v("implementation", g.implementation);
-}
+template <>
+struct Schema<HistogramGridOptions> {
+  static constexpr const char* python = "HistogramGridOptions";
+  template <class V, class T>
+  static void visit(V& v, T& g) {
+    v.pair("grid", "grid_x", g.grid_x, "Windows along u, 1..16.", "grid_y", g.grid_y, "Windows along v, 1..16.");
+    v("bins", g.bins, "Histogram bins, 2..256.");
+    v("spline_order", g.spline_order, "B-spline order; 2 (the hat) only.");
+    v("window", g.window, kWindow);
+    v("gaussian_sigma", g.gaussian_sigma, "Gaussian window sigma, as a fraction of the cell size.");
+    v("jacobian", g.jacobian, "dp/dr form: 'kernel' (docs/derivation.md [kernel-form]) or 'spline' (the paper's).");
+    v("gradient", g.gradient, "Image gradient filter of the spline form: 'central', 'sobel' or 'visp7'.");
+    v.computed("border", g.border, g.effectiveBorder(), kBorder);
+    v("sqrt_epsilon", g.sqrt_epsilon, "Regularisation of the square roots: sqrt(p + eps).");
+    v("min_window_pixels", g.min_window_pixels, "The fewest pixels a window may hold.");
+    v("threads", g.threads, "Threads for the per-window pass; results are identical for any count.");
+    v("implementation", g.implementation, kImplementation);
+  }
+};
 
-template <class V, class T>
-void histogram(V& v, T& o) {
-  grid(v, o.grid);
-  v("law", o.law);
-  v.flag("interaction", o.interaction_at_desired, "desired", "current");
-  v("depth", o.depth);
-  v.nested("depth_edges", o.depth_edges);
-  v("robust", o.robust);
-}
+template <>
+struct Schema<HistogramServoOptions> {
+  static constexpr const char* python = "HistogramServoOptions";
+  template <class V, class T>
+  static void visit(V& v, T& o) {
+    v.inlined("grid", o.grid, "The HistogramGridOptions.");
+    v("law", o.law, "'bins' (Gauss-Newton on the bin residuals) or 'rho' (the paper's).");
+    v.flag("interaction", "interaction_at_desired", o.interaction_at_desired, "desired", "current",
+           "Take the bin-residual Jacobian at the desired image (bins law only).");
+    v("depth", o.depth, kDepth);
+    v.nested("depth_edges", o.depth_edges, kDepthEdges);
+    v("robust", o.robust, "Tukey weights on each window's distance (bins law only; docs/derivation.md [robust-windows]).");
+  }
+};
 
-template <class V, class T>
-void photometric(V& v, T& o) {
-  v("gradient", o.photometric.gradient);
-  v("border", o.photometric.border);
-  v.flag("interaction", o.photometric.interaction_at_desired, "desired", "current");
-  v("threads", o.photometric.threads);
-  v("implementation", o.photometric.implementation);
-  v("depth", o.depth);
-  v.nested("depth_edges", o.depth_edges);
-  v("robust", o.robust);
-}
+template <>
+struct Schema<PhotometricOptions> {
+  static constexpr const char* python = "PhotometricOptions";
+  template <class V, class T>
+  static void visit(V& v, T& p) {
+    v("gradient", p.gradient, kGradient);
+    v("border", p.border, kBorder);
+    v.flag("interaction", "interaction_at_desired", p.interaction_at_desired, "desired", "current",
+           "Take L_I from the desired image's gradient (constant over a run) instead of the current one.");
+    v("threads", p.threads, kThreads);
+    v("implementation", p.implementation, kImplementation);
+  }
+};
 
-template <class V, class T>
-void zncc(V& v, T& o) {
-  v.pair("tiles", o.tiles_x, o.tiles_y);
-  v("gradient", o.gradient);
-  v("border", o.border);
-  v.flag("interaction", o.interaction_at_desired, "desired", "current");
-  v("min_sigma", o.min_sigma);
-  v.pair("valid", o.valid_low, o.valid_high);
-  v("plane", o.plane);
-  v("robust", o.robust);
-  v("implementation", o.implementation);
-  v("depth", o.depth);
-  v.nested("depth_edges", o.depth_edges);
-}
+template <>
+struct Schema<PhotometricServoOptions> {
+  static constexpr const char* python = "PhotometricServoOptions";
+  template <class V, class T>
+  static void visit(V& v, T& o) {
+    v.inlined("photometric", o.photometric, "The PhotometricOptions.");
+    v("depth", o.depth, kDepth);
+    v.nested("depth_edges", o.depth_edges, kDepthEdges);
+    v("robust", o.robust, "Tukey weights on each pixel's error (docs/derivation.md [robust-pixels]).");
+  }
+};
 
-template <class V, class T>
-void orientation(V& v, T& o) {
-  v.pair("grid", o.grid_x, o.grid_y);
-  v("bins", o.bins);
-  v("window", o.window);
-  v("jacobian", o.jacobian);
-  v("gradient", o.gradient);
-  v.computed("border", o.border, o.effectiveBorder());
-  v("sqrt_epsilon", o.sqrt_epsilon);
-  v.flag("interaction", o.interaction_at_desired, "desired", "current");
-  v("depth", o.depth);
-  v.nested("depth_edges", o.depth_edges);
-  v("robust", o.robust);
-  v("implementation", o.implementation);
-}
+template <>
+struct Schema<ZnccServoOptions> {
+  static constexpr const char* python = "ZnccServoOptions";
+  template <class V, class T>
+  static void visit(V& v, T& o) {
+    v.pair("tiles", "tiles_x", o.tiles_x, "Tiles along u, 1..32.", "tiles_y", o.tiles_y, "Tiles along v, 1..32.");
+    v("gradient", o.gradient, kGradient);
+    v("border", o.border, kBorder);
+    v.flag("interaction", "interaction_at_desired", o.interaction_at_desired, "desired", "current",
+           "L_I from the desired image instead of the current one.");
+    v("min_sigma", o.min_sigma, "Tiles flatter than this (grey levels) are left out.");
+    v.pair("valid", "valid_low", o.valid_low, "Pixels darker than this are left out.", "valid_high", o.valid_high,
+           "Pixels brighter than this are left out.");
+    v("plane", o.plane, "Remove a fitted plane per tile, not only the mean (docs/derivation.md [zncc-plane]).");
+    v("robust", o.robust, "Tukey weights on the tiles (docs/derivation.md [robust-tiles]).");
+    v("implementation", o.implementation, kImplementation);
+    v("depth", o.depth, kDepth);
+    v.nested("depth_edges", o.depth_edges, kDepthEdges);
+  }
+};
 
-template <class V, class T>
-void mutualInformation(V& v, T& o) {
-  v("bins", o.mi.bins);
-  v("spline_order", o.mi.spline_order);
-  v("jacobian", o.mi.jacobian);
-  v("hessian", o.mi.hessian);
-  v("hessian_form", o.mi.hessian_form);
-  v.pair("grid", o.mi.grid_x, o.mi.grid_y);
-  v("window", o.mi.window);
-  v("gradient", o.mi.gradient);
-  v.computed("border", o.mi.border, o.mi.effectiveBorder());
-  v("implementation", o.mi.implementation);
-  v("depth", o.depth);
-  v.nested("depth_edges", o.depth_edges);
-}
+template <>
+struct Schema<OrientationServoOptions> {
+  static constexpr const char* python = "OrientationServoOptions";
+  template <class V, class T>
+  static void visit(V& v, T& o) {
+    v.pair("grid", "grid_x", o.grid_x, "Windows along u, 1..16.", "grid_y", o.grid_y, "Windows along v, 1..16.");
+    v("bins", o.bins, "Angle bins over the circle, 4..64.");
+    v("window", o.window, kWindow);
+    v("jacobian", o.jacobian, "'kernel' (docs/derivation.md [orientation-kernel-form]) or 'spline'.");
+    v("gradient", o.gradient, kGradient);
+    v.computed("border", o.border, o.effectiveBorder(), kBorder);
+    v("sqrt_epsilon", o.sqrt_epsilon, "sqrt(h + eps) in the residuals.");
+    v.flag("interaction", "interaction_at_desired", o.interaction_at_desired, "desired", "current", kAtDesired);
+    v("depth", o.depth, kDepth);
+    v.nested("depth_edges", o.depth_edges, kDepthEdges);
+    v("robust", o.robust, "Tukey weights on the windows.");
+    v("implementation", o.implementation, kImplementation);
+  }
+};
+
+template <>
+struct Schema<MutualInformationOptions> {
+  static constexpr const char* python = "MutualInformationOptions";
+  template <class V, class T>
+  static void visit(V& v, T& o) {
+    v("bins", o.bins, "Bins over 0..255, 2..64.");
+    v("spline_order", o.spline_order, "3 (quadratic) or 4 (cubic).");
+    v("jacobian", o.jacobian, "'spline' (the paper) or 'kernel'.");
+    v("hessian", o.hessian, "Where the Hessian is taken: 'desired' or 'current'.");
+    v("hessian_form", o.hessian_form, "'paper' or 'exact'.");
+    v.pair("grid", "grid_x", o.grid_x, "Windows along u (1: one MI over the image).", "grid_y", o.grid_y,
+           "Windows along v.");
+    v("window", o.window, kWindow);
+    v("gradient", o.gradient, kGradient);
+    v.computed("border", o.border, o.effectiveBorder(), kBorder);
+    v("implementation", o.implementation, kImplementation);
+  }
+};
+
+template <>
+struct Schema<MutualInformationServoOptions> {
+  static constexpr const char* python = "MutualInformationServoOptions";
+  template <class V, class T>
+  static void visit(V& v, T& o) {
+    v.inlined("mi", o.mi, "The MutualInformationOptions.");
+    v("depth", o.depth, kDepth);
+    v.nested("depth_edges", o.depth_edges, kDepthEdges);
+  }
+};
 
 // The grid's options as the intensity stage spells them (the law is always
 // bins), the colour space, and the planes it gives (written only).
-template <class V, class T>
-void colour(V& v, T& o) {
-  grid(v, o.grid);
-  v.flag("interaction", o.interaction_at_desired, "desired", "current");
-  v("depth", o.depth);
-  v.nested("depth_edges", o.depth_edges);
-  v("robust", o.robust);
-  v("space", o.space);
-  v.shown("planes", o.planes());
-}
+template <>
+struct Schema<ColourServoOptions> {
+  static constexpr const char* python = "ColourServoOptions";
+  template <class V, class T>
+  static void visit(V& v, T& o) {
+    v.inlined("grid", o.grid, "The HistogramGridOptions of every plane.");
+    v.flag("interaction", "interaction_at_desired", o.interaction_at_desired, "desired", "current", kAtDesired);
+    v("depth", o.depth, kDepth);
+    v.nested("depth_edges", o.depth_edges, kDepthEdges);
+    v("robust", o.robust, "Tukey weights on every plane's windows.");
+    v("space", o.space, "'rgb', 'rg-chromaticity' or 'hue-saturation'.");
+    v.shown("planes", o.planes());
+  }
+};
 
 // A stage's preprocessing, written beside its kind's options.
-template <class V, class T>
-void preprocessing(V& v, T& p) {
-  v("blur_sigma_px", p.blur_sigma);
-  v("normalize", p.normalize);
-  v("track_light", p.track_light);
-}
+template <>
+struct Schema<Preprocessing> {
+  static constexpr const char* python = "Preprocessing";
+  template <class V, class T>
+  static void visit(V& v, T& p) {
+    v.renamed("blur_sigma_px", "blur_sigma", p.blur_sigma,
+              "Gaussian pre-filter, pixels, 0..20; 0: none (docs/derivation.md [gaussian-prefilter]).");
+    v("normalize", p.normalize, "Intensity normalisation after the blur (docs/derivation.md [intensity-normalisation]).");
+    v("track_light", p.track_light,
+      "Light tracking before the normalisation, which it needs (docs/derivation.md [light-tracking]).");
+  }
+};
 
 // The adaptive damping's bounds and factors are written when it is on.
-template <class V, class T>
-void control(V& v, T& o) {
-  v("law", o.law);
-  v("lambda", o.lambda);
-  v("mu", o.mu);
-  v("mu_switch_iteration", o.mu_switch_iteration);
-  v("mu_final", o.mu_final);
-  v("adaptive_mu", o.adaptive_mu);
-  v("max_step", o.max_step);
-  if (v.reading() || o.adaptive_mu) {
-    v("mu_min", o.mu_min);
-    v("mu_max", o.mu_max);
-    v("mu_decrease", o.mu_decrease);
-    v("mu_increase", o.mu_increase);
+template <>
+struct Schema<ControlOptions> {
+  static constexpr const char* python = "ControlOptions";
+  template <class V, class T>
+  static void visit(V& v, T& o) {
+    v("law", o.law, "'gauss-newton' or 'levenberg-marquardt'.");
+    v.renamed("lambda", "lambda_", o.lambda,
+              "Gain, 1/s (docs/derivation.md [delay-stability]: lambda dt = 0.3 holds with 0 to 2 periods of delay); "
+              "lambda_ in Python.");
+    v("mu", o.mu, "LM damping; larger is closer to steepest descent.");
+    v("mu_switch_iteration", o.mu_switch_iteration,
+      "mu becomes mu_final from this iteration on (-1: never), as ViSP's photometric example does.");
+    v("mu_final", o.mu_final, "The damping after mu_switch_iteration.");
+    v("adaptive_mu", o.adaptive_mu,
+      "Damping that falls while the feature error falls and rises when it rises (mu is its start).");
+    v("max_step", o.max_step,
+      "A period moves the camera by at most max_step Z and turns it by at most max_step rad (0: no bound; "
+      "docs/derivation.md [step-bound]).");
+    if (v.reading() || o.adaptive_mu) {
+      v("mu_min", o.mu_min, "Adaptive damping's floor.");
+      v("mu_max", o.mu_max, "Adaptive damping's ceiling.");
+      v("mu_decrease", o.mu_decrease, "Factor after an iteration whose error fell.");
+      v("mu_increase", o.mu_increase, "Factor after an iteration whose error rose.");
+    }
   }
-}
+};
 
-template <class V, class T>
-void switchRule(V& v, T& r) {
-  v("translation_over_z", r.translation);
-  v("rotation", r.rotation);
-  v("patience", r.patience);
-  v.shown("or", std::string("a stopping rule fires before the last stage"));
-}
-
-// The nested structs' field lists, by type.
-template <class V>
-void of(V& v, const DepthEdgeOptions& o) {
-  depthEdges(v, o);
-}
-template <class V>
-void of(V& v, DepthEdgeOptions& o) {
-  depthEdges(v, o);
-}
+template <>
+struct Schema<SwitchRule> {
+  static constexpr const char* python = "SwitchRule";
+  template <class V, class T>
+  static void visit(V& v, T& r) {
+    v.renamed("translation_over_z", "translation", r.translation, "Threshold on |v| / Z, 1/s.");
+    v("rotation", r.rotation, "Threshold on |w|, rad/s.");
+    v("patience", r.patience, "Consecutive iterations below both.");
+    v.shown("or", std::string("a stopping rule fires before the last stage"));
+  }
+};
 
 // Builds a JSON object from the fields.
 class JsonWriter {
  public:
   static constexpr bool reading() { return false; }
   template <class T>
-  void operator()(const char* name, const T& x) {
+  void operator()(const char* name, const T& x, const char*) {
     if constexpr (std::is_enum_v<T>)
       j_[name] = toString(x);
     else
       j_[name] = x;
   }
-  void pair(const char* name, int a, int b) { j_[name] = {a, b}; }
-  void flag(const char* name, bool x, const char* yes, const char* no) { j_[name] = x ? yes : no; }
   template <class T>
-  void computed(const char* name, const T&, const T& shown) {
+  void renamed(const char* name, const char*, const T& x, const char* help) {
+    (*this)(name, x, help);
+  }
+  void pair(const char* name, const char*, int a, const char*, const char*, int b, const char*) { j_[name] = {a, b}; }
+  void flag(const char* name, const char*, bool x, const char* yes, const char* no, const char*) {
+    j_[name] = x ? yes : no;
+  }
+  template <class T>
+  void computed(const char* name, const T&, const T& shown, const char*) {
     j_[name] = shown;
   }
   template <class T>
@@ -206,10 +312,14 @@ class JsonWriter {
     j_[name] = x;
   }
   template <class T>
-  void nested(const char* name, const T& x) {
+  void nested(const char* name, const T& x, const char*) {
     JsonWriter w;
     of(w, x);
     j_[name] = w.take();
+  }
+  template <class T>
+  void inlined(const char*, const T& x, const char*) {
+    of(*this, x);
   }
   nlohmann::json take() { return std::move(j_); }
 
@@ -226,7 +336,7 @@ class JsonReader {
   static constexpr bool reading() { return true; }
 
   template <class T>
-  void operator()(const char* name, T& x) {
+  void operator()(const char* name, T& x, const char* = nullptr) {
     const nlohmann::json* v = take(name);
     if (!v) return;
     if constexpr (std::is_enum_v<T>) {
@@ -240,10 +350,14 @@ class JsonReader {
       x = number(name, *v);
     }
   }
-  void pair(const char* name, int& a, int& b);
-  void flag(const char* name, bool& x, const char* yes, const char* no);
   template <class T>
-  void computed(const char* name, T& x, const T&) {
+  void renamed(const char* name, const char*, T& x, const char*) {
+    (*this)(name, x);
+  }
+  void pair(const char* name, const char*, int& a, const char*, const char*, int& b, const char*);
+  void flag(const char* name, const char*, bool& x, const char* yes, const char* no, const char*);
+  template <class T>
+  void computed(const char* name, T& x, const T&, const char*) {
     (*this)(name, x);
   }
   template <class T>
@@ -251,12 +365,16 @@ class JsonReader {
     take(name);
   }
   template <class T>
-  void nested(const char* name, T& x) {
+  void nested(const char* name, T& x, const char*) {
     const nlohmann::json* v = take(name);
     if (!v) return;
     JsonReader r(*v, what_ + ", " + name);
     of(r, x);
     r.finish();
+  }
+  template <class T>
+  void inlined(const char*, T& x, const char*) {
+    of(*this, x);
   }
   // Throws naming the first key no field took.
   void finish() const;
@@ -273,6 +391,50 @@ class JsonReader {
   const nlohmann::json& j_;
   std::string what_;
   std::vector<std::string> taken_;
+};
+
+// The help of every field under its JSON name, nested objects as
+// "name.field", for describeOptions.
+class Describer {
+ public:
+  explicit Describer(std::string prefix = "") : prefix_(std::move(prefix)) {}
+  static constexpr bool reading() { return true; }
+  template <class T>
+  void operator()(const char* name, const T&, const char* help) {
+    add(name, help);
+  }
+  template <class T>
+  void renamed(const char* name, const char*, const T&, const char* help) {
+    add(name, help);
+  }
+  void pair(const char* name, const char* a, int, const char* ha, const char* b, int, const char* hb) {
+    add(name, std::string("[") + a + ", " + b + "]: " + ha + " " + hb);
+  }
+  void flag(const char* name, const char*, bool, const char* yes, const char* no, const char* help) {
+    add(name, std::string("'") + yes + "' or '" + no + "': " + help);
+  }
+  template <class T>
+  void computed(const char* name, const T&, const T&, const char* help) {
+    add(name, help);
+  }
+  template <class T>
+  void shown(const char*, const T&) {}
+  template <class T>
+  void nested(const char* name, const T& x, const char*) {
+    Describer d(prefix_ + name + ".");
+    of(d, x);
+    for (auto& e : d.take()) help_.push_back(std::move(e));
+  }
+  template <class T>
+  void inlined(const char*, const T& x, const char*) {
+    of(*this, x);
+  }
+  std::vector<std::pair<std::string, std::string>> take() { return std::move(help_); }
+
+ private:
+  void add(const char* name, std::string help) { help_.emplace_back(prefix_ + name, std::move(help)); }
+  std::string prefix_;
+  std::vector<std::pair<std::string, std::string>> help_;
 };
 
 }  // namespace histvs::fields

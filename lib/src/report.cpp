@@ -10,41 +10,41 @@ namespace histvs {
 namespace {
 
 // One struct's fields (option_fields.hpp) as a JSON object.
-template <class T, class List>
-nlohmann::json written(const T& o, List list) {
+template <class T>
+nlohmann::json written(const T& o) {
   fields::JsonWriter w;
-  list(w, o);
+  fields::of(w, o);
   return w.take();
 }
 
 }  // namespace
 
 nlohmann::json toJson(const DepthEdgeOptions& o) {
-  return written(o, [](auto& v, const auto& x) { fields::depthEdges(v, x); });
+  return written(o);
 }
 
 nlohmann::json toJson(const HistogramServoOptions& o) {
-  return written(o, [](auto& v, const auto& x) { fields::histogram(v, x); });
+  return written(o);
 }
 
 nlohmann::json toJson(const PhotometricServoOptions& o) {
-  return written(o, [](auto& v, const auto& x) { fields::photometric(v, x); });
+  return written(o);
 }
 
 nlohmann::json toJson(const ZnccServoOptions& o) {
-  return written(o, [](auto& v, const auto& x) { fields::zncc(v, x); });
+  return written(o);
 }
 
 nlohmann::json toJson(const OrientationServoOptions& o) {
-  return written(o, [](auto& v, const auto& x) { fields::orientation(v, x); });
+  return written(o);
 }
 
 nlohmann::json toJson(const MutualInformationServoOptions& o) {
-  return written(o, [](auto& v, const auto& x) { fields::mutualInformation(v, x); });
+  return written(o);
 }
 
 nlohmann::json toJson(const ColourServoOptions& o) {
-  return written(o, [](auto& v, const auto& x) { fields::colour(v, x); });
+  return written(o);
 }
 
 nlohmann::json toJson(const Stage& s) {
@@ -70,17 +70,17 @@ nlohmann::json toJson(const Stage& s) {
   }
   j["kind"] = toString(s.kind());
   j["name"] = s.name();
-  j.update(written(s.preprocessing, [](auto& v, const auto& x) { fields::preprocessing(v, x); }));
+  j.update(written(s.preprocessing));
   if (s.control) j["control"] = toJson(*s.control);
   return j;
 }
 
 nlohmann::json toJson(const ControlOptions& o) {
-  return written(o, [](auto& v, const auto& x) { fields::control(v, x); });
+  return written(o);
 }
 
 nlohmann::json toJson(const SwitchRule& r) {
-  return written(r, [](auto& v, const auto& x) { fields::switchRule(v, x); });
+  return written(r);
 }
 
 nlohmann::json toJson(const Method& m) {

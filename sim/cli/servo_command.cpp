@@ -3,6 +3,7 @@
 // the command line, writing its report.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -14,6 +15,7 @@
 #include "commands.hpp"
 #include "difference_image.hpp"
 #include "histvs/error.hpp"
+#include "histvs/method_file.hpp"
 #include "histvs/report.hpp"
 #include "histvs_sim/files/atomic_file.hpp"
 #include "histvs/io/depth_map_file.hpp"
@@ -44,6 +46,7 @@ struct ServoArgs {
   bool depth_scale_given = false;
   bool quiet = false;
   bool dry_run = false;
+  bool list_options = false;
   std::shared_ptr<RobotArgs> robot = std::make_shared<RobotArgs>();
   // One per option given, in the order the options are defined below (the
   // order CLI11 runs their callbacks in), applied after the preset and
@@ -218,6 +221,16 @@ int runServoCommand(const ServoArgs& a) {
   const sim::Scenario s = configure(a);
   // Before the run, so that a dry run keeps the method it validated.
   if (!a.save_method.empty()) sim::writeMethodFile(a.save_method, s.method);
+  if (a.list_options) {
+    // Each option's place for --set, its value and the schema's help.
+    const std::vector<OptionHelp> options = describeOptions(s.method);
+    std::size_t place = 0, value = 0;
+    for (const OptionHelp& o : options) place = std::max(place, o.place.size()), value = std::max(value, o.value.size());
+    for (const OptionHelp& o : options)
+      std::printf("%-*s  %-*s  %s\n", static_cast<int>(place), o.place.c_str(), static_cast<int>(value),
+                  o.value.c_str(), o.help.c_str());
+    return 0;
+  }
   if (a.dry_run) {
     // Checks the folder and sets up what the run would (scene, plant, servo
     // and its desired view) without moving: it refuses what the run
@@ -635,6 +648,10 @@ void addServoCommand(CLI::App& root, Run& run) {
   addRobotOptions(c, args->robot);
   c->add_flag("--quiet", args->quiet, "No progress line");
   c->add_flag("--dry-run", args->dry_run, "Validate the options, print the resolved set-up as JSON, do not run");
+  c->add_flag("--list-options", args->list_options,
+              "Print every option of the method, with the edits above applied: its place for --set, its value and "
+              "what it does; do not run")
+      ->excludes("--dry-run");
   c->add_option("--save-method", args->save_method,
                 "Write the method, with every option above applied, to this file (JSON, or YAML for .yaml and .yml) "
                 "before the run, for --method-file to read back (docs/usage.md)");

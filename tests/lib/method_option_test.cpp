@@ -4,7 +4,9 @@
 // is a sentence naming it.
 #include <gtest/gtest.h>
 
+#include <set>
 #include <string>
+#include <vector>
 
 #include "histvs/error.hpp"
 #include "histvs/method_file.hpp"
@@ -67,4 +69,71 @@ TEST(MethodOption, BadPlacesAndValuesAreSentencesNamingThem) {
   EXPECT_NE(refusal(method("robust-histogram-orientation-zncc"), "stages.1.features.1.normalize", "true")
                 .find("cannot be set itself"),
             std::string::npos);
+}
+
+namespace {
+
+// The value at a place of a method's JSON.
+const nlohmann::json& at(const nlohmann::json& j, const std::string& place) {
+  const nlohmann::json* node = &j;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t dot = place.find('.', start);
+    const std::string part = place.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    node = node->is_array() ? &(*node)[std::stoul(part) - 1] : &(*node)[part];
+    if (dot == std::string::npos) return *node;
+    start = dot + 1;
+  }
+}
+
+// Every leaf of the JSON under `node`, as its place ("stages.1.bins"); a
+// pair ([7, 5]) is one leaf.
+void leaves(const nlohmann::json& node, const std::string& place, std::vector<std::string>& out) {
+  if (node.is_object()) {
+    for (const auto& [k, v] : node.items()) leaves(v, place.empty() ? k : place + "." + k, out);
+  } else if (node.is_array() && !node.empty() && node.front().is_object()) {
+    for (std::size_t i = 0; i < node.size(); ++i) leaves(node[i], place + "." + std::to_string(i + 1), out);
+  } else {
+    out.push_back(place);
+  }
+}
+
+// What toJson writes but no option sets: the method's and the stages' names,
+// the kinds, a combined part's copy of its stage's preprocessing and law,
+// and the switch rule's "or".
+bool writtenOnly(const std::string& place) {
+  const std::string last = place.substr(place.rfind('.') + 1);
+  if (place == "name" || last == "name" || last == "or" || last == "kind" || last == "planes") return true;
+  const auto f = place.find(".features.");
+  if (f == std::string::npos) return false;
+  const std::string rest = place.substr(place.find('.', f + 10) + 1);
+  return rest == "blur_sigma_px" || rest == "normalize" || rest == "track_light" || rest.rfind("control.", 0) == 0;
+}
+
+}  // namespace
+
+TEST(MethodOption, EveryOptionOfEveryMethodIsDescribedAndSetsBackToItself) {
+  for (const std::string& name : methodNames()) {
+    Method m = method(name);
+    m.stages.front().control = ControlOptions{};  // a stage's own law is described too
+    m.control.adaptive_mu = true;                  // and the adaptive damping's bounds
+    const nlohmann::json j = toJson(m);
+    std::vector<std::string> expected;
+    leaves(j, "", expected);
+    std::set<std::string> settable;
+    for (const std::string& p : expected)
+      if (!writtenOnly(p)) settable.insert(p);
+
+    std::set<std::string> described;
+    for (const OptionHelp& o : describeOptions(m)) {
+      SCOPED_TRACE(name + ": " + o.place);
+      EXPECT_GT(o.help.size(), 10u);
+      EXPECT_EQ(o.value, at(j, o.place).dump());
+      if (writtenOnly(o.place)) continue;
+      described.insert(o.place);
+      // Setting an option to the value it has gives the same method.
+      EXPECT_EQ(toJson(withOption(m, o.place, o.value)), j);
+    }
+    EXPECT_EQ(described, settable) << name;
+  }
 }

@@ -152,6 +152,27 @@ def test_every_stage_and_the_law_through_the_cli(cli):
         assert histvs.Method.from_json(printed).to_json() == printed
 
 
+def test_the_options_list_names_every_place_and_the_cli_prints_it(cli):
+    """describe_options (histvs servo --list-options) gives every place
+    with_option sets, its value and its help; the CLI lists the same places
+    for the same edits."""
+    for name in histvs.method_names():
+        m = histvs.method(name)
+        j = m.to_json()
+        described = m.describe_options()
+        settable = {".".join(p) for p, _ in places(j)}
+        assert {d["place"] for d in described} == settable, name
+        for d in described:
+            assert get(j, tuple(d["place"].split("."))) == d["value"], (name, d["place"])
+            assert len(d["help"]) > 10, (name, d["place"])
+    printed = subprocess.run([cli, "servo", "--method", "mi-coarse-to-fine", "--set", "stages.2.bins=6",
+                              "--list-options"], check=True, capture_output=True, text=True).stdout.splitlines()
+    m = histvs.method("mi-coarse-to-fine").with_option("stages.2.bins", 6)
+    rows = [line.split(None, 2) for line in printed]
+    assert [r[0] for r in rows] == [d["place"] for d in m.describe_options()]
+    assert ["stages.2.bins", "6", "Bins over 0..255, 2..64."] in rows
+
+
 def test_bad_places_and_values_are_sentences(cli):
     m = histvs.method("robust")
     for place, value, said in [("stages.3.bins", 4, "stages has 2 entries"), ("stages.1.binz", 4, "the options there"),

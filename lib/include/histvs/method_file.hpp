@@ -5,6 +5,7 @@
 // struct (lib/src/option_fields.hpp), shared with toJson.
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "histvs/method.hpp"
 
@@ -31,6 +32,18 @@ ControlOptions controlFromJson(const nlohmann::json& j);
 // is written from other options (a stage's name), or with methodFromJson's
 // sentence when the value does not fit.
 Method withOption(const Method& m, const std::string& path, const std::string& value);
+
+// One option of a method as withOption reaches it: its place, its value
+// (JSON) and what it does (the schema's help text, lib/src/option_fields.hpp).
+struct OptionHelp {
+  std::string place;
+  std::string value;
+  std::string help;
+};
+// Every option the method's JSON holds, in the order toJson writes the
+// stages and, within each, the order of its options struct's fields (the
+// adaptive damping's bounds only when it is on, as toJson writes them).
+std::vector<OptionHelp> describeOptions(const Method& m);
 
 // Reads a JSON method file (a run's summary.json is accepted too: its
 // "servo"/"method" or "method" entry is taken). Throws InvalidArgument

@@ -1,0 +1,137 @@
+#pragma once
+// An options struct's Python properties from its schema (lib/src/option_fields.hpp):
+// bindFields(c) defines one property per field, with the schema's Python
+// name and help text, so the bindings cannot leave out a field or spell one
+// differently from the JSON, and the stub's fields are written from the same
+// schema (stub_fields.cpp).
+#include <cstring>
+#include <type_traits>
+
+#include "bindings.hpp"
+#include "option_fields.hpp"
+
+namespace histvs::python {
+
+namespace fieldsdetail {
+
+// Calls f on the field of `o` that Python names `name` (a leaf, or a
+// nested or inlined struct).
+template <class F>
+class Locate {
+ public:
+  Locate(const char* name, F& f) : name_(name), f_(f) {}
+  static constexpr bool reading() { return true; }
+  template <class X>
+  void operator()(const char* n, X& x, const char*) {
+    at(n, x);
+  }
+  template <class X>
+  void renamed(const char*, const char* p, X& x, const char*) {
+    at(p, x);
+  }
+  void pair(const char*, const char* a, int& x, const char*, const char* b, int& y, const char*) {
+    at(a, x);
+    at(b, y);
+  }
+  void flag(const char*, const char* p, bool& x, const char*, const char*, const char*) { at(p, x); }
+  template <class X>
+  void computed(const char* n, X& x, const X&, const char*) {
+    at(n, x);
+  }
+  template <class X>
+  void shown(const char*, const X&) {}
+  template <class X>
+  void nested(const char* n, X& x, const char*) {
+    at(n, x);
+  }
+  template <class X>
+  void inlined(const char* n, X& x, const char*) {
+    at(n, x);
+  }
+
+ private:
+  template <class X>
+  void at(const char* n, X& x) {
+    if (std::strcmp(n, name_) == 0) f_(x);
+  }
+  const char* name_;
+  F& f_;
+};
+
+// The field of type X that Python names `name` in `o`.
+template <class X, class T>
+X& field(T& o, const char* name) {
+  X* found = nullptr;
+  auto f = [&](auto& x) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(x)>, X>) found = &x;
+  };
+  Locate<decltype(f)> locate(name, f);
+  fields::of(locate, o);
+  return *found;  // the name came from the same schema, for the same type
+}
+
+// Defines the properties while visiting a default T.
+template <class T>
+class Binder {
+ public:
+  explicit Binder(py::class_<T>& c) : c_(c) {}
+  static constexpr bool reading() { return true; }
+  template <class X>
+  void operator()(const char* n, const X&, const char* help) {
+    property<X>(n, help);
+  }
+  template <class X>
+  void renamed(const char*, const char* p, const X&, const char* help) {
+    property<X>(p, help);
+  }
+  void pair(const char*, const char* a, int, const char* ha, const char* b, int, const char* hb) {
+    property<int>(a, ha);
+    property<int>(b, hb);
+  }
+  void flag(const char*, const char* p, bool, const char*, const char*, const char* help) { property<bool>(p, help); }
+  template <class X>
+  void computed(const char* n, const X&, const X&, const char* help) {
+    property<X>(n, help);
+  }
+  template <class X>
+  void shown(const char*, const X&) {}
+  template <class X>
+  void nested(const char* n, const X&, const char* help) {
+    property<X>(n, help);
+  }
+  template <class X>
+  void inlined(const char* n, const X&, const char* help) {
+    property<X>(n, help);
+  }
+
+ private:
+  template <class X>
+  void property(const char* name, const char* help) {
+    if constexpr (fields::HasSchema<X>::value) {
+      // A nested struct is a reference into its owner: editing it edits the owner.
+      c_.def_property(
+          name,
+          [name](py::object self) {
+            return py::cast(&field<X>(self.cast<T&>(), name), py::return_value_policy::reference_internal, self);
+          },
+          [name](T& self, const X& v) { field<X>(self, name) = v; }, help);
+    } else {
+      c_.def_property(
+          name, [name](T& self) { return field<X>(self, name); },
+          [name](T& self, X v) { field<X>(self, name) = v; }, help);
+    }
+  }
+  py::class_<T>& c_;
+};
+
+}  // namespace fieldsdetail
+
+// Every field of T's schema as a property of c.
+template <class T>
+void bindFields(py::class_<T>& c) {
+  fieldsdetail::Binder<T> b(c);
+  T prototype{};
+  fields::of(b, prototype);
+}
+
+}  // namespace histvs::python
