@@ -33,6 +33,7 @@ add_library(histvs_lib
   src/depth_registration.cpp
   src/method_json.cpp
   src/method_option.cpp
+  src/option_fields.cpp
   src/report.cpp)
 add_library(histvs::histvs ALIAS histvs_lib)
 # include/: the public headers, installed. internal/: the feature classes,

@@ -5,6 +5,8 @@
 // differently from the JSON, and the stub's fields are written from the same
 // schema (stub_fields.cpp).
 #include <cstring>
+#include <deque>
+#include <string>
 #include <type_traits>
 
 #include "bindings.hpp"
@@ -22,20 +24,20 @@ class Locate {
   Locate(const char* name, F& f) : name_(name), f_(f) {}
   static constexpr bool reading() { return true; }
   template <class X>
-  void operator()(const char* n, X& x, const char*) {
+  void operator()(const char* n, X& x, const char*, fields::Range = {}) {
     at(n, x);
   }
   template <class X>
-  void renamed(const char*, const char* p, X& x, const char*) {
+  void renamed(const char*, const char* p, X& x, const char*, fields::Range = {}) {
     at(p, x);
   }
-  void pair(const char*, const char* a, int& x, const char*, const char* b, int& y, const char*) {
+  void pair(const char*, const char* a, int& x, const char*, const char* b, int& y, const char*, fields::Range = {}) {
     at(a, x);
     at(b, y);
   }
   void flag(const char*, const char* p, bool& x, const char*, const char*, const char*) { at(p, x); }
   template <class X>
-  void computed(const char* n, X& x, const X&, const char*) {
+  void computed(const char* n, X& x, const X&, const char*, fields::Range = {}) {
     at(n, x);
   }
   template <class X>
@@ -77,21 +79,21 @@ class Binder {
   explicit Binder(py::class_<T>& c) : c_(c) {}
   static constexpr bool reading() { return true; }
   template <class X>
-  void operator()(const char* n, const X&, const char* help) {
-    property<X>(n, help);
+  void operator()(const char* n, const X&, const char* help, fields::Range r = {}) {
+    property<X>(n, help, r);
   }
   template <class X>
-  void renamed(const char*, const char* p, const X&, const char* help) {
-    property<X>(p, help);
+  void renamed(const char*, const char* p, const X&, const char* help, fields::Range r = {}) {
+    property<X>(p, help, r);
   }
-  void pair(const char*, const char* a, int, const char* ha, const char* b, int, const char* hb) {
-    property<int>(a, ha);
-    property<int>(b, hb);
+  void pair(const char*, const char* a, int, const char* ha, const char* b, int, const char* hb, fields::Range r = {}) {
+    property<int>(a, ha, r);
+    property<int>(b, hb, r);
   }
   void flag(const char*, const char* p, bool, const char*, const char*, const char* help) { property<bool>(p, help); }
   template <class X>
-  void computed(const char* n, const X&, const X&, const char* help) {
-    property<X>(n, help);
+  void computed(const char* n, const X&, const X&, const char* help, fields::Range r = {}) {
+    property<X>(n, help, r);
   }
   template <class X>
   void shown(const char*, const X&) {}
@@ -106,7 +108,10 @@ class Binder {
 
  private:
   template <class X>
-  void property(const char* name, const char* help) {
+  void property(const char* name, const char* text, fields::Range r = {}) {
+    // The docstring says what the range asks (validate() checks it).
+    docs().push_back(fields::withRange(text, r, std::is_integral_v<X>));
+    const char* help = docs().back().c_str();
     if constexpr (fields::HasSchema<X>::value) {
       // A nested struct is a reference into its owner: editing it edits the owner.
       c_.def_property(
@@ -120,6 +125,11 @@ class Binder {
           name, [name](T& self) { return field<X>(self, name); },
           [name](T& self, X v) { field<X>(self, name) = v; }, help);
     }
+  }
+  // The docstrings, kept for the module's lifetime.
+  static std::deque<std::string>& docs() {
+    static std::deque<std::string> d;
+    return d;
   }
   py::class_<T>& c_;
 };

@@ -44,20 +44,20 @@ class StubWriter {
   explicit StubWriter(std::ostream& out) : out_(out) {}
   static constexpr bool reading() { return true; }
   template <class X>
-  void operator()(const char* n, const X&, const char*) {
+  void operator()(const char* n, const X&, const char*, fields::Range = {}) {
     line<X>(n);
   }
   template <class X>
-  void renamed(const char*, const char* p, const X&, const char*) {
+  void renamed(const char*, const char* p, const X&, const char*, fields::Range = {}) {
     line<X>(p);
   }
-  void pair(const char*, const char* a, int, const char*, const char* b, int, const char*) {
+  void pair(const char*, const char* a, int, const char*, const char* b, int, const char*, fields::Range = {}) {
     line<int>(a);
     line<int>(b);
   }
   void flag(const char*, const char* p, bool, const char*, const char*, const char*) { line<bool>(p); }
   template <class X>
-  void computed(const char* n, const X&, const X&, const char*) {
+  void computed(const char* n, const X&, const X&, const char*, fields::Range = {}) {
     line<X>(n);
   }
   template <class X>

@@ -5,23 +5,14 @@
 #include <cmath>
 
 #include "histvs/error.hpp"
+#include "option_fields.hpp"
 
 namespace histvs {
 
 void ControlOptions::validate() const {
-  if (!(std::isfinite(lambda) && lambda > 0)) detail::fail("Gain lambda must be finite and positive, got ", lambda, ".");
-  if (!(std::isfinite(mu) && mu >= 0)) detail::fail("LM damping mu must be finite and non-negative, got ", mu, ".");
-  if (!(std::isfinite(mu_final) && mu_final >= 0))
-    detail::fail("LM damping mu_final must be finite and non-negative, got ", mu_final, ".");
-  if (!(std::isfinite(max_step) && max_step >= 0))
-    detail::fail("max_step must be finite and non-negative, got ", max_step, ".");
-  if (adaptive_mu) {
-    if (!(std::isfinite(mu_min) && mu_min >= 0 && std::isfinite(mu_max) && mu_max >= mu_min))
-      detail::fail("Adaptive damping needs 0 <= mu_min <= mu_max, got ", mu_min, " and ", mu_max, ".");
-    if (!(mu_decrease > 0 && mu_decrease <= 1)) detail::fail("mu_decrease must be in (0, 1], got ", mu_decrease, ".");
-    if (!(mu_increase >= 1 && std::isfinite(mu_increase)))
-      detail::fail("mu_increase must be finite and at least 1, got ", mu_increase, ".");
-  }
+  fields::checkRanges(*this);
+  if (adaptive_mu && mu_max < mu_min)
+    detail::fail("Adaptive damping needs mu_min <= mu_max, got ", mu_min, " and ", mu_max, ".");
 }
 
 Vector6d velocity(const Matrix6d& H, const Vector6d& g, ControlLaw law, double lambda, double mu) {

@@ -6,23 +6,15 @@
 #include "histvs/error.hpp"
 #include "histvs/parallel.hpp"
 #include "histvs_kernels/simd.hpp"
+#include "option_fields.hpp"
 
 namespace histvs {
 
 void HistogramGridOptions::validate() const {
-  if (grid_x < 1 || grid_x > 16) detail::fail("Grid width grid_x must be in 1..16, got ", grid_x, ".");
-  if (grid_y < 1 || grid_y > 16) detail::fail("Grid height grid_y must be in 1..16, got ", grid_y, ".");
-  if (bins < 2 || bins > 256) detail::fail("Histogram bins must be in 2..256, got ", bins, ".");
+  fields::checkRanges(*this);
   if (spline_order == 3 || spline_order == 4)
     detail::fail("B-spline order ", spline_order, " is reserved but not implemented; use spline_order = 2.");
   if (spline_order != 2) detail::fail("B-spline order must be 2, got ", spline_order, ".");
-  if (!(std::isfinite(gaussian_sigma) && gaussian_sigma > 0))
-    detail::fail("gaussian_sigma must be finite and positive, got ", gaussian_sigma, ".");
-  if (border < 0) detail::fail("border must be non-negative, got ", border, ".");
-  if (!(std::isfinite(sqrt_epsilon) && sqrt_epsilon > 0))
-    detail::fail("sqrt_epsilon must be finite and positive, got ", sqrt_epsilon, ".");
-  if (min_window_pixels < 1) detail::fail("min_window_pixels must be at least 1, got ", min_window_pixels, ".");
-  if (threads < 1 || threads > 256) detail::fail("threads must be in 1..256, got ", threads, ".");
 }
 
 int HistogramGridOptions::effectiveBorder() const { return std::max({border, kernels::gradientRadius(gradient), 1}); }

@@ -12,6 +12,7 @@
 #include "histvs/photometric_servo_feature.hpp"
 #include "histvs/preprocessed_servo_feature.hpp"
 #include "histvs/zncc_servo_feature.hpp"
+#include "option_fields.hpp"
 
 namespace histvs {
 
@@ -83,13 +84,7 @@ void failNoStage(const Method& m, const std::string& what, StageKind kind) {
 
 }  // namespace detail
 
-void SwitchRule::validate() const {
-  if (!(std::isfinite(translation) && translation >= 0))
-    detail::fail("Switch threshold on translation must be finite and non-negative, got ", translation, ".");
-  if (!(std::isfinite(rotation) && rotation >= 0))
-    detail::fail("Switch threshold on rotation must be finite and non-negative, got ", rotation, ".");
-  if (patience < 1) detail::fail("Switch patience must be at least 1, got ", patience, ".");
-}
+void SwitchRule::validate() const { fields::checkRanges(*this); }
 
 void Method::validate() const {
   if (stages.empty()) detail::fail("Method '", name, "' has no stage; a method needs at least one.");

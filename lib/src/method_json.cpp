@@ -55,7 +55,7 @@ double JsonReader::number(const char* name, const nlohmann::json& v) const {
   return v.get<double>();
 }
 
-void JsonReader::pair(const char* name, const char*, int& a, const char*, const char*, int& b, const char*) {
+void JsonReader::pair(const char* name, const char*, int& a, const char*, const char*, int& b, const char*, Range) {
   const nlohmann::json* v = take(name);
   if (!v) return;
   if (!v->is_array() || v->size() != 2) bad(name, *v, "two whole numbers, [a, b]");

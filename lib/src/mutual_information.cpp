@@ -4,16 +4,12 @@
 #include <cmath>
 
 #include "histvs/error.hpp"
+#include "option_fields.hpp"
 
 namespace histvs {
 
 void MutualInformationOptions::validate() const {
-  if (bins < 2 || bins > 64) detail::fail("MI bins must be in 2..64, got ", bins, ".");
-  if (spline_order != 3 && spline_order != 4)
-    detail::fail("MI B-spline order must be 3 (quadratic) or 4 (cubic), got ", spline_order, ".");
-  if (grid_x < 1 || grid_x > 16) detail::fail("MI grid width grid_x must be in 1..16, got ", grid_x, ".");
-  if (grid_y < 1 || grid_y > 16) detail::fail("MI grid height grid_y must be in 1..16, got ", grid_y, ".");
-  if (border < 0) detail::fail("MI border must be non-negative, got ", border, ".");
+  fields::checkRanges(*this);
   // An enum field holding no declared value fails here, with its sentence.
   (void)toString(jacobian);
   (void)toString(hessian);

@@ -9,6 +9,8 @@
 // writes their stub from the same calls (lib/python/fields.hpp), so none of
 // them can drift from the others.
 #include <nlohmann/json.hpp>
+#include <cmath>
+#include <limits>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -30,13 +32,16 @@
 namespace histvs::fields {
 
 // The visitor's calls, for a field x with JSON name n and help text h:
-//   v(n, x, h)                  a number, a bool or an enum (by its spelling);
-//                               Python calls it n too
-//   v.renamed(n, p, x, h)       the same, called p in Python (and C++)
-//   v.pair(n, pa, a, ha, pb, b, hb)
+//   v(n, x, h[, range])         a number, a bool or an enum (by its spelling);
+//                               Python calls it n too; a number's Range is
+//                               checked by checkRanges (validate())
+//   v.renamed(n, p, x, h[, range])
+//                               the same, called p in Python (and C++)
+//   v.pair(n, pa, a, ha, pb, b, hb[, range])
 //                               two ints written as [a, b], pa and pb in Python
 //   v.flag(n, p, x, yes, no, h) a bool written as one of two words, p in Python
-//   v.computed(n, x, shown, h)  written as `shown` (what the feature uses,
+//   v.computed(n, x, shown, h[, range])
+//                               written as `shown` (what the feature uses,
 //                               e.g. the effective border), read into x
 //   v.nested(n, x, h)           an options struct with a Schema of its own,
 //                               written as an object
@@ -57,6 +62,23 @@ void of(V& v, T& o) {
   Schema<std::remove_const_t<T>>::visit(v, o);
 }
 
+// The values a number may take: lo..hi, lo itself excluded when `above`.
+// Every double must be finite as well, with a range or without.
+struct Range {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool above = false;
+  bool bounded() const { return std::isfinite(lo) || std::isfinite(hi); }
+};
+constexpr Range in(double lo, double hi) { return {lo, hi, false}; }
+constexpr Range atLeast(double lo) { return {lo, std::numeric_limits<double>::infinity(), false}; }
+constexpr Range above(double lo, double hi = std::numeric_limits<double>::infinity()) { return {lo, hi, true}; }
+// "in 1..16", "in [0, 20]", "in (0, 1]", "at least 1", "positive",
+// "non-negative", "above 1": what a value must be, for the sentences and the help.
+std::string rangeText(const Range& r, bool integral);
+// The help text with what the range asks: "Windows along u. It must be in 1..16."
+std::string withRange(const char* help, const Range& r, bool integral);
+
 inline constexpr const char* kDepth = "Depth of the interaction: 'constant', 'exact' or 'desired'.";
 inline constexpr const char* kDepthEdges = "The DepthEdgeOptions of the map modes.";
 inline constexpr const char* kGradient = "Gradient filter: 'central', 'sobel' or 'visp7'.";
@@ -69,14 +91,15 @@ inline constexpr const char* kAtDesired = "The Jacobian at the desired image, co
 template <>
 struct Schema<DepthEdgeOptions> {
   static constexpr const char* python = "DepthEdgeOptions";
+  static constexpr const char* what = "Depth";  // in the sentences
   template <class V, class T>
   static void visit(V& v, T& o) {
     v("edge_radius", o.edge_radius,
-      "Pixels this close to an occlusion edge take the nearest depth there (0 turns the rule off).");
+      "Pixels this close to an occlusion edge take the nearest depth there (0 turns the rule off).", in(0, 16));
     v("desired_edge_radius", o.desired_edge_radius,
-      "The same for the desired map used with the current images (the desired mode).");
-    v("edge_ratio", o.edge_ratio, "Neighbouring depths farther apart than this factor are an occlusion edge (> 1).");
-    v("hole_radius", o.hole_radius, "A hole (depth 0) takes the largest depth within this many pixels.");
+      "The same for the desired map used with the current images (the desired mode).", in(0, 16));
+    v("edge_ratio", o.edge_ratio, "Neighbouring depths farther apart than this factor are an occlusion edge.", above(1));
+    v("hole_radius", o.hole_radius, "A hole (depth 0) takes the largest depth within this many pixels.", in(0, 256));
   }
 };
 
@@ -84,19 +107,20 @@ struct Schema<DepthEdgeOptions> {
 template <>
 struct Schema<HistogramGridOptions> {
   static constexpr const char* python = "HistogramGridOptions";
+  static constexpr const char* what = "Histogram";  // in the sentences
   template <class V, class T>
   static void visit(V& v, T& g) {
-    v.pair("grid", "grid_x", g.grid_x, "Windows along u, 1..16.", "grid_y", g.grid_y, "Windows along v, 1..16.");
-    v("bins", g.bins, "Histogram bins, 2..256.");
+    v.pair("grid", "grid_x", g.grid_x, "Windows along u.", "grid_y", g.grid_y, "Windows along v.", in(1, 16));
+    v("bins", g.bins, "Histogram bins.", in(2, 256));
     v("spline_order", g.spline_order, "B-spline order; 2 (the hat) only.");
     v("window", g.window, kWindow);
-    v("gaussian_sigma", g.gaussian_sigma, "Gaussian window sigma, as a fraction of the cell size.");
+    v("gaussian_sigma", g.gaussian_sigma, "Gaussian window sigma, as a fraction of the cell size.", above(0));
     v("jacobian", g.jacobian, "dp/dr form: 'kernel' (docs/derivation.md [kernel-form]) or 'spline' (the paper's).");
     v("gradient", g.gradient, "Image gradient filter of the spline form: 'central', 'sobel' or 'visp7'.");
-    v.computed("border", g.border, g.effectiveBorder(), kBorder);
-    v("sqrt_epsilon", g.sqrt_epsilon, "Regularisation of the square roots: sqrt(p + eps).");
-    v("min_window_pixels", g.min_window_pixels, "The fewest pixels a window may hold.");
-    v("threads", g.threads, "Threads for the per-window pass; results are identical for any count.");
+    v.computed("border", g.border, g.effectiveBorder(), kBorder, atLeast(0));
+    v("sqrt_epsilon", g.sqrt_epsilon, "Regularisation of the square roots: sqrt(p + eps).", above(0));
+    v("min_window_pixels", g.min_window_pixels, "The fewest pixels a window may hold.", atLeast(1));
+    v("threads", g.threads, "Threads for the per-window pass; results are identical for any count.", in(1, 256));
     v("implementation", g.implementation, kImplementation);
   }
 };
@@ -104,6 +128,7 @@ struct Schema<HistogramGridOptions> {
 template <>
 struct Schema<HistogramServoOptions> {
   static constexpr const char* python = "HistogramServoOptions";
+  static constexpr const char* what = "Histogram stage";  // in the sentences
   template <class V, class T>
   static void visit(V& v, T& o) {
     v.inlined("grid", o.grid, "The HistogramGridOptions.");
@@ -119,13 +144,14 @@ struct Schema<HistogramServoOptions> {
 template <>
 struct Schema<PhotometricOptions> {
   static constexpr const char* python = "PhotometricOptions";
+  static constexpr const char* what = "Photometric";  // in the sentences
   template <class V, class T>
   static void visit(V& v, T& p) {
     v("gradient", p.gradient, kGradient);
     v("border", p.border, kBorder);
     v.flag("interaction", "interaction_at_desired", p.interaction_at_desired, "desired", "current",
            "Take L_I from the desired image's gradient (constant over a run) instead of the current one.");
-    v("threads", p.threads, kThreads);
+    v("threads", p.threads, kThreads, in(1, 256));
     v("implementation", p.implementation, kImplementation);
   }
 };
@@ -133,6 +159,7 @@ struct Schema<PhotometricOptions> {
 template <>
 struct Schema<PhotometricServoOptions> {
   static constexpr const char* python = "PhotometricServoOptions";
+  static constexpr const char* what = "Photometric stage";  // in the sentences
   template <class V, class T>
   static void visit(V& v, T& o) {
     v.inlined("photometric", o.photometric, "The PhotometricOptions.");
@@ -145,14 +172,15 @@ struct Schema<PhotometricServoOptions> {
 template <>
 struct Schema<ZnccServoOptions> {
   static constexpr const char* python = "ZnccServoOptions";
+  static constexpr const char* what = "ZNCC";  // in the sentences
   template <class V, class T>
   static void visit(V& v, T& o) {
-    v.pair("tiles", "tiles_x", o.tiles_x, "Tiles along u, 1..32.", "tiles_y", o.tiles_y, "Tiles along v, 1..32.");
+    v.pair("tiles", "tiles_x", o.tiles_x, "Tiles along u.", "tiles_y", o.tiles_y, "Tiles along v.", in(1, 32));
     v("gradient", o.gradient, kGradient);
     v("border", o.border, kBorder);
     v.flag("interaction", "interaction_at_desired", o.interaction_at_desired, "desired", "current",
            "L_I from the desired image instead of the current one.");
-    v("min_sigma", o.min_sigma, "Tiles flatter than this (grey levels) are left out.");
+    v("min_sigma", o.min_sigma, "Tiles flatter than this (grey levels) are left out.", above(0));
     v.pair("valid", "valid_low", o.valid_low, "Pixels darker than this are left out.", "valid_high", o.valid_high,
            "Pixels brighter than this are left out.");
     v("plane", o.plane, "Remove a fitted plane per tile, not only the mean (docs/derivation.md [zncc-plane]).");
@@ -166,15 +194,16 @@ struct Schema<ZnccServoOptions> {
 template <>
 struct Schema<OrientationServoOptions> {
   static constexpr const char* python = "OrientationServoOptions";
+  static constexpr const char* what = "Orientation";  // in the sentences
   template <class V, class T>
   static void visit(V& v, T& o) {
-    v.pair("grid", "grid_x", o.grid_x, "Windows along u, 1..16.", "grid_y", o.grid_y, "Windows along v, 1..16.");
-    v("bins", o.bins, "Angle bins over the circle, 4..64.");
+    v.pair("grid", "grid_x", o.grid_x, "Windows along u.", "grid_y", o.grid_y, "Windows along v.", in(1, 16));
+    v("bins", o.bins, "Angle bins over the circle.", in(4, 64));
     v("window", o.window, kWindow);
     v("jacobian", o.jacobian, "'kernel' (docs/derivation.md [orientation-kernel-form]) or 'spline'.");
     v("gradient", o.gradient, kGradient);
-    v.computed("border", o.border, o.effectiveBorder(), kBorder);
-    v("sqrt_epsilon", o.sqrt_epsilon, "sqrt(h + eps) in the residuals.");
+    v.computed("border", o.border, o.effectiveBorder(), kBorder, atLeast(0));
+    v("sqrt_epsilon", o.sqrt_epsilon, "sqrt(h + eps) in the residuals.", above(0));
     v.flag("interaction", "interaction_at_desired", o.interaction_at_desired, "desired", "current", kAtDesired);
     v("depth", o.depth, kDepth);
     v.nested("depth_edges", o.depth_edges, kDepthEdges);
@@ -186,18 +215,19 @@ struct Schema<OrientationServoOptions> {
 template <>
 struct Schema<MutualInformationOptions> {
   static constexpr const char* python = "MutualInformationOptions";
+  static constexpr const char* what = "MI";  // in the sentences
   template <class V, class T>
   static void visit(V& v, T& o) {
-    v("bins", o.bins, "Bins over 0..255, 2..64.");
-    v("spline_order", o.spline_order, "3 (quadratic) or 4 (cubic).");
+    v("bins", o.bins, "Bins over the grey levels.", in(2, 64));
+    v("spline_order", o.spline_order, "B-spline order: 3 (quadratic) or 4 (cubic).", in(3, 4));
     v("jacobian", o.jacobian, "'spline' (the paper) or 'kernel'.");
     v("hessian", o.hessian, "Where the Hessian is taken: 'desired' or 'current'.");
     v("hessian_form", o.hessian_form, "'paper' or 'exact'.");
     v.pair("grid", "grid_x", o.grid_x, "Windows along u (1: one MI over the image).", "grid_y", o.grid_y,
-           "Windows along v.");
+           "Windows along v.", in(1, 16));
     v("window", o.window, kWindow);
     v("gradient", o.gradient, kGradient);
-    v.computed("border", o.border, o.effectiveBorder(), kBorder);
+    v.computed("border", o.border, o.effectiveBorder(), kBorder, atLeast(0));
     v("implementation", o.implementation, kImplementation);
   }
 };
@@ -205,6 +235,7 @@ struct Schema<MutualInformationOptions> {
 template <>
 struct Schema<MutualInformationServoOptions> {
   static constexpr const char* python = "MutualInformationServoOptions";
+  static constexpr const char* what = "MI stage";  // in the sentences
   template <class V, class T>
   static void visit(V& v, T& o) {
     v.inlined("mi", o.mi, "The MutualInformationOptions.");
@@ -218,6 +249,7 @@ struct Schema<MutualInformationServoOptions> {
 template <>
 struct Schema<ColourServoOptions> {
   static constexpr const char* python = "ColourServoOptions";
+  static constexpr const char* what = "Colour";  // in the sentences
   template <class V, class T>
   static void visit(V& v, T& o) {
     v.inlined("grid", o.grid, "The HistogramGridOptions of every plane.");
@@ -234,10 +266,11 @@ struct Schema<ColourServoOptions> {
 template <>
 struct Schema<Preprocessing> {
   static constexpr const char* python = "Preprocessing";
+  static constexpr const char* what = "Preprocessing";  // in the sentences
   template <class V, class T>
   static void visit(V& v, T& p) {
     v.renamed("blur_sigma_px", "blur_sigma", p.blur_sigma,
-              "Gaussian pre-filter, pixels, 0..20; 0: none (docs/derivation.md [gaussian-prefilter]).");
+              "Gaussian pre-filter, pixels; 0: none (docs/derivation.md [gaussian-prefilter]).", in(0, 20));
     v("normalize", p.normalize, "Intensity normalisation after the blur (docs/derivation.md [intensity-normalisation]).");
     v("track_light", p.track_light,
       "Light tracking before the normalisation, which it needs (docs/derivation.md [light-tracking]).");
@@ -248,26 +281,29 @@ struct Schema<Preprocessing> {
 template <>
 struct Schema<ControlOptions> {
   static constexpr const char* python = "ControlOptions";
+  static constexpr const char* what = "Control";  // in the sentences
   template <class V, class T>
   static void visit(V& v, T& o) {
     v("law", o.law, "'gauss-newton' or 'levenberg-marquardt'.");
     v.renamed("lambda", "lambda_", o.lambda,
               "Gain, 1/s (docs/derivation.md [delay-stability]: lambda dt = 0.3 holds with 0 to 2 periods of delay); "
-              "lambda_ in Python.");
-    v("mu", o.mu, "LM damping; larger is closer to steepest descent.");
+              "lambda_ in Python.",
+              above(0));
+    v("mu", o.mu, "LM damping; larger is closer to steepest descent.", atLeast(0));
     v("mu_switch_iteration", o.mu_switch_iteration,
       "mu becomes mu_final from this iteration on (-1: never), as ViSP's photometric example does.");
-    v("mu_final", o.mu_final, "The damping after mu_switch_iteration.");
+    v("mu_final", o.mu_final, "The damping after mu_switch_iteration.", atLeast(0));
     v("adaptive_mu", o.adaptive_mu,
       "Damping that falls while the feature error falls and rises when it rises (mu is its start).");
     v("max_step", o.max_step,
       "A period moves the camera by at most max_step Z and turns it by at most max_step rad (0: no bound; "
-      "docs/derivation.md [step-bound]).");
+      "docs/derivation.md [step-bound]).",
+      atLeast(0));
     if (v.reading() || o.adaptive_mu) {
-      v("mu_min", o.mu_min, "Adaptive damping's floor.");
-      v("mu_max", o.mu_max, "Adaptive damping's ceiling.");
-      v("mu_decrease", o.mu_decrease, "Factor after an iteration whose error fell.");
-      v("mu_increase", o.mu_increase, "Factor after an iteration whose error rose.");
+      v("mu_min", o.mu_min, "Adaptive damping's floor.", atLeast(0));
+      v("mu_max", o.mu_max, "Adaptive damping's ceiling (at least mu_min).", atLeast(0));
+      v("mu_decrease", o.mu_decrease, "Factor after an iteration whose error fell.", above(0, 1));
+      v("mu_increase", o.mu_increase, "Factor after an iteration whose error rose.", atLeast(1));
     }
   }
 };
@@ -275,11 +311,12 @@ struct Schema<ControlOptions> {
 template <>
 struct Schema<SwitchRule> {
   static constexpr const char* python = "SwitchRule";
+  static constexpr const char* what = "Switch";  // in the sentences
   template <class V, class T>
   static void visit(V& v, T& r) {
-    v.renamed("translation_over_z", "translation", r.translation, "Threshold on |v| / Z, 1/s.");
-    v("rotation", r.rotation, "Threshold on |w|, rad/s.");
-    v("patience", r.patience, "Consecutive iterations below both.");
+    v.renamed("translation_over_z", "translation", r.translation, "Threshold on |v| / Z, 1/s.", atLeast(0));
+    v("rotation", r.rotation, "Threshold on |w|, rad/s.", atLeast(0));
+    v("patience", r.patience, "Consecutive iterations below both.", atLeast(1));
     v.shown("or", std::string("a stopping rule fires before the last stage"));
   }
 };
@@ -289,22 +326,24 @@ class JsonWriter {
  public:
   static constexpr bool reading() { return false; }
   template <class T>
-  void operator()(const char* name, const T& x, const char*) {
+  void operator()(const char* name, const T& x, const char*, Range = {}) {
     if constexpr (std::is_enum_v<T>)
       j_[name] = toString(x);
     else
       j_[name] = x;
   }
   template <class T>
-  void renamed(const char* name, const char*, const T& x, const char* help) {
+  void renamed(const char* name, const char*, const T& x, const char* help, Range = {}) {
     (*this)(name, x, help);
   }
-  void pair(const char* name, const char*, int a, const char*, const char*, int b, const char*) { j_[name] = {a, b}; }
+  void pair(const char* name, const char*, int a, const char*, const char*, int b, const char*, Range = {}) {
+    j_[name] = {a, b};
+  }
   void flag(const char* name, const char*, bool x, const char* yes, const char* no, const char*) {
     j_[name] = x ? yes : no;
   }
   template <class T>
-  void computed(const char* name, const T&, const T& shown, const char*) {
+  void computed(const char* name, const T&, const T& shown, const char*, Range = {}) {
     j_[name] = shown;
   }
   template <class T>
@@ -336,7 +375,7 @@ class JsonReader {
   static constexpr bool reading() { return true; }
 
   template <class T>
-  void operator()(const char* name, T& x, const char* = nullptr) {
+  void operator()(const char* name, T& x, const char* = nullptr, Range = {}) {
     const nlohmann::json* v = take(name);
     if (!v) return;
     if constexpr (std::is_enum_v<T>) {
@@ -351,13 +390,13 @@ class JsonReader {
     }
   }
   template <class T>
-  void renamed(const char* name, const char*, T& x, const char*) {
+  void renamed(const char* name, const char*, T& x, const char*, Range = {}) {
     (*this)(name, x);
   }
-  void pair(const char* name, const char*, int& a, const char*, const char*, int& b, const char*);
+  void pair(const char* name, const char*, int& a, const char*, const char*, int& b, const char*, Range = {});
   void flag(const char* name, const char*, bool& x, const char* yes, const char* no, const char*);
   template <class T>
-  void computed(const char* name, T& x, const T&, const char*) {
+  void computed(const char* name, T& x, const T&, const char*, Range = {}) {
     (*this)(name, x);
   }
   template <class T>
@@ -400,22 +439,22 @@ class Describer {
   explicit Describer(std::string prefix = "") : prefix_(std::move(prefix)) {}
   static constexpr bool reading() { return true; }
   template <class T>
-  void operator()(const char* name, const T&, const char* help) {
-    add(name, help);
+  void operator()(const char* name, const T&, const char* help, Range r = {}) {
+    add(name, withRange(help, r, std::is_integral_v<T>));
   }
   template <class T>
-  void renamed(const char* name, const char*, const T&, const char* help) {
-    add(name, help);
+  void renamed(const char* name, const char*, const T&, const char* help, Range r = {}) {
+    add(name, withRange(help, r, std::is_integral_v<T>));
   }
-  void pair(const char* name, const char* a, int, const char* ha, const char* b, int, const char* hb) {
-    add(name, std::string("[") + a + ", " + b + "]: " + ha + " " + hb);
+  void pair(const char* name, const char* a, int, const char* ha, const char* b, int, const char* hb, Range r = {}) {
+    add(name, withRange((std::string("[") + a + ", " + b + "]: " + ha + " " + hb).c_str(), r, true));
   }
   void flag(const char* name, const char*, bool, const char* yes, const char* no, const char* help) {
     add(name, std::string("'") + yes + "' or '" + no + "': " + help);
   }
   template <class T>
-  void computed(const char* name, const T&, const T&, const char* help) {
-    add(name, help);
+  void computed(const char* name, const T&, const T&, const char* help, Range r = {}) {
+    add(name, withRange(help, r, std::is_integral_v<T>));
   }
   template <class T>
   void shown(const char*, const T&) {}
@@ -436,5 +475,57 @@ class Describer {
   std::string prefix_;
   std::vector<std::pair<std::string, std::string>> help_;
 };
+
+// Checks every number of a struct against its Range (and every double for
+// being finite), throwing InvalidArgument with a sentence that names the
+// field by its JSON name: "Histogram bins must be in 2..256, got 1." Nested structs check
+// their own (their validate()).
+class RangeChecker {
+ public:
+  explicit RangeChecker(const char* what) : what_(what) {}
+  static constexpr bool reading() { return true; }
+  template <class T>
+  void operator()(const char* name, const T& x, const char*, Range r = {}) {
+    check(name, x, r);
+  }
+  template <class T>
+  void renamed(const char* name, const char*, const T& x, const char*, Range r = {}) {
+    check(name, x, r);  // the JSON's name, which --set and the method files use
+  }
+  void pair(const char*, const char* a, int x, const char*, const char* b, int y, const char*, Range r = {}) {
+    check(a, x, r);
+    check(b, y, r);
+  }
+  void flag(const char*, const char*, bool, const char*, const char*, const char*) {}
+  template <class T>
+  void computed(const char* name, const T& x, const T&, const char*, Range r = {}) {
+    check(name, x, r);
+  }
+  template <class T>
+  void shown(const char*, const T&) {}
+  template <class T>
+  void nested(const char*, const T&, const char*) {}
+  template <class T>
+  void inlined(const char*, const T&, const char*) {}
+
+ private:
+  template <class T>
+  void check(const char* name, const T& x, const Range& r) const {
+    if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
+      const double d = static_cast<double>(x);
+      if (!(std::isfinite(d) && (r.above ? d > r.lo : d >= r.lo) && d <= r.hi))
+        fail(name, d, r, std::is_integral_v<T>);
+    }
+  }
+  [[noreturn]] void fail(const char* name, double value, const Range& r, bool integral) const;
+  const char* what_;
+};
+
+// validate()'s check of the ranges its struct's schema declares.
+template <class T>
+void checkRanges(const T& o) {
+  RangeChecker c(Schema<T>::what);
+  of(c, o);
+}
 
 }  // namespace histvs::fields

@@ -5,16 +5,12 @@
 
 #include "histvs/error.hpp"
 #include "robust_windows.hpp"
+#include "option_fields.hpp"
 
 namespace histvs {
 
 void OrientationServoOptions::validate() const {
-  if (grid_x < 1 || grid_x > 16) detail::fail("Orientation grid_x must be in 1..16, got ", grid_x, ".");
-  if (grid_y < 1 || grid_y > 16) detail::fail("Orientation grid_y must be in 1..16, got ", grid_y, ".");
-  if (bins < 4 || bins > 64) detail::fail("Orientation bins must be in 4..64, got ", bins, ".");
-  if (border < 0) detail::fail("Orientation border must be non-negative, got ", border, ".");
-  if (!(std::isfinite(sqrt_epsilon) && sqrt_epsilon > 0))
-    detail::fail("Orientation sqrt_epsilon must be finite and positive, got ", sqrt_epsilon, ".");
+  fields::checkRanges(*this);
   if (jacobian == JacobianForm::kernel && window != WindowShape::cos2)
     detail::fail(
         "The kernel form of the orientation Jacobian needs windows that vanish on their border (cos2); "

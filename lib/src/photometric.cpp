@@ -8,11 +8,12 @@
 #include "histvs/error.hpp"
 #include "histvs/parallel.hpp"
 #include "histvs_kernels/simd.hpp"
+#include "option_fields.hpp"
 
 namespace histvs {
 
 void PhotometricOptions::validate() const {
-  if (threads < 1 || threads > 256) detail::fail("threads must be in 1..256, got ", threads, ".");
+  fields::checkRanges(*this);
   if (border < kernels::gradientRadius(gradient))
     detail::fail("Photometric border must be at least the gradient filter's reach (", kernels::gradientRadius(gradient),
                  " pixels), got ", border, ".");

@@ -5,19 +5,11 @@
 
 #include "histvs/error.hpp"
 #include "histvs_kernels/depth_edges.hpp"
+#include "option_fields.hpp"
 
 namespace histvs {
 
-void DepthEdgeOptions::validate() const {
-  if (edge_radius < 0 || edge_radius > 16)
-    detail::fail("The depth edge radius must be in 0..16 pixels, got ", edge_radius, ".");
-  if (desired_edge_radius < 0 || desired_edge_radius > 16)
-    detail::fail("The desired depth's edge radius must be in 0..16 pixels, got ", desired_edge_radius, ".");
-  if (!(std::isfinite(edge_ratio) && edge_ratio > 1))
-    detail::fail("The depth edge ratio must be finite and above 1, got ", edge_ratio, ".");
-  if (hole_radius < 0 || hole_radius > 256)
-    detail::fail("The depth hole radius must be in 0..256 pixels, got ", hole_radius, ".");
-}
+void DepthEdgeOptions::validate() const { fields::checkRanges(*this); }
 
 DepthEdgeOptions widenedToReach(DepthEdgeOptions o, int reach) {
   for (int* r : {&o.edge_radius, &o.desired_edge_radius})

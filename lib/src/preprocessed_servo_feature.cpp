@@ -7,6 +7,7 @@
 #include "histvs/error.hpp"
 #include "histvs_kernels/gaussian_blur.hpp"
 #include "light_tracker.hpp"
+#include "option_fields.hpp"
 
 namespace histvs {
 
@@ -77,8 +78,7 @@ void undoLight(std::uint8_t* image, int w, int h, const std::vector<double>& us,
 }  // namespace
 
 void Preprocessing::validate() const {
-  if (!(std::isfinite(blur_sigma) && blur_sigma >= 0 && blur_sigma <= 20))
-    detail::fail("The pre-filter's sigma must be in [0, 20] pixels, got ", blur_sigma, ".");
+  fields::checkRanges(*this);
   if (track_light && !normalize)
     detail::fail("Light tracking undoes a change of light before the intensity normalisation; it needs normalize "
                  "on (track_light true, normalize false).");

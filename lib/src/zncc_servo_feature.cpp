@@ -6,17 +6,15 @@
 #include "histvs/error.hpp"
 #include "histvs/window_layout.hpp"
 #include "robust_windows.hpp"
+#include "option_fields.hpp"
 
 namespace histvs {
 
 void ZnccServoOptions::validate() const {
-  if (tiles_x < 1 || tiles_x > 32) detail::fail("ZNCC tiles_x must be in 1..32, got ", tiles_x, ".");
-  if (tiles_y < 1 || tiles_y > 32) detail::fail("ZNCC tiles_y must be in 1..32, got ", tiles_y, ".");
+  fields::checkRanges(*this);
   if (border < kernels::gradientRadius(gradient))
     detail::fail("ZNCC border must be at least the gradient filter's reach (", kernels::gradientRadius(gradient),
                  "), got ", border, ".");
-  if (!(std::isfinite(min_sigma) && min_sigma > 0))
-    detail::fail("ZNCC min_sigma must be finite and positive, got ", min_sigma, ".");
   if (!(0 <= valid_low && valid_low < valid_high && valid_high <= 255))
     detail::fail("ZNCC needs 0 <= valid_low < valid_high <= 255, got ", valid_low, " and ", valid_high, ".");
   if (robust && valid_low < 1)

@@ -252,6 +252,11 @@ void addReplayCommand(CLI::App& root, Run& run) {
   c->add_option("--lost-rising", a->stop.lost_rising_iterations,
                 "Scene lost when the feature error rises this many frames in a row (0: never)")
       ->capture_default_str();
+  c->add_option("--workspace-radius", a->stop.workspace_radius,
+                "Metres (0: none): the servo stops, as workspace-limit, rather than command a velocity that would take "
+                "the camera farther than this from where its run started, by its own commands (docs/derivation.md "
+                "[workspace-limit])")
+      ->capture_default_str();
   c->add_flag("--stop-at-final", a->stop_at_final,
               "End the replay when the servo stops (default: start it again for the next frame)");
   c->add_option("--out", a->out, "Output folder")->capture_default_str();

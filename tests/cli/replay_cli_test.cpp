@@ -75,3 +75,19 @@ TEST(Replay, CubeVideoAgainstItsLastFrame) {
   EXPECT_EQ(past.code, 2);
   EXPECT_NE(past.output.find("100000"), std::string::npos) << past.output;
 }
+
+TEST(Replay, AWorkspaceRadiusStopsTheServoWhereItsCommandsWouldLeaveIt) {
+  if (!fs::exists(kCastle)) GTEST_SKIP() << kCastle << " is not installed (visp-images-data)";
+  const fs::path out = test::freshDir("replay", "castle-workspace");
+  const std::string base = std::string(HISTVS_CLI) + " replay --images " + kCastle + "/Images/Image_%04d.pgm" +
+                           " --camera 700,700,320,240 --z 0.6 --desired-frame last --stop-at-final --quiet --no-plots";
+  // 1 mm: the servo's first commands already leave it (0.25 Z per period).
+  const test::ShellResult r = test::shellOutput(base + " --workspace-radius 0.001 --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(test::slurp(out / "replay.json"));
+  EXPECT_EQ(j["stop"]["workspace_radius_m"], 0.001);
+  EXPECT_EQ(j["statuses"]["workspace-limit"], 1) << j["statuses"].dump();
+  const test::ShellResult bad = test::shellOutput(base + " --workspace-radius -1 --out " + (out / "bad").string());
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("workspace_radius"), std::string::npos) << bad.output;
+}

@@ -170,7 +170,7 @@ def test_the_options_list_names_every_place_and_the_cli_prints_it(cli):
     m = histvs.method("mi-coarse-to-fine").with_option("stages.2.bins", 6)
     rows = [line.split(None, 2) for line in printed]
     assert [r[0] for r in rows] == [d["place"] for d in m.describe_options()]
-    assert ["stages.2.bins", "6", "Bins over 0..255, 2..64."] in rows
+    assert ["stages.2.bins", "6", "Bins over the grey levels. It must be in 2..64."] in rows
 
 
 def test_bad_places_and_values_are_sentences(cli):

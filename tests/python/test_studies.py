@@ -231,3 +231,39 @@ def test_the_roll_estimates_script_reads_every_estimator(tmp_path):
     for median, *counts in lines.values():
         assert 0 <= float(median) <= 180
         assert [int(c) for c in counts] == sorted(int(c) for c in counts) and int(counts[-1]) <= 2
+
+
+def test_the_ring_probe_jacobian_is_the_finite_difference_and_a_roll_changes_nothing():
+    """scripts/ring_probe.py (docs/basin.md): the rings' kernel-form Jacobian
+    points where central differences of re-rendered images do (1 cm and
+    0.01 rad steps), and a roll about the optical axis leaves the rings'
+    histograms as they are."""
+    import sys
+
+    import numpy as np
+
+    from conftest import ROOT
+
+    sys.path.insert(0, str(ROOT / "scripts"))
+    import ring_probe
+
+    s = histvs.scenario("look-at-plane")
+    r = histvs.make_renderer(s.scene)
+    rings = ring_probe.Rings(r.camera, r.width, r.height, 5, 16)
+    wMc = histvs.compose(histvs.inverse(s.scene.desired_pose),
+                         histvs.pose_from_vector([0.03, -0.02, 0.05, 0.05, -0.03, 0.0]))
+    at = lambda v: rings.compute(r.render(histvs.inverse(histvs.compose(wMc, histvs.exp_se3(v))))[0],
+                                 s.scene.distance_m)[0]
+    h, J = rings.compute(r.render(histvs.inverse(wMc))[0], s.scene.distance_m)
+    changes = []
+    for c, least in enumerate([0.98, 0.98, 0.85, 0.98, 0.98, None]):
+        v = np.zeros(6)
+        v[c] = 0.01
+        fd = (at(v) - at(-v)) / 0.02
+        changes.append(np.linalg.norm(fd))
+        if least is not None:
+            assert fd @ J[:, c] / (np.linalg.norm(fd) * np.linalg.norm(J[:, c])) > least, c
+    assert np.abs(J[:, 5]).max() < 1e-9
+    # What a roll changes is the resampling of the pixels: a tenth of what the
+    # typical other motion of the same size does.
+    assert changes[5] < 0.1 * np.median(changes[:5])

@@ -1,0 +1,169 @@
+// The options' schema (lib/src/option_fields.hpp) against validate(): every
+// range a field declares is what its struct's validate() enforces, at both
+// ends, with a sentence naming the field; and every double is refused when
+// it is not finite.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "option_fields.hpp"
+
+using namespace histvs;
+
+namespace {
+
+struct Field {
+  std::string name;  // the JSON name; a pair's element by its own name
+  fields::Range range;
+  bool integral;
+};
+
+// The numbers of a struct's schema, with their ranges.
+class Collect {
+ public:
+  static constexpr bool reading() { return true; }
+  template <class X>
+  void operator()(const char* n, const X&, const char*, fields::Range r = {}) {
+    add<X>(n, r);
+  }
+  template <class X>
+  void renamed(const char* n, const char*, const X&, const char*, fields::Range r = {}) {
+    add<X>(n, r);
+  }
+  void pair(const char*, const char* a, int, const char*, const char* b, int, const char*, fields::Range r = {}) {
+    add<int>(a, r);
+    add<int>(b, r);
+  }
+  void flag(const char*, const char*, bool, const char*, const char*, const char*) {}
+  template <class X>
+  void computed(const char* n, const X&, const X&, const char*, fields::Range r = {}) {
+    add<X>(n, r);
+  }
+  template <class X>
+  void shown(const char*, const X&) {}
+  template <class X>
+  void nested(const char*, const X&, const char*) {}
+  template <class X>
+  void inlined(const char*, const X&, const char*) {}
+  std::vector<Field> out;
+
+ private:
+  template <class X>
+  void add(const char* n, fields::Range r) {
+    if constexpr (std::is_arithmetic_v<X> && !std::is_same_v<X, bool>) out.push_back({n, r, std::is_integral_v<X>});
+  }
+};
+
+// Sets the number named `name` to `value`.
+class Set {
+ public:
+  Set(const std::string& name, double value) : name_(name), value_(value) {}
+  static constexpr bool reading() { return true; }
+  template <class X>
+  void operator()(const char* n, X& x, const char*, fields::Range = {}) {
+    at(n, x);
+  }
+  template <class X>
+  void renamed(const char* n, const char*, X& x, const char*, fields::Range = {}) {
+    at(n, x);
+  }
+  void pair(const char*, const char* a, int& x, const char*, const char* b, int& y, const char*, fields::Range = {}) {
+    at(a, x);
+    at(b, y);
+  }
+  void flag(const char*, const char*, bool&, const char*, const char*, const char*) {}
+  template <class X>
+  void computed(const char* n, X& x, const X&, const char*, fields::Range = {}) {
+    at(n, x);
+  }
+  template <class X>
+  void shown(const char*, const X&) {}
+  template <class X>
+  void nested(const char*, X&, const char*) {}
+  template <class X>
+  void inlined(const char*, X&, const char*) {}
+
+ private:
+  template <class X>
+  void at(const char* n, X& x) {
+    if constexpr (std::is_arithmetic_v<X> && !std::is_same_v<X, bool>)
+      if (name_ == n) x = static_cast<X>(value_);
+  }
+  std::string name_;
+  double value_;
+};
+
+template <class T>
+std::string refusal(const std::string& name, double value) {
+  T o{};
+  Set s(name, value);
+  fields::of(s, o);
+  try {
+    o.validate();
+  } catch (const InvalidArgument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+template <class T>
+int checkOne() {
+  Collect c;
+  T prototype{};
+  fields::of(c, prototype);
+  int ranged = 0;
+  for (const Field& f : c.out) {
+    SCOPED_TRACE(std::string(fields::Schema<T>::python) + "." + f.name);
+    const fields::Range& r = f.range;
+    if (!f.integral) {
+      EXPECT_NE(refusal<T>(f.name, std::nan("")), "");
+    }
+    if (!r.bounded()) continue;
+    ++ranged;
+    std::vector<double> outside, inside;
+    if (std::isfinite(r.lo)) {
+      outside.push_back(r.above ? r.lo : r.lo - 1);
+      inside.push_back(r.above ? r.lo + (std::isfinite(r.hi) ? (r.hi - r.lo) / 2 : 1) : r.lo);
+    }
+    if (std::isfinite(r.hi)) {
+      outside.push_back(r.hi + 1);
+      inside.push_back(r.hi);
+    }
+    for (double v : outside) {
+      const std::string said = refusal<T>(f.name, v);
+      EXPECT_NE(said.find(std::string(" ") + f.name + " must be " + fields::rangeText(r, f.integral)),
+                std::string::npos)
+          << v << ": " << said;
+    }
+    for (double v : inside) EXPECT_EQ(refusal<T>(f.name, v), "") << v;
+  }
+  return ranged;
+}
+
+}  // namespace
+
+TEST(OptionSchema, EveryDeclaredRangeIsWhatValidateEnforces) {
+  using All = std::tuple<DepthEdgeOptions, HistogramGridOptions, PhotometricOptions, HistogramServoOptions,
+                         PhotometricServoOptions, ZnccServoOptions, OrientationServoOptions,
+                         MutualInformationOptions, MutualInformationServoOptions, ColourServoOptions, Preprocessing,
+                         ControlOptions, SwitchRule>;
+  int ranged = 0;
+  std::apply([&](auto... p) { ((ranged += checkOne<decltype(p)>()), ...); }, All{});
+  EXPECT_GE(ranged, 35);
+}
+
+TEST(OptionSchema, TheHelpSaysWhatTheRangeAsks) {
+  EXPECT_EQ(fields::withRange("Histogram bins.", fields::in(2, 256), true), "Histogram bins. It must be in 2..256.");
+  EXPECT_EQ(fields::rangeText(fields::above(0, 1), false), "in (0, 1]");
+  EXPECT_EQ(fields::rangeText(fields::in(0, 20), false), "in [0, 20]");
+  EXPECT_EQ(fields::rangeText(fields::atLeast(0), false), "non-negative");
+  EXPECT_EQ(fields::rangeText(fields::above(0), false), "positive");
+  EXPECT_EQ(fields::rangeText(fields::above(1), false), "above 1");
+  EXPECT_EQ(fields::rangeText(fields::atLeast(1), true), "at least 1");
+  EXPECT_EQ(fields::withRange("Any.", {}, true), "Any.");
+}
