@@ -152,10 +152,15 @@ def test_every_stage_and_the_law_through_the_cli(cli):
         assert histvs.Method.from_json(printed).to_json() == printed
 
 
+def has_colour(m):
+    return any("colour" in st.feature_kinds() for st in m.stages)
+
+
 def test_the_options_list_names_every_place_and_the_cli_prints_it(cli):
     """describe_options (histvs servo --list-options) gives every place
-    with_option sets, its value and its help; the CLI lists the same places
-    for the same edits."""
+    with_option sets, its value and its help; the CLI's --set takes every
+    one of them and prints the method Python holds, and --list-options lists
+    the same places for the same edits."""
     for name in histvs.method_names():
         m = histvs.method(name)
         j = m.to_json()
@@ -165,6 +170,14 @@ def test_the_options_list_names_every_place_and_the_cli_prints_it(cli):
         for d in described:
             assert get(j, tuple(d["place"].split("."))) == d["value"], (name, d["place"])
             assert len(d["help"]) > 10, (name, d["place"])
+        # Every place through the CLI's --set, each to the value it has: the
+        # CLI reaches all of them and prints the method Python holds.
+        args = [cli, "servo", "--dry-run", "--method", name] + (["--colour"] if has_colour(m) else [])
+        for d in described:
+            args += ["--set", d["place"] + "=" + json.dumps(d["value"])]
+        out = subprocess.run(args, capture_output=True, text=True)
+        assert out.returncode == 0, (name, out.stderr)
+        assert json.loads(out.stdout)["method"] == j, name
     printed = subprocess.run([cli, "servo", "--method", "mi-coarse-to-fine", "--set", "stages.2.bins=6",
                               "--list-options"], check=True, capture_output=True, text=True).stdout.splitlines()
     m = histvs.method("mi-coarse-to-fine").with_option("stages.2.bins", 6)
