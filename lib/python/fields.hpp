@@ -4,7 +4,6 @@
 // name and help text, so the bindings cannot leave out a field or spell one
 // differently from the JSON, and the stub's fields are written from the same
 // schema (stub_fields.cpp).
-#include <cstring>
 #include <deque>
 #include <string>
 #include <type_traits>
@@ -15,62 +14,6 @@
 namespace histvs::python {
 
 namespace fieldsdetail {
-
-// Calls f on the field of `o` that Python names `name` (a leaf, or a
-// nested or inlined struct).
-template <class F>
-class Locate {
- public:
-  Locate(const char* name, F& f) : name_(name), f_(f) {}
-  static constexpr bool reading() { return true; }
-  template <class X>
-  void operator()(const char* n, X& x, const char*, fields::Range = {}) {
-    at(n, x);
-  }
-  template <class X>
-  void renamed(const char*, const char* p, X& x, const char*, fields::Range = {}) {
-    at(p, x);
-  }
-  void pair(const char*, const char* a, int& x, const char*, const char* b, int& y, const char*, fields::Range = {}) {
-    at(a, x);
-    at(b, y);
-  }
-  void flag(const char*, const char* p, bool& x, const char*, const char*, const char*) { at(p, x); }
-  template <class X>
-  void computed(const char* n, X& x, const X&, const char*, fields::Range = {}) {
-    at(n, x);
-  }
-  template <class X>
-  void shown(const char*, const X&) {}
-  template <class X>
-  void nested(const char* n, X& x, const char*) {
-    at(n, x);
-  }
-  template <class X>
-  void inlined(const char* n, X& x, const char*) {
-    at(n, x);
-  }
-
- private:
-  template <class X>
-  void at(const char* n, X& x) {
-    if (std::strcmp(n, name_) == 0) f_(x);
-  }
-  const char* name_;
-  F& f_;
-};
-
-// The field of type X that Python names `name` in `o`.
-template <class X, class T>
-X& field(T& o, const char* name) {
-  X* found = nullptr;
-  auto f = [&](auto& x) {
-    if constexpr (std::is_same_v<std::decay_t<decltype(x)>, X>) found = &x;
-  };
-  Locate<decltype(f)> locate(name, f);
-  fields::of(locate, o);
-  return *found;  // the name came from the same schema, for the same type
-}
 
 // Defines the properties while visiting a default T.
 template <class T>
@@ -117,13 +60,13 @@ class Binder {
       c_.def_property(
           name,
           [name](py::object self) {
-            return py::cast(&field<X>(self.cast<T&>(), name), py::return_value_policy::reference_internal, self);
+            return py::cast(&fields::field<X>(self.cast<T&>(), name), py::return_value_policy::reference_internal, self);
           },
-          [name](T& self, const X& v) { field<X>(self, name) = v; }, help);
+          [name](T& self, const X& v) { fields::field<X>(self, name) = v; }, help);
     } else {
       c_.def_property(
-          name, [name](T& self) { return field<X>(self, name); },
-          [name](T& self, X v) { field<X>(self, name) = v; }, help);
+          name, [name](T& self) { return fields::field<X>(self, name); },
+          [name](T& self, X v) { fields::field<X>(self, name) = v; }, help);
     }
   }
   // The docstrings, kept for the module's lifetime.

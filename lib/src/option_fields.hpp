@@ -10,6 +10,7 @@
 // them can drift from the others.
 #include <nlohmann/json.hpp>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <type_traits>
@@ -475,6 +476,63 @@ class Describer {
   std::string prefix_;
   std::vector<std::pair<std::string, std::string>> help_;
 };
+
+// Calls f on the field of `o` that Python (and C++) names `name`: a leaf,
+// or a nested or inlined struct. The Python bindings reach each property
+// through it (lib/python/fields.hpp).
+template <class F>
+class Locate {
+ public:
+  Locate(const char* name, F& f) : name_(name), f_(f) {}
+  static constexpr bool reading() { return true; }
+  template <class X>
+  void operator()(const char* n, X& x, const char*, Range = {}) {
+    at(n, x);
+  }
+  template <class X>
+  void renamed(const char*, const char* p, X& x, const char*, Range = {}) {
+    at(p, x);
+  }
+  void pair(const char*, const char* a, int& x, const char*, const char* b, int& y, const char*, Range = {}) {
+    at(a, x);
+    at(b, y);
+  }
+  void flag(const char*, const char* p, bool& x, const char*, const char*, const char*) { at(p, x); }
+  template <class X>
+  void computed(const char* n, X& x, const X&, const char*, Range = {}) {
+    at(n, x);
+  }
+  template <class X>
+  void shown(const char*, const X&) {}
+  template <class X>
+  void nested(const char* n, X& x, const char*) {
+    at(n, x);
+  }
+  template <class X>
+  void inlined(const char* n, X& x, const char*) {
+    at(n, x);
+  }
+
+ private:
+  template <class X>
+  void at(const char* n, X& x) {
+    if (std::strcmp(n, name_) == 0) f_(x);
+  }
+  const char* name_;
+  F& f_;
+};
+
+// The field of type X that Python names `name` in `o`.
+template <class X, class T>
+X& field(T& o, const char* name) {
+  X* found = nullptr;
+  auto f = [&](auto& x) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(x)>, X>) found = &x;
+  };
+  Locate<decltype(f)> locate(name, f);
+  of(locate, o);
+  return *found;  // the name came from the same schema, for the same type
+}
 
 // Checks every number of a struct against its Range (and every double for
 // being finite), throwing InvalidArgument with a sentence that names the

@@ -5,8 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstring>
-#include <limits>
+#include <functional>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -17,32 +16,37 @@ using namespace histvs;
 
 namespace {
 
+// A number of a struct's schema: its JSON name (the sentences'), its range,
+// and how to set it (through fields::field, by its Python name).
+template <class T>
 struct Field {
-  std::string name;  // the JSON name; a pair's element by its own name
+  std::string name;
   fields::Range range;
   bool integral;
+  std::function<void(T&, double)> set;
 };
 
-// The numbers of a struct's schema, with their ranges.
+// The numbers of T's schema.
+template <class T>
 class Collect {
  public:
   static constexpr bool reading() { return true; }
   template <class X>
   void operator()(const char* n, const X&, const char*, fields::Range r = {}) {
-    add<X>(n, r);
+    add<X>(n, n, r);
   }
   template <class X>
-  void renamed(const char* n, const char*, const X&, const char*, fields::Range r = {}) {
-    add<X>(n, r);
+  void renamed(const char* n, const char* p, const X&, const char*, fields::Range r = {}) {
+    add<X>(n, p, r);
   }
   void pair(const char*, const char* a, int, const char*, const char* b, int, const char*, fields::Range r = {}) {
-    add<int>(a, r);
-    add<int>(b, r);
+    add<int>(a, a, r);
+    add<int>(b, b, r);
   }
   void flag(const char*, const char*, bool, const char*, const char*, const char*) {}
   template <class X>
   void computed(const char* n, const X&, const X&, const char*, fields::Range r = {}) {
-    add<X>(n, r);
+    add<X>(n, n, r);
   }
   template <class X>
   void shown(const char*, const X&) {}
@@ -50,59 +54,21 @@ class Collect {
   void nested(const char*, const X&, const char*) {}
   template <class X>
   void inlined(const char*, const X&, const char*) {}
-  std::vector<Field> out;
+  std::vector<Field<T>> out;
 
  private:
   template <class X>
-  void add(const char* n, fields::Range r) {
-    if constexpr (std::is_arithmetic_v<X> && !std::is_same_v<X, bool>) out.push_back({n, r, std::is_integral_v<X>});
-  }
-};
-
-// Sets the number named `name` to `value`.
-class Set {
- public:
-  Set(const std::string& name, double value) : name_(name), value_(value) {}
-  static constexpr bool reading() { return true; }
-  template <class X>
-  void operator()(const char* n, X& x, const char*, fields::Range = {}) {
-    at(n, x);
-  }
-  template <class X>
-  void renamed(const char* n, const char*, X& x, const char*, fields::Range = {}) {
-    at(n, x);
-  }
-  void pair(const char*, const char* a, int& x, const char*, const char* b, int& y, const char*, fields::Range = {}) {
-    at(a, x);
-    at(b, y);
-  }
-  void flag(const char*, const char*, bool&, const char*, const char*, const char*) {}
-  template <class X>
-  void computed(const char* n, X& x, const X&, const char*, fields::Range = {}) {
-    at(n, x);
-  }
-  template <class X>
-  void shown(const char*, const X&) {}
-  template <class X>
-  void nested(const char*, X&, const char*) {}
-  template <class X>
-  void inlined(const char*, X&, const char*) {}
-
- private:
-  template <class X>
-  void at(const char* n, X& x) {
+  void add(const char* json, const char* python, fields::Range r) {
     if constexpr (std::is_arithmetic_v<X> && !std::is_same_v<X, bool>)
-      if (name_ == n) x = static_cast<X>(value_);
+      out.push_back({json, r, std::is_integral_v<X>,
+                     [python](T& o, double v) { fields::field<X>(o, python) = static_cast<X>(v); }});
   }
-  std::string name_;
-  double value_;
 };
 
 template <class T>
-std::string refusal(const std::string& name, double value) {
+std::string refusal(const Field<T>& f, double value) {
   T o{};
-  Set s(name, value);
-  fields::of(s, o);
+  f.set(o, value);
   try {
     o.validate();
   } catch (const InvalidArgument& e) {
@@ -113,15 +79,15 @@ std::string refusal(const std::string& name, double value) {
 
 template <class T>
 int checkOne() {
-  Collect c;
+  Collect<T> c;
   T prototype{};
   fields::of(c, prototype);
   int ranged = 0;
-  for (const Field& f : c.out) {
+  for (const Field<T>& f : c.out) {
     SCOPED_TRACE(std::string(fields::Schema<T>::python) + "." + f.name);
     const fields::Range& r = f.range;
     if (!f.integral) {
-      EXPECT_NE(refusal<T>(f.name, std::nan("")), "");
+      EXPECT_NE(refusal(f, std::nan("")), "");
     }
     if (!r.bounded()) continue;
     ++ranged;
@@ -135,12 +101,12 @@ int checkOne() {
       inside.push_back(r.hi);
     }
     for (double v : outside) {
-      const std::string said = refusal<T>(f.name, v);
+      const std::string said = refusal(f, v);
       EXPECT_NE(said.find(std::string(" ") + f.name + " must be " + fields::rangeText(r, f.integral)),
                 std::string::npos)
           << v << ": " << said;
     }
-    for (double v : inside) EXPECT_EQ(refusal<T>(f.name, v), "") << v;
+    for (double v : inside) EXPECT_EQ(refusal(f, v), "") << v;
   }
   return ranged;
 }
