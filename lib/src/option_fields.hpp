@@ -1,13 +1,15 @@
 #pragma once
 // The schema of a method's options: each options struct lists its fields
 // once, in Schema<T>::visit(v, o), which calls the visitor `v` on every field
-// with its JSON name, its Python name where it differs, and its help text.
-// JsonWriter turns the calls into a JSON object (report.cpp's toJson),
-// JsonReader reads one back (method_json.cpp's methodFromJson), Describer
-// lists the places and their help (describeOptions, histvs servo
-// --list-options), and the Python module binds each struct's properties and
-// writes their stub from the same calls (lib/python/fields.hpp), so none of
-// them can drift from the others.
+// with its JSON name, its Python name where it differs, its help text and,
+// for a number, its range. JsonWriter turns the calls into a JSON object
+// (report.cpp's toJson), JsonReader reads one back (method_json.cpp's
+// methodFromJson), Describer lists the places and their help
+// (describeOptions, histvs servo --list-options), RangeChecker is each
+// validate()'s check of the ranges, and the Python module binds each
+// struct's properties and writes their stub from the same calls
+// (lib/python/fields.hpp, stub_fields.cpp), so none of them can drift from
+// the others.
 #include <nlohmann/json.hpp>
 #include <cmath>
 #include <cstring>
