@@ -20,11 +20,6 @@ namespace {
 
 using namespace histvs;
 
-using Schemas = std::tuple<DepthEdgeOptions, HistogramGridOptions, PhotometricOptions, HistogramServoOptions,
-                           PhotometricServoOptions, ZnccServoOptions, OrientationServoOptions,
-                           MutualInformationOptions, MutualInformationServoOptions, ColourServoOptions,
-                           Preprocessing, ControlOptions, SwitchRule>;
-
 template <class X>
 std::string pythonType() {
   if constexpr (fields::HasSchema<X>::value)
@@ -93,13 +88,13 @@ bool writeFields(const std::string& name, std::ostream& out) {
         };
         (one(prototypes), ...);
       },
-      Schemas{});
+      fields::Schemas{});
   return found;
 }
 
 std::set<std::string> schemaNames() {
   std::set<std::string> names;
-  std::apply([&](auto... p) { (names.insert(fields::Schema<decltype(p)>::python), ...); }, Schemas{});
+  std::apply([&](auto... p) { (names.insert(fields::Schema<decltype(p)>::python), ...); }, fields::Schemas{});
   return names;
 }
 

@@ -15,6 +15,7 @@
 #include <cstring>
 #include <limits>
 #include <string>
+#include <tuple>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -323,6 +324,13 @@ struct Schema<SwitchRule> {
     v.shown("or", std::string("a stopping rule fires before the last stage"));
   }
 };
+
+// Every struct with a schema, for what visits them all (the stub's writer,
+// the schema test).
+using Schemas = std::tuple<DepthEdgeOptions, HistogramGridOptions, PhotometricOptions, HistogramServoOptions,
+                           PhotometricServoOptions, ZnccServoOptions, OrientationServoOptions,
+                           MutualInformationOptions, MutualInformationServoOptions, ColourServoOptions,
+                           Preprocessing, ControlOptions, SwitchRule>;
 
 // Builds a JSON object from the fields.
 class JsonWriter {

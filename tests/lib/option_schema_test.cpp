@@ -114,12 +114,8 @@ int checkOne() {
 }  // namespace
 
 TEST(OptionSchema, EveryDeclaredRangeIsWhatValidateEnforces) {
-  using All = std::tuple<DepthEdgeOptions, HistogramGridOptions, PhotometricOptions, HistogramServoOptions,
-                         PhotometricServoOptions, ZnccServoOptions, OrientationServoOptions,
-                         MutualInformationOptions, MutualInformationServoOptions, ColourServoOptions, Preprocessing,
-                         ControlOptions, SwitchRule>;
   int ranged = 0;
-  std::apply([&](auto... p) { ((ranged += checkOne<decltype(p)>()), ...); }, All{});
+  std::apply([&](auto... p) { ((ranged += checkOne<decltype(p)>()), ...); }, fields::Schemas{});
   EXPECT_GE(ranged, 35);
 }
 
