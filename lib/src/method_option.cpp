@@ -134,7 +134,7 @@ std::vector<OptionHelp> describeOptions(const Method& m) {
   std::vector<OptionHelp> out;
   for (auto& [place, text] : help) {
     // A field toJson leaves out (the adaptive damping's bounds when it is
-    // off; a combined part's own kind and name) has no place to set.
+    // off) has no place to set.
     const nlohmann::json* v = at(j, split(place), 0);
     if (v) out.push_back({place, v->dump(), std::move(text)});
   }
