@@ -91,7 +91,7 @@ const bool registered = [] {
       benchmark::RegisterBenchmark(("feature:intensity/bins:16" + tail).c_str(), [=](benchmark::State& s) {
         const ColourImages& im = colourImages(w, h);
         HistogramServoOptions o;
-        o.grid.implementation = impl;
+        o.implementation = impl;
         HistogramServoFeature f(o, im.camera, w, h);
         featureFrame(s, f, im, w, h);
       })->Unit(benchmark::kMicrosecond);
@@ -101,7 +101,7 @@ const bool registered = [] {
                                        const ColourImages& im = colourImages(w, h);
                                        ColourServoOptions o;
                                        o.space = space;
-                                       o.grid.implementation = impl;
+                                       o.implementation = impl;
                                        ColourServoFeature f(o, im.camera, w, h);
                                        featureFrame(s, f, im, w, h);
                                      })

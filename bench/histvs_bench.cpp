@@ -88,7 +88,7 @@ void photometricFrame(benchmark::State& state, PhotometricOptions o, int w, int 
 void robustPhotometricFrame(benchmark::State& state, PhotometricOptions o, int w, int h) {
   const BenchImages& im = benchImages(w, h);
   PhotometricServoOptions options;
-  options.photometric = o;
+  static_cast<PhotometricOptions&>(options) = o;
   options.robust = true;
   PhotometricServoFeature feature(options, im.camera, w, h);
   feature.setDesired({greyView(im.desired), {}, 0.8});
@@ -206,7 +206,7 @@ void renderFrame(benchmark::State& state, int w, int h, int threads) {
 void loopIteration(benchmark::State& state, int w, int h, int threads) {
   const BenchImages& im = benchImages(w, h);
   HistogramServoOptions options;
-  options.grid.threads = threads;
+  options.threads = threads;
   HistogramServoFeature feature(options, im.camera, w, h);
   feature.setDesired({greyView(im.desired), {}, 0.8});
   Vector6d c;

@@ -122,8 +122,8 @@ bool registerAll() {
           ->UseRealTime();
       for (MiHessian hessian : {MiHessian::desired, MiHessian::current}) {
         MutualInformationServoOptions o;
-        o.mi.hessian = hessian;
-        o.mi.implementation = simd ? Implementation::simd : Implementation::scalar;
+        o.hessian = hessian;
+        o.implementation = simd ? Implementation::simd : Implementation::scalar;
         benchmark::RegisterBenchmark(
             ("mi/feature_frame/" + impl + "/hessian:" + toString(hessian) + size).c_str(),
             [=](benchmark::State& s) { featureFrame<MutualInformationServoFeature>(s, o, w, h); })
@@ -131,13 +131,13 @@ bool registerAll() {
             ->UseRealTime();
       }
       HistogramServoOptions ho;
-      ho.grid.implementation = simd ? Implementation::simd : Implementation::scalar;
+      ho.implementation = simd ? Implementation::simd : Implementation::scalar;
       benchmark::RegisterBenchmark(("mi/histvs_default_frame/" + impl + size).c_str(),
                                    [=](benchmark::State& s) { featureFrame<HistogramServoFeature>(s, ho, w, h); })
           ->Unit(benchmark::kMicrosecond)
           ->UseRealTime();
       PhotometricServoOptions po;
-      po.photometric.implementation = ho.grid.implementation;
+      po.implementation = ho.implementation;
       benchmark::RegisterBenchmark(("mi/histvs_photometric_frame/" + impl + size).c_str(),
                                    [=](benchmark::State& s) { featureFrame<PhotometricServoFeature>(s, po, w, h); })
           ->Unit(benchmark::kMicrosecond)

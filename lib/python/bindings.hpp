@@ -31,7 +31,7 @@
 #include "histvs/replay.hpp"
 
 // Method::stages is bound as a list whose items are the stages themselves,
-// so that method.stages[0].histogram.grid.bins = 8 edits the method.
+// so that method.stages[0].histogram.bins = 8 edits the method.
 PYBIND11_MAKE_OPAQUE(std::vector<histvs::Stage>)
 
 namespace pybind11::detail {

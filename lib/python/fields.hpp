@@ -45,8 +45,8 @@ class Binder {
     property<X>(n, help);
   }
   template <class X>
-  void inlined(const char* n, const X&, const char* help) {
-    property<X>(n, help);
+  void base(const X& x) {
+    fields::of(*this, x);
   }
 
  private:

@@ -152,8 +152,8 @@ void bindStageOptions(py::module_& m) {
           "The features' options, in order (each edits the stage); set it from options or kinds, e.g. "
           "['histogram', 'orientation'] for their defaults.")
       .def("kinds", &CombinedServoOptions::kinds, "The features' kinds, in order.")
-      .def_readwrite("weighting", &CombinedServoOptions::weighting, "'none', 'residual-count' or 'desired-trace'.")
       .def("validate", &CombinedServoOptions::validate, "Raises ValueError naming the first bad field.");
+  bindFields(cb);
   copyable(cb);
 
   py::class_<Preprocessing> pre(m, "Preprocessing", "What a stage's images, desired and current, go through first.");

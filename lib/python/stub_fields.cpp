@@ -62,8 +62,8 @@ class StubWriter {
     line<X>(n);
   }
   template <class X>
-  void inlined(const char* n, const X&, const char*) {
-    line<X>(n);
+  void base(const X& x) {
+    fields::of(*this, x);
   }
 
  private:

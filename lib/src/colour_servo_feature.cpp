@@ -9,15 +9,15 @@ void ColourServoOptions::validate() const {
   if (space != ColourSpace::rgb && space != ColourSpace::rg_chromaticity && space != ColourSpace::hue_saturation)
     detail::fail("Colour space must be rgb, rg-chromaticity or hue-saturation, got value ", static_cast<int>(space),
                  ".");
-  grid.validate();
+  HistogramGridOptions::validate();
 }
 
 ColourServoFeature::ColourServoFeature(const ColourServoOptions& options, const CameraParameters& camera, int width,
                                        int height)
     : options_((options.validate(), options)), width_(width), height_(height), depth_(options.depth, options.depth_edges) {
   for (int q = 0; q < options_.planes(); ++q) {
-    current_.emplace_back(options_.grid, camera, width, height);
-    desired_.emplace_back(options_.grid, camera, width, height);
+    current_.emplace_back(options_, camera, width, height);
+    desired_.emplace_back(options_, camera, width, height);
   }
   if (options_.space != ColourSpace::rgb)
     for (auto& c : chroma_) c.assign(static_cast<std::size_t>(width) * height, 0);
@@ -46,7 +46,7 @@ void ColourServoFeature::computeGrids(const Frame& frame, const PreparedDepthVie
                                   width_,               height_,             frame.colour[0].stride};
     const auto space =
         options_.space == ColourSpace::rg_chromaticity ? kernels::ChromaticitySpace::rg : kernels::ChromaticitySpace::hs;
-    if (options_.grid.implementation == Implementation::simd)
+    if (options_.implementation == Implementation::simd)
       kernels::chromaticity(in, space, chroma_[0].data(), chroma_[1].data(), width_);
     else
       kernels::chromaticityScalar(in, space, chroma_[0].data(), chroma_[1].data(), width_);
@@ -88,10 +88,10 @@ NormalEquations ColourServoFeature::evaluate(const Frame& frame) {
   if (!has_desired_) detail::fail("The colour feature has no desired image: call setDesired first.");
   compute(frame, depth_.select(frame), cur_);
   const Histograms& jac = options_.interaction_at_desired ? des_ : cur_;
-  binResiduals(cur_.h, des_.h, options_.grid.sqrt_epsilon, e_, &jac.dh, &jac.h, &J_);
+  binResiduals(cur_.h, des_.h, options_.sqrt_epsilon, e_, &jac.dh, &jac.h, &J_);
   // The loop records the unweighted error: sum of rho over every plane's windows.
   const double error = e_.squaredNorm();
-  if (options_.robust) detail::weighWindows(e_, J_, options_.grid.bins, distance_, scratch_, weight_);
+  if (options_.robust) detail::weighWindows(e_, J_, options_.bins, distance_, scratch_, weight_);
   NormalEquations ne;
   ne.H.noalias() = J_.transpose() * J_;
   ne.g.noalias() = J_.transpose() * e_;

@@ -9,7 +9,7 @@
 namespace histvs {
 
 void HistogramServoOptions::validate() const {
-  grid.validate();
+  HistogramGridOptions::validate();
   if (law == HistogramLaw::rho && robust)
     detail::fail("Robust window weights apply to the bins law; the rho law has one row per window already.");
   if (law == HistogramLaw::rho && interaction_at_desired)
@@ -19,8 +19,8 @@ void HistogramServoOptions::validate() const {
 HistogramServoFeature::HistogramServoFeature(const HistogramServoOptions& options, const CameraParameters& camera,
                                              int width, int height)
     : options_((options.validate(), options)),
-      current_(options.grid, camera, width, height),
-      desired_(options.grid, camera, width, height),
+      current_(options, camera, width, height),
+      desired_(options, camera, width, height),
       depth_(options.depth, options.depth_edges),
       distance_(static_cast<std::size_t>(current_.windowCount())),
       scratch_(distance_.size()),

@@ -132,8 +132,8 @@ constexpr double kPaperLambda = 25.0;
 
 Stage histogramStage(WindowShape window, JacobianForm form, HistogramLaw law) {
   HistogramServoOptions h;
-  h.grid.window = window;
-  h.grid.jacobian = form;
+  h.window = window;
+  h.jacobian = form;
   h.law = law;
   return Stage{h};
 }
@@ -335,8 +335,8 @@ const Entry kMethods[] = {
      [] {
        Method m = miCoarseToFine("mi-grid");
        editFeatures<MutualInformationServoOptions>(m, "mi-grid", [](MutualInformationServoOptions& o) {
-         o.mi.grid_x = o.mi.grid_y = 3;
-         o.mi.window = WindowShape::cos2;
+         o.grid_x = o.grid_y = 3;
+         o.window = WindowShape::cos2;
        });
        return m;
      }},
@@ -421,7 +421,7 @@ void editGrids(Method& m, const std::string& what, const std::function<void(Hist
     forEachFeature(s, [&](auto& o) {
       using T = std::decay_t<decltype(o)>;
       if constexpr (std::is_same_v<T, HistogramServoOptions> || std::is_same_v<T, ColourServoOptions>) {
-        f(o.grid);
+        f(o);
         any = true;
       }
     });
@@ -438,72 +438,50 @@ void everyFeature(Method& m, F&& f) {
   for (Stage& s : m.stages) forEachFeature(s, f);
 }
 
-// Where each kind keeps the fields every feature shares (nullptr: the kind
-// has no such option).
-struct SharedFields {
-  GradientFilter* gradient;
-  int* border;
-  Implementation* implementation;
-  bool* interaction_at_desired;
-  int* threads;
-  bool* robust;
-};
-
-SharedFields shared(HistogramServoOptions& o) {
-  return {&o.grid.gradient, &o.grid.border, &o.grid.implementation, &o.interaction_at_desired, &o.grid.threads,
-          &o.robust};
-}
-SharedFields shared(PhotometricServoOptions& o) {
-  PhotometricOptions& p = o.photometric;
-  return {&p.gradient, &p.border, &p.implementation, &p.interaction_at_desired, &p.threads, &o.robust};
-}
-SharedFields shared(ZnccServoOptions& o) {
-  return {&o.gradient, &o.border, &o.implementation, &o.interaction_at_desired, nullptr, &o.robust};
-}
-SharedFields shared(OrientationServoOptions& o) {
-  return {&o.gradient, &o.border, &o.implementation, &o.interaction_at_desired, nullptr, &o.robust};
-}
-SharedFields shared(MutualInformationServoOptions& o) {
-  return {&o.mi.gradient, &o.mi.border, &o.mi.implementation, nullptr, nullptr, nullptr};
-}
-SharedFields shared(ColourServoOptions& o) {
-  return {&o.grid.gradient, &o.grid.border, &o.grid.implementation, &o.interaction_at_desired, &o.grid.threads,
-          &o.robust};
-}
-
-// Sets the shared field `field` of every feature that has it.
-template <class T>
-void setShared(Method& m, T* SharedFields::*field, T value) {
-  everyFeature(m, [&](auto& o) {
-    if (T* x = shared(o).*field) *x = value;
-  });
-}
-
 bool finishing(const Stage& s) { return s.kind() == StageKind::photometric || s.kind() == StageKind::zncc; }
 
 }  // namespace
 
+// The fields every kind has are its ImagePassOptions' and DepthOptions';
+// those only some kinds have (interaction_at_desired, threads, robust) are
+// spelled the same in each, and left alone in a kind without them.
 void setDepthMode(Method& m, DepthMode mode) {
-  everyFeature(m, [&](auto& o) { o.depth = mode; });
+  everyFeature(m, [&](DepthOptions& o) { o.depth = mode; });
 }
 
 void setDepthEdgeRadius(Method& m, int radius) {
-  everyFeature(m, [&](auto& o) { o.depth_edges.edge_radius = o.depth_edges.desired_edge_radius = radius; });
+  everyFeature(m, [&](DepthOptions& o) { o.depth_edges.edge_radius = o.depth_edges.desired_edge_radius = radius; });
 }
 
-void setGradient(Method& m, GradientFilter filter) { setShared(m, &SharedFields::gradient, filter); }
+void setGradient(Method& m, GradientFilter filter) {
+  everyFeature(m, [&](ImagePassOptions& o) { o.gradient = filter; });
+}
 
-void setBorder(Method& m, int border) { setShared(m, &SharedFields::border, border); }
+void setBorder(Method& m, int border) {
+  everyFeature(m, [&](ImagePassOptions& o) { o.border = border; });
+}
 
 void setImplementation(Method& m, Implementation implementation) {
-  setShared(m, &SharedFields::implementation, implementation);
+  everyFeature(m, [&](ImagePassOptions& o) { o.implementation = implementation; });
 }
 
-void setInteraction(Method& m, bool at_desired) { setShared(m, &SharedFields::interaction_at_desired, at_desired); }
+void setInteraction(Method& m, bool at_desired) {
+  everyFeature(m, [&](auto& o) {
+    if constexpr (requires { o.interaction_at_desired; }) o.interaction_at_desired = at_desired;
+  });
+}
 
-void setThreads(Method& m, int threads) { setShared(m, &SharedFields::threads, threads); }
+void setThreads(Method& m, int threads) {
+  everyFeature(m, [&](auto& o) {
+    if constexpr (requires { o.threads; }) o.threads = threads;
+  });
+}
 
-void setRobust(Method& m, bool robust) { setShared(m, &SharedFields::robust, robust); }
+void setRobust(Method& m, bool robust) {
+  everyFeature(m, [&](auto& o) {
+    if constexpr (requires { o.robust; }) o.robust = robust;
+  });
+}
 
 void keepOnly(Method& m, StageKind kind) {
   std::vector<Stage> kept;

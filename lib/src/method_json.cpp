@@ -107,7 +107,7 @@ Stage stageFrom(const nlohmann::json& j, const std::string& place) {
   if (const nlohmann::json* c = r.take("control"); c && !c->is_null()) s.control = controlFrom(*c, what + ", control");
   if (kind == StageKind::combined) {
     CombinedServoOptions c;
-    r("weighting", c.weighting);
+    fields::of(r, c);
     const nlohmann::json* parts = r.take("features");
     if (!parts || !parts->is_array())
       detail::fail(what, ": \"features\" must list the stacked stages, each as a stage's JSON.");

@@ -106,8 +106,7 @@ void describe(std::vector<std::pair<std::string, std::string>>& out, const std::
 
 void describeStage(std::vector<std::pair<std::string, std::string>>& out, const std::string& prefix, const Stage& s) {
   if (const auto* c = std::get_if<CombinedServoOptions>(&s.options)) {
-    out.emplace_back(prefix + "weighting", "How the stacked features are weighted: 'none', 'residual-count' or "
-                                           "'desired-trace' (docs/derivation.md [combined-stage]).");
+    describe(out, prefix, *c);
     for (std::size_t k = 0; k < c->features.size(); ++k)
       std::visit([&](const auto& f) { describe(out, prefix + "features." + std::to_string(k + 1) + ".", f); },
                  c->features[k]);

@@ -7,8 +7,8 @@ namespace histvs {
 MutualInformationServoFeature::MutualInformationServoFeature(const MutualInformationServoOptions& options,
                                                              const CameraParameters& camera, int width, int height)
     : options_((options.validate(), options)),
-      mi_(options.mi, camera, width, height),
-      depth_(options.depth, widenedToReach(options.depth_edges, kernels::gradientRadius(options.mi.gradient))) {}
+      mi_(options, camera, width, height),
+      depth_(options.depth, widenedToReach(options.depth_edges, kernels::gradientRadius(options.gradient))) {}
 
 void MutualInformationServoFeature::setDesired(const Frame& desired) {
   depth_.setDesired(desired);

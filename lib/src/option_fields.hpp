@@ -49,8 +49,9 @@ namespace histvs::fields {
 //                               e.g. the effective border), read into x
 //   v.nested(n, x, h)           an options struct with a Schema of its own,
 //                               written as an object
-//   v.inlined(n, x, h)          the same, its fields written among these
-//                               (Python keeps it as the property n)
+//   v.base(x)                   a base struct with a Schema of its own, its
+//                               fields written among these (in Python too);
+//                               it checks its own ranges (its validate())
 //   v.shown(n, value)           written only (Python: a method of its own)
 // A visitor that only writes may skip fields by reading() == false.
 template <class T>
@@ -60,6 +61,10 @@ template <class T, class = void>
 struct HasSchema : std::false_type {};
 template <class T>
 struct HasSchema<T, std::void_t<decltype(Schema<T>::python)>> : std::true_type {};
+
+// B, const when T is: a base of T as the visitor sees it.
+template <class T, class B>
+using same_const_t = std::conditional_t<std::is_const_v<T>, const B, B>;
 
 template <class V, class T>
 void of(V& v, T& o) {
@@ -92,6 +97,24 @@ inline constexpr const char* kWindow = "Window shape: 'cell', 'gaussian' or 'cos
 inline constexpr const char* kThreads = "Threads for the pass; results are identical for any count.";
 inline constexpr const char* kAtDesired = "The Jacobian at the desired image, constant over the run.";
 
+// The fields of ImagePassOptions, in a kind's schema: its gradient filter
+// (with `gradient_help`), the border written as `border` (the one the kind
+// uses, which may raise o.border), with the kind's range, and the
+// implementation.
+template <class V, class T>
+void imagePass(V& v, T& o, const char* gradient_help, int border, Range border_range = {}) {
+  v("gradient", o.gradient, gradient_help);
+  v.computed("border", o.border, border, kBorder, border_range);
+  v("implementation", o.implementation, kImplementation);
+}
+
+// The fields of DepthOptions, in a stage kind's schema.
+template <class V, class T>
+void depth(V& v, T& o) {
+  v("depth", o.depth, kDepth);
+  v.nested("depth_edges", o.depth_edges, kDepthEdges);
+}
+
 template <>
 struct Schema<DepthEdgeOptions> {
   static constexpr const char* python = "DepthEdgeOptions";
@@ -120,12 +143,11 @@ struct Schema<HistogramGridOptions> {
     v("window", g.window, kWindow);
     v("gaussian_sigma", g.gaussian_sigma, "Gaussian window sigma, as a fraction of the cell size.", above(0));
     v("jacobian", g.jacobian, "dp/dr form: 'kernel' (docs/derivation.md [kernel-form]) or 'spline' (the paper's).");
-    v("gradient", g.gradient, "Image gradient filter of the spline form: 'central', 'sobel' or 'visp7'.");
-    v.computed("border", g.border, g.effectiveBorder(), kBorder, atLeast(0));
+    imagePass(v, g, "Image gradient filter of the spline form: 'central', 'sobel' or 'visp7'.", g.effectiveBorder(),
+              atLeast(0));
     v("sqrt_epsilon", g.sqrt_epsilon, "Regularisation of the square roots: sqrt(p + eps).", above(0));
     v("min_window_pixels", g.min_window_pixels, "The fewest pixels a window may hold.", atLeast(1));
     v("threads", g.threads, "Threads for the per-window pass; results are identical for any count.", in(1, 256));
-    v("implementation", g.implementation, kImplementation);
   }
 };
 
@@ -135,12 +157,11 @@ struct Schema<HistogramServoOptions> {
   static constexpr const char* what = "Histogram stage";  // in the sentences
   template <class V, class T>
   static void visit(V& v, T& o) {
-    v.inlined("grid", o.grid, "The HistogramGridOptions.");
+    v.base(static_cast<same_const_t<T, HistogramGridOptions>&>(o));
     v("law", o.law, "'bins' (Gauss-Newton on the bin residuals) or 'rho' (the paper's).");
     v.flag("interaction", "interaction_at_desired", o.interaction_at_desired, "desired", "current",
            "Take the bin-residual Jacobian at the desired image (bins law only).");
-    v("depth", o.depth, kDepth);
-    v.nested("depth_edges", o.depth_edges, kDepthEdges);
+    depth(v, o);
     v("robust", o.robust, "Tukey weights on each window's distance (bins law only; docs/derivation.md [robust-windows]).");
   }
 };
@@ -151,12 +172,10 @@ struct Schema<PhotometricOptions> {
   static constexpr const char* what = "Photometric";  // in the sentences
   template <class V, class T>
   static void visit(V& v, T& p) {
-    v("gradient", p.gradient, kGradient);
-    v("border", p.border, kBorder);
+    imagePass(v, p, kGradient, p.border);
     v.flag("interaction", "interaction_at_desired", p.interaction_at_desired, "desired", "current",
            "Take L_I from the desired image's gradient (constant over a run) instead of the current one.");
     v("threads", p.threads, kThreads, in(1, 256));
-    v("implementation", p.implementation, kImplementation);
   }
 };
 
@@ -166,9 +185,8 @@ struct Schema<PhotometricServoOptions> {
   static constexpr const char* what = "Photometric stage";  // in the sentences
   template <class V, class T>
   static void visit(V& v, T& o) {
-    v.inlined("photometric", o.photometric, "The PhotometricOptions.");
-    v("depth", o.depth, kDepth);
-    v.nested("depth_edges", o.depth_edges, kDepthEdges);
+    v.base(static_cast<same_const_t<T, PhotometricOptions>&>(o));
+    depth(v, o);
     v("robust", o.robust, "Tukey weights on each pixel's error (docs/derivation.md [robust-pixels]).");
   }
 };
@@ -180,8 +198,7 @@ struct Schema<ZnccServoOptions> {
   template <class V, class T>
   static void visit(V& v, T& o) {
     v.pair("tiles", "tiles_x", o.tiles_x, "Tiles along u.", "tiles_y", o.tiles_y, "Tiles along v.", in(1, 32));
-    v("gradient", o.gradient, kGradient);
-    v("border", o.border, kBorder);
+    imagePass(v, o, kGradient, o.border);
     v.flag("interaction", "interaction_at_desired", o.interaction_at_desired, "desired", "current",
            "L_I from the desired image instead of the current one.");
     v("min_sigma", o.min_sigma, "Tiles flatter than this (grey levels) are left out.", above(0));
@@ -189,9 +206,7 @@ struct Schema<ZnccServoOptions> {
            "Pixels brighter than this are left out.");
     v("plane", o.plane, "Remove a fitted plane per tile, not only the mean (docs/derivation.md [zncc-plane]).");
     v("robust", o.robust, "Tukey weights on the tiles (docs/derivation.md [robust-tiles]).");
-    v("implementation", o.implementation, kImplementation);
-    v("depth", o.depth, kDepth);
-    v.nested("depth_edges", o.depth_edges, kDepthEdges);
+    depth(v, o);
   }
 };
 
@@ -205,14 +220,11 @@ struct Schema<OrientationServoOptions> {
     v("bins", o.bins, "Angle bins over the circle.", in(4, 64));
     v("window", o.window, kWindow);
     v("jacobian", o.jacobian, "'kernel' (docs/derivation.md [orientation-kernel-form]) or 'spline'.");
-    v("gradient", o.gradient, kGradient);
-    v.computed("border", o.border, o.effectiveBorder(), kBorder, atLeast(0));
+    imagePass(v, o, kGradient, o.effectiveBorder(), atLeast(0));
     v("sqrt_epsilon", o.sqrt_epsilon, "sqrt(h + eps) in the residuals.", above(0));
     v.flag("interaction", "interaction_at_desired", o.interaction_at_desired, "desired", "current", kAtDesired);
-    v("depth", o.depth, kDepth);
-    v.nested("depth_edges", o.depth_edges, kDepthEdges);
+    depth(v, o);
     v("robust", o.robust, "Tukey weights on the windows.");
-    v("implementation", o.implementation, kImplementation);
   }
 };
 
@@ -230,9 +242,7 @@ struct Schema<MutualInformationOptions> {
     v.pair("grid", "grid_x", o.grid_x, "Windows along u (1: one MI over the image).", "grid_y", o.grid_y,
            "Windows along v.", in(1, 16));
     v("window", o.window, kWindow);
-    v("gradient", o.gradient, kGradient);
-    v.computed("border", o.border, o.effectiveBorder(), kBorder, atLeast(0));
-    v("implementation", o.implementation, kImplementation);
+    imagePass(v, o, kGradient, o.effectiveBorder(), atLeast(0));
   }
 };
 
@@ -242,9 +252,8 @@ struct Schema<MutualInformationServoOptions> {
   static constexpr const char* what = "MI stage";  // in the sentences
   template <class V, class T>
   static void visit(V& v, T& o) {
-    v.inlined("mi", o.mi, "The MutualInformationOptions.");
-    v("depth", o.depth, kDepth);
-    v.nested("depth_edges", o.depth_edges, kDepthEdges);
+    v.base(static_cast<same_const_t<T, MutualInformationOptions>&>(o));
+    depth(v, o);
   }
 };
 
@@ -256,13 +265,27 @@ struct Schema<ColourServoOptions> {
   static constexpr const char* what = "Colour";  // in the sentences
   template <class V, class T>
   static void visit(V& v, T& o) {
-    v.inlined("grid", o.grid, "The HistogramGridOptions of every plane.");
+    v.base(static_cast<same_const_t<T, HistogramGridOptions>&>(o));
     v.flag("interaction", "interaction_at_desired", o.interaction_at_desired, "desired", "current", kAtDesired);
-    v("depth", o.depth, kDepth);
-    v.nested("depth_edges", o.depth_edges, kDepthEdges);
+    depth(v, o);
     v("robust", o.robust, "Tukey weights on every plane's windows.");
     v("space", o.space, "'rgb', 'rg-chromaticity' or 'hue-saturation'.");
     v.shown("planes", o.planes());
+  }
+};
+
+// A combined stage's own field; its features are written and read as
+// whole stages by the stage's JSON (report.cpp, method_json.cpp), each part
+// with its kind's schema.
+template <>
+struct Schema<CombinedServoOptions> {
+  static constexpr const char* python = "CombinedServoOptions";
+  static constexpr const char* what = "Combined stage";  // in the sentences
+  template <class V, class T>
+  static void visit(V& v, T& o) {
+    v("weighting", o.weighting,
+      "How the stacked features are weighted: 'none', 'residual-count' or 'desired-trace' (docs/derivation.md "
+      "[combined-stage]).");
   }
 };
 
@@ -330,7 +353,7 @@ struct Schema<SwitchRule> {
 using Schemas = std::tuple<DepthEdgeOptions, HistogramGridOptions, PhotometricOptions, HistogramServoOptions,
                            PhotometricServoOptions, ZnccServoOptions, OrientationServoOptions,
                            MutualInformationOptions, MutualInformationServoOptions, ColourServoOptions,
-                           Preprocessing, ControlOptions, SwitchRule>;
+                           CombinedServoOptions, Preprocessing, ControlOptions, SwitchRule>;
 
 // Builds a JSON object from the fields.
 class JsonWriter {
@@ -368,7 +391,7 @@ class JsonWriter {
     j_[name] = w.take();
   }
   template <class T>
-  void inlined(const char*, const T& x, const char*) {
+  void base(const T& x) {
     of(*this, x);
   }
   nlohmann::json take() { return std::move(j_); }
@@ -423,7 +446,7 @@ class JsonReader {
     r.finish();
   }
   template <class T>
-  void inlined(const char*, T& x, const char*) {
+  void base(T& x) {
     of(*this, x);
   }
   // Throws naming the first key no field took.
@@ -476,7 +499,7 @@ class Describer {
     for (auto& e : d.take()) help_.push_back(std::move(e));
   }
   template <class T>
-  void inlined(const char*, const T& x, const char*) {
+  void base(const T& x) {
     of(*this, x);
   }
   std::vector<std::pair<std::string, std::string>> take() { return std::move(help_); }
@@ -488,7 +511,7 @@ class Describer {
 };
 
 // Calls f on the field of `o` that Python (and C++) names `name`: a leaf,
-// or a nested or inlined struct. The Python bindings reach each property
+// a nested struct, or a base's field. The Python bindings reach each property
 // through it (lib/python/fields.hpp).
 template <class F>
 class Locate {
@@ -519,8 +542,8 @@ class Locate {
     at(n, x);
   }
   template <class X>
-  void inlined(const char* n, X& x, const char*) {
-    at(n, x);
+  void base(X& x) {
+    of(*this, x);
   }
 
  private:
@@ -546,8 +569,8 @@ X& field(T& o, const char* name) {
 
 // Checks every number of a struct against its Range (and every double for
 // being finite), throwing InvalidArgument with a sentence that names the
-// field by its JSON name: "Histogram bins must be in 2..256, got 1." Nested structs check
-// their own (their validate()).
+// field by its JSON name: "Histogram bins must be in 2..256, got 1." Nested
+// structs and bases check their own (their validate()).
 class RangeChecker {
  public:
   explicit RangeChecker(const char* what) : what_(what) {}
@@ -574,7 +597,7 @@ class RangeChecker {
   template <class T>
   void nested(const char*, const T&, const char*) {}
   template <class T>
-  void inlined(const char*, const T&, const char*) {}
+  void base(const T&) {}
 
  private:
   template <class T>

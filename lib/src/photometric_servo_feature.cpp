@@ -8,14 +8,14 @@
 
 namespace histvs {
 
-void PhotometricServoOptions::validate() const { photometric.validate(); }
+void PhotometricServoOptions::validate() const { PhotometricOptions::validate(); }
 
 PhotometricServoFeature::PhotometricServoFeature(const PhotometricServoOptions& options,
                                                  const CameraParameters& camera, int width, int height)
     : options_((options.validate(), options)),
-      feature_(options.photometric, camera, width, height),
+      feature_(options, camera, width, height),
       depth_(options.depth,
-             widenedToReach(options.depth_edges, kernels::gradientRadius(options.photometric.gradient))) {}
+             widenedToReach(options.depth_edges, kernels::gradientRadius(options.gradient))) {}
 
 void PhotometricServoFeature::setDesired(const Frame& desired) {
   feature_.setDesired(desired.image);
@@ -25,14 +25,14 @@ void PhotometricServoFeature::setDesired(const Frame& desired) {
 NormalEquations PhotometricServoFeature::evaluate(const Frame& frame) {
   // The interaction at the desired image takes that image's own depth in
   // both map modes.
-  const PreparedDepthView depth = options_.photometric.interaction_at_desired ? depth_.desired() : depth_.select(frame);
+  const PreparedDepthView depth = options_.interaction_at_desired ? depth_.desired() : depth_.select(frame);
   if (options_.robust) return robustEquations(frame, depth);
   if (depth.empty()) return feature_.normalEquations(frame.image, frame.constant_z);
   return feature_.normalEquations(frame.image, depth);
 }
 
 NormalEquations PhotometricServoFeature::robustEquations(const Frame& frame, const PreparedDepthView& depth) {
-  if (options_.photometric.implementation == Implementation::simd) {
+  if (options_.implementation == Implementation::simd) {
     if (depth.empty()) return feature_.robustNormalEquations(frame.image, frame.constant_z, &carry_);
     return feature_.robustNormalEquations(frame.image, depth, &carry_);
   }

@@ -57,7 +57,8 @@ nlohmann::json toJson(const Stage& s) {
       part.control = s.control;
       parts.push_back(toJson(part));
     }
-    j = {{"weighting", toString(c->weighting)}, {"features", parts}};
+    j = written(*c);
+    j["features"] = parts;
   } else {
     j = std::visit(
         [](const auto& o) -> nlohmann::json {

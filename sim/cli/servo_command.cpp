@@ -73,7 +73,7 @@ void forGrids(sim::Scenario& s, const char* option, const std::function<void(His
 }
 
 void forMi(sim::Scenario& s, const char* option, const std::function<void(MutualInformationOptions&)>& f) {
-  forFeatures<MutualInformationServoOptions>(s, option, [&](MutualInformationServoOptions& o) { f(o.mi); });
+  forFeatures<MutualInformationServoOptions>(s, option, [&](MutualInformationServoOptions& o) { f(o); });
 }
 
 // --finish none | photometric | zncc (method.hpp's setFinish).

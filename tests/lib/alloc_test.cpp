@@ -69,8 +69,8 @@ TEST(Allocation, HistogramFeatureAllocatesNothingPerFrame) {
       for (int threads : {1, 2})
         for (DepthMode mode : {DepthMode::constant, DepthMode::exact, DepthMode::desired}) {
           HistogramServoOptions o;
-          o.grid.jacobian = form;
-          o.grid.threads = threads;
+          o.jacobian = form;
+          o.threads = threads;
           o.law = law;
           o.depth = mode;
           const long at_start = g_allocations.load();
@@ -89,8 +89,8 @@ TEST(Allocation, PhotometricFeatureAllocatesNothingPerFrame) {
     for (bool at_desired : {true, false})
       for (bool robust : {false, true}) {
         PhotometricServoOptions o;
-        o.photometric.threads = threads;
-        o.photometric.interaction_at_desired = at_desired;
+        o.threads = threads;
+        o.interaction_at_desired = at_desired;
         o.robust = robust;
         PhotometricServoFeature f(o, view.camera, 320, 240);
         f.setDesired({greyView(des), {}, 0.8});
@@ -135,11 +135,11 @@ TEST(Allocation, MutualInformationFeatureAllocatesNothingPerFrame) {
       for (Implementation impl : {Implementation::simd, Implementation::scalar})
         for (DepthMode mode : {DepthMode::constant, DepthMode::exact}) {
           MutualInformationServoOptions o;
-          o.mi.jacobian = form;
-          o.mi.window = form == JacobianForm::kernel ? WindowShape::cos2 : WindowShape::cell;
-          o.mi.grid_x = o.mi.grid_y = form == JacobianForm::kernel ? 3 : 1;
-          o.mi.hessian = hessian;
-          o.mi.implementation = impl;
+          o.jacobian = form;
+          o.window = form == JacobianForm::kernel ? WindowShape::cos2 : WindowShape::cell;
+          o.grid_x = o.grid_y = form == JacobianForm::kernel ? 3 : 1;
+          o.hessian = hessian;
+          o.implementation = impl;
           o.depth = mode;
           MutualInformationServoFeature f(o, view.camera, 320, 240);
           f.setDesired({greyView(des), depthView(depth), 0.8});

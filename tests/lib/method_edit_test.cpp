@@ -92,8 +92,8 @@ TEST(MethodEdit, SharedOptionsReachEveryFeatureThatHasThem) {
 
 TEST(MethodEdit, OneKindsEditsRefuseAMethodWithoutThatKind) {
   Method m = method("kernel-photometric");
-  editFeatures<HistogramServoOptions>(m, "Bins", [](HistogramServoOptions& h) { h.grid.bins = 8; });
-  EXPECT_EQ(m.stages[0].get<HistogramServoOptions>().grid.bins, 8);
+  editFeatures<HistogramServoOptions>(m, "Bins", [](HistogramServoOptions& h) { h.bins = 8; });
+  EXPECT_EQ(m.stages[0].get<HistogramServoOptions>().bins, 8);
   const std::string e =
       refusal([&] { editFeatures<ZnccServoOptions>(m, "Option --zncc-tiles", [](ZnccServoOptions&) {}); });
   EXPECT_EQ(e, "Option --zncc-tiles sets the zncc stages; method kernel-photometric (histogram+photometric) has none.");
@@ -103,7 +103,7 @@ TEST(MethodEdit, OneKindsEditsRefuseAMethodWithoutThatKind) {
             std::string::npos);
   Method d;  // a combined stage's part is edited in place
   editGrids(d, "Option --bins", [](HistogramGridOptions& g) { g.bins = 32; });
-  EXPECT_EQ(d.stages[0].get<HistogramServoOptions>().grid.bins, 32);
+  EXPECT_EQ(d.stages[0].get<HistogramServoOptions>().bins, 32);
 }
 
 TEST(MethodEdit, TheStagesEditsBuildWhatTheySay) {
@@ -136,10 +136,10 @@ TEST(MethodEdit, TheStagesEditsBuildWhatTheySay) {
 
   // combineFirst keeps the options of a kind the stage ran.
   Method p = method("kernel-photometric");
-  p.stages[0].get<HistogramServoOptions>().grid.bins = 24;
+  p.stages[0].get<HistogramServoOptions>().bins = 24;
   combineFirst(p, {StageKind::histogram, StageKind::zncc});
   EXPECT_EQ(p.stages[0].featureKinds(), (std::vector<StageKind>{StageKind::histogram, StageKind::zncc}));
-  EXPECT_EQ(p.stages[0].get<HistogramServoOptions>().grid.bins, 24);
+  EXPECT_EQ(p.stages[0].get<HistogramServoOptions>().bins, 24);
   EXPECT_EQ(toJson(p.stages[0].get<ZnccServoOptions>()), toJson(ZnccServoOptions{}));
   p.stages[0].get<CombinedServoOptions>().weighting = FeatureWeighting::none;
   combineFirst(p, {StageKind::zncc, StageKind::orientation});

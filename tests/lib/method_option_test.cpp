@@ -48,8 +48,8 @@ TEST(MethodOption, AStarReachesEveryStageAndCombinedFeatureThatHasTheOption) {
   EXPECT_FALSE(e.stages[0].get<OrientationServoOptions>().robust);
   EXPECT_FALSE(e.stages[1].get<ZnccServoOptions>().robust);
   const Method b = withOption(method("kernel-photometric"), "stages.*.border", "12");
-  EXPECT_EQ(b.stages[0].get<HistogramServoOptions>().grid.border, 12);
-  EXPECT_EQ(b.stages[1].get<PhotometricServoOptions>().photometric.border, 12);
+  EXPECT_EQ(b.stages[0].get<HistogramServoOptions>().border, 12);
+  EXPECT_EQ(b.stages[1].get<PhotometricServoOptions>().border, 12);
 }
 
 TEST(MethodOption, BadPlacesAndValuesAreSentencesNamingThem) {

@@ -1,7 +1,7 @@
 // The options' schema (lib/src/option_fields.hpp) against validate(): every
 // range a field declares is what its struct's validate() enforces, at both
 // ends, with a sentence naming the field; and every double is refused when
-// it is not finite.
+// it is not finite; and the fields every kind shares are one struct each.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,9 +10,11 @@
 #include <tuple>
 #include <vector>
 
+#include "histvs/report.hpp"
 #include "option_fields.hpp"
 
 using namespace histvs;
+using fields::Schema;
 
 namespace {
 
@@ -53,7 +55,7 @@ class Collect {
   template <class X>
   void nested(const char*, const X&, const char*) {}
   template <class X>
-  void inlined(const char*, const X&, const char*) {}
+  void base(const X&) {}
   std::vector<Field<T>> out;
 
  private:
@@ -128,4 +130,36 @@ TEST(OptionSchema, TheHelpSaysWhatTheRangeAsks) {
   EXPECT_EQ(fields::rangeText(fields::above(1), false), "above 1");
   EXPECT_EQ(fields::rangeText(fields::atLeast(1), true), "at least 1");
   EXPECT_EQ(fields::withRange("Any.", {}, true), "Any.");
+}
+
+// The fields every feature has are one struct each, a base of every kind's
+// options: set through the base, each reaches the kind's JSON under the one
+// name the schema gives it.
+TEST(OptionSchema, EveryKindHoldsTheSharedFieldsInOneStructEach) {
+  std::apply(
+      [](auto... kind) {
+        auto check = [](auto o) {
+          using T = decltype(o);
+          static_assert(std::is_base_of_v<ImagePassOptions, T> && std::is_base_of_v<DepthOptions, T>);
+          const nlohmann::json before = toJson(o);
+          ImagePassOptions& pass = o;
+          DepthOptions& depth = o;
+          pass.gradient = pass.gradient == GradientFilter::sobel ? GradientFilter::central : GradientFilter::sobel;
+          pass.border = 14;
+          pass.implementation = Implementation::scalar;
+          depth.depth = DepthMode::exact;
+          depth.depth_edges.hole_radius = 3;
+          const nlohmann::json after = toJson(o);
+          const char* kind = Schema<T>::python;
+          EXPECT_NE(after["gradient"], before["gradient"]) << kind;
+          EXPECT_EQ(after["gradient"], toString(pass.gradient)) << kind;
+          EXPECT_EQ(after["border"], 14) << kind;
+          EXPECT_EQ(after["implementation"], "scalar") << kind;
+          EXPECT_EQ(after["depth"], "exact") << kind;
+          EXPECT_EQ(after["depth_edges"]["hole_radius"], 3) << kind;
+        };
+        (check(kind), ...);
+      },
+      std::tuple<HistogramServoOptions, PhotometricServoOptions, ZnccServoOptions, OrientationServoOptions,
+                 MutualInformationServoOptions, ColourServoOptions>{});
 }

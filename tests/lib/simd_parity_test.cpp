@@ -92,11 +92,11 @@ TEST(SimdParity, RobustPhotometricFusedPassesMatchTheMaterialisedDefinition) {
         PhotometricServoOptions o;
         o.robust = true;
         o.depth = mode;
-        o.photometric.interaction_at_desired = at_desired;
-        o.photometric.threads = threads;
-        o.photometric.implementation = Implementation::scalar;
+        o.interaction_at_desired = at_desired;
+        o.threads = threads;
+        o.implementation = Implementation::scalar;
         PhotometricServoFeature materialised(o, view.camera, 320, 240);
-        o.photometric.implementation = Implementation::simd;
+        o.implementation = Implementation::simd;
         PhotometricServoFeature fused(o, view.camera, 320, 240);
         materialised.setDesired({greyView(des), depthView(depth), 0.8});
         fused.setDesired({greyView(des), depthView(depth), 0.8});
@@ -123,7 +123,7 @@ TEST(SimdParity, RobustPhotometricFusedPassesMatchTheMaterialisedDefinition) {
   ref.setDesired(greyView(des));
   PhotometricServoOptions so;
   so.robust = true;
-  so.photometric.implementation = Implementation::scalar;
+  so.implementation = Implementation::scalar;
   PhotometricServoFeature materialised(so, view.camera, 320, 240);
   materialised.setDesired({greyView(des), {}, 0.8});
   const NormalEquations a = materialised.evaluate({greyView(cur), {}, 0.8}),

@@ -18,21 +18,21 @@ def test_methods_by_name_are_editable_values():
     assert "kernel-photometric" in histvs.describe_methods()
     m = histvs.method("kernel-photometric")
     assert m.stage_names() == "histogram+photometric" and len(m.stages) == 2
-    m.stages[0].histogram.grid.bins = 8
-    m.stages[0].histogram.grid.window = "gaussian"
+    m.stages[0].histogram.bins = 8
+    m.stages[0].histogram.window = "gaussian"
     m.control.law = "gauss-newton"
-    assert m.stages[0].histogram.grid.bins == 8 and m.to_json()["stages"][0]["bins"] == 8
-    assert histvs.method("kernel-photometric").stages[0].histogram.grid.bins == 16  # a new value each time
+    assert m.stages[0].histogram.bins == 8 and m.to_json()["stages"][0]["bins"] == 8
+    assert histvs.method("kernel-photometric").stages[0].histogram.bins == 16  # a new value each time
     c = copy.deepcopy(m)
-    c.stages[0].histogram.grid.bins = 4
-    assert m.stages[0].histogram.grid.bins == 8
+    c.stages[0].histogram.bins = 4
+    assert m.stages[0].histogram.bins == 8
     m.stages.append(histvs.Stage("photometric"))
     assert m.stage_names() == "histogram+photometric+photometric"
     histvs.set_depth_mode(m, "exact")
     assert all(s.histogram.depth == "exact" if s.kind == "histogram" else s.photometric.depth == "exact"
                for s in m.stages)
     servo = histvs.Servo(m)
-    assert servo.stage_count == 3 and servo.method.stages[0].histogram.grid.bins == 8
+    assert servo.stage_count == 3 and servo.method.stages[0].histogram.bins == 8
     assert servo.to_json()["method"]["name"] == "kernel-photometric"
 
 

@@ -21,13 +21,13 @@ def test_every_stage_kind_has_its_options():
     s.orientation.bins = 16
     assert s.to_json()["bins"] == 16
     s = histvs.Stage("mutual-information")
-    s.mutual_information.mi.bins = 12
-    s.mutual_information.mi.hessian = "current"
+    s.mutual_information.bins = 12
+    s.mutual_information.hessian = "current"
     assert s.to_json()["bins"] == 12 and s.to_json()["hessian"] == "current"
     s = histvs.Stage("colour")
     assert s.colour.space == "rg-chromaticity" and s.colour.planes() == 2
     s.colour.space = "rgb"
-    s.colour.grid.bins = 8
+    s.colour.bins = 8
     assert s.to_json()["space"] == "rgb" and s.to_json()["planes"] == 3 and s.to_json()["bins"] == 8
     with pytest.raises(ValueError, match="colour space.*rgb, rg-chromaticity, hue-saturation"):
         s.colour.space = "lab"

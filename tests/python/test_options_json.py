@@ -145,7 +145,7 @@ def test_every_option_of_a_stage_comes_back_from_the_json(kind):
             ".".join(path)
     # The histogram grid's B-spline order has one value implemented (2); the
     # orientation stage's kernel-form Jacobian needs its cos2 windows.
-    assert set(unchangeable) <= {"grid.spline_order", "window"}, f"no valid change found for {unchangeable}"
+    assert set(unchangeable) <= {"spline_order", "window"}, f"no valid change found for {unchangeable}"
 
 
 def valid_changes(value):

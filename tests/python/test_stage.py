@@ -36,7 +36,7 @@ def test_a_combined_stages_parts_are_its_own():
     parts = first.combined.features
     assert isinstance(parts[0], histvs.HistogramServoOptions) and isinstance(parts[1], histvs.OrientationServoOptions)
     parts[1].bins = 20
-    first.histogram.grid.bins = 8
+    first.histogram.bins = 8
     features = m.to_json()["stages"][0]["features"]
     assert features[0]["bins"] == 8 and features[1]["bins"] == 20
     c = histvs.CombinedServoOptions()

@@ -59,7 +59,9 @@ TEST(BadInput, HistogramGridRejectsBadOptionsAndImages) {
   expectMessage([&] { g.compute(greyView(im), depthView(depth)); }, "(50, 100)");
   depth.at<float>(100, 50) = std::numeric_limits<float>::quiet_NaN();
   expectMessage([&] { g.compute(greyView(im), depthView(depth)); }, "nan");
-  HistogramGrid other(HistogramGridOptions{.bins = 32}, kCam, 320, 240);
+  HistogramGridOptions bins32;
+  bins32.bins = 32;
+  HistogramGrid other(bins32, kCam, 320, 240);
   Eigen::VectorXd rho;
   expectMessage([&] { matusita(g, other, rho); }, "not been computed");
 }

@@ -157,7 +157,7 @@ sim::FidelityReport colourFidelity(ColourSpace space, const Pose& at) {
   const sim::FidelityCase c = test::fidelityCase(view, at);
   ColourServoOptions o;
   o.space = space;
-  o.grid.bins = 16;
+  o.bins = 16;
   ColourServoFeature f(o, view.camera, 320, 240);
   ColourServoFeature::Histograms hs;
   const sim::FidelityReport r = sim::measureFrameHistogramFidelity(
@@ -167,7 +167,7 @@ sim::FidelityReport colourFidelity(ColourSpace space, const Pose& at) {
         h = hs.h;
         dh = hs.dh;
       },
-      o.grid.sqrt_epsilon);
+      o.sqrt_epsilon);
   test::printFidelity("colour " + toString(space), r);
   return r;
 }
@@ -263,7 +263,7 @@ TEST(Colour, BadInputGetsASentence) {
   expectMessage([&] { f.setDesired(mixed); }, "320 x 200");
   expectMessage([&] { (void)f.plane(2); }, "planes 0..1");
   ColourServoOptions o;
-  o.grid.bins = 1;
+  o.bins = 1;
   expectMessage([&] { ColourServoFeature(o, cam, 320, 240); }, "got 1");
   expectMessage([] { (void)parse<ColourSpace>("lab"); }, "rg-chromaticity");
   Stage st{StageKind::colour};

@@ -55,12 +55,12 @@ TEST(MethodFile, AFileGivesOnlyWhatItChanges) {
                {"kind": "photometric", "control": {"mu": 1e-4}}],
     "control": {"lambda": 10}})"));
   ASSERT_EQ(m.stages.size(), 2u);
-  EXPECT_EQ(m.stages[0].get<HistogramServoOptions>().grid.bins, 8);
-  EXPECT_EQ(m.stages[0].get<HistogramServoOptions>().grid.grid_x, 4);
-  EXPECT_EQ(m.stages[0].get<HistogramServoOptions>().grid.grid_y, 3);
+  EXPECT_EQ(m.stages[0].get<HistogramServoOptions>().bins, 8);
+  EXPECT_EQ(m.stages[0].get<HistogramServoOptions>().grid_x, 4);
+  EXPECT_EQ(m.stages[0].get<HistogramServoOptions>().grid_y, 3);
   EXPECT_EQ(m.stages[0].get<HistogramServoOptions>().depth_edges.hole_radius, 2);
   EXPECT_EQ(m.stages[0].get<HistogramServoOptions>().depth_edges.edge_radius, DepthEdgeOptions{}.edge_radius);
-  EXPECT_EQ(m.stages[0].get<HistogramServoOptions>().grid.window, HistogramGridOptions{}.window);
+  EXPECT_EQ(m.stages[0].get<HistogramServoOptions>().window, HistogramGridOptions{}.window);
   ASSERT_TRUE(m.stages[1].control.has_value());
   EXPECT_DOUBLE_EQ(m.stages[1].control->mu, 1e-4);
   EXPECT_DOUBLE_EQ(m.control.lambda, 10);
@@ -117,9 +117,9 @@ TEST(MethodFile, EveryNamedMethodRoundTripsThroughYamlAndJsonFiles) {
   }
   const Method small = sim::readMethodFile((dir / "small.yaml").string());
   ASSERT_EQ(small.stages.size(), 2u);
-  EXPECT_EQ(small.stages[0].get<HistogramServoOptions>().grid.bins, 8);
-  EXPECT_EQ(small.stages[0].get<HistogramServoOptions>().grid.grid_x, 4);
-  EXPECT_EQ(small.stages[0].get<HistogramServoOptions>().grid.gradient, GradientFilter::sobel);
+  EXPECT_EQ(small.stages[0].get<HistogramServoOptions>().bins, 8);
+  EXPECT_EQ(small.stages[0].get<HistogramServoOptions>().grid_x, 4);
+  EXPECT_EQ(small.stages[0].get<HistogramServoOptions>().gradient, GradientFilter::sobel);
   EXPECT_EQ(small.stages[1].control->mu, 1e-4);
   EXPECT_EQ(small.control.lambda, 10.0);
   // Bad YAML names the file and the line; a quoted number is a word, which bins refuses.

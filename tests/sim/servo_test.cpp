@@ -347,7 +347,7 @@ TEST(Servo, BadSetUpsGetASentence) {
   stop.stall_ratio = 1.5;
   expectMessage([&] { Servo(method("kernel-photometric"), camera, 320, 240, stop); }, "stall_ratio");
   Method m = method("kernel-photometric");
-  m.stages[1].get<PhotometricServoOptions>().photometric.border = -3;
+  m.stages[1].get<PhotometricServoOptions>().border = -3;
   expectMessage([&] { Servo(m, camera, 320, 240); }, "stage 2");
   m.stages.clear();
   expectMessage([&] { Servo(m, camera, 320, 240); }, "no stage");

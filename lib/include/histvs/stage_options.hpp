@@ -71,7 +71,33 @@ struct DepthEdgeOptions {
   void validate() const;
 };
 
-struct HistogramGridOptions {
+// The fields every feature's pass over an image takes, declared once: a
+// base of each kind's image options (HistogramGridOptions,
+// PhotometricOptions, MutualInformationOptions) or of its stage options
+// (ZnccServoOptions, OrientationServoOptions), so that every stage's options
+// spell them o.gradient, o.border and o.implementation. Each kind sets its
+// own filter and border.
+struct ImagePassOptions {
+  // Image gradient filter.
+  GradientFilter gradient = GradientFilter::central;
+  // Pixels left out on each side of the image; a kind may raise it to what
+  // its filter needs (its effectiveBorder()).
+  int border = 3;
+  Implementation implementation = Implementation::simd;
+};
+
+// Which depth a feature's interaction matrices are built with, and how a
+// depth map is prepared for them (depth_mode.hpp): a base of every stage
+// kind's options, spelled o.depth and o.depth_edges.
+struct DepthOptions {
+  DepthMode depth = DepthMode::constant;
+  DepthEdgeOptions depth_edges;  // how the map modes prepare each map
+};
+
+// A grid's options; its image pass (gradient filter, used by the spline
+// form; border, raised to the filter's reach and to one pixel for the depth
+// map's gradient) is the base's.
+struct HistogramGridOptions : ImagePassOptions {
   // Windows along u and v (1..16 each). The paper settles on 5 x 5.
   int grid_x = 5;
   int grid_y = 5;
@@ -88,11 +114,6 @@ struct HistogramGridOptions {
   // How dp/dr is formed: kernel (docs/derivation.md [kernel-form], measured far closer to the
   // truth) or spline (the paper, through the image gradient).
   JacobianForm jacobian = JacobianForm::kernel;
-  // Image gradient filter, used by the spline form.
-  GradientFilter gradient = GradientFilter::central;
-  // Pixels left out on each side of the image; raised to the gradient
-  // filter's reach if smaller (the depth map's gradient needs one pixel).
-  int border = 3;
   // Regularisation of the square roots of the Matusita distance:
   // sqrt(p + sqrt_epsilon) (docs/derivation.md [bin-residuals]); keeps near-empty bins finite.
   double sqrt_epsilon = 1e-6;
@@ -102,7 +123,6 @@ struct HistogramGridOptions {
   // Each window's result is independent of how windows are grouped, so
   // results are identical bit for bit whatever the count.
   int threads = 1;
-  Implementation implementation = Implementation::simd;
 
   // Throws InvalidArgument naming the first bad field.
   void validate() const;
@@ -110,18 +130,16 @@ struct HistogramGridOptions {
   int effectiveBorder() const;
 };
 
-struct PhotometricOptions {
-  // ViSP's vpFeatureLuminance uses its 7-tap derivative filter and a
-  // 10-pixel border.
-  kernels::GradientFilter gradient = kernels::GradientFilter::visp7;
-  int border = 10;
+// The image pass is the base's: ViSP's vpFeatureLuminance uses its 7-tap
+// derivative filter and a 10-pixel border.
+struct PhotometricOptions : ImagePassOptions {
+  PhotometricOptions() : ImagePassOptions{GradientFilter::visp7, 10, Implementation::simd} {}
   // Interaction from the desired image's gradient (ViSP's default, constant
   // over a run) or from the current one.
   bool interaction_at_desired = true;
   // Threads for the pass. The image is always cut into the same strips and
   // their sums added in order, so the count cannot change a bit.
   int threads = 1;
-  Implementation implementation = Implementation::simd;
 
   void validate() const;
 };
@@ -138,7 +156,11 @@ enum class MiHessianForm : int {
   exact,  // sum dp dp^T / p_ij - sum_i dp_i dp_i^T / p_i: the derivative of G
 };
 
-struct MutualInformationOptions {
+// The image pass is the base's: the gradient of the spline form, and a
+// border raised to the filter's reach (and to one for the depth map's
+// gradient in the kernel form).
+struct MutualInformationOptions : ImagePassOptions {
+  MutualInformationOptions() : ImagePassOptions{GradientFilter::central, 10, Implementation::simd} {}
   // Nc, the bins over 0..255 (2..64); the histograms carry Nc + 2 with the
   // spline's tails. The paper's experiments use 8.
   int bins = 8;
@@ -158,11 +180,6 @@ struct MutualInformationOptions {
   // cell: every pixel weighs one (the paper); cos2: smooth windows;
   // gaussian: cells weighted with sigma half the cell size.
   WindowShape window = WindowShape::cell;
-  kernels::GradientFilter gradient = kernels::GradientFilter::central;
-  // Pixels left out on each side (raised to the gradient filter's reach,
-  // and to one for the depth map's gradient in the kernel form).
-  int border = 10;
-  Implementation implementation = Implementation::simd;
 
   // Throws InvalidArgument naming the first bad field.
   void validate() const;
@@ -174,15 +191,13 @@ enum class HistogramLaw : int {
   bins,  // e = bin residuals sqrt(p) - sqrt(p*), J their Jacobian: Gauss-Newton on sum rho
 };
 
-struct HistogramServoOptions {
-  HistogramGridOptions grid;
+// The grid's options and the depth's are the bases': o.bins, o.gradient,
+// o.depth, ...
+struct HistogramServoOptions : HistogramGridOptions, DepthOptions {
   HistogramLaw law = HistogramLaw::bins;
   // Take the bin-residual Jacobian at the desired image (constant over the
   // run). Undefined for the rho law, whose L_rho vanishes at the goal.
   bool interaction_at_desired = false;
-  // The depth of the interaction matrices (depth_mode.hpp).
-  DepthMode depth = DepthMode::constant;
-  DepthEdgeOptions depth_edges;  // how the map modes prepare each map
   // Robust window weights (bins law only): each window's rows are weighted
   // by Tukey's biweight of its Hellinger distance above the median, scaled
   // by the median absolute deviation, so that the windows an occluder or a
@@ -193,11 +208,7 @@ struct HistogramServoOptions {
   void validate() const;
 };
 
-struct PhotometricServoOptions {
-  PhotometricOptions photometric;
-  // The depth of the interaction matrix (depth_mode.hpp).
-  DepthMode depth = DepthMode::constant;
-  DepthEdgeOptions depth_edges;  // how the map modes prepare each map
+struct PhotometricServoOptions : PhotometricOptions, DepthOptions {
   // Robust pixel weights: Tukey's biweight of each pixel's error, scaled by
   // the median absolute deviation (at least one grey level), so that
   // occluded or relit pixels lose their say (M-estimation, one reweighting
@@ -214,13 +225,13 @@ struct PhotometricServoOptions {
   void validate() const;
 };
 
-struct ZnccServoOptions {
+// The image pass is the base's (visp7, a border of at least the filter's
+// reach, 10 pixels by default).
+struct ZnccServoOptions : ImagePassOptions, DepthOptions {
+  ZnccServoOptions() : ImagePassOptions{GradientFilter::visp7, 10, Implementation::simd} {}
   // Tiles along u and v (1..32 each), equal cells inside the border.
   int tiles_x = 8;
   int tiles_y = 6;
-  kernels::GradientFilter gradient = kernels::GradientFilter::visp7;
-  // Pixels left out on each side; at least the gradient filter's reach.
-  int border = 10;
   // L_I from the desired image (constant over the run) or the current one.
   bool interaction_at_desired = false;
   // A tile whose standard deviation (grey levels), in either image, is
@@ -238,49 +249,34 @@ struct ZnccServoOptions {
   // pixels whose normalised residual lies far from the others' are left out
   // of a second pass, then Tukey weights on the tiles: what an occluder, a
   // shadow or a highlight spoils loses its say. Needs valid_low >= 1.
+  // The depth edges' radii are widened to the gradient filter's reach
+  // ([photometric-edge]).
   bool robust = false;
-  DepthMode depth = DepthMode::constant;
-  // How depth maps are prepared at occlusion edges; the radii are widened to
-  // the gradient filter's reach ([photometric-edge]).
-  DepthEdgeOptions depth_edges;
-  Implementation implementation = Implementation::simd;
 
   // Throws InvalidArgument naming the first bad field.
   void validate() const;
 };
 
-struct OrientationServoOptions {
+// The image pass is the base's: Sobel, and a border raised to the filter's
+// reach plus one (the spline form differentiates the gradient once more).
+struct OrientationServoOptions : ImagePassOptions, DepthOptions {
+  OrientationServoOptions() : ImagePassOptions{GradientFilter::sobel, 3, Implementation::simd} {}
   int grid_x = 5;  // windows along u and v, 1..16
   int grid_y = 5;
   int bins = 12;  // angle bins over the circle, 4..64
   WindowShape window = WindowShape::cos2;
   JacobianForm jacobian = JacobianForm::kernel;
-  GradientFilter gradient = GradientFilter::sobel;
-  // Pixels left out on each side; raised to the filter's reach plus one
-  // (the spline form differentiates the gradient once more).
-  int border = 3;
   double sqrt_epsilon = 1e-6;  // sqrt(h + eps) in the residuals
   bool interaction_at_desired = false;
-  DepthMode depth = DepthMode::constant;
-  DepthEdgeOptions depth_edges;  // how depth maps are prepared at occlusion edges
   // Tukey weights on the windows, as the intensity feature's ([robust-windows]).
   bool robust = false;
-  Implementation implementation = Implementation::simd;
 
   // Throws InvalidArgument naming the first bad field.
   void validate() const;
   int effectiveBorder() const;
 };
 
-struct MutualInformationServoOptions {
-  MutualInformationOptions mi;
-  // The depth of L_I (depth_mode.hpp).
-  DepthMode depth = DepthMode::constant;
-  DepthEdgeOptions depth_edges;  // how the map modes prepare each map
-
-  // Throws InvalidArgument naming the first bad field.
-  void validate() const { mi.validate(); }
-};
+struct MutualInformationServoOptions : MutualInformationOptions, DepthOptions {};
 
 enum class ColourSpace : int {
   rgb,              // the R, G and B planes: three histogram grids
@@ -288,15 +284,12 @@ enum class ColourSpace : int {
   hue_saturation,   // hue (a turn over 0..255) and saturation (max - min) / max: two grids
 };
 
-struct ColourServoOptions {
+// The windows and bins of every plane, as for grey levels, are the grid
+// base's; the chromaticity conversion runs with its implementation too.
+struct ColourServoOptions : HistogramGridOptions, DepthOptions {
   ColourSpace space = ColourSpace::rg_chromaticity;
-  // The windows and bins of every plane, as for grey levels; the
-  // chromaticity conversion runs with grid.implementation too.
-  HistogramGridOptions grid;
   // Take the bin-residual Jacobian at the desired image (constant over the run).
   bool interaction_at_desired = false;
-  DepthMode depth = DepthMode::constant;
-  DepthEdgeOptions depth_edges;  // how the map modes prepare each map
   // Tukey weights on the windows of every plane, as the intensity feature's
   // ([robust-windows]): a window is one plane's histogram in one cell.
   bool robust = false;
