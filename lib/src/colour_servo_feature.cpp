@@ -1,6 +1,7 @@
 #include "histvs/colour_servo_feature.hpp"
 
 #include "histvs/error.hpp"
+#include "option_fields.hpp"
 #include "robust_windows.hpp"
 
 namespace histvs {
@@ -10,6 +11,7 @@ void ColourServoOptions::validate() const {
     detail::fail("Colour space must be rgb, rg-chromaticity or hue-saturation, got value ", static_cast<int>(space),
                  ".");
   HistogramGridOptions::validate();
+  fields::checkRanges(*this);
 }
 
 ColourServoFeature::ColourServoFeature(const ColourServoOptions& options, const CameraParameters& camera, int width,
@@ -91,7 +93,7 @@ NormalEquations ColourServoFeature::evaluate(const Frame& frame) {
   binResiduals(cur_.h, des_.h, options_.sqrt_epsilon, e_, &jac.dh, &jac.h, &J_);
   // The loop records the unweighted error: sum of rho over every plane's windows.
   const double error = e_.squaredNorm();
-  if (options_.robust) detail::weighWindows(e_, J_, options_.bins, distance_, scratch_, weight_);
+  if (options_.robust) detail::weighWindows(e_, J_, options_.bins, options_.tukey_c, distance_, scratch_, weight_);
   NormalEquations ne;
   ne.H.noalias() = J_.transpose() * J_;
   ne.g.noalias() = J_.transpose() * e_;

@@ -4,12 +4,14 @@
 #include <cmath>
 
 #include "histvs/error.hpp"
+#include "option_fields.hpp"
 #include "robust_windows.hpp"
 
 namespace histvs {
 
 void HistogramServoOptions::validate() const {
   HistogramGridOptions::validate();
+  fields::checkRanges(*this);
   if (law == HistogramLaw::rho && robust)
     detail::fail("Robust window weights apply to the bins law; the rho law has one row per window already.");
   if (law == HistogramLaw::rho && interaction_at_desired)
@@ -49,7 +51,8 @@ NormalEquations HistogramServoFeature::evaluate(const Frame& frame) {
     binResiduals(current_, desired_, e_, &J_, options_.interaction_at_desired ? &desired_ : nullptr);
   // The loop records the unweighted error: sum_k rho_k over every window.
   const double error = e_.squaredNorm();
-  if (options_.robust && options_.law == HistogramLaw::bins) detail::weighWindows(e_, J_, current_.bins(), distance_, scratch_, weight_);
+  if (options_.robust && options_.law == HistogramLaw::bins)
+    detail::weighWindows(e_, J_, current_.bins(), options_.tukey_c, distance_, scratch_, weight_);
   NormalEquations ne;
   ne.H.noalias() = J_.transpose() * J_;
   ne.g.noalias() = J_.transpose() * e_;

@@ -108,6 +108,17 @@ void imagePass(V& v, T& o, const char* gradient_help, int border, Range border_r
   v("implementation", o.implementation, kImplementation);
 }
 
+// The fields of RobustWindowOptions, in a kind's schema: `robust` with
+// what the kind weighs (`help`), and Tukey's constant.
+template <class V, class T>
+void robustWindows(V& v, T& o, const char* help) {
+  v("robust", o.robust, help);
+  v("tukey_c", o.tukey_c,
+    "Robust weights' cut: what lies this many spreads (1.4826 MAD) above the median distance weighs nothing "
+    "(docs/derivation.md [robust-windows]).",
+    above(0, 100));
+}
+
 // The fields of DepthOptions, in a stage kind's schema.
 template <class V, class T>
 void depth(V& v, T& o) {
@@ -162,7 +173,7 @@ struct Schema<HistogramServoOptions> {
     v.flag("interaction", "interaction_at_desired", o.interaction_at_desired, "desired", "current",
            "Take the bin-residual Jacobian at the desired image (bins law only).");
     depth(v, o);
-    v("robust", o.robust, "Tukey weights on each window's distance (bins law only; docs/derivation.md [robust-windows]).");
+    robustWindows(v, o, "Tukey weights on each window's distance (bins law only; docs/derivation.md [robust-windows]).");
   }
 };
 
@@ -205,7 +216,7 @@ struct Schema<ZnccServoOptions> {
     v.pair("valid", "valid_low", o.valid_low, "Pixels darker than this are left out.", "valid_high", o.valid_high,
            "Pixels brighter than this are left out.");
     v("plane", o.plane, "Remove a fitted plane per tile, not only the mean (docs/derivation.md [zncc-plane]).");
-    v("robust", o.robust, "Tukey weights on the tiles (docs/derivation.md [robust-tiles]).");
+    robustWindows(v, o, "Tukey weights on the tiles (docs/derivation.md [robust-tiles]).");
     depth(v, o);
   }
 };
@@ -224,7 +235,7 @@ struct Schema<OrientationServoOptions> {
     v("sqrt_epsilon", o.sqrt_epsilon, "sqrt(h + eps) in the residuals.", above(0));
     v.flag("interaction", "interaction_at_desired", o.interaction_at_desired, "desired", "current", kAtDesired);
     depth(v, o);
-    v("robust", o.robust, "Tukey weights on the windows.");
+    robustWindows(v, o, "Tukey weights on the windows.");
   }
 };
 
@@ -268,7 +279,7 @@ struct Schema<ColourServoOptions> {
     v.base(static_cast<same_const_t<T, HistogramGridOptions>&>(o));
     v.flag("interaction", "interaction_at_desired", o.interaction_at_desired, "desired", "current", kAtDesired);
     depth(v, o);
-    v("robust", o.robust, "Tukey weights on every plane's windows.");
+    robustWindows(v, o, "Tukey weights on every plane's windows.");
     v("space", o.space, "'rgb', 'rg-chromaticity' or 'hue-saturation'.");
     v.shown("planes", o.planes());
   }

@@ -148,7 +148,7 @@ NormalEquations OrientationServoFeature::evaluate(const Frame& frame) {
   const Histograms& jac = options_.interaction_at_desired ? desired_ : current_;
   binResiduals(current_.h, desired_.h, options_.sqrt_epsilon, e_, &jac.dh, &jac.h, &J_);
   const double error = e_.squaredNorm();
-  if (options_.robust) detail::weighWindows(e_, J_, options_.bins, distance_, scratch_, weight_);
+  if (options_.robust) detail::weighWindows(e_, J_, options_.bins, options_.tukey_c, distance_, scratch_, weight_);
   NormalEquations ne;
   ne.H.noalias() = J_.transpose() * J_;
   ne.g.noalias() = J_.transpose() * e_;

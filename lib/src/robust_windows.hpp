@@ -38,15 +38,16 @@ MedianAndMad medianAndMad(const Values& values, std::size_t n, std::vector<T>& s
 // nth_element on them cost more than both of its passes together.
 MedianAndMad medianAndMad(const std::vector<float>& values, std::size_t n, std::vector<std::uint32_t>& scratch);
 
-// weight[k] = w(r_k) of [robust-windows] for the distances; scratch and
-// weight are resized to distance's size (allocated once by a caller that
-// keeps them).
-void tukeyWeights(const std::vector<double>& distance, std::vector<double>& scratch, std::vector<double>& weight);
+// weight[k] = w(r_k) of [robust-windows] for the distances, with Tukey's
+// constant c; scratch and weight are resized to distance's size (allocated
+// once by a caller that keeps them).
+void tukeyWeights(const std::vector<double>& distance, double c, std::vector<double>& scratch,
+                  std::vector<double>& weight);
 
 // e and J hold `bins` rows per window; distance, scratch and weight have one
 // entry per window (allocated once by the caller). Each window's rows are
-// multiplied by the square root of its weight.
-void weighWindows(Eigen::VectorXd& e, RowsX6& J, int bins, std::vector<double>& distance,
+// multiplied by the square root of its weight (tukeyWeights with c).
+void weighWindows(Eigen::VectorXd& e, RowsX6& J, int bins, double c, std::vector<double>& distance,
                   std::vector<double>& scratch, std::vector<double>& weight);
 
 }  // namespace histvs::detail

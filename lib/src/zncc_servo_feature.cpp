@@ -237,7 +237,7 @@ NormalEquations ZnccServoFeature::evaluate(const Frame& frame) {
     distance_.resize(tile_error_.size());
     for (std::size_t t = 0; t < distance_.size(); ++t)
       distance_[t] = std::sqrt(std::max(0.0, tile_error_[t]) / tile_count_[t]);
-    detail::tukeyWeights(distance_, scratch_, weight_);
+    detail::tukeyWeights(distance_, options_.tukey_c, scratch_, weight_);
   }
   NormalEquations ne;
   double error = 0, count = 0;

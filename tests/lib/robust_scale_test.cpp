@@ -1,5 +1,6 @@
 // The median and MAD of the robust weights (lib/src/robust_windows.hpp):
-// the radix select on floats picks exactly the elements nth_element picks.
+// the radix select on floats picks exactly the elements nth_element picks;
+// and Tukey's constant sets where a window stops counting.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -42,4 +43,23 @@ TEST(RobustScale, TheRadixSelectPicksWhatNthElementPicks) {
   expectSameAsNthElement({-0.0f, 0.0f, -0.0f});
   expectSameAsNthElement({std::numeric_limits<float>::lowest(), std::numeric_limits<float>::max(), -1e-30f, 1e-30f});
   expectSameAsNthElement(std::vector<float>(1000, 42.0f));
+}
+
+// [robust-windows] by hand: 9 windows at distance 1 and 1.1 (median 1,
+// MAD 0), the floor on the spread 0.1, one window at 1.3: r = 0.3 / (c 0.1).
+// The default c = 4.685 keeps most of its weight, c = 4 less, and at
+// c = 2.5 it weighs nothing.
+TEST(RobustScale, TukeyConstantSetsWhereAWindowStopsCounting) {
+  std::vector<double> distance = {1, 1, 1, 1, 1, 1, 1.1, 1.1, 1.1, 1.3};
+  std::vector<double> scratch, weight;
+  auto weightOfLast = [&](double c) {
+    histvs::detail::tukeyWeights(distance, c, scratch, weight);
+    return weight.back();
+  };
+  auto expected = [](double r) { return r < 1 ? (1 - r * r) * (1 - r * r) : 0.0; };
+  EXPECT_NEAR(weightOfLast(4.685), expected(0.3 / (4.685 * 0.1)), 1e-6);
+  EXPECT_NEAR(weightOfLast(4.0), expected(0.3 / 0.4), 1e-6);
+  EXPECT_EQ(weightOfLast(2.5), 0.0);
+  EXPECT_EQ(weight.front(), 1.0);  // at the median
+  EXPECT_GT(weightOfLast(4.685), weightOfLast(4.0));
 }

@@ -94,6 +94,20 @@ struct DepthOptions {
   DepthEdgeOptions depth_edges;  // how the map modes prepare each map
 };
 
+// Robust weights on a feature's windows or tiles (docs/derivation.md
+// [robust-windows]): Tukey's biweight of each one's distance above the
+// median, scaled by the median absolute deviation, so that what an
+// occluder, a shadow or a local change of light spoils loses its say
+// instead of steering the camera (iteratively reweighted least squares, one
+// reweighting per frame). A base of the kinds that weigh windows or tiles
+// (histogram, orientation, colour, zncc), spelled o.robust and o.tukey_c.
+struct RobustWindowOptions {
+  bool robust = false;
+  // Tukey's constant, in spreads (1.4826 MAD): a window whose distance lies
+  // this many spreads or more above the median weighs nothing.
+  double tukey_c = 4.685;
+};
+
 // A grid's options; its image pass (gradient filter, used by the spline
 // form; border, raised to the filter's reach and to one pixel for the depth
 // map's gradient) is the base's.
@@ -191,19 +205,14 @@ enum class HistogramLaw : int {
   bins,  // e = bin residuals sqrt(p) - sqrt(p*), J their Jacobian: Gauss-Newton on sum rho
 };
 
-// The grid's options and the depth's are the bases': o.bins, o.gradient,
-// o.depth, ...
-struct HistogramServoOptions : HistogramGridOptions, DepthOptions {
+// The grid's options, the depth's and the robust weights' are the bases':
+// o.bins, o.gradient, o.depth, o.robust, ... The robust weights (bins law
+// only) weigh each window's rows by its Hellinger distance.
+struct HistogramServoOptions : HistogramGridOptions, DepthOptions, RobustWindowOptions {
   HistogramLaw law = HistogramLaw::bins;
   // Take the bin-residual Jacobian at the desired image (constant over the
   // run). Undefined for the rho law, whose L_rho vanishes at the goal.
   bool interaction_at_desired = false;
-  // Robust window weights (bins law only): each window's rows are weighted
-  // by Tukey's biweight of its Hellinger distance above the median, scaled
-  // by the median absolute deviation, so that the windows an occluder or a
-  // local lighting change spoils lose their say instead of steering the
-  // camera (iteratively reweighted least squares, one reweighting per frame).
-  bool robust = false;
 
   void validate() const;
 };
@@ -226,8 +235,13 @@ struct PhotometricServoOptions : PhotometricOptions, DepthOptions {
 };
 
 // The image pass is the base's (visp7, a border of at least the filter's
-// reach, 10 pixels by default).
-struct ZnccServoOptions : ImagePassOptions, DepthOptions {
+// reach, 10 pixels by default). The robust weights
+// (docs/derivation.md [robust-tile-pixels], [robust-tiles]): pixels whose
+// normalised residual lies far from the others' are left out of a second
+// pass, then the tiles are weighed (tukey_c); they need valid_low >= 1.
+// The depth edges' radii are widened to the filter's reach
+// ([photometric-edge]).
+struct ZnccServoOptions : ImagePassOptions, DepthOptions, RobustWindowOptions {
   ZnccServoOptions() : ImagePassOptions{GradientFilter::visp7, 10, Implementation::simd} {}
   // Tiles along u and v (1..32 each), equal cells inside the border.
   int tiles_x = 8;
@@ -245,13 +259,6 @@ struct ZnccServoOptions : ImagePassOptions, DepthOptions {
   // not only their mean: a lighting gradient across the tile then cancels
   // too (docs/derivation.md [zncc-plane]).
   bool plane = true;
-  // Robust weights (docs/derivation.md [robust-tile-pixels], [robust-tiles]):
-  // pixels whose normalised residual lies far from the others' are left out
-  // of a second pass, then Tukey weights on the tiles: what an occluder, a
-  // shadow or a highlight spoils loses its say. Needs valid_low >= 1.
-  // The depth edges' radii are widened to the gradient filter's reach
-  // ([photometric-edge]).
-  bool robust = false;
 
   // Throws InvalidArgument naming the first bad field.
   void validate() const;
@@ -259,7 +266,8 @@ struct ZnccServoOptions : ImagePassOptions, DepthOptions {
 
 // The image pass is the base's: Sobel, and a border raised to the filter's
 // reach plus one (the spline form differentiates the gradient once more).
-struct OrientationServoOptions : ImagePassOptions, DepthOptions {
+// The robust weights are on the windows, as the intensity feature's.
+struct OrientationServoOptions : ImagePassOptions, DepthOptions, RobustWindowOptions {
   OrientationServoOptions() : ImagePassOptions{GradientFilter::sobel, 3, Implementation::simd} {}
   int grid_x = 5;  // windows along u and v, 1..16
   int grid_y = 5;
@@ -268,8 +276,6 @@ struct OrientationServoOptions : ImagePassOptions, DepthOptions {
   JacobianForm jacobian = JacobianForm::kernel;
   double sqrt_epsilon = 1e-6;  // sqrt(h + eps) in the residuals
   bool interaction_at_desired = false;
-  // Tukey weights on the windows, as the intensity feature's ([robust-windows]).
-  bool robust = false;
 
   // Throws InvalidArgument naming the first bad field.
   void validate() const;
@@ -286,13 +292,12 @@ enum class ColourSpace : int {
 
 // The windows and bins of every plane, as for grey levels, are the grid
 // base's; the chromaticity conversion runs with its implementation too.
-struct ColourServoOptions : HistogramGridOptions, DepthOptions {
+// The robust weights are on the windows of every plane, a window being one
+// plane's histogram in one cell.
+struct ColourServoOptions : HistogramGridOptions, DepthOptions, RobustWindowOptions {
   ColourSpace space = ColourSpace::rg_chromaticity;
   // Take the bin-residual Jacobian at the desired image (constant over the run).
   bool interaction_at_desired = false;
-  // Tukey weights on the windows of every plane, as the intensity feature's
-  // ([robust-windows]): a window is one plane's histogram in one cell.
-  bool robust = false;
 
   // Throws InvalidArgument naming the first bad field.
   void validate() const;
