@@ -173,7 +173,8 @@ struct Schema<HistogramServoOptions> {
     v.flag("interaction", "interaction_at_desired", o.interaction_at_desired, "desired", "current",
            "Take the bin-residual Jacobian at the desired image (bins law only).");
     depth(v, o);
-    robustWindows(v, o, "Tukey weights on each window's distance (bins law only; docs/derivation.md [robust-windows]).");
+    robustWindows(v, o,
+                  "Tukey weights on each window's distance (bins law only; docs/derivation.md [robust-windows]).");
   }
 };
 
