@@ -8,6 +8,8 @@
 #include <functional>
 #include <string>
 #include <tuple>
+#include <utility>
+#include <variant>
 #include <vector>
 
 #include "histvs/report.hpp"
@@ -136,30 +138,28 @@ TEST(OptionSchema, TheHelpSaysWhatTheRangeAsks) {
 // options: set through the base, each reaches the kind's JSON under the one
 // name the schema gives it.
 TEST(OptionSchema, EveryKindHoldsTheSharedFieldsInOneStructEach) {
-  std::apply(
-      [](auto... kind) {
-        auto check = [](auto o) {
-          using T = decltype(o);
-          static_assert(std::is_base_of_v<ImagePassOptions, T> && std::is_base_of_v<DepthOptions, T>);
-          const nlohmann::json before = toJson(o);
-          ImagePassOptions& pass = o;
-          DepthOptions& depth = o;
-          pass.gradient = pass.gradient == GradientFilter::sobel ? GradientFilter::central : GradientFilter::sobel;
-          pass.border = 14;
-          pass.implementation = Implementation::scalar;
-          depth.depth = DepthMode::exact;
-          depth.depth_edges.hole_radius = 3;
-          const nlohmann::json after = toJson(o);
-          const char* kind = Schema<T>::python;
-          EXPECT_NE(after["gradient"], before["gradient"]) << kind;
-          EXPECT_EQ(after["gradient"], toString(pass.gradient)) << kind;
-          EXPECT_EQ(after["border"], 14) << kind;
-          EXPECT_EQ(after["implementation"], "scalar") << kind;
-          EXPECT_EQ(after["depth"], "exact") << kind;
-          EXPECT_EQ(after["depth_edges"]["hole_radius"], 3) << kind;
-        };
-        (check(kind), ...);
-      },
-      std::tuple<HistogramServoOptions, PhotometricServoOptions, ZnccServoOptions, OrientationServoOptions,
-                 MutualInformationServoOptions, ColourServoOptions>{});
+  auto check = [](auto o) {
+    using T = decltype(o);
+    static_assert(std::is_base_of_v<ImagePassOptions, T> && std::is_base_of_v<DepthOptions, T>);
+    const nlohmann::json before = toJson(o);
+    ImagePassOptions& pass = o;
+    DepthOptions& depth = o;
+    pass.gradient = pass.gradient == GradientFilter::sobel ? GradientFilter::central : GradientFilter::sobel;
+    pass.border = 14;
+    pass.implementation = Implementation::scalar;
+    depth.depth = DepthMode::exact;
+    depth.depth_edges.hole_radius = 3;
+    const nlohmann::json after = toJson(o);
+    const char* kind = Schema<T>::python;
+    EXPECT_NE(after["gradient"], before["gradient"]) << kind;
+    EXPECT_EQ(after["gradient"], toString(pass.gradient)) << kind;
+    EXPECT_EQ(after["border"], 14) << kind;
+    EXPECT_EQ(after["implementation"], "scalar") << kind;
+    EXPECT_EQ(after["depth"], "exact") << kind;
+    EXPECT_EQ(after["depth_edges"]["hole_radius"], 3) << kind;
+  };
+  // Every feature kind, as FeatureOptions lists them: a kind added there is checked too.
+  [&]<std::size_t... I>(std::index_sequence<I...>) {
+    (check(std::variant_alternative_t<I, FeatureOptions>{}), ...);
+  }(std::make_index_sequence<std::variant_size_v<FeatureOptions>>{});
 }
