@@ -2,7 +2,7 @@
 // (feature, law, switch and stop rules, scene-lost check) against the same
 // stage's evaluate() and the stateless velocity law, on the same frame.
 // The rules are set so that none fires (a stall ratio of 0 keeps the stall
-// bookkeeping running without ending the run).
+// bookkeeping running without ending the run), but in servo/to_the_stall.
 #include <benchmark/benchmark.h>
 
 #include <climits>
@@ -54,6 +54,27 @@ void servoStep(benchmark::State& state, const std::string& name, int w, int h) {
   state.counters["stage"] = servo.stage();
 }
 
+// From setDesired to the last stage's stall (a stall window of one step, the
+// frame never changing), with the roll search (docs/derivation.md
+// [roll-search]) or without: the difference is what a stall's search costs,
+// once per stall.
+void toTheStall(benchmark::State& state, int w, int h, int tries) {
+  const BenchImages& im = benchImages(w, h);
+  StopRules rules;
+  rules.stall_iterations = 1;
+  rules.roll_search.tries = tries;
+  Servo servo(method(kDefaultMethod), im.camera, w, h, rules);
+  const Frame current{greyView(im.current), {}, 0.8};
+  int steps = 0;
+  for (auto _ : state) {
+    servo.setDesired({greyView(im.desired), {}, 0.8});
+    ServoStep s;
+    for (steps = 0; steps < 16 && s.status != ServoStatus::rolling && !s.finished(); ++steps) s = servo.step(current);
+    benchmark::DoNotOptimize(s.velocity.data());
+  }
+  state.counters["steps"] = steps;
+}
+
 void textureCheck(benchmark::State& state, int w, int h) {
   const BenchImages& im = benchImages(w, h);
   for (auto _ : state) benchmark::DoNotOptimize(untexturedFraction(greyView(im.current)));
@@ -72,6 +93,11 @@ bool registerAll() {
           ->Unit(benchmark::kMicrosecond)
           ->UseRealTime();
     }
+    for (const int tries : {0, 1})
+      benchmark::RegisterBenchmark(("servo/to_the_stall/roll_search:" + std::to_string(tries) + "/size:" + size).c_str(),
+                                   [=](benchmark::State& s) { toTheStall(s, w, h, tries); })
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
     benchmark::RegisterBenchmark(("servo/texture_check/size:" + size).c_str(),
                                  [=](benchmark::State& s) { textureCheck(s, w, h); })
         ->Unit(benchmark::kMicrosecond)

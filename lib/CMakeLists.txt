@@ -26,6 +26,7 @@ add_library(histvs_lib
   src/parallel.cpp
   src/method.cpp
   src/texture_coverage.cpp
+  src/roll_search.cpp
   src/servo.cpp
   src/servo_loop.cpp
   src/replay.cpp

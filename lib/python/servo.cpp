@@ -48,6 +48,24 @@ void bindStopRules(py::module_& m) {
       .def("validate", &OscillationRule::validate, "Raises ValueError naming the bad field.");
   copyable(o);
 
+  py::class_<RollSearchRule> rs(m, "RollSearchRule",
+                                "What a stall of the last stage tries before it is reported: the roll about the "
+                                "optical axis that makes the view match better (docs/derivation.md [roll-search]).");
+  rs.def(py::init<>(), "3 tries, turns by multiples of 15 deg, a turn kept when its error is below 0.95 times the "
+                       "unturned view's, and only when a step's turn raises the error less than twice; a half turn when none is.")
+      .def_readwrite("tries", &RollSearchRule::tries, "Searches per run (0: never).")
+      .def_readwrite("step_deg", &RollSearchRule::step_deg, "The turns tried: the multiples of this, degrees.")
+      .def_readwrite("ratio", &RollSearchRule::ratio,
+                     "A turn is made when its first-stage error is below this times the unturned view's.")
+      .def_readwrite("sharpness", &RollSearchRule::sharpness,
+                     "The servo turns only when a step's turn either way raises the error by less than this factor "
+                     "(the view is not aligned; 0: no such test, and no half turn).")
+      .def_readwrite("half_turn_progress", &RollSearchRule::half_turn_progress,
+                     "When no turn matches better, the view is not aligned and the last stage's error at the stall is "
+                     "above this fraction of its first, turn by 180 deg (0: never).")
+      .def("validate", &RollSearchRule::validate, "Raises ValueError naming the bad field.");
+  copyable(rs);
+
   py::class_<StopRules> s(m, "StopRules",
                           "When the servo stops: converged, stalled, scene lost, iteration limit "
                           "(docs/derivation.md [stop-rules], [scene-lost]).");
@@ -67,6 +85,7 @@ void bindStopRules(py::module_& m) {
                      "Scene lost when the error rose at each of this many iterations (0: never) ...")
       .def_readwrite("lost_rising_ratio", &StopRules::lost_rising_ratio, "... and stands above this times its best.")
       .def_readwrite("oscillation", &StopRules::oscillation, "The OscillationRule.")
+      .def_readwrite("roll_search", &StopRules::roll_search, "The RollSearchRule: what a stall of the last stage tries first.")
       .def_readwrite("workspace_radius", &StopRules::workspace_radius,
                      "Metres (0: none): the servo stops ('workspace-limit') rather than send a velocity that takes "
                      "the camera farther from where it started (docs/derivation.md [workspace-limit]).")
@@ -86,7 +105,8 @@ void bindStep(py::module_& m) {
           "What the velocity law asked for, before the robot's limits (a new float64 array of 6).")
       .def_readonly("status", &ServoStep::status,
                     "'running', 'stage-switched', 'gain-lowered', or a final one: 'converged', 'stalled', "
-                    "'oscillating', 'scene-lost', 'iteration-limit', 'workspace-limit', 'failed'.")
+                    "'oscillating', 'scene-lost', 'iteration-limit', 'workspace-limit', 'failed'; 'rolling' while the camera "
+                    "turns by what the roll search found (RollSearchRule).")
       .def_readonly("message", &ServoStep::message, "A sentence on what happened; empty while running.")
       .def_readonly("feature_error", &ServoStep::feature_error, "The stage's feature error at this frame.")
       .def_readonly("stage", &ServoStep::stage, "The stage that evaluated this frame (0-based).")

@@ -110,7 +110,8 @@ struct Table<ServoStatus> {
       {ServoStatus::gain_lowered, "gain-lowered"}, {ServoStatus::converged, "converged"},
       {ServoStatus::stalled, "stalled"},       {ServoStatus::scene_lost, "scene-lost"},
       {ServoStatus::iteration_limit, "iteration-limit"}, {ServoStatus::failed, "failed"},
-      {ServoStatus::oscillating, "oscillating"}, {ServoStatus::workspace_limit, "workspace-limit"}};
+      {ServoStatus::oscillating, "oscillating"}, {ServoStatus::workspace_limit, "workspace-limit"},
+      {ServoStatus::rolling, "rolling"}};
 };
 
 template <class E>

@@ -107,7 +107,11 @@ nlohmann::json toJson(const StopRules& r) {
            {{"window", r.oscillation.window},
             {"correlation", r.oscillation.correlation},
             {"amplitude", r.oscillation.amplitude},
-            {"max_reductions", r.oscillation.max_reductions}}}};
+            {"max_reductions", r.oscillation.max_reductions}}},
+          {"roll_search",
+           {{"tries", r.roll_search.tries}, {"step_deg", r.roll_search.step_deg}, {"ratio", r.roll_search.ratio},
+            {"sharpness", r.roll_search.sharpness},
+            {"half_turn_progress", r.roll_search.half_turn_progress}}}};
 }
 
 nlohmann::json toJson(const LoopOptions& o) {

@@ -6,11 +6,13 @@
 #include <limits>
 
 #include "histvs/error.hpp"
+#include "roll_search.hpp"
 
 namespace histvs {
 
 bool isFinal(ServoStatus s) {
-  return s != ServoStatus::running && s != ServoStatus::stage_switched && s != ServoStatus::gain_lowered;
+  return s != ServoStatus::running && s != ServoStatus::stage_switched && s != ServoStatus::gain_lowered &&
+         s != ServoStatus::rolling;
 }
 
 void OscillationRule::validate() const {
@@ -22,6 +24,20 @@ void OscillationRule::validate() const {
     detail::fail("The oscillation rule's amplitude must be finite and non-negative, got ", amplitude, ".");
   if (max_reductions < 0 || max_reductions > 16)
     detail::fail("The oscillation rule's max_reductions must be in 0..16, got ", max_reductions, ".");
+}
+
+void RollSearchRule::validate() const {
+  if (tries < 0 || tries > 16) detail::fail("The roll search's tries must be in 0..16 (0: never), got ", tries, ".");
+  if (!(std::isfinite(step_deg) && step_deg >= 1 && step_deg <= 180))
+    detail::fail("The roll search's step_deg must be in [1, 180] degrees, got ", step_deg, ".");
+  if (!(std::isfinite(ratio) && ratio > 0 && ratio <= 1))
+    detail::fail("The roll search's ratio must be in (0, 1], got ", ratio, ".");
+  if (!(std::isfinite(half_turn_progress) && half_turn_progress >= 0 && half_turn_progress <= 1))
+    detail::fail("The roll search's half_turn_progress must be in [0, 1] (0: no half turn), got ", half_turn_progress,
+                 ".");
+  if (!(std::isfinite(sharpness) && sharpness >= 0))
+    detail::fail("The roll search's sharpness must be finite and non-negative (0: no such test), got ", sharpness,
+                 ".");
 }
 
 void StopRules::validate() const {
@@ -42,6 +58,7 @@ void StopRules::validate() const {
   if (!(std::isfinite(lost_rising_ratio) && lost_rising_ratio >= 1))
     detail::fail("lost_rising_ratio must be finite and at least 1, got ", lost_rising_ratio, ".");
   oscillation.validate();
+  roll_search.validate();
   if (!(std::isfinite(workspace_radius) && workspace_radius >= 0))
     detail::fail("workspace_radius must be finite and non-negative (metres; 0: no limit), got ", workspace_radius,
                  ".");
@@ -75,7 +92,18 @@ Servo::Servo(const Method& method, const CameraParameters& camera, int width, in
              const RobotModel& robot)
     : Servo(featuresOf(method, camera, width, height), lawsOf(method), method.switch_rule, stop, method.name, robot) {
   method_ = method;
+  // A colour stage's views would have to turn with the grey one.
+  if (stop_.roll_search.tries > 0 && !method.stages.front().find<ColourServoOptions>()) {
+    search_ = true;
+    search_stage_ = method.stages.front();
+    search_camera_ = camera;
+    disc_ = std::make_unique<detail::RollDisc>(camera, width, height);
+  }
 }
+
+Servo::~Servo() = default;
+Servo::Servo(Servo&&) noexcept = default;
+Servo& Servo::operator=(Servo&&) noexcept = default;
 
 Servo::Servo(std::vector<std::unique_ptr<ServoFeature>> stages, const ControlOptions& control,
              const SwitchRule& rule, const StopRules& stop, const std::string& name, const RobotModel& robot)
@@ -122,6 +150,10 @@ void Servo::setDesired(const Frame& desired) {
   if (!(std::isfinite(desired.constant_z) && desired.constant_z > 0))
     detail::fail("The desired frame's constant depth must be finite and positive, got ", desired.constant_z, ".");
   for (auto& s : stages_) s->setDesired(desired);
+  if (search_) {
+    const GreyView disc = disc_->turned(desired.image, 0);
+    search_desired_.assign(disc.data, disc.data + static_cast<std::size_t>(disc.width) * disc.height);
+  }
   z_ = desired.constant_z;
   desired_untextured_ = stop_.lost_untextured > 0 ? untexturedFraction(desired.image, stop_.texture) : 0.0;
   best_untextured_ = std::numeric_limits<double>::infinity();
@@ -140,6 +172,12 @@ void Servo::setDesired(const Frame& desired) {
   motion_count_ = 0;
   gain_scale_ = 1;
   reductions_ = 0;
+  roll_left_ = 0;
+  roll_wait_ = 0;
+  rolling_ = false;
+  roll_tries_ = 0;
+  blind_half_turn_ = false;
+  last_error_ = 0;
   resetStageHistory();
 }
 
@@ -158,7 +196,7 @@ void Servo::resetStageHistory() {
   recent_next_ = 0;
   older_min_ = 0;
   stage_count_ = 0;
-  stage_best_ = previous_error_ = 0;
+  stage_best_ = previous_error_ = stage_first_ = 0;
   rising_ = 0;
 }
 
@@ -234,6 +272,7 @@ ServoStep Servo::step(const Frame& frame) {
   if (finished())
     detail::fail("The servo has stopped (", toString(status_), ": ", message_,
                  ") Call setDesired to servo again.");
+  if (rolling_) return rollStep();
   ServoStep out;
   out.iteration = iteration_;
   out.stage = stage_;
@@ -330,6 +369,7 @@ ServoStep Servo::step(const Frame& frame) {
   }
   rising_ = stage_count_ > 0 && e > previous_error_ ? rising_ + 1 : 0;
   stage_best_ = stage_count_ == 0 ? e : std::min(stage_best_, e);
+  if (stage_count_ == 0) stage_first_ = e;
   previous_error_ = e;
   ++stage_count_;
 
@@ -370,7 +410,7 @@ ServoStep Servo::step(const Frame& frame) {
                       "velocity oscillated: ",
                       100 * stop_.stall_ratio, stop_.stall_iterations) +
                    oscillationAdvice(lag) + ".");
-      } else {
+      } else if (!startRoll(frame, e, out)) {
         finish(out, ServoStatus::stalled,
                format("The feature error improved by less than %.3g%% over the last %.0f iterations.",
                       100 * stop_.stall_ratio, stop_.stall_iterations));
@@ -398,11 +438,133 @@ ServoStep Servo::step(const Frame& frame) {
   }
   std::rotate(sent_.rbegin(), sent_.rbegin() + 1, sent_.rend());
   sent_.front() = out.velocity;
-  // A later rule that stopped the servo sent nothing.
-  if (!out.finished()) displacement_ = next;
+  // A later rule that stopped the servo, or the roll that starts, sent nothing.
+  if (!out.finished() && !rolling_) displacement_ = next;
+  last_error_ = e;
   status_ = out.status;
   message_ = out.message;
   return out;
+}
+
+// docs/derivation.md [roll-search].
+bool Servo::startRoll(const Frame& frame, double last_stage_error, ServoStep& out) {
+  if (!search_ || roll_tries_ >= stop_.roll_search.tries) return false;
+  ++roll_tries_;
+  const auto n = static_cast<int>(std::floor(360.0 / stop_.roll_search.step_deg + 1e-9));
+  std::vector<double> e(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k)
+    e[static_cast<std::size_t>(k)] = discError(frame, k * stop_.roll_search.step_deg * M_PI / 180);
+  const auto best_k = static_cast<int>(std::min_element(e.begin(), e.end()) - e.begin());
+  const double unturned = e.front(), best = e[static_cast<std::size_t>(best_k)];
+  double turn = best_k * stop_.roll_search.step_deg;
+  std::string why;
+  // docs/derivation.md [half-turn]: how much a step's turn either way raises the error.
+  const double rise = n > 1 ? std::min(e[1], e.back()) / unturned : 0;
+  // A sharp minimum at the unturned view is a view aligned with the desired
+  // one (a perturbation, a shadow, may still make a far turn look better).
+  const double q = stop_.roll_search.sharpness;
+  if (q > 0 && !(rise < q)) return false;
+  if (best_k != 0 && best < stop_.roll_search.ratio * unturned) {
+    why = format("the view turned by %.0f deg about the principal point matches the desired one better (the first "
+                 "stage's error %.3g against %.3g unturned)",
+                 turn > 180 ? turn - 360 : turn, best, unturned);
+    blind_half_turn_ = false;
+  } else if (const double p = stop_.roll_search.half_turn_progress;
+             p > 0 && q > 0 && !blind_half_turn_ && std::isfinite(unturned) && last_stage_error > p * stage_first_) {
+    turn = 180;
+    why = format("no turn of the view matches better, a turn by %.0f deg raises the first stage's error by a "
+                 "factor of only %.2f, and the last stage's error is still %.2f of its first (the view is not aligned "
+                 "with the desired one)",
+                 stop_.roll_search.step_deg, rise, last_stage_error / stage_first_);
+    blind_half_turn_ = true;
+  } else {
+    return false;
+  }
+  if (turn > 180) turn -= 360;
+  // The view turned by b is what a camera turned by -b sees.
+  roll_left_ = -turn * M_PI / 180;
+  roll_wait_ = static_cast<int>(std::ceil(robot_.delay_frames));
+  rolling_ = true;
+  out.velocity.setZero();
+  out.requested.setZero();
+  out.status = ServoStatus::rolling;
+  out.message = "The feature error stalled; " + why +
+                format(": the camera turns by %.0f deg about its optical axis, then the servo starts again from stage 1",
+                       -turn) +
+                " (roll search " + std::to_string(roll_tries_) + " of " + std::to_string(stop_.roll_search.tries) +
+                ").";
+  return true;
+}
+
+// The first stage's error on the disc of the view turned by `roll` (infinite
+// where the feature is undefined on it).
+double Servo::discError(const Frame& frame, double roll) {
+  // A fresh copy of the first stage each time: a light tracker's or a
+  // robust scale's state would otherwise follow the turns.
+  const std::unique_ptr<ServoFeature> f =
+      makeFeature(search_stage_, search_camera_, frame.image.width, frame.image.height);
+  Frame view = frame;
+  view.depth_map = {};
+  view.colour = {};
+  view.constant_z = z_;
+  view.image = GreyView(search_desired_.data(), frame.image.width, frame.image.height);
+  try {
+    f->setDesired(view);
+    view.image = disc_->turned(frame.image, roll);
+    const double e = f->evaluate(view).feature_error;
+    return std::isfinite(e) ? e : std::numeric_limits<double>::infinity();
+  } catch (const UndefinedFeature&) {
+    return std::numeric_limits<double>::infinity();
+  }
+}
+
+ServoStep Servo::rollStep() {
+  ServoStep out;
+  out.iteration = iteration_++;
+  out.stage = stage_;
+  out.feature_error = last_error_;
+  out.gain_scale = gain_scale_;
+  out.status = ServoStatus::rolling;
+  if (roll_left_ != 0 || !sent_.front().isZero()) {
+    // As fast as the first stage's step bound and the robot's limits allow,
+    // slowing down in time for an acceleration limit.
+    const double b = laws_.front().options().max_step;
+    double fastest = (b > 0 ? b : 0.25) / robot_.period_s;
+    if (const double a = robot_.limits.acceleration[5]; std::isfinite(a))
+      fastest = std::min(fastest, std::sqrt(2 * a * std::abs(roll_left_)));
+    Vector6d w = Vector6d::Zero();
+    w[5] = std::clamp(roll_left_ / robot_.period_s, -fastest, fastest);
+    out.requested = w;
+    out.velocity = robot_.limits.any() ? limitVelocity(w, sent_.front(), robot_.period_s, robot_.limits) : w;
+    roll_left_ -= out.velocity[5] * robot_.period_s;
+    if (std::abs(roll_left_) < 1e-6) roll_left_ = 0;
+    displacement_ = displacement_ * expSE3(out.velocity * robot_.period_s);
+  } else if (roll_wait_ > 0) {
+    --roll_wait_;
+  }
+  std::rotate(sent_.rbegin(), sent_.rbegin() + 1, sent_.rend());
+  sent_.front() = out.velocity;
+  if (roll_left_ == 0 && roll_wait_ == 0 && out.velocity.isZero()) {
+    restartStages();
+    out.message = "The roll is sent; the next frame goes to stage 1.";
+  }
+  if (iteration_ >= stop_.max_iterations)
+    finish(out, ServoStatus::iteration_limit,
+           format("The iteration limit (%.0f) was reached while the camera turned about its optical axis.",
+                  stop_.max_iterations));
+  status_ = out.status;
+  message_ = out.message;
+  return out;
+}
+
+void Servo::restartStages() {
+  rolling_ = false;
+  stage_ = 0;
+  switch_iterations_.assign(stages_.size() - 1, -1);
+  slow_switch_ = slow_stop_ = 0;
+  for (VelocityLaw& l : laws_) l.reset();
+  motion_count_ = 0;
+  resetStageHistory();
 }
 
 }  // namespace histvs

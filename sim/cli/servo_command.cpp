@@ -472,6 +472,10 @@ void addRuleOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
                "Metres (0: none): stop, as workspace-limit, rather than send a velocity that takes the camera "
                "farther from where it started (docs/derivation.md [workspace-limit])",
                [](S& s, const double& v) { s.stop.workspace_radius = v; });
+  edit<int>(c, a, "--roll-search",
+            "Times a stall of the last stage may roll the camera by the turn of the view that matches better, and "
+            "start again (0: never; docs/derivation.md [roll-search])",
+            [](S& s, const int& v) { s.stop.roll_search.tries = v; });
   edit<int>(c, a, "--oscillation-window",
             "Steps over which an oscillating velocity is recognised (0: never; docs/derivation.md [oscillation-rule])",
             [](S& s, const int& v) { s.stop.oscillation.window = v; });

@@ -294,6 +294,9 @@ void addStudyCommand(CLI::App& root, Run& run) {
   c->add_option("--workspace-radius", a->study.workspace_radius_m,
                 "Each run's workspace radius around its start (m; 0: none; histvs servo --help, docs/real-robot.md)")
       ->capture_default_str();
+  c->add_option("--roll-search", a->study.roll_search,
+                "Each run's roll searches at a stall (0: never; histvs servo --help, docs/derivation.md [roll-search])")
+      ->capture_default_str();
   c->add_option("--conditions", a->study.conditions, "Comma-separated conditions (below), combinations A+B, or pairs")
       ->delimiter(',')
       ->default_str("nominal");

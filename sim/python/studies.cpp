@@ -94,6 +94,8 @@ void bindOptions(py::module_& m) {
       .def_readwrite("max_iterations", &sim::CompareOptions::max_iterations, "Iteration limit per run.")
       .def_readwrite("workspace_radius_m", &sim::CompareOptions::workspace_radius_m,
                      "Each run's StopRules.workspace_radius, metres (0: none).")
+      .def_readwrite("roll_search", &sim::CompareOptions::roll_search,
+                     "Each run's StopRules.roll_search.tries (0: never; docs/derivation.md [roll-search]).")
       .def_readwrite("conditions", &sim::CompareOptions::conditions, "Condition names (assign a new list).")
       .def_readwrite("scales", &sim::CompareOptions::scales, "Offset scales (assign a new list).")
       .def_readwrite("offset_frame", &sim::CompareOptions::offset_frame, "'camera' (c*Mc) or 'object' (cMo, as ViSP).")

@@ -21,9 +21,10 @@ add_executable(histvs_lib_tests
   zncc_test.cpp
   method_option_test.cpp
   method_edit_test.cpp
-  option_schema_test.cpp)
+  option_schema_test.cpp
+  roll_search_test.cpp)
 target_link_libraries(histvs_lib_tests PRIVATE histvs::histvs GTest::gtest_main)
-# robust_scale_test and light_tracker_test read the library's private headers.
+# robust_scale_test, light_tracker_test and roll_search_test read the library's private headers.
 target_include_directories(histvs_lib_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
 target_compile_options(histvs_lib_tests PRIVATE ${HISTVS_WARNINGS})
 gtest_discover_tests(histvs_lib_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

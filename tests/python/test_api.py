@@ -39,7 +39,7 @@ def test_methods_by_name_are_editable_values():
 def test_enums_are_the_library_spellings():
     sp = histvs.spellings()
     assert sp["status"] == ["running", "stage-switched", "gain-lowered", "converged", "stalled", "scene-lost",
-                            "iteration-limit", "failed", "oscillating", "workspace-limit"]
+                            "iteration-limit", "failed", "oscillating", "workspace-limit", "rolling"]
     assert sp["control_law"] == ["gauss-newton", "levenberg-marquardt"]
     o = histvs.HistogramGridOptions()
     for w in sp["window"]:
@@ -101,6 +101,33 @@ def test_a_workspace_radius_stops_the_servo_before_it_leaves_it(views):
     assert "workspace radius (0.0001 m)" in s.message and stop.to_json()["workspace_radius_m"] == 1e-4
     stop.workspace_radius = -1
     with pytest.raises(ValueError, match="workspace_radius must be finite and non-negative"):
+        histvs.Servo(stop=stop)
+
+
+def test_a_stall_of_a_rolled_view_turns_the_camera_about_its_optical_axis(paper6dof, views):
+    # The camera rolled by 90 deg at the desired pose, and never moved: the
+    # servo stalls, the roll search finds the turn (derivation.md
+    # [roll-search]) and sends w_z alone until it has turned back by 90 deg.
+    s = paper6dof
+    rolled = histvs.compose(histvs.inverse(histvs.pose_from_vector([0, 0, 0, 0, 0, np.radians(90)])), s.scene.desired_pose)
+    current, _ = histvs.make_renderer(s.scene).render(rolled)
+    stop = histvs.StopRules()
+    stop.stall_iterations = 5
+    assert stop.to_json()["roll_search"] == {"tries": 3, "step_deg": 15.0, "ratio": 0.95, "sharpness": 2.0, "half_turn_progress": 0.8}
+    servo = histvs.Servo(stop=stop)
+    servo.set_desired(views["desired"], z=0.8)
+    steps = [servo.step(current, z=0.8) for _ in range(60)]
+    statuses = [t.status for t in steps]
+    first = statuses.index("rolling")
+    assert "turns by -90 deg about its optical axis" in steps[first].message
+    end = next(k for k in range(first, len(steps)) if steps[k].status != "rolling")
+    turn = [t.velocity for t in steps[first:end]]
+    assert all(not v[:5].any() for v in turn)
+    assert np.degrees(sum(v[5] for v in turn) * 0.04) == pytest.approx(-90, abs=1e-6)
+    # Then the stages start again, from stage 1.
+    assert steps[end].stage == 0 and steps[first - 1].stage == 1
+    stop.roll_search.tries = -1
+    with pytest.raises(ValueError, match="tries must be in 0..16"):
         histvs.Servo(stop=stop)
 
 

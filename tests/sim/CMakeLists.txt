@@ -23,7 +23,8 @@ add_executable(histvs_sim_tests
   robot_test.cpp
   recorded_sequence_test.cpp
   method_file_test.cpp
-  conditions_test.cpp)
+  conditions_test.cpp
+  roll_search_servo_test.cpp)
 target_link_libraries(histvs_sim_tests PRIVATE histvs_sim GTest::gtest_main)
 # tests/: the library suites' views (lib/planar_view.hpp) and shell_support.hpp.
 target_include_directories(histvs_sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)

@@ -31,6 +31,10 @@
 
 namespace histvs {
 
+namespace detail {
+class RollDisc;
+}
+
 enum class ServoStatus : int {
   running,          // the step ran; send its velocity
   stage_switched,   // the step ran and the next frame goes to the next stage
@@ -42,6 +46,8 @@ enum class ServoStatus : int {
   failed,           // final: the normal equations or the velocity are not finite
   oscillating,      // final: the error stopped improving while the velocity oscillated (docs/derivation.md [oscillation-rule])
   workspace_limit,  // final: the next velocity would take the camera out of StopRules::workspace_radius (docs/derivation.md [workspace-limit])
+  rolling,          // the step ran: the camera turns about its optical axis by what the roll search found, then the
+                    // servo starts again from stage 1 (RollSearchRule)
 };
 
 // Whether a status ends the servo.
@@ -63,6 +69,37 @@ struct OscillationRule {
   double correlation = -0.6;
   double amplitude = 1e-4;
   int max_reductions = 3;
+  void validate() const;
+};
+
+// What a stall of the last stage tries before it is reported
+// (docs/derivation.md [roll-search]): a 5 x 5 grid of windows is not
+// invariant to a roll about the optical axis, and a start rolled by more
+// than about 45 deg settles in a false minimum. The current view, turned
+// about the principal point by each multiple of step_deg (what a camera
+// rolled about its optical axis sees, whatever the scene), is compared with
+// the desired one by the first stage's feature, both kept to the disc
+// inscribed in the image. When a turn's feature error is below `ratio`
+// times the unturned view's, the servo rolls the camera by it (within the
+// robot's limits, then waits out the delay it is told of) and starts again
+// from stage 1, at most `tries` times; otherwise the stall is reported.
+// It turns only when the view is not aligned: the views turned by one step
+// either way within `sharpness` times the unturned view's error (at the
+// goal a step's turn multiplies it by 8 or more). When no turn matches
+// better, the view is not aligned and the last stage's error at the stall
+// is still above half_turn_progress of its first, the camera turns by 180
+// deg, which maps the grid of windows onto itself (not after a half turn
+// of this kind: it would come back; docs/derivation.md [half-turn]). A run
+// that ends at the goal ends as before, after one search (360 / step_deg
+// evaluations of the first stage, each on a fresh copy of it, so that a
+// light tracker's state does not follow the turns).
+struct RollSearchRule {
+  int tries = 3;  // 0: never
+  double step_deg = 15;
+  double ratio = 0.95;
+  double sharpness = 2;           // 0: no such test (and no half turn)
+  double half_turn_progress = 0.8;  // 0: no half turn
+  // Throws InvalidArgument naming the first bad field.
   void validate() const;
 };
 
@@ -103,6 +140,8 @@ struct StopRules {
   // fails slides away while its error falls (docs/real-robot.md), and no
   // rule on the error alone tells it from one that converges.
   double workspace_radius = 0;
+  // What a stall of the last stage tries first (servos built from a Method).
+  RollSearchRule roll_search;
 
   // Throws InvalidArgument naming the first bad field.
   void validate() const;
@@ -137,6 +176,9 @@ class Servo {
   // Stages of your own (at least one, none null), in the order they run.
   Servo(std::vector<std::unique_ptr<ServoFeature>> stages, const ControlOptions& control, const SwitchRule& rule,
         const StopRules& stop = {}, const std::string& name = "custom", const RobotModel& robot = {});
+  ~Servo();
+  Servo(Servo&&) noexcept;
+  Servo& operator=(Servo&&) noexcept;
 
   // Sets the goal and (re)starts the servo: stage 0, iteration 0, the law's
   // state cleared. The caller's buffers may change afterwards.
@@ -180,6 +222,13 @@ class Servo {
   // the most negative correlation, or 0 when they do not oscillate.
   int oscillationLag() const;
   std::string oscillationAdvice(int lag) const;
+  // docs/derivation.md [roll-search]: at a stall of the last stage, whether a
+  // turn of the view matches better; if so the roll starts (out says so).
+  bool startRoll(const Frame& frame, double last_stage_error, ServoStep& out);
+  double discError(const Frame& frame, double roll);
+  // A step of the roll, or of the wait for it to be applied.
+  ServoStep rollStep();
+  void restartStages();
 
   std::optional<Method> method_;
   std::string name_;
@@ -213,7 +262,7 @@ class Servo {
   double older_min_ = 0;
   long stage_count_ = 0;
   // The scene-lost rule on the error.
-  double stage_best_ = 0, previous_error_ = 0;
+  double stage_best_ = 0, previous_error_ = 0, stage_first_ = 0;
   int rising_ = 0;
   // The oscillation rule: the last window's x = (v / Z, w) in a ring, how
   // many since it was last cleared, and the gain's factor.
@@ -222,6 +271,21 @@ class Servo {
   int motion_count_ = 0;
   double gain_scale_ = 1;
   int reductions_ = 0;
+  // The roll search: the first stage's feature on views kept to the
+  // inscribed disc, the angle still to turn (rad), the periods still to wait
+  // for it to be applied, and the searches made.
+  bool search_ = false;
+  std::unique_ptr<detail::RollDisc> disc_;
+  double roll_left_ = 0;
+  int roll_wait_ = 0;
+  bool rolling_ = false;
+  int roll_tries_ = 0;
+  bool blind_half_turn_ = false;  // the last roll was a half turn no search found
+  Stage search_stage_;                      // the first stage, for the search's fresh copies
+  std::vector<std::uint8_t> search_desired_;  // the desired view on the disc
+  CameraParameters search_camera_;
+  double search_z_ = 1;
+  double last_error_ = 0;
 };
 
 }  // namespace histvs

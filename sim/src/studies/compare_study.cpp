@@ -36,6 +36,8 @@ void CompareOptions::validate() const {
   if (!(std::isfinite(workspace_radius_m) && workspace_radius_m >= 0))
     detail::fail("--workspace-radius must be finite and non-negative (metres; 0: no limit), got ",
                  workspace_radius_m, ".");
+  if (roll_search < 0 || roll_search > 16)
+    detail::fail("--roll-search must be in 0..16 (0: never), got ", roll_search, ".");
   for (const std::string& m : methods)
     if (!colour && needsColour(histvs::method(m)))
       detail::fail("Method ", m, " reads colour planes and the study's camera is grey: add --colour, or leave ", m,
@@ -118,6 +120,7 @@ nlohmann::json toJson(const CompareOptions& o) {
   // Only when there are some, so that the study.json of a study without
   // them is what it always was (a resumed study compares it whole).
   if (o.workspace_radius_m > 0) j["workspace_radius_m"] = o.workspace_radius_m;
+  if (o.roll_search != RollSearchRule{}.tries) j["roll_search"] = o.roll_search;
   if (!o.custom_methods.empty()) {
     nlohmann::json custom = nlohmann::json::array();
     for (const Method& m : o.custom_methods) custom.push_back(toJson(m));
@@ -137,6 +140,7 @@ CompareOptions compareOptionsFromJson(const nlohmann::json& j) {
     o.max_rotation_deg = j.at("max_rotation_deg");
     o.max_iterations = j.at("max_iterations");
     o.workspace_radius_m = j.value("workspace_radius_m", 0.0);
+    o.roll_search = j.value("roll_search", RollSearchRule{}.tries);
     o.methods = j.at("methods").get<std::vector<std::string>>();
     o.conditions = j.at("conditions").get<std::vector<std::string>>();
     o.scales = j.at("scales").get<std::vector<double>>();
@@ -209,6 +213,7 @@ std::vector<StudyJob> compareJobs(const CompareOptions& o) {
             s.init = init;
             s.stop.max_iterations = o.max_iterations;
             s.stop.workspace_radius = o.workspace_radius_m;
+            s.stop.roll_search.tries = o.roll_search;
             s.robot = o.robot;
             s.scene.raycast.threads = 1;  // the study's threads are the runs
             return s;

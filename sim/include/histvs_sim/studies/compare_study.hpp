@@ -30,6 +30,8 @@ struct CompareOptions {
   int max_iterations = 1000;
   // Each run's StopRules::workspace_radius (metres; 0: no limit).
   double workspace_radius_m = 0;
+  // Each run's StopRules::roll_search.tries (docs/derivation.md [roll-search]).
+  int roll_search = RollSearchRule{}.tries;
   std::vector<std::string> conditions{"nominal"};
   // Each draw is repeated with its offset times each scale: the same
   // directions at several magnitudes.
