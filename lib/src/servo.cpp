@@ -94,8 +94,6 @@ Servo::Servo(const Method& method, const CameraParameters& camera, int width, in
   method_ = method;
   // A colour stage's views would have to turn with the grey one.
   if (stop_.roll_search.tries > 0 && !method.stages.front().find<ColourServoOptions>()) {
-    search_ = true;
-    search_stage_ = method.stages.front();
     search_camera_ = camera;
     disc_ = std::make_unique<detail::RollDisc>(camera, width, height);
   }
@@ -150,7 +148,7 @@ void Servo::setDesired(const Frame& desired) {
   if (!(std::isfinite(desired.constant_z) && desired.constant_z > 0))
     detail::fail("The desired frame's constant depth must be finite and positive, got ", desired.constant_z, ".");
   for (auto& s : stages_) s->setDesired(desired);
-  if (search_) {
+  if (disc_) {
     const GreyView disc = disc_->turned(desired.image, 0);
     search_desired_.assign(disc.data, disc.data + static_cast<std::size_t>(disc.width) * disc.height);
   }
@@ -448,7 +446,7 @@ ServoStep Servo::step(const Frame& frame) {
 
 // docs/derivation.md [roll-search].
 bool Servo::startRoll(const Frame& frame, double last_stage_error, ServoStep& out) {
-  if (!search_ || roll_tries_ >= stop_.roll_search.tries) return false;
+  if (!disc_ || roll_tries_ >= stop_.roll_search.tries) return false;
   ++roll_tries_;
   const auto n = static_cast<int>(std::floor(360.0 / stop_.roll_search.step_deg + 1e-9));
   std::vector<double> e(static_cast<std::size_t>(n));
@@ -502,7 +500,7 @@ double Servo::discError(const Frame& frame, double roll) {
   // A fresh copy of the first stage each time: a light tracker's or a
   // robust scale's state would otherwise follow the turns.
   const std::unique_ptr<ServoFeature> f =
-      makeFeature(search_stage_, search_camera_, frame.image.width, frame.image.height);
+      makeFeature(method_->stages.front(), search_camera_, frame.image.width, frame.image.height);
   Frame view = frame;
   view.depth_map = {};
   view.colour = {};

@@ -271,20 +271,17 @@ class Servo {
   int motion_count_ = 0;
   double gain_scale_ = 1;
   int reductions_ = 0;
-  // The roll search: the first stage's feature on views kept to the
-  // inscribed disc, the angle still to turn (rad), the periods still to wait
-  // for it to be applied, and the searches made.
-  bool search_ = false;
+  // The roll search (null disc_: none): the inscribed disc, the angle still
+  // to turn (rad), the periods still to wait for it to be applied, and the
+  // searches made.
   std::unique_ptr<detail::RollDisc> disc_;
   double roll_left_ = 0;
   int roll_wait_ = 0;
   bool rolling_ = false;
   int roll_tries_ = 0;
   bool blind_half_turn_ = false;  // the last roll was a half turn no search found
-  Stage search_stage_;                      // the first stage, for the search's fresh copies
   std::vector<std::uint8_t> search_desired_;  // the desired view on the disc
   CameraParameters search_camera_;
-  double search_z_ = 1;
   double last_error_ = 0;
 };
 
