@@ -19,6 +19,7 @@ class RollDisc {
   // next call.
   GreyView turned(const GreyView& image, double roll_rad);
   double radius() const { return radius_; }
+  const CameraParameters& camera() const { return camera_; }
 
  private:
   CameraParameters camera_;

@@ -94,7 +94,6 @@ Servo::Servo(const Method& method, const CameraParameters& camera, int width, in
   method_ = method;
   // A colour stage's views would have to turn with the grey one.
   if (stop_.roll_search.tries > 0 && !method.stages.front().find<ColourServoOptions>()) {
-    search_camera_ = camera;
     disc_ = std::make_unique<detail::RollDisc>(camera, width, height);
   }
 }
@@ -159,24 +158,18 @@ void Servo::setDesired(const Frame& desired) {
   first_error_ = 0;
   has_desired_ = true;
   iteration_ = 0;
-  stage_ = 0;
   status_ = ServoStatus::running;
   message_.clear();
-  switch_iterations_.assign(stages_.size() - 1, -1);
-  slow_switch_ = slow_stop_ = 0;
-  for (VelocityLaw& l : laws_) l.reset();
   std::fill(sent_.begin(), sent_.end(), Vector6d::Zero());
   motion_next_ = 0;
-  motion_count_ = 0;
   gain_scale_ = 1;
   reductions_ = 0;
   roll_left_ = 0;
   roll_wait_ = 0;
-  rolling_ = false;
   roll_tries_ = 0;
   blind_half_turn_ = false;
   last_error_ = 0;
-  resetStageHistory();
+  restartStages();
 }
 
 // docs/derivation.md [delay-predictor]: the motion the velocities already
@@ -455,6 +448,7 @@ bool Servo::startRoll(const Frame& frame, double last_stage_error, ServoStep& ou
   const auto best_k = static_cast<int>(std::min_element(e.begin(), e.end()) - e.begin());
   const double unturned = e.front(), best = e[static_cast<std::size_t>(best_k)];
   double turn = best_k * stop_.roll_search.step_deg;
+  if (turn > 180) turn -= 360;
   std::string why;
   // docs/derivation.md [half-turn]: how much a step's turn either way raises the error.
   const double rise = n > 1 ? std::min(e[1], e.back()) / unturned : 0;
@@ -465,10 +459,10 @@ bool Servo::startRoll(const Frame& frame, double last_stage_error, ServoStep& ou
   if (best_k != 0 && best < stop_.roll_search.ratio * unturned) {
     why = format("the view turned by %.0f deg about the principal point matches the desired one better (the first "
                  "stage's error %.3g against %.3g unturned)",
-                 turn > 180 ? turn - 360 : turn, best, unturned);
+                 turn, best, unturned);
     blind_half_turn_ = false;
   } else if (const double p = stop_.roll_search.half_turn_progress;
-             p > 0 && q > 0 && !blind_half_turn_ && std::isfinite(unturned) && last_stage_error > p * stage_first_) {
+             p > 0 && q > 0 && !blind_half_turn_ && last_stage_error > p * stage_first_) {
     turn = 180;
     why = format("no turn of the view matches better, a turn by %.0f deg raises the first stage's error by a "
                  "factor of only %.2f, and the last stage's error is still %.2f of its first (the view is not aligned "
@@ -478,7 +472,6 @@ bool Servo::startRoll(const Frame& frame, double last_stage_error, ServoStep& ou
   } else {
     return false;
   }
-  if (turn > 180) turn -= 360;
   // The view turned by b is what a camera turned by -b sees.
   roll_left_ = -turn * M_PI / 180;
   roll_wait_ = static_cast<int>(std::ceil(robot_.delay_frames));
@@ -500,7 +493,7 @@ double Servo::discError(const Frame& frame, double roll) {
   // A fresh copy of the first stage each time: a light tracker's or a
   // robust scale's state would otherwise follow the turns.
   const std::unique_ptr<ServoFeature> f =
-      makeFeature(method_->stages.front(), search_camera_, frame.image.width, frame.image.height);
+      makeFeature(method_->stages.front(), disc_->camera(), frame.image.width, frame.image.height);
   Frame view = frame;
   view.depth_map = {};
   view.colour = {};

@@ -228,6 +228,8 @@ class Servo {
   double discError(const Frame& frame, double roll);
   // A step of the roll, or of the wait for it to be applied.
   ServoStep rollStep();
+  // Stage 1 again, with the laws' state and the stages' rules cleared
+  // (setDesired, and the end of a roll).
   void restartStages();
 
   std::optional<Method> method_;
@@ -281,7 +283,6 @@ class Servo {
   int roll_tries_ = 0;
   bool blind_half_turn_ = false;  // the last roll was a half turn no search found
   std::vector<std::uint8_t> search_desired_;  // the desired view on the disc
-  CameraParameters search_camera_;
   double last_error_ = 0;
 };
 
