@@ -61,8 +61,8 @@ void bindStopRules(py::module_& m) {
                      "The servo turns only when a step's turn either way raises the error by less than this factor "
                      "(the view is not aligned; 0: no such test, and no half turn).")
       .def_readwrite("half_turn_progress", &RollSearchRule::half_turn_progress,
-                     "When no turn matches better, the view is not aligned and the last stage's error at the stall is "
-                     "above this fraction of its first, turn by 180 deg (0: never).")
+                     "When no turn matches better, the view is not aligned and no stage after the first brought its "
+                     "error below this fraction of its first, turn by 180 deg (0: never).")
       .def("validate", &RollSearchRule::validate, "Raises ValueError naming the bad field.");
   copyable(rs);
 

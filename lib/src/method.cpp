@@ -303,12 +303,23 @@ const Entry kMethods[] = {
      }},
     {"robust-histogram-orientation-zncc",
      "the default's stacked intensity and orientation stage with robust weights on both, on intensity-normalised "
-     "images whose changes of light are tracked frame to frame, then the robust ZNCC finish: for a world that brings "
-     "occluders, shadows and changes of light together",
+     "images whose changes of light are tracked frame to frame, then the robust ZNCC finish, coarse (4 x 3 tiles on "
+     "images blurred by 2 px) then fine at half the gain: for a world that brings occluders, shadows and changes of "
+     "light together",
      [] {
        Method m;
        m.name = "robust-histogram-orientation-zncc";
-       m.stages[1] = finishingStage(StageKind::zncc);
+       // docs/robustness.md: a shadow holds the stacked stage 3 to 7 cm off
+       // the goal, beyond the 8 x 6 tiles' basin; larger tiles on a blurred
+       // image close it, and the fine finish at half the gain averages the
+       // sensor noise down to the precise threshold.
+       Stage coarse = finishingStage(StageKind::zncc);
+       coarse.get<ZnccServoOptions>().tiles_x = 4;
+       coarse.get<ZnccServoOptions>().tiles_y = 3;
+       coarse.preprocessing.blur_sigma = 2;
+       Stage fine = finishingStage(StageKind::zncc);
+       fine.control->lambda = 0.5 * m.control.lambda;
+       m.stages = {m.stages[0], coarse, fine};
        setRobust(m, true);
        m.stages[0].preprocessing.normalize = true;
        m.stages[0].preprocessing.track_light = true;

@@ -188,7 +188,8 @@ void Servo::resetStageHistory() {
   older_min_ = 0;
   stage_count_ = 0;
   stage_best_ = previous_error_ = stage_first_ = 0;
-  rising_ = 0;
+  rising_ = law_rising_ = 0;
+  previous_law_error_ = 0;
 }
 
 // docs/derivation.md [stop-rules]: the best error of the last w iterations
@@ -248,6 +249,7 @@ void Servo::finish(ServoStep& out, ServoStatus status, std::string message) {
 
 void Servo::advance(int iteration, ServoStep& out, const char* why) {
   switch_iterations_[static_cast<std::size_t>(stage_)] = iteration + 1;
+  if (stage_ > 0 && stage_first_ > 0) finish_progress_ = std::min(finish_progress_, previous_error_ / stage_first_);
   const std::string from = stageName(stage_);
   ++stage_;
   slow_switch_ = 0;
@@ -359,6 +361,12 @@ ServoStep Servo::step(const Frame& frame) {
     ++motion_count_;
   }
   rising_ = stage_count_ > 0 && e > previous_error_ ? rising_ + 1 : 0;
+  // The error the law minimises, robust weights applied, per residual: an
+  // occluder entering raises the recorded error while its windows weigh
+  // nothing ([scene-lost]).
+  const double law_e = ne.count > 0 ? ne.sum_squared_error / static_cast<double>(ne.count) : e;
+  law_rising_ = stage_count_ > 0 && law_e > previous_law_error_ ? law_rising_ + 1 : 0;
+  previous_law_error_ = law_e;
   stage_best_ = stage_count_ == 0 ? e : std::min(stage_best_, e);
   if (stage_count_ == 0) stage_first_ = e;
   previous_error_ = e;
@@ -380,7 +388,7 @@ ServoStep Servo::step(const Frame& frame) {
     finish(out, ServoStatus::converged, format("The feature error fell to %.3g, below the tolerance %.3g.", e,
                                                stop_.feature_error));
   } else if (stop_.lost_rising_iterations > 0 && rising_ >= stop_.lost_rising_iterations &&
-             e > stop_.lost_rising_ratio * stage_best_) {
+             law_rising_ >= stop_.lost_rising_iterations && e > stop_.lost_rising_ratio * stage_best_) {
     finish(out, ServoStatus::scene_lost,
            format("The feature error rose at each of the last %.0f iterations, to %.3g times its best in the stage.",
                   rising_, e / stage_best_));
@@ -461,13 +469,14 @@ bool Servo::startRoll(const Frame& frame, double last_stage_error, ServoStep& ou
                  "stage's error %.3g against %.3g unturned)",
                  turn, best, unturned);
     blind_half_turn_ = false;
-  } else if (const double p = stop_.roll_search.half_turn_progress;
-             p > 0 && q > 0 && !blind_half_turn_ && last_stage_error > p * stage_first_) {
+  } else if (const double p = stop_.roll_search.half_turn_progress,
+                          progress = std::min(finish_progress_, last_stage_error / stage_first_);
+             p > 0 && q > 0 && !blind_half_turn_ && progress > p) {
     turn = 180;
     why = format("no turn of the view matches better, a turn by %.0f deg raises the first stage's error by a "
-                 "factor of only %.2f, and the last stage's error is still %.2f of its first (the view is not aligned "
-                 "with the desired one)",
-                 stop_.roll_search.step_deg, rise, last_stage_error / stage_first_);
+                 "factor of only %.2f, and no stage after the first brought its error below %.2f of its first (the "
+                 "view is not aligned with the desired one)",
+                 stop_.roll_search.step_deg, rise, progress);
     blind_half_turn_ = true;
   } else {
     return false;
@@ -550,6 +559,7 @@ ServoStep Servo::rollStep() {
 
 void Servo::restartStages() {
   rolling_ = false;
+  finish_progress_ = 1;
   stage_ = 0;
   switch_iterations_.assign(stages_.size() - 1, -1);
   slow_switch_ = slow_stop_ = 0;

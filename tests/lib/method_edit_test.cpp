@@ -109,13 +109,17 @@ TEST(MethodEdit, OneKindsEditsRefuseAMethodWithoutThatKind) {
 TEST(MethodEdit, TheStagesEditsBuildWhatTheySay) {
   Method m = method("robust-histogram-orientation-zncc");
   setFinish(m, StageKind::photometric);
-  ASSERT_EQ(m.stages.size(), 2u);
-  EXPECT_EQ(m.stages[1].kind(), StageKind::photometric);
-  // The stage keeps its law (mu 1e-4) and takes the new kind's defaults.
-  ASSERT_TRUE(m.stages[1].control);
-  EXPECT_EQ(m.stages[1].control->mu, 1e-4);
-  EXPECT_FALSE(m.stages[1].get<PhotometricServoOptions>().robust);
+  // The last stage changes kind; the coarse ZNCC stage before it stays.
+  ASSERT_EQ(m.stages.size(), 3u);
+  EXPECT_EQ(m.stages[1].kind(), StageKind::zncc);
+  EXPECT_EQ(m.stages[2].kind(), StageKind::photometric);
+  // The stage keeps its law (mu 1e-4, half the gain) and takes the new kind's defaults.
+  ASSERT_TRUE(m.stages[2].control);
+  EXPECT_EQ(m.stages[2].control->mu, 1e-4);
+  EXPECT_EQ(m.stages[2].control->lambda, 0.5 * m.control.lambda);
+  EXPECT_FALSE(m.stages[2].get<PhotometricServoOptions>().robust);
   EXPECT_EQ(m.name, "custom");
+  // none drops every finishing stage after the first.
   setFinish(m, std::nullopt);
   EXPECT_EQ(m.stageNames(), "light-tracked normalised combined histogram&orientation");
   setFinish(m, StageKind::zncc);

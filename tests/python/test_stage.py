@@ -53,10 +53,10 @@ def test_the_method_edits_are_the_libraries():
     histvs.set_gradient(m, "sobel")
     histvs.set_border(m, 12)
     histvs.set_robust(m, False)
-    for f in m.to_json()["stages"][0]["features"] + [m.to_json()["stages"][1]]:
+    for f in m.to_json()["stages"][0]["features"] + m.to_json()["stages"][1:]:
         assert f["gradient"] == "sobel" and f["border"] == 12 and f["robust"] is False
     histvs.set_finish(m, "photometric")
-    assert m.stage_names() == "light-tracked normalised combined histogram&orientation+photometric"
+    assert m.stage_names() == "light-tracked normalised combined histogram&orientation+blurred zncc+photometric"
     histvs.set_finish(m, None)
     assert len(m.stages) == 1 and m.name == "custom"
     k = histvs.method("kernel-photometric")

@@ -4,6 +4,7 @@
 // occluded and relit runs converge, judged against the true pose error.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
@@ -210,6 +211,53 @@ TEST(RobustServo, LightTrackingHoldsAShadowThatComesWithAnExposureChange) {
               plain.briefReport().c_str());
   EXPECT_TRUE(success(tracked));
   EXPECT_GT(plain.final_error.translation_m, 0.05);
+}
+
+TEST(RobustServo, TheCoarseZnccStageClosesWhatACastShadowLeaves) {
+  // A draw of paper-6dof's 10 cm / 10 deg (seed 2), a frame late within
+  // vpRobot's limits: the shadow holds the stacked first stage 6 cm off the
+  // goal, beyond the fine ZNCC finish's basin; the coarse ZNCC stage brings
+  // the camera within a millimetre, and the fine one converges
+  // (docs/robustness.md).
+  sim::Scenario s = sim::scenario("paper-6dof");
+  sim::applyCondition(s, "shadow");
+  const double degree = M_PI / 180;
+  s.init << -0.0686695378, 0.0435396384, -0.00231754971, -6.52895989 * degree, 0.158992789 * degree,
+      1.25189952 * degree;
+  s.robot.robot.delay_frames = 1;
+  s.robot.robot.limits = VelocityLimits::visp();
+  s.method = method("robust-histogram-orientation-zncc");
+  ASSERT_EQ(s.method.stages.size(), 3u);
+  const ServoSummary r = run(s);
+  std::printf("  shadow, seed 2 draw 6: %s\n", r.briefReport().c_str());
+  EXPECT_TRUE(success(r));
+  const auto entering = [&](int stage) {
+    return std::find_if(r.records.begin(), r.records.end(), [&](const IterationRecord& x) { return x.stage == stage; });
+  };
+  ASSERT_NE(entering(1), r.records.end());
+  ASSERT_NE(entering(2), r.records.end());
+  EXPECT_GT(entering(1)->translation_error_m, 0.04);
+  EXPECT_LT(entering(2)->translation_error_m, 0.001);
+}
+
+TEST(RobustServo, AnOccluderSlidingInIsNoSceneLostForRobustWindows) {
+  // A draw of seed 3 (10 cm / 10 deg, a frame late within vpRobot's
+  // limits) under occlusion and a shadow: the occluder raises the recorded
+  // error for 21 frames while the first stage closes from 6 to 4 cm; the
+  // weighted error does not rise with it, so the run goes on and converges
+  // (derivation.md [scene-lost]).
+  sim::Scenario s = sim::scenario("paper-6dof");
+  sim::applyCondition(s, "occlusion+shadow");
+  const double degree = M_PI / 180;
+  s.init << 0.019500489, -0.0795449519, 0.0183999754, 1.33789886 * degree, -0.543400759 * degree,
+      -0.331310961 * degree;
+  s.robot.robot.delay_frames = 1;
+  s.robot.robot.limits = VelocityLimits::visp();
+  s.method = method("robust-histogram-orientation-zncc");
+  const ServoSummary r = run(s);
+  std::printf("  occlusion+shadow, seed 3 draw 0: %s\n", r.briefReport().c_str());
+  EXPECT_NE(r.termination, ServoStatus::scene_lost);
+  EXPECT_TRUE(success(r));
 }
 
 TEST(RobustServo, CoarseToFineSwitchesTwiceAndConverges) {

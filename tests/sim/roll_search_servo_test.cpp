@@ -4,6 +4,7 @@
 // goal, converged or stalled on 8-bit images, is the same step for step.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -95,18 +96,19 @@ TEST(RollSearchLoop, ARunThatEndsAtTheGoalIsUnchanged) {
 }
 
 TEST(RollSearchLoop, AStallAtTheGoalUnderAShadowDoesNotTurn) {
-  // Under noise and a cast shadow the robust method stalls at the goal with
-  // a flat roll profile (a step's turn raises the first stage's error by a
-  // factor of 1.2 only): the last stage's progress is what tells it from a
-  // false minimum (derivation.md [half-turn]). Without that test the half
+  // Under noise and a cast shadow the robust method's coarse ZNCC stage
+  // brings the camera to the goal, and the fine stage, which starts there,
+  // stalls on the noise with its error near its first, under a flat roll
+  // profile: what tells this from a false minimum is that a stage after the
+  // first converged (derivation.md [half-turn]). Without that test the half
   // turn fires at the goal.
   sim::Scenario s = sim::scenario("paper-6dof");
   s.method = method("robust-histogram-orientation-zncc");
   sim::applyCondition(s, "noise+shadow");
   s.robot.robot.delay_frames = 1;
   s.robot.robot.limits = VelocityLimits::visp();
-  s.init << -0.0089320436, 0.0714031672, -0.00523462311, 5.17948421 * M_PI / 180, 4.18509161 * M_PI / 180,
-      2.75516658 * M_PI / 180;
+  s.init << 0.0930871043, 0.0156332779, -0.000313383345, -0.665115431 * M_PI / 180, -0.697169906 * M_PI / 180,
+      1.13195251 * M_PI / 180;
   s.stop.max_iterations = 1000;
   const ServoSummary held = sim::runScenario(s).summary;
   expectAtTheGoal(held);
@@ -114,7 +116,8 @@ TEST(RollSearchLoop, AStallAtTheGoalUnderAShadowDoesNotTurn) {
   s.stop.roll_search.half_turn_progress = 1e-9;
   const ServoSummary turned = sim::runScenario(s).summary;
   EXPECT_FALSE(turned.success);
-  EXPECT_GT(turned.final_error.rotation_deg, 90);
+  EXPECT_TRUE(std::any_of(turned.records.begin(), turned.records.end(),
+                          [](const IterationRecord& r) { return r.status == ServoStatus::rolling; }));
 }
 
 }  // namespace

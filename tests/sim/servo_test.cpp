@@ -19,11 +19,12 @@ using namespace histvs;
 namespace {
 
 // A stage whose error and normal equations are scripted: error[i] at its
-// i-th evaluation, and a gradient that gives a velocity of |v| = speed[i].
+// i-th evaluation, and a gradient that gives a velocity of |v| = speed[i];
+// with `weighted`, the law's weighted error per residual weighted[i].
 class Scripted : public ServoFeature {
  public:
-  Scripted(std::vector<double> error, std::vector<double> speed)
-      : error_(std::move(error)), speed_(std::move(speed)) {}
+  Scripted(std::vector<double> error, std::vector<double> speed, std::vector<double> weighted = {})
+      : error_(std::move(error)), speed_(std::move(speed)), weighted_(std::move(weighted)) {}
   void setDesired(const Frame&) override { n = 0; }
   NormalEquations evaluate(const Frame&) override {
     const auto i = static_cast<std::size_t>(n++);
@@ -31,13 +32,17 @@ class Scripted : public ServoFeature {
     ne.H = Matrix6d::Identity();
     ne.g(0) = speed_[std::min(i, speed_.size() - 1)];  // GN with lambda 1: v = -g
     ne.feature_error = error_[std::min(i, error_.size() - 1)];
+    if (!weighted_.empty()) {
+      ne.count = 1;
+      ne.sum_squared_error = weighted_[std::min(i, weighted_.size() - 1)];
+    }
     return ne;
   }
   std::string name() const override { return "scripted"; }
   int n = 0;
 
  private:
-  std::vector<double> error_, speed_;
+  std::vector<double> error_, speed_, weighted_;
 };
 
 ControlOptions gaussNewton() {
@@ -257,6 +262,36 @@ TEST(Servo, AnErrorThatKeepsGrowingIsASceneLost) {
   EXPECT_EQ(st.status, ServoStatus::scene_lost);
   EXPECT_EQ(st.iteration, 34);
   EXPECT_NE(st.message.find("rose"), std::string::npos) << st.message;
+}
+
+TEST(Servo, AnErrorThatRisesWhereTheWeightsLeaveItOutIsNoSceneLost) {
+  // The recorded error rises as in the test above while the law's weighted
+  // error falls (an occluder sliding in over windows that weigh nothing):
+  // no scene lost ([scene-lost]); when the weighted one rises too, it is.
+  std::vector<double> error, falling, rising;
+  for (int i = 0; i < 40; ++i) {
+    error.push_back(i < 10 ? 1.0 - 0.05 * i : 0.55 * std::pow(1.1, i - 9));
+    falling.push_back(1.0 - 0.01 * i);
+    rising.push_back(error.back());
+  }
+  for (const bool weights_rise : {false, true}) {
+    std::vector<std::unique_ptr<ServoFeature>> one;
+    one.push_back(std::make_unique<Scripted>(error, std::vector<double>{1.0}, weights_rise ? rising : falling));
+    StopRules stop;
+    stop.max_iterations = 40;
+    Servo servo(std::move(one), gaussNewton(), SwitchRule{}, stop);
+    const cv::Mat scene = textured();
+    servo.setDesired(frameOf(scene));
+    ServoStep st;
+    do st = servo.step(frameOf(scene));
+    while (!st.finished());
+    if (weights_rise) {
+      EXPECT_EQ(st.status, ServoStatus::scene_lost);
+      EXPECT_EQ(st.iteration, 34);
+    } else {
+      EXPECT_EQ(st.status, ServoStatus::iteration_limit) << st.message;
+    }
+  }
 }
 
 TEST(Servo, AViewThatLeavesAFeatureUndefinedIsASceneLostNotAnException) {

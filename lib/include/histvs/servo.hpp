@@ -86,8 +86,8 @@ struct OscillationRule {
 // It turns only when the view is not aligned: the views turned by one step
 // either way within `sharpness` times the unturned view's error (at the
 // goal a step's turn multiplies it by 8 or more). When no turn matches
-// better, the view is not aligned and the last stage's error at the stall
-// is still above half_turn_progress of its first, the camera turns by 180
+// better, the view is not aligned and no stage after the first brought its
+// error below half_turn_progress of its first, the camera turns by 180
 // deg, which maps the grid of windows onto itself (not after a half turn
 // of this kind: it would come back; docs/derivation.md [half-turn]). A run
 // that ends at the goal ends as before, after one search (360 / step_deg
@@ -127,8 +127,9 @@ struct StopRules {
   // is not a scene lost, leaving the best view by this much is.
   double lost_untextured = 0.3;
   TextureCoverageOptions texture;
-  // scene lost, by error: the feature error has risen at each of the last
-  // lost_rising_iterations iterations (0: never) and stands above
+  // scene lost, by error: the feature error, and the law's error with its
+  // robust weights, have risen at each of the last lost_rising_iterations
+  // iterations (0: never) and the feature error stands above
   // lost_rising_ratio times its best in the stage.
   int lost_rising_iterations = 25;
   double lost_rising_ratio = 2.0;
@@ -266,6 +267,9 @@ class Servo {
   // The scene-lost rule on the error.
   double stage_best_ = 0, previous_error_ = 0, stage_first_ = 0;
   int rising_ = 0;
+  // The same rule on the law's weighted error per residual.
+  double previous_law_error_ = 0;
+  int law_rising_ = 0;
   // The oscillation rule: the last window's x = (v / Z, w) in a ring, how
   // many since it was last cleared, and the gain's factor.
   std::vector<Vector6d> motion_;
@@ -282,6 +286,9 @@ class Servo {
   bool rolling_ = false;
   int roll_tries_ = 0;
   bool blind_half_turn_ = false;  // the last roll was a half turn no search found
+  // The least, over the stages after the first that ended since the stages
+  // last started, of a stage's last error over its first ([half-turn]).
+  double finish_progress_ = 1;
   std::vector<std::uint8_t> search_desired_;  // the desired view on the disc
   double last_error_ = 0;
 };
