@@ -390,7 +390,8 @@ ServoStep Servo::step(const Frame& frame) {
   } else if (stop_.lost_rising_iterations > 0 && rising_ >= stop_.lost_rising_iterations &&
              law_rising_ >= stop_.lost_rising_iterations && e > stop_.lost_rising_ratio * stage_best_) {
     finish(out, ServoStatus::scene_lost,
-           format("The feature error rose at each of the last %.0f iterations, to %.3g times its best in the stage.",
+           format("The feature error, and the law's weighted error with it, rose at each of the last %.0f "
+                  "iterations, to %.3g times its best in the stage.",
                   rising_, e / stage_best_));
   } else {
     const bool settled = stop_.velocity > 0 && slow_stop_ >= stop_.velocity_patience;
@@ -474,8 +475,8 @@ bool Servo::startRoll(const Frame& frame, double last_stage_error, ServoStep& ou
              p > 0 && q > 0 && !blind_half_turn_ && progress > p) {
     turn = 180;
     why = format("no turn of the view matches better, a turn by %.0f deg raises the first stage's error by a "
-                 "factor of only %.2f, and no stage after the first brought its error below %.2f of its first (the "
-                 "view is not aligned with the desired one)",
+                 "factor of only %.2f, and the stages after the first brought their errors to %.2f of their first at "
+                 "best (the view is not aligned with the desired one)",
                  stop_.roll_search.step_deg, rise, progress);
     blind_half_turn_ = true;
   } else {
