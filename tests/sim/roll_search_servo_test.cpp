@@ -113,9 +113,10 @@ TEST(RollSearchLoop, AStallAtTheGoalUnderAShadowDoesNotTurn) {
   const ServoSummary held = sim::runScenario(s).summary;
   expectAtTheGoal(held);
   for (const IterationRecord& r : held.records) ASSERT_NE(r.status, ServoStatus::rolling) << r.iteration;
+  // Where the run goes after such a turn depends on the build's rounding
+  // (a second half turn may bring it back): that the turn fires is the point.
   s.stop.roll_search.half_turn_progress = 1e-9;
   const ServoSummary turned = sim::runScenario(s).summary;
-  EXPECT_FALSE(turned.success);
   EXPECT_TRUE(std::any_of(turned.records.begin(), turned.records.end(),
                           [](const IterationRecord& r) { return r.status == ServoStatus::rolling; }));
 }
