@@ -183,6 +183,8 @@ Vector6d Servo::pendingMotion() const {
   return s * robot_.period_s;
 }
 
+double Servo::stageProgress() const { return stage_first_ > 0 ? previous_error_ / stage_first_ : 1.0; }
+
 void Servo::resetStageHistory() {
   recent_next_ = 0;
   older_min_ = 0;
@@ -249,7 +251,7 @@ void Servo::finish(ServoStep& out, ServoStatus status, std::string message) {
 
 void Servo::advance(int iteration, ServoStep& out, const char* why) {
   switch_iterations_[static_cast<std::size_t>(stage_)] = iteration + 1;
-  if (stage_ > 0 && stage_first_ > 0) finish_progress_ = std::min(finish_progress_, previous_error_ / stage_first_);
+  if (stage_ > 0) finish_progress_ = std::min(finish_progress_, stageProgress());
   const std::string from = stageName(stage_);
   ++stage_;
   slow_switch_ = 0;
@@ -410,7 +412,7 @@ ServoStep Servo::step(const Frame& frame) {
                       "velocity oscillated: ",
                       100 * stop_.stall_ratio, stop_.stall_iterations) +
                    oscillationAdvice(lag) + ".");
-      } else if (!startRoll(frame, e, out)) {
+      } else if (!startRoll(frame, out)) {
         finish(out, ServoStatus::stalled,
                format("The feature error improved by less than %.3g%% over the last %.0f iterations.",
                       100 * stop_.stall_ratio, stop_.stall_iterations));
@@ -447,7 +449,7 @@ ServoStep Servo::step(const Frame& frame) {
 }
 
 // docs/derivation.md [roll-search].
-bool Servo::startRoll(const Frame& frame, double last_stage_error, ServoStep& out) {
+bool Servo::startRoll(const Frame& frame, ServoStep& out) {
   if (!disc_ || roll_tries_ >= stop_.roll_search.tries) return false;
   ++roll_tries_;
   const auto n = static_cast<int>(std::floor(360.0 / stop_.roll_search.step_deg + 1e-9));
@@ -471,7 +473,7 @@ bool Servo::startRoll(const Frame& frame, double last_stage_error, ServoStep& ou
                  turn, best, unturned);
     blind_half_turn_ = false;
   } else if (const double p = stop_.roll_search.half_turn_progress,
-                          progress = std::min(finish_progress_, last_stage_error / stage_first_);
+                          progress = std::min(finish_progress_, stageProgress());
              p > 0 && q > 0 && !blind_half_turn_ && progress > p) {
     turn = 180;
     why = format("no turn of the view matches better, a turn by %.0f deg raises the first stage's error by a "

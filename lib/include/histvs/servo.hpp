@@ -217,6 +217,8 @@ class Servo {
   Servo(std::vector<std::unique_ptr<ServoFeature>> stages, const std::vector<ControlOptions>& laws,
         const SwitchRule& rule, const StopRules& stop, const std::string& name, const RobotModel& robot);
   void resetStageHistory();
+  // The current stage's last error over its first (1 before it has one).
+  double stageProgress() const;
   bool stalled() const;
   Vector6d pendingMotion() const;
   // The oscillation rule's test on the last window's velocities: the lag of
@@ -225,7 +227,7 @@ class Servo {
   std::string oscillationAdvice(int lag) const;
   // docs/derivation.md [roll-search]: at a stall of the last stage, whether a
   // turn of the view matches better; if so the roll starts (out says so).
-  bool startRoll(const Frame& frame, double last_stage_error, ServoStep& out);
+  bool startRoll(const Frame& frame, ServoStep& out);
   double discError(const Frame& frame, double roll);
   // A step of the roll, or of the wait for it to be applied.
   ServoStep rollStep();
