@@ -11,6 +11,7 @@ add_library(histvs_lib
   src/photometric.cpp
   src/control_law.cpp
   src/velocity_limits.cpp
+  src/workspace.cpp
   src/robot_model.cpp
   src/histogram_servo_feature.cpp
   src/photometric_servo_feature.cpp

@@ -79,10 +79,11 @@ def main():
     reporting.max_iterations = a.max_iterations
     reporting.oscillation.max_reductions = 0
     # A robot program knows how far from the goal it starts: a workspace
-    # radius of three times that stops a run that fails before it flies
-    # away (docs/real-robot.md, "A workspace radius").
+    # radius of 1.5 times that holds the camera in a ball about its start,
+    # and a run that fails ends on its sphere instead of flying away
+    # (docs/real-robot.md, "A workspace radius").
     bounded = copy.copy(stop)
-    bounded.workspace_radius = 3 * float(np.linalg.norm(np.asarray(s.init)[:3]))
+    bounded.workspace_radius = 1.5 * float(np.linalg.norm(np.asarray(s.init)[:3]))
     told = histvs.RobotModel()
     told.period_s = s.loop.dt
     told.delay_frames = a.delay

@@ -87,8 +87,9 @@ void bindStopRules(py::module_& m) {
       .def_readwrite("oscillation", &StopRules::oscillation, "The OscillationRule.")
       .def_readwrite("roll_search", &StopRules::roll_search, "The RollSearchRule: what a stall of the last stage tries first.")
       .def_readwrite("workspace_radius", &StopRules::workspace_radius,
-                     "Metres (0: none): the servo stops ('workspace-limit') rather than send a velocity that takes "
-                     "the camera farther from where it started (docs/derivation.md [workspace-limit]).")
+                     "Metres (0: none): the servo holds the camera within this of where it started, on its own "
+                     "account of the velocities sent, sliding it along the sphere; held there without progress it "
+                     "ends as 'workspace-limit' (docs/derivation.md [workspace-hold]).")
       .def("validate", &StopRules::validate, "Raises ValueError naming the first bad field.")
       .def("to_json", [](const StopRules& r) { return toPython(toJson(r)); }, "Every rule, as a dict.");
   copyable(s);

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "histvs/error.hpp"
+#include "histvs/workspace.hpp"
 #include "roll_search.hpp"
 
 namespace histvs {
@@ -155,7 +156,8 @@ void Servo::setDesired(const Frame& desired) {
   desired_untextured_ = stop_.lost_untextured > 0 ? untexturedFraction(desired.image, stop_.texture) : 0.0;
   best_untextured_ = std::numeric_limits<double>::infinity();
   displacement_ = Pose::Identity();
-  first_error_ = 0;
+  held_run_ = 0;
+  last_held_ = -1;
   has_desired_ = true;
   iteration_ = 0;
   status_ = ServoStatus::running;
@@ -242,6 +244,23 @@ std::string Servo::oscillationAdvice(int lag) const {
   return buf;
 }
 
+double Servo::ofStageFirst(double e) const { return stage_count_ > 0 && stage_first_ > 0 ? e / stage_first_ : 1.0; }
+
+bool Servo::heldOut() const {
+  return stop_.workspace_radius > 0 && stop_.stall_iterations > 0 && held_run_ >= stop_.stall_iterations;
+}
+
+bool Servo::heldLately(int iteration) const {
+  // Over the settle rule's window: on the sphere at the end, not a run that
+  // touched it and then closed on a goal just inside.
+  const int window = stop_.velocity_patience + 1;
+  return stop_.workspace_radius > 0 && last_held_ >= 0 && iteration - last_held_ < window;
+}
+
+std::string Servo::workspaceAdvice() {
+  return " Raise StopRules::workspace_radius (--workspace-radius) if the goal is that far, or start closer.";
+}
+
 void Servo::finish(ServoStep& out, ServoStatus status, std::string message) {
   out.velocity.setZero();
   out.requested.setZero();
@@ -322,23 +341,30 @@ ServoStep Servo::step(const Frame& frame) {
   out.mu = law.mu();
   out.gain_scale = gain_scale_;
   out.requested = requested;
-  // What the robot will apply: within its limits, keeping the direction.
-  const Vector6d v = robot_.limits.any() ? limitVelocity(requested, sent_.front(), robot_.period_s, robot_.limits)
-                                         : requested;
+  // Within the workspace ball (docs/derivation.md [workspace-hold]), then
+  // what the robot will apply: within its limits, keeping the direction.
+  const Vector6d inside = stop_.workspace_radius > 0 && requested.allFinite()
+                              ? holdInBall(displacement_, requested, robot_.period_s, stop_.workspace_radius)
+                              : requested;
+  const bool held = inside != requested;
+  held_run_ = held ? held_run_ + 1 : 0;
+  if (held) {
+    last_held_ = it;
+    held_attempt_ = true;
+  }
+  const Vector6d v = robot_.limits.any() ? limitVelocity(inside, sent_.front(), robot_.period_s, robot_.limits)
+                                         : inside;
   out.velocity = v;
-  if (it == 0) first_error_ = ne.feature_error;
-  // Where this velocity takes the camera (docs/derivation.md [workspace-limit]).
-  const Pose next = stop_.workspace_radius > 0 && v.allFinite() ? displacement_ * expSE3(v * robot_.period_s)
-                                                                 : displacement_;
+  const Pose next = displacement_ * expSE3(v * robot_.period_s);
   if (!v.allFinite()) {
     finish(out, ServoStatus::failed, "The velocity law gave a non-finite velocity.");
-  } else if (stop_.workspace_radius > 0 && next.translation().norm() > stop_.workspace_radius) {
+  } else if (heldOut() && stage_ == stageCount() - 1) {
     finish(out, ServoStatus::workspace_limit,
-           format("The next velocity would take the camera %.3g m from where it started, out of the workspace "
-                  "radius (%.3g m), with the feature error at %.3g of its first value.",
-                  next.translation().norm(), stop_.workspace_radius,
-                  first_error_ > 0 ? ne.feature_error / first_error_ : 1.0) +
-               " Raise StopRules::workspace_radius (--workspace-radius) if the goal is that far, or start closer.");
+           format("For the last %.0f iterations the law asked to take the camera out of the workspace radius "
+                  "(%.3g m from where it started), and the servo held it on its sphere, with the feature error "
+                  "at %.3g of its first value in the stage.",
+                  static_cast<double>(held_run_), stop_.workspace_radius, ofStageFirst(ne.feature_error)) +
+               workspaceAdvice());
   }
   if (out.finished()) {
     status_ = out.status;
@@ -379,7 +405,16 @@ ServoStep Servo::step(const Frame& frame) {
   if (stage_ < last) {
     const bool slow = v.head<3>().norm() / z_ < rule_.translation && v.tail<3>().norm() < rule_.rotation;
     slow_switch_ = slow ? slow_switch_ + 1 : 0;
-    if (slow_switch_ >= rule_.patience) {
+    if (heldOut()) {
+      // The stage's valley lies past the workspace: the next stage starts
+      // from the sphere ([workspace-hold]).
+      const std::string why = format("for %.0f iterations it asked to leave the workspace radius (%.3g m) and was "
+                                     "held on its sphere",
+                                     static_cast<double>(held_run_), stop_.workspace_radius);
+      advance(it, out, why.c_str());
+      held_run_ = 0;
+      switched = true;
+    } else if (slow_switch_ >= rule_.patience) {
       advance(it, out, "|v|/Z and |w| stayed below the switch thresholds");
       switched = true;
     }
@@ -403,6 +438,13 @@ ServoStep Servo::step(const Frame& frame) {
       if (stage_ < last) {
         advance(it, out, settled ? "the velocity settled below its tolerance" : "the feature error stalled");
         slow_stop_ = 0;
+      } else if (heldLately(it)) {
+        finish(out, ServoStatus::workspace_limit,
+               std::string(settled ? "The velocity settled" : "The feature error stalled") +
+                   format(" with the camera held on the sphere of the workspace radius (%.3g m from where it "
+                          "started), with the feature error at %.3g of its first value in the stage.",
+                          stop_.workspace_radius, ofStageFirst(e)) +
+                   workspaceAdvice());
       } else if (settled) {
         finish(out, ServoStatus::converged,
                format("|v| stayed below %.3g for %.0f iterations.", stop_.velocity, stop_.velocity_patience));
@@ -413,9 +455,19 @@ ServoStep Servo::step(const Frame& frame) {
                       100 * stop_.stall_ratio, stop_.stall_iterations) +
                    oscillationAdvice(lag) + ".");
       } else if (!startRoll(frame, out)) {
-        finish(out, ServoStatus::stalled,
-               format("The feature error improved by less than %.3g%% over the last %.0f iterations.",
-                      100 * stop_.stall_ratio, stop_.stall_iterations));
+        if (half_turn_held_)
+          finish(out, ServoStatus::workspace_limit,
+                 format("The feature error improved by less than %.3g%% over the last %.0f iterations, with the "
+                        "stages after the first at %.2f of their first error at best: ",
+                        100 * stop_.stall_ratio, stop_.stall_iterations, std::min(finish_progress_, stageProgress())) +
+                     format("the view is not aligned with the desired one, and the workspace radius (%.3g m) held "
+                            "the camera on its sphere earlier in the run, where a stage handed over.",
+                            stop_.workspace_radius) +
+                     workspaceAdvice());
+        else
+          finish(out, ServoStatus::stalled,
+                 format("The feature error improved by less than %.3g%% over the last %.0f iterations.",
+                        100 * stop_.stall_ratio, stop_.stall_iterations));
       }
     }
   }
@@ -475,6 +527,13 @@ bool Servo::startRoll(const Frame& frame, ServoStep& out) {
   } else if (const double p = stop_.roll_search.half_turn_progress,
                           progress = std::min(finish_progress_, stageProgress());
              p > 0 && q > 0 && !blind_half_turn_ && progress > p) {
+    // A stage the workspace held handed over where the sphere stopped it,
+    // not in its own valley: that, not a view half a turn off, is what a
+    // finish that goes nowhere then points to ([workspace-hold]).
+    if (held_attempt_) {
+      half_turn_held_ = true;
+      return false;
+    }
     turn = 180;
     why = format("no turn of the view matches better, a turn by %.0f deg raises the first stage's error by a "
                  "factor of only %.2f, and the stages after the first brought their errors to %.2f of their first at "
@@ -562,6 +621,7 @@ ServoStep Servo::rollStep() {
 
 void Servo::restartStages() {
   rolling_ = false;
+  held_attempt_ = half_turn_held_ = false;
   finish_progress_ = 1;
   stage_ = 0;
   switch_iterations_.assign(stages_.size() - 1, -1);

@@ -253,9 +253,9 @@ void addReplayCommand(CLI::App& root, Run& run) {
                 "Scene lost when the feature error rises this many frames in a row (0: never)")
       ->capture_default_str();
   c->add_option("--workspace-radius", a->stop.workspace_radius,
-                "Metres (0: none): the servo stops, as workspace-limit, rather than command a velocity that would take "
-                "the camera farther than this from where its run started, by its own commands (docs/derivation.md "
-                "[workspace-limit])")
+                "Metres (0: none): the servo holds its commands within this of where its run started, by its own "
+                "commands, and ends as workspace-limit when held there without progress (docs/derivation.md "
+                "[workspace-hold])")
       ->capture_default_str();
   c->add_flag("--stop-at-final", a->stop_at_final,
               "End the replay when the servo stops (default: start it again for the next frame)");

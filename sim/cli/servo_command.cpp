@@ -264,6 +264,7 @@ int runServoCommand(const ServoArgs& a) {
   j.update(setupJson(s, run.texture));
   j["servo"] = run.servo;
   j["travel_m"] = run.travel_m;
+  j["reach_m"] = run.reach_m;
   // summary.json last, and an earlier run's removed first: a folder with a
   // summary.json holds that run's whole report, even after a full disk.
   if (std::error_code ec; !std::filesystem::remove(path("summary.json"), ec) && ec)
@@ -469,8 +470,8 @@ void addRuleOptions(CLI::App* c, const std::shared_ptr<ServoArgs>& a) {
   edit<int>(c, a, "--lost-rising", "Scene lost when the feature error rises this many iterations in a row (0: never)",
             [](S& s, const int& v) { s.stop.lost_rising_iterations = v; });
   edit<double>(c, a, "--workspace-radius",
-               "Metres (0: none): stop, as workspace-limit, rather than send a velocity that takes the camera "
-               "farther from where it started (docs/derivation.md [workspace-limit])",
+               "Metres (0: none): hold the camera within this of where it started, sliding it along the sphere; "
+               "held there without progress the run ends as workspace-limit (docs/derivation.md [workspace-hold])",
                [](S& s, const double& v) { s.stop.workspace_radius = v; });
   edit<int>(c, a, "--roll-search",
             "Times a stall of the last stage may roll the camera by the turn of the view that matches better, and "

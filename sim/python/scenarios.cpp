@@ -222,7 +222,8 @@ void bindScene(py::module_& m) {
       .def_property_readonly(
           "servo", [](const sim::ScenarioRun& r) { return toPython(r.servo); }, "The servo's set-up and state, a dict.")
       .def_readonly("texture", &sim::ScenarioRun::texture, "The texture used: a path, 'procedural' or the scene's name.")
-      .def_readonly("travel_m", &sim::ScenarioRun::travel_m, "The camera centre's path length, m.");
+      .def_readonly("travel_m", &sim::ScenarioRun::travel_m, "The camera centre's path length, m.")
+      .def_readonly("reach_m", &sim::ScenarioRun::reach_m, "The camera centre's farthest from the start, m.");
 
   m.def(
       "run_scenario",

@@ -3,8 +3,12 @@
 // exit code 2 with a sentence.
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
 #include <nlohmann/json.hpp>
 
 #include "shell_support.hpp"
@@ -76,17 +80,54 @@ TEST(Replay, CubeVideoAgainstItsLastFrame) {
   EXPECT_NE(past.output.find("100000"), std::string::npos) << past.output;
 }
 
-TEST(Replay, AWorkspaceRadiusStopsTheServoWhereItsCommandsWouldLeaveIt) {
+namespace {
+
+// |(vx, vy, vz)| of each row of a replay.csv, in order.
+std::vector<double> commandedTranslations(const std::string& csv) {
+  std::vector<double> out;
+  std::istringstream lines(csv);
+  std::string line;
+  std::getline(lines, line);  // the header: vx, vy, vz are fields 7 to 9
+  while (std::getline(lines, line)) {
+    std::vector<std::string> f;
+    std::istringstream cells(line);
+    for (std::string c; std::getline(cells, c, ',');) f.push_back(c);
+    out.push_back(Eigen::Vector3d(std::stod(f.at(7)), std::stod(f.at(8)), std::stod(f.at(9))).norm());
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(Replay, AWorkspaceRadiusHoldsTheServosCommandsInsideIt) {
   if (!fs::exists(kCastle)) GTEST_SKIP() << kCastle << " is not installed (visp-images-data)";
   const fs::path out = test::freshDir("replay", "castle-workspace");
   const std::string base = std::string(HISTVS_CLI) + " replay --images " + kCastle + "/Images/Image_%04d.pgm" +
                            " --camera 700,700,320,240 --z 0.6 --desired-frame last --stop-at-final --quiet --no-plots";
-  // 1 mm: the servo's first commands already leave it (0.25 Z per period).
+  // 1 mm: the servo's first command already leaves it (0.25 Z per period).
   const test::ShellResult r = test::shellOutput(base + " --workspace-radius 0.001 --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
+  const test::ShellResult free = test::shellOutput(base + " --out " + (out / "free").string());
+  ASSERT_EQ(free.code, 0) << free.output;
   const nlohmann::json j = nlohmann::json::parse(test::slurp(out / "replay.json"));
   EXPECT_EQ(j["stop"]["workspace_radius_m"], 0.001);
-  EXPECT_EQ(j["statuses"]["workspace-limit"], 1) << j["statuses"].dump();
+  // 40 frames: held, the servo runs on (a stage is held 60 before it hands over).
+  EXPECT_EQ(j["statuses"]["running"], 40) << j["statuses"].dump();
+  const std::vector<double> held = commandedTranslations(test::slurp(out / "replay.csv"));
+  const std::vector<double> asked = commandedTranslations(test::slurp(out / "free" / "replay.csv"));
+  ASSERT_EQ(held.size(), 40u);
+  ASSERT_EQ(asked.size(), 40u);
+  // The first command ends on the sphere, 1 mm in one 0.04 s period (the
+  // rotation sent with it bends the centre's path by a few percent); the
+  // free servo's goes past it, and its 40 commands add up to far more.
+  EXPECT_NEAR(held[0] * 0.04, 0.001, 1e-4);
+  EXPECT_GT(asked[0] * 0.04, 0.002);
+  double held_path = 0, asked_path = 0;
+  for (std::size_t k = 0; k < held.size(); ++k) {
+    held_path += held[k] * 0.04;
+    asked_path += asked[k] * 0.04;
+  }
+  EXPECT_LT(held_path, 0.5 * asked_path);
   const test::ShellResult bad = test::shellOutput(base + " --workspace-radius -1 --out " + (out / "bad").string());
   EXPECT_EQ(bad.code, 2) << bad.output;
   EXPECT_NE(bad.output.find("workspace_radius"), std::string::npos) << bad.output;

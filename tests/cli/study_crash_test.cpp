@@ -45,9 +45,9 @@ TEST(StudyCrash, RunsThatThrowAreFailedRowsWithTheirSentenceAndTheStudyGoesOn) {
       << r.output;
   const std::string csv = slurp(dir / "results.csv");
   ASSERT_EQ(lines(csv), 7u);
-  EXPECT_NE(csv.find(",stop_reason,travel_m,condition,scale,message\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",stop_reason,travel_m,reach_m,condition,scale,message\n"), std::string::npos) << csv;
   // The sentence, its commas as semicolons so the row keeps its columns.
-  EXPECT_NE(csv.find(",,,,error,,nominal,1,Texture file '"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",,,,error,,,nominal,1,Texture file '"), std::string::npos) << csv;
   EXPECT_NE(csv.find("(PNG; JPEG; PGM/PPM/PBM"), std::string::npos) << csv;
   std::ifstream js(dir / "summary.json");
   const nlohmann::json summary = nlohmann::json::parse(js);

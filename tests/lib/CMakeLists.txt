@@ -22,7 +22,8 @@ add_executable(histvs_lib_tests
   method_option_test.cpp
   method_edit_test.cpp
   option_schema_test.cpp
-  roll_search_test.cpp)
+  roll_search_test.cpp
+  workspace_test.cpp)
 target_link_libraries(histvs_lib_tests PRIVATE histvs::histvs GTest::gtest_main)
 # robust_scale_test, light_tracker_test and roll_search_test read the library's private headers.
 target_include_directories(histvs_lib_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)

@@ -91,14 +91,26 @@ def test_a_finished_servo_refuses_to_step_until_set_desired(views):
     assert servo.step(views["current"], z=0.8).iteration == 0
 
 
-def test_a_workspace_radius_stops_the_servo_before_it_leaves_it(views):
+def test_a_workspace_radius_holds_the_servo_inside_it_then_stops_it(views):
     stop = histvs.StopRules()
     stop.workspace_radius = 1e-4  # the first step of any offset leaves it
     servo = histvs.Servo(stop=stop)
     servo.set_desired(views["desired"], z=0.8)
     s = servo.step(views["current"], z=0.8)
+    # Held: sent, but cut to end on the sphere (0.04 s periods; the
+    # rotation sent with it bends the centre's path by a few percent).
+    assert s.status == "running" and not s.finished
+    assert np.linalg.norm(s.velocity[:3]) * 0.04 == pytest.approx(1e-4, rel=0.05)
+    assert np.linalg.norm(s.requested[:3]) * 0.04 > 1e-3
+    # The views never change, so the law asks to leave at every step: each
+    # stage is held for the stall rule's 60 steps, the last then ends.
+    for _ in range(400):
+        if s.finished:
+            break
+        s = servo.step(views["current"], z=0.8)
     assert s.status == "workspace-limit" and s.finished and not s.velocity.any()
-    assert "workspace radius (0.0001 m)" in s.message and stop.to_json()["workspace_radius_m"] == 1e-4
+    assert "workspace radius (0.0001 m from where it started)" in s.message
+    assert stop.to_json()["workspace_radius_m"] == 1e-4
     stop.workspace_radius = -1
     with pytest.raises(ValueError, match="workspace_radius must be finite and non-negative"):
         histvs.Servo(stop=stop)

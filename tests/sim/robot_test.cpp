@@ -142,19 +142,22 @@ TEST(SimulatedRobot, ItSaturatesJittersAndTracksWithTheRelativeErrorItIsGiven) {
 // e_{k-d} of docs/derivation.md [delay-stability] exactly (translations only).
 class LinearFeature : public ServoFeature {
  public:
-  explicit LinearFeature(const Eigen::Vector3d* x) : x_(x) {}
+  // The error is the camera's position x less the stage's own goal.
+  explicit LinearFeature(const Eigen::Vector3d* x, const Eigen::Vector3d& goal = Eigen::Vector3d::Zero())
+      : x_(x), goal_(goal) {}
   void setDesired(const Frame&) override {}
   NormalEquations evaluate(const Frame&) override {
     NormalEquations ne;
     ne.H = Matrix6d::Identity();
-    ne.g.head<3>() = *x_;
-    ne.feature_error = x_->squaredNorm();
+    ne.g.head<3>() = *x_ - goal_;
+    ne.feature_error = (*x_ - goal_).squaredNorm();
     return ne;
   }
   std::string name() const override { return "linear"; }
 
  private:
   const Eigen::Vector3d* x_;
+  Eigen::Vector3d goal_;
 };
 
 struct LinearLoop {
@@ -335,10 +338,12 @@ TEST(ServoLimits, TheServoKeepsItsOutputWithinTheRobotsLimitsAndReportsWhatItAsk
   }
 }
 
-TEST(WorkspaceLimit, TheServoStopsBeforeAVelocityTakesTheCameraOutOfItsRadius) {
+TEST(WorkspaceLimit, TheServoHoldsTheCameraOnItsSphereAndStopsThere) {
   // The linear loop's goal is 0.55 m from the start; a radius of 0.2 m
-  // stops the run on the sphere's inside, by the servo's own account of the
-  // velocities it sent, which is the camera's here (no delay, no noise).
+  // holds the camera on the sphere's inside, by the servo's own account of
+  // the velocities it sent, which is the camera's here (no delay, no
+  // noise); the law pushes straight out, nothing is left to send, and the
+  // velocity settles there.
   for (const double delay : {0.0, 1.0}) {
     const Eigen::Vector3d start(0.5, -0.2, 0.1);
     Eigen::Vector3d x = start;
@@ -359,7 +364,8 @@ TEST(WorkspaceLimit, TheServoStopsBeforeAVelocityTakesTheCameraOutOfItsRadius) {
     std::vector<Vector6d> pending(static_cast<std::size_t>(delay), Vector6d::Zero());
     ServoStep s;
     double farthest = 0;
-    for (int k = 0; k < 200 && !s.finished(); ++k) {
+    int k = 0;
+    for (; k < 200 && !s.finished(); ++k) {
       s = servo.step({greyView(image), {}, 1.0});
       pending.push_back(s.velocity);
       x += pending.front().head<3>() * 0.04;
@@ -371,13 +377,88 @@ TEST(WorkspaceLimit, TheServoStopsBeforeAVelocityTakesTheCameraOutOfItsRadius) {
       farthest = std::max(farthest, (x - start).norm());
     }
     EXPECT_EQ(s.status, ServoStatus::workspace_limit) << s.message;
-    EXPECT_NE(s.message.find("out of the workspace radius (0.2 m)"), std::string::npos) << s.message;
+    EXPECT_NE(s.message.find("The velocity settled with the camera held on the sphere of the workspace radius (0.2 m"),
+              std::string::npos)
+        << s.message;
     EXPECT_LE(farthest, 0.2 + 1e-12) << "delay " << delay;
-    EXPECT_GT(farthest, 0.2 - 0.2 * 0.04 - 1e-12) << "delay " << delay;  // within one step of the sphere
+    EXPECT_NEAR((x - start).norm(), 0.2, 1e-9) << "delay " << delay;  // on the sphere, not short of it
+    EXPECT_LT(k, 60) << "delay " << delay;  // 0.2 m at 0.2 m/s is 25 periods, then the settle rule's 3
   }
   StopRules bad;
   bad.workspace_radius = -0.1;
   expectMessage([&] { bad.validate(); }, "workspace_radius must be finite and non-negative");
+}
+
+TEST(WorkspaceLimit, AStageWhoseGoalLiesPastTheSphereHandsOverOnItAndTheNextConverges) {
+  // Stage 1's own goal is 0.5 m off along y, the true goal (stage 2's) 5 cm
+  // from the start: stage 1 slides out until the sphere of 0.1 m holds it,
+  // then, its law still asking to leave, hands over, and stage 2 comes back
+  // to the goal without the camera ever leaving the ball. The switch rule
+  // is off so that the hold is what hands over.
+  for (const double delay : {0.0, 1.0}) {
+    const Eigen::Vector3d start(0.03, -0.04, 0.0);
+    Eigen::Vector3d x = start;
+    ControlOptions c;
+    c.law = ControlLaw::gauss_newton;
+    StopRules stop;
+    stop.lost_untextured = 0;
+    stop.velocity_patience = 100;  // the hold, not the settle rule, ends stage 1
+    stop.workspace_radius = 0.1;
+    SwitchRule rule;
+    rule.translation = rule.rotation = 0;
+    RobotModel robot;
+    robot.limits = VelocityLimits::visp();
+    robot.delay_frames = delay;
+    std::vector<std::unique_ptr<ServoFeature>> stages;
+    stages.push_back(std::make_unique<LinearFeature>(&x, Eigen::Vector3d(0.2, 0.5, 0.0)));
+    stages.push_back(std::make_unique<LinearFeature>(&x));
+    Servo servo(std::move(stages), c, rule, stop, "linear", robot);
+    cv::Mat image(8, 8, CV_8UC1, cv::Scalar(0));
+    servo.setDesired({greyView(image), {}, 1.0});
+    std::vector<Vector6d> pending(static_cast<std::size_t>(delay), Vector6d::Zero());
+    ServoStep s;
+    double farthest = 0, at_switch = -1;
+    std::string switch_message;
+    for (int k = 0; k < 600 && !s.finished(); ++k) {
+      s = servo.step({greyView(image), {}, 1.0});
+      if (s.status == ServoStatus::stage_switched) {
+        at_switch = (x - start).norm();
+        switch_message = s.message;
+      }
+      pending.push_back(s.velocity);
+      x += pending.front().head<3>() * 0.04;
+      pending.erase(pending.begin());
+      farthest = std::max(farthest, (x - start).norm());
+    }
+    EXPECT_NE(switch_message.find("asked to leave the workspace radius (0.1 m) and was held on its sphere"),
+              std::string::npos)
+        << switch_message;
+    EXPECT_GT(at_switch, 0.099) << "delay " << delay;
+    EXPECT_LE(farthest, 0.1 + 1e-12) << "delay " << delay;
+    EXPECT_TRUE(s.status == ServoStatus::stalled || s.status == ServoStatus::converged) << s.message;
+    EXPECT_LT(x.norm(), 1e-4) << "delay " << delay;
+  }
+}
+
+TEST(WorkspaceLimit, AFinishThatGoesNowhereAfterAHoldIsNotHalfTurned) {
+  // Draw 72 of paper-6dof at 10 cm / 10 deg (seed 1), a frame late within
+  // vpRobot's limits: its first stage's detour takes it 0.22 m from the
+  // start. Held in a ball of 0.1 m, the stage hands over on the sphere, the
+  // finish does not close; the half turn, which without the ball would
+  // send the stages round again from a camera turned by 180 deg, is not
+  // tried, and the run ends on the workspace's status, in the ball.
+  sim::Scenario s = sim::scenario("paper-6dof");
+  s.init << -0.0376062693, -0.0883377744, 0.00423413393, 5.53476128 * M_PI / 180, -5.7538916 * M_PI / 180,
+      -0.454715896 * M_PI / 180;
+  s.robot.robot.limits = VelocityLimits::visp();
+  s.robot.robot.delay_frames = 1;
+  s.stop.workspace_radius = 0.1;
+  const sim::ScenarioRun run = sim::runScenario(s);
+  EXPECT_EQ(run.summary.termination, ServoStatus::workspace_limit) << run.summary.message;
+  EXPECT_FALSE(run.summary.success);
+  EXPECT_LE(run.reach_m, 0.1 + 1e-9);
+  for (const IterationRecord& r : run.summary.records)
+    ASSERT_NE(r.status, ServoStatus::rolling) << "iteration " << r.iteration;
 }
 
 TEST(WorkspaceLimit, ARadiusTheRunStaysInsideChangesNothing) {
@@ -392,11 +473,16 @@ TEST(WorkspaceLimit, ARadiusTheRunStaysInsideChangesNothing) {
   for (std::size_t k = 0; k < free.summary.records.size(); ++k)
     ASSERT_EQ(free.summary.records[k].velocity, bounded.summary.records[k].velocity) << "iteration " << k;
   EXPECT_EQ(bounded.summary.termination, free.summary.termination);
-  // A radius the run must leave stops it there, short of the goal.
-  s.stop.workspace_radius = 0.05;
+  // A radius the goal lies outside of holds the camera inside it, and the
+  // run ends there, short of the goal, on the plant's own account too.
+  const double offset = s.init.head<3>().norm();
+  s.stop.workspace_radius = 0.5 * offset;
   const sim::ScenarioRun stopped = sim::runScenario(s);
   EXPECT_EQ(stopped.summary.termination, ServoStatus::workspace_limit) << stopped.summary.message;
   EXPECT_FALSE(stopped.summary.success);
+  EXPECT_LE(stopped.reach_m, 0.5 * offset + 1e-9);
+  EXPECT_GT(stopped.reach_m, 0.45 * offset);
+  EXPECT_GE(stopped.travel_m, stopped.reach_m);
 }
 
 // The preset's servo from its offset, with the robot set up as given;

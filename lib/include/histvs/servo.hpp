@@ -45,7 +45,7 @@ enum class ServoStatus : int {
   iteration_limit,  // final: max_iterations steps taken
   failed,           // final: the normal equations or the velocity are not finite
   oscillating,      // final: the error stopped improving while the velocity oscillated (docs/derivation.md [oscillation-rule])
-  workspace_limit,  // final: the next velocity would take the camera out of StopRules::workspace_radius (docs/derivation.md [workspace-limit])
+  workspace_limit,  // final: held on the sphere of StopRules::workspace_radius, the run made no progress (docs/derivation.md [workspace-hold])
   rolling,          // the step ran: the camera turns about its optical axis by what the roll search found, then the
                     // servo starts again from stage 1 (RollSearchRule)
 };
@@ -134,12 +134,16 @@ struct StopRules {
   int lost_rising_iterations = 25;
   double lost_rising_ratio = 2.0;
   OscillationRule oscillation;
-  // workspace limit: the next velocity would take the camera centre
-  // farther than this from where the run started (metres; 0: never), by the
-  // servo's own account of the velocities it has sent; it is not sent. For
-  // a robot program that knows how far from the goal it starts: a run that
-  // fails slides away while its error falls (docs/real-robot.md), and no
-  // rule on the error alone tells it from one that converges.
+  // workspace: the ball, of this radius about where the run started
+  // (metres; 0: none), that the servo keeps the camera centre in by its own
+  // account of the velocities it has sent: a velocity that would leave it
+  // is held on its sphere, the outward part cut, the rest sent. A stage
+  // held for stall_iterations iterations in a row hands over to the next;
+  // the last one ends the run as workspace-limit then, or when it stalls or
+  // settles held there. For a robot program that knows how far from
+  // the goal it starts: a run that fails slides away while its error falls
+  // (docs/real-robot.md), and no rule on the error alone tells it from one
+  // that converges.
   double workspace_radius = 0;
   // What a stall of the last stage tries first (servos built from a Method).
   RollSearchRule roll_search;
@@ -225,6 +229,13 @@ class Servo {
   // the most negative correlation, or 0 when they do not oscillate.
   int oscillationLag() const;
   std::string oscillationAdvice(int lag) const;
+  // e over the stage's first error (1 before the stage has one).
+  double ofStageFirst(double e) const;
+  // Held on the workspace's sphere for the last stall_iterations steps.
+  bool heldOut() const;
+  // A hold on the workspace's sphere within the settle rule's window.
+  bool heldLately(int iteration) const;
+  static std::string workspaceAdvice();
   // docs/derivation.md [roll-search]: at a stall of the last stage, whether a
   // turn of the view matches better; if so the roll starts (out says so).
   bool startRoll(const Frame& frame, ServoStep& out);
@@ -250,9 +261,12 @@ class Servo {
   double desired_untextured_ = 0;
   double best_untextured_ = 0;  // the least untextured view since setDesired
   // Where the velocities sent since setDesired take the camera, in the
-  // frame it started in (docs/derivation.md [workspace-limit]).
+  // frame it started in (docs/derivation.md [workspace-hold]).
   Pose displacement_ = Pose::Identity();
-  double first_error_ = 0;  // the feature error of the first step
+  int held_run_ = 0;     // consecutive steps held on the workspace's sphere
+  int last_held_ = -1;   // the last step held there (-1: none)
+  // Held since the stages last started; a half turn refused for it.
+  bool held_attempt_ = false, half_turn_held_ = false;
   int iteration_ = 0;
   int stage_ = 0;
   ServoStatus status_ = ServoStatus::running;

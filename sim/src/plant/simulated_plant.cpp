@@ -1,5 +1,6 @@
 #include "histvs_sim/plant/simulated_plant.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <limits>
@@ -24,6 +25,7 @@ SimulatedPlant::SimulatedPlant(std::unique_ptr<SceneRenderer> renderer, const Ca
       height_(height),
       cdMo_(cdMo),
       wMc_((cdMc.inverse() * cdMo).inverse()),
+      start_(wMc_.translation()),
       constant_z_(constant_z) {
   if (!renderer_) detail::fail("The simulated plant needs a renderer, got none.");
   camera_.validate();
@@ -126,6 +128,7 @@ void SimulatedPlant::actuate(const Vector6d& v, double dt) {
   }
   travel_m_ += motion.translation().norm();
   wMc_ = wMc_ * motion;
+  reach_m_ = std::max(reach_m_, (wMc_.translation() - start_).norm());
 }
 
 std::optional<PoseError> SimulatedPlant::poseError() const { return histvs::poseError(cdMc()); }

@@ -116,6 +116,7 @@ ScenarioRun runScenario(const Scenario& s, const ProgressCallback& progress, con
     }
     run.servo = toJson(servo);
     run.travel_m = plant.travel();
+    run.reach_m = plant.reach();
     // The last frame the servo saw, perturbations included, at the final pose.
     run.final_image = plant.last().image.clone();
   });

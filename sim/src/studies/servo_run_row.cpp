@@ -53,7 +53,8 @@ StudyRow servoRunRow(int id, int draw, const std::string& method, const Scenario
                          {"final_translation_m", csvNumber(r.final_error.translation_m)},
                          {"final_rotation_deg", csvNumber(r.final_error.rotation_deg)},
                          {"stop_reason", toString(r.termination)},
-                         {"travel_m", csvNumber(run.travel_m)}});
+                         {"travel_m", csvNumber(run.travel_m)},
+                         {"reach_m", csvNumber(run.reach_m)}});
   return row;
 }
 
@@ -66,7 +67,8 @@ StudyRow failedServoRunRow(int id, int draw, const std::string& method, const Sc
                          {"final_translation_m", ""},
                          {"final_rotation_deg", ""},
                          {"stop_reason", "error"},
-                         {"travel_m", ""}});
+                         {"travel_m", ""},
+                         {"reach_m", ""}});
   return row;
 }
 

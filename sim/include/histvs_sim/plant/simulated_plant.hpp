@@ -46,6 +46,8 @@ class SimulatedPlant : public Plant {
   Pose cdMc() const { return cdMo_ * wMc_; }
   // The length of the camera centre's path so far, period by period (m).
   double travel() const { return travel_m_; }
+  // The farthest the camera centre has been from where it started (m).
+  double reach() const { return reach_m_; }
   const SimulatedRobot& robot() const { return robot_; }
   // The image and depth at an arbitrary pose, with this plant's scene and
   // camera. A pixel that sees nothing shows the renderer's uniform
@@ -68,11 +70,13 @@ class SimulatedPlant : public Plant {
   int width_, height_;
   Pose cdMo_;
   Pose wMc_;  // world = object frame
+  Eigen::Vector3d start_;  // the camera centre at the start, in the world
   double constant_z_;
   Rendering rendering_;
   Perturbations perturbations_;
   SimulatedRobot robot_;
   double travel_m_ = 0;
+  double reach_m_ = 0;
   cv::Mat occluder_face_;
   int frames_ = 0;
   // The log of the last period's motion and the period (blur).

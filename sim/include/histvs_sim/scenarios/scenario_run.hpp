@@ -16,6 +16,7 @@ struct ScenarioRun {
   nlohmann::json servo;  // histvs::toJson(Servo) at the end of the run
   std::string texture;   // the texture actually used (a path or "procedural")
   double travel_m = 0;   // the camera centre's path length (SimulatedPlant::travel)
+  double reach_m = 0;    // its farthest from the start (SimulatedPlant::reach)
 };
 
 // The renderer of a scene; `label` receives the texture path, the word

@@ -13,8 +13,9 @@
 namespace histvs::sim {
 
 // run, draw, method, the initial offset (tx..rz and its size), success,
-// precise, iterations, switch_iteration, final errors, stop_reason, and the
-// camera centre's path length (travel_m).
+// precise, iterations, switch_iteration, final errors, stop_reason, the
+// camera centre's path length (travel_m) and its farthest from the start
+// (reach_m).
 StudyRow servoRunRow(int id, int draw, const std::string& method, const Scenario& s, const ScenarioRun& run);
 // The same columns for a run that threw (StudyJob::failed): its initial
 // offset, success and precise 0, stop_reason "error", and empty cells for
