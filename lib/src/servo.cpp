@@ -461,7 +461,8 @@ ServoStep Servo::step(const Frame& frame) {
                         "stages after the first at %.2f of their first error at best: ",
                         100 * stop_.stall_ratio, stop_.stall_iterations, std::min(finish_progress_, stageProgress())) +
                      format("the view is not aligned with the desired one, and the workspace radius (%.3g m) held "
-                            "the camera on its sphere earlier in the run, where a stage handed over.",
+                            "the camera on its sphere earlier, where a stage ended short of its own valley (no half "
+                            "turn is tried then).",
                             stop_.workspace_radius) +
                      workspaceAdvice());
         else

@@ -6,8 +6,11 @@
 // pose.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
+#include <string>
+#include <vector>
 #include <opencv2/core.hpp>
 
 #include "histvs/error.hpp"
@@ -338,51 +341,71 @@ TEST(ServoLimits, TheServoKeepsItsOutputWithinTheRobotsLimitsAndReportsWhatItAsk
   }
 }
 
+// The linear loop in a workspace ball: one stage per goal (the last one
+// the true goal, 0), a Gauss-Newton law, vpRobot's limits, the robot
+// applying each velocity `delay` periods after it is sent.
+struct HeldRun {
+  ServoStep last;
+  Eigen::Vector3d x;
+  int steps = 0;
+  double farthest = 0;   // from the start, while it ran and after
+  double at_switch = -1; // the distance from the start at the last stage switch
+  std::string switch_message;
+};
+
+HeldRun runHeld(const Eigen::Vector3d& start, const std::vector<Eigen::Vector3d>& goals, StopRules stop,
+                const SwitchRule& rule, double delay, int max_steps) {
+  HeldRun out;
+  out.x = start;
+  ControlOptions c;
+  c.law = ControlLaw::gauss_newton;
+  stop.lost_untextured = 0;
+  RobotModel robot;
+  robot.limits = VelocityLimits::visp();
+  robot.delay_frames = delay;
+  std::vector<std::unique_ptr<ServoFeature>> stages;
+  for (const Eigen::Vector3d& g : goals) stages.push_back(std::make_unique<LinearFeature>(&out.x, g));
+  Servo servo(std::move(stages), c, rule, stop, "linear", robot);
+  cv::Mat image(8, 8, CV_8UC1, cv::Scalar(0));
+  servo.setDesired({greyView(image), {}, 1.0});
+  std::vector<Vector6d> pending(static_cast<std::size_t>(delay), Vector6d::Zero());
+  for (; out.steps < max_steps && !out.last.finished(); ++out.steps) {
+    out.last = servo.step({greyView(image), {}, 1.0});
+    if (out.last.status == ServoStatus::stage_switched) {
+      out.at_switch = (out.x - start).norm();
+      out.switch_message = out.last.message;
+    }
+    pending.push_back(out.last.velocity);
+    out.x += pending.front().head<3>() * 0.04;
+    pending.erase(pending.begin());
+    out.farthest = std::max(out.farthest, (out.x - start).norm());
+  }
+  for (const Vector6d& v : pending) {
+    out.x += v.head<3>() * 0.04;
+    out.farthest = std::max(out.farthest, (out.x - start).norm());
+  }
+  return out;
+}
+
 TEST(WorkspaceLimit, TheServoHoldsTheCameraOnItsSphereAndStopsThere) {
   // The linear loop's goal is 0.55 m from the start; a radius of 0.2 m
   // holds the camera on the sphere's inside, by the servo's own account of
-  // the velocities it sent, which is the camera's here (no delay, no
-  // noise); the law pushes straight out, nothing is left to send, and the
-  // velocity settles there.
+  // the velocities it sent, which is the camera's here (no noise); the law
+  // pushes straight out, nothing is left to send, and the velocity settles
+  // there.
   for (const double delay : {0.0, 1.0}) {
     const Eigen::Vector3d start(0.5, -0.2, 0.1);
-    Eigen::Vector3d x = start;
-    ControlOptions c;
-    c.law = ControlLaw::gauss_newton;
     StopRules stop;
-    stop.lost_untextured = 0;
     stop.workspace_radius = 0.2;
-    RobotModel robot;
-    robot.limits = VelocityLimits::visp();
-    robot.delay_frames = delay;
-    std::vector<std::unique_ptr<ServoFeature>> stages;
-    stages.push_back(std::make_unique<LinearFeature>(&x));
-    Servo servo(std::move(stages), c, SwitchRule{}, stop, "linear", robot);
-    cv::Mat image(8, 8, CV_8UC1, cv::Scalar(0));
-    servo.setDesired({greyView(image), {}, 1.0});
-    // The robot applies each velocity `delay` periods after it is sent.
-    std::vector<Vector6d> pending(static_cast<std::size_t>(delay), Vector6d::Zero());
-    ServoStep s;
-    double farthest = 0;
-    int k = 0;
-    for (; k < 200 && !s.finished(); ++k) {
-      s = servo.step({greyView(image), {}, 1.0});
-      pending.push_back(s.velocity);
-      x += pending.front().head<3>() * 0.04;
-      pending.erase(pending.begin());
-      farthest = std::max(farthest, (x - start).norm());
-    }
-    for (const Vector6d& v : pending) {
-      x += v.head<3>() * 0.04;
-      farthest = std::max(farthest, (x - start).norm());
-    }
-    EXPECT_EQ(s.status, ServoStatus::workspace_limit) << s.message;
-    EXPECT_NE(s.message.find("The velocity settled with the camera held on the sphere of the workspace radius (0.2 m"),
+    const HeldRun r = runHeld(start, {Eigen::Vector3d::Zero()}, stop, SwitchRule{}, delay, 200);
+    EXPECT_EQ(r.last.status, ServoStatus::workspace_limit) << r.last.message;
+    EXPECT_NE(r.last.message.find(
+                  "The velocity settled with the camera held on the sphere of the workspace radius (0.2 m"),
               std::string::npos)
-        << s.message;
-    EXPECT_LE(farthest, 0.2 + 1e-12) << "delay " << delay;
-    EXPECT_NEAR((x - start).norm(), 0.2, 1e-9) << "delay " << delay;  // on the sphere, not short of it
-    EXPECT_LT(k, 60) << "delay " << delay;  // 0.2 m at 0.2 m/s is 25 periods, then the settle rule's 3
+        << r.last.message;
+    EXPECT_LE(r.farthest, 0.2 + 1e-12) << "delay " << delay;
+    EXPECT_NEAR((r.x - start).norm(), 0.2, 1e-9) << "delay " << delay;  // on the sphere, not short of it
+    EXPECT_LT(r.steps, 60) << "delay " << delay;  // 0.2 m at 0.2 m/s is 25 periods, then the settle rule's 3
   }
   StopRules bad;
   bad.workspace_radius = -0.1;
@@ -397,46 +420,20 @@ TEST(WorkspaceLimit, AStageWhoseGoalLiesPastTheSphereHandsOverOnItAndTheNextConv
   // is off so that the hold is what hands over.
   for (const double delay : {0.0, 1.0}) {
     const Eigen::Vector3d start(0.03, -0.04, 0.0);
-    Eigen::Vector3d x = start;
-    ControlOptions c;
-    c.law = ControlLaw::gauss_newton;
     StopRules stop;
-    stop.lost_untextured = 0;
     stop.velocity_patience = 100;  // the hold, not the settle rule, ends stage 1
     stop.workspace_radius = 0.1;
     SwitchRule rule;
     rule.translation = rule.rotation = 0;
-    RobotModel robot;
-    robot.limits = VelocityLimits::visp();
-    robot.delay_frames = delay;
-    std::vector<std::unique_ptr<ServoFeature>> stages;
-    stages.push_back(std::make_unique<LinearFeature>(&x, Eigen::Vector3d(0.2, 0.5, 0.0)));
-    stages.push_back(std::make_unique<LinearFeature>(&x));
-    Servo servo(std::move(stages), c, rule, stop, "linear", robot);
-    cv::Mat image(8, 8, CV_8UC1, cv::Scalar(0));
-    servo.setDesired({greyView(image), {}, 1.0});
-    std::vector<Vector6d> pending(static_cast<std::size_t>(delay), Vector6d::Zero());
-    ServoStep s;
-    double farthest = 0, at_switch = -1;
-    std::string switch_message;
-    for (int k = 0; k < 600 && !s.finished(); ++k) {
-      s = servo.step({greyView(image), {}, 1.0});
-      if (s.status == ServoStatus::stage_switched) {
-        at_switch = (x - start).norm();
-        switch_message = s.message;
-      }
-      pending.push_back(s.velocity);
-      x += pending.front().head<3>() * 0.04;
-      pending.erase(pending.begin());
-      farthest = std::max(farthest, (x - start).norm());
-    }
-    EXPECT_NE(switch_message.find("asked to leave the workspace radius (0.1 m) and was held on its sphere"),
+    const HeldRun r =
+        runHeld(start, {Eigen::Vector3d(0.2, 0.5, 0.0), Eigen::Vector3d::Zero()}, stop, rule, delay, 600);
+    EXPECT_NE(r.switch_message.find("asked to leave the workspace radius (0.1 m) and was held on its sphere"),
               std::string::npos)
-        << switch_message;
-    EXPECT_GT(at_switch, 0.099) << "delay " << delay;
-    EXPECT_LE(farthest, 0.1 + 1e-12) << "delay " << delay;
-    EXPECT_TRUE(s.status == ServoStatus::stalled || s.status == ServoStatus::converged) << s.message;
-    EXPECT_LT(x.norm(), 1e-4) << "delay " << delay;
+        << r.switch_message;
+    EXPECT_GT(r.at_switch, 0.099) << "delay " << delay;
+    EXPECT_LE(r.farthest, 0.1 + 1e-12) << "delay " << delay;
+    EXPECT_TRUE(r.last.status == ServoStatus::stalled || r.last.status == ServoStatus::converged) << r.last.message;
+    EXPECT_LT(r.x.norm(), 1e-4) << "delay " << delay;
   }
 }
 
