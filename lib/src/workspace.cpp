@@ -6,6 +6,7 @@
 namespace histvs {
 
 Vector6d holdInBall(const Pose& displacement, const Vector6d& v, double period, double radius) {
+  if ((displacement * expSE3(v * period)).translation().norm() <= radius) return v;
   const Eigen::Vector3d p = displacement.translation();
   // With the rotation w fixed, the step's translation t(exp((v, w) T)) is
   // linear in v: M v T, M = V(w T) of the exponential map. The hold works on
@@ -19,7 +20,6 @@ Vector6d holdInBall(const Pose& displacement, const Vector6d& v, double period, 
   }
   const Eigen::Vector3d u = M * v.head<3>();
   const Eigen::Vector3d start_seen = displacement.linear().transpose() * p;  // p in the camera's frame
-  if ((start_seen + u * period).norm() <= radius) return v;
   const double d = p.norm();
   // [workspace-hold]: with n the direction of the centre from the start,
   // u = a n + b (b normal to n), the step ends at distance
