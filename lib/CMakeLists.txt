@@ -39,8 +39,9 @@ add_library(histvs_lib
   src/report.cpp)
 add_library(histvs::histvs ALIAS histvs_lib)
 # include/: the public headers, installed. internal/: the feature classes,
-# the depth selector and the thread pool, which a program reaches through
-# method.hpp's Stage and makeFeature; the simulator, the bindings, the
+# the depth selector, the thread pool and the workspace hold, which a
+# program reaches through method.hpp's Stage and makeFeature and through
+# StopRules; the simulator, the bindings, the
 # benchmarks and the tests of this tree include them, an installed package
 # does not have them.
 target_include_directories(histvs_lib PUBLIC
