@@ -185,7 +185,7 @@ Vector6d Servo::pendingMotion() const {
   return s * robot_.period_s;
 }
 
-double Servo::stageProgress() const { return stage_first_ > 0 ? previous_error_ / stage_first_ : 1.0; }
+double Servo::stageProgress() const { return ofStageFirst(previous_error_); }
 
 void Servo::resetStageHistory() {
   recent_next_ = 0;
@@ -244,7 +244,8 @@ std::string Servo::oscillationAdvice(int lag) const {
   return buf;
 }
 
-double Servo::ofStageFirst(double e) const { return stage_count_ > 0 && stage_first_ > 0 ? e / stage_first_ : 1.0; }
+// resetStageHistory zeroes stage_first_ with the stage's count.
+double Servo::ofStageFirst(double e) const { return stage_first_ > 0 ? e / stage_first_ : 1.0; }
 
 bool Servo::heldOut() const {
   return stop_.workspace_radius > 0 && stop_.stall_iterations > 0 && held_run_ >= stop_.stall_iterations;
@@ -355,7 +356,9 @@ ServoStep Servo::step(const Frame& frame) {
   const Vector6d v = robot_.limits.any() ? limitVelocity(inside, sent_.front(), robot_.period_s, robot_.limits)
                                          : inside;
   out.velocity = v;
-  const Pose next = displacement_ * expSE3(v * robot_.period_s);
+  // Where this velocity takes the camera, for the hold's next step.
+  const Pose next = stop_.workspace_radius > 0 && v.allFinite() ? displacement_ * expSE3(v * robot_.period_s)
+                                                                 : displacement_;
   if (!v.allFinite()) {
     finish(out, ServoStatus::failed, "The velocity law gave a non-finite velocity.");
   } else if (heldOut() && stage_ == stageCount() - 1) {
